@@ -1,0 +1,47 @@
+# libgstpose-1.0: what applications link against (GstPoseMeta, the tensor meta,
+# the JSON form). C API, implemented in C++.
+gstpose_headers = []
+gstpose_sources = []
+foreach name : ['pose_types', 'pose_tensor_meta', 'pose_meta', 'pose_json']
+  if fs.exists(name + '.h')
+    gstpose_headers += files(name + '.h')
+  endif
+  if fs.exists(name + '.cpp')
+    gstpose_sources += files(name + '.cpp')
+  endif
+endforeach
+
+gstpose_inc = include_directories('../..')
+gstpose_lib = library('gstpose-1.0', gstpose_sources,
+  include_directories : [gstpose_inc, config_inc],
+  dependencies : [gst_dep, gstvideo_dep, jsonglib_dep, pose_core_dep],
+  version : '0.1.0',
+  soversion : '0',
+  install : true)
+install_headers(gstpose_headers, subdir : 'gstreamer-1.0/gst/pose')
+
+gstpose_dep = declare_dependency(link_with : gstpose_lib,
+  include_directories : gstpose_inc,
+  dependencies : [gst_dep, gstvideo_dep, jsonglib_dep])
+
+pkg.generate(gstpose_lib,
+  name : 'gstreamer-pose-1.0',
+  description : 'gst-pose: multi-person 2D pose metadata for GStreamer',
+  subdirs : 'gstreamer-1.0',
+  requires : ['gstreamer-1.0', 'gstreamer-video-1.0'])
+meson.override_dependency('gstreamer-pose-1.0', gstpose_dep)
+
+gir_scanner = find_program('g-ir-scanner', required : get_option('introspection'))
+if gir_scanner.found() and not get_option('introspection').disabled()
+  gstpose_gir = gnome.generate_gir(gstpose_lib,
+    sources : gstpose_headers,
+    namespace : 'GstPose',
+    nsversion : '1.0',
+    identifier_prefix : 'GstPose',
+    symbol_prefix : ['gst_pose', 'gst_buffer'],
+    includes : ['Gst-1.0', 'GstVideo-1.0'],
+    header : 'gst/pose/pose_meta.h',
+    export_packages : 'gstreamer-pose-1.0',
+    install : true,
+    extra_args : ['--c-include=gst/pose/pose_meta.h'])
+endif

@@ -1,0 +1,2 @@
+subdir('pose')
+subdir('gst/pose')

@@ -1,0 +1,1 @@
+# tests/check: see the files here

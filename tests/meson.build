@@ -1,0 +1,23 @@
+# Hermetic test environment: our plugin from the build tree, the system's
+# plugins from their install dir, a private registry, no forked scanner (so
+# sanitizer builds load the plugin into the sanitized test process).
+gst_system_plugins = gst_dep.get_variable(pkgconfig : 'pluginsdir')
+test_env = environment()
+test_env.set('GST_PLUGIN_PATH_1_0', plugin_build_dir)
+test_env.set('GST_PLUGIN_SYSTEM_PATH_1_0', gst_system_plugins)
+test_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry.bin')
+test_env.set('GST_REGISTRY_FORK', 'no')
+test_env.set('GST_DEBUG', '*:2')
+test_env.set('GST_POSE_SOURCE_ROOT', meson.project_source_root())
+test_env.set('OPENCV_LOG_LEVEL', 'ERROR')
+
+add_test_setup('sanitized',
+  env : ['ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0',
+         'LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' + ':print_suppressions=0',
+         'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1'])
+
+subdir('lib')
+subdir('check')
+if benchmark_dep.found()
+  subdir('bench')
+endif
