@@ -17,6 +17,9 @@ add_test_setup('sanitized',
          'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1'])
 
 subdir('lib')
+if fs.exists('net/meson.build')
+  subdir('net')
+endif
 subdir('check')
 if benchmark_dep.found()
   subdir('bench')
