@@ -17,9 +17,11 @@ add_test_setup('sanitized',
          'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1'])
 
 subdir('lib')
-if fs.exists('net/meson.build')
-  subdir('net')
-endif
+foreach d : ['net', 'tflite', 'eval', 'opencl', 'gi']
+  if fs.exists(d / 'meson.build')
+    subdir(d)
+  endif
+endforeach
 subdir('check')
 if benchmark_dep.found()
   subdir('bench')

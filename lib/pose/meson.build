@@ -2,7 +2,8 @@
 # while the tree is being built up.)
 pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
-                'tf_graph_patch', 'net_runner', 'preprocess']
+                'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
+                'tflite_import', 'render', 'opencl_postprocess']
   if fs.exists(name + '.cpp')
     pose_core_sources += files(name + '.cpp')
   endif
