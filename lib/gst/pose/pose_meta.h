@@ -1,0 +1,522 @@
+/* GstPoseMeta: the people found on one video frame (multi-person 2D pose).
+ *
+ * One meta per buffer. It holds the skeleton layout (its name, keypoint names
+ * and the limb pairs to draw), the frame size its coordinates refer to, and
+ * the people: per person an id, a score, a bounding box and one keypoint per
+ * layout entry (float x, y in frame pixels, a confidence, a visible flag).
+ *
+ * Coordinates: frame pixels with pixel centres at integers (pixel i covers
+ * [i - 0.5, i + 0.5)), as in lib/pose/geometry.h. The meta's scale transform
+ * (videoscale and friends) multiplies coordinates by the size ratio, see
+ * docs/METADATA.md.
+ *
+ * C API, usable from C, C++ and Python (GObject introspection, namespace
+ * GstPose).
+ */
+#pragma once
+
+#include <gst/gst.h>
+#include <gst/pose/pose_types.h>
+
+G_BEGIN_DECLS
+
+/* ---- GstPoseKeypoint ---------------------------------------------------- */
+
+/**
+ * GstPoseKeypoint:
+ * @x: horizontal position in frame pixels (pixel centres at integers)
+ * @y: vertical position in frame pixels
+ * @confidence: detector confidence (the heatmap value for poseparse), 0 if missing
+ * @visible: %TRUE if the keypoint was found; when %FALSE the other fields are 0
+ *
+ * One keypoint of one person. A plain struct, also registered as a boxed type
+ * so bindings can hold copies.
+ */
+typedef struct _GstPoseKeypoint {
+  gfloat x;
+  gfloat y;
+  gfloat confidence;
+  gboolean visible;
+} GstPoseKeypoint;
+
+#define GST_POSE_TYPE_KEYPOINT (gst_pose_keypoint_get_type ())
+GType gst_pose_keypoint_get_type (void);
+
+/**
+ * gst_pose_keypoint_copy:
+ * @keypoint: a #GstPoseKeypoint
+ *
+ * Returns: (transfer full): a newly allocated copy of @keypoint
+ */
+GstPoseKeypoint *gst_pose_keypoint_copy (const GstPoseKeypoint *keypoint);
+
+/**
+ * gst_pose_keypoint_free:
+ * @keypoint: (transfer full): a #GstPoseKeypoint from gst_pose_keypoint_copy()
+ */
+void gst_pose_keypoint_free (GstPoseKeypoint *keypoint);
+
+/* ---- GstPoseLayout ------------------------------------------------------ */
+
+/**
+ * GstPoseLayout:
+ *
+ * A skeleton layout: a name (such as "coco-18"), the keypoint names and the
+ * pairs of keypoints joined by drawn limbs. Immutable and reference counted;
+ * the built-in layouts come from the core model tables (pose::model_def).
+ */
+typedef struct _GstPoseLayout GstPoseLayout;
+
+#define GST_POSE_TYPE_LAYOUT (gst_pose_layout_get_type ())
+GType gst_pose_layout_get_type (void);
+
+/**
+ * gst_pose_layout_new_from_name:
+ * @name: a built-in layout name: "coco-18", "body-25" or "mpi-15" (also
+ *   "coco", "body25", "mpi")
+ *
+ * Returns: (transfer full) (nullable): the layout, or %NULL if @name is not a
+ * built-in layout
+ */
+GstPoseLayout *gst_pose_layout_new_from_name (const gchar *name);
+
+/**
+ * gst_pose_layout_new_from_model:
+ * @model_type: a #GstPoseModelType
+ *
+ * Returns: (transfer full) (nullable): the layout of @model_type, %NULL if the
+ * value is out of range
+ */
+GstPoseLayout *gst_pose_layout_new_from_model (GstPoseModelType model_type);
+
+/**
+ * gst_pose_layout_new_custom:
+ * @name: the layout name (not one of the built-in names)
+ * @keypoint_names: (array length=n_keypoints): the keypoint names
+ * @n_keypoints: number of keypoints (at least 1)
+ * @pairs: (array length=n_pair_indices) (nullable): the limb pairs as a flat
+ *   array of keypoint indices a0, b0, a1, b1, ...
+ * @n_pair_indices: number of entries in @pairs (twice the number of pairs)
+ *
+ * Makes a layout for keypoints that are not one of the built-in models.
+ *
+ * Returns: (transfer full) (nullable): the layout, or %NULL if @name is empty,
+ * @n_keypoints is 0, @n_pair_indices is odd or a pair index is out of range
+ */
+GstPoseLayout *gst_pose_layout_new_custom (const gchar *name, const gchar *const *keypoint_names,
+    guint n_keypoints, const guint *pairs, guint n_pair_indices);
+
+/**
+ * gst_pose_layout_ref:
+ * @layout: a #GstPoseLayout
+ *
+ * Returns: (transfer full): @layout
+ */
+GstPoseLayout *gst_pose_layout_ref (GstPoseLayout *layout);
+
+/**
+ * gst_pose_layout_unref:
+ * @layout: (transfer full): a #GstPoseLayout
+ */
+void gst_pose_layout_unref (GstPoseLayout *layout);
+
+/**
+ * gst_pose_layout_get_name:
+ * @layout: a #GstPoseLayout
+ *
+ * Returns: (transfer none): the layout name, e.g. "coco-18"
+ */
+const gchar *gst_pose_layout_get_name (const GstPoseLayout *layout);
+
+/**
+ * gst_pose_layout_get_model_type:
+ * @layout: a #GstPoseLayout
+ * @model_type: (out) (optional): the model of a built-in layout
+ *
+ * Returns: %TRUE if @layout is one of the built-in models
+ */
+gboolean gst_pose_layout_get_model_type (const GstPoseLayout *layout,
+    GstPoseModelType *model_type);
+
+/**
+ * gst_pose_layout_get_n_keypoints:
+ * @layout: a #GstPoseLayout
+ *
+ * Returns: the number of keypoints of every person in this layout
+ */
+guint gst_pose_layout_get_n_keypoints (const GstPoseLayout *layout);
+
+/**
+ * gst_pose_layout_get_keypoint_name:
+ * @layout: a #GstPoseLayout
+ * @index: keypoint index
+ *
+ * Returns: (transfer none) (nullable): the name of keypoint @index (e.g.
+ * "Nose"), %NULL if out of range
+ */
+const gchar *gst_pose_layout_get_keypoint_name (const GstPoseLayout *layout, guint index);
+
+/**
+ * gst_pose_layout_find_keypoint:
+ * @layout: a #GstPoseLayout
+ * @name: a keypoint name (case-sensitive)
+ *
+ * Returns: the index of the keypoint called @name, or -1
+ */
+gint gst_pose_layout_find_keypoint (const GstPoseLayout *layout, const gchar *name);
+
+/**
+ * gst_pose_layout_get_n_pairs:
+ * @layout: a #GstPoseLayout
+ *
+ * Returns: the number of limb pairs (for built-in models: the limbs
+ * OpenPose draws, i.e. without the redundant ear-shoulder limbs)
+ */
+guint gst_pose_layout_get_n_pairs (const GstPoseLayout *layout);
+
+/**
+ * gst_pose_layout_get_pair:
+ * @layout: a #GstPoseLayout
+ * @index: pair index
+ * @keypoint_a: (out) (optional): the first keypoint of the pair
+ * @keypoint_b: (out) (optional): the second keypoint of the pair
+ *
+ * Returns: %TRUE if @index is in range
+ */
+gboolean gst_pose_layout_get_pair (const GstPoseLayout *layout, guint index, guint *keypoint_a,
+    guint *keypoint_b);
+
+/* ---- GstPoseMeta -------------------------------------------------------- */
+
+#define GST_POSE_META_API_TYPE (gst_pose_meta_api_get_type ())
+#define GST_POSE_META_INFO (gst_pose_meta_get_info ())
+
+typedef struct _GstPoseMeta GstPoseMeta;
+
+/**
+ * GstPoseMeta:
+ * @meta: parent #GstMeta
+ *
+ * The people of one frame. All access goes through the functions below; the
+ * storage is private.
+ */
+struct _GstPoseMeta {
+  GstMeta meta;
+
+  /*< private >*/
+  gpointer priv;
+  gpointer _gst_reserved[GST_PADDING];
+};
+
+GType gst_pose_meta_api_get_type (void);
+const GstMetaInfo *gst_pose_meta_get_info (void);
+
+/**
+ * gst_buffer_add_pose_meta:
+ * @buffer: a writable #GstBuffer
+ * @layout: (transfer none): the skeleton layout of the people
+ * @width: width of the frame the coordinates refer to, in pixels
+ * @height: height of the frame the coordinates refer to, in pixels
+ *
+ * Adds an empty pose meta (no people). A buffer should carry at most one; use
+ * gst_buffer_get_pose_meta() first.
+ *
+ * Returns: (transfer none) (nullable): the new meta, %NULL on bad arguments
+ */
+GstPoseMeta *gst_buffer_add_pose_meta (GstBuffer *buffer, GstPoseLayout *layout, guint width,
+    guint height);
+
+/**
+ * gst_buffer_add_pose_meta_from_name:
+ * @buffer: a writable #GstBuffer
+ * @layout_name: a built-in layout name, see gst_pose_layout_new_from_name()
+ * @width: frame width the coordinates refer to
+ * @height: frame height the coordinates refer to
+ *
+ * Returns: (transfer none) (nullable): the new meta, %NULL if the layout name
+ * is unknown
+ */
+GstPoseMeta *gst_buffer_add_pose_meta_from_name (GstBuffer *buffer, const gchar *layout_name,
+    guint width, guint height);
+
+/**
+ * gst_buffer_get_pose_meta:
+ * @buffer: a #GstBuffer
+ *
+ * Returns: (transfer none) (nullable): the pose meta of @buffer, if any
+ */
+GstPoseMeta *gst_buffer_get_pose_meta (GstBuffer *buffer);
+
+/**
+ * gst_pose_meta_get_layout:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: (transfer none): the skeleton layout
+ */
+GstPoseLayout *gst_pose_meta_get_layout (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_layout_name:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: (transfer none): the layout name, e.g. "coco-18"
+ */
+const gchar *gst_pose_meta_get_layout_name (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_n_keypoints:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: keypoints per person (the layout's count)
+ */
+guint gst_pose_meta_get_n_keypoints (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_keypoint_name:
+ * @meta: a #GstPoseMeta
+ * @index: keypoint index
+ *
+ * Returns: (transfer none) (nullable): the layout's name of keypoint @index
+ */
+const gchar *gst_pose_meta_get_keypoint_name (const GstPoseMeta *meta, guint index);
+
+/**
+ * gst_pose_meta_get_n_pairs:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: the layout's number of limb pairs
+ */
+guint gst_pose_meta_get_n_pairs (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_pair:
+ * @meta: a #GstPoseMeta
+ * @index: pair index
+ * @keypoint_a: (out) (optional): first keypoint index
+ * @keypoint_b: (out) (optional): second keypoint index
+ *
+ * Returns: %TRUE if @index is in range
+ */
+gboolean gst_pose_meta_get_pair (const GstPoseMeta *meta, guint index, guint *keypoint_a,
+    guint *keypoint_b);
+
+/**
+ * gst_pose_meta_get_width:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: width of the frame the coordinates refer to
+ */
+guint gst_pose_meta_get_width (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_height:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: height of the frame the coordinates refer to
+ */
+guint gst_pose_meta_get_height (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_set_frame_size:
+ * @meta: a #GstPoseMeta
+ * @width: new frame width
+ * @height: new frame height
+ *
+ * Changes the frame size only; coordinates are left alone (see
+ * gst_pose_meta_scale() to rescale them).
+ */
+void gst_pose_meta_set_frame_size (GstPoseMeta *meta, guint width, guint height);
+
+/**
+ * gst_pose_meta_scale:
+ * @meta: a #GstPoseMeta
+ * @width: new frame width (> 0)
+ * @height: new frame height (> 0)
+ *
+ * Rescales every keypoint and box to a frame of @width x @height: x is
+ * multiplied by @width / old width, y likewise (the convention of the scale
+ * transform, see docs/METADATA.md), then sets the frame size.
+ */
+void gst_pose_meta_scale (GstPoseMeta *meta, guint width, guint height);
+
+/**
+ * gst_pose_meta_get_n_people:
+ * @meta: a #GstPoseMeta
+ *
+ * Returns: the number of people
+ */
+guint gst_pose_meta_get_n_people (const GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_add_person:
+ * @meta: a #GstPoseMeta
+ * @id: the person's id (-1 if not tracked)
+ * @score: the person's score
+ *
+ * Appends a person whose keypoints are all missing and whose box is empty;
+ * fill it with gst_pose_meta_set_keypoint() and
+ * gst_pose_meta_set_person_bbox() (or gst_pose_meta_update_person_bbox()).
+ *
+ * Returns: the index of the new person
+ */
+guint gst_pose_meta_add_person (GstPoseMeta *meta, gint id, gfloat score);
+
+/**
+ * gst_pose_meta_remove_person:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * Removes a person; later people move down one index.
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_remove_person (GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_clear_people:
+ * @meta: a #GstPoseMeta
+ *
+ * Removes all people.
+ */
+void gst_pose_meta_clear_people (GstPoseMeta *meta);
+
+/**
+ * gst_pose_meta_get_person_id:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * Returns: the id of @person, -1 if @person is out of range or not tracked
+ */
+gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_set_person_id:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @id: the new id
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
+
+/**
+ * gst_pose_meta_get_person_score:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * Returns: the score of @person, 0 if out of range
+ */
+gfloat gst_pose_meta_get_person_score (const GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_set_person_score:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @score: the new score
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_set_person_score (GstPoseMeta *meta, guint person, gfloat score);
+
+/**
+ * gst_pose_meta_get_person_bbox:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @x: (out) (optional): left edge in frame pixels
+ * @y: (out) (optional): top edge in frame pixels
+ * @width: (out) (optional): box width in pixels
+ * @height: (out) (optional): box height in pixels
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_get_person_bbox (const GstPoseMeta *meta, guint person, gfloat *x,
+    gfloat *y, gfloat *width, gfloat *height);
+
+/**
+ * gst_pose_meta_set_person_bbox:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @x: left edge
+ * @y: top edge
+ * @width: box width
+ * @height: box height
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_set_person_bbox (GstPoseMeta *meta, guint person, gfloat x, gfloat y,
+    gfloat width, gfloat height);
+
+/**
+ * gst_pose_meta_update_person_bbox:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * Sets the box of @person to the tight box of its visible keypoints (empty
+ * box at 0 if none is visible).
+ *
+ * Returns: %TRUE if @person was in range
+ */
+gboolean gst_pose_meta_update_person_bbox (GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_get_keypoint:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @index: keypoint index in the layout
+ * @keypoint: (out caller-allocates): the keypoint
+ *
+ * Returns: %TRUE if @person and @index were in range (else @keypoint is
+ * zeroed)
+ */
+gboolean gst_pose_meta_get_keypoint (const GstPoseMeta *meta, guint person, guint index,
+    GstPoseKeypoint *keypoint);
+
+/**
+ * gst_pose_meta_set_keypoint:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @index: keypoint index in the layout
+ * @keypoint: the keypoint
+ *
+ * Returns: %TRUE if @person and @index were in range
+ */
+gboolean gst_pose_meta_set_keypoint (GstPoseMeta *meta, guint person, guint index,
+    const GstPoseKeypoint *keypoint);
+
+/**
+ * gst_pose_meta_get_keypoints:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @n_keypoints: (out): the number of keypoints returned
+ *
+ * Direct read access to one person's keypoints, in layout order; valid until
+ * the meta or its people change.
+ *
+ * Returns: (transfer none) (array length=n_keypoints) (nullable): the
+ * keypoints, %NULL if @person is out of range
+ */
+const GstPoseKeypoint *gst_pose_meta_get_keypoints (const GstPoseMeta *meta, guint person,
+    guint *n_keypoints);
+
+/**
+ * gst_pose_meta_set_keypoints:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @keypoints: (array length=n_keypoints): keypoints in layout order
+ * @n_keypoints: must equal gst_pose_meta_get_n_keypoints()
+ *
+ * Returns: %TRUE if @person was in range and the count matched
+ */
+gboolean gst_pose_meta_set_keypoints (GstPoseMeta *meta, guint person,
+    const GstPoseKeypoint *keypoints, guint n_keypoints);
+
+/**
+ * gst_pose_meta_get_n_visible_keypoints:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * Returns: how many keypoints of @person are visible (0 if out of range)
+ */
+guint gst_pose_meta_get_n_visible_keypoints (const GstPoseMeta *meta, guint person);
+
+G_END_DECLS
