@@ -1,0 +1,113 @@
+// Skeleton drawing, as a list of primitives drawn by a renderer onto a canvas
+// that views a frame's planes (packed RGB in any channel order, I420, NV12).
+// Plain C++ and OpenCV: no GStreamer types (poseoverlay is the glue).
+//
+// Sizes follow OpenPose's CPU renderer (docs/ALGORITHM.md §7) when the
+// thickness and radius are 0 ("auto"): t = max(round(sqrt(W*H) * ratio / 75), 2)
+// with ratio = min(1, max(box_w / W, box_h / H)) of the person's box, lines
+// max(1, round(0.75 t)) wide, joints drawn as circles of radius t / 2 and
+// thickness t. A limb uses the colour of its second part.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "pose/geometry.h"
+#include "pose/models.h"
+#include "pose/parse.h"
+#include "pose/tensor.h"
+
+namespace pose {
+
+struct RenderParams {
+  float render_threshold = 0.05f;  // OpenPose's --render_threshold
+  int line_thickness = 0;          // 0 = scale with the person
+  int point_radius = 0;            // 0 = scale with the person
+  double alpha = 1.0;              // 1 = opaque, 0 = invisible
+  bool draw_ids = false;
+  bool draw_boxes = false;
+};
+
+// One drawing operation in frame pixel coordinates (integers are pixel centres).
+struct Primitive {
+  enum class Kind { kLine, kCircle, kRect, kText };
+  Kind kind = Kind::kLine;
+  cv::Point2f a, b;    // line ends; circle centre = a; rect corners a, b; text origin = a
+  int thickness = 1;   // -1 = filled (circles, rects)
+  int radius = 0;      // circles
+  double font_scale = 0;  // text
+  Rgb colour{255, 255, 255};
+  std::string text;
+};
+
+// One person to draw: keypoints in frame pixels, one per model part.
+struct RenderPerson {
+  std::vector<Keypoint> keypoints;
+  int id = -1;  // shown with draw_ids; -1 = the person's index
+};
+
+// OpenPose's per-person base size t (see the header comment) for a frame of
+// width x height; 2 when the person has fewer than two keypoints above 0.1.
+int openpose_base_size(const RenderPerson &person, int width, int height);
+
+// Lines (render pairs), then joints, then boxes and ids, in drawing order.
+std::vector<Primitive> build_primitives(const ModelDef &model,
+                                        const std::vector<RenderPerson> &people, int width,
+                                        int height, const RenderParams &params);
+
+// YUV colour conversion used for planar frames.
+enum class YuvMatrix { kBt601, kBt709 };
+struct YuvColour {
+  uint8_t y, u, v;
+};
+YuvColour rgb_to_yuv(Rgb c, YuvMatrix matrix, bool full_range);
+
+// The frame's planes as cv::Mat views (no copies; built with the planes' real
+// row strides). Packed: one CV_8UC3 / CV_8UC4 plane and the index of R, G, B
+// (and A or the padding byte, set to 255 where drawn; -1 if none). I420: Y, U,
+// V planes (CV_8UC1, chroma half size). NV12: Y plane and interleaved UV plane
+// (CV_8UC2, half size).
+struct Canvas {
+  enum class Kind { kPacked, kI420, kNv12 };
+  Kind kind = Kind::kPacked;
+  cv::Mat planes[3];
+  int r_index = 0, g_index = 1, b_index = 2, a_index = -1;
+  YuvMatrix matrix = YuvMatrix::kBt601;
+  bool full_range = false;
+
+  static Canvas packed(cv::Mat plane, int r_index, int g_index, int b_index, int a_index = -1);
+  static Canvas i420(cv::Mat y, cv::Mat u, cv::Mat v, YuvMatrix matrix = YuvMatrix::kBt601,
+                     bool full_range = false);
+  static Canvas nv12(cv::Mat y, cv::Mat uv, YuvMatrix matrix = YuvMatrix::kBt601,
+                     bool full_range = false);
+  int width() const { return planes[0].cols; }
+  int height() const { return planes[0].rows; }
+};
+
+enum class RenderStatus { kOk = 0, kBadCanvas, kBadChannel, kBadParams };
+struct RenderResult {
+  RenderStatus status = RenderStatus::kOk;
+  std::string error;
+  bool ok() const { return status == RenderStatus::kOk; }
+};
+
+// Checks that the canvas planes have the types and sizes its kind needs.
+RenderResult validate_canvas(const Canvas &canvas);
+
+// Draws the primitives in place; with alpha < 1 the drawn pixels are blended
+// with what was under them (each pixel once, so overlapping limbs do not darken).
+RenderResult draw_primitives(Canvas &canvas, const std::vector<Primitive> &primitives,
+                             double alpha);
+
+// One tensor channel resampled to the frame (cells -> frame with `transform`,
+// bilinear) and colour-mapped (JET) into a width x height BGR image. Heatmaps
+// map [0, 1] to the colour range; a signed field (a PAF component) maps |v|.
+RenderResult channel_to_colour(const TensorView &tensor, int channel, bool signed_field,
+                               const CellTransform &transform, int width, int height,
+                               cv::Mat &bgr_out);
+
+// Blends a frame-sized BGR image over the whole canvas: out = (1-a) in + a img.
+RenderResult blend_image(Canvas &canvas, const cv::Mat &bgr, double alpha);
+
+}  // namespace pose
