@@ -1,0 +1,526 @@
+// The JSON forms of GstPoseMeta: writers with JsonBuilder, readers with
+// JsonParser, and schema checks that say which member is wrong.
+#include "gst/pose/pose_json.h"
+
+#include <json-glib/json-glib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+G_DEFINE_QUARK(gst-pose-json-error-quark, gst_pose_json_error)
+
+namespace {
+
+constexpr const char *kDefaultLayout = "coco-18";
+constexpr double kOpenPoseVersion = 1.3;
+constexpr const char *kOpenPoseEmptyArrays[] = {
+    "face_keypoints_2d",      "hand_left_keypoints_2d", "hand_right_keypoints_2d",
+    "pose_keypoints_3d",      "face_keypoints_3d",      "hand_left_keypoints_3d",
+    "hand_right_keypoints_3d"};
+
+struct GObjectDeleter {
+  void operator()(gpointer p) const { g_object_unref(p); }
+};
+template <typename T>
+using GObjectPtr = std::unique_ptr<T, GObjectDeleter>;
+
+struct LayoutDeleter {
+  void operator()(GstPoseLayout *l) const { gst_pose_layout_unref(l); }
+};
+using LayoutPtr = std::unique_ptr<GstPoseLayout, LayoutDeleter>;
+
+// The shortest decimal that reads back as the same float, as a double: a
+// float widened directly would print as 10.699999809265137 instead of 10.7.
+double json_number(float v) {
+  if (!std::isfinite(v)) return 0.0;  // JSON has no NaN / infinity
+  char buf[32];
+  for (int precision = 6; precision <= 9; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, static_cast<double>(v));
+    if (std::strtof(buf, nullptr) == v) break;
+  }
+  return g_ascii_strtod(buf, nullptr);
+}
+
+gchar *generate(JsonBuilder *builder) {
+  JsonNode *root = json_builder_get_root(builder);
+  GObjectPtr<JsonGenerator> gen(json_generator_new());
+  json_generator_set_root(gen.get(), root);
+  gchar *text = json_generator_to_data(gen.get(), nullptr);
+  json_node_unref(root);
+  return text;
+}
+
+// ---- Reading helpers: every failure sets an error naming the member --------
+
+struct Reader {
+  guint line = 0;  // 0: not from a JSON-lines file
+  GError **error = nullptr;
+
+  bool fail(GstPoseJsonError code, const std::string &what) const {
+    if (line > 0)
+      g_set_error(error, GST_POSE_JSON_ERROR, code, "line %u: %s", line, what.c_str());
+    else
+      g_set_error_literal(error, GST_POSE_JSON_ERROR, code, what.c_str());
+    return false;
+  }
+
+  static bool is_number(JsonNode *node) {
+    if (!node || !JSON_NODE_HOLDS_VALUE(node)) return false;
+    const GType t = json_node_get_value_type(node);
+    return t == G_TYPE_INT64 || t == G_TYPE_DOUBLE;
+  }
+  static bool is_integer(JsonNode *node) {
+    return node && JSON_NODE_HOLDS_VALUE(node) && json_node_get_value_type(node) == G_TYPE_INT64;
+  }
+
+  bool number(JsonNode *node, const std::string &name, double *out) const {
+    if (!is_number(node)) return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" must be a number");
+    *out = json_node_get_double(node);
+    return true;
+  }
+
+  bool integer(JsonObject *obj, const char *member, gint64 min, gint64 max, gint64 *out) const {
+    JsonNode *node = json_object_get_member(obj, member);
+    if (!node) return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("missing member \"") + member + "\"");
+    if (!is_integer(node))
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" must be an integer");
+    const gint64 v = json_node_get_int(node);
+    if (v < min || v > max)
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" out of range");
+    *out = v;
+    return true;
+  }
+
+  bool array(JsonNode *node, const std::string &name, JsonArray **out) const {
+    if (!node || !JSON_NODE_HOLDS_ARRAY(node))
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" must be an array");
+    *out = json_node_get_array(node);
+    return true;
+  }
+
+  // Parses text into a root object.
+  bool parse(const gchar *json, GObjectPtr<JsonParser> &parser, JsonObject **root) const {
+    if (!json) return fail(GST_POSE_JSON_ERROR_SYNTAX, "no JSON text");
+    parser.reset(json_parser_new());
+    GError *err = nullptr;
+    if (!json_parser_load_from_data(parser.get(), json, -1, &err)) {
+      std::string msg = std::string("invalid JSON: ") + (err ? err->message : "parse error");
+      g_clear_error(&err);
+      return fail(GST_POSE_JSON_ERROR_SYNTAX, msg);
+    }
+    JsonNode *node = json_parser_get_root(parser.get());
+    if (!node || !JSON_NODE_HOLDS_OBJECT(node))
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, "the top level must be a JSON object");
+    *root = json_node_get_object(node);
+    return true;
+  }
+};
+
+// The layout of a gst-pose JSON frame: a built-in name, or a custom one with
+// "keypoint_names" (and optionally "pairs").
+LayoutPtr read_layout(const Reader &rd, JsonObject *root) {
+  JsonNode *node = json_object_get_member(root, "layout");
+  if (!node || !JSON_NODE_HOLDS_VALUE(node) || json_node_get_value_type(node) != G_TYPE_STRING) {
+    rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "missing or non-string member \"layout\"");
+    return nullptr;
+  }
+  const gchar *name = json_node_get_string(node);
+  JsonNode *names_node = json_object_get_member(root, "keypoint_names");
+  if (!names_node) {
+    LayoutPtr layout(gst_pose_layout_new_from_name(name));
+    if (!layout)
+      rd.fail(GST_POSE_JSON_ERROR_LAYOUT, std::string("unknown layout \"") + name +
+                                              "\" (known: coco-18, body-25, mpi-15; a custom "
+                                              "layout needs \"keypoint_names\")");
+    return layout;
+  }
+  JsonArray *names = nullptr;
+  if (!rd.array(names_node, "keypoint_names", &names)) return nullptr;
+  std::vector<const gchar *> name_ptrs;
+  for (guint i = 0; i < json_array_get_length(names); ++i) {
+    JsonNode *n = json_array_get_element(names, i);
+    if (!JSON_NODE_HOLDS_VALUE(n) || json_node_get_value_type(n) != G_TYPE_STRING) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"keypoint_names\" must hold strings");
+      return nullptr;
+    }
+    name_ptrs.push_back(json_node_get_string(n));
+  }
+  std::vector<guint> pairs;
+  if (JsonNode *pairs_node = json_object_get_member(root, "pairs")) {
+    JsonArray *arr = nullptr;
+    if (!rd.array(pairs_node, "pairs", &arr)) return nullptr;
+    for (guint i = 0; i < json_array_get_length(arr); ++i) {
+      JsonNode *p = json_array_get_element(arr, i);
+      JsonArray *pa = JSON_NODE_HOLDS_ARRAY(p) ? json_node_get_array(p) : nullptr;
+      if (!pa || json_array_get_length(pa) != 2 ||
+          !Reader::is_integer(json_array_get_element(pa, 0)) ||
+          !Reader::is_integer(json_array_get_element(pa, 1))) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"pairs\" entries must be [a, b] integer pairs");
+        return nullptr;
+      }
+      for (guint j = 0; j < 2; ++j) {
+        const gint64 v = json_array_get_int_element(pa, j);
+        if (v < 0 || v >= static_cast<gint64>(name_ptrs.size())) {
+          rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"pairs\" index out of range");
+          return nullptr;
+        }
+        pairs.push_back(static_cast<guint>(v));
+      }
+    }
+  }
+  LayoutPtr layout(gst_pose_layout_new_custom(name, name_ptrs.data(),
+                                              static_cast<guint>(name_ptrs.size()),
+                                              pairs.data(), static_cast<guint>(pairs.size())));
+  if (!layout) rd.fail(GST_POSE_JSON_ERROR_LAYOUT, "invalid custom layout (empty name or no keypoints)");
+  return layout;
+}
+
+// Keypoints of one person: n arrays [x, y, c].
+bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
+                    std::vector<GstPoseKeypoint> *out) {
+  const std::string where = "people[" + std::to_string(person) + "].keypoints";
+  JsonArray *arr = nullptr;
+  if (!rd.array(node, where, &arr)) return false;
+  if (json_array_get_length(arr) != n)
+    return rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
+                   "\"" + where + "\" has " + std::to_string(json_array_get_length(arr)) +
+                       " entries, the layout has " + std::to_string(n));
+  out->assign(n, GstPoseKeypoint{0.f, 0.f, 0.f, FALSE});
+  for (guint k = 0; k < n; ++k) {
+    const std::string kw = where + "[" + std::to_string(k) + "]";
+    JsonArray *kp = nullptr;
+    if (!rd.array(json_array_get_element(arr, k), kw, &kp)) return false;
+    if (json_array_get_length(kp) != 3)
+      return rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + kw + "\" must be [x, y, c]");
+    double v[3];
+    for (guint j = 0; j < 3; ++j)
+      if (!rd.number(json_array_get_element(kp, j), kw, &v[j])) return false;
+    GstPoseKeypoint &dst = (*out)[k];
+    // Confidence 0 means missing, as in OpenPose's files.
+    if (v[2] > 0.0) {
+      dst.x = static_cast<gfloat>(v[0]);
+      dst.y = static_cast<gfloat>(v[1]);
+      dst.confidence = static_cast<gfloat>(v[2]);
+      dst.visible = TRUE;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                             const gchar *layout_name, guint width, guint height) {
+  GObjectPtr<JsonBuilder> b(json_builder_new());
+  JsonBuilder *jb = b.get();
+  json_builder_begin_object(jb);
+  json_builder_set_member_name(jb, "frame");
+  json_builder_add_int_value(jb, static_cast<gint64>(frame));
+  json_builder_set_member_name(jb, "pts");
+  if (GST_CLOCK_TIME_IS_VALID(pts))
+    json_builder_add_int_value(jb, static_cast<gint64>(pts));
+  else
+    json_builder_add_null_value(jb);
+  json_builder_set_member_name(jb, "width");
+  json_builder_add_int_value(jb, meta ? gst_pose_meta_get_width(meta) : width);
+  json_builder_set_member_name(jb, "height");
+  json_builder_add_int_value(jb, meta ? gst_pose_meta_get_height(meta) : height);
+  json_builder_set_member_name(jb, "layout");
+  json_builder_add_string_value(
+      jb, meta ? gst_pose_meta_get_layout_name(meta) : (layout_name ? layout_name : kDefaultLayout));
+  if (meta && !gst_pose_layout_get_model_type(gst_pose_meta_get_layout(meta), nullptr)) {
+    // A custom layout travels with the data, so a reader can rebuild it.
+    json_builder_set_member_name(jb, "keypoint_names");
+    json_builder_begin_array(jb);
+    for (guint k = 0; k < gst_pose_meta_get_n_keypoints(meta); ++k)
+      json_builder_add_string_value(jb, gst_pose_meta_get_keypoint_name(meta, k));
+    json_builder_end_array(jb);
+    json_builder_set_member_name(jb, "pairs");
+    json_builder_begin_array(jb);
+    for (guint i = 0; i < gst_pose_meta_get_n_pairs(meta); ++i) {
+      guint a = 0, bb = 0;
+      gst_pose_meta_get_pair(meta, i, &a, &bb);
+      json_builder_begin_array(jb);
+      json_builder_add_int_value(jb, a);
+      json_builder_add_int_value(jb, bb);
+      json_builder_end_array(jb);
+    }
+    json_builder_end_array(jb);
+  }
+  json_builder_set_member_name(jb, "people");
+  json_builder_begin_array(jb);
+  const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
+  for (guint p = 0; p < n_people; ++p) {
+    json_builder_begin_object(jb);
+    json_builder_set_member_name(jb, "id");
+    json_builder_add_int_value(jb, gst_pose_meta_get_person_id(meta, p));
+    json_builder_set_member_name(jb, "score");
+    json_builder_add_double_value(jb, json_number(gst_pose_meta_get_person_score(meta, p)));
+    gfloat box[4] = {0, 0, 0, 0};
+    gst_pose_meta_get_person_bbox(meta, p, &box[0], &box[1], &box[2], &box[3]);
+    json_builder_set_member_name(jb, "bbox");
+    json_builder_begin_array(jb);
+    for (gfloat v : box) json_builder_add_double_value(jb, json_number(v));
+    json_builder_end_array(jb);
+    json_builder_set_member_name(jb, "keypoints");
+    json_builder_begin_array(jb);
+    guint n = 0;
+    const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
+    for (guint k = 0; k < n; ++k) {
+      json_builder_begin_array(jb);
+      const bool vis = kps[k].visible;
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].x) : 0.0);
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].y) : 0.0);
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].confidence) : 0.0);
+      json_builder_end_array(jb);
+    }
+    json_builder_end_array(jb);
+    json_builder_end_object(jb);
+  }
+  json_builder_end_array(jb);
+  json_builder_end_object(jb);
+  return generate(jb);
+}
+
+GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *json, guint line,
+                                                guint64 *frame, GstClockTime *pts,
+                                                GError **error) {
+  g_return_val_if_fail(GST_IS_BUFFER(buffer), nullptr);
+  Reader rd{line, error};
+  GObjectPtr<JsonParser> parser;
+  JsonObject *root = nullptr;
+  if (!rd.parse(json, parser, &root)) return nullptr;
+
+  gint64 frame_v = 0, width = 0, height = 0;
+  if (!rd.integer(root, "frame", 0, G_MAXINT64, &frame_v)) return nullptr;
+  if (!rd.integer(root, "width", 0, G_MAXINT, &width)) return nullptr;
+  if (!rd.integer(root, "height", 0, G_MAXINT, &height)) return nullptr;
+  GstClockTime pts_v = GST_CLOCK_TIME_NONE;
+  JsonNode *pts_node = json_object_get_member(root, "pts");
+  if (pts_node && !JSON_NODE_HOLDS_NULL(pts_node)) {
+    gint64 v = 0;
+    if (!rd.integer(root, "pts", -1, G_MAXINT64, &v)) return nullptr;
+    if (v >= 0) pts_v = static_cast<GstClockTime>(v);
+  }
+  LayoutPtr layout = read_layout(rd, root);
+  if (!layout) return nullptr;
+  JsonArray *people = nullptr;
+  if (!rd.array(json_object_get_member(root, "people"), "people", &people)) return nullptr;
+
+  // Everything is checked before the meta is added, so a bad line leaves the
+  // buffer untouched.
+  struct PersonIn {
+    gint64 id = -1;
+    double score = 0;
+    bool has_box = false;
+    double box[4] = {0, 0, 0, 0};
+    std::vector<GstPoseKeypoint> kps;
+  };
+  const guint n_kp = gst_pose_layout_get_n_keypoints(layout.get());
+  std::vector<PersonIn> in(json_array_get_length(people));
+  for (guint p = 0; p < in.size(); ++p) {
+    const std::string where = "people[" + std::to_string(p) + "]";
+    JsonNode *pn = json_array_get_element(people, p);
+    if (!JSON_NODE_HOLDS_OBJECT(pn)) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + "\" must be an object");
+      return nullptr;
+    }
+    JsonObject *po = json_node_get_object(pn);
+    if (json_object_has_member(po, "id") &&
+        !rd.integer(po, "id", G_MININT, G_MAXINT, &in[p].id))
+      return nullptr;
+    if (JsonNode *s = json_object_get_member(po, "score"))
+      if (!rd.number(s, where + ".score", &in[p].score)) return nullptr;
+    if (JsonNode *bn = json_object_get_member(po, "bbox")) {
+      JsonArray *ba = nullptr;
+      if (!rd.array(bn, where + ".bbox", &ba)) return nullptr;
+      if (json_array_get_length(ba) != 4) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".bbox\" must be [x, y, w, h]");
+        return nullptr;
+      }
+      for (guint j = 0; j < 4; ++j)
+        if (!rd.number(json_array_get_element(ba, j), where + ".bbox", &in[p].box[j]))
+          return nullptr;
+      in[p].has_box = true;
+    }
+    if (!read_keypoints(rd, json_object_get_member(po, "keypoints"), p, n_kp, &in[p].kps))
+      return nullptr;
+  }
+
+  GstPoseMeta *meta = gst_buffer_add_pose_meta(buffer, layout.get(), static_cast<guint>(width),
+                                               static_cast<guint>(height));
+  if (!meta) {
+    rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "could not add the meta to the buffer");
+    return nullptr;
+  }
+  for (const PersonIn &pi : in) {
+    const guint idx =
+        gst_pose_meta_add_person(meta, static_cast<gint>(pi.id), static_cast<gfloat>(pi.score));
+    gst_pose_meta_set_keypoints(meta, idx, pi.kps.data(), n_kp);
+    if (pi.has_box)
+      gst_pose_meta_set_person_bbox(meta, idx, static_cast<gfloat>(pi.box[0]),
+                                    static_cast<gfloat>(pi.box[1]), static_cast<gfloat>(pi.box[2]),
+                                    static_cast<gfloat>(pi.box[3]));
+    else
+      gst_pose_meta_update_person_bbox(meta, idx);
+  }
+  if (frame) *frame = static_cast<guint64>(frame_v);
+  if (pts) *pts = pts_v;
+  return meta;
+}
+
+gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
+  GObjectPtr<JsonBuilder> b(json_builder_new());
+  JsonBuilder *jb = b.get();
+  json_builder_begin_object(jb);
+  json_builder_set_member_name(jb, "version");
+  json_builder_add_double_value(jb, kOpenPoseVersion);
+  json_builder_set_member_name(jb, "people");
+  json_builder_begin_array(jb);
+  const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
+  for (guint p = 0; p < n_people; ++p) {
+    json_builder_begin_object(jb);
+    json_builder_set_member_name(jb, "person_id");
+    json_builder_begin_array(jb);
+    json_builder_add_int_value(jb, gst_pose_meta_get_person_id(meta, p));
+    json_builder_end_array(jb);
+    json_builder_set_member_name(jb, "pose_keypoints_2d");
+    json_builder_begin_array(jb);
+    guint n = 0;
+    const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
+    for (guint k = 0; k < n; ++k) {
+      const bool vis = kps[k].visible;
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].x) : 0.0);
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].y) : 0.0);
+      json_builder_add_double_value(jb, vis ? json_number(kps[k].confidence) : 0.0);
+    }
+    json_builder_end_array(jb);
+    for (const char *name : kOpenPoseEmptyArrays) {
+      json_builder_set_member_name(jb, name);
+      json_builder_begin_array(jb);
+      json_builder_end_array(jb);
+    }
+    json_builder_end_object(jb);
+  }
+  json_builder_end_array(jb);
+  json_builder_end_object(jb);
+  return generate(jb);
+}
+
+GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, const gchar *json,
+                                                         const gchar *layout_name, guint width,
+                                                         guint height, GError **error) {
+  g_return_val_if_fail(GST_IS_BUFFER(buffer), nullptr);
+  Reader rd{0, error};
+  GObjectPtr<JsonParser> parser;
+  JsonObject *root = nullptr;
+  if (!rd.parse(json, parser, &root)) return nullptr;
+  JsonArray *people = nullptr;
+  if (!rd.array(json_object_get_member(root, "people"), "people", &people)) return nullptr;
+
+  struct PersonIn {
+    gint id = -1;
+    std::vector<double> flat;
+  };
+  std::vector<PersonIn> in(json_array_get_length(people));
+  for (guint p = 0; p < in.size(); ++p) {
+    const std::string where = "people[" + std::to_string(p) + "]";
+    JsonNode *pn = json_array_get_element(people, p);
+    if (!JSON_NODE_HOLDS_OBJECT(pn)) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + "\" must be an object");
+      return nullptr;
+    }
+    JsonObject *po = json_node_get_object(pn);
+    if (JsonNode *idn = json_object_get_member(po, "person_id")) {
+      // OpenPose writes [-1]; a bare integer is accepted too.
+      JsonNode *v = idn;
+      if (JSON_NODE_HOLDS_ARRAY(idn)) {
+        JsonArray *ia = json_node_get_array(idn);
+        v = json_array_get_length(ia) > 0 ? json_array_get_element(ia, 0) : nullptr;
+      }
+      if (v && !Reader::is_integer(v)) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".person_id\" must be [integer]");
+        return nullptr;
+      }
+      if (v) in[p].id = static_cast<gint>(json_node_get_int(v));
+    }
+    JsonArray *kp = nullptr;
+    if (!rd.array(json_object_get_member(po, "pose_keypoints_2d"), where + ".pose_keypoints_2d",
+                  &kp))
+      return nullptr;
+    const guint len = json_array_get_length(kp);
+    if (len % 3 != 0) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
+              "\"" + where + ".pose_keypoints_2d\" length " + std::to_string(len) +
+                  " is not a multiple of 3");
+      return nullptr;
+    }
+    in[p].flat.resize(len);
+    for (guint j = 0; j < len; ++j)
+      if (!rd.number(json_array_get_element(kp, j), where + ".pose_keypoints_2d", &in[p].flat[j]))
+        return nullptr;
+  }
+
+  LayoutPtr layout;
+  if (layout_name) {
+    layout.reset(gst_pose_layout_new_from_name(layout_name));
+    if (!layout) {
+      rd.fail(GST_POSE_JSON_ERROR_LAYOUT, std::string("unknown layout \"") + layout_name + "\"");
+      return nullptr;
+    }
+  } else {
+    // OpenPose does not name its model; the keypoint count does (18, 25, 15
+    // are distinct). With no people, COCO-18 is as good as any.
+    const size_t n = in.empty() ? 18 : in[0].flat.size() / 3;
+    const char *name = n == 18 ? "coco-18" : n == 25 ? "body-25" : n == 15 ? "mpi-15" : nullptr;
+    if (!name) {
+      rd.fail(GST_POSE_JSON_ERROR_LAYOUT,
+              std::to_string(n) + " keypoints per person fit no layout (18, 25 or 15)");
+      return nullptr;
+    }
+    layout.reset(gst_pose_layout_new_from_name(name));
+  }
+  const guint n_kp = gst_pose_layout_get_n_keypoints(layout.get());
+  for (guint p = 0; p < in.size(); ++p) {
+    if (in[p].flat.size() != n_kp * 3u) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
+              "people[" + std::to_string(p) + "] has " + std::to_string(in[p].flat.size() / 3) +
+                  " keypoints, layout " + gst_pose_layout_get_name(layout.get()) + " has " +
+                  std::to_string(n_kp));
+      return nullptr;
+    }
+  }
+
+  GstPoseMeta *meta = gst_buffer_add_pose_meta(buffer, layout.get(), width, height);
+  if (!meta) {
+    rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "could not add the meta to the buffer");
+    return nullptr;
+  }
+  for (const PersonIn &pi : in) {
+    std::vector<GstPoseKeypoint> kps(n_kp, GstPoseKeypoint{0.f, 0.f, 0.f, FALSE});
+    double sum = 0;
+    int visible = 0;
+    for (guint k = 0; k < n_kp; ++k) {
+      const double c = pi.flat[3 * k + 2];
+      if (c <= 0.0) continue;
+      kps[k] = GstPoseKeypoint{static_cast<gfloat>(pi.flat[3 * k]),
+                               static_cast<gfloat>(pi.flat[3 * k + 1]), static_cast<gfloat>(c),
+                               TRUE};
+      sum += c;
+      ++visible;
+    }
+    const guint idx = gst_pose_meta_add_person(
+        meta, pi.id, visible > 0 ? static_cast<gfloat>(sum / visible) : 0.f);
+    gst_pose_meta_set_keypoints(meta, idx, kps.data(), n_kp);
+    gst_pose_meta_update_person_bbox(meta, idx);
+  }
+  return meta;
+}
+
+gchar *gst_pose_openpose_json_filename(guint64 frame) {
+  return g_strdup_printf("%012" G_GUINT64_FORMAT "_keypoints.json", frame);
+}

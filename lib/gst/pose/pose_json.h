@@ -1,0 +1,119 @@
+/* The JSON forms of GstPoseMeta (json-glib), shared by every element and
+ * tool: gst-pose's own one-object-per-frame form (written one per line, "JSON
+ * lines") and OpenPose's --write_json form. docs/METADATA.md has both schemas.
+ */
+#pragma once
+
+#include <gst/gst.h>
+#include <gst/pose/pose_meta.h>
+
+G_BEGIN_DECLS
+
+/**
+ * GST_POSE_JSON_ERROR:
+ *
+ * Error domain of the JSON readers.
+ */
+#define GST_POSE_JSON_ERROR (gst_pose_json_error_quark ())
+GQuark gst_pose_json_error_quark (void);
+
+/**
+ * GstPoseJsonError:
+ * @GST_POSE_JSON_ERROR_SYNTAX: the text is not valid JSON
+ * @GST_POSE_JSON_ERROR_SCHEMA: valid JSON that does not follow the schema
+ *   (missing member, wrong type, wrong keypoint count, ...)
+ * @GST_POSE_JSON_ERROR_LAYOUT: unknown layout name, or a keypoint count that
+ *   fits no layout
+ *
+ * Errors of the JSON readers. Messages name the offending member and, for
+ * JSON lines, start with "line N: ".
+ */
+typedef enum {
+  GST_POSE_JSON_ERROR_SYNTAX,
+  GST_POSE_JSON_ERROR_SCHEMA,
+  GST_POSE_JSON_ERROR_LAYOUT,
+} GstPoseJsonError;
+
+/**
+ * gst_pose_meta_to_json:
+ * @meta: (nullable): the people of the frame; %NULL writes an empty people
+ *   list with @layout_name, @width and @height
+ * @frame: frame index (counted from 0 at the start of the stream)
+ * @pts: the buffer's presentation time in ns, or %GST_CLOCK_TIME_NONE
+ *   (written as null)
+ * @layout_name: (nullable): layout used when @meta is %NULL ("coco-18" if
+ *   %NULL)
+ * @width: frame width used when @meta is %NULL
+ * @height: frame height used when @meta is %NULL
+ *
+ * Writes one frame as a single-line JSON object:
+ * {"frame": n, "pts": ns|null, "width": W, "height": H, "layout": "coco-18",
+ *  "people": [{"id": i, "score": s, "bbox": [x, y, w, h],
+ *  "keypoints": [[x, y, c], ...]}]}
+ * with one [x, y, c] per layout keypoint and [0, 0, 0] for a missing one. A
+ * custom layout also writes "keypoint_names" and "pairs".
+ *
+ * Returns: (transfer full): the JSON text, without a trailing newline
+ */
+gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+    const gchar *layout_name, guint width, guint height);
+
+/**
+ * gst_buffer_add_pose_meta_from_json:
+ * @buffer: a writable #GstBuffer
+ * @json: one frame in the form gst_pose_meta_to_json() writes
+ * @line: the line number of @json in a JSON-lines file (1-based), used in
+ *   error messages; 0 if not from a file
+ * @frame: (out) (optional): the "frame" member
+ * @pts: (out) (optional): the "pts" member, %GST_CLOCK_TIME_NONE for null or -1
+ * @error: return location for a #GError
+ *
+ * Parses one frame and adds its people to @buffer as a new #GstPoseMeta.
+ *
+ * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
+ */
+GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar *json, guint line,
+    guint64 *frame, GstClockTime *pts, GError **error);
+
+/**
+ * gst_pose_meta_to_openpose_json:
+ * @meta: (nullable): the people of the frame; %NULL gives an empty people list
+ *
+ * Writes OpenPose's --write_json form: {"version":1.3,"people":[{"person_id":
+ * [id],"pose_keypoints_2d":[x,y,c,...],"face_keypoints_2d":[], ...}]} with the
+ * six other keypoint arrays empty and 0,0,0 for missing keypoints.
+ *
+ * Returns: (transfer full): the JSON text
+ */
+gchar *gst_pose_meta_to_openpose_json (const GstPoseMeta *meta);
+
+/**
+ * gst_buffer_add_pose_meta_from_openpose_json:
+ * @buffer: a writable #GstBuffer
+ * @json: an OpenPose --write_json document
+ * @layout_name: (nullable): the layout of "pose_keypoints_2d"; %NULL infers it
+ *   from the keypoint count (18: coco-18, 25: body-25, 15: mpi-15)
+ * @width: the frame size the coordinates refer to (OpenPose does not store it)
+ * @height: see @width
+ * @error: return location for a #GError
+ *
+ * Parses an OpenPose file. A keypoint is visible when its confidence is > 0;
+ * the person score is the mean confidence of the visible keypoints and the box
+ * their tight box (OpenPose stores neither); "person_id" [-1] or absent gives
+ * id -1.
+ *
+ * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
+ */
+GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, const gchar *json,
+    const gchar *layout_name, guint width, guint height, GError **error);
+
+/**
+ * gst_pose_openpose_json_filename:
+ * @frame: frame index
+ *
+ * Returns: (transfer full): OpenPose's file name for a frame,
+ * "<12-digit frame>_keypoints.json", e.g. "000000000042_keypoints.json"
+ */
+gchar *gst_pose_openpose_json_filename (guint64 frame);
+
+G_END_DECLS
