@@ -1,0 +1,383 @@
+#include "pose/net_runner.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core/ocl.hpp>
+#include <sstream>
+
+#include "gst_pose_config.h"
+#include "pose/tf_graph_patch.h"
+
+#if __has_include("pose/tflite_import.h") && !defined(POSE_DISABLE_TFLITE)
+#include "pose/tflite_import.h"
+#define POSE_HAVE_TFLITE 1
+#endif
+
+namespace pose {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_ext(const std::string &path) {
+  std::string e = fs::path(path).extension().string();
+  for (char &c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// A readable regular file, else a message for the user.
+bool check_readable(const std::string &path, const char *what, std::string *error) {
+  std::error_code ec;
+  if (path.empty()) {
+    *error = std::string("no ") + what + " given";
+    return false;
+  }
+  if (!fs::exists(path, ec)) {
+    *error = std::string(what) + " '" + path + "' does not exist";
+    return false;
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    *error = std::string(what) + " '" + path + "' is not a regular file";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) {
+    *error = std::string(what) + " '" + path + "' cannot be read (permissions?)";
+    return false;
+  }
+  return true;
+}
+
+// RAII temporary file.
+struct TempFile {
+  std::string path;
+  TempFile() {
+    std::string templ = (fs::temp_directory_path() / "gst-pose-graph-XXXXXX").string();
+    std::vector<char> buf(templ.begin(), templ.end());
+    buf.push_back('\0');
+    int fd = mkstemp(buf.data());
+    if (fd >= 0) {
+      close(fd);
+      path = buf.data();
+    }
+  }
+  ~TempFile() {
+    if (!path.empty()) std::remove(path.c_str());
+  }
+};
+
+std::optional<std::string> read_all(const std::string &path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+cv::dnn::Net load_tensorflow(const std::string &pb, const std::string &config, std::string *error) {
+  if (!config.empty()) {
+    if (!check_readable(config, "model config", error)) return {};
+    return cv::dnn::readNetFromTensorflow(pb, config);
+  }
+  // Write the graph as text, patch the run-time-sized resizes, and read the
+  // binary weights with the patched structure.
+  TempFile text_file;
+  if (text_file.path.empty()) {
+    *error = "cannot create a temporary file for the TensorFlow graph text";
+    return {};
+  }
+  cv::dnn::writeTextGraph(pb, text_file.path);
+  auto text = read_all(text_file.path);
+  if (!text || text->empty()) {
+    *error = "'" + pb + "' is not a TensorFlow GraphDef (empty graph text)";
+    return {};
+  }
+  TfGraphPatchResult patched = patch_tf_text_graph(*text);
+  if (!patched.ok) {
+    *error = "cannot patch TensorFlow graph '" + pb + "': " + patched.error;
+    return {};
+  }
+  if (patched.patched.empty()) return cv::dnn::readNetFromTensorflow(pb);
+  {
+    std::ofstream out(text_file.path, std::ios::binary | std::ios::trunc);
+    out << patched.text;
+    if (!out) {
+      *error = "cannot write the patched TensorFlow graph text to " + text_file.path;
+      return {};
+    }
+  }
+  return cv::dnn::readNetFromTensorflow(pb, text_file.path);
+}
+
+// The single .prototxt next to a .caffemodel, if there is exactly one.
+std::string sibling_prototxt(const std::string &weights) {
+  std::error_code ec;
+  std::string found;
+  int n = 0;
+  for (const auto &e : fs::directory_iterator(fs::path(weights).parent_path().empty()
+                                                  ? fs::path(".")
+                                                  : fs::path(weights).parent_path(),
+                                              ec)) {
+    if (lower_ext(e.path().string()) == ".prototxt") {
+      found = e.path().string();
+      ++n;
+    }
+  }
+  return n == 1 ? found : std::string();
+}
+
+}  // namespace
+
+ModelFormat model_format_from_path(const std::string &model_file, const std::string &model_config) {
+  const std::string e = lower_ext(model_file);
+  if (e == ".pb") return ModelFormat::kTensorflow;
+  if (e == ".caffemodel" || e == ".prototxt") return ModelFormat::kCaffe;
+  if (e == ".onnx") return ModelFormat::kOnnx;
+  if (e == ".tflite") return ModelFormat::kTflite;
+  if (lower_ext(model_config) == ".prototxt") return ModelFormat::kCaffe;
+  return ModelFormat::kUnknown;
+}
+
+InputSpec default_input_spec(ModelFormat format) {
+  switch (format) {
+    case ModelFormat::kCaffe:
+    case ModelFormat::kOnnx: return openpose_input_spec();
+    default: return tf_pose_input_spec();
+  }
+}
+
+std::string default_model_path() {
+  const char *kRelative = "tf-pose-mobilenet-v2-small/graph_opt.pb";
+  std::vector<std::string> dirs;
+  if (const char *env = std::getenv("GST_POSE_MODEL_DIR"); env && *env) dirs.emplace_back(env);
+  dirs.emplace_back(GST_POSE_SOURCE_MODEL_DIR);
+  dirs.emplace_back(GST_POSE_INSTALLED_MODEL_DIR);
+  std::error_code ec;
+  for (const auto &d : dirs) {
+    fs::path p = fs::path(d) / kRelative;
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return {};
+}
+
+cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
+                          std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  error->clear();
+  const ModelFormat format = model_format_from_path(model_file, model_config);
+  if (format == ModelFormat::kUnknown) {
+    *error = "model file '" + model_file +
+             "' has an unknown extension (expected .pb, .caffemodel, .prototxt, .onnx or .tflite)";
+    return {};
+  }
+  if (!check_readable(model_file, "model file", error)) return {};
+  try {
+    cv::dnn::Net net;
+    switch (format) {
+      case ModelFormat::kTensorflow: net = load_tensorflow(model_file, model_config, error); break;
+      case ModelFormat::kCaffe: {
+        std::string weights = model_file, proto = model_config;
+        if (lower_ext(model_file) == ".prototxt") std::swap(weights, proto);
+        if (proto.empty()) proto = sibling_prototxt(weights);
+        if (proto.empty()) {
+          *error = "Caffe model '" + weights +
+                   "' needs model-config (its pose_deploy*.prototxt); none, or several, were "
+                   "found next to it";
+          return {};
+        }
+        if (!check_readable(proto, "model config", error)) return {};
+        if (!check_readable(weights, "model file", error)) return {};
+        net = cv::dnn::readNetFromCaffe(proto, weights);
+        break;
+      }
+      case ModelFormat::kOnnx: net = cv::dnn::readNetFromONNX(model_file); break;
+      case ModelFormat::kTflite:
+#ifdef POSE_HAVE_TFLITE
+        net = read_tflite_net(model_file, error);
+        if (net.empty() && error->empty()) *error = "cannot read TensorFlow Lite model";
+        if (net.empty()) *error = "model file '" + model_file + "': " + *error;
+        return net;
+#else
+        *error = "model file '" + model_file +
+                 "' is TensorFlow Lite, but TensorFlow Lite support not built into gst-pose";
+        return {};
+#endif
+      default: break;
+    }
+    if (net.empty() && error->empty())
+      *error = "OpenCV DNN could not read model file '" + model_file + "'";
+    return net;
+  } catch (const cv::Exception &e) {
+    *error = "OpenCV DNN could not read model file '" + model_file +
+             (model_config.empty() ? "" : "' with config '" + model_config) + "': " + e.err;
+  } catch (const std::exception &e) {
+    *error = "could not read model file '" + model_file + "': " + e.what();
+  }
+  return {};
+}
+
+std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfig &config,
+                                             std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  if (net.empty()) {
+    *error = "no network";
+    return nullptr;
+  }
+  // Sizes are validated up front so bad properties fail at start, not per frame.
+  int w = 0, h = 0;
+  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error))
+    return nullptr;
+  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
+  std::unique_ptr<NetRunner> r(new NetRunner());
+  r->net_ = std::move(net);
+  r->config_ = config;
+  try {
+    r->net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    if (config.device == DnnDevice::kOpenCL) {
+      // OpenCV does not pick PoCL's CPU device by itself; the variable must be
+      // set before OpenCV initialises OpenCL.
+      setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+      cv::ocl::setUseOpenCL(true);
+      if (!cv::ocl::haveOpenCL() || !cv::ocl::useOpenCL()) {
+        *error = "device=opencl: OpenCV found no OpenCL device (install an OpenCL ICD such as "
+                 "pocl-opencl-icd, or check OPENCV_OPENCL_DEVICE)";
+        return nullptr;
+      }
+      r->net_.setPreferableTarget(cv::dnn::DNN_TARGET_OPENCL);
+    } else {
+      r->net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+    }
+    r->out_names_ = r->net_.getUnconnectedOutLayersNames();
+  } catch (const cv::Exception &e) {
+    *error = std::string("cannot configure the network: ") + e.err;
+    return nullptr;
+  }
+  if (r->out_names_.empty()) {
+    *error = "the network has no output layer";
+    return nullptr;
+  }
+  return r;
+}
+
+bool NetRunner::forward(const cv::Mat &blob, cv::Mat *out_chw, std::string *error) {
+  try {
+    net_.setInput(blob);
+    net_.forward(outs_, out_names_);
+  } catch (const cv::Exception &e) {
+    *error = std::string("network forward failed (does model-config match the model, and the "
+                         "input size suit it?): ") +
+             e.err;
+    return false;
+  }
+  // One output: NCHW with N = 1. Several (heatmaps and PAFs apart): stacked
+  // along channels in the network's output order.
+  int channels = 0, h = -1, w = -1;
+  for (const cv::Mat &o : outs_) {
+    if (o.dims != 4 || o.size[0] != 1 || o.type() != CV_32F) {
+      *error = "network output is not a 1xCxHxW float tensor";
+      return false;
+    }
+    if (h >= 0 && (o.size[2] != h || o.size[3] != w)) {
+      *error = "network outputs have different grid sizes";
+      return false;
+    }
+    h = o.size[2];
+    w = o.size[3];
+    channels += o.size[1];
+  }
+  const int sizes[] = {channels, h, w};
+  out_chw->create(3, sizes, CV_32F);
+  float *dst = out_chw->ptr<float>();
+  for (const cv::Mat &o : outs_) {
+    const size_t n = o.total();
+    if (o.isContinuous()) {
+      std::copy(o.ptr<float>(), o.ptr<float>() + n, dst);
+    } else {
+      cv::Mat c = o.clone();
+      std::copy(c.ptr<float>(), c.ptr<float>() + n, dst);
+    }
+    dst += n;
+  }
+  return true;
+}
+
+std::optional<int> NetRunner::probe(int frame_width, int frame_height, std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  cv::Mat grey(std::max(frame_height, 16), std::max(frame_width, 16), CV_8UC3,
+               cv::Scalar::all(128));
+  FrameView f;
+  f.format = PixelFormat::kBgr;
+  f.width = grey.cols;
+  f.height = grey.rows;
+  f.planes[0] = grey.data;
+  f.strides[0] = grey.step[0];
+  RunResult r;
+  const int saved = config_.scale_number;
+  config_.scale_number = 1;  // one forward is enough to learn the layout
+  const bool ok = run(f, &r, error);
+  config_.scale_number = saved;
+  if (!ok) return std::nullopt;
+  return r.tensor.size[0];
+}
+
+bool NetRunner::run(const FrameView &frame, RunResult *result, std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  int base_w = 0, base_h = 0;
+  if (!resolve_net_size(config_.net_width, config_.net_height, frame.width, frame.height, &base_w,
+                        &base_h, error))
+    return false;
+  std::vector<ScaleLevel> levels =
+      scale_levels(base_w, base_h, config_.scale_number, config_.scale_gap, error);
+  if (levels.empty()) return false;
+  if (blobs_.size() < levels.size()) blobs_.resize(levels.size());
+
+  for (size_t i = 0; i < levels.size(); ++i) {
+    NetGeometry g;
+    g.net_width = levels[i].net_width;
+    g.net_height = levels[i].net_height;
+    if (!pre_.run(frame, config_.input, g, &blobs_[i], error)) return false;
+    cv::Mat &out = i == 0 ? result->tensor : scratch_;
+    // result->tensor must not alias a buffer the caller still holds from the
+    // previous frame (it may sit in a GBytes); a fresh header each frame.
+    if (i == 0) out = cv::Mat();
+    if (!forward(blobs_[i], &out, error)) return false;
+    g.grid_height = out.size[1];
+    g.grid_width = out.size[2];
+    const CellTransform t = compute_geometry(g);
+    if (i == 0) {
+      result->geometry = g;
+      result->transform = t;
+      result->stride = static_cast<float>(g.net_height) / g.grid_height;
+      if (levels.size() > 1) merger_.reset(out, t);
+    } else if (!merger_.add(out, t, error)) {
+      return false;
+    }
+  }
+  if (levels.size() > 1) result->tensor = merger_.result();
+  return true;
+}
+
+bool NetRunner::forward_last_blob(cv::Mat *out, std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  if (blobs_.empty() || blobs_[0].empty()) {
+    *error = "run() has not prepared a blob yet";
+    return false;
+  }
+  try {
+    net_.setInput(blobs_[0]);
+    *out = net_.forward(out_names_[0]);
+  } catch (const cv::Exception &e) {
+    *error = e.err;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace pose

@@ -1,0 +1,100 @@
+// Loading PAF networks (TensorFlow with the graph patch, Caffe, ONNX, TFLite)
+// and running them: preprocessing, forward, multi-scale merge.
+//
+// The only place in gst-pose that talks to OpenCV DNN. No GStreamer types.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pose/geometry.h"
+#include "pose/models.h"
+#include "pose/multiscale.h"
+#include "pose/preprocess.h"
+
+namespace pose {
+
+enum class ModelFormat { kUnknown, kTensorflow, kCaffe, kOnnx, kTflite };
+enum class DnnDevice { kCpu, kOpenCL };
+
+// By extension of the model file (or of the config for Caffe).
+ModelFormat model_format_from_path(const std::string &model_file, const std::string &model_config);
+// The preprocessing each family was trained with: TF and TFLite graphs from
+// tf-pose-estimation take raw BGR (tf_pose_input_spec); Caffe and ONNX
+// OpenPose models take x/256 - 0.5 letterboxed (openpose_input_spec).
+InputSpec default_input_spec(ModelFormat format);
+
+// Loads a network, dispatching on the extension:
+//   .pb                 TensorFlow frozen graph; patched in memory when it has
+//                       run-time-sized resizes (see tf_graph_patch.h), or read
+//                       with model_config (.pbtxt) when one is given
+//   .caffemodel         Caffe weights + model_config (.prototxt); when
+//                       model_config is empty the only .prototxt next to the
+//                       weights is used. A .prototxt model_file with a
+//                       .caffemodel config is accepted too.
+//   .onnx               ONNX
+//   .tflite             TensorFlow Lite (when built with pose/tflite_import.h)
+// Returns an empty net and sets *error (a sentence naming the file) on failure.
+cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
+                          std::string *error);
+
+// The default model, found without configuration: $GST_POSE_MODEL_DIR, then the
+// source tree's models/, then the installed data dir. Empty if none exists.
+std::string default_model_path();
+
+struct RunnerConfig {
+  int net_width = 432;  // -1: keep the frame's aspect ratio (multiple of 16)
+  int net_height = 368;
+  int scale_number = 1;
+  double scale_gap = 0.25;
+  DnnDevice device = DnnDevice::kCpu;
+  InputSpec input = tf_pose_input_spec();
+};
+
+struct RunResult {
+  cv::Mat tensor;         // C x H x W CV_32F, continuous, owned (not aliased by the runner)
+  NetGeometry geometry;   // of the first (base) scale
+  CellTransform transform;  // cell of `tensor` -> frame pixel
+  float stride = 8.0f;    // net-input pixels per output cell
+};
+
+class NetRunner {
+ public:
+  // Configures backend/target and validates the config. For DnnDevice::kOpenCL
+  // it sets OPENCV_OPENCL_DEVICE=:CPU:0 if unset (PoCL) and fails when OpenCV
+  // finds no OpenCL device.
+  static std::unique_ptr<NetRunner> create(cv::dnn::Net net, const RunnerConfig &config,
+                                           std::string *error);
+
+  // Runs one forward on a mid-grey frame of the given size and returns the
+  // output channel count (checks that the model and its config fit together).
+  std::optional<int> probe(int frame_width, int frame_height, std::string *error);
+
+  // Preprocess + forward (+ merge over scales). Buffers are reused.
+  bool run(const FrameView &frame, RunResult *result, std::string *error);
+
+  // Forward of the blob prepared by the last run() (first scale), nothing else:
+  // the baseline for overhead measurements.
+  bool forward_last_blob(cv::Mat *out, std::string *error);
+
+  const RunnerConfig &config() const { return config_; }
+
+ private:
+  NetRunner() = default;
+  bool forward(const cv::Mat &blob, cv::Mat *out_chw, std::string *error);
+
+  cv::dnn::Net net_;
+  RunnerConfig config_;
+  std::vector<std::string> out_names_;
+  std::vector<cv::Mat> outs_;
+  Preprocessor pre_;
+  std::vector<cv::Mat> blobs_;  // one per scale, reused
+  ScaleMerger merger_;
+  cv::Mat scratch_;
+};
+
+}  // namespace pose
