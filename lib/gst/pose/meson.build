@@ -43,5 +43,12 @@ if gir_scanner.found() and not get_option('introspection').disabled()
     header : 'gst/pose/pose_meta.h',
     export_packages : 'gstreamer-pose-1.0',
     install : true,
-    extra_args : ['--c-include=gst/pose/pose_meta.h'])
+    # The scanner calls every *_get_type(); the meta API types need
+    # GStreamer's quarks, so initialise it first (as GStreamer's own GIRs do).
+    extra_args : ['--c-include=gst/pose/pose_meta.h',
+                  '--add-init-section=extern void gst_init(gint*,gchar**);' +
+                  'g_setenv("GST_REGISTRY_1.0", "/no/way/this/exists.reg", TRUE);' +
+                  'g_setenv("GST_PLUGIN_PATH_1_0", "", TRUE);' +
+                  'g_setenv("GST_PLUGIN_SYSTEM_PATH_1_0", "", TRUE);' +
+                  'gst_init(NULL,NULL);'])
 endif

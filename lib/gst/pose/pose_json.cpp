@@ -45,6 +45,18 @@ double json_number(float v) {
   return g_ascii_strtod(buf, nullptr);
 }
 
+// x, y, c; a missing keypoint is written as the integers 0, 0, 0 (OpenPose's
+// convention, and what the schema shows).
+void add_keypoint(JsonBuilder *jb, const GstPoseKeypoint &kp) {
+  if (!kp.visible) {
+    for (int i = 0; i < 3; ++i) json_builder_add_int_value(jb, 0);
+    return;
+  }
+  json_builder_add_double_value(jb, json_number(kp.x));
+  json_builder_add_double_value(jb, json_number(kp.y));
+  json_builder_add_double_value(jb, json_number(kp.confidence));
+}
+
 gchar *generate(JsonBuilder *builder) {
   JsonNode *root = json_builder_get_root(builder);
   GObjectPtr<JsonGenerator> gen(json_generator_new());
@@ -272,10 +284,7 @@ gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTim
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
     for (guint k = 0; k < n; ++k) {
       json_builder_begin_array(jb);
-      const bool vis = kps[k].visible;
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].x) : 0.0);
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].y) : 0.0);
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].confidence) : 0.0);
+      add_keypoint(jb, kps[k]);
       json_builder_end_array(jb);
     }
     json_builder_end_array(jb);
@@ -393,10 +402,7 @@ gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
     for (guint k = 0; k < n; ++k) {
-      const bool vis = kps[k].visible;
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].x) : 0.0);
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].y) : 0.0);
-      json_builder_add_double_value(jb, vis ? json_number(kps[k].confidence) : 0.0);
+      add_keypoint(jb, kps[k]);
     }
     json_builder_end_array(jb);
     for (const char *name : kOpenPoseEmptyArrays) {
