@@ -1,0 +1,653 @@
+/* gst-pose: posepaf, runs an OpenPose-style Part Affinity Field network.
+ * SPDX-License-Identifier: LGPL-2.1-or-later
+ */
+/**
+ * SECTION:element-posepaf
+ * @title: posepaf
+ *
+ * Runs a PAF network (OpenPose / tf-pose-estimation family) with OpenCV DNN on
+ * each video frame and attaches its raw output (part heatmaps, background and
+ * PAFs) as #GstPoseTensorMeta, with the transform from output cells to frame
+ * pixels. The frame itself passes through untouched (in-place, mapped
+ * read-only). `poseparse` turns the tensor into people.
+ *
+ * The default model is the shipped tf-pose MobileNetV2-small COCO-18 graph,
+ * found without configuration (`$GST_POSE_MODEL_DIR`, the source tree's
+ * `models/`, the installed data dir). TensorFlow `.pb` (patched in memory when
+ * OpenCV cannot import its run-time-sized resize), Caffe
+ * `.caffemodel` + `.prototxt`, ONNX and TensorFlow Lite files load too.
+ *
+ * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
+ * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
+ * Bus messages: none besides errors (missing/corrupt model, bad net size, a
+ * model whose output fits no known skeleton).
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! fakesink
+ * ]|
+ * |[
+ * gst-launch-1.0 videotestsrc num-buffers=10 ! video/x-raw,width=640,height=360 ! posepaf net-width=-1 scale-number=2 inference-interval=2 ! fakesink
+ * ]|
+ */
+#include <gst/base/gstbasetransform.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "gst/pose/pose_tensor_meta.h"
+#include "gst/pose/pose_types.h"
+#include "gst_pose_config.h"
+#include "pose/models.h"
+#include "pose/net_runner.h"
+
+GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
+#define GST_CAT_DEFAULT gst_pose_paf_debug
+
+/* --- enums of this element ---------------------------------------------- */
+
+/**
+ * GstPosePafModelType:
+ * @GST_POSE_PAF_MODEL_TYPE_AUTO: infer from the output channel count (57, 78, 44)
+ * @GST_POSE_PAF_MODEL_TYPE_COCO_18: COCO 18 keypoints
+ * @GST_POSE_PAF_MODEL_TYPE_BODY_25: OpenPose BODY_25
+ * @GST_POSE_PAF_MODEL_TYPE_MPI_15: MPI 15 keypoints
+ */
+typedef enum {
+  GST_POSE_PAF_MODEL_TYPE_AUTO = -1,
+  GST_POSE_PAF_MODEL_TYPE_COCO_18 = GST_POSE_MODEL_TYPE_COCO_18,
+  GST_POSE_PAF_MODEL_TYPE_BODY_25 = GST_POSE_MODEL_TYPE_BODY_25,
+  GST_POSE_PAF_MODEL_TYPE_MPI_15 = GST_POSE_MODEL_TYPE_MPI_15,
+} GstPosePafModelType;
+
+static GType gst_pose_paf_model_type_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_MODEL_TYPE_AUTO, "Infer from the output channels", "auto"},
+      {GST_POSE_PAF_MODEL_TYPE_COCO_18, "COCO 18 keypoints", "coco-18"},
+      {GST_POSE_PAF_MODEL_TYPE_BODY_25, "OpenPose BODY_25", "body-25"},
+      {GST_POSE_PAF_MODEL_TYPE_MPI_15, "MPI 15 keypoints", "mpi-15"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafModelType", values));
+  return static_cast<GType>(id);
+}
+
+typedef enum {
+  GST_POSE_PAF_DEVICE_CPU = 0,
+  GST_POSE_PAF_DEVICE_OPENCL = 1,
+} GstPosePafDevice;
+
+static GType gst_pose_paf_device_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_DEVICE_CPU, "OpenCV DNN CPU target", "cpu"},
+      {GST_POSE_PAF_DEVICE_OPENCL, "OpenCV DNN OpenCL target (PoCL CPU device if nothing else)",
+       "opencl"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
+  return static_cast<GType>(id);
+}
+
+typedef enum {
+  GST_POSE_PAF_RESIZE_AUTO = 0,
+  GST_POSE_PAF_RESIZE_STRETCH = 1,
+  GST_POSE_PAF_RESIZE_LETTERBOX = 2,
+  GST_POSE_PAF_RESIZE_LETTERBOX_CENTER = 3,
+} GstPosePafResizeMode;
+
+static GType gst_pose_paf_resize_mode_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_RESIZE_AUTO, "What the model family was trained with", "auto"},
+      {GST_POSE_PAF_RESIZE_STRETCH, "Stretch to the net size (tf-pose)", "stretch"},
+      {GST_POSE_PAF_RESIZE_LETTERBOX, "Keep aspect, pad right/bottom (OpenPose)", "letterbox"},
+      {GST_POSE_PAF_RESIZE_LETTERBOX_CENTER, "Keep aspect, pad evenly", "letterbox-center"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafResizeMode", values));
+  return static_cast<GType>(id);
+}
+
+typedef enum {
+  GST_POSE_PAF_SCALING_AUTO = 0,
+  GST_POSE_PAF_SCALING_RAW = 1,
+  GST_POSE_PAF_SCALING_OPENPOSE = 2,
+} GstPosePafPixelScaling;
+
+static GType gst_pose_paf_pixel_scaling_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_SCALING_AUTO, "What the model family was trained with", "auto"},
+      {GST_POSE_PAF_SCALING_RAW, "BGR 0..255 (tf-pose)", "raw"},
+      {GST_POSE_PAF_SCALING_OPENPOSE, "BGR x/256 - 0.5 (OpenPose Caffe)", "openpose"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafPixelScaling", values));
+  return static_cast<GType>(id);
+}
+
+/* --- instance ----------------------------------------------------------- */
+
+#define GST_TYPE_POSE_PAF (gst_pose_paf_get_type())
+G_DECLARE_FINAL_TYPE(GstPosePaf, gst_pose_paf, GST, POSE_PAF, GstBaseTransform)
+
+enum {
+  PROP_0,
+  PROP_MODEL_FILE,
+  PROP_MODEL_CONFIG,
+  PROP_MODEL_TYPE,
+  PROP_NET_WIDTH,
+  PROP_NET_HEIGHT,
+  PROP_SCALE_NUMBER,
+  PROP_SCALE_GAP,
+  PROP_DEVICE,
+  PROP_THREADS,
+  PROP_INFERENCE_INTERVAL,
+  PROP_RESIZE_MODE,
+  PROP_PIXEL_SCALING,
+  PROP_OUTPUT_CHANNELS,
+  PROP_ACTIVE_MODEL_TYPE,
+  PROP_INFERENCE_TIME,
+};
+
+#define DEFAULT_MODEL_CONFIG ""
+#define DEFAULT_MODEL_TYPE GST_POSE_PAF_MODEL_TYPE_AUTO
+#define DEFAULT_NET_WIDTH 432
+#define DEFAULT_NET_HEIGHT 368
+#define DEFAULT_SCALE_NUMBER 1
+#define DEFAULT_SCALE_GAP 0.25
+#define DEFAULT_DEVICE GST_POSE_PAF_DEVICE_CPU
+#define DEFAULT_THREADS 0
+#define DEFAULT_INFERENCE_INTERVAL 1
+#define DEFAULT_RESIZE_MODE GST_POSE_PAF_RESIZE_AUTO
+#define DEFAULT_PIXEL_SCALING GST_POSE_PAF_SCALING_AUTO
+
+namespace {
+
+struct Settings {
+  std::string model_file;
+  std::string model_config = DEFAULT_MODEL_CONFIG;
+  GstPosePafModelType model_type = DEFAULT_MODEL_TYPE;
+  int net_width = DEFAULT_NET_WIDTH;
+  int net_height = DEFAULT_NET_HEIGHT;
+  guint scale_number = DEFAULT_SCALE_NUMBER;
+  double scale_gap = DEFAULT_SCALE_GAP;
+  GstPosePafDevice device = DEFAULT_DEVICE;
+  int threads = DEFAULT_THREADS;
+  guint inference_interval = DEFAULT_INFERENCE_INTERVAL;
+  GstPosePafResizeMode resize_mode = DEFAULT_RESIZE_MODE;
+  GstPosePafPixelScaling pixel_scaling = DEFAULT_PIXEL_SCALING;
+};
+
+struct State {
+  std::mutex lock;  // guards settings and the read-only info below
+  Settings settings;
+  guint output_channels = 0;
+  GstPoseModelType active_model_type = GST_POSE_MODEL_TYPE_COCO_18;
+  double inference_ms = 0.0;
+
+  // Streaming-thread state (start/stop/set_caps/transform_ip only).
+  std::unique_ptr<pose::NetRunner> runner;
+  GstVideoInfo info;
+  bool have_info = false;
+  guint64 frame_index = 0;
+  GBytes *last_bytes = nullptr;  // tensor of the last inference (shared with metas)
+  pose::RunResult last;
+  guint64 last_source_frame = 0;
+
+  void clear_last() {
+    if (last_bytes) g_bytes_unref(last_bytes);
+    last_bytes = nullptr;
+  }
+  ~State() { clear_last(); }
+};
+
+}  // namespace
+
+struct _GstPosePaf {
+  GstBaseTransform parent;
+  State *state;
+};
+
+G_DEFINE_TYPE(GstPosePaf, gst_pose_paf, GST_TYPE_BASE_TRANSFORM);
+GST_ELEMENT_REGISTER_DEFINE(posepaf, "posepaf", GST_RANK_NONE, GST_TYPE_POSE_PAF);
+
+#define POSE_PAF_CAPS GST_VIDEO_CAPS_MAKE("{ BGR, BGRx, RGB, RGBx, RGBA, BGRA, I420, NV12 }")
+
+static GstStaticPadTemplate sink_template =
+    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(POSE_PAF_CAPS));
+static GstStaticPadTemplate src_template =
+    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS(POSE_PAF_CAPS));
+
+static bool pixel_format_of(GstVideoFormat f, pose::PixelFormat *out) {
+  switch (f) {
+    case GST_VIDEO_FORMAT_BGR: *out = pose::PixelFormat::kBgr; return true;
+    case GST_VIDEO_FORMAT_RGB: *out = pose::PixelFormat::kRgb; return true;
+    case GST_VIDEO_FORMAT_BGRx: *out = pose::PixelFormat::kBgrx; return true;
+    case GST_VIDEO_FORMAT_RGBx: *out = pose::PixelFormat::kRgbx; return true;
+    case GST_VIDEO_FORMAT_BGRA: *out = pose::PixelFormat::kBgra; return true;
+    case GST_VIDEO_FORMAT_RGBA: *out = pose::PixelFormat::kRgba; return true;
+    case GST_VIDEO_FORMAT_I420: *out = pose::PixelFormat::kI420; return true;
+    case GST_VIDEO_FORMAT_NV12: *out = pose::PixelFormat::kNv12; return true;
+    default: return false;
+  }
+}
+
+/* --- vfuncs, in pipeline order ------------------------------------------ */
+
+static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  State &st = *self->state;
+  Settings s;
+  {
+    std::lock_guard<std::mutex> g(st.lock);
+    s = st.settings;
+  }
+  st.runner.reset();
+  st.clear_last();
+  st.frame_index = 0;
+
+  if (s.model_file.empty()) {
+    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No pose model found"),
+                      ("model-file is not set and the default model "
+                       "tf-pose-mobilenet-v2-small/graph_opt.pb is not under $GST_POSE_MODEL_DIR, "
+                       "%s or %s; run scripts/fetch-model.sh or set model-file",
+                       GST_POSE_SOURCE_MODEL_DIR, GST_POSE_INSTALLED_MODEL_DIR));
+    return FALSE;
+  }
+  // Net size problems are the user's settings, reported as such before loading.
+  std::string error;
+  int probe_w = 0, probe_h = 0;
+  if (!pose::resolve_net_size(s.net_width, s.net_height, 4 * s.net_height / 3, s.net_height,
+                              &probe_w, &probe_h, &error)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
+    return FALSE;
+  }
+  if (!g_file_test(s.model_file.c_str(), G_FILE_TEST_EXISTS)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not load pose model"),
+                      ("model-file '%s' does not exist", s.model_file.c_str()));
+    return FALSE;
+  }
+  if (s.threads > 0) cv::setNumThreads(s.threads);  // process-global (documented)
+
+  cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error);
+  if (net.empty()) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
+    return FALSE;
+  }
+  pose::RunnerConfig cfg;
+  cfg.net_width = s.net_width;
+  cfg.net_height = s.net_height;
+  cfg.scale_number = static_cast<int>(s.scale_number);
+  cfg.scale_gap = s.scale_gap;
+  cfg.device = s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
+  cfg.input = pose::default_input_spec(pose::model_format_from_path(s.model_file, s.model_config));
+  if (s.pixel_scaling == GST_POSE_PAF_SCALING_RAW) {
+    cfg.input.scale = 1.0;
+    cfg.input.offset = 0.0;
+  } else if (s.pixel_scaling == GST_POSE_PAF_SCALING_OPENPOSE) {
+    cfg.input.scale = 1.0 / 256.0;
+    cfg.input.offset = -0.5;
+  }
+  switch (s.resize_mode) {
+    case GST_POSE_PAF_RESIZE_STRETCH: cfg.input.mode = pose::ResizeMode::kStretch; break;
+    case GST_POSE_PAF_RESIZE_LETTERBOX: cfg.input.mode = pose::ResizeMode::kLetterboxTopLeft; break;
+    case GST_POSE_PAF_RESIZE_LETTERBOX_CENTER: cfg.input.mode = pose::ResizeMode::kLetterboxCenter; break;
+    default: break;
+  }
+  auto runner = pose::NetRunner::create(std::move(net), cfg, &error);
+  if (!runner) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"), ("%s", error.c_str()));
+    return FALSE;
+  }
+  // One forward now: a config that does not fit the model, or an output no
+  // skeleton matches, fails the state change instead of the first frame.
+  auto channels = runner->probe(probe_w, probe_h, &error);
+  if (!channels) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not run the pose model"),
+                      ("model '%s': %s", s.model_file.c_str(), error.c_str()));
+    return FALSE;
+  }
+  pose::ModelType type;
+  if (s.model_type == GST_POSE_PAF_MODEL_TYPE_AUTO) {
+    auto t = pose::model_type_from_channels(*channels);
+    if (!t) {
+      GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output fits no known skeleton"),
+                        ("model '%s' outputs %d channels; expected 57 (COCO-18), 78 (BODY_25) or "
+                         "44 (MPI-15)",
+                         s.model_file.c_str(), *channels));
+      return FALSE;
+    }
+    type = *t;
+  } else {
+    type = static_cast<pose::ModelType>(s.model_type);
+    const int expected = pose::model_def(type).layout.num_channels;
+    if (expected != *channels) {
+      GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output does not match model-type"),
+                        ("model '%s' outputs %d channels but model-type %s needs %d; use "
+                         "model-type=auto",
+                         s.model_file.c_str(), *channels,
+                         std::string(pose::model_def(type).name).c_str(), expected));
+      return FALSE;
+    }
+  }
+  GST_INFO_OBJECT(self, "loaded '%s': %d output channels, %s", s.model_file.c_str(), *channels,
+                  std::string(pose::model_def(type).name).c_str());
+  {
+    std::lock_guard<std::mutex> g(st.lock);
+    st.output_channels = static_cast<guint>(*channels);
+    st.active_model_type = static_cast<GstPoseModelType>(type);
+  }
+  st.runner = std::move(runner);
+  return TRUE;
+}
+
+static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, GstCaps * /*outcaps*/) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  State &st = *self->state;
+  GstVideoInfo info;
+  if (!gst_video_info_from_caps(&info, incaps)) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported video caps"),
+                      ("cannot parse caps %" GST_PTR_FORMAT, incaps));
+    return FALSE;
+  }
+  if (GST_VIDEO_INFO_WIDTH(&info) <= 0 || GST_VIDEO_INFO_HEIGHT(&info) <= 0) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Video frames have no size"),
+                      ("caps %" GST_PTR_FORMAT " give a zero-sized frame", incaps));
+    return FALSE;
+  }
+  st.info = info;
+  st.have_info = true;
+  // A tensor of the old geometry must not be carried onto new frames.
+  st.clear_last();
+  GST_DEBUG_OBJECT(self, "caps %" GST_PTR_FORMAT, incaps);
+  return TRUE;
+}
+
+// Unmaps on scope exit.
+struct FrameMap {
+  GstVideoFrame frame;
+  bool mapped = false;
+  ~FrameMap() {
+    if (mapped) gst_video_frame_unmap(&frame);
+  }
+};
+
+static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  State &st = *self->state;
+  if (!st.runner || !st.have_info) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"), ("no caps or model before data"));
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
+  guint interval;
+  {
+    std::lock_guard<std::mutex> g(st.lock);
+    interval = st.settings.inference_interval;
+  }
+  const guint64 index = st.frame_index++;
+  const bool infer = st.last_bytes == nullptr || interval <= 1 ||
+                     index - st.last_source_frame >= interval;
+  if (infer) {
+    FrameMap map;
+    if (!gst_video_frame_map(&map.frame, &st.info, buf,
+                             static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
+                        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
+                         gst_buffer_get_size(buf)));
+      return GST_FLOW_ERROR;
+    }
+    map.mapped = true;
+    pose::FrameView view;
+    if (!pixel_format_of(GST_VIDEO_FRAME_FORMAT(&map.frame), &view.format)) {
+      GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
+      return GST_FLOW_NOT_NEGOTIATED;
+    }
+    view.width = GST_VIDEO_FRAME_WIDTH(&map.frame);
+    view.height = GST_VIDEO_FRAME_HEIGHT(&map.frame);
+    for (guint p = 0; p < GST_VIDEO_FRAME_N_PLANES(&map.frame) && p < 3; ++p) {
+      view.planes[p] = static_cast<const unsigned char *>(GST_VIDEO_FRAME_PLANE_DATA(&map.frame, p));
+      view.strides[p] = static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&map.frame, p));
+    }
+    std::string error;
+    pose::RunResult result;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ok = false;
+    try {
+      ok = st.runner->run(view, &result, &error);
+    } catch (const std::exception &e) {
+      error = e.what();
+    }
+    if (!ok) {
+      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"), ("%s", error.c_str()));
+      return GST_FLOW_ERROR;
+    }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // The GBytes owns a header of the result matrix, so the tensor is shared
+    // by every meta that refers to it without another copy.
+    auto *keep = new cv::Mat(result.tensor);
+    GBytes *bytes = g_bytes_new_with_free_func(
+        keep->data, keep->total() * keep->elemSize(),
+        [](gpointer p) { delete static_cast<cv::Mat *>(p); }, keep);
+    st.clear_last();
+    st.last_bytes = bytes;
+    st.last = result;  // shares the matrix data with *keep
+    st.last_source_frame = index;
+    std::lock_guard<std::mutex> g(st.lock);
+    st.inference_ms = ms;
+  }
+
+  GstPoseModelType type;
+  {
+    std::lock_guard<std::mutex> g(st.lock);
+    type = st.active_model_type;
+  }
+  const cv::Mat &t = st.last.tensor;
+  GstPoseTensorMeta *meta = gst_buffer_add_pose_tensor_meta(buf, st.last_bytes, type, t.size[0],
+                                                            t.size[1], t.size[2]);
+  if (!meta) {
+    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not attach the pose tensor"), (nullptr));
+    return GST_FLOW_ERROR;
+  }
+  const pose::CellTransform &tr = st.last.transform;
+  meta->scale_x = tr.scale_x;
+  meta->offset_x = tr.offset_x;
+  meta->scale_y = tr.scale_y;
+  meta->offset_y = tr.offset_y;
+  meta->frame_width = static_cast<guint>(st.last.geometry.frame_width);
+  meta->frame_height = static_cast<guint>(st.last.geometry.frame_height);
+  meta->net_width = static_cast<guint>(st.last.geometry.net_width);
+  meta->net_height = static_cast<guint>(st.last.geometry.net_height);
+  meta->stride = st.last.stride;
+  meta->stale = !infer;
+  meta->source_frame = st.last_source_frame;
+  return GST_FLOW_OK;
+}
+
+static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  State &st = *self->state;
+  st.runner.reset();
+  st.clear_last();
+  st.last = pose::RunResult();
+  st.have_info = false;
+  return TRUE;
+}
+
+/* --- GObject ------------------------------------------------------------ */
+
+static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GValue *value,
+                                      GParamSpec *pspec) {
+  GstPosePaf *self = GST_POSE_PAF(object);
+  std::lock_guard<std::mutex> g(self->state->lock);
+  Settings &s = self->state->settings;
+  switch (prop_id) {
+    case PROP_MODEL_FILE: {
+      const gchar *v = g_value_get_string(value);
+      s.model_file = v ? v : "";
+      break;
+    }
+    case PROP_MODEL_CONFIG: {
+      const gchar *v = g_value_get_string(value);
+      s.model_config = v ? v : "";
+      break;
+    }
+    case PROP_MODEL_TYPE: s.model_type = static_cast<GstPosePafModelType>(g_value_get_enum(value)); break;
+    case PROP_NET_WIDTH: s.net_width = g_value_get_int(value); break;
+    case PROP_NET_HEIGHT: s.net_height = g_value_get_int(value); break;
+    case PROP_SCALE_NUMBER: s.scale_number = g_value_get_uint(value); break;
+    case PROP_SCALE_GAP: s.scale_gap = g_value_get_double(value); break;
+    case PROP_DEVICE: s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value)); break;
+    case PROP_THREADS: s.threads = g_value_get_int(value); break;
+    case PROP_INFERENCE_INTERVAL: s.inference_interval = g_value_get_uint(value); break;
+    case PROP_RESIZE_MODE: s.resize_mode = static_cast<GstPosePafResizeMode>(g_value_get_enum(value)); break;
+    case PROP_PIXEL_SCALING:
+      s.pixel_scaling = static_cast<GstPosePafPixelScaling>(g_value_get_enum(value));
+      break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec); break;
+  }
+}
+
+static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *value, GParamSpec *pspec) {
+  GstPosePaf *self = GST_POSE_PAF(object);
+  State &st = *self->state;
+  std::lock_guard<std::mutex> g(st.lock);
+  const Settings &s = st.settings;
+  switch (prop_id) {
+    case PROP_MODEL_FILE: g_value_set_string(value, s.model_file.c_str()); break;
+    case PROP_MODEL_CONFIG: g_value_set_string(value, s.model_config.c_str()); break;
+    case PROP_MODEL_TYPE: g_value_set_enum(value, s.model_type); break;
+    case PROP_NET_WIDTH: g_value_set_int(value, s.net_width); break;
+    case PROP_NET_HEIGHT: g_value_set_int(value, s.net_height); break;
+    case PROP_SCALE_NUMBER: g_value_set_uint(value, s.scale_number); break;
+    case PROP_SCALE_GAP: g_value_set_double(value, s.scale_gap); break;
+    case PROP_DEVICE: g_value_set_enum(value, s.device); break;
+    case PROP_THREADS: g_value_set_int(value, s.threads); break;
+    case PROP_INFERENCE_INTERVAL: g_value_set_uint(value, s.inference_interval); break;
+    case PROP_RESIZE_MODE: g_value_set_enum(value, s.resize_mode); break;
+    case PROP_PIXEL_SCALING: g_value_set_enum(value, s.pixel_scaling); break;
+    case PROP_OUTPUT_CHANNELS: g_value_set_uint(value, st.output_channels); break;
+    case PROP_ACTIVE_MODEL_TYPE: g_value_set_enum(value, st.active_model_type); break;
+    case PROP_INFERENCE_TIME: g_value_set_double(value, st.inference_ms); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec); break;
+  }
+}
+
+static void gst_pose_paf_init(GstPosePaf *self) {
+  self->state = new State();
+  self->state->settings.model_file = pose::default_model_path();
+  gst_video_info_init(&self->state->info);
+  // In place and never passthrough: the buffer must be writable to carry the
+  // meta; the frame data itself is only read.
+  gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
+  gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), FALSE);
+}
+
+static void gst_pose_paf_finalize(GObject *object) {
+  GstPosePaf *self = GST_POSE_PAF(object);
+  delete self->state;
+  self->state = nullptr;
+  G_OBJECT_CLASS(gst_pose_paf_parent_class)->finalize(object);
+}
+
+static void gst_pose_paf_class_init(GstPosePafClass *klass) {
+  GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS(klass);
+
+  GST_DEBUG_CATEGORY_INIT(gst_pose_paf_debug, "posepaf", 0, "PAF pose network");
+
+  gobject_class->set_property = gst_pose_paf_set_property;
+  gobject_class->get_property = gst_pose_paf_get_property;
+  gobject_class->finalize = gst_pose_paf_finalize;
+
+  const auto rw = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS);
+  const auto ready = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_READY);
+  const auto playing = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_PLAYING);
+  const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+
+  g_object_class_install_property(gobject_class, PROP_MODEL_FILE,
+      g_param_spec_string("model-file", "Model file",
+          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx or TensorFlow Lite .tflite "
+          "(default: the shipped tf-pose MobileNetV2-small COCO-18 graph)",
+          nullptr, ready));
+  g_object_class_install_property(gobject_class, PROP_MODEL_CONFIG,
+      g_param_spec_string("model-config", "Model config",
+          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset) "
+          "or TensorFlow .pbtxt text graph",
+          DEFAULT_MODEL_CONFIG, ready));
+  g_object_class_install_property(gobject_class, PROP_MODEL_TYPE,
+      g_param_spec_enum("model-type", "Model type",
+          "Skeleton of the output channels; auto infers it from the channel count",
+          gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE, ready));
+  g_object_class_install_property(gobject_class, PROP_NET_WIDTH,
+      g_param_spec_int("net-width", "Network width",
+          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio",
+          -1, 4096, DEFAULT_NET_WIDTH, ready));
+  g_object_class_install_property(gobject_class, PROP_NET_HEIGHT,
+      g_param_spec_int("net-height", "Network height", "Network input height, a multiple of 16",
+          16, 4096, DEFAULT_NET_HEIGHT, ready));
+  g_object_class_install_property(gobject_class, PROP_SCALE_NUMBER,
+      g_param_spec_uint("scale-number", "Scale number",
+          "Number of scales averaged (OpenPose --scale_number); each costs a forward",
+          1, 8, DEFAULT_SCALE_NUMBER, ready));
+  g_object_class_install_property(gobject_class, PROP_SCALE_GAP,
+      g_param_spec_double("scale-gap", "Scale gap",
+          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99, DEFAULT_SCALE_GAP,
+          ready));
+  g_object_class_install_property(gobject_class, PROP_DEVICE,
+      g_param_spec_enum("device", "Device",
+          "OpenCV DNN target (opencl uses PoCL's CPU device here: about 10x slower)",
+          gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
+  g_object_class_install_property(gobject_class, PROP_THREADS,
+      g_param_spec_int("threads", "Threads",
+          "OpenCV worker threads (0 = leave OpenCV's setting); process-global: it also affects "
+          "other OpenCV users in the process",
+          0, 256, DEFAULT_THREADS, ready));
+  g_object_class_install_property(gobject_class, PROP_INFERENCE_INTERVAL,
+      g_param_spec_uint("inference-interval", "Inference interval",
+          "Run the network on every N-th frame; frames in between carry the last tensor marked "
+          "stale",
+          1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, playing));
+  g_object_class_install_property(gobject_class, PROP_RESIZE_MODE,
+      g_param_spec_enum("resize-mode", "Resize mode",
+          "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
+          "top-left letterbox for Caffe/ONNX)",
+          gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, ready));
+  g_object_class_install_property(gobject_class, PROP_PIXEL_SCALING,
+      g_param_spec_enum("pixel-scaling", "Pixel scaling",
+          "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
+          gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING, ready));
+  g_object_class_install_property(gobject_class, PROP_OUTPUT_CHANNELS,
+      g_param_spec_uint("output-channels", "Output channels",
+          "Channels of the loaded model's output (0 before it is loaded)", 0, G_MAXUINT, 0, ro));
+  g_object_class_install_property(gobject_class, PROP_ACTIVE_MODEL_TYPE,
+      g_param_spec_enum("active-model-type", "Active model type",
+          "The skeleton in use (model-type, or what auto inferred)", GST_POSE_TYPE_MODEL_TYPE,
+          GST_POSE_MODEL_TYPE_COCO_18, ro));
+  g_object_class_install_property(gobject_class, PROP_INFERENCE_TIME,
+      g_param_spec_double("inference-time", "Inference time",
+          "Milliseconds of the last preprocess + forward (+ merge)", 0.0, G_MAXDOUBLE, 0.0, ro));
+
+  gst_element_class_set_static_metadata(element_class, "PAF pose network", "Filter/Analyzer/Video",
+      "Runs an OpenPose-style Part Affinity Field network and attaches its output tensor",
+      "gst-pose developers");
+  gst_element_class_add_static_pad_template(element_class, &sink_template);
+  gst_element_class_add_static_pad_template(element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_paf_start);
+  trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_paf_set_caps);
+  trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_paf_transform_ip);
+  trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_paf_stop);
+  trans_class->passthrough_on_same_caps = FALSE;
+  trans_class->transform_ip_on_passthrough = FALSE;
+
+  gst_type_mark_as_plugin_api(gst_pose_paf_model_type_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_device_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_resize_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_pixel_scaling_get_type(), static_cast<GstPluginAPIFlags>(0));
+}
