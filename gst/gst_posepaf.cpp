@@ -298,7 +298,11 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     case GST_POSE_PAF_RESIZE_LETTERBOX_CENTER: cfg.input.mode = pose::ResizeMode::kLetterboxCenter; break;
     default: break;
   }
-  auto runner = pose::NetRunner::create(std::move(net), cfg, &error);
+  // Further instances (one per input size, see net_runner.h) load the same files.
+  auto runner = pose::NetRunner::create(
+      std::move(net), cfg, &error, [file = s.model_file, config = s.model_config](std::string *e) {
+        return pose::load_network(file, config, e);
+      });
   if (!runner) {
     GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"), ("%s", error.c_str()));
     return FALSE;

@@ -1,7 +1,7 @@
 #include "pose/multiscale.h"
 
+#include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 namespace pose {
 
@@ -42,29 +42,56 @@ void ScaleMerger::reset(const cv::Mat &base_chw, const CellTransform &base_trans
   count_ = 1;
 }
 
+namespace {
+
+// Bilinear taps of one axis, with the border replicated. The transforms are
+// axis-aligned, so the 2-D resampling is separable; computed in double
+// (cv::remap quantises positions to 1/32 cell).
+struct Tap {
+  int i0, i1;
+  float w1;
+};
+
+void axis_taps(int n_out, int n_in, double scale_in, double offset_in, std::vector<Tap> *taps) {
+  taps->resize(n_out);
+  for (int i = 0; i < n_out; ++i) {
+    double p = scale_in * i + offset_in;
+    p = std::min(std::max(p, 0.0), static_cast<double>(n_in - 1));
+    const int i0 = static_cast<int>(std::floor(p));
+    const int i1 = std::min(i0 + 1, n_in - 1);
+    (*taps)[i] = Tap{i0, i1, static_cast<float>(p - i0)};
+  }
+}
+
+}  // namespace
+
 bool ScaleMerger::add(const cv::Mat &chw, const CellTransform &t, std::string *error) {
-  if (count_ == 0 || chw.dims != 3 || sum_.dims != 3 || chw.size[0] != sum_.size[0]) {
+  if (count_ == 0 || chw.dims != 3 || sum_.dims != 3 || chw.size[0] != sum_.size[0] ||
+      chw.type() != CV_32F || !chw.isContinuous()) {
     if (error) *error = "multi-scale outputs have different channel counts";
     return false;
   }
   const int c = sum_.size[0], h = sum_.size[1], w = sum_.size[2];
   const int sh = chw.size[1], sw = chw.size[2];
-  map_x_.create(h, w, CV_32F);
-  map_y_.create(h, w, CV_32F);
-  for (int y = 0; y < h; ++y) {
-    const float cy = static_cast<float>(t.to_cell_y(base_.to_frame_y(y)));
-    float *mx = map_x_.ptr<float>(y);
-    float *my = map_y_.ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
-      mx[x] = static_cast<float>(t.to_cell_x(base_.to_frame_x(x)));
-      my[x] = cy;
-    }
-  }
+  // base cell -> frame -> cell of this scale, as one affine map per axis.
+  std::vector<Tap> tx, ty;
+  axis_taps(w, sw, base_.scale_x / t.scale_x, (base_.offset_x - t.offset_x) / t.scale_x, &tx);
+  axis_taps(h, sh, base_.scale_y / t.scale_y, (base_.offset_y - t.offset_y) / t.scale_y, &ty);
   for (int k = 0; k < c; ++k) {
-    cv::Mat src(sh, sw, CV_32F, const_cast<float *>(chw.ptr<float>(k)));
-    cv::Mat acc(h, w, CV_32F, sum_.ptr<float>(k));
-    cv::remap(src, sampled_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    acc += sampled_;
+    const float *src = chw.ptr<float>(k);
+    float *acc = sum_.ptr<float>(k);
+    for (int y = 0; y < h; ++y) {
+      const Tap &a = ty[y];
+      const float *r0 = src + static_cast<size_t>(a.i0) * sw;
+      const float *r1 = src + static_cast<size_t>(a.i1) * sw;
+      float *out = acc + static_cast<size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        const Tap &b = tx[x];
+        const float top = r0[b.i0] + (r0[b.i1] - r0[b.i0]) * b.w1;
+        const float bottom = r1[b.i0] + (r1[b.i1] - r1[b.i0]) * b.w1;
+        out[x] += top + (bottom - top) * a.w1;
+      }
+    }
   }
   ++count_;
   return true;

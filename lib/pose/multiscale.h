@@ -32,7 +32,7 @@ class ScaleMerger {
   // Starts a new frame: the base tensor is copied as the first term; its grid
   // and transform define the output.
   void reset(const cv::Mat &base_chw, const CellTransform &base_transform);
-  // Resamples `chw` (bilinear, border replicated) through `transform` onto the
+  // Resamples `chw` (bilinear in double precision, border replicated) through `transform` onto the
   // base grid and adds it. The channel counts must match.
   bool add(const cv::Mat &chw, const CellTransform &transform, std::string *error);
   // The average of everything added so far (a new C x H x W matrix).
@@ -43,7 +43,6 @@ class ScaleMerger {
   cv::Mat sum_;  // C x H x W
   CellTransform base_;
   int count_ = 0;
-  cv::Mat map_x_, map_y_, sampled_;
 };
 
 }  // namespace pose

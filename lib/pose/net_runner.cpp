@@ -220,7 +220,7 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
 }
 
 std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfig &config,
-                                             std::string *error) {
+                                             std::string *error, NetFactory factory) {
   std::string local_error;
   if (!error) error = &local_error;
   if (net.empty()) {
@@ -233,40 +233,91 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
     return nullptr;
   if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
   std::unique_ptr<NetRunner> r(new NetRunner());
-  r->net_ = std::move(net);
   r->config_ = config;
-  try {
-    r->net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-    if (config.device == DnnDevice::kOpenCL) {
-      // OpenCV does not pick PoCL's CPU device by itself; the variable must be
-      // set before OpenCV initialises OpenCL.
-      setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+  r->factory_ = std::move(factory);
+  if (config.device == DnnDevice::kOpenCL) {
+    // OpenCV does not pick PoCL's CPU device by itself; the variable must be
+    // set before OpenCV initialises OpenCL.
+    setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+    try {
       cv::ocl::setUseOpenCL(true);
       if (!cv::ocl::haveOpenCL() || !cv::ocl::useOpenCL()) {
         *error = "device=opencl: OpenCV found no OpenCL device (install an OpenCL ICD such as "
                  "pocl-opencl-icd, or check OPENCV_OPENCL_DEVICE)";
         return nullptr;
       }
-      r->net_.setPreferableTarget(cv::dnn::DNN_TARGET_OPENCL);
-    } else {
-      r->net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+    } catch (const cv::Exception &e) {
+      *error = std::string("device=opencl: ") + e.err;
+      return nullptr;
     }
-    r->out_names_ = r->net_.getUnconnectedOutLayersNames();
-  } catch (const cv::Exception &e) {
-    *error = std::string("cannot configure the network: ") + e.err;
-    return nullptr;
   }
-  if (r->out_names_.empty()) {
-    *error = "the network has no output layer";
-    return nullptr;
-  }
+  std::vector<std::string> names;
+  if (!r->configure(net, &names, error)) return nullptr;
+  r->spare_ = std::move(net);
   return r;
 }
 
-bool NetRunner::forward(const cv::Mat &blob, cv::Mat *out_chw, std::string *error) {
+std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
+                                             const std::string &model_config,
+                                             const RunnerConfig &config, std::string *error) {
+  cv::dnn::Net net = load_network(model_file, model_config, error);
+  if (net.empty()) return nullptr;
+  return create(std::move(net), config, error, [model_file, model_config](std::string *e) {
+    return load_network(model_file, model_config, e);
+  });
+}
+
+bool NetRunner::configure(cv::dnn::Net &net, std::vector<std::string> *out_names,
+                          std::string *error) {
   try {
-    net_.setInput(blob);
-    net_.forward(outs_, out_names_);
+    net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    net.setPreferableTarget(config_.device == DnnDevice::kOpenCL ? cv::dnn::DNN_TARGET_OPENCL
+                                                                 : cv::dnn::DNN_TARGET_CPU);
+    *out_names = net.getUnconnectedOutLayersNames();
+  } catch (const cv::Exception &e) {
+    *error = std::string("cannot configure the network: ") + e.err;
+    return false;
+  }
+  if (out_names->empty()) {
+    *error = "the network has no output layer";
+    return false;
+  }
+  return true;
+}
+
+NetRunner::Instance *NetRunner::instance_for(int width, int height, std::string *error) {
+  for (Instance &i : instances_)
+    if (i.width == width && i.height == height) return &i;
+  Instance inst;
+  inst.width = width;
+  inst.height = height;
+  if (!spare_.empty()) {
+    inst.net = std::move(spare_);
+    spare_ = cv::dnn::Net();
+  } else if (factory_) {
+    std::string e;
+    inst.net = factory_(&e);
+    if (inst.net.empty()) {
+      *error = "cannot load another network instance for input " + std::to_string(width) + "x" +
+               std::to_string(height) + ": " + e;
+      return nullptr;
+    }
+  } else {
+    *error = "this runner holds one network instance and cannot change its input size to " +
+             std::to_string(width) + "x" + std::to_string(height);
+    return nullptr;
+  }
+  if (!configure(inst.net, &inst.out_names, error)) return nullptr;
+  // Bounded: a stream that keeps changing size (net-width=-1) drops the oldest.
+  if (instances_.size() >= kMaxInstances) instances_.erase(instances_.begin());
+  instances_.push_back(std::move(inst));
+  return &instances_.back();
+}
+
+bool NetRunner::forward(Instance &inst, const cv::Mat &blob, cv::Mat *out_chw, std::string *error) {
+  try {
+    inst.net.setInput(blob);
+    inst.net.forward(outs_, inst.out_names);
   } catch (const cv::Exception &e) {
     *error = std::string("network forward failed (does model-config match the model, and the "
                          "input size suit it?): ") +
@@ -342,11 +393,17 @@ bool NetRunner::run(const FrameView &frame, RunResult *result, std::string *erro
     g.net_width = levels[i].net_width;
     g.net_height = levels[i].net_height;
     if (!pre_.run(frame, config_.input, g, &blobs_[i], error)) return false;
+    Instance *inst = instance_for(g.net_width, g.net_height, error);
+    if (!inst) return false;
     cv::Mat &out = i == 0 ? result->tensor : scratch_;
     // result->tensor must not alias a buffer the caller still holds from the
     // previous frame (it may sit in a GBytes); a fresh header each frame.
     if (i == 0) out = cv::Mat();
-    if (!forward(blobs_[i], &out, error)) return false;
+    if (!forward(*inst, blobs_[i], &out, error)) return false;
+    if (i == 0) {
+      last_width_ = g.net_width;
+      last_height_ = g.net_height;
+    }
     g.grid_height = out.size[1];
     g.grid_width = out.size[2];
     const CellTransform t = compute_geometry(g);
@@ -366,13 +423,16 @@ bool NetRunner::run(const FrameView &frame, RunResult *result, std::string *erro
 bool NetRunner::forward_last_blob(cv::Mat *out, std::string *error) {
   std::string local_error;
   if (!error) error = &local_error;
-  if (blobs_.empty() || blobs_[0].empty()) {
+  Instance *inst = nullptr;
+  for (Instance &i : instances_)
+    if (i.width == last_width_ && i.height == last_height_) inst = &i;
+  if (blobs_.empty() || blobs_[0].empty() || !inst) {
     *error = "run() has not prepared a blob yet";
     return false;
   }
   try {
-    net_.setInput(blobs_[0]);
-    *out = net_.forward(out_names_[0]);
+    inst->net.setInput(blobs_[0]);
+    *out = inst->net.forward(inst->out_names[0]);
   } catch (const cv::Exception &e) {
     *error = e.err;
     return false;

@@ -1,0 +1,16 @@
+# posepaf's core: graph patch, preprocessing, multi-scale merge, model loading
+# (tiny generated Caffe/ONNX nets), and tests with the real model on the shared
+# images (exit 77 when the model or ../shared/data is absent).
+gtest_nomain_dep = dependency('gtest', main : false, required : get_option('tests'))
+foreach t : ['test_net_core', 'test_net_model']
+  exe = executable(t, t + '.cpp',
+    include_directories : [config_inc],
+    dependencies : [gtest_nomain_dep, pose_core_dep])
+  test(t, exe, env : test_env, suite : 'net', timeout : 300)
+endforeach
+
+if benchmark_dep.found()
+  bench_net = executable('bench_net', 'bench_net.cpp',
+    include_directories : [config_inc],
+    dependencies : [benchmark_dep, pose_core_dep, gst_dep, gstvideo_dep, gstapp_dep])
+endif
