@@ -1,8 +1,72 @@
 // parse(): validation, then peaks -> limb candidates -> association -> frame
-// pixels. The steps live in peaks.cpp, limbs.cpp and association.cpp.
+// pixels. The steps live in peaks.cpp, limbs.cpp and association.cpp; this
+// file only checks the input and chains them on the network's own grid.
 #include "pose/parse.h"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 namespace pose {
+namespace {
+
+// Larger windows mix in neighbouring people; 8 cells is already 64 net pixels.
+constexpr int kMaxRefineRadius = 8;
+
+ParseResult failure(ParseStatus status, std::string message) {
+  ParseResult r;
+  r.status = status;
+  r.error = std::move(message);
+  return r;
+}
+
+std::string layout_text(const ModelDef &m) {
+  return std::to_string(m.layout.num_channels) + " (" + std::to_string(m.num_parts()) + " heatmaps" +
+         (m.layout.background >= 0 ? " + background" : "") + " + " + std::to_string(m.layout.num_pafs) +
+         " PAFs)";
+}
+
+std::string check_params(const ParseParams &p, float stride) {
+  auto finite = [](float v) { return std::isfinite(v); };
+  if (!finite(p.peak_threshold)) return "peak-threshold must be a finite number";
+  if (!finite(p.paf_threshold)) return "paf-threshold must be a finite number";
+  if (!(p.min_above_fraction >= 0.f && p.min_above_fraction <= 1.f))
+    return "min-above-fraction must be in [0, 1], got " + std::to_string(p.min_above_fraction);
+  if (p.min_parts < 0) return "min-parts must be >= 0, got " + std::to_string(p.min_parts);
+  if (!finite(p.min_score)) return "min-score must be a finite number";
+  if (p.max_people < 0) return "max-people must be >= 0 (0 = no limit), got " + std::to_string(p.max_people);
+  if (p.max_peaks_per_part < 1)
+    return "max-peaks-per-part must be >= 1, got " + std::to_string(p.max_peaks_per_part);
+  if (p.refine_radius < 0 || p.refine_radius > kMaxRefineRadius)
+    return "refine-radius must be in [0, " + std::to_string(kMaxRefineRadius) + "], got " +
+           std::to_string(p.refine_radius);
+  if (!(std::isfinite(stride) && stride > 0.f)) return "stride must be > 0, got " + std::to_string(stride);
+  return {};
+}
+
+// First non-finite value of the channels the parse reads, or false.
+bool find_non_finite(const TensorView &t, int first, int last, int *bad_c, int *bad_y, int *bad_x) {
+  for (int c = first; c < last; ++c) {
+    const float *ch = t.channel(c);
+    for (int y = 0; y < t.height; ++y) {
+      const float *row = ch + y * t.row_stride;
+      // A branch-free accumulation the compiler vectorises: inf - inf and any
+      // NaN give NaN, so one NaN check per row is enough.
+      float acc = 0.f;
+      for (int x = 0; x < t.width; ++x) acc += row[x * t.col_stride] * 0.f;
+      if (acc == acc) continue;
+      for (int x = 0; x < t.width; ++x) {
+        if (!std::isfinite(row[x * t.col_stride])) {
+          *bad_c = c, *bad_y = y, *bad_x = x;
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 ParseParams ParseParams::defaults_for(ModelType type) {
   const DefaultThresholds &d = model_def(type).defaults;
@@ -24,6 +88,75 @@ const char *parse_status_name(ParseStatus status) {
     case ParseStatus::kBadParams: return "bad-params";
   }
   return "unknown";
+}
+
+ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
+                  const ParseParams &params, float stride) {
+  if (tensor.data == nullptr)
+    return failure(ParseStatus::kEmptyTensor, "tensor has no data (null pointer)");
+  if (tensor.channels <= 0 || tensor.height <= 0 || tensor.width <= 0)
+    return failure(ParseStatus::kEmptyTensor, "tensor has an empty dimension: " + std::to_string(tensor.channels) +
+                                                  " x " + std::to_string(tensor.height) + " x " +
+                                                  std::to_string(tensor.width) + " (channels x height x width)");
+  if (tensor.channels != model.layout.num_channels)
+    return failure(ParseStatus::kChannelMismatch,
+                   "model " + std::string(model.name) + " expects " + layout_text(model) +
+                       " channels, the tensor has " + std::to_string(tensor.channels));
+  if (std::string e = check_params(params, stride); !e.empty()) return failure(ParseStatus::kBadParams, e);
+  if (!(std::isfinite(transform.scale_x) && std::isfinite(transform.scale_y) && std::isfinite(transform.offset_x) &&
+        std::isfinite(transform.offset_y) && transform.scale_x != 0 && transform.scale_y != 0))
+    return failure(ParseStatus::kBadParams, "cell transform must have finite, non-zero scales");
+
+  int bc = 0, by = 0, bx = 0;
+  if (find_non_finite(tensor, 0, tensor.channels, &bc, &by, &bx)) {
+    const float v = tensor.at(bc, by, bx);
+    return failure(ParseStatus::kNonFinite, std::string("tensor value ") + (std::isnan(v) ? "NaN" : "infinity") +
+                                                " at channel " + std::to_string(bc) + ", y " + std::to_string(by) +
+                                                ", x " + std::to_string(bx) + ": the network output must be finite");
+  }
+
+  const int num_parts = model.num_parts();
+  std::vector<std::vector<Peak>> peaks(static_cast<size_t>(num_parts));
+  for (int p = 0; p < num_parts; ++p) {
+    peaks[static_cast<size_t>(p)] =
+        find_peaks(tensor.channel(model.layout.heatmap_offset + p), tensor.height, tensor.width, tensor.row_stride,
+                   tensor.col_stride, params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+  }
+
+  std::vector<Connection> candidates;
+  for (size_t k = 0; k < model.limbs.size(); ++k) {
+    const LimbDef &l = model.limbs[k];
+    const auto &pa = peaks[static_cast<size_t>(l.part_a)];
+    const auto &pb = peaks[static_cast<size_t>(l.part_b)];
+    const int cx = model.layout.paf_offset + l.paf_x, cy = model.layout.paf_offset + l.paf_y;
+    for (const Peak &a : pa) {
+      for (const Peak &b : pb) {
+        const LimbScore s = score_limb(tensor, cx, cy, a, b, stride, params);
+        if (s.valid) candidates.push_back({static_cast<int>(k), a.id, b.id, s.score});
+      }
+    }
+  }
+
+  ParseResult result;
+  result.people = associate(model, peaks, std::move(candidates), params);
+  for (Person &person : result.people) {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool first = true;
+    for (Keypoint &kp : person.keypoints) {
+      if (!kp.valid) continue;
+      kp.x = static_cast<float>(transform.to_frame_x(kp.x));
+      kp.y = static_cast<float>(transform.to_frame_y(kp.y));
+      if (first) {
+        x0 = x1 = kp.x, y0 = y1 = kp.y;
+        first = false;
+      } else {
+        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
+        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
+      }
+    }
+    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
+  }
+  return result;
 }
 
 }  // namespace pose

@@ -1,0 +1,82 @@
+// Limb scoring: the PAF line integral of the paper (Eq. 10-11) approximated by
+// sampling, with the PAF bilinearly interpolated at each sample point on the
+// network grid. See docs/ALGORITHM.md "Limb scoring".
+#include <algorithm>
+#include <cmath>
+
+#include "pose/parse.h"
+
+namespace pose {
+namespace {
+
+// OpenPose's score for two peaks that nearly coincide (a limb too short for
+// the PAF to be sampled meaningfully): just above its default thresholds.
+constexpr float kClosePeakScore = 0.05f + 1e-6f;
+// The close-peak distance is sqrt(W*H)/kClosePeakDivisor net-input pixels.
+constexpr double kClosePeakDivisor = 150.0;
+constexpr int kMinSamples = 5;
+constexpr int kMaxSamples = 25;
+
+inline float bilinear(const float *ch, std::ptrdiff_t rs, std::ptrdiff_t cs, int h, int w, float x,
+                      float y) {
+  x = std::clamp(x, 0.f, static_cast<float>(w - 1));
+  y = std::clamp(y, 0.f, static_cast<float>(h - 1));
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+  const float fx = x - x0, fy = y - y0;
+  const float *r0 = ch + y0 * rs, *r1 = ch + y1 * rs;
+  const float top = r0[x0 * cs] + fx * (r0[x1 * cs] - r0[x0 * cs]);
+  const float bottom = r1[x0 * cs] + fx * (r1[x1 * cs] - r1[x0 * cs]);
+  return top + fy * (bottom - top);
+}
+
+}  // namespace
+
+LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, const Peak &a,
+                     const Peak &b, float stride, const ParseParams &params) {
+  LimbScore s;
+  const float dx = b.x - a.x, dy = b.y - a.y;
+  const float len = std::sqrt(dx * dx + dy * dy);
+  if (!(len > 1e-6f)) return s;  // coincident peaks: no direction, no limb
+  // OpenPose's sample count, from the length in net-input pixels.
+  const float max_px = std::max(std::fabs(dx), std::fabs(dy)) * stride;
+  const int n = std::clamp(static_cast<int>(std::sqrt(5.f * max_px) + 0.5f), kMinSamples, kMaxSamples);
+  s.samples = n;
+  // Samples needed to pass; once more have failed the limb cannot pass, so
+  // the loop stops early (most wrong candidates fail within a few samples).
+  const int needed = static_cast<int>(std::ceil(params.min_above_fraction * n - 1e-4f));
+  const int allowed_failures = n - needed;
+  const float ux = dx / len, uy = dy / len;
+  const float *cx = t.channel(paf_x_channel), *cy = t.channel(paf_y_channel);
+  float sum = 0;
+  int failures = 0;
+  for (int m = 0; m < n; ++m) {
+    // Midpoint rule over [A, B]: symmetric in A and B.
+    const float f = (m + 0.5f) / n;
+    const float px = a.x + f * dx, py = a.y + f * dy;
+    const float vx = bilinear(cx, t.row_stride, t.col_stride, t.height, t.width, px, py);
+    const float vy = bilinear(cy, t.row_stride, t.col_stride, t.height, t.width, px, py);
+    const float dot = vx * ux + vy * uy;
+    if (dot > params.paf_threshold) {
+      sum += dot;
+      ++s.above;
+    } else if (++failures > allowed_failures) {
+      break;
+    }
+  }
+  if (failures <= allowed_failures && s.above > 0) {
+    s.score = sum / s.above;
+    s.valid = s.score > 0.f;
+  }
+  if (!s.valid) {
+    const double net_w = static_cast<double>(t.width) * stride;
+    const double net_h = static_cast<double>(t.height) * stride;
+    if (len * stride < std::sqrt(net_w * net_h) / kClosePeakDivisor) {
+      s.score = kClosePeakScore;
+      s.valid = true;
+    }
+  }
+  return s;
+}
+
+}  // namespace pose
