@@ -9,7 +9,7 @@ foreach t : ['test_net_core', 'test_net_model']
   test(t, exe, env : test_env, suite : 'net', timeout : 300)
 endforeach
 
-if benchmark_dep.found()
+if benchmark_dep.found() and fs.exists('bench_net.cpp')
   bench_net = executable('bench_net', 'bench_net.cpp',
     include_directories : [config_inc],
     dependencies : [benchmark_dep, pose_core_dep, gst_dep, gstvideo_dep, gstapp_dep])
