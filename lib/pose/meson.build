@@ -17,7 +17,7 @@ pose_core_cpp_args = []
 pose_have_opencl = false
 if fs.exists('opencl_postprocess.cpp')
   if get_option('opencl').allowed() and opencl_dep.found()
-    pose_cl_kernels = files('kernels/peaks.cl', 'kernels/limbs.cl')
+    pose_cl_kernels = files('kernels/common.cl', 'kernels/peaks.cl', 'kernels/limbs.cl')
     pose_core_sources += custom_target('pose-opencl-kernels',
       input : pose_cl_kernels,
       output : 'opencl_kernels.h',

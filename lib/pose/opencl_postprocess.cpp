@@ -285,6 +285,139 @@ Span tensor_span(const TensorView &t) {
 }
 
 constexpr int kLimbFields = 7;  // see kernels/limbs.cl
+// Work-group sizes (see run_peaks); reduced where a device allows less.
+constexpr size_t kWorkGroup = 64;
+
+size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
+
+// Mirrors of the CPU step's constants (limbs.cpp, parse.cpp); tests/opencl
+// compares both backends on inputs that exercise each of them.
+constexpr float kClosePeakScore = 0.05f + 1e-6f;
+constexpr double kClosePeakDivisor = 150.0;
+constexpr int kMaxRefineRadius = 8;
+
+// The plateau rule of find_peaks: a cell >= all neighbours that equals one of
+// them is a peak only if the 8-connected region of exactly its value has no
+// higher neighbour, and then only the region's first cell in raster order.
+bool plateau_peak(const float *map, int h, int w, std::ptrdiff_t rs, std::ptrdiff_t xs, int y0,
+                  int x0, std::vector<unsigned char> *seen) {
+  const float v = map[y0 * rs + x0 * xs];
+  seen->assign(static_cast<size_t>(h) * w, 0);
+  std::vector<int> stack{y0 * w + x0};
+  (*seen)[static_cast<size_t>(stack[0])] = 1;
+  int first = stack[0];
+  bool maximum = true;
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    const int cy = c / w, cx = c % w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int ny = cy + dy, nx = cx + dx;
+        if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= h || nx >= w) continue;
+        const float nv = map[ny * rs + nx * xs];
+        if (nv > v) maximum = false;
+        const int n = ny * w + nx;
+        if (nv == v && !(*seen)[static_cast<size_t>(n)]) {
+          (*seen)[static_cast<size_t>(n)] = 1;
+          stack.push_back(n);
+          first = std::min(first, n);
+        }
+      }
+    }
+  }
+  return maximum && first == y0 * w + x0;
+}
+
+ParseResult failure(ParseStatus status, std::string message) {
+  ParseResult r;
+  r.status = status;
+  r.error = std::move(message);
+  return r;
+}
+
+// The same checks, in the same order and with the same messages, as
+// pose::parse(), so a caller sees no difference between the backends.
+ParseResult validate(const ModelDef &model, const TensorView &tensor,
+                     const CellTransform &transform, const ParseParams &p, float stride) {
+  if (tensor.data == nullptr)
+    return failure(ParseStatus::kEmptyTensor, "tensor has no data (null pointer)");
+  if (tensor.channels <= 0 || tensor.height <= 0 || tensor.width <= 0)
+    return failure(ParseStatus::kEmptyTensor,
+                   "tensor has an empty dimension: " + std::to_string(tensor.channels) + " x " +
+                       std::to_string(tensor.height) + " x " + std::to_string(tensor.width) +
+                       " (channels x height x width)");
+  if (tensor.channels != model.layout.num_channels) {
+    const std::string layout =
+        std::to_string(model.layout.num_channels) + " (" + std::to_string(model.num_parts()) +
+        " heatmaps" + (model.layout.background >= 0 ? " + background" : "") + " + " +
+        std::to_string(model.layout.num_pafs) + " PAFs)";
+    return failure(ParseStatus::kChannelMismatch,
+                   "model " + std::string(model.name) + " expects " + layout +
+                       " channels, the tensor has " + std::to_string(tensor.channels));
+  }
+  auto finite = [](float v) { return std::isfinite(v); };
+  std::string e;
+  if (!finite(p.peak_threshold)) e = "peak-threshold must be a finite number";
+  else if (!finite(p.paf_threshold)) e = "paf-threshold must be a finite number";
+  else if (!(p.min_above_fraction >= 0.f && p.min_above_fraction <= 1.f))
+    e = "min-above-fraction must be in [0, 1], got " + std::to_string(p.min_above_fraction);
+  else if (p.min_parts < 0) e = "min-parts must be >= 0, got " + std::to_string(p.min_parts);
+  else if (!finite(p.min_score)) e = "min-score must be a finite number";
+  else if (p.max_people < 0)
+    e = "max-people must be >= 0 (0 = no limit), got " + std::to_string(p.max_people);
+  else if (p.max_peaks_per_part < 1)
+    e = "max-peaks-per-part must be >= 1, got " + std::to_string(p.max_peaks_per_part);
+  else if (p.refine_radius < 0 || p.refine_radius > kMaxRefineRadius)
+    e = "refine-radius must be in [0, " + std::to_string(kMaxRefineRadius) + "], got " +
+        std::to_string(p.refine_radius);
+  else if (!(std::isfinite(stride) && stride > 0.f))
+    e = "stride must be > 0, got " + std::to_string(stride);
+  if (!e.empty()) return failure(ParseStatus::kBadParams, e);
+  if (!(std::isfinite(transform.scale_x) && std::isfinite(transform.scale_y) &&
+        std::isfinite(transform.offset_x) && std::isfinite(transform.offset_y) &&
+        transform.scale_x != 0 && transform.scale_y != 0))
+    return failure(ParseStatus::kBadParams, "cell transform must have finite, non-zero scales");
+  for (int c = 0; c < tensor.channels; ++c) {
+    for (int y = 0; y < tensor.height; ++y) {
+      const float *row = tensor.channel(c) + y * tensor.row_stride;
+      // inf - inf and NaN give NaN: one check per row in the common case.
+      float acc = 0.f;
+      for (int x = 0; x < tensor.width; ++x) acc += row[x * tensor.col_stride] * 0.f;
+      if (acc == acc) continue;
+      for (int x = 0; x < tensor.width; ++x) {
+        const float v = row[x * tensor.col_stride];
+        if (std::isfinite(v)) continue;
+        return failure(ParseStatus::kNonFinite,
+                       std::string("tensor value ") + (std::isnan(v) ? "NaN" : "infinity") +
+                           " at channel " + std::to_string(c) + ", y " + std::to_string(y) +
+                           ", x " + std::to_string(x) + ": the network output must be finite");
+      }
+    }
+  }
+  return {};
+}
+
+// Cells -> frame pixels and the boxes, as pose::parse() does after associate().
+void to_frame(const CellTransform &transform, std::vector<Person> *people) {
+  for (Person &person : *people) {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool first = true;
+    for (Keypoint &kp : person.keypoints) {
+      if (!kp.valid) continue;
+      kp.x = static_cast<float>(transform.to_frame_x(kp.x));
+      kp.y = static_cast<float>(transform.to_frame_y(kp.y));
+      if (first) {
+        x0 = x1 = kp.x, y0 = y1 = kp.y;
+        first = false;
+      } else {
+        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
+        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
+      }
+    }
+    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
+  }
+}
 
 }  // namespace
 
@@ -301,17 +434,20 @@ struct OpenClPostprocessor::Impl {
   ClKernel peaks_kernel;
   ClKernel limbs_kernel;
   double build_ms = 0.0;
+  size_t peaks_local[2] = {16, 4};
+  size_t limbs_local = 64;
 
   std::mutex mutex;
   std::string device_error;
 
   // Reused across frames.
-  DeviceBuffer tensor, counts, cells, found, peak_buf, limbs, scores, info;
+  DeviceBuffer tensor, counts, cells, found, peak_buf, limbs, scores, valid;
   const float *uploaded_data = nullptr;  // what `tensor` holds now (per frame)
   cl_long uploaded_base = 0;
   std::vector<cl_int> host_counts, host_cells, host_limbs;
   std::vector<cl_float> host_found, host_peaks, host_scores;
-  std::vector<cl_int> host_info;
+  std::vector<cl_uchar> host_valid;
+  std::vector<unsigned char> host_seen;
 
   void upload_tensor(const TensorView &t);
   void set_tensor_args(cl_kernel k, cl_uint first, const TensorView &t);
@@ -377,9 +513,13 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
   check(clSetKernelArg(k, 11, sizeof(cl_mem), &m_counts), "clSetKernelArg");
   check(clSetKernelArg(k, 12, sizeof(cl_mem), &m_cells), "clSetKernelArg");
   check(clSetKernelArg(k, 13, sizeof(cl_mem), &m_found), "clSetKernelArg");
-  const size_t global[3] = {static_cast<size_t>(w), static_cast<size_t>(h),
+  // A fixed work-group shape: PoCL compiles a kernel once per local size, and
+  // letting it choose from the global size would recompile for every new
+  // frame size (seconds). The kernel ignores the padding items.
+  const size_t local[3] = {peaks_local[0], peaks_local[1], 1};
+  const size_t global[3] = {round_up(w, local[0]), round_up(h, local[1]),
                             static_cast<size_t>(parts)};
-  check(clEnqueueNDRangeKernel(queue.get(), k, 3, nullptr, global, nullptr, 0, nullptr, nullptr),
+  check(clEnqueueNDRangeKernel(queue.get(), k, 3, nullptr, global, local, 0, nullptr, nullptr),
         "clEnqueueNDRangeKernel(find_peaks)");
 
   host_counts.resize(parts);
@@ -416,9 +556,13 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
     std::sort(order.begin(), order.end());
     std::vector<Peak> &list = (*out)[p];
     list.reserve(n);
+    const float *map = t.channel(model.layout.heatmap_offset + p);
     for (const auto &[cell, s] : order) {
-      (void)cell;
       const float *f = &host_found[(static_cast<size_t>(p) * most + s) * 4];
+      if (f[3] != 0.f && !plateau_peak(map, t.height, t.width, t.row_stride, t.col_stride,
+                                       cell / t.width, cell % t.width, &host_seen)) {
+        continue;
+      }
       Peak pk;
       pk.x = f[0];
       pk.y = f[1];
@@ -427,7 +571,7 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
     }
     // The cap keeps the best peaks (ties: earlier in raster order), then the
     // survivors go back to raster order, exactly as find_peaks does.
-    if (params.max_peaks_per_part > 0 && static_cast<int>(list.size()) > params.max_peaks_per_part) {
+    if (static_cast<int>(list.size()) > params.max_peaks_per_part) {
       std::vector<int> idx(list.size());
       for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
       std::stable_sort(idx.begin(), idx.end(),
@@ -489,7 +633,7 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   peak_buf.ensure(ctx, peak_bytes, CL_MEM_READ_ONLY);
   limbs.ensure(ctx, limb_bytes, CL_MEM_READ_ONLY);
   scores.ensure(ctx, total * sizeof(cl_float), CL_MEM_WRITE_ONLY);
-  info.ensure(ctx, total * 4 * sizeof(cl_int), CL_MEM_WRITE_ONLY);
+  valid.ensure(ctx, total * sizeof(cl_uchar), CL_MEM_WRITE_ONLY);
   check(clEnqueueWriteBuffer(queue.get(), peak_buf.mem.get(), CL_FALSE, 0, peak_bytes,
                              host_peaks.data(), 0, nullptr, nullptr),
         "clEnqueueWriteBuffer(peaks)");
@@ -501,8 +645,16 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   set_tensor_args(k, 0, t);
   const cl_int h = t.height, w = t.width, nl = num_limbs, tp = total;
   const cl_float st = stride, thr = params.paf_threshold, frac = params.min_above_fraction;
+  // The CPU compares len * stride (float) with this double; the next float at
+  // or above it gives the same answer for every float length.
+  const double close = std::sqrt(static_cast<double>(t.width) * stride *
+                                 (static_cast<double>(t.height) * stride)) /
+                       kClosePeakDivisor;
+  cl_float close_f = static_cast<cl_float>(close);
+  if (static_cast<double>(close_f) < close) close_f = std::nextafter(close_f, HUGE_VALF);
+  const cl_float close_score = kClosePeakScore;
   cl_mem m_limbs = limbs.mem.get(), m_peaks = peak_buf.mem.get(), m_scores = scores.mem.get(),
-         m_info = info.mem.get();
+         m_valid = valid.mem.get();
   check(clSetKernelArg(k, 5, sizeof(cl_int), &h), "clSetKernelArg");
   check(clSetKernelArg(k, 6, sizeof(cl_int), &w), "clSetKernelArg");
   check(clSetKernelArg(k, 7, sizeof(cl_mem), &m_limbs), "clSetKernelArg");
@@ -512,19 +664,24 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   check(clSetKernelArg(k, 11, sizeof(cl_float), &st), "clSetKernelArg");
   check(clSetKernelArg(k, 12, sizeof(cl_float), &thr), "clSetKernelArg");
   check(clSetKernelArg(k, 13, sizeof(cl_float), &frac), "clSetKernelArg");
-  check(clSetKernelArg(k, 14, sizeof(cl_mem), &m_scores), "clSetKernelArg");
-  check(clSetKernelArg(k, 15, sizeof(cl_mem), &m_info), "clSetKernelArg");
-  const size_t global = static_cast<size_t>(total);
-  check(clEnqueueNDRangeKernel(queue.get(), k, 1, nullptr, &global, nullptr, 0, nullptr, nullptr),
+  check(clSetKernelArg(k, 14, sizeof(cl_float), &close_f), "clSetKernelArg");
+  check(clSetKernelArg(k, 15, sizeof(cl_float), &close_score), "clSetKernelArg");
+  check(clSetKernelArg(k, 16, sizeof(cl_mem), &m_scores), "clSetKernelArg");
+  check(clSetKernelArg(k, 17, sizeof(cl_mem), &m_valid), "clSetKernelArg");
+  // Fixed local size, for the reason given in run_peaks (here the pair count
+  // changes every frame).
+  const size_t local = limbs_local;
+  const size_t global = round_up(total, local);
+  check(clEnqueueNDRangeKernel(queue.get(), k, 1, nullptr, &global, &local, 0, nullptr, nullptr),
         "clEnqueueNDRangeKernel(score_pairs)");
   host_scores.resize(total);
-  host_info.resize(static_cast<size_t>(total) * 4);
+  host_valid.resize(total);
   check(clEnqueueReadBuffer(queue.get(), m_scores, CL_FALSE, 0, total * sizeof(cl_float),
                             host_scores.data(), 0, nullptr, nullptr),
         "clEnqueueReadBuffer(scores)");
-  check(clEnqueueReadBuffer(queue.get(), m_info, CL_TRUE, 0, total * 4 * sizeof(cl_int),
-                            host_info.data(), 0, nullptr, nullptr),
-        "clEnqueueReadBuffer(info)");
+  check(clEnqueueReadBuffer(queue.get(), m_valid, CL_TRUE, 0, total * sizeof(cl_uchar),
+                            host_valid.data(), 0, nullptr, nullptr),
+        "clEnqueueReadBuffer(valid)");
 
   // Candidates in the CPU step's order: limb by limb, a-major, b-minor, valid
   // ones only.
@@ -533,7 +690,7 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
     for (int i = 0; i < f[3]; ++i) {
       for (int j = 0; j < f[5]; ++j) {
         const int g = f[6] + i * f[5] + j;
-        if (!host_info[g * 4 + 2]) continue;
+        if (!host_valid[g]) continue;
         Connection c;
         c.limb = l;
         c.peak_a = i;
@@ -565,8 +722,8 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
     impl->queue.reset(clCreateCommandQueue(impl->context.get(), impl->device.device, 0, &err));
     check(err, "clCreateCommandQueue");
 
-    const char *sources[] = {cl_sources::kPeaksCl, cl_sources::kLimbsCl};
-    impl->program.reset(clCreateProgramWithSource(impl->context.get(), 2, sources, nullptr, &err));
+    const char *sources[] = {cl_sources::kCommonCl, cl_sources::kPeaksCl, cl_sources::kLimbsCl};
+    impl->program.reset(clCreateProgramWithSource(impl->context.get(), 3, sources, nullptr, &err));
     check(err, "clCreateProgramWithSource");
     // No fast-math options: the kernels must round exactly like the CPU.
     const auto t0 = std::chrono::steady_clock::now();
@@ -581,6 +738,7 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
       std::string log(size, '\0');
       clGetProgramBuildInfo(impl->program.get(), impl->device.device, CL_PROGRAM_BUILD_LOG, size,
                             log.data(), nullptr);
+      while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
       throw ClFailure{std::string("building the OpenCL kernels for ") + impl->device.name +
                       " failed (" + cl_error_name(err) + "): " + log};
     }
@@ -588,6 +746,20 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
     check(err, "clCreateKernel(find_peaks)");
     impl->limbs_kernel.reset(clCreateKernel(impl->program.get(), "score_pairs", &err));
     check(err, "clCreateKernel(score_pairs)");
+    size_t max_peaks_wg = 0, max_limbs_wg = 0;
+    check(clGetKernelWorkGroupInfo(impl->peaks_kernel.get(), impl->device.device,
+                                   CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_peaks_wg,
+                                   nullptr),
+          "clGetKernelWorkGroupInfo(find_peaks)");
+    check(clGetKernelWorkGroupInfo(impl->limbs_kernel.get(), impl->device.device,
+                                   CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_limbs_wg,
+                                   nullptr),
+          "clGetKernelWorkGroupInfo(score_pairs)");
+    impl->limbs_local = std::max<size_t>(1, std::min(kWorkGroup, max_limbs_wg));
+    // 16 x 4, or 16 x 1 and smaller on a device that allows less.
+    const size_t wg = std::max<size_t>(1, std::min(kWorkGroup, max_peaks_wg));
+    impl->peaks_local[0] = std::min<size_t>(16, wg);
+    impl->peaks_local[1] = std::max<size_t>(1, wg / impl->peaks_local[0]);
   } catch (const ClFailure &f) {
     if (error) *error = "OpenCL device " + impl->device.name + ": " + f.what;
     return nullptr;
@@ -598,6 +770,10 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
 bool OpenClPostprocessor::find_peaks(const ModelDef &model, const TensorView &tensor,
                                      const ParseParams &params,
                                      std::vector<std::vector<Peak>> *peaks, std::string *error) {
+  if (ParseResult r = validate(model, tensor, CellTransform{}, params, 8.f); !r.ok()) {
+    if (error) *error = r.error;
+    return false;
+  }
   std::lock_guard<std::mutex> lock(impl_->mutex);
   try {
     impl_->upload_tensor(tensor);
@@ -614,6 +790,17 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
                                            const ParseParams &params, float stride,
                                            std::vector<Connection> *candidates,
                                            std::string *error) {
+  if (ParseResult r = validate(model, tensor, CellTransform{}, params, stride); !r.ok()) {
+    if (error) *error = r.error;
+    return false;
+  }
+  if (static_cast<int>(peaks.size()) != model.num_parts()) {
+    if (error) {
+      *error = "expected one peak list per part (" + std::to_string(model.num_parts()) +
+               "), got " + std::to_string(peaks.size());
+    }
+    return false;
+  }
   std::lock_guard<std::mutex> lock(impl_->mutex);
   try {
     impl_->upload_tensor(tensor);
@@ -628,10 +815,9 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
 ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &tensor,
                                        const CellTransform &transform, const ParseParams &params,
                                        float stride) {
-  // TODO: validation and final transform identical to pose::parse.
-  (void)transform;
+  ParseResult result = validate(model, tensor, transform, params, stride);
+  if (!result.ok()) return result;
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  ParseResult result;
   std::vector<std::vector<Peak>> peaks;
   std::vector<Connection> candidates;
   try {
@@ -639,11 +825,13 @@ ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &
     impl_->run_peaks(model, tensor, params, &peaks);
     impl_->run_limbs(model, tensor, peaks, params, stride, &candidates);
   } catch (const ClFailure &f) {
-    impl_->device_error = f.what;
+    // The frame must still come out right: the CPU path is the reference.
+    impl_->device_error = impl_->device.name + ": " + f.what;
     return pose::parse(model, tensor, transform, params, stride);
   }
   impl_->device_error.clear();
   result.people = associate(model, peaks, std::move(candidates), params);
+  to_frame(transform, &result.people);
   return result;
 }
 

@@ -1,21 +1,23 @@
 // Peak finding over all part heatmaps at once: one work item per cell
 // (x, y, part). The candidate test and the sub-cell refinement are the same
-// arithmetic, in the same order, as pose::find_peaks (peaks.cpp), so the CPU
-// and the device agree to the last bit on IEEE single precision; the host
-// then sorts each part's peaks into raster order and applies the cap.
-//
-// Contraction into fused multiply-adds would change the last bits of the
-// refined positions relative to the CPU build, so it is switched off.
-#pragma OPENCL FP_CONTRACT OFF
+// arithmetic, in the same order, as pose::find_peaks (peaks.cpp), so device
+// and CPU agree bit for bit on IEEE single precision. Two things stay on the
+// host because they are sequential: resolving plateaus (a flood fill; the
+// kernel only flags the cells that touch an equal neighbour) and the cap per
+// part (a sort). Needs common.cl.
 
-// The tensor is a C x H x W view with arbitrary element strides (NCHW from
-// OpenCV, NHWC from TFLite); `base` is the element offset of (0, 0, 0) inside
-// the uploaded span (non-zero only for negative strides).
-inline float tensor_at(__global const float *t, long base, long cs, long rs, long xs, int c, int y,
-                       int x) {
-  return t[base + c * cs + y * rs + x * xs];
-}
+// The CPU refines in double. A device without doubles (some GPUs) refines in
+// float: positions then differ by about 1e-7 cells, far below the 1e-3 the
+// backends promise.
+#ifdef cl_khr_fp64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+typedef double acc_t;
+#else
+typedef float acc_t;
+#endif
 
+// Output per found cell: its index y*W+x in `cells`, and (x, y, value, flag)
+// in `found`, where flag 1 means "on a plateau, the host decides".
 __kernel void find_peaks(__global const float *tensor, long base, long cs, long rs, long xs,
                          int heatmap_offset, int height, int width, float threshold, int radius,
                          int capacity, __global int *counts, __global int *cells,
@@ -28,9 +30,9 @@ __kernel void find_peaks(__global const float *tensor, long base, long cs, long 
   const float v = tensor_at(tensor, base, cs, rs, xs, c, y, x);
   if (!(v > threshold)) return;
 
-  // A maximum of its 8-neighbourhood (cells outside the map do not count).
-  // Ties with neighbours that come earlier in raster order reject the cell,
-  // so a plateau yields exactly its first cell.
+  // >= all of the 8 neighbours inside the map (outside ones are ignored, so
+  // edge cells can be peaks).
+  int has_equal = 0;
   for (int dy = -1; dy <= 1; ++dy) {
     const int ny = y + dy;
     if (ny < 0 || ny >= height) continue;
@@ -38,34 +40,35 @@ __kernel void find_peaks(__global const float *tensor, long base, long cs, long 
       const int nx = x + dx;
       if ((dx == 0 && dy == 0) || nx < 0 || nx >= width) continue;
       const float n = tensor_at(tensor, base, cs, rs, xs, c, ny, nx);
-      const bool earlier = dy < 0 || (dy == 0 && dx < 0);
-      if (n > v || (earlier && n == v)) return;
+      if (n > v) return;
+      if (n == v) has_equal = 1;
     }
   }
 
   // Sub-cell position: the value-weighted mean of the positive cells of the
-  // (2r+1)^2 window, clipped to the map.
-  float sum = 0.f, sum_x = 0.f, sum_y = 0.f;
-  for (int dy = -radius; dy <= radius; ++dy) {
-    const int ny = y + dy;
-    if (ny < 0 || ny >= height) continue;
-    for (int dx = -radius; dx <= radius; ++dx) {
-      const int nx = x + dx;
-      if (nx < 0 || nx >= width) continue;
-      const float w = tensor_at(tensor, base, cs, rs, xs, c, ny, nx);
-      if (!(w > 0.f)) continue;
-      sum += w;
-      sum_x += w * (float)nx;
-      sum_y += w * (float)ny;
+  // (2r+1)^2 window, clipped to the map, accumulated in the CPU's order.
+  const int y0 = max(0, y - radius), y1 = min(height - 1, y + radius);
+  const int x0 = max(0, x - radius), x1 = min(width - 1, x + radius);
+  acc_t sw = 0, sx = 0, sy = 0;
+  for (int yy = y0; yy <= y1; ++yy) {
+    for (int xx = x0; xx <= x1; ++xx) {
+      const float w = tensor_at(tensor, base, cs, rs, xs, c, yy, xx);
+      if (w <= 0.f) continue;
+      sw += (acc_t)w;
+      sx += (acc_t)w * (acc_t)xx;
+      sy += (acc_t)w * (acc_t)yy;
     }
   }
-  const float px = sum > 0.f ? sum_x / sum : (float)x;
-  const float py = sum > 0.f ? sum_y / sum : (float)y;
+  float px = (float)x, py = (float)y;
+  if (sw > 0) {
+    px = (float)(sx / sw);
+    py = (float)(sy / sw);
+  }
 
-  // Slots are per part; `capacity` is H*W, so the counter can never overflow
-  // them. Their order is arbitrary: the host sorts by cell index.
+  // Slots are per part and `capacity` is H*W, so they cannot overflow. Their
+  // order is arbitrary (atomics): the host sorts by cell index.
   const int slot = atomic_inc(&counts[part]);
   if (slot >= capacity) return;
   cells[part * capacity + slot] = y * width + x;
-  found[part * capacity + slot] = (float4)(px, py, v, 0.f);
+  found[part * capacity + slot] = (float4)(px, py, v, (float)has_equal);
 }
