@@ -1,0 +1,259 @@
+// Every gst-launch-1.0 line documented in the gtk-doc blocks of gst/*.cpp must
+// parse and run to EOS without an error, so the element docs cannot rot.
+//
+// Lines are taken from the comment blocks (` * ` prefixes stripped, `\`
+// continuations joined) and then adapted, as docs/ELEMENTS.md documents:
+//   - `../shared/data/` is the shared data dir; the shared video is replaced by
+//     an 8-frame H.264 MP4 cut from it (same size and codec), so each line
+//     takes seconds, not the whole clip;
+//   - `out/` is a fresh temporary directory; `models/` is the source tree's;
+//   - display sinks (autovideosink, xvimagesink, ...) become fakesink;
+//     v4l2src becomes videotestsrc num-buffers=8, and videotestsrc gets a
+//     num-buffers limit when it has none;
+//   - gst-launch options (-e, -v, -q, ...) and leading VAR=value are dropped.
+// Lines with rtspsrc are not run here (test_rtsp runs a real server).
+// Exit 77 when the model or the shared data are absent.
+#include <gst/gst.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gst_pose_config.h"
+
+namespace {
+
+std::string env_or(const char *name, const std::string &fallback) {
+  const char *v = g_getenv(name);
+  return v && *v ? v : fallback;
+}
+
+struct DocLine {
+  std::string file;
+  std::string line;
+};
+
+// gst-launch lines inside /** ... */ blocks.
+std::vector<std::string> launch_lines_in(const std::string &text) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  while ((pos = text.find("/**", pos)) != std::string::npos) {
+    const size_t end = text.find("*/", pos);
+    if (end == std::string::npos) break;
+    std::istringstream block(text.substr(pos + 3, end - pos - 3));
+    pos = end + 2;
+    std::string raw, joined;
+    std::vector<std::string> lines;
+    while (std::getline(block, raw)) {
+      // Strip the " * " prefix.
+      size_t i = raw.find_first_not_of(" \t");
+      if (i != std::string::npos && raw[i] == '*') raw = raw.substr(i + 1);
+      if (!raw.empty() && raw[0] == ' ') raw = raw.substr(1);
+      const size_t last = raw.find_last_not_of(" \t");
+      raw = last == std::string::npos ? "" : raw.substr(0, last + 1);
+      if (!raw.empty() && raw.back() == '\\') {
+        joined += raw.substr(0, raw.size() - 1) + " ";
+        continue;
+      }
+      joined += raw;
+      lines.push_back(joined);
+      joined.clear();
+    }
+    for (const std::string &l : lines) {
+      const size_t at = l.find("gst-launch-1.0 ");
+      if (at != std::string::npos) out.push_back(l.substr(at + strlen("gst-launch-1.0 ")));
+    }
+  }
+  return out;
+}
+
+std::string replace_all(std::string s, const std::string &from, const std::string &to) {
+  for (size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size())
+    s.replace(p, from.size(), to);
+  return s;
+}
+
+struct Subst {
+  std::string data_dir, out_dir, model_dir, short_video;
+};
+
+std::string adapt(std::string l, const Subst &s) {
+  // Options before the description.
+  l = std::regex_replace(l, std::regex(R"(^(\s*-[a-zA-Z-]+\s+)+)"), "");
+  l = replace_all(l, "../shared/data/video/video.avi", s.short_video);
+  l = replace_all(l, "../shared/data/", s.data_dir + "/");
+  l = std::regex_replace(l, std::regex(R"((=|\s)out/)"), "$1" + s.out_dir + "/");
+  l = std::regex_replace(l, std::regex(R"((=|\s)models/)"), "$1" + s.model_dir + "/");
+  l = std::regex_replace(
+      l,
+      std::regex(
+          R"(\b(autovideosink|xvimagesink|ximagesink|glimagesink|waylandsink|kmssink|fpsdisplaysink|autoaudiosink|alsasink|pulsesink)\b)"),
+      "fakesink");
+  l = std::regex_replace(l, std::regex(R"(\bv4l2src(\s+[a-z-]+=\S+)*)"),
+                         "videotestsrc num-buffers=8");
+  if (l.find("num-buffers") == std::string::npos)
+    l = std::regex_replace(l, std::regex(R"(\bvideotestsrc\b)"), "videotestsrc num-buffers=8");
+  return l;
+}
+
+// Runs a description to EOS. Returns an empty string on success.
+std::string run(const std::string &desc) {
+  GError *error = nullptr;
+  GstParseContext *ctx = gst_parse_context_new();
+  GstElement *pipeline =
+      gst_parse_launch_full(desc.c_str(), ctx, GST_PARSE_FLAG_FATAL_ERRORS, &error);
+  std::string why;
+  if (!pipeline || error) {
+    why = std::string("does not parse: ") + (error ? error->message : "unknown error");
+    gchar **missing = gst_parse_context_get_missing_elements(ctx);
+    for (gchar **m = missing; m && *m; ++m) why += std::string(" [missing element ") + *m + "]";
+    g_strfreev(missing);
+    g_clear_error(&error);
+    gst_parse_context_free(ctx);
+    if (pipeline) gst_object_unref(pipeline);
+    return why;
+  }
+  gst_parse_context_free(ctx);
+  if (gst_element_set_state(pipeline, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE)
+    why = "could not start (state change to PLAYING failed)";
+  GstBus *bus = gst_element_get_bus(pipeline);
+  if (why.empty()) {
+    GstMessage *msg = gst_bus_timed_pop_filtered(
+        bus, 300 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+    if (!msg) {
+      why = "no EOS within 300 s";
+    } else {
+      if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR) {
+        gchar *dbg = nullptr;
+        gst_message_parse_error(msg, &error, &dbg);
+        why = std::string("error: ") + error->message + " (" + (dbg ? dbg : "") + ")";
+        g_clear_error(&error);
+        g_free(dbg);
+      }
+      gst_message_unref(msg);
+    }
+  }
+  // Collect any error posted before the EOS as well.
+  while (GstMessage *m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
+    if (why.empty()) {
+      gst_message_parse_error(m, &error, nullptr);
+      why = std::string("error: ") + error->message;
+      g_clear_error(&error);
+    }
+    gst_message_unref(m);
+  }
+  gst_object_unref(bus);
+  gst_element_set_state(pipeline, GST_STATE_NULL);
+  gst_object_unref(pipeline);
+  return why;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  gst_init(&argc, &argv);
+  const std::string root = env_or("GST_POSE_SOURCE_ROOT", GST_POSE_SOURCE_ROOT);
+  const std::string data_dir = g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)
+                                   ? std::string(GST_POSE_SHARED_DATA_DIR)
+                                   : root + "/../shared/data";
+  const std::string model_dir = env_or("GST_POSE_MODEL_DIR", GST_POSE_SOURCE_MODEL_DIR);
+  const std::string video = data_dir + "/video/video.avi";
+  if (!g_file_test(video.c_str(), G_FILE_TEST_EXISTS)) {
+    std::printf("SKIP: shared data not found at %s\n", data_dir.c_str());
+    return 77;
+  }
+  if (!g_file_test((model_dir + "/tf-pose-mobilenet-v2-small/graph_opt.pb").c_str(),
+                   G_FILE_TEST_EXISTS)) {
+    std::printf("SKIP: default model not found under %s (run scripts/fetch-model.sh)\n",
+                model_dir.c_str());
+    return 77;
+  }
+
+  // Collect the lines of every element file.
+  GError *error = nullptr;
+  const std::string gst_dir = root + "/gst";
+  GDir *dir = g_dir_open(gst_dir.c_str(), 0, &error);
+  if (!dir) {
+    std::printf("FAIL: cannot read %s: %s\n", gst_dir.c_str(), error->message);
+    return 1;
+  }
+  std::vector<DocLine> lines;
+  int failures = 0;
+  std::vector<std::string> files;
+  while (const gchar *name = g_dir_read_name(dir)) {
+    const std::string n = name;
+    if (n.rfind("gst_", 0) == 0 && n.size() > 4 && n.substr(n.size() - 4) == ".cpp")
+      files.push_back(n);
+  }
+  g_dir_close(dir);
+  std::sort(files.begin(), files.end());
+  for (const std::string &n : files) {
+    std::ifstream in(gst_dir + "/" + n);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const auto found = launch_lines_in(ss.str());
+    if (found.empty()) {
+      std::printf("FAIL: %s documents no gst-launch-1.0 line in its gtk-doc block\n", n.c_str());
+      ++failures;
+    }
+    for (const auto &l : found) lines.push_back({n, l});
+  }
+  if (lines.empty()) {
+    std::printf("FAIL: no documented launch lines found under %s\n", gst_dir.c_str());
+    return 1;
+  }
+
+  // Temp dir for outputs and the short clip.
+  gchar *tmp = g_dir_make_tmp("pose-launch-XXXXXX", &error);
+  if (!tmp) {
+    std::printf("FAIL: no temp dir: %s\n", error->message);
+    return 1;
+  }
+  Subst s{data_dir, tmp, model_dir, std::string(tmp) + "/video-8-frames.mp4"};
+  const std::string cut = "filesrc location=\"" + video +
+                          "\" ! qtdemux ! h264parse ! avdec_h264 ! identity eos-after=8 ! "
+                          "videoconvert ! x264enc speed-preset=ultrafast ! mp4mux ! filesink "
+                          "location=\"" + s.short_video + "\"";
+  const std::string cut_err = run(cut);
+  if (!cut_err.empty()) {
+    std::printf("FAIL: could not cut the short clip: %s\n", cut_err.c_str());
+    return 1;
+  }
+
+  int ran = 0;
+  for (const DocLine &d : lines) {
+    if (d.line.find("rtspsrc") != std::string::npos) {
+      std::printf("not run (needs an RTSP server, see test_rtsp): %s: %s\n", d.file.c_str(),
+                  d.line.c_str());
+      continue;
+    }
+    const std::string desc = adapt(d.line, s);
+    std::printf("%s: %s\n  as: %s\n", d.file.c_str(), d.line.c_str(), desc.c_str());
+    std::fflush(stdout);
+    const std::string why = run(desc);
+    ++ran;
+    if (why.empty()) {
+      std::printf("  ok\n");
+    } else {
+      std::printf("  FAIL: %s\n", why.c_str());
+      ++failures;
+    }
+  }
+  std::printf("%d documented lines run, %d failures\n", ran, failures);
+  // Leave outputs for inspection only on failure.
+  if (failures == 0) {
+    gchar *cmd = g_strdup_printf("rm -rf '%s'", tmp);
+    if (system(cmd) != 0) std::printf("note: could not remove %s\n", tmp);
+    g_free(cmd);
+  } else {
+    std::printf("outputs kept in %s\n", tmp);
+  }
+  g_free(tmp);
+  return failures == 0 ? 0 : 1;
+}
