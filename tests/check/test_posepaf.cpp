@@ -1,0 +1,534 @@
+// posepaf through GstHarness: every property, every input format, the tensor
+// meta it writes (and how it survives queue/tee/videoconvert/videoscale), and
+// every failure the issue lists (a clear ERROR on the bus, never a crash).
+// Needs the default model and ../shared/data; exits 77 (skipped) without them.
+// C++ and OpenCV headers first: gstcheck.h defines macros that clash with them.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/core/ocl.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "../net/tiny_models.h"
+#include "gst_pose_config.h"
+
+#include <gst/check/gstcheck.h>
+#include <gst/check/gstharness.h>
+#include <gst/video/video.h>
+
+#include "gst/pose/pose_tensor_meta.h"
+
+namespace {
+
+std::string g_data_dir;
+std::string g_model;
+std::string g_tmp;
+cv::Mat g_p3;  // BGR 600x471
+
+// Positions checked by eye on an overlay of the peaks on tfpose-p3.jpg.
+const double kNecks[3][2] = {{294, 179}, {127, 261}, {450, 271}};
+
+std::string find_data_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
+  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
+    fs::path p = fs::path(root) / ".." / "shared" / "data";
+    if (fs::is_directory(p / "images", ec)) return p.string();
+  }
+  return {};
+}
+
+std::string find_model() {
+  // The element's own default; the tests check it is found without settings.
+  GstElement *e = gst_element_factory_make("posepaf", nullptr);
+  if (!e) return {};
+  gchar *m = nullptr;
+  g_object_get(e, "model-file", &m, nullptr);
+  std::string s = m ? m : "";
+  g_free(m);
+  gst_object_unref(e);
+  return g_file_test(s.c_str(), G_FILE_TEST_EXISTS) ? s : std::string();
+}
+
+// A buffer in `format` holding `bgr`, laid out as GstVideoInfo says.
+GstBuffer *frame_buffer(const cv::Mat &bgr, GstVideoFormat format) {
+  GstVideoInfo info;
+  gst_video_info_set_format(&info, format, bgr.cols, bgr.rows);
+  GstBuffer *buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&info), nullptr);
+  GstVideoFrame f;
+  fail_unless(gst_video_frame_map(&f, &info, buf, GST_MAP_WRITE));
+  const int w = bgr.cols, h = bgr.rows;
+  auto plane = [&](int p, int rows, int cols, int type) {
+    return cv::Mat(rows, cols, type, GST_VIDEO_FRAME_PLANE_DATA(&f, p), GST_VIDEO_FRAME_PLANE_STRIDE(&f, p));
+  };
+  switch (format) {
+    case GST_VIDEO_FORMAT_BGR: bgr.copyTo(plane(0, h, w, CV_8UC3)); break;
+    case GST_VIDEO_FORMAT_RGB: { cv::Mat p = plane(0, h, w, CV_8UC3); cv::cvtColor(bgr, p, cv::COLOR_BGR2RGB); break; }
+    case GST_VIDEO_FORMAT_BGRx:
+    case GST_VIDEO_FORMAT_BGRA: { cv::Mat p = plane(0, h, w, CV_8UC4); cv::cvtColor(bgr, p, cv::COLOR_BGR2BGRA); break; }
+    case GST_VIDEO_FORMAT_RGBx:
+    case GST_VIDEO_FORMAT_RGBA: { cv::Mat p = plane(0, h, w, CV_8UC4); cv::cvtColor(bgr, p, cv::COLOR_BGR2RGBA); break; }
+    case GST_VIDEO_FORMAT_I420:
+    case GST_VIDEO_FORMAT_NV12: {
+      const int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
+      cv::Mat even;
+      cv::copyMakeBorder(bgr, even, 0, eh - h, 0, ew - w, cv::BORDER_REPLICATE);
+      cv::Mat yuv;
+      cv::cvtColor(even, yuv, cv::COLOR_BGR2YUV_I420);
+      cv::Mat(h, w, CV_8UC1, yuv.data, ew).copyTo(plane(0, h, w, CV_8UC1));
+      cv::Mat u(eh / 2, ew / 2, CV_8UC1, yuv.data + ew * eh, ew / 2);
+      cv::Mat v(eh / 2, ew / 2, CV_8UC1, yuv.data + ew * eh + (ew / 2) * (eh / 2), ew / 2);
+      if (format == GST_VIDEO_FORMAT_I420) {
+        u.copyTo(plane(1, eh / 2, ew / 2, CV_8UC1));
+        v.copyTo(plane(2, eh / 2, ew / 2, CV_8UC1));
+      } else {
+        cv::Mat uv[] = {u, v};
+        cv::Mat dst = plane(1, eh / 2, ew / 2, CV_8UC2);
+        cv::merge(uv, 2, dst);
+      }
+      break;
+    }
+    default: fail("unexpected format");
+  }
+  gst_video_frame_unmap(&f);
+  return buf;
+}
+
+gchar *caps_string(GstVideoFormat format, int w, int h) {
+  return g_strdup_printf("video/x-raw,format=%s,width=%d,height=%d,framerate=25/1",
+                         gst_video_format_to_string(format), w, h);
+}
+
+GstHarness *harness(const char *launch, GstVideoFormat format, int w, int h) {
+  GstHarness *hr = gst_harness_new_parse(launch);
+  gchar *caps = caps_string(format, w, h);
+  gst_harness_set_src_caps_str(hr, caps);
+  g_free(caps);
+  return hr;
+}
+
+// Largest value of a channel and its frame position.
+void channel_max(const GstPoseTensorMeta *m, int c, double *fx, double *fy, float *value) {
+  float best = -1e9f;
+  int bx = 0, by = 0;
+  for (guint y = 0; y < m->height; ++y)
+    for (guint x = 0; x < m->width; ++x) {
+      const float v = m->data[c * m->channel_stride + y * m->row_stride + x * m->col_stride];
+      if (v > best) best = v, bx = static_cast<int>(x), by = static_cast<int>(y);
+    }
+  *fx = m->scale_x * bx + m->offset_x;
+  *fy = m->scale_y * by + m->offset_y;
+  *value = best;
+}
+
+// Each of the three necks has a strong neck-heatmap value nearby.
+void check_necks(const GstPoseTensorMeta *m, double tolerance) {
+  for (const auto &n : kNecks) {
+    float best = 0;
+    for (guint y = 0; y < m->height; ++y)
+      for (guint x = 0; x < m->width; ++x) {
+        const double fx = m->scale_x * x + m->offset_x, fy = m->scale_y * y + m->offset_y;
+        if (std::hypot(fx - n[0], fy - n[1]) > tolerance) continue;
+        best = std::max(best, m->data[1 * m->channel_stride + y * m->row_stride + x]);
+      }
+    fail_unless(best > 0.3f, "neck near (%.0f, %.0f): best %.3f", n[0], n[1], best);
+  }
+}
+
+// Sets the element to PAUSED expecting failure; returns the ERROR text (debug part included).
+std::string expect_start_error(GstElement *paf) {
+  GstElement *pipe = gst_pipeline_new(nullptr);
+  GstElement *src = gst_element_factory_make("videotestsrc", nullptr);
+  GstElement *sink = gst_element_factory_make("fakesink", nullptr);
+  g_object_set(src, "num-buffers", 1, nullptr);
+  gst_bin_add_many(GST_BIN(pipe), src, paf, sink, nullptr);
+  fail_unless(gst_element_link_many(src, paf, sink, nullptr));
+  GstStateChangeReturn r = gst_element_set_state(pipe, GST_STATE_PAUSED);
+  if (r == GST_STATE_CHANGE_ASYNC) r = gst_element_get_state(pipe, nullptr, nullptr, 30 * GST_SECOND);
+  fail_unless_equals_int(r, GST_STATE_CHANGE_FAILURE);
+  GstBus *bus = gst_element_get_bus(pipe);
+  GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+  fail_unless(msg != nullptr, "no ERROR message on the bus");
+  GError *err = nullptr;
+  gchar *dbg = nullptr;
+  gst_message_parse_error(msg, &err, &dbg);
+  std::string text = std::string(err->message) + " | " + (dbg ? dbg : "");
+  g_error_free(err);
+  g_free(dbg);
+  gst_message_unref(msg);
+  gst_object_unref(bus);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(pipe);
+  return text;
+}
+
+GstElement *paf_with(const char *prop, const char *value) {
+  GstElement *paf = gst_element_factory_make("posepaf", nullptr);
+  if (prop) gst_util_set_object_arg(G_OBJECT(paf), prop, value);
+  return paf;
+}
+
+void expect_contains(const std::string &text, const char *needle) {
+  fail_unless(text.find(needle) != std::string::npos, "'%s' not in '%s'", needle, text.c_str());
+}
+
+}  // namespace
+
+GST_START_TEST(test_default_model_tensor_meta) {
+  GstHarness *h = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  fail_unless(out != nullptr);
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless(m != nullptr);
+  fail_unless_equals_int(m->channels, 57);
+  fail_unless_equals_int(m->height, 46);
+  fail_unless_equals_int(m->width, 54);
+  fail_unless_equals_int(m->model_type, GST_POSE_MODEL_TYPE_COCO_18);
+  fail_unless_equals_int(m->frame_width, 600);
+  fail_unless_equals_int(m->frame_height, 471);
+  fail_unless_equals_int(m->net_width, 432);
+  fail_unless_equals_int(m->net_height, 368);
+  fail_unless_equals_float(m->stride, 8.0f);
+  fail_unless(!m->stale);
+  fail_unless_equals_int(m->channel_stride, 46 * 54);
+  fail_unless(g_bytes_get_size(m->bytes) == 57u * 46 * 54 * sizeof(float));
+  // Stretch: cell 0 -> net 3.5 -> frame 4 * 600 / 432 - 0.5.
+  fail_unless(std::fabs(m->scale_x * 0 + m->offset_x - (4.0 * 600 / 432 - 0.5)) < 1e-9);
+  check_necks(m, 16.0);
+  // The frame is untouched.
+  GstMapInfo map;
+  fail_unless(gst_buffer_map(out, &map, GST_MAP_READ));
+  fail_unless(std::memcmp(map.data, g_p3.data, 3 * 600) == 0);
+  gst_buffer_unmap(out, &map);
+  GstElement *paf = gst_harness_find_element(h, "posepaf");
+  guint channels = 0;
+  gint type = -1;
+  gdouble ms = 0;
+  g_object_get(paf, "output-channels", &channels, "active-model-type", &type, "inference-time", &ms, nullptr);
+  fail_unless_equals_int(channels, 57);
+  fail_unless_equals_int(type, GST_POSE_MODEL_TYPE_COCO_18);
+  fail_unless(ms > 0.0);
+  gst_object_unref(paf);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_all_formats) {
+  const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_BGR,  GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_RGB,
+                                    GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
+                                    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+  for (GstVideoFormat f : formats) {
+    GstHarness *h = harness("posepaf", f, g_p3.cols, g_p3.rows);
+    GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, f));
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+    fail_unless(m != nullptr, "%s", gst_video_format_to_string(f));
+    fail_unless_equals_int(m->channels, 57);
+    check_necks(m, 16.0);
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
+GST_START_TEST(test_net_width_auto_and_sizes) {
+  GstHarness *h = harness("posepaf net-width=-1 net-height=368", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless(m != nullptr);
+  fail_unless_equals_int(m->net_width, 464);  // 16 * round(368 * 600 / 471 / 16)
+  fail_unless_equals_int(m->width, 58);
+  check_necks(m, 16.0);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+
+  h = harness("posepaf net-width=224 net-height=192", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless_equals_int(m->width, 28);
+  fail_unless_equals_int(m->height, 24);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_letterbox_and_scaling_properties) {
+  GstHarness *h = harness("posepaf resize-mode=letterbox", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  // 600x471 into 432x368: content 432x339 (whole pixels), so nearly the same
+  // scale on both axes.
+  fail_unless(std::fabs(m->scale_y - 8.0 * 471 / 339) < 1e-9);
+  fail_unless(std::fabs(m->scale_x - 8.0 * 600 / 432) < 1e-9);
+  check_necks(m, 20.0);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+
+  // pixel-scaling changes the input values: x/256 - 0.5 instead of 0..255.
+  h = harness("posepaf pixel-scaling=openpose", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *raw = harness("posepaf pixel-scaling=raw", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstBuffer *rout = gst_harness_push_and_pull(raw, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  m = gst_buffer_get_pose_tensor_meta(out);
+  GstPoseTensorMeta *r = gst_buffer_get_pose_tensor_meta(rout);
+  check_necks(r, 16.0);  // raw is this model's auto choice
+  float diff = 0;
+  for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+  fail_unless(diff > 0.1f, "pixel-scaling had no effect (%.4f)", diff);
+  gst_buffer_unref(out);
+  gst_buffer_unref(rout);
+  gst_harness_teardown(h);
+  gst_harness_teardown(raw);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_scale_number) {
+  GstHarness *h1 = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h2 = harness("posepaf scale-number=2 scale-gap=0.25", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *o1 = gst_harness_push_and_pull(h1, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstBuffer *o2 = gst_harness_push_and_pull(h2, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstPoseTensorMeta *m1 = gst_buffer_get_pose_tensor_meta(o1), *m2 = gst_buffer_get_pose_tensor_meta(o2);
+  fail_unless_equals_int(m2->width, m1->width);
+  fail_unless_equals_int(m2->height, m1->height);
+  float diff = 0;
+  for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m1->data[i] - m2->data[i]));
+  fail_unless(diff > 0.05f, "two scales identical to one (%.4f)", diff);
+  check_necks(m2, 16.0);
+  gst_buffer_unref(o1);
+  gst_buffer_unref(o2);
+  gst_harness_teardown(h1);
+  gst_harness_teardown(h2);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_inference_interval_stale) {
+  GstHarness *h = harness("posepaf inference-interval=3", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  const gboolean stale[] = {FALSE, TRUE, TRUE, FALSE, TRUE, TRUE, FALSE};
+  const guint64 source[] = {0, 0, 0, 3, 3, 3, 6};
+  GBytes *prev = nullptr;
+  for (int i = 0; i < 7; ++i) {
+    GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+    fail_unless(m != nullptr);
+    fail_unless_equals_int(m->stale, stale[i]);
+    fail_unless_equals_uint64(m->source_frame, source[i]);
+    if (stale[i]) fail_unless(m->bytes == prev, "a stale meta shares the last tensor");
+    if (prev) g_bytes_unref(prev);
+    prev = g_bytes_ref(m->bytes);
+    gst_buffer_unref(out);
+  }
+  g_bytes_unref(prev);
+  // Mutable in PLAYING.
+  GstElement *paf = gst_harness_find_element(h, "posepaf");
+  g_object_set(paf, "inference-interval", 1u, nullptr);
+  gst_object_unref(paf);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  fail_unless(!gst_buffer_get_pose_tensor_meta(out)->stale);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_threads_property) {
+  GstHarness *h = harness("posepaf threads=1", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
+  fail_unless_equals_int(cv::getNumThreads(), 1);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+  cv::setNumThreads(-1);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_caps_change_midstream) {
+  GstHarness *h = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  fail_unless_equals_int(gst_buffer_get_pose_tensor_meta(out)->frame_width, 600);
+  gst_buffer_unref(out);
+  cv::Mat small;
+  cv::resize(g_p3, small, cv::Size(301, 237));  // odd sizes too
+  gchar *caps = caps_string(GST_VIDEO_FORMAT_I420, small.cols, small.rows);
+  gst_harness_set_src_caps_str(h, caps);
+  g_free(caps);
+  out = gst_harness_push_and_pull(h, frame_buffer(small, GST_VIDEO_FORMAT_I420));
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless(m != nullptr);
+  fail_unless_equals_int(m->frame_width, 301);
+  fail_unless_equals_int(m->frame_height, 237);
+  fail_unless(std::fabs(m->scale_x - 8.0 * 301 / 432) < 1e-9);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_meta_survives_queue_tee_videoconvert_and_scales) {
+  GstHarness *h = harness("posepaf ! queue ! tee ! videoconvert ! capsfilter caps=video/x-raw,format=RGBA",
+                          GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless(m != nullptr, "meta lost through queue/tee/videoconvert");
+  fail_unless_equals_int(m->frame_width, 600);
+  check_necks(m, 16.0);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+
+  h = harness("posepaf ! videoscale ! capsfilter caps=video/x-raw,width=300,height=157", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless(m != nullptr, "meta lost through videoscale");
+  fail_unless_equals_int(m->frame_width, 300);
+  fail_unless_equals_int(m->frame_height, 157);
+  // Pixel-centre mapping: x' = (x + 0.5) * 300 / 600 - 0.5.
+  const double sx = 300.0 / 600, sy = 157.0 / 471;
+  fail_unless(std::fabs(m->scale_x - 8.0 * 600 / 432 * sx) < 1e-9);
+  fail_unless(std::fabs(m->offset_x - ((4.0 * 600 / 432 - 0.5 + 0.5) * sx - 0.5)) < 1e-9);
+  fail_unless(std::fabs(m->scale_y - 8.0 * 471 / 368 * sy) < 1e-9);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
+  const std::string caffe_dir = g_tmp + "/caffe";
+  mkdir(caffe_dir.c_str(), 0700);
+  fail_unless(tiny::write_caffe(caffe_dir, "pose_iter", 78));
+  const std::string onnx = g_tmp + "/mpi.onnx";
+  fail_unless(tiny::write_onnx(onnx, 44));
+  struct Case {
+    std::string launch;
+    guint channels;
+    GstPoseModelType type;
+  } cases[] = {{"posepaf model-file=" + caffe_dir + "/pose_iter.caffemodel", 78, GST_POSE_MODEL_TYPE_BODY_25},
+               {"posepaf model-file=" + caffe_dir + "/pose_iter.caffemodel model-config=" + caffe_dir +
+                    "/pose_iter.prototxt model-type=body-25",
+                78, GST_POSE_MODEL_TYPE_BODY_25},
+               {"posepaf model-file=" + onnx, 44, GST_POSE_MODEL_TYPE_MPI_15}};
+  cv::Mat grey(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
+  for (const Case &c : cases) {
+    GstHarness *h = harness(c.launch.c_str(), GST_VIDEO_FORMAT_BGR, grey.cols, grey.rows);
+    GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(grey, GST_VIDEO_FORMAT_BGR));
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+    fail_unless(m != nullptr);
+    fail_unless_equals_int(m->channels, c.channels);
+    fail_unless_equals_int(m->model_type, c.type);
+    // OpenPose input: x/256 - 0.5, letterbox top-left (320x240 -> 432x324).
+    const float x[3] = {200 / 256.f - .5f, 100 / 256.f - .5f, 50 / 256.f - .5f};
+    fail_unless(std::fabs(m->data[5 * m->channel_stride + 10 * m->row_stride + 10] - tiny::tiny_expected(5, x)) < 1e-5);
+    fail_unless(std::fabs(m->scale_x - m->scale_y) < 1e-9);
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
+GST_START_TEST(test_errors_fail_the_state_change) {
+  expect_contains(expect_start_error(paf_with("model-file", "/nonexistent/graph.pb")), "does not exist");
+
+  const std::string garbage = g_tmp + "/corrupt.pb";
+  fail_unless(tiny::write_file(garbage, std::string(4096, '\x13')));
+  expect_contains(expect_start_error(paf_with("model-file", garbage.c_str())), "corrupt.pb");
+
+  const std::string unreadable = g_tmp + "/unreadable.onnx";
+  fail_unless(tiny::write_file(unreadable, "x"));
+  chmod(unreadable.c_str(), 0);
+  if (access(unreadable.c_str(), R_OK) != 0)  // root can read anything
+    expect_contains(expect_start_error(paf_with("model-file", unreadable.c_str())), "cannot be read");
+
+  expect_contains(expect_start_error(paf_with("net-width", "100")), "multiple of 16");
+  expect_contains(expect_start_error(paf_with("net-height", "360")), "multiple of 16");
+  expect_contains(expect_start_error(paf_with("scale-number", "5")), "scale");
+  expect_contains(expect_start_error(paf_with("model-type", "body-25")), "57 channels");
+
+  // An output no skeleton fits (12 channels), and a config that does not fit the weights.
+  const std::string dir = g_tmp + "/odd";
+  mkdir(dir.c_str(), 0700);
+  fail_unless(tiny::write_caffe(dir, "twelve", 12));
+  expect_contains(expect_start_error(paf_with("model-file", (dir + "/twelve.caffemodel").c_str())), "12 channels");
+  fail_unless(tiny::write_caffe(dir, "mismatch", 78, 44));
+  GstElement *paf = paf_with("model-file", (dir + "/mismatch.caffemodel").c_str());
+  g_object_set(paf, "model-config", (dir + "/mismatch.prototxt").c_str(), nullptr);
+  expect_contains(expect_start_error(paf), "mismatch");
+  paf = paf_with("model-file", (dir + "/mismatch.caffemodel").c_str());
+  g_object_set(paf, "model-config", (dir + "/none.prototxt").c_str(), nullptr);
+  expect_contains(expect_start_error(paf), "does not exist");
+}
+GST_END_TEST;
+
+GST_START_TEST(test_opencl_device) {
+  // PoCL's CPU device is expected here; without any OpenCL device the element
+  // must refuse to start with a clear error instead.
+  setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+  if (!cv::ocl::haveOpenCL()) {
+    expect_contains(expect_start_error(paf_with("device", "opencl")), "OpenCL");
+    return;
+  }
+  GstHarness *h = harness("posepaf device=opencl", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *ref = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  GstBuffer *rout = gst_harness_push_and_pull(ref, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  if (out) {
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out), *r = gst_buffer_get_pose_tensor_meta(rout);
+    fail_unless(m && r);
+    float diff = 0;
+    for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+    fail_unless(diff < 1e-3f, "OpenCL differs from CPU by %g", diff);
+    gst_buffer_unref(out);
+  }
+  gst_buffer_unref(rout);
+  gst_harness_teardown(h);
+  gst_harness_teardown(ref);
+}
+GST_END_TEST;
+
+static Suite *posepaf_suite(void) {
+  Suite *s = suite_create("posepaf");
+  TCase *tc = tcase_create("general");
+  tcase_set_timeout(tc, 300);
+  suite_add_tcase(s, tc);
+  tcase_add_test(tc, test_default_model_tensor_meta);
+  tcase_add_test(tc, test_all_formats);
+  tcase_add_test(tc, test_net_width_auto_and_sizes);
+  tcase_add_test(tc, test_letterbox_and_scaling_properties);
+  tcase_add_test(tc, test_scale_number);
+  tcase_add_test(tc, test_inference_interval_stale);
+  tcase_add_test(tc, test_threads_property);
+  tcase_add_test(tc, test_caps_change_midstream);
+  tcase_add_test(tc, test_meta_survives_queue_tee_videoconvert_and_scales);
+  tcase_add_test(tc, test_tiny_caffe_body25_and_onnx_mpi);
+  tcase_add_test(tc, test_errors_fail_the_state_change);
+  tcase_add_test(tc, test_opencl_device);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  gst_check_init(&argc, &argv);
+  g_data_dir = find_data_dir();
+  g_model = find_model();
+  if (g_data_dir.empty() || g_model.empty()) {
+    g_print("SKIP: %s\n", g_data_dir.empty() ? "shared data (../shared/data/images) not found"
+                                             : "default model not found; run scripts/fetch-model.sh");
+    return 77;
+  }
+  g_p3 = cv::imread(g_data_dir + "/images/tfpose-p3.jpg", cv::IMREAD_COLOR);
+  if (g_p3.empty()) {
+    g_print("SKIP: cannot read tfpose-p3.jpg\n");
+    return 77;
+  }
+  char templ[] = "/tmp/gst-pose-test-posepaf-XXXXXX";
+  const char *d = mkdtemp(templ);
+  g_tmp = d ? d : "/tmp";
+  Suite *s = posepaf_suite();
+  SRunner *sr = srunner_create(s);
+  srunner_run_all(sr, CK_NORMAL);
+  const int failed = srunner_ntests_failed(sr);
+  srunner_free(sr);
+  return failed == 0 ? 0 : 1;
+}
