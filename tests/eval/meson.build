@@ -8,7 +8,7 @@ test('test_coco_eval', test_coco_eval, env : test_env, timeout : 60)
 if fs.exists('test_gst_pose_eval.cpp')
   test_gst_pose_eval = executable('test_gst_pose_eval', 'test_gst_pose_eval.cpp',
     include_directories : [config_inc],
-    dependencies : [pose_eval_dep, gtest_dep, gst_dep])
+    dependencies : [pose_eval_dep, dependency('gtest', main : false), jsonglib_dep])
   test('test_gst_pose_eval', test_gst_pose_eval,
     args : [gst_pose_eval_exe.full_path()],
     depends : [gst_pose_eval_exe, gstpose_plugin],
