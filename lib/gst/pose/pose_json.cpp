@@ -120,7 +120,18 @@ struct Reader {
     parser.reset(json_parser_new());
     GError *err = nullptr;
     if (!json_parser_load_from_data(parser.get(), json, -1, &err)) {
-      std::string msg = std::string("invalid JSON: ") + (err ? err->message : "parse error");
+      // json-glib says "<data>:LINE:COL: Parse error: ..."; keep the column
+      // (and the line inside a multi-line document), drop the "<data>".
+      std::string detail = err ? err->message : "parse error";
+      unsigned l = 0, c = 0;
+      int consumed = 0;
+      if (std::sscanf(detail.c_str(), "<data>:%u:%u: %n", &l, &c, &consumed) == 2 && consumed > 0) {
+        detail = detail.substr(static_cast<size_t>(consumed));
+        detail = (line > 0 && l <= 1 ? "column " + std::to_string(c)
+                                     : "line " + std::to_string(l) + ", column " + std::to_string(c)) +
+                 ": " + detail;
+      }
+      std::string msg = "invalid JSON: " + detail;
       g_clear_error(&err);
       return fail(GST_POSE_JSON_ERROR_SYNTAX, msg);
     }

@@ -1,0 +1,667 @@
+/* gst-pose: posemeta, exports and imports GstPoseMeta as JSON.
+ * SPDX-License-Identifier: LGPL-2.1-or-later
+ */
+/**
+ * SECTION:element-posemeta
+ * @title: posemeta
+ *
+ * Writes the #GstPoseMeta of each frame as JSON, posts it on the bus, or reads
+ * saved keypoints back onto the frames. Video passes through untouched.
+ *
+ * #GstPoseMetaElement:mode=export (default) writes one JSON object per frame
+ * to #GstPoseMetaElement:location: with format=json one line per frame into a
+ * file (`-` is stdout), the gst-pose schema of docs/METADATA.md; with
+ * format=openpose one OpenPose `--write_json` file per frame
+ * (`<12-digit frame>_keypoints.json`) into the directory `location` (created
+ * if missing). A frame without a #GstPoseMeta is written with an empty people
+ * list. Without a location nothing is written (useful with post-messages).
+ * The file is opened in start() (an unwritable location fails the state
+ * change with an error) and flushed after every frame and at EOS.
+ *
+ * #GstPoseMetaElement:mode=import reads such a JSON-lines file (the whole file
+ * in start(), so a malformed line fails at once, with its line number), or a
+ * directory of OpenPose files (any `*_keypoints.json` whose name ends in a
+ * 12-digit frame number), and attaches a #GstPoseMeta to the frame with the
+ * same index, counted from 0 at the first buffer after start. A meta already on
+ * the buffer is replaced. Coordinates are rescaled when the stored frame size
+ * differs from the video's; OpenPose files carry no size, so theirs are taken
+ * to be in the video's pixels.
+ *
+ * Frames are counted from 0 at the first buffer after start(); seeks and
+ * flushes do not reset the count.
+ *
+ * ## Bus messages
+ * With #GstPoseMetaElement:post-messages=true, an element message named
+ * `pose` per frame (both modes; in import mode it describes what was attached)
+ * with the fields:
+ *
+ * - `frame` (guint64): the frame index
+ * - `pts` (guint64): the buffer's PTS, GST_CLOCK_TIME_NONE if none
+ * - `running-time` (guint64): the PTS as running time, GST_CLOCK_TIME_NONE if none
+ * - `layout` (string): the skeleton layout, e.g. "coco-18"
+ * - `width`, `height` (guint): frame size the coordinates refer to
+ * - `n-people` (guint): number of people
+ * - `json` (string): the frame in the gst-pose JSON schema (one line)
+ * - `people` (GstValueList of GstStructure `person`): per person `id` (gint),
+ *   `score` (gfloat), `bbox-x`, `bbox-y`, `bbox-width`, `bbox-height` (gfloat)
+ *   and `keypoints` (GstValueArray of gfloat: x, y, confidence per layout
+ *   keypoint, 0, 0, 0 for a missing one)
+ *
+ * Metadata read: #GstPoseMeta (export). Written: #GstPoseMeta (import).
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! posemeta location=- ! fakesink
+ * ]|
+ * |[
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! posemeta location=p3.jsonl post-messages=true ! fakesink
+ * ]|
+ * |[
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! posemeta format=openpose location=openpose-json ! fakesink
+ * ]|
+ */
+#include <gst/base/gstbasetransform.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+
+#include <glib/gstdio.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "gst/pose/pose_json.h"
+#include "gst/pose/pose_meta.h"
+
+GST_DEBUG_CATEGORY_STATIC(gst_pose_meta_element_debug);
+#define GST_CAT_DEFAULT gst_pose_meta_element_debug
+
+/* --- enums --------------------------------------------------------------- */
+
+/**
+ * GstPoseMetaMode:
+ * @GST_POSE_META_MODE_EXPORT: write each frame's meta (file, directory, bus)
+ * @GST_POSE_META_MODE_IMPORT: read keypoints and attach them to the frames
+ */
+typedef enum {
+  GST_POSE_META_MODE_EXPORT = 0,
+  GST_POSE_META_MODE_IMPORT = 1,
+} GstPoseMetaMode;
+
+/**
+ * GstPoseMetaFormat:
+ * @GST_POSE_META_FORMAT_JSON: gst-pose JSON lines, one object per frame
+ * @GST_POSE_META_FORMAT_OPENPOSE: OpenPose --write_json, one file per frame
+ */
+typedef enum {
+  GST_POSE_META_FORMAT_JSON = 0,
+  GST_POSE_META_FORMAT_OPENPOSE = 1,
+} GstPoseMetaFormat;
+
+static GType gst_pose_meta_mode_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_META_MODE_EXPORT, "Write each frame's pose metadata", "export"},
+      {GST_POSE_META_MODE_IMPORT, "Attach pose metadata read from location", "import"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPoseMetaMode", values));
+  return static_cast<GType>(id);
+}
+
+static GType gst_pose_meta_format_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_META_FORMAT_JSON, "gst-pose JSON lines (one object per frame)", "json"},
+      {GST_POSE_META_FORMAT_OPENPOSE, "OpenPose --write_json (one file per frame)", "openpose"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaFormat", values));
+  return static_cast<GType>(id);
+}
+
+/* --- instance ------------------------------------------------------------- */
+
+enum {
+  PROP_0,
+  PROP_MODE,
+  PROP_FORMAT,
+  PROP_LOCATION,
+  PROP_POST_MESSAGES,
+  PROP_LAYOUT,
+};
+
+#define DEFAULT_MODE GST_POSE_META_MODE_EXPORT
+#define DEFAULT_FORMAT GST_POSE_META_FORMAT_JSON
+#define DEFAULT_LOCATION nullptr
+#define DEFAULT_POST_MESSAGES FALSE
+#define DEFAULT_LAYOUT "coco-18"
+
+namespace {
+
+constexpr const char *kKeypointsSuffix = "_keypoints.json";
+constexpr size_t kFrameDigits = 12;
+
+struct Settings {
+  GstPoseMetaMode mode = DEFAULT_MODE;
+  GstPoseMetaFormat format = DEFAULT_FORMAT;
+  std::string location;  // empty: none
+  bool post_messages = DEFAULT_POST_MESSAGES;
+  std::string layout = DEFAULT_LAYOUT;
+};
+
+struct PoseMetaElementPriv {
+  std::mutex lock;  // guards settings
+  Settings settings;
+
+  // Streaming state, touched only between start() and stop().
+  Settings active;  // snapshot taken in start()
+  FILE *file = nullptr;
+  bool file_is_stdout = false;
+  guint64 frame = 0;
+  GstVideoInfo info;
+  bool have_info = false;
+  // Imported frames: a holder buffer per frame index carrying the meta.
+  std::map<guint64, GstBuffer *> imported;
+
+  PoseMetaElementPriv() { gst_video_info_init(&info); }
+  ~PoseMetaElementPriv() { clear_imported(); }
+  void clear_imported() {
+    for (auto &kv : imported) gst_buffer_unref(kv.second);
+    imported.clear();
+  }
+};
+
+}  // namespace
+
+G_DECLARE_FINAL_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST, POSE_META_ELEMENT,
+                     GstBaseTransform)
+
+struct _GstPoseMetaElement {
+  GstBaseTransform parent;
+  PoseMetaElementPriv *priv;
+};
+G_DEFINE_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST_TYPE_BASE_TRANSFORM)
+GST_ELEMENT_REGISTER_DEFINE(posemeta, "posemeta", GST_RANK_NONE, gst_pose_meta_element_get_type());
+
+static GstStaticPadTemplate sink_template =
+    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate src_template =
+    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+
+/* --- import --------------------------------------------------------------- */
+
+static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
+  PoseMetaElementPriv *p = self->priv;
+  gchar *contents = nullptr;
+  gsize length = 0;
+  GError *err = nullptr;
+  if (!g_file_get_contents(s.location.c_str(), &contents, &length, &err)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
+                      ("Could not read pose metadata file \"%s\": %s", s.location.c_str(),
+                       err->message),
+                      (nullptr));
+    g_error_free(err);
+    return false;
+  }
+  gchar **lines = g_strsplit(contents, "\n", -1);
+  g_free(contents);
+  bool ok = true;
+  for (guint i = 0; lines[i] && ok; ++i) {
+    const gchar *line = g_strstrip(lines[i]);
+    if (!*line) continue;  // blank lines (and the final newline) are fine
+    GstBuffer *holder = gst_buffer_new();
+    guint64 frame = 0;
+    if (!gst_buffer_add_pose_meta_from_json(holder, line, i + 1, &frame, nullptr, &err)) {
+      GST_ELEMENT_ERROR(self, STREAM, DECODE,
+                        ("Malformed pose JSON in \"%s\": %s", s.location.c_str(), err->message),
+                        (nullptr));
+      g_clear_error(&err);
+      gst_buffer_unref(holder);
+      ok = false;
+      break;
+    }
+    auto it = p->imported.find(frame);
+    if (it != p->imported.end()) {
+      GST_WARNING_OBJECT(self, "line %u: frame %" G_GUINT64_FORMAT " repeated, keeping the last",
+                         i + 1, frame);
+      gst_buffer_unref(it->second);
+    }
+    p->imported[frame] = holder;
+  }
+  g_strfreev(lines);
+  GST_INFO_OBJECT(self, "read %zu frames from %s", p->imported.size(), s.location.c_str());
+  return ok;
+}
+
+// Frame index of an OpenPose file name "<anything><12 digits>_keypoints.json".
+static bool openpose_frame_of(const char *name, guint64 *frame) {
+  const size_t len = std::strlen(name), suffix = std::strlen(kKeypointsSuffix);
+  if (len < suffix + kFrameDigits || std::strcmp(name + len - suffix, kKeypointsSuffix) != 0)
+    return false;
+  const char *digits = name + len - suffix - kFrameDigits;
+  for (size_t i = 0; i < kFrameDigits; ++i)
+    if (!g_ascii_isdigit(digits[i])) return false;
+  *frame = g_ascii_strtoull(std::string(digits, kFrameDigits).c_str(), nullptr, 10);
+  return true;
+}
+
+static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
+  PoseMetaElementPriv *p = self->priv;
+  GError *err = nullptr;
+  GDir *dir = g_dir_open(s.location.c_str(), 0, &err);
+  if (!dir) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
+                      ("Could not open OpenPose JSON directory \"%s\": %s", s.location.c_str(),
+                       err->message),
+                      (nullptr));
+    g_error_free(err);
+    return false;
+  }
+  bool ok = true;
+  while (const gchar *name = g_dir_read_name(dir)) {
+    guint64 frame = 0;
+    if (!openpose_frame_of(name, &frame)) continue;
+    gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
+    gchar *contents = nullptr;
+    GstBuffer *holder = gst_buffer_new();
+    // Width and height 0: filled in from the video when attached.
+    if (!g_file_get_contents(path, &contents, nullptr, &err) ||
+        !gst_buffer_add_pose_meta_from_openpose_json(holder, contents, nullptr, 0, 0, &err)) {
+      GST_ELEMENT_ERROR(self, STREAM, DECODE,
+                        ("Could not read OpenPose JSON file \"%s\": %s", path, err->message),
+                        (nullptr));
+      g_clear_error(&err);
+      gst_buffer_unref(holder);
+      ok = false;
+    } else {
+      auto it = p->imported.find(frame);
+      if (it != p->imported.end()) gst_buffer_unref(it->second);
+      p->imported[frame] = holder;
+    }
+    g_free(contents);
+    g_free(path);
+    if (!ok) break;
+  }
+  g_dir_close(dir);
+  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", p->imported.size(), s.location.c_str());
+  return ok;
+}
+
+/* --- export --------------------------------------------------------------- */
+
+static bool open_export(GstPoseMetaElement *self, const Settings &s) {
+  PoseMetaElementPriv *p = self->priv;
+  if (s.location.empty()) return true;
+  if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
+    if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
+        g_access(s.location.c_str(), W_OK) != 0) {
+      GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
+                        ("Could not create or write to directory \"%s\": %s", s.location.c_str(),
+                         g_strerror(errno)),
+                        (nullptr));
+      return false;
+    }
+    return true;
+  }
+  if (s.location == "-") {
+    p->file = stdout;
+    p->file_is_stdout = true;
+    return true;
+  }
+  p->file = g_fopen(s.location.c_str(), "wb");
+  if (!p->file) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
+                      ("Could not open file \"%s\" for writing: %s", s.location.c_str(),
+                       g_strerror(errno)),
+                      (nullptr));
+    return false;
+  }
+  return true;
+}
+
+static bool flush_export(GstPoseMetaElement *self) {
+  PoseMetaElementPriv *p = self->priv;
+  if (p->file && fflush(p->file) != 0) {
+    GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
+                      ("Could not write to \"%s\": %s", p->active.location.c_str(),
+                       g_strerror(errno)),
+                      (nullptr));
+    return false;
+  }
+  return true;
+}
+
+static bool write_frame(GstPoseMetaElement *self, const GstPoseMeta *meta, const gchar *json_line) {
+  PoseMetaElementPriv *p = self->priv;
+  const Settings &s = p->active;
+  if (s.location.empty()) return true;
+  if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
+    gchar *text = gst_pose_meta_to_openpose_json(meta);
+    gchar *name = gst_pose_openpose_json_filename(p->frame);
+    gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
+    GError *err = nullptr;
+    const bool ok = g_file_set_contents(path, text, -1, &err);
+    if (!ok) {
+      GST_ELEMENT_ERROR(self, RESOURCE, WRITE, ("Could not write \"%s\": %s", path, err->message),
+                        (nullptr));
+      g_error_free(err);
+    }
+    g_free(path);
+    g_free(name);
+    g_free(text);
+    return ok;
+  }
+  if (fputs(json_line, p->file) < 0 || fputc('\n', p->file) == EOF) {
+    GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
+                      ("Could not write to \"%s\": %s", s.location.c_str(), g_strerror(errno)),
+                      (nullptr));
+    return false;
+  }
+  // Flushed per frame so a reader following the file sees whole lines.
+  return flush_export(self);
+}
+
+static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
+  gfloat x, y, w, h;
+  gst_pose_meta_get_person_bbox(meta, person, &x, &y, &w, &h);
+  GstStructure *s = gst_structure_new("person", "id", G_TYPE_INT,
+                                      gst_pose_meta_get_person_id(meta, person), "score",
+                                      G_TYPE_FLOAT, gst_pose_meta_get_person_score(meta, person),
+                                      "bbox-x", G_TYPE_FLOAT, x, "bbox-y", G_TYPE_FLOAT, y,
+                                      "bbox-width", G_TYPE_FLOAT, w, "bbox-height", G_TYPE_FLOAT, h,
+                                      nullptr);
+  GValue arr = G_VALUE_INIT;
+  gst_value_array_init(&arr, 0);
+  guint n = 0;
+  const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, person, &n);
+  GValue v = G_VALUE_INIT;
+  g_value_init(&v, G_TYPE_FLOAT);
+  for (guint k = 0; k < n; ++k) {
+    const gfloat vals[3] = {kps[k].visible ? kps[k].x : 0.f, kps[k].visible ? kps[k].y : 0.f,
+                            kps[k].visible ? kps[k].confidence : 0.f};
+    for (gfloat f : vals) {
+      g_value_set_float(&v, f);
+      gst_value_array_append_value(&arr, &v);
+    }
+  }
+  g_value_unset(&v);
+  gst_structure_take_value(s, "keypoints", &arr);
+  return s;
+}
+
+static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
+                              const gchar *json_line, const gchar *layout, guint width,
+                              guint height) {
+  PoseMetaElementPriv *p = self->priv;
+  GstBaseTransform *bt = GST_BASE_TRANSFORM(self);
+  const GstClockTime pts = GST_BUFFER_PTS(buf);
+  const GstClockTime rt = GST_CLOCK_TIME_IS_VALID(pts)
+                              ? gst_segment_to_running_time(&bt->segment, GST_FORMAT_TIME, pts)
+                              : GST_CLOCK_TIME_NONE;
+  const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
+  GstStructure *s = gst_structure_new(
+      "pose", "frame", G_TYPE_UINT64, p->frame, "pts", G_TYPE_UINT64, pts, "running-time",
+      G_TYPE_UINT64, rt, "layout", G_TYPE_STRING, meta ? gst_pose_meta_get_layout_name(meta) : layout,
+      "width", G_TYPE_UINT, meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
+      meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT, n_people, "json",
+      G_TYPE_STRING, json_line, nullptr);
+  GValue list = G_VALUE_INIT;
+  gst_value_list_init(&list, n_people);
+  for (guint i = 0; i < n_people; ++i) {
+    GValue v = G_VALUE_INIT;
+    g_value_init(&v, GST_TYPE_STRUCTURE);
+    g_value_take_boxed(&v, person_structure(meta, i));
+    gst_value_list_append_and_take_value(&list, &v);
+  }
+  gst_structure_take_value(s, "people", &list);
+  gst_element_post_message(GST_ELEMENT(self), gst_message_new_element(GST_OBJECT(self), s));
+}
+
+/* --- GstBaseTransform vfuncs, in pipeline order ------------------------------ */
+
+static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
+  auto *self = GST_POSE_META_ELEMENT(trans);
+  PoseMetaElementPriv *p = self->priv;
+  {
+    std::lock_guard<std::mutex> guard(p->lock);
+    p->active = p->settings;
+  }
+  p->frame = 0;
+  p->have_info = false;
+  p->clear_imported();
+  const Settings &s = p->active;
+  if (s.mode == GST_POSE_META_MODE_IMPORT) {
+    // Import writes metas, so buffers must be writable: no passthrough.
+    gst_base_transform_set_passthrough(trans, FALSE);
+    if (s.location.empty()) {
+      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND,
+                        ("No location set for posemeta mode=import"),
+                        ("set location to a JSON-lines file or an OpenPose JSON directory"));
+      return FALSE;
+    }
+    return s.format == GST_POSE_META_FORMAT_OPENPOSE ? import_openpose_dir(self, s)
+                                                     : import_json_lines(self, s);
+  }
+  gst_base_transform_set_passthrough(trans, TRUE);
+  return open_export(self, s);
+}
+
+static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps *incaps,
+                                               GstCaps * /*outcaps*/) {
+  auto *self = GST_POSE_META_ELEMENT(trans);
+  PoseMetaElementPriv *p = self->priv;
+  p->have_info = gst_video_info_from_caps(&p->info, incaps);
+  if (!p->have_info) GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
+  return TRUE;
+}
+
+static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEvent *event) {
+  auto *self = GST_POSE_META_ELEMENT(trans);
+  // Everything written is on disk before EOS travels on (and reaches the
+  // application).
+  if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) flush_export(self);
+  return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
+}
+
+static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
+  auto *self = GST_POSE_META_ELEMENT(trans);
+  PoseMetaElementPriv *p = self->priv;
+  bool post;
+  {
+    std::lock_guard<std::mutex> guard(p->lock);
+    post = p->settings.post_messages;
+  }
+  const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
+  const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+  GstPoseMeta *meta = nullptr;
+
+  if (p->active.mode == GST_POSE_META_MODE_IMPORT) {
+    auto it = p->imported.find(p->frame);
+    if (it != p->imported.end()) {
+      // One meta per buffer: the imported one replaces what was there.
+      while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
+        gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
+      gst_buffer_copy_into(buf, it->second, GST_BUFFER_COPY_META, 0, static_cast<gsize>(-1));
+      meta = gst_buffer_get_pose_meta(buf);
+      if (meta && width > 0 && height > 0) {
+        if (gst_pose_meta_get_width(meta) == 0 || gst_pose_meta_get_height(meta) == 0)
+          gst_pose_meta_set_frame_size(meta, width, height);
+        else if (gst_pose_meta_get_width(meta) != width || gst_pose_meta_get_height(meta) != height)
+          gst_pose_meta_scale(meta, width, height);
+      }
+    }
+  } else {
+    meta = gst_buffer_get_pose_meta(buf);
+  }
+
+  const bool need_json = post || (p->active.mode == GST_POSE_META_MODE_EXPORT &&
+                                  !p->active.location.empty() &&
+                                  p->active.format == GST_POSE_META_FORMAT_JSON);
+  gchar *json_line = need_json ? gst_pose_meta_to_json(meta, p->frame, GST_BUFFER_PTS(buf),
+                                                       p->active.layout.c_str(), width, height)
+                               : nullptr;
+  GstFlowReturn ret = GST_FLOW_OK;
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, meta, json_line))
+    ret = GST_FLOW_ERROR;
+  if (ret == GST_FLOW_OK && post)
+    post_pose_message(self, buf, meta, json_line, p->active.layout.c_str(), width, height);
+  g_free(json_line);
+  ++p->frame;
+  return ret;
+}
+
+static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
+  auto *self = GST_POSE_META_ELEMENT(trans);
+  PoseMetaElementPriv *p = self->priv;
+  bool ok = flush_export(self);
+  if (p->file && !p->file_is_stdout && fclose(p->file) != 0 && ok) {
+    GST_ELEMENT_ERROR(self, RESOURCE, CLOSE,
+                      ("Could not close \"%s\": %s", p->active.location.c_str(), g_strerror(errno)),
+                      (nullptr));
+    ok = false;
+  }
+  p->file = nullptr;
+  p->file_is_stdout = false;
+  p->clear_imported();
+  return ok;
+}
+
+/* --- GObject --------------------------------------------------------------- */
+
+static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, const GValue *value,
+                                               GParamSpec *pspec) {
+  auto *self = GST_POSE_META_ELEMENT(object);
+  std::lock_guard<std::mutex> guard(self->priv->lock);
+  Settings &s = self->priv->settings;
+  switch (prop_id) {
+    case PROP_MODE:
+      s.mode = static_cast<GstPoseMetaMode>(g_value_get_enum(value));
+      break;
+    case PROP_FORMAT:
+      s.format = static_cast<GstPoseMetaFormat>(g_value_get_enum(value));
+      break;
+    case PROP_LOCATION: {
+      const gchar *loc = g_value_get_string(value);
+      s.location = loc ? loc : "";
+      break;
+    }
+    case PROP_POST_MESSAGES:
+      s.post_messages = g_value_get_boolean(value);
+      break;
+    case PROP_LAYOUT: {
+      const gchar *l = g_value_get_string(value);
+      s.layout = l && *l ? l : DEFAULT_LAYOUT;
+      break;
+    }
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+  }
+}
+
+static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, GValue *value,
+                                               GParamSpec *pspec) {
+  auto *self = GST_POSE_META_ELEMENT(object);
+  std::lock_guard<std::mutex> guard(self->priv->lock);
+  const Settings &s = self->priv->settings;
+  switch (prop_id) {
+    case PROP_MODE:
+      g_value_set_enum(value, s.mode);
+      break;
+    case PROP_FORMAT:
+      g_value_set_enum(value, s.format);
+      break;
+    case PROP_LOCATION:
+      g_value_set_string(value, s.location.empty() ? nullptr : s.location.c_str());
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean(value, s.post_messages);
+      break;
+    case PROP_LAYOUT:
+      g_value_set_string(value, s.layout.c_str());
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+  }
+}
+
+static void gst_pose_meta_element_init(GstPoseMetaElement *self) {
+  self->priv = new PoseMetaElementPriv;
+  gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
+  gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), TRUE);
+}
+
+static void gst_pose_meta_element_finalize(GObject *object) {
+  auto *self = GST_POSE_META_ELEMENT(object);
+  delete self->priv;
+  self->priv = nullptr;
+  G_OBJECT_CLASS(gst_pose_meta_element_parent_class)->finalize(object);
+}
+
+static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
+  GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS(klass);
+
+  GST_DEBUG_CATEGORY_INIT(gst_pose_meta_element_debug, "posemeta", 0,
+                          "gst-pose metadata export/import");
+
+  gobject_class->set_property = gst_pose_meta_element_set_property;
+  gobject_class->get_property = gst_pose_meta_element_get_property;
+  gobject_class->finalize = gst_pose_meta_element_finalize;
+
+  g_object_class_install_property(
+      gobject_class, PROP_MODE,
+      g_param_spec_enum("mode", "Mode", "Export the metadata of each frame, or import it from location",
+                        gst_pose_meta_mode_get_type(), DEFAULT_MODE,
+                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                 GST_PARAM_MUTABLE_READY)));
+  g_object_class_install_property(
+      gobject_class, PROP_FORMAT,
+      g_param_spec_enum("format", "Format",
+                        "json: gst-pose JSON lines in a file; openpose: OpenPose --write_json files "
+                        "in a directory",
+                        gst_pose_meta_format_get_type(), DEFAULT_FORMAT,
+                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                 GST_PARAM_MUTABLE_READY)));
+  g_object_class_install_property(
+      gobject_class, PROP_LOCATION,
+      g_param_spec_string("location", "Location",
+                          "File (format=json; '-' is stdout on export) or directory "
+                          "(format=openpose); none: export writes nothing",
+                          DEFAULT_LOCATION,
+                          static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                   GST_PARAM_MUTABLE_READY)));
+  g_object_class_install_property(
+      gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean("post-messages", "Post messages",
+                           "Post a 'pose' element message per frame", DEFAULT_POST_MESSAGES,
+                           static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                    GST_PARAM_MUTABLE_PLAYING)));
+  g_object_class_install_property(
+      gobject_class, PROP_LAYOUT,
+      g_param_spec_string("layout", "Layout",
+                          "Layout name written for frames without pose metadata", DEFAULT_LAYOUT,
+                          static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                   GST_PARAM_MUTABLE_READY)));
+
+  gst_element_class_set_static_metadata(
+      element_class, "Pose metadata export/import", "Filter/Metadata/Video",
+      "Writes GstPoseMeta as JSON lines or OpenPose JSON files and bus messages, or attaches "
+      "keypoints read from them",
+      "gst-pose developers");
+  gst_element_class_add_static_pad_template(element_class, &sink_template);
+  gst_element_class_add_static_pad_template(element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_meta_element_start);
+  trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_meta_element_set_caps);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_meta_element_sink_event);
+  trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_meta_element_transform_ip);
+  trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_meta_element_stop);
+  trans_class->transform_ip_on_passthrough = TRUE;
+
+  gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
+}
