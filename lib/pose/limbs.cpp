@@ -50,8 +50,11 @@ LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, 
   const float *cx = t.channel(paf_x_channel), *cy = t.channel(paf_y_channel);
   float sum = 0;
   int failures = 0;
-  for (int m = 0; m < n; ++m) {
+  for (int k = 0; k < n; ++k) {
+    // Visit the samples starting at the limb's middle: a wrong pair (two
+    // different people) has no field there, so it fails on the first sample.
     // Midpoint rule over [A, B]: symmetric in A and B.
+    const int m = (k + n / 2) % n;
     const float f = (m + 0.5f) / n;
     const float px = a.x + f * dx, py = a.y + f * dy;
     const float vx = bilinear(cx, t.row_stride, t.col_stride, t.height, t.width, px, py);
