@@ -239,6 +239,9 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
     // OpenCV does not pick PoCL's CPU device by itself; the variable must be
     // set before OpenCV initialises OpenCL.
     setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+    // OpenCV DNN silently falls back to its CPU target on non-GPU OpenCL
+    // devices unless this is set.
+    setenv("OPENCV_DNN_OPENCL_ALLOW_ALL_DEVICES", "1", 0);
     try {
       cv::ocl::setUseOpenCL(true);
       if (!cv::ocl::haveOpenCL() || !cv::ocl::useOpenCL()) {

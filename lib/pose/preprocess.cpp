@@ -125,10 +125,11 @@ bool Preprocessor::run(const FrameView &frame, const InputSpec &spec, NetGeometr
       cv::copyMakeBorder(y, even_y_, 0, eh - h, 0, ew - w, cv::BORDER_REPLICATE);
       ysrc = even_y_;
     }
+    // Interleaved chroma at half resolution (NV12 order).
+    cv::Mat uv;
     if (frame.format == PixelFormat::kNv12) {
-      cv::Mat uv(eh / 2, ew / 2, CV_8UC2, const_cast<unsigned char *>(frame.planes[1]),
-                 frame.strides[1]);
-      cv::cvtColorTwoPlane(ysrc, uv, bgr_full_, cv::COLOR_YUV2BGR_NV12);
+      uv = cv::Mat(eh / 2, ew / 2, CV_8UC2, const_cast<unsigned char *>(frame.planes[1]),
+                   frame.strides[1]);
     } else {
       cv::Mat u(eh / 2, ew / 2, CV_8UC1, const_cast<unsigned char *>(frame.planes[1]),
                 frame.strides[1]);
@@ -136,13 +137,28 @@ bool Preprocessor::run(const FrameView &frame, const InputSpec &spec, NetGeometr
                 frame.strides[2]);
       cv::Mat planes[] = {u, v};
       cv::merge(planes, 2, uv_);
-      cv::cvtColorTwoPlane(ysrc, uv_, bgr_full_, cv::COLOR_YUV2BGR_NV12);
+      uv = uv_;
     }
-    cv::Mat full = bgr_full_(cv::Rect(0, 0, w, h));
-    if (cw == w && ch == h) {
-      full.copyTo(bgr_content_);
+    if (cw < w && ch < h) {
+      // Shrinking (the usual case): resize the planes first and convert only
+      // the content-sized image; this is what keeps posepaf's overhead over
+      // the bare forward small on HD input.
+      // Luma to exactly the content size (the geometry's rounding); chroma
+      // to half of it rounded up; odd sizes padded for the converter.
+      const int tw = (cw + 1) & ~1, th = (ch + 1) & ~1;
+      cv::resize(y, small_y_, cv::Size(cw, ch), 0, 0, cv::INTER_AREA);
+      if (tw != cw || th != ch)
+        cv::copyMakeBorder(small_y_, small_y_, 0, th - ch, 0, tw - cw, cv::BORDER_REPLICATE);
+      cv::resize(uv, small_uv_, cv::Size(tw / 2, th / 2), 0, 0, cv::INTER_AREA);
+      cv::cvtColorTwoPlane(small_y_, small_uv_, bgr_full_, cv::COLOR_YUV2BGR_NV12);
+      bgr_full_(cv::Rect(0, 0, cw, ch)).copyTo(bgr_content_);
     } else {
-      cv::resize(full, bgr_content_, cv::Size(cw, ch), 0, 0, interpolation_for(w, h, cw, ch));
+      cv::cvtColorTwoPlane(ysrc, uv, bgr_full_, cv::COLOR_YUV2BGR_NV12);
+      cv::Mat full = bgr_full_(cv::Rect(0, 0, w, h));
+      if (cw == w && ch == h)
+        full.copyTo(bgr_content_);
+      else
+        cv::resize(full, bgr_content_, cv::Size(cw, ch), 0, 0, interpolation_for(w, h, cw, ch));
     }
   } else {
     const int n = channels_of(frame.format);

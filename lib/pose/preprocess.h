@@ -56,7 +56,7 @@ class Preprocessor {
 
  private:
   cv::Mat bgr_full_, resized_, bgr_content_, canvas_, even_y_;
-  cv::Mat uv_;
+  cv::Mat uv_, small_y_, small_uv_;
 };
 
 }  // namespace pose

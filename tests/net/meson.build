@@ -12,5 +12,5 @@ endforeach
 if benchmark_dep.found() and fs.exists('bench_net.cpp')
   bench_net = executable('bench_net', 'bench_net.cpp',
     include_directories : [config_inc],
-    dependencies : [benchmark_dep, pose_core_dep, gst_dep, gstvideo_dep, gstapp_dep])
+    dependencies : [benchmark_dep, pose_core_dep, gstpose_dep, gst_dep, gstvideo_dep, gstapp_dep])
 endif
