@@ -287,6 +287,9 @@ Span tensor_span(const TensorView &t) {
 constexpr int kLimbFields = 7;  // see kernels/limbs.cl
 // Work-group sizes (see run_peaks); reduced where a device allows less.
 constexpr size_t kWorkGroup = 64;
+// Peak slots per part read back with the counts (a 54x46 COCO frame of a few
+// people has under 10 peaks per part).
+constexpr int kPeekSlots = 64;
 
 size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
 
@@ -299,35 +302,58 @@ constexpr int kMaxRefineRadius = 8;
 // The plateau rule of find_peaks: a cell >= all neighbours that equals one of
 // them is a peak only if the 8-connected region of exactly its value has no
 // higher neighbour, and then only the region's first cell in raster order.
-bool plateau_peak(const float *map, int h, int w, std::ptrdiff_t rs, std::ptrdiff_t xs, int y0,
-                  int x0, std::vector<unsigned char> *seen) {
-  const float v = map[y0 * rs + x0 * xs];
-  seen->assign(static_cast<size_t>(h) * w, 0);
-  std::vector<int> stack{y0 * w + x0};
-  (*seen)[static_cast<size_t>(stack[0])] = 1;
-  int first = stack[0];
-  bool maximum = true;
-  while (!stack.empty()) {
-    const int c = stack.back();
-    stack.pop_back();
-    const int cy = c / w, cx = c % w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int ny = cy + dy, nx = cx + dx;
-        if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= h || nx >= w) continue;
-        const float nv = map[ny * rs + nx * xs];
-        if (nv > v) maximum = false;
-        const int n = ny * w + nx;
-        if (nv == v && !(*seen)[static_cast<size_t>(n)]) {
-          (*seen)[static_cast<size_t>(n)] = 1;
-          stack.push_back(n);
-          first = std::min(first, n);
+// Resolved once per region (a flood fill), for one heatmap at a time.
+class Plateaus {
+ public:
+  void reset(const float *map, int h, int w, std::ptrdiff_t rs, std::ptrdiff_t xs) {
+    map_ = map, h_ = h, w_ = w, rs_ = rs, xs_ = xs;
+    state_.clear();
+  }
+  bool is_peak(int y, int x) {
+    if (state_.empty()) state_.assign(static_cast<size_t>(h_) * w_, kUnknown);
+    const size_t idx = static_cast<size_t>(y) * w_ + x;
+    if (state_[idx] == kUnknown) resolve(y * w_ + x);
+    return state_[idx] == kPeak;
+  }
+
+ private:
+  enum : unsigned char { kUnknown = 0, kPeak, kNotPeak, kQueued };
+  float at(int c) const { return map_[(c / w_) * rs_ + (c % w_) * xs_]; }
+
+  void resolve(int start) {
+    const float v = at(start);
+    region_.assign(1, start);
+    state_[static_cast<size_t>(start)] = kQueued;
+    bool maximum = true;
+    int first = start;
+    for (size_t i = 0; i < region_.size(); ++i) {
+      const int c = region_[i];
+      const int cy = c / w_, cx = c % w_;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int ny = cy + dy, nx = cx + dx;
+          if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= h_ || nx >= w_) continue;
+          const int n = ny * w_ + nx;
+          const float nv = at(n);
+          if (nv > v) maximum = false;
+          if (nv == v && state_[static_cast<size_t>(n)] == kUnknown) {
+            state_[static_cast<size_t>(n)] = kQueued;
+            region_.push_back(n);
+            first = std::min(first, n);
+          }
         }
       }
     }
+    for (int c : region_) state_[static_cast<size_t>(c)] = kNotPeak;
+    if (maximum) state_[static_cast<size_t>(first)] = kPeak;
   }
-  return maximum && first == y0 * w + x0;
-}
+
+  const float *map_ = nullptr;
+  int h_ = 0, w_ = 0;
+  std::ptrdiff_t rs_ = 0, xs_ = 0;
+  std::vector<unsigned char> state_;
+  std::vector<int> region_;
+};
 
 ParseResult failure(ParseStatus status, std::string message) {
   ParseResult r;
@@ -447,9 +473,14 @@ struct OpenClPostprocessor::Impl {
   std::vector<cl_int> host_counts, host_cells, host_limbs;
   std::vector<cl_float> host_found, host_peaks, host_scores;
   std::vector<cl_uchar> host_valid;
-  std::vector<unsigned char> host_seen;
+  Plateaus plateaus;
 
   void upload_tensor(const TensorView &t);
+  // After a failure: wait for whatever is queued, so no command reads the
+  // caller's memory after we return. Errors are ignored (we already failed).
+  void drain() {
+    if (queue) clFinish(queue.get());
+  }
   void set_tensor_args(cl_kernel k, cl_uint first, const TensorView &t);
   void run_peaks(const ModelDef &model, const TensorView &t, const ParseParams &params,
                  std::vector<std::vector<Peak>> *out);
@@ -462,9 +493,10 @@ void OpenClPostprocessor::Impl::upload_tensor(const TensorView &t) {
   const Span span = tensor_span(t);
   const size_t bytes = span.elements() * sizeof(float);
   tensor.ensure(context.get(), bytes, CL_MEM_READ_ONLY);
-  // Blocking: the caller's buffer may be gone after parse() returns, and the
-  // copy is small (a 57x46x54 output is 0.5 MiB).
-  check(clEnqueueWriteBuffer(queue.get(), tensor.mem.get(), CL_TRUE, 0, bytes,
+  // Not blocking: every path ends in a blocking read or clFinish (drain() on
+  // errors) before the caller's buffer can go away, and each blocking call is
+  // a round trip that costs more than the copy itself on PoCL.
+  check(clEnqueueWriteBuffer(queue.get(), tensor.mem.get(), CL_FALSE, 0, bytes,
                              t.data + span.min_offset, 0, nullptr, nullptr),
         "clEnqueueWriteBuffer(tensor)");
   uploaded_data = t.data;
@@ -486,7 +518,10 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
                                           std::vector<std::vector<Peak>> *out) {
   const int parts = model.num_parts();
   out->assign(parts, {});
-  if (parts == 0) return;
+  if (parts == 0) {
+    check(clFinish(queue.get()), "clFinish");  // the upload reads the caller's memory
+    return;
+  }
   const int capacity = t.height * t.width;
   cl_context ctx = context.get();
   counts.ensure(ctx, parts * sizeof(cl_int), CL_MEM_READ_WRITE);
@@ -522,31 +557,39 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
   check(clEnqueueNDRangeKernel(queue.get(), k, 3, nullptr, global, local, 0, nullptr, nullptr),
         "clEnqueueNDRangeKernel(find_peaks)");
 
+  // Counts and the first kPeekSlots slots of every part come back together
+  // (one round trip); only a part with more peaks than that costs a second.
+  // One rectangular read per buffer covers all parts.
+  auto read_slots = [&](int row) {
+    host_cells.resize(static_cast<size_t>(parts) * row);
+    host_found.resize(static_cast<size_t>(parts) * row * 4);
+    auto read_rect = [&](cl_mem m, size_t elem, void *dst) {
+      const size_t origin[3] = {0, 0, 0};
+      const size_t region[3] = {row * elem, static_cast<size_t>(parts), 1};
+      check(clEnqueueReadBufferRect(queue.get(), m, CL_FALSE, origin, origin, region,
+                                    capacity * elem, 0, row * elem, 0, dst, 0, nullptr, nullptr),
+            "clEnqueueReadBufferRect(peaks)");
+    };
+    read_rect(m_cells, sizeof(cl_int), host_cells.data());
+    read_rect(m_found, 4 * sizeof(cl_float), host_found.data());
+  };
   host_counts.resize(parts);
-  check(clEnqueueReadBuffer(queue.get(), m_counts, CL_TRUE, 0, parts * sizeof(cl_int),
+  check(clEnqueueReadBuffer(queue.get(), m_counts, CL_FALSE, 0, parts * sizeof(cl_int),
                             host_counts.data(), 0, nullptr, nullptr),
         "clEnqueueReadBuffer(counts)");
-  int most = 0;
+  int most = std::min(capacity, kPeekSlots);
+  read_slots(most);
+  check(clFinish(queue.get()), "clFinish(peaks)");
+  int needed = 0;
   for (cl_int &c : host_counts) {
     c = std::min<cl_int>(c, capacity);
-    most = std::max<int>(most, c);
+    needed = std::max<int>(needed, c);
   }
-  if (most == 0) return;
-
-  // One rectangular read per buffer fetches the first `most` slots of every
-  // part instead of one read per part.
-  host_cells.resize(static_cast<size_t>(parts) * most);
-  host_found.resize(static_cast<size_t>(parts) * most * 4);
-  auto read_rect = [&](cl_mem m, size_t elem, void *dst) {
-    const size_t origin[3] = {0, 0, 0};
-    const size_t region[3] = {most * elem, static_cast<size_t>(parts), 1};
-    check(clEnqueueReadBufferRect(queue.get(), m, CL_FALSE, origin, origin, region,
-                                  capacity * elem, 0, most * elem, 0, dst, 0, nullptr, nullptr),
-          "clEnqueueReadBufferRect(peaks)");
-  };
-  read_rect(m_cells, sizeof(cl_int), host_cells.data());
-  read_rect(m_found, 4 * sizeof(cl_float), host_found.data());
-  check(clFinish(queue.get()), "clFinish(peaks)");
+  if (needed > most) {
+    most = needed;
+    read_slots(most);
+    check(clFinish(queue.get()), "clFinish(peaks)");
+  }
 
   std::vector<std::pair<int, int>> order;  // (cell index, slot)
   for (int p = 0; p < parts; ++p) {
@@ -556,13 +599,11 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
     std::sort(order.begin(), order.end());
     std::vector<Peak> &list = (*out)[p];
     list.reserve(n);
-    const float *map = t.channel(model.layout.heatmap_offset + p);
+    plateaus.reset(t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
+                   t.col_stride);
     for (const auto &[cell, s] : order) {
       const float *f = &host_found[(static_cast<size_t>(p) * most + s) * 4];
-      if (f[3] != 0.f && !plateau_peak(map, t.height, t.width, t.row_stride, t.col_stride,
-                                       cell / t.width, cell % t.width, &host_seen)) {
-        continue;
-      }
+      if (f[3] != 0.f && !plateaus.is_peak(cell / t.width, cell % t.width)) continue;
       Peak pk;
       pk.x = f[0];
       pk.y = f[1];
@@ -625,7 +666,10 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
     f[6] = total;
     total += na * nb;
   }
-  if (total == 0) return;
+  if (total == 0) {
+    check(clFinish(queue.get()), "clFinish");  // the upload reads the caller's memory
+    return;
+  }
 
   cl_context ctx = context.get();
   const size_t peak_bytes = host_peaks.size() * sizeof(cl_float);
@@ -779,6 +823,7 @@ bool OpenClPostprocessor::find_peaks(const ModelDef &model, const TensorView &te
     impl_->upload_tensor(tensor);
     impl_->run_peaks(model, tensor, params, peaks);
   } catch (const ClFailure &f) {
+    impl_->drain();
     if (error) *error = f.what;
     return false;
   }
@@ -806,6 +851,7 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
     impl_->upload_tensor(tensor);
     impl_->run_limbs(model, tensor, peaks, params, stride, candidates);
   } catch (const ClFailure &f) {
+    impl_->drain();
     if (error) *error = f.what;
     return false;
   }
@@ -825,6 +871,7 @@ ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &
     impl_->run_peaks(model, tensor, params, &peaks);
     impl_->run_limbs(model, tensor, peaks, params, stride, &candidates);
   } catch (const ClFailure &f) {
+    impl_->drain();
     // The frame must still come out right: the CPU path is the reference.
     impl_->device_error = impl_->device.name + ": " + f.what;
     return pose::parse(model, tensor, transform, params, stride);
