@@ -9,7 +9,6 @@
 #include <iterator>
 #include <limits>
 #include <map>
-#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -109,8 +108,8 @@ bool quantized_range(tflite::TensorType t, float *lo, float *hi) {
   }
 }
 
-// A produced (non-constant) tensor: which layer output holds it, and its NHWC
-// shape as TFLite declares it.
+// A produced (non-constant) tensor: which layer output holds it (layer 0 is
+// the net's input).
 struct Activation {
   int layer_id = -1;
   int output_index = 0;
@@ -650,6 +649,7 @@ void Importer::import_operator(int op_index, const tflite::Operator &op) {
     fail("operator " + std::to_string(op_index) + " uses operator code " +
          std::to_string(op.opcode_index()) + ", which does not exist");
   const tflite::OperatorCode *oc = codes->Get(op.opcode_index());
+  if (!oc) fail("operator " + std::to_string(op_index) + " has no operator code");
   const int code = std::max<int>(oc->deprecated_builtin_code(), oc->builtin_code());
   const std::string name = tflite_operator_name(code);
   std::string op_name = "operator " + std::to_string(op_index) + " (" + name + ")";

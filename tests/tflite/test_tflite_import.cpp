@@ -655,3 +655,20 @@ TEST(TflitePinto, FileTypeInputOfThe14Uint8ModelMissesThePeople) {
   cv::minMaxLoc(neck, nullptr, &mx);
   EXPECT_LT(mx, 0.1);
 }
+
+TEST(TflitePinto, OtherInputSizesWork) {
+  // The one RESIZE_BILINEAR doubles 23x27 to 46x54 in the file; it is
+  // imported as a zoom factor, so a 16:9 input (656x368) runs too.
+  if (pinto_dir().empty()) GTEST_SKIP() << "shared data not found";
+  std::string error;
+  cv::dnn::Net net =
+      pose::read_tflite_net(pinto_dir() + "/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", &error);
+  ASSERT_FALSE(net.empty()) << error;
+  cv::Mat img = cv::imread(shared_data_dir() + "/images/tfpose-p3.jpg");
+  net.setInput(cv::dnn::blobFromImage(img, 1.0, cv::Size(656, 368), cv::Scalar(), false, false));
+  cv::Mat out = net.forward();
+  ASSERT_EQ(out.dims, 4);
+  EXPECT_EQ(out.size[1], 57);
+  EXPECT_EQ(out.size[2], 46);
+  EXPECT_EQ(out.size[3], 82);
+}

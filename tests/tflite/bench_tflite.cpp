@@ -1,0 +1,65 @@
+// Forward time of each shared PINTO TensorFlow Lite model through the
+// importer's cv::dnn::Net, at the files' 432x368 input, on tfpose-p3.jpg.
+// Run: build/tests/tflite/bench_tflite --benchmark_min_time=2
+// (docs/TFLITE.md records the figures and the thread setting.)
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "gst_pose_config.h"
+#include "pose/tflite_import.h"
+
+namespace {
+
+std::string shared_dir() {
+  std::string d = GST_POSE_SHARED_DATA_DIR;
+  if (std::ifstream(d + "/images/tfpose-p3.jpg").good()) return d + "/..";
+  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) return std::string(root) + "/../shared";
+  return {};
+}
+
+void forward(benchmark::State &state, const char *file, bool real_input) {
+  const std::string dir = shared_dir();
+  pose::TfliteImportOptions opt;
+  if (real_input) opt.input_mode = pose::TfliteInputMode::kReal;
+  std::string error;
+  cv::dnn::Net net =
+      pose::read_tflite_net(dir + "/models/pinto-mobilenetv2-pose/" + file, nullptr, &error, opt);
+  cv::Mat img = cv::imread(dir + "/data/images/tfpose-p3.jpg");
+  if (net.empty() || img.empty()) {
+    state.SkipWithError(net.empty() ? error.c_str() : "tfpose-p3.jpg not found");
+    return;
+  }
+  cv::Mat blob = cv::dnn::blobFromImage(img, 1.0, cv::Size(432, 368), cv::Scalar(), false, false);
+  net.setInput(blob);
+  net.forward();  // first run allocates and fuses layers
+  for (auto _ : state) {
+    net.setInput(blob);
+    cv::Mat out = net.forward();
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.counters["threads"] = cv::getNumThreads();
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(forward, dm05_weight_quant, "mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forward, dm07_weight_quant, "mobilenet_v2_pose_dm07_368_432_weight_quant.tflite", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forward, dm10_weight_quant, "mobilenet_v2_pose_dm10_368_432_weight_quant.tflite", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forward, dm14_weight_quant, "mobilenet_v2_pose_dm14_368_432_weight_quant.tflite", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forward, uint8_1_0, "mobilenet_v2_1.0_224_uint8.tflite", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(forward, uint8_1_4, "mobilenet_v2_1.4_224_uint8.tflite", true)
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
