@@ -13,3 +13,12 @@ foreach t : ['test_models', 'test_geometry', 'test_peaks', 'test_limbs',
     dependencies : [pose_field_renderer_dep, gtest_dep])
   test(t, exe, env : test_env, suite : 'core')
 endforeach
+
+# parse() on the real network output (needs the default model and the shared
+# images; exits 77 otherwise).
+if fs.exists('test_parse_model.cpp') and fs.exists('../../lib/pose/net_runner.cpp')
+  exe = executable('test_parse_model', 'test_parse_model.cpp',
+    include_directories : [config_inc],
+    dependencies : [pose_core_dep, dependency('gtest', main : false)])
+  test('test_parse_model', exe, env : test_env, suite : 'core', timeout : 300)
+endif

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -128,7 +129,9 @@ class ParseSynthetic : public ::testing::TestWithParam<Case> {
     const CellTransform t = frame_transform();
     const ParseResult r = parse(model(), f.view(), t, params(), 8.f);
     ASSERT_TRUE(r.ok()) << r.error;
-    EXPECT_TRUE(same_people(truth, r.people, t));
+    const ::testing::AssertionResult same = same_people(truth, r.people, t);
+    EXPECT_TRUE(same);
+    if (same) std::printf("[   info   ] %zu people, %s\n", truth.size(), same.message());
     for (const Person &p : r.people) {
       // The box is that of the valid keypoints, in frame pixels.
       float x0 = 1e9f, x1 = -1e9f;
