@@ -672,3 +672,42 @@ TEST(TflitePinto, OtherInputSizesWork) {
   EXPECT_EQ(out.size[2], 46);
   EXPECT_EQ(out.size[3], 82);
 }
+
+TEST(TfliteQuant, QuantizeDequantizeOfActivationsSaturate) {
+  // conv (x * 10) -> QUANTIZE to uint8 (scale 0.1, zero point 0: [0, 25.5])
+  // -> DEQUANTIZE -> output: real values clamped to the uint8 range.
+  TfliteBuilder b;
+  const int in = b.tensor({1, 1, 3, 1}, tflite::TensorType_FLOAT32, "image");
+  const int f = b.floats({1, 1, 1, 1}, {10}), bias = b.floats({1}, {0});
+  const int c = b.tensor({1, 1, 3, 1});
+  const int q = b.tensor({1, 1, 3, 1}, tflite::TensorType_UINT8, "q", Quant{{0.1f}, {0}});
+  const int out = b.tensor({1, 1, 3, 1}, tflite::TensorType_FLOAT32, "deq");
+  auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
+  b.op(kConv2d, {in, f, bias}, {c}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
+  b.op(114 /* QUANTIZE */, {c}, {q});
+  b.op(kDequantize, {q}, {out});
+  cv::Mat r = run(b.finish({in}, {out}), {1, 1, 3, 1}, {-1, 1, 3});
+  ASSERT_FALSE(r.empty());
+  EXPECT_FLOAT_EQ(at(r, 0, 0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(at(r, 0, 0, 1), 10.0f);
+  EXPECT_FLOAT_EQ(at(r, 0, 0, 2), 25.5f);
+}
+
+TEST(TfliteOutputs, OutputProducedBeforeTheLastOperator) {
+  // The graph output is the conv; a RELU after it (unused) is the last layer
+  // added. forward() without a name must still return the conv's output.
+  TfliteBuilder b;
+  const int in = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "image");
+  const int f = b.floats({1, 1, 1, 1}, {-2}), bias = b.floats({1}, {0});
+  const int c = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "conv");
+  const int rl = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "relu");
+  auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
+  b.op(kConv2d, {in, f, bias}, {c}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
+  b.op(19 /* RELU */, {c}, {rl});
+  pose::TfliteModelInfo info;
+  cv::Mat r = run(b.finish({in}, {c}), {1, 1, 2, 1}, {1, -1}, &info);
+  ASSERT_FALSE(r.empty());
+  EXPECT_FLOAT_EQ(at(r, 0, 0, 0), -2.0f);
+  EXPECT_FLOAT_EQ(at(r, 0, 0, 1), 2.0f);
+  EXPECT_EQ(info.output_layer, "conv/output");
+}
