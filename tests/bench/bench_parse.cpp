@@ -3,13 +3,21 @@
 // (432x368 net input), COCO-18, single thread. Run directly:
 //   build/tests/bench/bench_parse --benchmark_min_time=0.5
 // or through meson: meson test -C build --benchmark bench_parse
-// TODO(lead): a real-model benchmark (network output of tfpose-p3.jpg through
-// the net runner) belongs next to this one once the loader exists.
+// BM_ParseReal/<image>: parse() alone on the real network output of the
+// shared images (the default model run once by pose::NetRunner before timing);
+// registered only when the model and ../shared/data are found.
+// TODO(lead): the end-to-end real-model benchmark (network + parse) belongs
+// in tests/net/bench_net.cpp; this one times the post-processing only.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "field_renderer.h"
+#include "gst_pose_config.h"
+#include "pose/net_runner.h"
 #include "pose/parse.h"
 
 namespace {
@@ -59,6 +67,69 @@ void BM_FindPeaks(benchmark::State &state) {
 }
 BENCHMARK(BM_FindPeaks)->Arg(1)->Arg(10)->Arg(40)->Unit(benchmark::kMicrosecond);
 
+std::string find_data_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
+  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
+    const fs::path p = fs::path(root) / ".." / "shared" / "data";
+    if (fs::is_directory(p / "images", ec)) return p.string();
+  }
+  return {};
+}
+
+// The network output of one image, computed once.
+bool real_output(const std::string &path, cv::Mat *tensor, pose::CellTransform *t) {
+  const std::string model = pose::default_model_path();
+  const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  if (model.empty() || img.empty()) return false;
+  std::string error;
+  auto runner = pose::NetRunner::create(model, "", pose::RunnerConfig{}, &error);
+  if (!runner) return false;
+  pose::FrameView v;
+  v.format = pose::PixelFormat::kBgr;
+  v.width = img.cols, v.height = img.rows;
+  v.planes[0] = img.data;
+  v.strides[0] = img.step[0];
+  pose::RunResult run;
+  if (!runner->run(v, &run, &error)) return false;
+  *tensor = run.tensor.clone();
+  *t = run.transform;
+  return true;
+}
+
+void register_real(const std::string &data_dir, const char *name) {
+  auto tensor = std::make_shared<cv::Mat>();
+  auto t = std::make_shared<pose::CellTransform>();
+  if (!real_output(data_dir + "/images/" + name, tensor.get(), t.get())) return;
+  benchmark::RegisterBenchmark((std::string("BM_ParseReal/") + name).c_str(),
+                               [tensor, t](benchmark::State &state) {
+                                 const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
+                                 const pose::TensorView v = pose::TensorView::chw(
+                                     tensor->ptr<float>(), tensor->size[0], tensor->size[1], tensor->size[2]);
+                                 const pose::ParseParams params;
+                                 size_t found = 0;
+                                 for (auto _ : state) {
+                                   pose::ParseResult r = pose::parse(m, v, *t, params, 8.f);
+                                   found = r.people.size();
+                                   benchmark::DoNotOptimize(r);
+                                 }
+                                 state.counters["people_found"] = static_cast<double>(found);
+                               })
+      ->Unit(benchmark::kMicrosecond);
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const std::string data = find_data_dir();
+  if (!data.empty()) {
+    register_real(data, "tfpose-p3.jpg");
+    register_real(data, "tfpose-apink2.jpg");
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
