@@ -77,6 +77,10 @@ std::vector<Peak> find_peaks(const float *map, int height, int width, std::ptrdi
 // Line integral of the PAF between two points (cell coordinates), Eq. 10-11 by
 // sampling: n samples, PAF bilinearly interpolated at each. `sample_step` is the
 // net-input-pixel size of a cell (the stride), used for OpenPose's sample count.
+// The channels are absolute tensor channels (layout.paf_offset + LimbDef::paf_x
+// / paf_y). Samples are visited from the middle of the limb and scoring stops
+// once the limb can no longer pass, so `above` of a rejected limb may count
+// only the samples visited.
 struct LimbScore {
   float score = 0;      // mean of the passing samples' dot products (OpenPose)
   int samples = 0;
