@@ -71,6 +71,7 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &, const TensorView &,
 }
 
 const std::string &OpenClPostprocessor::device_name() const { return impl_->name; }
+bool OpenClPostprocessor::device_is_gpu() const { return false; }
 double OpenClPostprocessor::build_ms() const { return 0.0; }
 std::string OpenClPostprocessor::device_error() const { return impl_->error; }
 
@@ -184,6 +185,7 @@ struct DeviceChoice {
   cl_platform_id platform = nullptr;
   cl_device_id device = nullptr;
   std::string name;
+  bool is_gpu = false;
 };
 
 // See the header for the order. Returns false with *why when nothing fits.
@@ -204,7 +206,6 @@ bool choose_device(DeviceChoice *out, std::string *why) {
   const char *wanted_env = std::getenv("GST_POSE_OPENCL_DEVICE");
   const std::string wanted = wanted_env ? lower(wanted_env) : std::string();
   std::vector<DeviceChoice> all;
-  std::vector<bool> is_gpu;
   for (cl_platform_id p : platforms) {
     cl_uint n = 0;
     if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &n) != CL_SUCCESS || n == 0) continue;
@@ -217,8 +218,8 @@ bool choose_device(DeviceChoice *out, std::string *why) {
       if (!available || !compiler) continue;
       cl_device_type type = 0;
       clGetDeviceInfo(d, CL_DEVICE_TYPE, sizeof(type), &type, nullptr);
-      all.push_back({p, d, platform_string(p, CL_PLATFORM_NAME) + ": " + device_string(d, CL_DEVICE_NAME)});
-      is_gpu.push_back((type & CL_DEVICE_TYPE_GPU) != 0);
+      all.push_back({p, d, platform_string(p, CL_PLATFORM_NAME) + ": " + device_string(d, CL_DEVICE_NAME),
+                     (type & CL_DEVICE_TYPE_GPU) != 0});
     }
   }
   if (all.empty()) {
@@ -239,9 +240,9 @@ bool choose_device(DeviceChoice *out, std::string *why) {
     }
     return false;
   }
-  for (size_t i = 0; i < all.size(); ++i) {
-    if (is_gpu[i]) {
-      *out = all[i];
+  for (const DeviceChoice &c : all) {
+    if (c.is_gpu) {
+      *out = c;
       return true;
     }
   }
@@ -883,6 +884,7 @@ ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &
 }
 
 const std::string &OpenClPostprocessor::device_name() const { return impl_->device.name; }
+bool OpenClPostprocessor::device_is_gpu() const { return impl_->device.is_gpu; }
 double OpenClPostprocessor::build_ms() const { return impl_->build_ms; }
 std::string OpenClPostprocessor::device_error() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

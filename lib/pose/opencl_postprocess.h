@@ -63,6 +63,9 @@ class OpenClPostprocessor {
 
   // "<platform>: <device>", e.g. "Portable Computing Language: pthread-...".
   const std::string &device_name() const;
+  // CL_DEVICE_TYPE_GPU: the only kind of device where "auto" might one day
+  // prefer this path (on CPU devices such as PoCL it is measured slower).
+  bool device_is_gpu() const;
   // Wall time create() spent building the programs (milliseconds); PoCL caches
   // compiled kernels on disk, so a second process usually builds much faster.
   double build_ms() const;

@@ -71,6 +71,10 @@ void expect_same(const ModelDef &model, const TensorView &t, const ParseParams &
 
 TEST(OpenClPostprocess, DeviceIsDescribed) {
   EXPECT_FALSE(processor().device_name().empty());
+  // PoCL (every machine here) is a CPU device.
+  if (processor().device_name().find("Portable Computing Language") != std::string::npos) {
+    EXPECT_FALSE(processor().device_is_gpu());
+  }
   EXPECT_GT(processor().build_ms(), 0.0);
   std::string why = "unchanged";
   EXPECT_TRUE(opencl_available(&why));
