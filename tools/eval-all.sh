@@ -6,9 +6,10 @@
 #   tools/eval-all.sh [BUILD_DIR] [SECTION...]
 #
 # BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score
-# (default: all). Results and logs go to out/eval/<config>/<set>.{json,log};
-# the Markdown tables go to stdout (and out/eval/tables.md).
+# (default: all three). Results and logs go to out/eval/<run>/<set>.*; the
+# Markdown tables go to stdout and out/eval/tables.md.
 # Needs ../shared/data/eval and the default model (scripts/fetch-model.sh).
+# Takes about 5-10 minutes on 2 cores (the sizes section is most of it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -30,63 +31,91 @@ tables="$out/tables.md"
 
 emit() { echo "$*" | tee -a "$tables"; }
 
-# run NAME ARGS...: evaluates every set with the extra tool arguments; prints
-# one table row "| NAME | AP set1 | ... | mean |" (AP to 3 decimals).
-run() {
-  local name="$1"; shift
-  local dir="$out/$name" row="| $name |" sum=0 n=0 ap t0 t1
-  mkdir -p "$dir"
-  t0=$(date +%s)
-  for s in "${sets[@]}"; do
-    if ! "$tool" --annotations "$data/$s/annotations.json" --images "$data/$s/images" \
-        --results "$dir/$s.json" "$@" > "$dir/$s.txt" 2> "$dir/$s.log"; then
-      echo "eval-all: $name on $s failed, see $dir/$s.log" >&2
-      row="$row failed |"
-      continue
-    fi
-    ap=$(sed -n 's/^AP=//p' "$dir/$s.txt")
-    row="$row $(printf '%.3f' "$ap") |"
-    sum=$(awk -v a="$sum" -v b="$ap" 'BEGIN { print a + b }')
-    n=$((n + 1))
-  done
-  t1=$(date +%s)
-  row="$row $(awk -v a="$sum" -v n="$n" 'BEGIN { printf "%.3f", n ? a / n : 0 }') | $((t1 - t0)) s |"
-  emit "$row"
-}
-
 header() {
+  local h="| $2 |" sep="|---|"
+  for s in "${sets[@]}"; do h="$h $s |"; sep="$sep---:|"; done
   emit ""
   emit "$1"
   emit ""
-  local h="| configuration |" sep="|---|"
-  for s in "${sets[@]}"; do h="$h $s |"; sep="$sep---|"; done
-  emit "$h mean | time |"
-  emit "$sep---|---|"
+  emit "$h mean |"
+  emit "$sep---:|"
 }
+
+# row NAME AP...: one table row, AP to 3 decimals, and the mean over the sets.
+row() {
+  local name="$1"; shift
+  emit "| $name |$(printf ' %.3f |' "$@") $(printf '%s\n' "$@" | awk '{ s += $1 } END { printf "%.3f", s / NR }') |"
+}
+
+# evaluate RUN SET ARGS...: one tool run; its stdout in out/eval/RUN/SET.txt.
+evaluate() {
+  local run="$1" s="$2"; shift 2
+  mkdir -p "$out/$run"
+  if ! "$tool" --annotations "$data/$s/annotations.json" --images "$data/$s/images" \
+      --results "$out/$run/$s.json" "$@" > "$out/$run/$s.txt" 2> "$out/$run/$s.log"; then
+    echo "eval-all: $run on $s failed, see $out/$run/$s.log" >&2
+    exit 1
+  fi
+}
+
+ap_of() { sed -n 's/^AP=//p' "$1"; }
+variant_ap_of() { sed -n "s/^variant $2: AP=\([0-9.]*\) .*/\1/p" "$1"; }
+
+# One post-processing setting at a time against poseparse's defaults; each is
+# a --variant, so one network run per image serves all of them.
+variants=(
+  peak-threshold=0.02 peak-threshold=0.1 peak-threshold=0.15 peak-threshold=0.2
+  paf-threshold=0.01 paf-threshold=0.1 paf-threshold=0.2
+  min-above-fraction=0.5 min-above-fraction=0.7 min-above-fraction=0.8 min-above-fraction=0.9
+  min-parts=2 min-parts=4 min-parts=6
+  min-score=0.05 min-score=0.2 min-score=0.3 min-score=0.5 min-score=0.6
+  refine-radius=0 refine-radius=2
+  "tf-pose:min-parts=4,min-score=0.3"
+)
+variant_args=()
+for v in "${variants[@]}"; do
+  case "$v" in *:*) variant_args+=(--variant "$v") ;; *) variant_args+=(--variant "$v:$v") ;; esac
+done
 
 for section in "${sections[@]}"; do
   case "$section" in
     sizes)
-      header "### Network size and scales (poseparse defaults)"
-      run "432x368-s1" --net-width 432 --net-height 368 --scale-number 1
-      run "432x368-s3" --net-width 432 --net-height 368 --scale-number 3
-      run "-1x368-s1" --net-width -1 --net-height 368 --scale-number 1
-      run "-1x368-s3" --net-width -1 --net-height 368 --scale-number 3
+      header "### Network size and scales (poseparse defaults)" "posepaf"
+      for cfg in "432x368 1" "432x368 3" "-1x368 1" "-1x368 3"; do
+        read -r size n <<< "$cfg"
+        w="${size%x*}"; h="${size#*x}"
+        run="size-${size}-s${n}"
+        aps=()
+        for s in "${sets[@]}"; do
+          evaluate "$run" "$s" --net-width "$w" --net-height "$h" --scale-number "$n"
+          aps+=("$(ap_of "$out/$run/$s.txt")")
+        done
+        row "net ${size}, scale-number ${n}" "${aps[@]}"
+      done
       ;;
     postproc)
-      # One setting at a time against the defaults (432x368, one scale).
-      header "### Post-processing, one setting at a time (432x368, one scale)"
-      run "defaults"
-      for v in 0.02 0.1 0.15 0.2; do run "peak-threshold=$v" --set "peak-threshold=$v"; done
-      for v in 0.01 0.1 0.2; do run "paf-threshold=$v" --set "paf-threshold=$v"; done
-      for v in 0.5 0.7 0.8 0.9; do run "min-above-fraction=$v" --set "min-above-fraction=$v"; done
-      for v in 2 4 6; do run "min-parts=$v" --set "min-parts=$v"; done
-      for v in 0.05 0.2 0.3 0.5 0.6; do run "min-score=$v" --set "min-score=$v"; done
+      header "### Post-processing, one setting at a time (432x368, one scale)" "poseparse"
+      for s in "${sets[@]}"; do evaluate postproc "$s" "${variant_args[@]}"; done
+      aps=()
+      for s in "${sets[@]}"; do aps+=("$(ap_of "$out/postproc/$s.txt")"); done
+      row "defaults" "${aps[@]}"
+      for v in "${variants[@]}"; do
+        name="${v%%:*}"
+        aps=()
+        for s in "${sets[@]}"; do aps+=("$(variant_ap_of "$out/postproc/$s.txt" "$name")"); done
+        row "$v" "${aps[@]}"
+      done
       ;;
     score)
-      header "### Person score written to the results"
-      run "score=openpose"
-      run "score=mean" --person-score mean
+      header "### Person score written to the results (432x368, one scale)" "score"
+      for kind in openpose mean; do
+        aps=()
+        for s in "${sets[@]}"; do
+          evaluate "score-$kind" "$s" --person-score "$kind"
+          aps+=("$(ap_of "$out/score-$kind/$s.txt")")
+        done
+        row "$kind" "${aps[@]}"
+      done
       ;;
     *) echo "eval-all: unknown section '$section' (sizes, postproc, score)" >&2; exit 2 ;;
   esac

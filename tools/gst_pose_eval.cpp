@@ -5,15 +5,23 @@
 //   gst-pose-eval --annotations A.json --images DIR --results OUT.json
 //       [--model-file F] [--model-config C] [--net-width W] [--net-height H]
 //       [--scale-number N] [--scale-gap G] [--set PROPERTY=VALUE ...]
+//       [--variant NAME:PROPERTY=VALUE[,PROPERTY=VALUE...] ...]
 //   gst-pose-eval --annotations A.json --results R.json --evaluate-only
 //
-// Each image runs in its own pipeline
-//   filesrc location=IMG ! jpegdec ! videoconvert ! posepaf ! poseparse ! appsink
-// and its GstPoseMeta becomes COCO results: keypoints mapped to COCO-17 from
-// the model's layout by name (tools/coco_mapping.h), x = y = c = 0 for a missing
+// One pipeline serves all images (the model loads once):
+//   appsrc (one JPEG file per buffer) ! jpegdec ! videoconvert ! posepaf
+//     ! tee ! queue ! poseparse ! appsink  (the results of OUT.json)
+//           ! queue ! poseparse ! appsink  (one branch per --variant)
+// --pipeline-per-image builds it anew for every image instead. A variant is a
+// poseparse with other settings on the same network output, so a sweep of
+// post-processing settings costs one network run per image.
+//
+// Each GstPoseMeta becomes COCO results: keypoints mapped to COCO-17 from the
+// model's layout by name (tools/coco_mapping.h), x = y = c = 0 for a missing
 // keypoint, keypoint score = confidence, and as person score OpenPose's
-// (sum of part and limb scores) / (parts + limbs of the model), which is what
-// OpenPose writes for COCO (docs/ACCURACY.md). Progress goes to stderr.
+// (sum of part and limb scores) / (parts + limbs of the model, 37 for COCO-18),
+// which is what OpenPose writes for COCO (docs/ACCURACY.md); --person-score
+// mean writes poseparse's per-part mean instead. Progress goes to stderr.
 //
 // Exit status: 0 on success, 1 when a pipeline fails, 2 for bad arguments or
 // input files (a missing image, a malformed annotation file).
@@ -43,7 +51,7 @@ constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 // Upper bound for one image (model load + forward passes); a pipeline that
 // produces nothing within it is reported, not waited on forever.
-constexpr GstClockTime kImageTimeout = 300 * GST_SECOND;
+constexpr gint64 kImageTimeoutUs = 300 * G_USEC_PER_SEC;
 
 struct Options {
   gchar *annotations = nullptr;
@@ -56,7 +64,9 @@ struct Options {
   gint scale_number = 0;
   gdouble scale_gap = 0;
   gchar **sets = nullptr;
+  gchar **variants = nullptr;
   gboolean evaluate_only = FALSE;
+  gboolean per_image = FALSE;
   gboolean quiet = FALSE;
   gint limit = 0;
   gchar *person_score = nullptr;  // "openpose" (default) or "mean"
@@ -67,6 +77,7 @@ struct Options {
     g_free(model_file);
     g_free(model_config);
     g_strfreev(sets);
+    g_strfreev(variants);
     g_free(person_score);
   }
 };
@@ -76,15 +87,15 @@ struct Setting {
   std::string value;
 };
 
-struct ElementDeleter {
-  void operator()(GstElement *e) const { gst_object_unref(e); }
+struct Variant {
+  std::string name;               // "" for the main results
+  std::vector<Setting> settings;  // poseparse properties of this branch
 };
-using ElementPtr = std::unique_ptr<GstElement, ElementDeleter>;
 
 enum class PersonScore { kOpenPose, kMean };
 
-// Sets `name` from its string form on `element`; false with a message if the
-// value does not parse for the property's type.
+// Sets a property from its string form; false with a message if the value
+// does not parse for the property's type.
 bool set_from_string(GstElement *element, GParamSpec *pspec, const std::string &value,
                      std::string *error) {
   GValue v = G_VALUE_INIT;
@@ -92,8 +103,8 @@ bool set_from_string(GstElement *element, GParamSpec *pspec, const std::string &
   if (!gst_value_deserialize(&v, value.c_str())) {
     g_value_unset(&v);
     *error = "invalid value '" + value + "' for property '" + pspec->name + "' of " +
-             GST_OBJECT_NAME(element) + " (type " + g_type_name(G_PARAM_SPEC_VALUE_TYPE(pspec)) +
-             ")";
+             G_OBJECT_TYPE_NAME(element) + " (type " +
+             g_type_name(G_PARAM_SPEC_VALUE_TYPE(pspec)) + ")";
     return false;
   }
   g_object_set_property(G_OBJECT(element), pspec->name, &v);
@@ -101,15 +112,22 @@ bool set_from_string(GstElement *element, GParamSpec *pspec, const std::string &
   return true;
 }
 
-// The --set rule: the property goes to whichever of posepaf and poseparse has
-// it (both, if both do); an error if neither has it.
-bool apply_settings(GstElement *paf, GstElement *parse, const std::vector<Setting> &settings,
-                    std::string *error) {
+GParamSpec *writable_property(GstElement *e, const std::string &name) {
+  GParamSpec *pspec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), name.c_str());
+  return pspec && (pspec->flags & G_PARAM_WRITABLE) ? pspec : nullptr;
+}
+
+// The --set rule: the property goes to whichever of posepaf and the
+// poseparse elements has it (all that do); an error if none has it.
+bool apply_settings(GstElement *paf, const std::vector<GstElement *> &parses,
+                    const std::vector<Setting> &settings, std::string *error) {
   for (const Setting &s : settings) {
     bool found = false;
-    for (GstElement *e : {paf, parse}) {
-      GParamSpec *pspec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), s.name.c_str());
-      if (pspec == nullptr || !(pspec->flags & G_PARAM_WRITABLE)) continue;
+    std::vector<GstElement *> targets = {paf};
+    targets.insert(targets.end(), parses.begin(), parses.end());
+    for (GstElement *e : targets) {
+      GParamSpec *pspec = writable_property(e, s.name);
+      if (pspec == nullptr) continue;
       found = true;
       if (!set_from_string(e, pspec, s.value, error)) return false;
     }
@@ -122,51 +140,66 @@ bool apply_settings(GstElement *paf, GstElement *parse, const std::vector<Settin
   return true;
 }
 
-GstElement *make(const char *factory, const char *name, std::string *error) {
-  GstElement *e = gst_element_factory_make(factory, name);
+// A variant's settings belong to its own poseparse only.
+bool apply_variant(GstElement *parse, const Variant &v, std::string *error) {
+  for (const Setting &s : v.settings) {
+    GParamSpec *pspec = writable_property(parse, s.name);
+    if (pspec == nullptr) {
+      *error = "variant '" + v.name + "': poseparse has no writable property '" + s.name +
+               "' (a variant can only change poseparse settings)";
+      return false;
+    }
+    if (!set_from_string(parse, pspec, s.value, error)) return false;
+  }
+  return true;
+}
+
+GstElement *make(const char *factory, std::string *error) {
+  GstElement *e = gst_element_factory_make(factory, nullptr);
   if (e == nullptr)
     *error = std::string("GStreamer element '") + factory +
              "' not found (is GST_PLUGIN_PATH set to the gst-pose plugin's folder?)";
   return e;
 }
 
-const char *decoder_for(const std::string &path) {
-  std::string lower = path;
-  for (char &c : lower) c = static_cast<char>(g_ascii_tolower(c));
-  auto ends = [&](const char *suffix) { return g_str_has_suffix(lower.c_str(), suffix); };
-  if (ends(".jpg") || ends(".jpeg")) return "jpegdec";
-  if (ends(".png")) return "pngdec";
-  return nullptr;
+// The decoder and the caps appsrc announces for an image file.
+bool decoder_for(const std::string &path, const char **decoder, const char **caps) {
+  gchar *lower = g_ascii_strdown(path.c_str(), -1);
+  bool ok = true;
+  if (g_str_has_suffix(lower, ".jpg") || g_str_has_suffix(lower, ".jpeg")) {
+    *decoder = "jpegdec";
+    *caps = "image/jpeg,parsed=(boolean)true";
+  } else if (g_str_has_suffix(lower, ".png")) {
+    *decoder = "pngdec";
+    *caps = "image/png,parsed=(boolean)true";
+  } else {
+    ok = false;
+  }
+  g_free(lower);
+  return ok;
 }
 
-struct ImageOutcome {
-  bool ok = false;
-  std::string error;
-  std::vector<Detection> detections;
-};
-
 // Converts the meta of one image into COCO results.
-std::vector<Detection> to_detections(const GstPoseMeta *meta, int64_t image_id,
+std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id,
                                      PersonScore score_kind) {
   std::vector<Detection> out;
   if (meta == nullptr) return out;
   const guint n_kp = gst_pose_meta_get_n_keypoints(meta);
   std::vector<std::string> names(n_kp);
-  std::vector<std::string_view> views;
   for (guint i = 0; i < n_kp; ++i) {
     const gchar *n = gst_pose_meta_get_keypoint_name(meta, i);
     names[i] = n ? n : "";
   }
-  for (const std::string &n : names) views.push_back(n);
-  const auto map = pose::eval::coco17_from_names(views);
+  const auto map =
+      pose::eval::coco17_from_names(std::vector<std::string_view>(names.begin(), names.end()));
   // OpenPose divides the summed part and limb scores by parts + limbs of the
   // model (37 for COCO-18), a constant per model.
   double denom = n_kp;
   GstPoseModelType model_type;
-  if (gst_pose_layout_get_model_type(gst_pose_meta_get_layout(meta), &model_type))
-    denom = pose::model_def(static_cast<pose::ModelType>(model_type)).num_parts() +
-            static_cast<double>(
-                pose::model_def(static_cast<pose::ModelType>(model_type)).limbs.size());
+  if (gst_pose_layout_get_model_type(gst_pose_meta_get_layout(meta), &model_type)) {
+    const pose::ModelDef &def = pose::model_def(static_cast<pose::ModelType>(model_type));
+    denom = def.num_parts() + static_cast<double>(def.limbs.size());
+  }
   for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
@@ -182,103 +215,141 @@ std::vector<Detection> to_detections(const GstPoseMeta *meta, int64_t image_id,
       d.keypoints[3 * k + 1] = kps[src].y;
       d.keypoints[3 * k + 2] = kps[src].confidence;
     }
-    const double sum = gst_pose_meta_get_person_score(meta, p);
+    // poseparse's person score is the summed part and limb scores divided by
+    // the person's part count (what min-score is compared with); times the
+    // visible keypoints it is the sum again.
+    const double mean = gst_pose_meta_get_person_score(meta, p);
     const guint visible = gst_pose_meta_get_n_visible_keypoints(meta, p);
-    d.score = score_kind == PersonScore::kOpenPose ? sum / denom
-                                                   : (visible ? sum / visible : 0.0);
+    d.score = score_kind == PersonScore::kOpenPose ? mean * visible / denom : mean;
     out.push_back(std::move(d));
   }
   return out;
 }
 
-ImageOutcome run_image(const std::string &path, int64_t image_id,
-                       const std::vector<Setting> &settings, PersonScore score_kind) {
-  ImageOutcome res;
-  const char *decoder = decoder_for(path);
-  if (decoder == nullptr) {
-    res.error = "'" + path + "': only JPEG and PNG images are supported";
-    return res;
-  }
-  ElementPtr pipeline(gst_pipeline_new("eval"));
-  GstElement *src = make("filesrc", "src", &res.error);
-  GstElement *dec = src ? make(decoder, "dec", &res.error) : nullptr;
-  GstElement *conv = dec ? make("videoconvert", "conv", &res.error) : nullptr;
-  GstElement *paf = conv ? make("posepaf", "paf", &res.error) : nullptr;
-  GstElement *parse = paf ? make("poseparse", "parse", &res.error) : nullptr;
-  GstElement *sink = parse ? make("appsink", "sink", &res.error) : nullptr;
-  GstElement *all[] = {src, dec, conv, paf, parse, sink};
-  if (sink == nullptr) {
-    for (GstElement *e : all)
-      if (e) gst_object_unref(gst_object_ref_sink(e));
-    return res;
-  }
-  for (GstElement *e : all) gst_bin_add(GST_BIN(pipeline.get()), e);
-  if (!gst_element_link_many(src, dec, conv, paf, parse, sink, nullptr)) {
-    res.error = "could not link filesrc ! " + std::string(decoder) +
-                " ! videoconvert ! posepaf ! poseparse ! appsink";
-    return res;
-  }
-  g_object_set(src, "location", path.c_str(), nullptr);
-  g_object_set(sink, "sync", FALSE, "max-buffers", 1, "drop", FALSE, nullptr);
-  if (!apply_settings(paf, parse, settings, &res.error)) return res;
-
-  GstBus *bus = gst_element_get_bus(pipeline.get());
-  gst_element_set_state(pipeline.get(), GST_STATE_PLAYING);
-  GstSample *sample = nullptr;
-  const gint64 deadline = g_get_monotonic_time() + kImageTimeout / GST_USECOND;
-  while (sample == nullptr && res.error.empty()) {
-    sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 50 * GST_MSECOND);
-    if (sample) break;
-    GstMessage *msg = gst_bus_pop_filtered(
-        bus, static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_EOS));
-    if (msg && GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR) {
-      GError *err = nullptr;
-      gchar *dbg = nullptr;
-      gst_message_parse_error(msg, &err, &dbg);
-      res.error = std::string(GST_OBJECT_NAME(GST_MESSAGE_SRC(msg))) + ": " +
-                  (err ? err->message : "error") + (dbg ? std::string(" (") + dbg + ")" : "");
-      g_clear_error(&err);
-      g_free(dbg);
-    } else if (msg) {  // EOS without a frame
-      res.error = "the pipeline ended without producing a frame";
-    } else if (g_get_monotonic_time() > deadline) {
-      res.error = "no frame after " + std::to_string(kImageTimeout / GST_SECOND) + " s";
+// appsrc ! DEC ! videoconvert ! posepaf ! tee ! (queue ! poseparse ! appsink) x variants
+class EvalPipeline {
+ public:
+  ~EvalPipeline() {
+    if (pipeline_) {
+      gst_element_set_state(pipeline_, GST_STATE_NULL);
+      gst_object_unref(pipeline_);
     }
-    if (msg) gst_message_unref(msg);
+    if (bus_) gst_object_unref(bus_);
   }
-  if (sample) {
-    GstBuffer *buf = gst_sample_get_buffer(sample);
-    GstPoseMeta *meta = buf ? gst_buffer_get_pose_meta(buf) : nullptr;
-    if (meta == nullptr) {
-      res.error = "the frame carries no GstPoseMeta (is poseparse in the pipeline?)";
-    } else {
-      res.detections = to_detections(meta, image_id, score_kind);
-      res.ok = true;
-    }
-    gst_sample_unref(sample);
-  }
-  gst_element_set_state(pipeline.get(), GST_STATE_NULL);
-  gst_object_unref(bus);
-  return res;
-}
 
-// Checks every --set name against fresh elements before any image runs, so a
-// typo fails at once and not after the first image.
-bool check_settings(const std::vector<Setting> &settings, std::string *error) {
-  GstElement *paf = make("posepaf", nullptr, error);
-  if (!paf) return false;
-  GstElement *parse = make("poseparse", nullptr, error);
-  if (!parse) {
-    gst_object_unref(gst_object_ref_sink(paf));
+  bool build(const char *decoder, const char *caps, const std::vector<Setting> &settings,
+             const std::vector<Variant> &variants, std::string *error) {
+    pipeline_ = gst_pipeline_new("eval");
+    bus_ = gst_element_get_bus(pipeline_);
+    GstElement *dec = nullptr, *conv = nullptr, *tee = nullptr;
+    if (!(src_ = add("appsrc", error)) || !(dec = add(decoder, error)) ||
+        !(conv = add("videoconvert", error)) || !(paf_ = add("posepaf", error)) ||
+        !(tee = add("tee", error)))
+      return false;
+    if (!gst_element_link_many(src_, dec, conv, paf_, tee, nullptr)) {
+      *error = std::string("could not link appsrc ! ") + decoder + " ! videoconvert ! posepaf ! tee";
+      return false;
+    }
+    GstCaps *c = gst_caps_from_string(caps);
+    g_object_set(src_, "caps", c, "format", GST_FORMAT_TIME, "block", FALSE, nullptr);
+    gst_caps_unref(c);
+    std::vector<GstElement *> parses;
+    for (size_t i = 0; i < variants.size(); ++i) {
+      // A queue per branch: each appsink blocks in preroll until the whole
+      // pipeline is PLAYING, which needs every branch to get the frame.
+      GstElement *queue = add("queue", error);
+      GstElement *parse = queue ? add("poseparse", error) : nullptr;
+      GstElement *sink = parse ? add("appsink", error) : nullptr;
+      if (sink == nullptr) return false;
+      if (!gst_element_link_many(tee, queue, parse, sink, nullptr)) {
+        *error = "could not link tee ! queue ! poseparse ! appsink";
+        return false;
+      }
+      g_object_set(sink, "sync", FALSE, "emit-signals", FALSE, nullptr);
+      parses.push_back(parse);
+      sinks_.push_back(sink);
+    }
+    // Shared settings first, then each variant's own (the variant wins).
+    if (!apply_settings(paf_, parses, settings, error)) return false;
+    for (size_t i = 0; i < variants.size(); ++i)
+      if (!apply_variant(parses[i], variants[i], error)) return false;
+    return true;
+  }
+
+  bool start(std::string *error) {
+    if (gst_element_set_state(pipeline_, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE)
+      return bus_error(error) || fail(error, "the pipeline failed to start");
+    return true;
+  }
+
+  // Pushes one encoded image and collects one sample per branch; out[i] gets
+  // the detections of branch i.
+  bool run(GBytes *encoded, int64_t image_id, PersonScore score_kind,
+           std::vector<std::vector<Detection>> *out, std::string *error) {
+    GstBuffer *buf = gst_buffer_new_wrapped_bytes(encoded);
+    GST_BUFFER_PTS(buf) = frame_ * GST_SECOND;
+    GST_BUFFER_DURATION(buf) = GST_SECOND;
+    ++frame_;
+    if (gst_app_src_push_buffer(GST_APP_SRC(src_), buf) != GST_FLOW_OK)
+      return bus_error(error) || fail(error, "the pipeline refused the image");
+    out->assign(sinks_.size(), {});
+    const gint64 deadline = g_get_monotonic_time() + kImageTimeoutUs;
+    for (size_t i = 0; i < sinks_.size(); ++i) {
+      GstSample *sample = nullptr;
+      while (sample == nullptr) {
+        sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sinks_[i]), 50 * GST_MSECOND);
+        if (sample) break;
+        if (bus_error(error)) return false;
+        if (gst_app_sink_is_eos(GST_APP_SINK(sinks_[i])))
+          return fail(error, "the pipeline ended without producing a frame");
+        if (g_get_monotonic_time() > deadline)
+          return fail(error, "no frame after " + std::to_string(kImageTimeoutUs / G_USEC_PER_SEC) +
+                                 " s");
+      }
+      GstBuffer *b = gst_sample_get_buffer(sample);
+      GstPoseMeta *meta = b ? gst_buffer_get_pose_meta(b) : nullptr;
+      if (meta == nullptr) {
+        gst_sample_unref(sample);
+        return fail(error, "the frame carries no GstPoseMeta");
+      }
+      (*out)[i] = to_detections(meta, image_id, score_kind);
+      gst_sample_unref(sample);
+    }
+    return true;
+  }
+
+ private:
+  GstElement *add(const char *factory, std::string *error) {
+    GstElement *e = make(factory, error);
+    if (e) gst_bin_add(GST_BIN(pipeline_), e);
+    return e;
+  }
+  static bool fail(std::string *error, const std::string &msg) {
+    *error = msg;
     return false;
   }
-  gst_object_ref_sink(paf);
-  gst_object_ref_sink(parse);
-  bool ok = apply_settings(paf, parse, settings, error);
-  gst_object_unref(paf);
-  gst_object_unref(parse);
-  return ok;
-}
+  // True (and *error set) if an ERROR message is waiting on the bus.
+  bool bus_error(std::string *error) {
+    GstMessage *msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ERROR);
+    if (msg == nullptr) return false;
+    GError *err = nullptr;
+    gchar *dbg = nullptr;
+    gst_message_parse_error(msg, &err, &dbg);
+    *error = std::string(GST_OBJECT_NAME(GST_MESSAGE_SRC(msg))) + ": " +
+             (err ? err->message : "error") + (dbg ? std::string(" (") + dbg + ")" : "");
+    g_clear_error(&err);
+    g_free(dbg);
+    gst_message_unref(msg);
+    return true;
+  }
+
+  GstElement *pipeline_ = nullptr;
+  GstBus *bus_ = nullptr;
+  GstElement *src_ = nullptr;
+  GstElement *paf_ = nullptr;
+  std::vector<GstElement *> sinks_;
+  guint64 frame_ = 0;
+};
 
 std::string join_path(const std::string &dir, const std::string &file) {
   gchar *p = g_build_filename(dir.c_str(), file.c_str(), nullptr);
@@ -287,19 +358,60 @@ std::string join_path(const std::string &dir, const std::string &file) {
   return s;
 }
 
-int print_evaluation(const pose::eval::Dataset &ds, const std::vector<Detection> &dets) {
+// OUT.json -> OUT.NAME.json
+std::string variant_path(const std::string &results, const std::string &name) {
+  std::string stem = results;
+  if (g_str_has_suffix(stem.c_str(), ".json")) stem.resize(stem.size() - 5);
+  return stem + "." + name + ".json";
+}
+
+bool parse_variant(const char *text, Variant *v, std::string *error) {
+  const char *colon = std::strchr(text, ':');
+  if (colon == nullptr || colon == text) {
+    *error = std::string("--variant expects NAME:PROPERTY=VALUE[,PROPERTY=VALUE...], got '") +
+             text + "'";
+    return false;
+  }
+  v->name.assign(text, colon - text);
+  for (char c : v->name)
+    if (!g_ascii_isalnum(c) && c != '-' && c != '_' && c != '.' && c != '=') {
+      *error = "--variant name '" + v->name + "' may only use letters, digits, - _ . =";
+      return false;
+    }
+  gchar **parts = g_strsplit(colon + 1, ",", -1);
+  for (gchar **p = parts; *p; ++p) {
+    const char *eq = std::strchr(*p, '=');
+    if (eq == nullptr || eq == *p) {
+      *error = std::string("--variant '") + v->name + "': expected PROPERTY=VALUE, got '" + *p + "'";
+      g_strfreev(parts);
+      return false;
+    }
+    v->settings.push_back({std::string(*p, eq - *p), std::string(eq + 1)});
+  }
+  g_strfreev(parts);
+  return true;
+}
+
+bool evaluate_and_print(const pose::eval::Dataset &ds, const std::vector<Detection> &dets,
+                        const std::string &variant) {
   auto result = pose::eval::evaluate(ds, dets);
   if (!result.ok()) {
     g_printerr("gst-pose-eval: evaluation failed: %s\n", result.error().c_str());
-    return kExitBadInput;
+    return false;
   }
   const auto &r = result.value();
+  if (!variant.empty()) {
+    using namespace pose::eval;
+    std::printf("variant %s: AP=%.6f AP50=%.6f AP75=%.6f AR=%.6f detections=%d\n",
+                variant.c_str(), r.stats[kAP], r.stats[kAP50], r.stats[kAP75], r.stats[kAR],
+                r.num_detections);
+    return true;
+  }
   g_printerr("evaluated %d images, %d scored people, %d detections\n", r.num_images,
              r.num_scored_gt, r.num_detections);
   std::fputs(pose::eval::format_summary(r).c_str(), stdout);
   std::printf("AP=%.6f\n", r.stats[pose::eval::kAP]);
-  std::fflush(stdout);
-  return 0;
+  return true;
 }
 
 }  // namespace
@@ -323,11 +435,17 @@ int main(int argc, char **argv) {
       {"set", 's', 0, G_OPTION_ARG_STRING_ARRAY, &o.sets,
        "Set a property of posepaf or poseparse (whichever has it); repeatable",
        "PROPERTY=VALUE"},
+      {"variant", 'V', 0, G_OPTION_ARG_STRING_ARRAY, &o.variants,
+       "Also evaluate a poseparse with these settings on the same network output; results go "
+       "to OUT.NAME.json; repeatable",
+       "NAME:PROPERTY=VALUE[,...]"},
       {"evaluate-only", 0, 0, G_OPTION_ARG_NONE, &o.evaluate_only,
        "Do not run the pipeline: evaluate an existing --results file", nullptr},
+      {"pipeline-per-image", 0, 0, G_OPTION_ARG_NONE, &o.per_image,
+       "Build a new pipeline (and load the model) for every image", nullptr},
       {"limit", 0, 0, G_OPTION_ARG_INT, &o.limit, "Only the first N images (0: all)", "N"},
       {"person-score", 0, 0, G_OPTION_ARG_STRING, &o.person_score,
-       "Result score: openpose (sum / (parts + limbs), default) or mean (sum / found parts)",
+       "Result score: openpose (sum / (model parts + limbs), default) or mean (sum / found parts)",
        "KIND"},
       {"quiet", 'q', 0, G_OPTION_ARG_NONE, &o.quiet, "No per-image progress on stderr", nullptr},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
@@ -372,7 +490,7 @@ int main(int argc, char **argv) {
       g_printerr("gst-pose-eval: cannot read the results: %s\n", dets.error().c_str());
       return kExitBadInput;
     }
-    return print_evaluation(dataset, dets.value());
+    return evaluate_and_print(dataset, dets.value(), "") ? 0 : kExitBadInput;
   }
 
   // Settings in order: the dedicated options, then --set (later wins).
@@ -394,14 +512,25 @@ int main(int argc, char **argv) {
     }
     settings.push_back({std::string(*s, eq - *s), std::string(eq + 1)});
   }
-  std::string error;
-  if (!check_settings(settings, &error)) {
-    g_printerr("gst-pose-eval: %s\n", error.c_str());
-    return kExitBadInput;
+  std::vector<Variant> variants(1);  // [0]: the main results
+  for (gchar **v = o.variants; v && *v; ++v) {
+    Variant var;
+    std::string error;
+    if (!parse_variant(*v, &var, &error)) {
+      g_printerr("gst-pose-eval: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    for (const Variant &other : variants)
+      if (other.name == var.name) {
+        g_printerr("gst-pose-eval: --variant name '%s' given twice\n", var.name.c_str());
+        return kExitBadInput;
+      }
+    variants.push_back(std::move(var));
   }
 
-  // Every image must exist before the (slow) run starts.
+  // Every image must exist, in one format, before the (slow) run starts.
   std::vector<const pose::eval::ImageInfo *> images;
+  const char *decoder = nullptr, *caps = nullptr;
   for (const auto &im : dataset.images) {
     if (o.limit > 0 && static_cast<int>(images.size()) >= o.limit) break;
     if (im.file_name.empty()) {
@@ -415,34 +544,75 @@ int main(int argc, char **argv) {
                  im.file_name.c_str(), static_cast<gint64>(im.id), o.images);
       return kExitBadInput;
     }
+    const char *d = nullptr, *c = nullptr;
+    if (!decoder_for(path, &d, &c)) {
+      g_printerr("gst-pose-eval: image '%s': only JPEG and PNG images are supported\n",
+                 path.c_str());
+      return kExitBadInput;
+    }
+    if (decoder && g_strcmp0(d, decoder) != 0) {
+      g_printerr("gst-pose-eval: image '%s' is not a %s like the others; use one format\n",
+                 path.c_str(), decoder);
+      return kExitBadInput;
+    }
+    decoder = d;
+    caps = c;
     images.push_back(&im);
   }
 
-  std::vector<Detection> all;
+  // Build the pipeline once up front, so that a bad --set or --variant fails
+  // before any work (and at once, even with --pipeline-per-image).
+  std::string error;
+  auto pipeline = std::make_unique<EvalPipeline>();
+  if (!pipeline->build(decoder ? decoder : "jpegdec", caps ? caps : "image/jpeg", settings,
+                       variants, &error)) {
+    g_printerr("gst-pose-eval: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  if (!images.empty() && !pipeline->start(&error)) {
+    g_printerr("gst-pose-eval: %s\n", error.c_str());
+    return kExitRunFailed;
+  }
+
+  std::vector<std::vector<Detection>> all(variants.size());
   const auto t0 = std::chrono::steady_clock::now();
   for (size_t i = 0; i < images.size(); ++i) {
     const auto t = std::chrono::steady_clock::now();
     const std::string path = join_path(o.images, images[i]->file_name);
-    ImageOutcome out = run_image(path, images[i]->id, settings, score_kind);
-    if (!out.ok) {
-      g_printerr("gst-pose-eval: image '%s' failed: %s\n", path.c_str(), out.error.c_str());
+    gchar *contents = nullptr;
+    gsize length = 0;
+    if (!g_file_get_contents(path.c_str(), &contents, &length, &err)) {
+      g_printerr("gst-pose-eval: cannot read image '%s': %s\n", path.c_str(), err->message);
+      g_clear_error(&err);
+      return kExitBadInput;
+    }
+    if (o.per_image && i > 0) {
+      pipeline = std::make_unique<EvalPipeline>();
+      if (!pipeline->build(decoder, caps, settings, variants, &error) || !pipeline->start(&error)) {
+        g_free(contents);
+        g_printerr("gst-pose-eval: %s\n", error.c_str());
+        return kExitRunFailed;
+      }
+    }
+    std::vector<std::vector<Detection>> found;
+    if (!pipeline->run(g_bytes_new_take(contents, length), images[i]->id, score_kind, &found,
+                       &error)) {
+      g_printerr("gst-pose-eval: image '%s' failed: %s\n", path.c_str(), error.c_str());
       return kExitRunFailed;
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
     if (!o.quiet)
       g_printerr("[%zu/%zu] %s: %zu people (%.0f ms)\n", i + 1, images.size(),
-                 images[i]->file_name.c_str(), out.detections.size(), ms);
-    all.insert(all.end(), out.detections.begin(), out.detections.end());
+                 images[i]->file_name.c_str(), found[0].size(), ms);
+    for (size_t v = 0; v < variants.size(); ++v)
+      all[v].insert(all[v].end(), found[v].begin(), found[v].end());
   }
+  pipeline.reset();
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  g_printerr("ran %zu images in %.1f s, %zu people found\n", images.size(), secs, all.size());
+  g_printerr("ran %zu images in %.1f s, %zu people found\n", images.size(), secs, all[0].size());
 
-  if (auto werr = pose::eval::save_results(o.results, all)) {
-    g_printerr("gst-pose-eval: %s\n", werr->c_str());
-    return kExitBadInput;
-  }
   // With --limit the GT of the skipped images would count as misses: evaluate
   // the images that ran only.
   pose::eval::Dataset subset = dataset;
@@ -450,5 +620,17 @@ int main(int argc, char **argv) {
     subset.images.clear();
     for (const auto *im : images) subset.images.push_back(*im);
   }
-  return print_evaluation(subset, all);
+  // Variants first, so that the last line stays the main AP.
+  for (size_t v = variants.size(); v-- > 0;) {
+    const std::string path = v == 0 ? o.results : variant_path(o.results, variants[v].name);
+    if (auto werr = pose::eval::save_results(path, all[v])) {
+      g_printerr("gst-pose-eval: %s\n", werr->c_str());
+      return kExitBadInput;
+    }
+  }
+  for (size_t v = 1; v < variants.size(); ++v)
+    if (!evaluate_and_print(subset, all[v], variants[v].name)) return kExitBadInput;
+  if (!evaluate_and_print(subset, all[0], "")) return kExitBadInput;
+  std::fflush(stdout);
+  return 0;
 }

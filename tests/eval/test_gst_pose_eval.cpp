@@ -1,0 +1,229 @@
+// gst-pose-eval end to end: the real posepaf + poseparse with the default model
+// on the shared COCO val2017 images (coco_val2017_mmpose), and the tool's
+// error paths. argv[1] is the gst-pose-eval executable (meson passes it).
+//
+// The AP assertion is a regression guard, not a quality target: it pins what
+// the default pipeline measured when this test was written (docs/ACCURACY.md)
+// with a small tolerance, so a change in preprocessing or post-processing that
+// moves accuracy shows up here and must be explained (and the value updated).
+//
+// Exits 77 (skipped) when the shared data or the model is absent.
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "coco_eval.h"
+#include "gst_pose_config.h"
+
+namespace {
+
+// What the default pipeline (posepaf 432x368 stretch, poseparse defaults)
+// measured on coco_val2017_mmpose; see docs/ACCURACY.md.
+constexpr double kExpectedAp = 0.252;
+constexpr double kApTolerance = 0.01;
+
+std::string g_tool;
+std::string g_data;   // .../eval/coco_val2017_mmpose
+std::string g_tmp;
+
+struct RunResult {
+  int status = -1;  // exit code
+  std::string out, err;
+};
+
+RunResult run_tool(std::vector<std::string> args) {
+  std::vector<char *> argv;
+  argv.push_back(const_cast<char *>(g_tool.c_str()));
+  for (std::string &a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  RunResult r;
+  gchar *out = nullptr, *err = nullptr;
+  gint wait = 0;
+  GError *error = nullptr;
+  if (!g_spawn_sync(nullptr, argv.data(), nullptr, G_SPAWN_DEFAULT, nullptr, nullptr, &out, &err,
+                    &wait, &error)) {
+    ADD_FAILURE() << "cannot run " << g_tool << ": " << error->message;
+    g_clear_error(&error);
+    return r;
+  }
+  r.out = out ? out : "";
+  r.err = err ? err : "";
+  g_free(out);
+  g_free(err);
+  r.status = WIFEXITED(wait) ? WEXITSTATUS(wait) : -1;
+  return r;
+}
+
+std::string path_in_tmp(const char *name) { return g_tmp + "/" + name; }
+
+void write_file(const std::string &path, const std::string &text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+double ap_line(const std::string &out) {
+  auto pos = out.rfind("\nAP=");
+  if (pos == std::string::npos) return -2;
+  return std::atof(out.c_str() + pos + 4);
+}
+
+bool model_present() {
+  const char *dir = g_getenv("GST_POSE_MODEL_DIR");
+  for (std::string d : {std::string(dir ? dir : ""), std::string(GST_POSE_SOURCE_MODEL_DIR)}) {
+    if (d.empty()) continue;
+    if (g_file_test((d + "/tf-pose-mobilenet-v2-small/graph_opt.pb").c_str(), G_FILE_TEST_EXISTS))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(GstPoseEval, DefaultModelOnCocoVal2017) {
+  const std::string results = path_in_tmp("results.json");
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
+                          g_data + "/images", "--results", results});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Progress on stderr, one line per image.
+  EXPECT_NE(r.err.find("[1/4] "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[4/4] "), std::string::npos) << r.err;
+  // The ten pycocotools lines, then AP=.
+  EXPECT_EQ(r.out.find(" Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets= 20 ]"), 0u)
+      << r.out;
+  EXPECT_NE(r.out.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area= large | maxDets= 20 ]"),
+            std::string::npos);
+  const double ap = ap_line(r.out);
+  EXPECT_NEAR(ap, kExpectedAp, kApTolerance) << r.out;
+
+  // The results file is COCO results for the four images, 17 keypoints each,
+  // and scoring it again gives the same AP.
+  auto dets = pose::eval::load_results(results);
+  ASSERT_TRUE(dets.ok()) << dets.error();
+  ASSERT_FALSE(dets.value().empty());
+  for (const auto &d : dets.value()) {
+    EXPECT_EQ(d.keypoints.size(), 51u);
+    EXPECT_EQ(d.category_id, 1);
+    EXPECT_TRUE(d.image_id == 785 || d.image_id == 40083 || d.image_id == 196141 ||
+                d.image_id == 197388)
+        << d.image_id;
+    EXPECT_GT(d.score, 0);
+    for (int k = 0; k < 17; ++k)  // missing keypoints are exactly 0, 0, 0
+      if (d.keypoints[3 * k + 2] == 0) {
+        EXPECT_EQ(d.keypoints[3 * k], 0);
+        EXPECT_EQ(d.keypoints[3 * k + 1], 0);
+      }
+  }
+  RunResult again = run_tool({"--annotations", g_data + "/annotations.json", "--results", results,
+                              "--evaluate-only"});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(ap_line(again.out), ap);
+}
+
+TEST(GstPoseEval, EvaluateOnlyOnGroundTruthGivesOne) {
+  // Results made from the ground truth itself: AP 1.
+  auto ds = pose::eval::load_dataset(g_data + "/annotations.json");
+  ASSERT_TRUE(ds.ok()) << ds.error();
+  std::vector<pose::eval::Detection> dets;
+  for (const auto &a : ds.value().annotations) {
+    if (a.iscrowd || a.num_keypoints == 0) continue;
+    pose::eval::Detection d;
+    d.image_id = a.image_id;
+    d.keypoints = a.keypoints;
+    d.score = 1;
+    dets.push_back(d);
+  }
+  const std::string results = path_in_tmp("perfect.json");
+  ASSERT_FALSE(pose::eval::save_results(results, dets).has_value());
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--results", results,
+                          "--evaluate-only"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ap_line(r.out), 1.0) << r.out;
+}
+
+TEST(GstPoseEval, MissingImageIsAClearError) {
+  const std::string empty_dir = path_in_tmp("no-images");
+  g_mkdir_with_parents(empty_dir.c_str(), 0755);
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images", empty_dir,
+                          "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("image '000000000785.jpg' (id 785) not found"), std::string::npos) << r.err;
+}
+
+TEST(GstPoseEval, MalformedAnnotationsAreAClearError) {
+  const std::string bad = path_in_tmp("bad.json");
+  write_file(bad, "{\"images\": [{\"id\": 1, \"file_name\": \"a.jpg\"}], \"annotations\": [");
+  RunResult r = run_tool({"--annotations", bad, "--images", g_data + "/images", "--results",
+                          path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot read the annotations: " + bad + ": malformed JSON"),
+            std::string::npos)
+      << r.err;
+  write_file(bad, "{\"images\": [], \"categories\": [], \"annotations\": [{\"id\": 1}]}");
+  r = run_tool({"--annotations", bad, "--images", g_data + "/images", "--results",
+                path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("annotations[0]: \"image_id\" is missing"), std::string::npos) << r.err;
+}
+
+TEST(GstPoseEval, UnknownPropertyIsAClearError) {
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
+                          g_data + "/images", "--results", path_in_tmp("x.json"), "--set",
+                          "no-such-property=1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("neither posepaf nor poseparse has a writable property 'no-such-property'"),
+            std::string::npos)
+      << r.err;
+  r = run_tool({"--annotations", g_data + "/annotations.json", "--images", g_data + "/images",
+                "--results", path_in_tmp("x.json"), "--set", "net-height=tall"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("invalid value 'tall' for property 'net-height'"), std::string::npos)
+      << r.err;
+}
+
+int main(int argc, char **argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PATH-TO-gst-pose-eval\n", argv[0]);
+    return 1;
+  }
+  g_tool = argv[1];
+  std::vector<std::string> roots = {GST_POSE_SHARED_DATA_DIR};
+  if (const char *src = g_getenv("GST_POSE_SOURCE_ROOT"))
+    roots.push_back(std::string(src) + "/../shared/data");
+  for (const std::string &root : roots) {
+    std::string d = root + "/eval/coco_val2017_mmpose";
+    if (g_file_test((d + "/annotations.json").c_str(), G_FILE_TEST_EXISTS)) {
+      g_data = d;
+      break;
+    }
+  }
+  if (g_data.empty()) {
+    std::fprintf(stderr, "SKIP: shared data eval/coco_val2017_mmpose not found (looked in %s)\n",
+                 GST_POSE_SHARED_DATA_DIR);
+    return 77;
+  }
+  if (!model_present()) {
+    std::fprintf(stderr,
+                 "SKIP: default model tf-pose-mobilenet-v2-small/graph_opt.pb not found "
+                 "(run scripts/fetch-model.sh or set GST_POSE_MODEL_DIR)\n");
+    return 77;
+  }
+  gchar *tmp = g_dir_make_tmp("gst-pose-eval-XXXXXX", nullptr);
+  g_tmp = tmp;
+  g_free(tmp);
+  int rc = RUN_ALL_TESTS();
+  // Leave nothing behind.
+  for (const char *f : {"results.json", "perfect.json", "bad.json", "x.json"})
+    g_remove(path_in_tmp(f).c_str());
+  g_rmdir(path_in_tmp("no-images").c_str());
+  g_rmdir(g_tmp.c_str());
+  return rc;
+}
