@@ -91,7 +91,7 @@ GST_START_TEST(test_schema_of_written_frame) {
   // The exact text users and tools see.
   fail_unless(g_str_has_prefix(text, "{\"frame\":42,\"pts\":1500000000,\"width\":320,\"height\":240,"
                                      "\"layout\":\"coco-18\",\"people\":[{\"id\":3,\"score\":1.5,"
-                                     "\"bbox\":[10.5,20.25,0.0,0.0],\"keypoints\":[[0,0,0],"
+                                     "\"bbox\":[10.5,20.25,0,0],\"keypoints\":[[0,0,0],"
                                      "[10.5,20.25,0.75],[0,0,0],"),
               "unexpected text: %s", text);
   JsonParser *parser = json_parser_new();

@@ -1,4 +1,4 @@
-// The JSON forms of GstPoseMeta: writers with JsonBuilder, readers with
+// The JSON forms of GstPoseMeta: a small writer (see Writer), readers with
 // JsonParser, and schema checks that say which member is wrong.
 #include "gst/pose/pose_json.h"
 
@@ -16,7 +16,8 @@ G_DEFINE_QUARK(gst-pose-json-error-quark, gst_pose_json_error)
 namespace {
 
 constexpr const char *kDefaultLayout = "coco-18";
-constexpr double kOpenPoseVersion = 1.3;
+// OpenPose writes the version as the number 1.3.
+constexpr const char *kOpenPoseVersion = "1.3";
 constexpr const char *kOpenPoseEmptyArrays[] = {
     "face_keypoints_2d",      "hand_left_keypoints_2d", "hand_right_keypoints_2d",
     "pose_keypoints_3d",      "face_keypoints_3d",      "hand_left_keypoints_3d",
@@ -33,38 +34,102 @@ struct LayoutDeleter {
 };
 using LayoutPtr = std::unique_ptr<GstPoseLayout, LayoutDeleter>;
 
-// The shortest decimal that reads back as the same float, as a double: a
-// float widened directly would print as 10.699999809265137 instead of 10.7.
-double json_number(float v) {
-  if (!std::isfinite(v)) return 0.0;  // JSON has no NaN / infinity
-  char buf[32];
-  for (int precision = 6; precision <= 9; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, static_cast<double>(v));
-    if (std::strtof(buf, nullptr) == v) break;
+// Writing is a small serialiser rather than JsonGenerator because the
+// generator prints every double with 17 significant digits (a float 1.3078747
+// comes out as 1.3078746999999999); here a float is written as the shortest
+// decimal that reads back as the same float, so files stay compact and a
+// write -> read round trip is exact. Reading uses json-glib.
+class Writer {
+ public:
+  Writer() : s_(g_string_new(nullptr)) {}
+  ~Writer() {
+    if (s_) g_string_free(s_, TRUE);
   }
-  return g_ascii_strtod(buf, nullptr);
-}
+  Writer(const Writer &) = delete;
+  Writer &operator=(const Writer &) = delete;
 
-// x, y, c; a missing keypoint is written as the integers 0, 0, 0 (OpenPose's
-// convention, and what the schema shows).
-void add_keypoint(JsonBuilder *jb, const GstPoseKeypoint &kp) {
-  if (!kp.visible) {
-    for (int i = 0; i < 3; ++i) json_builder_add_int_value(jb, 0);
-    return;
+  Writer &raw(const char *text) {
+    comma();
+    g_string_append(s_, text);
+    return *this;
   }
-  json_builder_add_double_value(jb, json_number(kp.x));
-  json_builder_add_double_value(jb, json_number(kp.y));
-  json_builder_add_double_value(jb, json_number(kp.confidence));
-}
+  Writer &key(const char *name) {
+    comma();
+    first_ = true;  // the name itself takes no second comma
+    string(name);
+    g_string_append_c(s_, ':');
+    first_ = true;  // the value that follows needs no comma
+    return *this;
+  }
+  Writer &integer(gint64 v) {
+    comma();
+    g_string_append_printf(s_, "%" G_GINT64_FORMAT, v);
+    return *this;
+  }
+  Writer &number(float v) {
+    comma();
+    if (!std::isfinite(v)) v = 0.f;  // JSON has no NaN or infinity
+    char buf[32];
+    // 9 significant digits always round-trip a float; fewer usually do.
+    for (const char *format : {"%.6g", "%.7g", "%.8g", "%.9g"}) {
+      g_ascii_formatd(buf, sizeof buf, format, static_cast<double>(v));
+      if (static_cast<float>(g_ascii_strtod(buf, nullptr)) == v) break;
+    }
+    g_string_append(s_, buf);
+    return *this;
+  }
+  Writer &null() {
+    comma();
+    g_string_append(s_, "null");
+    return *this;
+  }
+  Writer &string(const char *v) {
+    comma();
+    g_string_append_c(s_, '"');
+    for (const char *c = v; *c; ++c) {
+      const auto u = static_cast<unsigned char>(*c);
+      if (u == '"' || u == '\\') {
+        g_string_append_c(s_, '\\');
+        g_string_append_c(s_, *c);
+      } else if (u < 0x20) {
+        g_string_append_printf(s_, "\\u%04x", u);
+      } else {
+        g_string_append_c(s_, *c);
+      }
+    }
+    g_string_append_c(s_, '"');
+    return *this;
+  }
+  Writer &begin(char bracket) {
+    comma();
+    g_string_append_c(s_, bracket);
+    first_ = true;
+    return *this;
+  }
+  Writer &end(char bracket) {
+    g_string_append_c(s_, bracket);
+    first_ = false;
+    return *this;
+  }
+  // x, y, c; a missing keypoint is 0, 0, 0 (OpenPose's convention too).
+  Writer &keypoint(const GstPoseKeypoint &kp) {
+    if (!kp.visible) return integer(0).integer(0).integer(0);
+    return number(kp.x).number(kp.y).number(kp.confidence);
+  }
+  gchar *take() {
+    gchar *text = g_string_free(s_, FALSE);
+    s_ = nullptr;
+    return text;
+  }
 
-gchar *generate(JsonBuilder *builder) {
-  JsonNode *root = json_builder_get_root(builder);
-  GObjectPtr<JsonGenerator> gen(json_generator_new());
-  json_generator_set_root(gen.get(), root);
-  gchar *text = json_generator_to_data(gen.get(), nullptr);
-  json_node_unref(root);
-  return text;
-}
+ private:
+  void comma() {
+    if (!first_) g_string_append_c(s_, ',');
+    first_ = false;
+  }
+  GString *s_;
+  bool first_ = true;
+};
 
 // ---- Reading helpers: every failure sets an error naming the member --------
 
@@ -238,72 +303,53 @@ bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
 
 gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
                              const gchar *layout_name, guint width, guint height) {
-  GObjectPtr<JsonBuilder> b(json_builder_new());
-  JsonBuilder *jb = b.get();
-  json_builder_begin_object(jb);
-  json_builder_set_member_name(jb, "frame");
-  json_builder_add_int_value(jb, static_cast<gint64>(frame));
-  json_builder_set_member_name(jb, "pts");
+  Writer w;
+  w.begin('{');
+  w.key("frame").integer(static_cast<gint64>(frame));
+  w.key("pts");
   if (GST_CLOCK_TIME_IS_VALID(pts))
-    json_builder_add_int_value(jb, static_cast<gint64>(pts));
+    w.integer(static_cast<gint64>(pts));
   else
-    json_builder_add_null_value(jb);
-  json_builder_set_member_name(jb, "width");
-  json_builder_add_int_value(jb, meta ? gst_pose_meta_get_width(meta) : width);
-  json_builder_set_member_name(jb, "height");
-  json_builder_add_int_value(jb, meta ? gst_pose_meta_get_height(meta) : height);
-  json_builder_set_member_name(jb, "layout");
-  json_builder_add_string_value(
-      jb, meta ? gst_pose_meta_get_layout_name(meta) : (layout_name ? layout_name : kDefaultLayout));
+    w.null();
+  w.key("width").integer(meta ? gst_pose_meta_get_width(meta) : width);
+  w.key("height").integer(meta ? gst_pose_meta_get_height(meta) : height);
+  w.key("layout").string(meta ? gst_pose_meta_get_layout_name(meta)
+                              : (layout_name ? layout_name : kDefaultLayout));
   if (meta && !gst_pose_layout_get_model_type(gst_pose_meta_get_layout(meta), nullptr)) {
     // A custom layout travels with the data, so a reader can rebuild it.
-    json_builder_set_member_name(jb, "keypoint_names");
-    json_builder_begin_array(jb);
+    w.key("keypoint_names").begin('[');
     for (guint k = 0; k < gst_pose_meta_get_n_keypoints(meta); ++k)
-      json_builder_add_string_value(jb, gst_pose_meta_get_keypoint_name(meta, k));
-    json_builder_end_array(jb);
-    json_builder_set_member_name(jb, "pairs");
-    json_builder_begin_array(jb);
+      w.string(gst_pose_meta_get_keypoint_name(meta, k));
+    w.end(']');
+    w.key("pairs").begin('[');
     for (guint i = 0; i < gst_pose_meta_get_n_pairs(meta); ++i) {
-      guint a = 0, bb = 0;
-      gst_pose_meta_get_pair(meta, i, &a, &bb);
-      json_builder_begin_array(jb);
-      json_builder_add_int_value(jb, a);
-      json_builder_add_int_value(jb, bb);
-      json_builder_end_array(jb);
+      guint a = 0, b = 0;
+      gst_pose_meta_get_pair(meta, i, &a, &b);
+      w.begin('[').integer(a).integer(b).end(']');
     }
-    json_builder_end_array(jb);
+    w.end(']');
   }
-  json_builder_set_member_name(jb, "people");
-  json_builder_begin_array(jb);
+  w.key("people").begin('[');
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
   for (guint p = 0; p < n_people; ++p) {
-    json_builder_begin_object(jb);
-    json_builder_set_member_name(jb, "id");
-    json_builder_add_int_value(jb, gst_pose_meta_get_person_id(meta, p));
-    json_builder_set_member_name(jb, "score");
-    json_builder_add_double_value(jb, json_number(gst_pose_meta_get_person_score(meta, p)));
+    w.begin('{');
+    w.key("id").integer(gst_pose_meta_get_person_id(meta, p));
+    w.key("score").number(gst_pose_meta_get_person_score(meta, p));
     gfloat box[4] = {0, 0, 0, 0};
     gst_pose_meta_get_person_bbox(meta, p, &box[0], &box[1], &box[2], &box[3]);
-    json_builder_set_member_name(jb, "bbox");
-    json_builder_begin_array(jb);
-    for (gfloat v : box) json_builder_add_double_value(jb, json_number(v));
-    json_builder_end_array(jb);
-    json_builder_set_member_name(jb, "keypoints");
-    json_builder_begin_array(jb);
+    w.key("bbox").begin('[');
+    for (gfloat v : box) w.number(v);
+    w.end(']');
+    w.key("keypoints").begin('[');
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
-    for (guint k = 0; k < n; ++k) {
-      json_builder_begin_array(jb);
-      add_keypoint(jb, kps[k]);
-      json_builder_end_array(jb);
-    }
-    json_builder_end_array(jb);
-    json_builder_end_object(jb);
+    for (guint k = 0; k < n; ++k) w.begin('[').keypoint(kps[k]).end(']');
+    w.end(']');
+    w.end('}');
   }
-  json_builder_end_array(jb);
-  json_builder_end_object(jb);
-  return generate(jb);
+  w.end(']');
+  w.end('}');
+  return w.take();
 }
 
 GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *json, guint line,
@@ -394,38 +440,25 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
 }
 
 gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
-  GObjectPtr<JsonBuilder> b(json_builder_new());
-  JsonBuilder *jb = b.get();
-  json_builder_begin_object(jb);
-  json_builder_set_member_name(jb, "version");
-  json_builder_add_double_value(jb, kOpenPoseVersion);
-  json_builder_set_member_name(jb, "people");
-  json_builder_begin_array(jb);
+  Writer w;
+  w.begin('{');
+  w.key("version").raw(kOpenPoseVersion);
+  w.key("people").begin('[');
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
   for (guint p = 0; p < n_people; ++p) {
-    json_builder_begin_object(jb);
-    json_builder_set_member_name(jb, "person_id");
-    json_builder_begin_array(jb);
-    json_builder_add_int_value(jb, gst_pose_meta_get_person_id(meta, p));
-    json_builder_end_array(jb);
-    json_builder_set_member_name(jb, "pose_keypoints_2d");
-    json_builder_begin_array(jb);
+    w.begin('{');
+    w.key("person_id").begin('[').integer(gst_pose_meta_get_person_id(meta, p)).end(']');
+    w.key("pose_keypoints_2d").begin('[');
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
-    for (guint k = 0; k < n; ++k) {
-      add_keypoint(jb, kps[k]);
-    }
-    json_builder_end_array(jb);
-    for (const char *name : kOpenPoseEmptyArrays) {
-      json_builder_set_member_name(jb, name);
-      json_builder_begin_array(jb);
-      json_builder_end_array(jb);
-    }
-    json_builder_end_object(jb);
+    for (guint k = 0; k < n; ++k) w.keypoint(kps[k]);
+    w.end(']');
+    for (const char *name : kOpenPoseEmptyArrays) w.key(name).begin('[').end(']');
+    w.end('}');
   }
-  json_builder_end_array(jb);
-  json_builder_end_object(jb);
-  return generate(jb);
+  w.end(']');
+  w.end('}');
+  return w.take();
 }
 
 GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, const gchar *json,

@@ -1,0 +1,389 @@
+/* gst-pose: poseparse, turns PAF network output into people.
+ * SPDX-License-Identifier: LGPL-2.1-or-later
+ */
+/**
+ * SECTION:element-poseparse
+ * @title: poseparse
+ *
+ * Reads the #GstPoseTensorMeta that `posepaf` attaches (part heatmaps and Part
+ * Affinity Fields), runs the paper's association (peak finding, PAF line
+ * integrals, greedy assembly; the core's `pose::parse()`) and attaches one
+ * #GstPoseMeta with the people, in frame pixels of the buffer's video frame.
+ * The video passes through untouched (in place).
+ *
+ * Thresholds mean what they mean in the paper and in OpenPose, and every one
+ * defaults to -1, "the model's default" (OpenPose's values for the model of
+ * the tensor: `pose::ParseParams::defaults_for()`); they can change while
+ * PLAYING. Each person's `score` is OpenPose's person score divided by its
+ * number of parts (the value #GstPoseParse:min-score is compared with); ids are
+ * the person's index in the frame (no tracking).
+ *
+ * A buffer without a tensor meta passes through unchanged and the element
+ * warns once (a WARNING message on the bus). A tensor that cannot be parsed
+ * (wrong channel count for its model, NaN or infinity, empty) posts an ERROR
+ * with the reason. A #GstPoseMeta already on the buffer is replaced.
+ *
+ * Metadata read: #GstPoseTensorMeta (removed after use with drop-tensor=true).
+ * Written: #GstPoseMeta. Bus messages: the warning and errors above.
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! posemeta location=- ! fakesink
+ * ]|
+ * |[
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
+ * ]|
+ */
+#include <gst/base/gstbasetransform.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+
+#include <mutex>
+
+#include "gst/pose/pose_meta.h"
+#include "gst/pose/pose_tensor_meta.h"
+#include "pose/models.h"
+#include "pose/parse.h"
+
+GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
+#define GST_CAT_DEFAULT gst_pose_parse_debug
+
+enum {
+  PROP_0,
+  PROP_PEAK_THRESHOLD,
+  PROP_PAF_THRESHOLD,
+  PROP_MIN_ABOVE_FRACTION,
+  PROP_MIN_PARTS,
+  PROP_MIN_SCORE,
+  PROP_MAX_PEOPLE,
+  PROP_MAX_PEAKS,
+  PROP_REFINE_RADIUS,
+  PROP_DROP_TENSOR,
+};
+
+// -1 everywhere: "the model's default", resolved per buffer because the model
+// comes with the tensor.
+#define DEFAULT_PEAK_THRESHOLD -1.0f
+#define DEFAULT_PAF_THRESHOLD -1.0f
+#define DEFAULT_MIN_ABOVE_FRACTION -1.0f
+#define DEFAULT_MIN_PARTS -1
+#define DEFAULT_MIN_SCORE -1.0f
+#define DEFAULT_MAX_PEOPLE 0
+#define DEFAULT_MAX_PEAKS -1
+#define DEFAULT_REFINE_RADIUS -1
+#define DEFAULT_DROP_TENSOR FALSE
+
+namespace {
+
+constexpr float kDefaultStride = 8.f;  // all supported models
+
+struct Settings {
+  float peak_threshold = DEFAULT_PEAK_THRESHOLD;
+  float paf_threshold = DEFAULT_PAF_THRESHOLD;
+  float min_above_fraction = DEFAULT_MIN_ABOVE_FRACTION;
+  int min_parts = DEFAULT_MIN_PARTS;
+  float min_score = DEFAULT_MIN_SCORE;
+  int max_people = DEFAULT_MAX_PEOPLE;
+  int max_peaks = DEFAULT_MAX_PEAKS;
+  int refine_radius = DEFAULT_REFINE_RADIUS;
+  bool drop_tensor = DEFAULT_DROP_TENSOR;
+
+  // The model's defaults with every value that is not -1 overriding them.
+  pose::ParseParams resolve(pose::ModelType model) const {
+    pose::ParseParams p = pose::ParseParams::defaults_for(model);
+    if (peak_threshold >= 0) p.peak_threshold = peak_threshold;
+    if (paf_threshold >= 0) p.paf_threshold = paf_threshold;
+    if (min_above_fraction >= 0) p.min_above_fraction = min_above_fraction;
+    if (min_parts >= 0) p.min_parts = min_parts;
+    if (min_score >= 0) p.min_score = min_score;
+    p.max_people = max_people;
+    if (max_peaks >= 0) p.max_peaks_per_part = max_peaks;
+    if (refine_radius >= 0) p.refine_radius = refine_radius;
+    return p;
+  }
+};
+
+struct PoseParsePriv {
+  std::mutex lock;  // guards settings
+  Settings settings;
+
+  // Streaming state.
+  GstVideoInfo info;
+  bool have_info = false;
+  bool warned_no_tensor = false;
+  guint64 frames = 0;
+
+  PoseParsePriv() { gst_video_info_init(&info); }
+};
+
+}  // namespace
+
+G_DECLARE_FINAL_TYPE(GstPoseParse, gst_pose_parse, GST, POSE_PARSE, GstBaseTransform)
+
+struct _GstPoseParse {
+  GstBaseTransform parent;
+  PoseParsePriv *priv;
+};
+
+G_DEFINE_TYPE(GstPoseParse, gst_pose_parse, GST_TYPE_BASE_TRANSFORM)
+GST_ELEMENT_REGISTER_DEFINE(poseparse, "poseparse", GST_RANK_NONE, gst_pose_parse_get_type());
+
+static GstStaticPadTemplate sink_template =
+    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate src_template =
+    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+
+/* --- GstBaseTransform vfuncs, in pipeline order ---------------------------------- */
+
+static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
+  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
+  p->have_info = false;
+  p->warned_no_tensor = false;
+  p->frames = 0;
+  return TRUE;
+}
+
+static gboolean gst_pose_parse_set_caps(GstBaseTransform *trans, GstCaps *incaps,
+                                        GstCaps * /*outcaps*/) {
+  auto *self = GST_POSE_PARSE(trans);
+  PoseParsePriv *p = self->priv;
+  p->have_info = gst_video_info_from_caps(&p->info, incaps);
+  if (!p->have_info)
+    GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT, incaps);
+  return TRUE;
+}
+
+static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
+  auto *self = GST_POSE_PARSE(trans);
+  PoseParsePriv *p = self->priv;
+  ++p->frames;
+  GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
+  if (!tm) {
+    if (!p->warned_no_tensor) {
+      p->warned_no_tensor = true;
+      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
+                          ("poseparse got a buffer without pose tensor metadata; put posepaf "
+                           "before it (buffers without it pass through unchanged)"),
+                          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", p->frames - 1));
+    }
+    return GST_FLOW_OK;
+  }
+  const int model_index = static_cast<int>(tm->model_type);
+  if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
+    GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("Pose tensor of an unknown model type %d", model_index),
+                      (nullptr));
+    return GST_FLOW_ERROR;
+  }
+  const auto model = static_cast<pose::ModelType>(model_index);
+  const pose::ModelDef &def = pose::model_def(model);
+
+  Settings s;
+  {
+    std::lock_guard<std::mutex> guard(p->lock);
+    s = p->settings;
+  }
+  const pose::ParseParams params = s.resolve(model);
+
+  pose::TensorView view;
+  view.data = tm->data;
+  view.channels = static_cast<int>(tm->channels);
+  view.height = static_cast<int>(tm->height);
+  view.width = static_cast<int>(tm->width);
+  view.channel_stride = static_cast<std::ptrdiff_t>(tm->channel_stride);
+  view.row_stride = static_cast<std::ptrdiff_t>(tm->row_stride);
+  view.col_stride = static_cast<std::ptrdiff_t>(tm->col_stride);
+  pose::CellTransform transform;
+  transform.scale_x = tm->scale_x;
+  transform.offset_x = tm->offset_x;
+  transform.scale_y = tm->scale_y;
+  transform.offset_y = tm->offset_y;
+  const float stride = tm->stride > 0 ? tm->stride : kDefaultStride;
+
+  pose::ParseResult result;
+  try {
+    result = pose::parse(def, view, transform, params, stride);
+  } catch (const std::exception &e) {
+    // No exception may cross into GStreamer.
+    result.status = pose::ParseStatus::kEmptyTensor;
+    result.error = std::string("internal error: ") + e.what();
+  }
+  if (!result.ok()) {
+    GST_ELEMENT_ERROR(self, STREAM, DECODE, ("Could not parse the pose tensor: %s", result.error.c_str()),
+                      ("pose::parse status %s, model %s, tensor %u x %u x %u",
+                       pose::parse_status_name(result.status), std::string(def.name).c_str(),
+                       tm->channels, tm->height, tm->width));
+    return GST_FLOW_ERROR;
+  }
+
+  // The tensor's transform maps to its frame size; the video's size is what
+  // the meta should refer to (they agree unless something resized in between
+  // without transforming the tensor meta).
+  guint width = tm->frame_width, height = tm->frame_height;
+  if (p->have_info && (width == 0 || height == 0)) {
+    width = GST_VIDEO_INFO_WIDTH(&p->info);
+    height = GST_VIDEO_INFO_HEIGHT(&p->info);
+  }
+  while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
+    gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
+  GstPoseLayout *layout = gst_pose_layout_new_from_model(static_cast<GstPoseModelType>(model_index));
+  GstPoseMeta *meta = gst_buffer_add_pose_meta(buf, layout, width, height);
+  gst_pose_layout_unref(layout);
+  if (!meta) {
+    GST_ELEMENT_ERROR(self, CORE, FAILED, ("Could not attach pose metadata"), (nullptr));
+    return GST_FLOW_ERROR;
+  }
+  const guint n_kp = gst_pose_meta_get_n_keypoints(meta);
+  for (size_t i = 0; i < result.people.size(); ++i) {
+    const pose::Person &person = result.people[i];
+    const guint idx = gst_pose_meta_add_person(meta, static_cast<gint>(i), person.mean_score());
+    for (guint k = 0; k < n_kp && k < person.keypoints.size(); ++k) {
+      const pose::Keypoint &kp = person.keypoints[k];
+      if (!kp.valid) continue;
+      const GstPoseKeypoint out{kp.x, kp.y, kp.confidence, TRUE};
+      gst_pose_meta_set_keypoint(meta, idx, k, &out);
+    }
+    gst_pose_meta_set_person_bbox(meta, idx, person.bbox_x, person.bbox_y, person.bbox_w,
+                                  person.bbox_h);
+  }
+  if (p->have_info && (GST_VIDEO_INFO_WIDTH(&p->info) != static_cast<gint>(width) ||
+                       GST_VIDEO_INFO_HEIGHT(&p->info) != static_cast<gint>(height)))
+    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&p->info), GST_VIDEO_INFO_HEIGHT(&p->info));
+  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", p->frames - 1, result.people.size());
+
+  if (s.drop_tensor) gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(tm));
+  return GST_FLOW_OK;
+}
+
+/* --- GObject ----------------------------------------------------------------- */
+
+static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GValue *value,
+                                        GParamSpec *pspec) {
+  auto *self = GST_POSE_PARSE(object);
+  std::lock_guard<std::mutex> guard(self->priv->lock);
+  Settings &s = self->priv->settings;
+  switch (prop_id) {
+    case PROP_PEAK_THRESHOLD: s.peak_threshold = g_value_get_float(value); break;
+    case PROP_PAF_THRESHOLD: s.paf_threshold = g_value_get_float(value); break;
+    case PROP_MIN_ABOVE_FRACTION: s.min_above_fraction = g_value_get_float(value); break;
+    case PROP_MIN_PARTS: s.min_parts = g_value_get_int(value); break;
+    case PROP_MIN_SCORE: s.min_score = g_value_get_float(value); break;
+    case PROP_MAX_PEOPLE: s.max_people = g_value_get_int(value); break;
+    case PROP_MAX_PEAKS: s.max_peaks = g_value_get_int(value); break;
+    case PROP_REFINE_RADIUS: s.refine_radius = g_value_get_int(value); break;
+    case PROP_DROP_TENSOR: s.drop_tensor = g_value_get_boolean(value); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+  }
+}
+
+static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *value,
+                                        GParamSpec *pspec) {
+  auto *self = GST_POSE_PARSE(object);
+  std::lock_guard<std::mutex> guard(self->priv->lock);
+  const Settings &s = self->priv->settings;
+  switch (prop_id) {
+    case PROP_PEAK_THRESHOLD: g_value_set_float(value, s.peak_threshold); break;
+    case PROP_PAF_THRESHOLD: g_value_set_float(value, s.paf_threshold); break;
+    case PROP_MIN_ABOVE_FRACTION: g_value_set_float(value, s.min_above_fraction); break;
+    case PROP_MIN_PARTS: g_value_set_int(value, s.min_parts); break;
+    case PROP_MIN_SCORE: g_value_set_float(value, s.min_score); break;
+    case PROP_MAX_PEOPLE: g_value_set_int(value, s.max_people); break;
+    case PROP_MAX_PEAKS: g_value_set_int(value, s.max_peaks); break;
+    case PROP_REFINE_RADIUS: g_value_set_int(value, s.refine_radius); break;
+    case PROP_DROP_TENSOR: g_value_set_boolean(value, s.drop_tensor); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+  }
+}
+
+static void gst_pose_parse_init(GstPoseParse *self) {
+  self->priv = new PoseParsePriv;
+  // In place, never passthrough: the meta is added to the buffer, so the base
+  // class must hand us a writable one.
+  gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
+  gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), FALSE);
+}
+
+static void gst_pose_parse_finalize(GObject *object) {
+  auto *self = GST_POSE_PARSE(object);
+  delete self->priv;
+  self->priv = nullptr;
+  G_OBJECT_CLASS(gst_pose_parse_parent_class)->finalize(object);
+}
+
+static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
+  GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS(klass);
+
+  GST_DEBUG_CATEGORY_INIT(gst_pose_parse_debug, "poseparse", 0, "gst-pose PAF association");
+
+  gobject_class->set_property = gst_pose_parse_set_property;
+  gobject_class->get_property = gst_pose_parse_get_property;
+  gobject_class->finalize = gst_pose_parse_finalize;
+
+  const auto playing = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                GST_PARAM_MUTABLE_PLAYING);
+  g_object_class_install_property(
+      gobject_class, PROP_PEAK_THRESHOLD,
+      g_param_spec_float("peak-threshold", "Peak threshold",
+                         "Heatmap value a part peak must exceed (OpenPose's NMS threshold; "
+                         "-1 = the model's default, 0.05 for COCO)",
+                         -1.f, G_MAXFLOAT, DEFAULT_PEAK_THRESHOLD, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_PAF_THRESHOLD,
+      g_param_spec_float("paf-threshold", "PAF threshold",
+                         "Per-sample PAF . limb-direction value counted as support (OpenPose's "
+                         "inter threshold; -1 = the model's default)",
+                         -1.f, G_MAXFLOAT, DEFAULT_PAF_THRESHOLD, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_MIN_ABOVE_FRACTION,
+      g_param_spec_float("min-above-fraction", "Minimum above fraction",
+                         "Fraction of line-integral samples that must exceed paf-threshold for a "
+                         "limb candidate (OpenPose's inter min above threshold; -1 = the model's default)",
+                         -1.f, 1.f, DEFAULT_MIN_ABOVE_FRACTION, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_MIN_PARTS,
+      g_param_spec_int("min-parts", "Minimum parts",
+                       "People with fewer parts are dropped (OpenPose's min subset count; "
+                       "-1 = the model's default)",
+                       -1, G_MAXINT, DEFAULT_MIN_PARTS, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_MIN_SCORE,
+      g_param_spec_float("min-score", "Minimum score",
+                         "People whose score divided by their part count is lower are dropped "
+                         "(OpenPose's min subset score; -1 = the model's default)",
+                         -1.f, G_MAXFLOAT, DEFAULT_MIN_SCORE, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_MAX_PEOPLE,
+      g_param_spec_int("max-people", "Maximum people",
+                       "Keep at most this many people, the best scored (0 = no limit; "
+                       "OpenPose's number_people_max)",
+                       0, G_MAXINT, DEFAULT_MAX_PEOPLE, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_MAX_PEAKS,
+      g_param_spec_int("max-peaks", "Maximum peaks",
+                       "Peaks kept per part heatmap, the strongest (-1 = the default, 127 as in OpenPose)",
+                       -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_REFINE_RADIUS,
+      g_param_spec_int("refine-radius", "Refine radius",
+                       "Half-size in cells of the window whose weighted mean gives the sub-cell "
+                       "peak position (0 = integer cells; -1 = the default, 1)",
+                       -1, 16, DEFAULT_REFINE_RADIUS, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_DROP_TENSOR,
+      g_param_spec_boolean("drop-tensor", "Drop tensor",
+                           "Remove the pose tensor meta after parsing (saves memory downstream; "
+                           "poseoverlay's channel view needs it)",
+                           DEFAULT_DROP_TENSOR, playing));
+
+  gst_element_class_set_static_metadata(
+      element_class, "Pose PAF parser", "Filter/Analyzer/Video",
+      "Finds people (keypoints) in the PAF network output of posepaf and attaches GstPoseMeta",
+      "gst-pose developers");
+  gst_element_class_add_static_pad_template(element_class, &sink_template);
+  gst_element_class_add_static_pad_template(element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_parse_start);
+  trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_parse_set_caps);
+  trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
+}
