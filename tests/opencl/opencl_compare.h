@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -59,8 +60,10 @@ inline ::testing::AssertionResult same_candidates(const std::vector<Connection> 
                                                   const std::vector<Connection> &cl) {
   if (cpu.size() != cl.size())
     return ::testing::AssertionFailure() << "candidates: cpu " << cpu.size() << ", opencl " << cl.size();
+  float worst = 0;
   for (size_t i = 0; i < cpu.size(); ++i) {
     const Connection &a = cpu[i], &b = cl[i];
+    worst = std::max(worst, std::fabs(a.score - b.score));
     if (a.limb != b.limb || a.peak_a != b.peak_a || a.peak_b != b.peak_b ||
         std::fabs(a.score - b.score) > kScoreTolerance) {
       return ::testing::AssertionFailure()
@@ -69,7 +72,7 @@ inline ::testing::AssertionResult same_candidates(const std::vector<Connection> 
              << ", " << b.score << ")";
     }
   }
-  return ::testing::AssertionSuccess();
+  return ::testing::AssertionSuccess() << cpu.size() << " candidates, worst score difference " << worst;
 }
 
 // People in the same order (both backends run the same association on the

@@ -96,8 +96,10 @@ TEST_P(OnImage, OpenClMatchesCpu) {
   ASSERT_TRUE(processor().score_candidates(model, t, peaks, params, out.run.stride,
                                            &cl_candidates, &error))
       << error;
-  EXPECT_TRUE(testing::same_candidates(
-      testing::cpu_candidates(model, t, peaks, params, out.run.stride), cl_candidates));
+  const auto same_candidates = testing::same_candidates(
+      testing::cpu_candidates(model, t, peaks, params, out.run.stride), cl_candidates);
+  EXPECT_TRUE(same_candidates);
+  std::printf("%s: %s\n", name.c_str(), same_candidates.message());
 
   const ParseResult cpu = parse(model, t, out.run.transform, params, out.run.stride);
   const ParseResult cl = processor().parse(model, t, out.run.transform, params, out.run.stride);

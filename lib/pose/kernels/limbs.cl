@@ -61,8 +61,10 @@ __kernel void score_pairs(__global const float *tensor, long base, long cs, long
   const float uy = dy / len;
   float sum = 0.f;
   int above = 0, failures = 0;
-  for (int m = 0; m < n; ++m) {
-    // Midpoint rule over [A, B], as on the CPU.
+  for (int k = 0; k < n; ++k) {
+    // Midpoint rule over [A, B], visited from the middle as on the CPU (a
+    // wrong pair fails at once; the order also fixes the rounding of sum).
+    const int m = (k + n / 2) % n;
     const float f = ((float)m + 0.5f) / (float)n;
     const float px = a.x + f * dx;
     const float py = a.y + f * dy;
