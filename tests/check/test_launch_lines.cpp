@@ -6,13 +6,17 @@
 //   - `../shared/data/` is the shared data dir; the shared video is replaced by
 //     an 8-frame H.264 MP4 cut from it (same size and codec), so each line
 //     takes seconds, not the whole clip;
-//   - `out/` is a fresh temporary directory; `models/` is the source tree's;
+//   - a bare file name that is a shared image or video (`location=tfpose-p3.jpg`)
+//     is that file;
+//   - lines run in a fresh temporary directory (with an `out/` in it), so
+//     relative output paths land there; `models/` is the source tree's;
 //   - display sinks (autovideosink, xvimagesink, ...) become fakesink;
 //     v4l2src becomes videotestsrc num-buffers=8, and videotestsrc gets a
 //     num-buffers limit when it has none;
 //   - gst-launch options (-e, -v, -q, ...) and leading VAR=value are dropped.
 // Lines with rtspsrc are not run here (test_rtsp runs a real server).
 // Exit 77 when the model or the shared data are absent.
+#include <glib/gstdio.h>
 #include <gst/gst.h>
 
 #include <algorithm>
@@ -88,7 +92,21 @@ std::string adapt(std::string l, const Subst &s) {
   l = std::regex_replace(l, std::regex(R"(^(\s*-[a-zA-Z-]+\s+)+)"), "");
   l = replace_all(l, "../shared/data/video/video.avi", s.short_video);
   l = replace_all(l, "../shared/data/", s.data_dir + "/");
-  l = std::regex_replace(l, std::regex(R"((=|\s)out/)"), "$1" + s.out_dir + "/");
+  // Bare shared file names.
+  std::smatch m;
+  std::string rest = l, done;
+  const std::regex bare(R"(location=("?)([^/\s"]+\.(jpg|jpeg|png|avi|mp4))\1)");
+  while (std::regex_search(rest, m, bare)) {
+    std::string path = m[2].str();
+    for (const char *sub : {"/images/", "/video/"}) {
+      const std::string cand = s.data_dir + sub + m[2].str();
+      if (g_file_test(cand.c_str(), G_FILE_TEST_EXISTS)) path = cand;
+    }
+    if (path == s.data_dir + "/video/video.avi") path = s.short_video;
+    done += m.prefix().str() + "location=" + m[1].str() + path + m[1].str();
+    rest = m.suffix().str();
+  }
+  l = done + rest;
   l = std::regex_replace(l, std::regex(R"((=|\s)models/)"), "$1" + s.model_dir + "/");
   l = std::regex_replace(
       l,
@@ -216,6 +234,11 @@ int main(int argc, char **argv) {
     return 1;
   }
   Subst s{data_dir, tmp, model_dir, std::string(tmp) + "/video-8-frames.mp4"};
+  const std::string out_dir = std::string(tmp) + "/out";
+  if (g_mkdir_with_parents(out_dir.c_str(), 0755) != 0 || g_chdir(tmp) != 0) {
+    std::printf("FAIL: cannot prepare %s\n", out_dir.c_str());
+    return 1;
+  }
   const std::string cut = "filesrc location=\"" + video +
                           "\" ! qtdemux ! h264parse ! avdec_h264 ! identity eos-after=8 ! "
                           "videoconvert ! x264enc speed-preset=ultrafast ! mp4mux ! filesink "
@@ -248,6 +271,7 @@ int main(int argc, char **argv) {
   std::printf("%d documented lines run, %d failures\n", ran, failures);
   // Leave outputs for inspection only on failure.
   if (failures == 0) {
+    if (g_chdir("/") != 0) std::printf("note: cannot leave %s\n", tmp);
     gchar *cmd = g_strdup_printf("rm -rf '%s'", tmp);
     if (system(cmd) != 0) std::printf("note: could not remove %s\n", tmp);
     g_free(cmd);
