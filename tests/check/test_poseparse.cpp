@@ -1,0 +1,353 @@
+// poseparse: a synthetic tensor meta whose answer is known (Gaussian peaks
+// and PAFs drawn along the limbs, as the paper defines them), properties in
+// PLAYING, drop-tensor, missing-tensor warning, bad-tensor errors, and the
+// real model on tfpose-p3.jpg (3 people) and tfpose-cat.jpg (0).
+#include <gst/app/gstappsink.h>
+#include <gst/check/gstcheck.h>
+#include <gst/check/gstharness.h>
+#include <gst/pose/pose_meta.h>
+#include <gst/pose/pose_tensor_meta.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "gst_pose_config.h"
+#include "pose/models.h"
+
+namespace {
+
+constexpr int kGridW = 54, kGridH = 46, kChannels = 57;
+constexpr int kFrameW = 432, kFrameH = 368;
+constexpr double kScale = 8.0, kOffset = 3.5;  // cell centre -> frame pixel
+constexpr const char *kCaps = "video/x-raw,format=RGB,width=432,height=368,framerate=30/1";
+
+struct Part {
+  int id;
+  int x, y;  // cell
+};
+
+// A COCO tensor (CHW) with people made of Nose, Neck and both shoulders.
+class SyntheticTensor {
+ public:
+  SyntheticTensor() : data_(static_cast<size_t>(kChannels) * kGridH * kGridW, 0.f) {}
+
+  // A person whose Neck is at cell (cx, cy).
+  void add_person(int cx, int cy) {
+    const Part nose{0, cx, cy - 6}, neck{1, cx, cy}, rsho{2, cx - 6, cy}, lsho{5, cx + 6, cy};
+    for (const Part &p : {nose, neck, rsho, lsho}) add_peak(p, 0.9f);
+    add_limb(neck, rsho);
+    add_limb(neck, lsho);
+    add_limb(neck, nose);
+  }
+
+  void set(int c, int y, int x, float v) { data_[index(c, y, x)] = v; }
+
+  GstBuffer *make_buffer(int channels = kChannels) const {
+    GstBuffer *buf = gst_buffer_new_allocate(nullptr, kFrameW * kFrameH * 3, nullptr);
+    gst_buffer_memset(buf, 0, 0, kFrameW * kFrameH * 3);
+    GST_BUFFER_PTS(buf) = 0;
+    GBytes *bytes = g_bytes_new(data_.data(), data_.size() * sizeof(float));
+    GstPoseTensorMeta *tm = gst_buffer_add_pose_tensor_meta(
+        buf, bytes, GST_POSE_MODEL_TYPE_COCO_18, channels, kGridH, kGridW);
+    g_bytes_unref(bytes);
+    fail_unless(tm != nullptr);
+    tm->scale_x = tm->scale_y = kScale;
+    tm->offset_x = tm->offset_y = kOffset;
+    tm->frame_width = kFrameW;
+    tm->frame_height = kFrameH;
+    tm->net_width = kGridW * 8;
+    tm->net_height = kGridH * 8;
+    tm->stride = 8.f;
+    return buf;
+  }
+
+ private:
+  static size_t index(int c, int y, int x) {
+    return (static_cast<size_t>(c) * kGridH + y) * kGridW + x;
+  }
+  void add_peak(const Part &p, float value) {
+    for (int y = std::max(0, p.y - 3); y <= std::min(kGridH - 1, p.y + 3); ++y)
+      for (int x = std::max(0, p.x - 3); x <= std::min(kGridW - 1, p.x + 3); ++x) {
+        const float d2 = static_cast<float>((x - p.x) * (x - p.x) + (y - p.y) * (y - p.y));
+        float &v = data_[index(p.id, y, x)];
+        v = std::max(v, value * std::exp(-d2 / 2.f));
+      }
+  }
+  // The limb's PAF: its unit vector on cells within 1 cell of the segment.
+  void add_limb(const Part &a, const Part &b) {
+    const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
+    for (const pose::LimbDef &l : m.limbs) {
+      if (l.part_a != a.id || l.part_b != b.id) continue;
+      const float dx = static_cast<float>(b.x - a.x), dy = static_cast<float>(b.y - a.y);
+      const float len = std::sqrt(dx * dx + dy * dy);
+      const float ux = dx / len, uy = dy / len;
+      for (int y = 0; y < kGridH; ++y)
+        for (int x = 0; x < kGridW; ++x) {
+          const float px = static_cast<float>(x - a.x), py = static_cast<float>(y - a.y);
+          const float along = px * ux + py * uy, across = std::fabs(-px * uy + py * ux);
+          if (along < -1.f || along > len + 1.f || across > 1.f) continue;
+          data_[index(m.layout.paf_offset + l.paf_x, y, x)] = ux;
+          data_[index(m.layout.paf_offset + l.paf_y, y, x)] = uy;
+        }
+      return;
+    }
+    fail("no COCO limb %d-%d", a.id, b.id);
+  }
+
+  std::vector<float> data_;
+};
+
+GstHarness *new_harness() {
+  GstHarness *h = gst_harness_new("poseparse");
+  gst_harness_set_src_caps_str(h, kCaps);
+  return h;
+}
+
+guint people_after_push(GstHarness *h, const SyntheticTensor &t) {
+  GstBuffer *out = gst_harness_push_and_pull(h, t.make_buffer());
+  fail_unless(out != nullptr);
+  GstPoseMeta *meta = gst_buffer_get_pose_meta(out);
+  fail_unless(meta != nullptr, "no GstPoseMeta on the output");
+  const guint n = gst_pose_meta_get_n_people(meta);
+  gst_buffer_unref(out);
+  return n;
+}
+
+// Counts bus messages of a type on the harness element's bus.
+guint count_messages(GstBus *bus, GstMessageType type, std::string *text = nullptr) {
+  guint n = 0;
+  while (GstMessage *msg = gst_bus_pop(bus)) {
+    if (GST_MESSAGE_TYPE(msg) == type) {
+      ++n;
+      if (text && type == GST_MESSAGE_ERROR) {
+        GError *e = nullptr;
+        gst_message_parse_error(msg, &e, nullptr);
+        *text = e->message;
+        g_error_free(e);
+      }
+    }
+    gst_message_unref(msg);
+  }
+  return n;
+}
+
+}  // namespace
+
+GST_START_TEST(test_synthetic_person) {
+  SyntheticTensor t;
+  t.add_person(20, 14);
+  GstHarness *h = new_harness();
+  GstBuffer *out = gst_harness_push_and_pull(h, t.make_buffer());
+  GstPoseMeta *meta = gst_buffer_get_pose_meta(out);
+  fail_unless(meta != nullptr);
+  fail_unless_equals_string(gst_pose_meta_get_layout_name(meta), "coco-18");
+  fail_unless_equals_int(gst_pose_meta_get_width(meta), kFrameW);
+  fail_unless_equals_int(gst_pose_meta_get_height(meta), kFrameH);
+  fail_unless_equals_int(gst_pose_meta_get_n_people(meta), 1);
+  fail_unless_equals_int(gst_pose_meta_get_n_visible_keypoints(meta, 0), 4);
+  // Cell (x, y) -> frame (8x + 3.5, 8y + 3.5); symmetric peaks refine exactly.
+  struct Expect {
+    guint k;
+    double x, y;
+  };
+  for (const Expect &e : {Expect{0, 20, 8}, Expect{1, 20, 14}, Expect{2, 14, 14}, Expect{5, 26, 14}}) {
+    GstPoseKeypoint kp;
+    fail_unless(gst_pose_meta_get_keypoint(meta, 0, e.k, &kp));
+    fail_unless(kp.visible, "keypoint %u missing", e.k);
+    fail_unless(std::fabs(kp.x - (kScale * e.x + kOffset)) < 0.01 &&
+                    std::fabs(kp.y - (kScale * e.y + kOffset)) < 0.01,
+                "keypoint %u at (%g, %g)", e.k, kp.x, kp.y);
+    fail_unless(std::fabs(kp.confidence - 0.9f) < 0.01f, "confidence %g", kp.confidence);
+  }
+  GstPoseKeypoint kp;
+  gst_pose_meta_get_keypoint(meta, 0, 3, &kp);  // RElbow: not in the tensor
+  fail_if(kp.visible);
+  gfloat bx, by, bw, bh;
+  gst_pose_meta_get_person_bbox(meta, 0, &bx, &by, &bw, &bh);
+  fail_unless(std::fabs(bx - (14 * kScale + kOffset)) < 0.01 && std::fabs(bw - 12 * kScale) < 0.01 &&
+                  std::fabs(bh - 6 * kScale) < 0.01,
+              "bbox %g %g %g %g", bx, by, bw, bh);
+  fail_unless(gst_pose_meta_get_person_score(meta, 0) > 0.4f);
+  // The tensor stays by default.
+  fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_properties_while_playing) {
+  SyntheticTensor t;
+  t.add_person(20, 14);
+  t.add_person(40, 30);
+  GstHarness *h = new_harness();
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  // Peaks are 0.9: a threshold above them finds nobody.
+  g_object_set(h->element, "peak-threshold", 0.95f, nullptr);
+  fail_unless_equals_int(people_after_push(h, t), 0);
+  g_object_set(h->element, "peak-threshold", -1.f, nullptr);
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  g_object_set(h->element, "max-people", 1, nullptr);
+  fail_unless_equals_int(people_after_push(h, t), 1);
+  g_object_set(h->element, "max-people", 0, "min-parts", 5, nullptr);  // each has 4 parts
+  fail_unless_equals_int(people_after_push(h, t), 0);
+  g_object_set(h->element, "min-parts", 4, nullptr);
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  gint v = 0;
+  g_object_get(h->element, "min-parts", &v, nullptr);
+  fail_unless_equals_int(v, 4);
+  gfloat f = 0;
+  g_object_get(h->element, "paf-threshold", &f, nullptr);
+  fail_unless_equals_float(f, -1.f);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_drop_tensor) {
+  SyntheticTensor t;
+  t.add_person(20, 14);
+  GstHarness *h = new_harness();
+  g_object_set(h->element, "drop-tensor", TRUE, nullptr);
+  GstBuffer *out = gst_harness_push_and_pull(h, t.make_buffer());
+  fail_unless(gst_buffer_get_pose_tensor_meta(out) == nullptr, "tensor meta not dropped");
+  fail_unless(gst_buffer_get_pose_meta(out) != nullptr);
+  fail_unless_equals_int(gst_pose_meta_get_n_people(gst_buffer_get_pose_meta(out)), 1);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_no_tensor_warns_once) {
+  GstHarness *h = new_harness();
+  GstBus *bus = gst_bus_new();
+  gst_element_set_bus(h->element, bus);
+  for (int i = 0; i < 3; ++i) {
+    GstBuffer *in = gst_buffer_new_allocate(nullptr, kFrameW * kFrameH * 3, nullptr);
+    GstBuffer *out = gst_harness_push_and_pull(h, in);
+    fail_unless(out != nullptr, "buffer without tensor meta was not passed on");
+    fail_unless(gst_buffer_get_pose_meta(out) == nullptr);
+    gst_buffer_unref(out);
+  }
+  fail_unless_equals_int(count_messages(bus, GST_MESSAGE_WARNING), 1);
+  gst_element_set_bus(h->element, nullptr);
+  gst_object_unref(bus);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+GST_START_TEST(test_bad_tensor_errors) {
+  struct Case {
+    int channels;
+    bool nan;
+    const char *expect;
+  };
+  for (const Case &c : {Case{38, false, "channels"}, Case{kChannels, true, "NaN"}}) {
+    SyntheticTensor t;
+    t.add_person(20, 14);
+    if (c.nan) t.set(3, 10, 10, std::numeric_limits<float>::quiet_NaN());
+    GstHarness *h = new_harness();
+    GstBus *bus = gst_bus_new();
+    gst_element_set_bus(h->element, bus);
+    fail_unless_equals_int(gst_harness_push(h, t.make_buffer(c.channels)), GST_FLOW_ERROR);
+    std::string text;
+    fail_unless_equals_int(count_messages(bus, GST_MESSAGE_ERROR, &text), 1);
+    fail_unless(text.find(c.expect) != std::string::npos, "error text: %s", text.c_str());
+    gst_element_set_bus(h->element, nullptr);
+    gst_object_unref(bus);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
+// ---- The real model on real images ---------------------------------------------
+
+static std::string shared_data_dir() {
+  if (g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)) return GST_POSE_SHARED_DATA_DIR;
+  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
+  if (root) {
+    gchar *d = g_build_filename(root, "..", "shared", "data", nullptr);
+    std::string s(d);
+    g_free(d);
+    if (g_file_test(s.c_str(), G_FILE_TEST_IS_DIR)) return s;
+  }
+  return "";
+}
+
+static bool have_model() {
+  const char *rel = "tf-pose-mobilenet-v2-small/graph_opt.pb";
+  for (const gchar *dir : {g_getenv("GST_POSE_MODEL_DIR"), GST_POSE_SOURCE_MODEL_DIR,
+                           GST_POSE_INSTALLED_MODEL_DIR}) {
+    if (!dir) continue;
+    gchar *f = g_build_filename(dir, rel, nullptr);
+    const bool ok = g_file_test(f, G_FILE_TEST_IS_REGULAR);
+    g_free(f);
+    if (ok) return true;
+  }
+  return false;
+}
+
+static int people_in_image(const char *name) {
+  gchar *path = g_build_filename(shared_data_dir().c_str(), "images", name, nullptr);
+  std::string desc = std::string("filesrc location=\"") + path +
+                     "\" ! jpegdec ! videoconvert ! posepaf ! poseparse ! appsink name=sink";
+  g_free(path);
+  GError *err = nullptr;
+  GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
+  fail_unless(pipe && !err, "%s", err ? err->message : "");
+  GstElement *sink = gst_bin_get_by_name(GST_BIN(pipe), "sink");
+  gst_element_set_state(pipe, GST_STATE_PLAYING);
+  GstSample *sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 120 * GST_SECOND);
+  fail_unless(sample != nullptr, "no frame out of %s", desc.c_str());
+  GstPoseMeta *meta = gst_buffer_get_pose_meta(gst_sample_get_buffer(sample));
+  fail_unless(meta != nullptr, "no GstPoseMeta");
+  const int n = static_cast<int>(gst_pose_meta_get_n_people(meta));
+  GstCaps *caps = gst_sample_get_caps(sample);
+  GstStructure *s = gst_caps_get_structure(caps, 0);
+  gint w = 0;
+  gst_structure_get_int(s, "width", &w);
+  fail_unless_equals_int(gst_pose_meta_get_width(meta), w);
+  gst_sample_unref(sample);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(sink);
+  gst_object_unref(pipe);
+  return n;
+}
+
+GST_START_TEST(test_real_images) {
+  fail_unless_equals_int(people_in_image("tfpose-p3.jpg"), 3);
+  fail_unless_equals_int(people_in_image("tfpose-cat.jpg"), 0);
+}
+GST_END_TEST;
+
+static bool g_real_data = false;
+
+static Suite *poseparse_suite() {
+  Suite *s = suite_create("poseparse");
+  TCase *tc = tcase_create("synthetic");
+  suite_add_tcase(s, tc);
+  tcase_add_test(tc, test_synthetic_person);
+  tcase_add_test(tc, test_properties_while_playing);
+  tcase_add_test(tc, test_drop_tensor);
+  tcase_add_test(tc, test_no_tensor_warns_once);
+  tcase_add_test(tc, test_bad_tensor_errors);
+  if (g_real_data) {
+    TCase *real = tcase_create("real");
+    tcase_set_timeout(real, 300);
+    suite_add_tcase(s, real);
+    tcase_add_test(real, test_real_images);
+  }
+  return s;
+}
+
+int main(int argc, char **argv) {
+  gst_check_init(&argc, &argv);
+  g_real_data = !shared_data_dir().empty() && have_model();
+  if (!g_real_data)
+    g_print("poseparse: shared data (../shared/data) or the default model is absent; "
+            "the real-image test is skipped (run scripts/fetch-model.sh)\n");
+  const int failures = gst_check_run_suite(poseparse_suite(), "poseparse", __FILE__);
+  if (failures) return 1;
+  // The synthetic tests passed; report "skipped" if the real one could not run.
+  return g_real_data ? 0 : 77;
+}
