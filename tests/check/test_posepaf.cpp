@@ -530,5 +530,7 @@ int main(int argc, char **argv) {
   srunner_run_all(sr, CK_NORMAL);
   const int failed = srunner_ntests_failed(sr);
   srunner_free(sr);
+  std::error_code ec;
+  if (d) std::filesystem::remove_all(g_tmp, ec);
   return failed == 0 ? 0 : 1;
 }

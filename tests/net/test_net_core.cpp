@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
@@ -19,11 +20,15 @@
 
 namespace {
 
+std::vector<std::string> g_temp_dirs;  // removed at exit
+
 // A fresh directory per call, so a Caffe model's directory holds one prototxt.
 std::string temp_dir() {
   char templ[] = "/tmp/gst-pose-test-net-XXXXXX";
   const char *d = mkdtemp(templ);
-  return d ? std::string(d) : std::string("/tmp");
+  if (!d) return "/tmp";
+  g_temp_dirs.emplace_back(d);
+  return d;
 }
 
 std::string node(const std::string &name, const std::string &op,
@@ -424,5 +429,8 @@ TEST(NetRunner, RejectsBadSettings) {
 
 int main(int argc, char **argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
+  const int rc = RUN_ALL_TESTS();
+  std::error_code ec;
+  for (const auto &d : g_temp_dirs) std::filesystem::remove_all(d, ec);
+  return rc;
 }
