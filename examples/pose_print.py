@@ -37,7 +37,7 @@ def main():
 
     def on_buffer(pad, info):
         buf = info.get_buffer()
-        meta = GstPose.buffer_get_pose_meta(buf)
+        meta = GstPose.get_pose_meta(buf)
         n = meta.get_n_people() if meta else 0
         print(f"frame {totals['frames']} pts {buf.pts / Gst.SECOND:.3f} s: {n} people")
         for p in range(n):

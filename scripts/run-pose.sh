@@ -44,9 +44,9 @@ gst-inspect-1.0 posepaf >/dev/null 2>&1 || {
 
 echo "run-pose: $input -> $outdir"
 start=$(date +%s.%N)
-# decodebin decodes whatever the container holds; only its video pad is
-# linked (the audio branch is dropped by linking to nothing: decodebin's
-# unlinked pads are harmless while one stream is linked).
+# decodebin decodes whatever the container holds; gst-launch links only its
+# video pad here, and an unlinked audio pad does not stop the pipeline while
+# the video stream is linked.
 # shellcheck disable=SC2086
 gst-launch-1.0 -e \
   filesrc location="$input" ! decodebin name=dec \
