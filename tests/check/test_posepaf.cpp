@@ -491,7 +491,7 @@ GST_END_TEST;
 static Suite *posepaf_suite(void) {
   Suite *s = suite_create("posepaf");
   TCase *tc = tcase_create("general");
-  tcase_set_timeout(tc, 300);
+  tcase_set_timeout(tc, 1200);  // sanitizer builds on a shared 2-core machine
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_default_model_tensor_meta);
   tcase_add_test(tc, test_all_formats);
