@@ -33,16 +33,23 @@
  * |[
  * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
  * ]|
+ * |[
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse device=opencl ! posemeta location=- ! fakesink
+ * ]|
+ * The `device` property picks the CPU path or the OpenCL kernels (same people,
+ * keypoints within 1e-3 px; docs/OPENCL.md). `auto` uses OpenCL only on a GPU.
  */
 #include <gst/base/gstbasetransform.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <memory>
 #include <mutex>
 
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
+#include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
@@ -59,6 +66,7 @@ enum {
   PROP_MAX_PEAKS,
   PROP_REFINE_RADIUS,
   PROP_DROP_TENSOR,
+  PROP_DEVICE,
 };
 
 // -1 everywhere: "the model's default", resolved per buffer because the model
@@ -72,6 +80,34 @@ enum {
 #define DEFAULT_MAX_PEAKS -1
 #define DEFAULT_REFINE_RADIUS -1
 #define DEFAULT_DROP_TENSOR FALSE
+#define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_AUTO
+
+/**
+ * GstPoseParseDevice:
+ * @GST_POSE_PARSE_DEVICE_CPU: the CPU path of the core library
+ * @GST_POSE_PARSE_DEVICE_OPENCL: the OpenCL kernels (error at start-up without a device)
+ * @GST_POSE_PARSE_DEVICE_AUTO: OpenCL on an OpenCL GPU, else the CPU (on CPU devices
+ *   such as PoCL the CPU path is measured faster, see docs/OPENCL.md)
+ */
+typedef enum {
+  GST_POSE_PARSE_DEVICE_CPU = 0,
+  GST_POSE_PARSE_DEVICE_OPENCL = 1,
+  GST_POSE_PARSE_DEVICE_AUTO = 2,
+} GstPoseParseDevice;
+
+static GType gst_pose_parse_device_get_type(void) {
+  static GType type = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PARSE_DEVICE_CPU, "CPU", "cpu"},
+      {GST_POSE_PARSE_DEVICE_OPENCL, "OpenCL", "opencl"},
+      {GST_POSE_PARSE_DEVICE_AUTO, "OpenCL on a GPU, else CPU", "auto"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&type)) {
+    GType t = g_enum_register_static("GstPoseParseDevice", values);
+    g_once_init_leave(&type, t);
+  }
+  return type;
+}
 
 namespace {
 
@@ -87,6 +123,7 @@ struct Settings {
   int max_peaks = DEFAULT_MAX_PEAKS;
   int refine_radius = DEFAULT_REFINE_RADIUS;
   bool drop_tensor = DEFAULT_DROP_TENSOR;
+  GstPoseParseDevice device = DEFAULT_DEVICE;
 
   // The model's defaults with every value that is not -1 overriding them.
   pose::ParseParams resolve(pose::ModelType model) const {
@@ -111,7 +148,10 @@ struct PoseParsePriv {
   GstVideoInfo info;
   bool have_info = false;
   bool warned_no_tensor = false;
+  bool warned_device_error = false;
   guint64 frames = 0;
+  // Created in start() when the OpenCL path is chosen; null = CPU path.
+  std::unique_ptr<pose::OpenClPostprocessor> opencl;
 
   PoseParsePriv() { gst_video_info_init(&info); }
 };
@@ -139,7 +179,37 @@ static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
   PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
   p->have_info = false;
   p->warned_no_tensor = false;
+  p->warned_device_error = false;
   p->frames = 0;
+  GstPoseParseDevice device;
+  {
+    std::lock_guard<std::mutex> guard(p->lock);
+    device = p->settings.device;
+  }
+  p->opencl.reset();
+  const bool want_opencl = device == GST_POSE_PARSE_DEVICE_OPENCL ||
+                           (device == GST_POSE_PARSE_DEVICE_AUTO && pose::opencl_device_is_gpu());
+  if (want_opencl) {
+    std::string error;
+    p->opencl = pose::OpenClPostprocessor::create(&error);
+    if (!p->opencl) {
+      if (device == GST_POSE_PARSE_DEVICE_OPENCL) {
+        GST_ELEMENT_ERROR(trans, RESOURCE, SETTINGS,
+                          ("OpenCL post-processing is not available; use device=cpu or device=auto"),
+                          ("device=opencl: %s", error.c_str()));
+        return FALSE;
+      }
+      GST_INFO_OBJECT(trans, "OpenCL unusable (%s), using the CPU path", error.c_str());
+    } else {
+      GST_INFO_OBJECT(trans, "OpenCL post-processing on %s (kernels built in %.1f ms)",
+                      p->opencl->device_name().c_str(), p->opencl->build_ms());
+    }
+  }
+  return TRUE;
+}
+
+static gboolean gst_pose_parse_stop(GstBaseTransform *trans) {
+  GST_POSE_PARSE(trans)->priv->opencl.reset();
   return TRUE;
 }
 
@@ -201,7 +271,19 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
   pose::ParseResult result;
   try {
-    result = pose::parse(def, view, transform, params, stride);
+    if (p->opencl) {
+      result = p->opencl->parse(def, view, transform, params, stride);
+      const std::string device_error = p->opencl->device_error();
+      if (!device_error.empty() && !p->warned_device_error) {
+        // The frame was computed on the CPU instead: nothing is lost.
+        p->warned_device_error = true;
+        GST_ELEMENT_WARNING(self, RESOURCE, FAILED,
+                            ("OpenCL post-processing failed; this frame used the CPU path"),
+                            ("%s", device_error.c_str()));
+      }
+    } else {
+      result = pose::parse(def, view, transform, params, stride);
+    }
   } catch (const std::exception &e) {
     // No exception may cross into GStreamer.
     result.status = pose::ParseStatus::kEmptyTensor;
@@ -271,6 +353,7 @@ static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GV
     case PROP_MAX_PEAKS: s.max_peaks = g_value_get_int(value); break;
     case PROP_REFINE_RADIUS: s.refine_radius = g_value_get_int(value); break;
     case PROP_DROP_TENSOR: s.drop_tensor = g_value_get_boolean(value); break;
+    case PROP_DEVICE: s.device = static_cast<GstPoseParseDevice>(g_value_get_enum(value)); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
@@ -290,6 +373,7 @@ static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *
     case PROP_MAX_PEAKS: g_value_set_int(value, s.max_peaks); break;
     case PROP_REFINE_RADIUS: g_value_set_int(value, s.refine_radius); break;
     case PROP_DROP_TENSOR: g_value_set_boolean(value, s.drop_tensor); break;
+    case PROP_DEVICE: g_value_set_enum(value, s.device); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
@@ -375,6 +459,15 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                            "Remove the pose tensor meta after parsing (saves memory downstream; "
                            "poseoverlay's channel view needs it)",
                            DEFAULT_DROP_TENSOR, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_DEVICE,
+      g_param_spec_enum("device", "Device",
+                        "Where peaks and limb scores are computed: cpu, opencl (kernels on any "
+                        "OpenCL device, PoCL included; error at start-up without one) or auto "
+                        "(OpenCL only on a GPU: on CPU devices the CPU path is measured faster)",
+                        gst_pose_parse_device_get_type(), DEFAULT_DEVICE,
+                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                                 GST_PARAM_MUTABLE_READY)));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose PAF parser", "Filter/Analyzer/Video",
@@ -384,6 +477,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_parse_start);
+  trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_parse_stop);
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_parse_set_caps);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
 }

@@ -37,6 +37,8 @@ bool opencl_available(std::string *why) {
   return false;
 }
 
+bool opencl_device_is_gpu() { return false; }
+
 struct OpenClPostprocessor::Impl {
   std::string name;
   std::string error;
@@ -451,6 +453,11 @@ void to_frame(const CellTransform &transform, std::vector<Person> *people) {
 bool opencl_available(std::string *why) {
   DeviceChoice choice;
   return choose_device(&choice, why);
+}
+
+bool opencl_device_is_gpu() {
+  DeviceChoice choice;
+  return choose_device(&choice, nullptr) && choice.is_gpu;
 }
 
 struct OpenClPostprocessor::Impl {

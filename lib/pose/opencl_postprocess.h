@@ -25,6 +25,10 @@ namespace pose {
 // be opened. Otherwise false, and *why (if given) says what is missing in words
 // a user can act on (no OpenCL in the build, no ICD/platform, no device).
 bool opencl_available(std::string *why = nullptr);
+// True if the device create() would choose is a GPU (cheap: no context, no
+// kernel build). poseparse device=auto uses OpenCL only then: on CPU devices
+// (PoCL) the measurements in docs/OPENCL.md show the CPU path faster.
+bool opencl_device_is_gpu();
 
 // Which device create() picks: $GST_POSE_OPENCL_DEVICE (a case-insensitive
 // substring of "<platform> <device>", e.g. "pocl" or "nvidia"), else the first

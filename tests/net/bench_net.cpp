@@ -6,7 +6,7 @@
 //                overhead_pct = element / forward - 1
 // Args: device (0 cpu, 1 opencl), net width (432 or -1 = 656 for 16:9), threads.
 // Run: build/tests/net/bench_net --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
-// (see docs/PERFORMANCE-posepaf.md). Needs the model and ../shared/data.
+// (see docs/PERFORMANCE.md). Needs the model and ../shared/data.
 #include <benchmark/benchmark.h>
 #include <gst/app/gstappsink.h>
 #include <gst/gst.h>
