@@ -6,10 +6,12 @@
 #   tools/eval-all.sh [BUILD_DIR] [SECTION...]
 #
 # BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score
-# (default: all three). Results and logs go to out/eval/<run>/<set>.*; the
-# Markdown tables go to stdout and out/eval/tables.md.
+# (default: all three). postproc and score run at EVAL_NET (WxH, default
+# 432x368; docs/ACCURACY.md also has EVAL_NET=-1x368). Results and logs go to
+# out/eval/<run>/<set>.*; the Markdown tables go to stdout and
+# out/eval/tables.md (or EVAL_TABLES).
 # Needs ../shared/data/eval and the default model (scripts/fetch-model.sh).
-# Takes about 5-10 minutes on 2 cores (the sizes section is most of it).
+# Takes about 15-25 minutes on 2 cores (the sizes section is most of it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-build}"
@@ -26,8 +28,32 @@ export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 export OPENCV_LOG_LEVEL=ERROR
 mkdir -p "$out"
 sets=(coco_val2017_mmpose coco_train2017_cocomini crowdpose_mmpose ochuman_mmpose aic_mmpose mhp_mmpose)
-tables="$out/tables.md"
+tables="${EVAL_TABLES:-$out/tables.md}"
+net="${EVAL_NET:-432x368}"
+net_args=(--net-width "${net%x*}" --net-height "${net#*x}")
 : > "$tables"
+
+# "pooled": every set in one annotation file (ids offset per set, file names
+# relative to the eval folder), so that one AP covers all 120 scored people;
+# the per-set APs rest on 4 to 86 people each.
+mkdir -p "$out/pooled"
+python3 - "$data" "$out/pooled/annotations.json" "${sets[@]}" <<'PY'
+import json, sys
+data, dest, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+pooled = {"images": [], "annotations": [], "categories": [{"id": 1, "name": "person"}]}
+for n, name in enumerate(names, 1):
+    d = json.load(open(f"{data}/{name}/annotations.json"))
+    off = n * 100000000
+    for im in d["images"]:
+        pooled["images"].append(dict(im, id=im["id"] + off,
+                                     file_name=f"{name}/images/{im['file_name']}"))
+    for a in d["annotations"]:
+        pooled["annotations"].append(dict(a, id=a["id"] + off, image_id=a["image_id"] + off))
+json.dump(pooled, open(dest, "w"))
+PY
+sets+=(pooled)
+annotations_of() { [ "$1" = pooled ] && echo "$out/pooled/annotations.json" || echo "$data/$1/annotations.json"; }
+images_of() { [ "$1" = pooled ] && echo "$data" || echo "$data/$1/images"; }
 
 emit() { echo "$*" | tee -a "$tables"; }
 
@@ -37,21 +63,22 @@ header() {
   emit ""
   emit "$1"
   emit ""
-  emit "$h mean |"
+  emit "$h mean of sets |"
   emit "$sep---:|"
 }
 
-# row NAME AP...: one table row, AP to 3 decimals, and the mean over the sets.
+# row NAME AP...: one table row, AP to 3 decimals, then the mean of the
+# per-set APs (the last column, pooled, is not in the mean).
 row() {
   local name="$1"; shift
-  emit "| $name |$(printf ' %.3f |' "$@") $(printf '%s\n' "$@" | awk '{ s += $1 } END { printf "%.3f", s / NR }') |"
+  emit "| $name |$(printf ' %.3f |' "$@") $(printf '%s\n' "${@:1:$#-1}" | awk '{ s += $1 } END { printf "%.3f", s / NR }') |"
 }
 
 # evaluate RUN SET ARGS...: one tool run; its stdout in out/eval/RUN/SET.txt.
 evaluate() {
   local run="$1" s="$2"; shift 2
   mkdir -p "$out/$run"
-  if ! "$tool" --annotations "$data/$s/annotations.json" --images "$data/$s/images" \
+  if ! "$tool" --annotations "$(annotations_of "$s")" --images "$(images_of "$s")" \
       --results "$out/$run/$s.json" "$@" > "$out/$run/$s.txt" 2> "$out/$run/$s.log"; then
     echo "eval-all: $run on $s failed, see $out/$run/$s.log" >&2
     exit 1
@@ -71,7 +98,12 @@ variants=(
   min-score=0.05 min-score=0.2 min-score=0.3 min-score=0.5 min-score=0.6
   refine-radius=0 refine-radius=2
   "tf-pose:min-parts=4,min-score=0.3"
+  "maximize-positives:peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75,min-parts=2,min-score=0.05"
+  "recommended:refine-radius=2,peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75"
 )
+# The settings docs/ACCURACY.md recommends as defaults (poseparse properties).
+recommended=(--set refine-radius=2 --set peak-threshold=0.02 --set paf-threshold=0.01
+             --set min-above-fraction=0.75)
 variant_args=()
 for v in "${variants[@]}"; do
   case "$v" in *:*) variant_args+=(--variant "$v") ;; *) variant_args+=(--variant "$v:$v") ;; esac
@@ -81,38 +113,48 @@ for section in "${sections[@]}"; do
   case "$section" in
     sizes)
       header "### Network size and scales (poseparse defaults)" "posepaf"
-      for cfg in "432x368 1" "432x368 3" "-1x368 1" "-1x368 3"; do
-        read -r size n <<< "$cfg"
+      # size, scale-number, scale-gap, poseparse settings (default / recommended)
+      for cfg in "432x368 1 0.25 default" "432x368 3 0.25 default" "-1x368 1 0.25 default" \
+                 "-1x368 3 0.25 default" "-1x368 2 0.25 default" "-1x368 2 0.05 default" \
+                 "-1x448 1 0.25 default" "-1x368 1 0.25 recommended"; do
+        read -r size n gap pp <<< "$cfg"
         w="${size%x*}"; h="${size#*x}"
-        run="size-${size}-s${n}"
+        run="size-${size}-s${n}-g${gap}-${pp}"
+        extra=()
+        [ "$pp" = recommended ] && extra=("${recommended[@]}")
         aps=()
         for s in "${sets[@]}"; do
-          evaluate "$run" "$s" --net-width "$w" --net-height "$h" --scale-number "$n"
+          evaluate "$run" "$s" --net-width "$w" --net-height "$h" --scale-number "$n" \
+            --scale-gap "$gap" "${extra[@]}"
           aps+=("$(ap_of "$out/$run/$s.txt")")
         done
-        row "net ${size}, scale-number ${n}" "${aps[@]}"
+        label="net ${size}, scale-number ${n}"
+        [ "$n" != 1 ] && label="$label, scale-gap $gap"
+        [ "$pp" = recommended ] && label="$label, recommended poseparse settings"
+        row "$label" "${aps[@]}"
       done
       ;;
     postproc)
-      header "### Post-processing, one setting at a time (432x368, one scale)" "poseparse"
-      for s in "${sets[@]}"; do evaluate postproc "$s" "${variant_args[@]}"; done
+      header "### Post-processing, one setting at a time (net $net, one scale)" "poseparse"
+      run="postproc-$net"
+      for s in "${sets[@]}"; do evaluate "$run" "$s" "${net_args[@]}" "${variant_args[@]}"; done
       aps=()
-      for s in "${sets[@]}"; do aps+=("$(ap_of "$out/postproc/$s.txt")"); done
+      for s in "${sets[@]}"; do aps+=("$(ap_of "$out/$run/$s.txt")"); done
       row "defaults" "${aps[@]}"
       for v in "${variants[@]}"; do
         name="${v%%:*}"
         aps=()
-        for s in "${sets[@]}"; do aps+=("$(variant_ap_of "$out/postproc/$s.txt" "$name")"); done
+        for s in "${sets[@]}"; do aps+=("$(variant_ap_of "$out/$run/$s.txt" "$name")"); done
         row "$v" "${aps[@]}"
       done
       ;;
     score)
-      header "### Person score written to the results (432x368, one scale)" "score"
+      header "### Person score written to the results (net $net, one scale)" "score"
       for kind in openpose mean; do
         aps=()
         for s in "${sets[@]}"; do
-          evaluate "score-$kind" "$s" --person-score "$kind"
-          aps+=("$(ap_of "$out/score-$kind/$s.txt")")
+          evaluate "score-$kind-$net" "$s" "${net_args[@]}" --person-score "$kind"
+          aps+=("$(ap_of "$out/score-$kind-$net/$s.txt")")
         done
         row "$kind" "${aps[@]}"
       done
