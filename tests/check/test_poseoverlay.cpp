@@ -494,4 +494,11 @@ static Suite *poseoverlay_suite(void) {
   return s;
 }
 
-GST_CHECK_MAIN(poseoverlay);
+int main(int argc, char **argv) {
+  // No fork per test: forking a process that already runs OpenCV / GStreamer
+  // threads can deadlock the child under AddressSanitizer, and costs seconds
+  // per test otherwise.
+  g_setenv("CK_FORK", "no", FALSE);
+  gst_check_init(&argc, &argv);
+  return gst_check_run_suite(poseoverlay_suite(), "poseoverlay", __FILE__);
+}

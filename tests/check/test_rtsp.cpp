@@ -126,6 +126,9 @@ static Suite *rtsp_suite(void) {
 }
 
 int main(int argc, char **argv) {
+  // No fork per test (see test_poseoverlay.cpp): a forked child of a process
+  // with OpenCV threads can deadlock under AddressSanitizer.
+  g_setenv("CK_FORK", "no", FALSE);
   gst_check_init(&argc, &argv);
   const char *root_env = g_getenv("GST_POSE_SOURCE_ROOT");
   const std::string root = root_env && *root_env ? root_env : GST_POSE_SOURCE_ROOT;
