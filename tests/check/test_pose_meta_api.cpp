@@ -84,10 +84,10 @@ GST_START_TEST(test_builtin_layouts) {
     const pose::ModelDef &def = pose::model_def(static_cast<pose::ModelType>(e.type));
     fail_unless_equals_string(gst_pose_layout_get_name(layout), e.name);
     fail_unless_equals_int(gst_pose_layout_get_n_keypoints(layout), e.n);
-    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, 0),
-                              std::string(def.part_names[0]).c_str());
-    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, e.n - 1),
-                              std::string(def.part_names[e.n - 1]).c_str());
+    // Named locals: the check macros keep the pointer past the statement.
+    const std::string name0(def.part_names[0]), name_last(def.part_names[e.n - 1]);
+    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, 0), name0.c_str());
+    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, e.n - 1), name_last.c_str());
     fail_unless(gst_pose_layout_get_keypoint_name(layout, e.n) == nullptr);
     // Pairs are the drawn (non-redundant) limbs of the core table.
     fail_unless_equals_int(gst_pose_layout_get_n_pairs(layout), def.render_pairs.size());
