@@ -10,6 +10,9 @@ test_env.set('GST_REGISTRY_FORK', 'no')
 test_env.set('GST_DEBUG', '*:2')
 test_env.set('GST_POSE_SOURCE_ROOT', meson.project_source_root())
 test_env.set('OPENCV_LOG_LEVEL', 'ERROR')
+# No fork per check test: forking after OpenCV's, PoCL's or GStreamer's threads
+# started deadlocks children (seen under ASan and with PoCL).
+test_env.set('CK_FORK', 'no')
 
 add_test_setup('sanitized',
   env : ['ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0',

@@ -4,7 +4,7 @@
 check_deps = [gstcheck_dep, gst_dep, gstbase_dep, gstvideo_dep, gstapp_dep, gstpose_dep,
               pose_core_dep, opencv_dep, jsonglib_dep]
 foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_poseparse',
-             'test_posemeta', 'test_poseoverlay', 'test_pipeline', 'test_launch_lines',
+             'test_poseparse_device', 'test_posemeta', 'test_poseoverlay', 'test_pipeline', 'test_launch_lines',
              'test_rtsp', 'test_introspection']
   if fs.exists(t + '.cpp')
     exe = executable(t, t + '.cpp',
