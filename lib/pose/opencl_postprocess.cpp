@@ -300,7 +300,6 @@ size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
 // compares both backends on inputs that exercise each of them.
 constexpr float kClosePeakScore = 0.05f + 1e-6f;
 constexpr double kClosePeakDivisor = 150.0;
-constexpr int kMaxRefineRadius = 8;
 
 // The plateau rule of find_peaks: a cell >= all neighbours that equals one of
 // them is a peak only if the 8-connected region of exactly its value has no
@@ -358,95 +357,6 @@ class Plateaus {
   std::vector<int> region_;
 };
 
-ParseResult failure(ParseStatus status, std::string message) {
-  ParseResult r;
-  r.status = status;
-  r.error = std::move(message);
-  return r;
-}
-
-// The same checks, in the same order and with the same messages, as
-// pose::parse(), so a caller sees no difference between the backends.
-ParseResult validate(const ModelDef &model, const TensorView &tensor,
-                     const CellTransform &transform, const ParseParams &p, float stride) {
-  if (tensor.data == nullptr)
-    return failure(ParseStatus::kEmptyTensor, "tensor has no data (null pointer)");
-  if (tensor.channels <= 0 || tensor.height <= 0 || tensor.width <= 0)
-    return failure(ParseStatus::kEmptyTensor,
-                   "tensor has an empty dimension: " + std::to_string(tensor.channels) + " x " +
-                       std::to_string(tensor.height) + " x " + std::to_string(tensor.width) +
-                       " (channels x height x width)");
-  if (tensor.channels != model.layout.num_channels) {
-    const std::string layout =
-        std::to_string(model.layout.num_channels) + " (" + std::to_string(model.num_parts()) +
-        " heatmaps" + (model.layout.background >= 0 ? " + background" : "") + " + " +
-        std::to_string(model.layout.num_pafs) + " PAFs)";
-    return failure(ParseStatus::kChannelMismatch,
-                   "model " + std::string(model.name) + " expects " + layout +
-                       " channels, the tensor has " + std::to_string(tensor.channels));
-  }
-  auto finite = [](float v) { return std::isfinite(v); };
-  std::string e;
-  if (!finite(p.peak_threshold)) e = "peak-threshold must be a finite number";
-  else if (!finite(p.paf_threshold)) e = "paf-threshold must be a finite number";
-  else if (!(p.min_above_fraction >= 0.f && p.min_above_fraction <= 1.f))
-    e = "min-above-fraction must be in [0, 1], got " + std::to_string(p.min_above_fraction);
-  else if (p.min_parts < 0) e = "min-parts must be >= 0, got " + std::to_string(p.min_parts);
-  else if (!finite(p.min_score)) e = "min-score must be a finite number";
-  else if (p.max_people < 0)
-    e = "max-people must be >= 0 (0 = no limit), got " + std::to_string(p.max_people);
-  else if (p.max_peaks_per_part < 1)
-    e = "max-peaks-per-part must be >= 1, got " + std::to_string(p.max_peaks_per_part);
-  else if (p.refine_radius < 0 || p.refine_radius > kMaxRefineRadius)
-    e = "refine-radius must be in [0, " + std::to_string(kMaxRefineRadius) + "], got " +
-        std::to_string(p.refine_radius);
-  else if (!(std::isfinite(stride) && stride > 0.f))
-    e = "stride must be > 0, got " + std::to_string(stride);
-  if (!e.empty()) return failure(ParseStatus::kBadParams, e);
-  if (!(std::isfinite(transform.scale_x) && std::isfinite(transform.scale_y) &&
-        std::isfinite(transform.offset_x) && std::isfinite(transform.offset_y) &&
-        transform.scale_x != 0 && transform.scale_y != 0))
-    return failure(ParseStatus::kBadParams, "cell transform must have finite, non-zero scales");
-  for (int c = 0; c < tensor.channels; ++c) {
-    for (int y = 0; y < tensor.height; ++y) {
-      const float *row = tensor.channel(c) + y * tensor.row_stride;
-      // inf - inf and NaN give NaN: one check per row in the common case.
-      float acc = 0.f;
-      for (int x = 0; x < tensor.width; ++x) acc += row[x * tensor.col_stride] * 0.f;
-      if (acc == acc) continue;
-      for (int x = 0; x < tensor.width; ++x) {
-        const float v = row[x * tensor.col_stride];
-        if (std::isfinite(v)) continue;
-        return failure(ParseStatus::kNonFinite,
-                       std::string("tensor value ") + (std::isnan(v) ? "NaN" : "infinity") +
-                           " at channel " + std::to_string(c) + ", y " + std::to_string(y) +
-                           ", x " + std::to_string(x) + ": the network output must be finite");
-      }
-    }
-  }
-  return {};
-}
-
-// Cells -> frame pixels and the boxes, as pose::parse() does after associate().
-void to_frame(const CellTransform &transform, std::vector<Person> *people) {
-  for (Person &person : *people) {
-    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    bool first = true;
-    for (Keypoint &kp : person.keypoints) {
-      if (!kp.valid) continue;
-      kp.x = static_cast<float>(transform.to_frame_x(kp.x));
-      kp.y = static_cast<float>(transform.to_frame_y(kp.y));
-      if (first) {
-        x0 = x1 = kp.x, y0 = y1 = kp.y;
-        first = false;
-      } else {
-        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
-        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
-      }
-    }
-    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
-  }
-}
 
 }  // namespace
 
@@ -822,7 +732,7 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
 bool OpenClPostprocessor::find_peaks(const ModelDef &model, const TensorView &tensor,
                                      const ParseParams &params,
                                      std::vector<std::vector<Peak>> *peaks, std::string *error) {
-  if (ParseResult r = validate(model, tensor, CellTransform{}, params, 8.f); !r.ok()) {
+  if (ParseResult r = validate_parse_input(model, tensor, CellTransform{}, params, 8.f); !r.ok()) {
     if (error) *error = r.error;
     return false;
   }
@@ -843,7 +753,7 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
                                            const ParseParams &params, float stride,
                                            std::vector<Connection> *candidates,
                                            std::string *error) {
-  if (ParseResult r = validate(model, tensor, CellTransform{}, params, stride); !r.ok()) {
+  if (ParseResult r = validate_parse_input(model, tensor, CellTransform{}, params, stride); !r.ok()) {
     if (error) *error = r.error;
     return false;
   }
@@ -869,7 +779,7 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
 ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &tensor,
                                        const CellTransform &transform, const ParseParams &params,
                                        float stride) {
-  ParseResult result = validate(model, tensor, transform, params, stride);
+  ParseResult result = validate_parse_input(model, tensor, transform, params, stride);
   if (!result.ok()) return result;
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::vector<std::vector<Peak>> peaks;
@@ -886,7 +796,7 @@ ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &
   }
   impl_->device_error.clear();
   result.people = associate(model, peaks, std::move(candidates), params);
-  to_frame(transform, &result.people);
+  map_people_to_frame(transform, &result.people);
   return result;
 }
 

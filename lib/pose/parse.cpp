@@ -90,8 +90,9 @@ const char *parse_status_name(ParseStatus status) {
   return "unknown";
 }
 
-ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
-                  const ParseParams &params, float stride) {
+ParseResult validate_parse_input(const ModelDef &model, const TensorView &tensor,
+                                 const CellTransform &transform, const ParseParams &params,
+                                 float stride) {
   if (tensor.data == nullptr)
     return failure(ParseStatus::kEmptyTensor, "tensor has no data (null pointer)");
   if (tensor.channels <= 0 || tensor.height <= 0 || tensor.width <= 0)
@@ -114,6 +115,33 @@ ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTra
                                                 " at channel " + std::to_string(bc) + ", y " + std::to_string(by) +
                                                 ", x " + std::to_string(bx) + ": the network output must be finite");
   }
+  return {};
+}
+
+void map_people_to_frame(const CellTransform &transform, std::vector<Person> *people) {
+  for (Person &person : *people) {
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool first = true;
+    for (Keypoint &kp : person.keypoints) {
+      if (!kp.valid) continue;
+      kp.x = static_cast<float>(transform.to_frame_x(kp.x));
+      kp.y = static_cast<float>(transform.to_frame_y(kp.y));
+      if (first) {
+        x0 = x1 = kp.x, y0 = y1 = kp.y;
+        first = false;
+      } else {
+        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
+        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
+      }
+    }
+    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
+  }
+}
+
+ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
+                  const ParseParams &params, float stride) {
+  if (ParseResult invalid = validate_parse_input(model, tensor, transform, params, stride); !invalid.ok())
+    return invalid;
 
   const int num_parts = model.num_parts();
   std::vector<std::vector<Peak>> peaks(static_cast<size_t>(num_parts));
@@ -139,23 +167,7 @@ ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTra
 
   ParseResult result;
   result.people = associate(model, peaks, std::move(candidates), params);
-  for (Person &person : result.people) {
-    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    bool first = true;
-    for (Keypoint &kp : person.keypoints) {
-      if (!kp.valid) continue;
-      kp.x = static_cast<float>(transform.to_frame_x(kp.x));
-      kp.y = static_cast<float>(transform.to_frame_y(kp.y));
-      if (first) {
-        x0 = x1 = kp.x, y0 = y1 = kp.y;
-        first = false;
-      } else {
-        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
-        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
-      }
-    }
-    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
-  }
+  map_people_to_frame(transform, &result.people);
   return result;
 }
 

@@ -102,6 +102,15 @@ struct Connection {
 std::vector<Person> associate(const ModelDef &model, const std::vector<std::vector<Peak>> &peaks,
                               std::vector<Connection> candidates, const ParseParams &params);
 
+// Input checks of parse(), in its order and with its messages: an ok result
+// (no people) or the error. Shared by every backend so none can differ.
+ParseResult validate_parse_input(const ModelDef &model, const TensorView &tensor,
+                                 const CellTransform &transform, const ParseParams &params,
+                                 float stride);
+
+// Cells -> frame pixels for every valid keypoint, and each person's box.
+void map_people_to_frame(const CellTransform &transform, std::vector<Person> *people);
+
 // ---- The whole post-processing --------------------------------------------
 
 // tensor: the raw network output (layout per model.layout). stride: net-input
