@@ -15,6 +15,7 @@
 
 #include "gst_pose_config.h"
 #include "pose/models.h"
+#include "pose_test_data.h"
 
 namespace {
 
@@ -262,33 +263,10 @@ GST_END_TEST;
 
 // ---- The real model on real images ---------------------------------------------
 
-static std::string shared_data_dir() {
-  if (g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)) return GST_POSE_SHARED_DATA_DIR;
-  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
-  if (root) {
-    gchar *d = g_build_filename(root, "..", "shared", "data", nullptr);
-    std::string s(d);
-    g_free(d);
-    if (g_file_test(s.c_str(), G_FILE_TEST_IS_DIR)) return s;
-  }
-  return "";
-}
 
-static bool have_model() {
-  const char *rel = "tf-pose-mobilenet-v2-small/graph_opt.pb";
-  for (const gchar *dir : {g_getenv("GST_POSE_MODEL_DIR"), GST_POSE_SOURCE_MODEL_DIR,
-                           GST_POSE_INSTALLED_MODEL_DIR}) {
-    if (!dir) continue;
-    gchar *f = g_build_filename(dir, rel, nullptr);
-    const bool ok = g_file_test(f, G_FILE_TEST_IS_REGULAR);
-    g_free(f);
-    if (ok) return true;
-  }
-  return false;
-}
 
 static int people_in_image(const char *name) {
-  gchar *path = g_build_filename(shared_data_dir().c_str(), "images", name, nullptr);
+  gchar *path = g_build_filename(pose_test_shared_data_dir().c_str(), "images", name, nullptr);
   std::string desc = std::string("filesrc location=\"") + path +
                      "\" ! jpegdec ! videoconvert ! posepaf ! poseparse ! appsink name=sink";
   g_free(path);
@@ -342,7 +320,7 @@ static Suite *poseparse_suite() {
 
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
-  g_real_data = !shared_data_dir().empty() && have_model();
+  g_real_data = !pose_test_shared_data_dir().empty() && pose_test_have_default_model();
   if (!g_real_data)
     g_print("poseparse: shared data (../shared/data) or the default model is absent; "
             "the real-image test is skipped (run scripts/fetch-model.sh)\n");

@@ -12,34 +12,18 @@
 #include <vector>
 
 #include "gst/pose/pose_meta.h"
+#include "pose_test_data.h"
 #include "gst_pose_config.h"
 #include "pose/opencl_postprocess.h"
 
 static std::string g_image;
 
 static std::string find_image(const char *name) {
-  std::vector<std::string> roots = {GST_POSE_SHARED_DATA_DIR};
-  if (const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT"))
-    roots.push_back(std::string(root) + "/../shared/data");
-  for (const std::string &r : roots) {
-    std::string p = r + "/images/" + name;
-    if (g_file_test(p.c_str(), G_FILE_TEST_IS_REGULAR)) return p;
-  }
-  return "";
+  const std::string dir = pose_test_shared_data_dir();
+  const std::string p = dir + "/images/" + name;
+  return !dir.empty() && g_file_test(p.c_str(), G_FILE_TEST_IS_REGULAR) ? p : "";
 }
 
-static bool have_model() {
-  const char *rel = "tf-pose-mobilenet-v2-small/graph_opt.pb";
-  for (const gchar *dir : {g_getenv("GST_POSE_MODEL_DIR"), GST_POSE_SOURCE_MODEL_DIR,
-                           GST_POSE_INSTALLED_MODEL_DIR}) {
-    if (!dir) continue;
-    gchar *f = g_build_filename(dir, rel, nullptr);
-    const bool ok = g_file_test(f, G_FILE_TEST_IS_REGULAR);
-    g_free(f);
-    if (ok) return true;
-  }
-  return false;
-}
 
 struct Frame {
   std::vector<std::vector<GstPoseKeypoint>> people;
@@ -130,7 +114,7 @@ int main(int argc, char **argv) {
     g_print("poseparse device: no OpenCL device (%s); skipped\n", why.c_str());
     return 77;
   }
-  if (g_image.empty() || !have_model()) {
+  if (g_image.empty() || !pose_test_have_default_model()) {
     g_print("poseparse device: the default model or ../shared/data is absent; skipped\n");
     return 77;
   }
