@@ -23,15 +23,15 @@ gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
 thread_dep = dependency('threads')
 
-fs = import('fs')
 pkg = import('pkgconfig')
 gnome = import('gnome')
 
 plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
 pose_datadir = get_option('prefix') / get_option('datadir') / 'gst-pose'
 
-# Where the default model is looked for, in order: $GST_POSE_MODEL_DIR, the
-# source tree's models/ (filled by scripts/setup.sh), the installed data dir.
+# Where models are looked for, in order: $GST_POSE_MODEL_DIR, the source
+# tree's models/ (filled by scripts/fetch-model.sh), the installed data dir
+# (lib/pose/model_presets.cpp).
 cdata = configuration_data()
 cdata.set_quoted('GST_POSE_VERSION', meson.project_version())
 cdata.set_quoted('GST_POSE_PACKAGE', 'gst-pose')
@@ -47,9 +47,7 @@ add_project_arguments('-DGST_USE_UNSTABLE_API', language : ['c', 'cpp'])
 
 subdir('lib')
 subdir('gst')
-if fs.is_dir('tools')
-  subdir('tools')
-endif
+subdir('tools')
 if get_option('tests').allowed()
   subdir('tests')
 endif

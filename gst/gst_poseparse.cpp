@@ -12,9 +12,13 @@
  * The video passes through untouched (in place).
  *
  * Thresholds mean what they mean in the paper and in OpenPose, and every one
- * defaults to -1, "the model's default" (OpenPose's values for the model of
- * the tensor: `pose::ParseParams::defaults_for()`); they can change while
- * PLAYING. Each person's `score` is OpenPose's person score divided by its
+ * defaults to -1, "the model's default" for the model of the tensor
+ * (`pose::ParseParams::defaults_for()`); they can change while PLAYING. For
+ * COCO-18 the defaults were chosen by measured COCO AP on the shipped models
+ * (peak-threshold 0.02, paf-threshold 0.01, min-above-fraction 0.75,
+ * refine-radius 2; docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's.
+ * OpenPose's own COCO values are peak-threshold=0.05 paf-threshold=0.05
+ * min-above-fraction=0.95 refine-radius=1. Each person's `score` is OpenPose's person score divided by its
  * number of parts (the value #GstPoseParse:min-score is compared with); ids are
  * the person's index in the frame (no tracking).
  *
@@ -38,6 +42,9 @@
  * ]|
  * The `device` property picks the CPU path or the OpenCL kernels (same people,
  * keypoints within 1e-3 px; docs/OPENCL.md). `auto` uses OpenCL only on a GPU.
+ * The default is `cpu`: it was faster at every crowd size measured, and even
+ * `auto`'s look for a GPU loads the OpenCL drivers (about 58 MB more resident
+ * memory with PoCL) before it settles on the CPU (docs/PERFORMANCE.md).
  */
 #include <gst/base/gstbasetransform.h>
 #include <gst/gst.h>
@@ -80,7 +87,7 @@ enum {
 #define DEFAULT_MAX_PEAKS -1
 #define DEFAULT_REFINE_RADIUS -1
 #define DEFAULT_DROP_TENSOR FALSE
-#define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_AUTO
+#define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_CPU
 
 /**
  * GstPoseParseDevice:
@@ -410,31 +417,34 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
       gobject_class, PROP_PEAK_THRESHOLD,
       g_param_spec_float("peak-threshold", "Peak threshold",
                          "Heatmap value a part peak must exceed (OpenPose's NMS threshold; "
-                         "-1 = the model's default, 0.05 for COCO)",
+                         "-1 = the model's default: 0.02 for COCO-18, 0.05 for BODY_25, 0.6 for "
+                         "MPI-15)",
                          -1.f, G_MAXFLOAT, DEFAULT_PEAK_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_PAF_THRESHOLD,
       g_param_spec_float("paf-threshold", "PAF threshold",
                          "Per-sample PAF . limb-direction value counted as support (OpenPose's "
-                         "inter threshold; -1 = the model's default)",
+                         "inter threshold; -1 = the model's default: 0.01 for COCO-18 and MPI-15, "
+                         "0.05 for BODY_25)",
                          -1.f, G_MAXFLOAT, DEFAULT_PAF_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_ABOVE_FRACTION,
       g_param_spec_float("min-above-fraction", "Minimum above fraction",
                          "Fraction of line-integral samples that must exceed paf-threshold for a "
-                         "limb candidate (OpenPose's inter min above threshold; -1 = the model's default)",
+                         "limb candidate (OpenPose's inter min above threshold; -1 = the model's "
+                         "default: 0.75 for COCO-18, 0.95 for BODY_25 and MPI-15)",
                          -1.f, 1.f, DEFAULT_MIN_ABOVE_FRACTION, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_PARTS,
       g_param_spec_int("min-parts", "Minimum parts",
                        "People with fewer parts are dropped (OpenPose's min subset count; "
-                       "-1 = the model's default)",
+                       "-1 = the model's default, 3)",
                        -1, G_MAXINT, DEFAULT_MIN_PARTS, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_SCORE,
       g_param_spec_float("min-score", "Minimum score",
                          "People whose score divided by their part count is lower are dropped "
-                         "(OpenPose's min subset score; -1 = the model's default)",
+                         "(OpenPose's min subset score; -1 = the model's default, 0.4)",
                          -1.f, G_MAXFLOAT, DEFAULT_MIN_SCORE, playing));
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEOPLE,
@@ -451,7 +461,8 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
       gobject_class, PROP_REFINE_RADIUS,
       g_param_spec_int("refine-radius", "Refine radius",
                        "Half-size in cells of the window whose weighted mean gives the sub-cell "
-                       "peak position (0 = integer cells; -1 = the default, 1)",
+                       "peak position (0 = integer cells; -1 = the model's default: 2 for "
+                       "COCO-18, 1 for BODY_25 and MPI-15)",
                        -1, 16, DEFAULT_REFINE_RADIUS, playing));
   g_object_class_install_property(
       gobject_class, PROP_DROP_TENSOR,
@@ -464,7 +475,8 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
       g_param_spec_enum("device", "Device",
                         "Where peaks and limb scores are computed: cpu, opencl (kernels on any "
                         "OpenCL device, PoCL included; error at start-up without one) or auto "
-                        "(OpenCL only on a GPU: on CPU devices the CPU path is measured faster)",
+                        "(OpenCL only on a GPU: on CPU devices the CPU path is measured faster; "
+                        "probing loads the OpenCL drivers)",
                         gst_pose_parse_device_get_type(), DEFAULT_DEVICE,
                         static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                                  GST_PARAM_MUTABLE_READY)));

@@ -1,35 +1,66 @@
 #!/usr/bin/env bash
 # Pipeline benchmark: the full pipeline (decode, posepaf, poseparse, posemeta,
 # poseoverlay, encode) against the same pipeline without poseparse, posemeta
-# and poseoverlay, on the same video in one run, alternating the two so that
-# machine drift hits both. Prints frames per second (frames / wall time of
-# gst-launch-1.0) and peak memory (maximum resident set size from
-# /usr/bin/time -v), best of RUNS per variant.
+# and poseoverlay, on the same video in one run. The variants are run in turn,
+# RUNS rounds of all of them, so that machine drift hits every variant alike.
+# Prints the median frames per second (frames / wall time of gst-launch-1.0),
+# the median CPU seconds (user + system, all threads) and the largest peak
+# memory (maximum resident set size, /usr/bin/time -v).
 #
-#   scripts/bench-pipeline.sh [INPUT] [RUNS]      (defaults: shared video, 2)
+#   scripts/bench-pipeline.sh [INPUT] [RUNS]      (defaults: shared video, 3)
 #
-# Uses the plugin in build/gst (GST_POSE_BUILD_DIR overrides).
+# Environment:
+#   BENCH_VARIANTS    which pipelines, in this order (default "paf full"):
+#                       paf        decode ! posepaf ! encode
+#                       full       decode ! posepaf ! poseparse ! posemeta ! poseoverlay ! encode
+#                       full-undrawn  the same with poseoverlay render-threshold=1 (draws
+#                                  nothing: separates drawing from encoding the drawn lines)
+#                       paf-sink   decode ! posepaf ! fakesink          (no encoder)
+#                       full-sink  decode ! posepaf ! poseparse ! posemeta ! poseoverlay ! fakesink
+#                       parse-sink decode ! posepaf ! poseparse ! fakesink
+#                       codec      decode ! encode                      (no network)
+#   BENCH_POSEPAF     extra posepaf properties, e.g. "net-width=432 model=accurate"
+#   GST_POSE_BUILD_DIR the build whose plugin is used (default build/)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 input="${1:-$root/../shared/data/video/video.avi}"
-runs="${2:-2}"
+runs="${2:-3}"
 build="${GST_POSE_BUILD_DIR:-$root/build}"
+variants="${BENCH_VARIANTS:-paf full}"
+paf_props="${BENCH_POSEPAF:-}"
 [ -f "$input" ] || { echo "bench-pipeline: input '$input' not found" >&2; exit 1; }
 [ -x /usr/bin/time ] || { echo "bench-pipeline: /usr/bin/time missing (apt-get install time)" >&2; exit 1; }
 export GST_PLUGIN_PATH="$build/gst"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-decode="filesrc location=$input ! qtdemux ! h264parse ! avdec_h264 ! videoconvert"
+# decodebin, as in scripts/run-pose.sh, so any container and codec works.
+decode="filesrc location=$input ! decodebin ! videoconvert"
 encode="videoconvert ! x264enc speed-preset=veryfast ! mp4mux ! filesink location=$tmp/out.mp4"
-declare -A desc
-desc[paf]="$decode ! posepaf ! $encode"
-desc[full]="$decode ! posepaf ! poseparse ! posemeta location=$tmp/out.jsonl ! poseoverlay ! $encode"
+paf="posepaf $paf_props"
+post="poseparse ! posemeta location=$tmp/out.jsonl ! poseoverlay"
+declare -A desc label
+desc[paf]="$decode ! $paf ! $encode";                 label[paf]="decode ! posepaf ! encode"
+desc[full]="$decode ! $paf ! $post ! $encode";        label[full]="decode ! posepaf ! poseparse ! posemeta ! poseoverlay ! encode"
+desc[full-undrawn]="$decode ! $paf ! poseparse ! posemeta location=$tmp/out.jsonl ! poseoverlay render-threshold=1 ! $encode"
+label[full-undrawn]="same, poseoverlay render-threshold=1 (nothing drawn) ! encode"
+desc[paf-sink]="$decode ! $paf ! fakesink";           label[paf-sink]="decode ! posepaf ! fakesink"
+desc[full-sink]="$decode ! $paf ! $post ! fakesink";  label[full-sink]="decode ! posepaf ! poseparse ! posemeta ! poseoverlay ! fakesink"
+desc[parse-sink]="$decode ! $paf ! poseparse ! fakesink"; label[parse-sink]="decode ! posepaf ! poseparse ! fakesink"
+desc[codec]="$decode ! $encode";                      label[codec]="decode ! encode (no pose elements)"
+for v in $variants; do
+  [ -n "${desc[$v]:-}" ] || { echo "bench-pipeline: unknown variant '$v'" >&2; exit 1; }
+done
 
-frames=""
-declare -A best_s best_rss
+# Frame count: decoded frames, counted once (identity reports each buffer).
+# shellcheck disable=SC2086
+frames=$(gst-launch-1.0 -v $decode ! identity silent=false ! fakesink 2>/dev/null |
+           grep -c "last-message = chain" || true)
+[ "$frames" -gt 0 ] || { echo "bench-pipeline: could not count the frames of '$input'" >&2; exit 1; }
+
+declare -A times cpus max_rss
 for ((i = 1; i <= runs; i++)); do
-  for v in paf full; do
+  for v in $variants; do
     # shellcheck disable=SC2086
     /usr/bin/time -v -o "$tmp/time.txt" gst-launch-1.0 -q ${desc[$v]} >"$tmp/log.txt" 2>&1 || {
       echo "bench-pipeline: the $v pipeline failed:" >&2
@@ -39,24 +70,36 @@ for ((i = 1; i <= runs; i++)); do
     wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$tmp/time.txt")
     secs=$(echo "$wall" | awk -F: '{ if (NF == 3) print $1*3600 + $2*60 + $3; else print $1*60 + $2 }')
     rss=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$tmp/time.txt")
-    if [ "$v" = full ]; then frames=$(grep -c . "$tmp/out.jsonl" || true); fi
-    echo "run $i $v: ${secs} s, max RSS ${rss} kB" >&2
-    if [ -z "${best_s[$v]:-}" ] || awk -v a="$secs" -v b="${best_s[$v]}" 'BEGIN {exit !(a < b)}'; then
-      best_s[$v]=$secs
+    cpu=$(awk -F': ' '/User time|System time/ {s += $2} END {print s}' "$tmp/time.txt")
+    if [[ "$v" == full* ]]; then
+      lines=$(grep -c . "$tmp/out.jsonl" || true)
+      [ "$lines" -eq "$frames" ] || { echo "bench-pipeline: $v wrote $lines JSON lines for $frames frames" >&2; exit 1; }
     fi
-    if [ -z "${best_rss[$v]:-}" ] || [ "$rss" -gt "${best_rss[$v]}" ]; then best_rss[$v]=$rss; fi
+    echo "run $i $v: ${secs} s, CPU ${cpu} s, max RSS ${rss} kB" >&2
+    times[$v]="${times[$v]:-} $secs"
+    cpus[$v]="${cpus[$v]:-} $cpu"
+    if [ -z "${max_rss[$v]:-}" ] || [ "$rss" -gt "${max_rss[$v]}" ]; then max_rss[$v]=$rss; fi
   done
 done
 
+median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
+declare -A med med_cpu
 echo
-echo "input: $input ($frames frames), best of $runs runs"
-printf '| %-62s | %8s | %8s | %12s |\n' "pipeline" "wall s" "fps" "max RSS MiB"
-printf '|%s|%s|%s|%s|\n' "----------------------------------------------------------------" "----------" "----------" "--------------"
-for v in paf full; do
-  label="decode ! posepaf ! encode"
-  [ "$v" = full ] && label="decode ! posepaf ! poseparse ! posemeta ! poseoverlay ! encode"
-  awk -v l="$label" -v s="${best_s[$v]}" -v f="$frames" -v r="${best_rss[$v]}" \
-    'BEGIN { printf "| %-62s | %8.2f | %8.2f | %12.1f |\n", l, s, f / s, r / 1024 }'
+echo "input: $input ($frames frames), posepaf ${paf_props:-(defaults)}, median of $runs runs"
+printf '| %-66s | %8s | %8s | %8s | %12s |\n' "pipeline" "wall s" "fps" "CPU s" "max RSS MiB"
+printf '|%s|---------:|---------:|---------:|-------------:|\n' "--------------------------------------------------------------------"
+for v in $variants; do
+  med[$v]=$(echo "${times[$v]}" | median)
+  med_cpu[$v]=$(echo "${cpus[$v]}" | median)
+  awk -v l="${label[$v]}" -v s="${med[$v]}" -v f="$frames" -v c="${med_cpu[$v]}" -v r="${max_rss[$v]}" \
+    'BEGIN { printf "| %-66s | %8.2f | %8.2f | %8.2f | %12.1f |\n", l, s, f / s, c, r / 1024 }'
 done
-awk -v a="${best_s[paf]}" -v b="${best_s[full]}" \
-  'BEGIN { printf "\nparse + export + overlay add %.1f%% wall time to the posepaf-only pipeline (target < 5%%)\n", (b - a) / a * 100 }'
+echo
+for pair in "paf full" "paf full-undrawn" "paf-sink full-sink" "paf-sink parse-sink"; do
+  set -- $pair
+  if [ -n "${med[$1]:-}" ] && [ -n "${med[$2]:-}" ]; then
+    awk -v a="${med[$1]}" -v b="${med[$2]}" -v ca="${med_cpu[$1]}" -v cb="${med_cpu[$2]}" \
+      -v x="$1" -v y="$2" \
+      'BEGIN { printf "%s over %s: %+.1f%% wall time, %+.1f%% CPU time\n", y, x, (b - a) / a * 100, (cb - ca) / ca * 100 }'
+  fi
+done

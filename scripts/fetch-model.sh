@@ -1,49 +1,73 @@
 #!/usr/bin/env bash
-# Puts the default COCO-18 model (tf-pose-estimation MobileNetV2-small, Apache-2.0)
-# into models/tf-pose-mobilenet-v2-small/graph_opt.pb and checks its sha256.
-# Order: an existing good copy, ../shared/models (linked), the upstream repository.
+# Puts the models posepaf knows by name (lib/pose/model_presets.cpp) under
+# models/ and checks each one's sha256:
+#   tf-pose-mobilenet-v2-small/graph_opt.pb   tf-pose-estimation, Apache-2.0
+#   pinto-mobilenetv2-pose/*.tflite           PINTO0309, MIT
+# For each file, in order: an existing good copy, ../shared/models (linked),
+# the upstream repository. The default model (DEFAULT below, the file of
+# posepaf model=default) must be found; the others are optional and only
+# warned about.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-name=tf-pose-mobilenet-v2-small
-file=graph_opt.pb
-sha=428a9d6e7bfc0319e1ce4de8c0191a9111cd281bea6ae2b496fd42c92d574160
-commit=9aaf34708e9863eeab9685a7ec52a45f3b576e2d
-url="https://raw.githubusercontent.com/ildoonet/tf-pose-estimation/${commit}/models/graph/mobilenet_v2_small/graph_opt.pb"
-dest_dir="$root/models/$name"
-dest="$dest_dir/$file"
+models="$root/models"
 shared="$root/../shared/models"
 
-good() { [ -f "$1" ] && [ "$(sha256sum "$1" | cut -d' ' -f1)" = "$sha" ]; }
+tfpose_commit=9aaf34708e9863eeab9685a7ec52a45f3b576e2d
+tfpose_url="https://raw.githubusercontent.com/ildoonet/tf-pose-estimation/${tfpose_commit}/models/graph/mobilenet_v2_small"
+pinto_commit=d4a4b5419ea4506a41deb960a2573759de40bd6e
+pinto_url="https://raw.githubusercontent.com/PINTO0309/MobileNetV2-PoseEstimation/${pinto_commit}/models/train/test/tflite"
 
-mkdir -p "$dest_dir"
-if good "$dest"; then
-  echo "model: $dest (sha256 ok)"
-else
-  rm -f "$dest"
-  if good "$shared/$name/$file"; then
-    ln -s "$(cd "$shared/$name" && pwd)/$file" "$dest"
-    echo "model: linked $dest -> $shared/$name/$file (sha256 ok)"
-  else
-    echo "model: ../shared/models/$name not found; downloading from upstream"
-    if curl -fL --retry 2 -o "$dest.part" "$url" && good "$dest.part"; then
-      mv "$dest.part" "$dest"
-      echo "model: downloaded $dest (sha256 ok)"
-    else
-      rm -f "$dest.part"
-      cat >&2 <<MSG
-model: could not get the default model.
-  Put graph_opt.pb (sha256 $sha) at
-    $dest
-  It is models/graph/mobilenet_v2_small/graph_opt.pb of
-  https://github.com/ildoonet/tf-pose-estimation at commit $commit,
-  or set GST_POSE_MODEL_DIR to a folder holding $name/$file.
-MSG
-      exit 1
-    fi
+# folder/file  sha256  upstream URL
+catalogue=(
+  "tf-pose-mobilenet-v2-small/graph_opt.pb 428a9d6e7bfc0319e1ce4de8c0191a9111cd281bea6ae2b496fd42c92d574160 $tfpose_url/graph_opt.pb"
+  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite 675e862f911f980af495ecfb1feb3cff9598d4a04252dce8f6932f0a54e283b4 $pinto_url/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite"
+  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm07_368_432_weight_quant.tflite e9041ac26a9d9ba67036f840a8360cb7403a48ed165f20c7f0ed0f4ef31dc83b $pinto_url/mobilenet_v2_pose_dm07_368_432_weight_quant.tflite"
+  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite d6c2cd7a13b5e996c2be18c15ba3a67cd0a53abe1d64c163295679d5f8895061 $pinto_url/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite"
+  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite 44ca354020f47ae9976fefbc2febd6410000aa8a059ca750300b2cbbb6d2b7d7 $pinto_url/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"
+  "pinto-mobilenetv2-pose/mobilenet_v2_1.4_224_uint8.tflite d413980638121ea0b176e90d7594feb900a41b676d6ea777550cdcc0e7ff3f48 $pinto_url/mobilenet_v2_1.4_224_uint8.tflite"
+)
+# Must match the "default" alias in lib/pose/model_presets.cpp.
+DEFAULT="tf-pose-mobilenet-v2-small/graph_opt.pb"
+
+good() { [ -f "$1" ] && [ "$(sha256sum "$1" | cut -d' ' -f1)" = "$2" ]; }
+
+# An older set-up linked the whole pinto folder; files are linked one by one now.
+[ -L "$models/pinto-mobilenetv2-pose" ] && rm "$models/pinto-mobilenetv2-pose"
+
+missing_default=0
+for entry in "${catalogue[@]}"; do
+  read -r rel sha url <<< "$entry"
+  dest="$models/$rel"
+  mkdir -p "$(dirname "$dest")"
+  if good "$dest" "$sha"; then
+    echo "model: $rel (sha256 ok)"
+    continue
   fi
-fi
-# The other models of the family (TensorFlow Lite, MIT) are optional.
-if [ -d "$shared/pinto-mobilenetv2-pose" ] && [ ! -e "$root/models/pinto-mobilenetv2-pose" ]; then
-  ln -s "$(cd "$shared/pinto-mobilenetv2-pose" && pwd)" "$root/models/pinto-mobilenetv2-pose"
-  echo "model: linked models/pinto-mobilenetv2-pose -> $shared/pinto-mobilenetv2-pose"
-fi
+  rm -f "$dest"
+  if good "$shared/$rel" "$sha"; then
+    ln -s "$(cd "$(dirname "$shared/$rel")" && pwd)/$(basename "$rel")" "$dest"
+    echo "model: linked models/$rel -> ../shared/models/$rel (sha256 ok)"
+    continue
+  fi
+  echo "model: ../shared/models/$rel not found; downloading from upstream"
+  if curl -fsL --retry 2 -o "$dest.part" "$url" && good "$dest.part" "$sha"; then
+    mv "$dest.part" "$dest"
+    echo "model: downloaded models/$rel (sha256 ok)"
+    continue
+  fi
+  rm -f "$dest.part"
+  if [ "$rel" = "$DEFAULT" ]; then
+    missing_default=1
+    cat >&2 <<MSG
+model: could not get the default model.
+  Put $(basename "$rel") (sha256 $sha) at
+    $dest
+  It is $url,
+  or set GST_POSE_MODEL_DIR to a folder holding $rel.
+MSG
+  else
+    echo "model: warning: models/$rel not installed (optional; posepaf's model presets that" \
+         "need it fail with a message naming it). Get it from $url (sha256 $sha)." >&2
+  fi
+done
+exit "$missing_default"

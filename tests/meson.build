@@ -19,11 +19,12 @@ add_test_setup('sanitized',
          'LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' + ':print_suppressions=0',
          'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1'])
 
+# tests/common: what several test programs share (pose_test_paths.h).
+test_common_inc = include_directories('common')
+
 subdir('lib')
 foreach d : ['net', 'tflite', 'eval', 'opencl', 'gi']
-  if fs.exists(d / 'meson.build')
-    subdir(d)
-  endif
+  subdir(d)
 endforeach
 subdir('check')
 if benchmark_dep.found()

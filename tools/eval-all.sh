@@ -5,9 +5,11 @@
 #
 #   tools/eval-all.sh [BUILD_DIR] [SECTION...]
 #
-# BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score
-# (default: all three). postproc and score run at EVAL_NET (WxH, default
-# 432x368; docs/ACCURACY.md also has EVAL_NET=-1x368). Results and logs go to
+# BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score,
+# models (default: sizes, postproc, score). postproc and score run at EVAL_NET
+# (WxH, default 432x368; docs/ACCURACY.md also has EVAL_NET=-1x368). models
+# runs every posepaf model preset at 432x368 and -1x368 on the pooled set (one
+# network run per image; the per-set APs are re-scored from its results). Results and logs go to
 # out/eval/<run>/<set>.*; the Markdown tables go to stdout and
 # out/eval/tables.md (or EVAL_TABLES).
 # Needs ../shared/data/eval and the default model (scripts/fetch-model.sh).
@@ -74,6 +76,17 @@ row() {
   emit "| $name |$(printf ' %.3f |' "$@") $(printf '%s\n' "${@:1:$#-1}" | awk '{ s += $1 } END { printf "%.3f", s / NR }') |"
 }
 
+# row_pair NAME A B: a row of "a (b)" cells from the arrays named A and B.
+row_pair() {
+  local name="$1"; local -n a_="$2" b_="$3"
+  local cells="" i
+  for i in "${!a_[@]}"; do cells="$cells $(printf '%.3f (%.3f)' "${a_[$i]}" "${b_[$i]}") |"; done
+  local ma mb
+  ma=$(printf '%s\n' "${a_[@]:0:${#a_[@]}-1}" | awk '{ s += $1 } END { printf "%.3f", s / NR }')
+  mb=$(printf '%s\n' "${b_[@]:0:${#b_[@]}-1}" | awk '{ s += $1 } END { printf "%.3f", s / NR }')
+  emit "| $name |$cells $ma ($mb) |"
+}
+
 # evaluate RUN SET ARGS...: one tool run; its stdout in out/eval/RUN/SET.txt.
 evaluate() {
   local run="$1" s="$2"; shift 2
@@ -99,11 +112,17 @@ variants=(
   refine-radius=0 refine-radius=2
   "tf-pose:min-parts=4,min-score=0.3"
   "maximize-positives:peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75,min-parts=2,min-score=0.05"
-  "recommended:refine-radius=2,peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75"
+  "openpose:refine-radius=1,peak-threshold=0.05,paf-threshold=0.05,min-above-fraction=0.95"
 )
-# The settings docs/ACCURACY.md recommends as defaults (poseparse properties).
-recommended=(--set refine-radius=2 --set peak-threshold=0.02 --set paf-threshold=0.01
-             --set min-above-fraction=0.75)
+# OpenPose's values of the thresholds that COCO-18's defaults change (models section).
+openpose_variant="openpose:peak-threshold=0.05,paf-threshold=0.05,min-above-fraction=0.95,refine-radius=1"
+# The presets measured by the models section (posepaf's model property).
+# A path to a .tflite/.pb file is run with --model-file (the 1.0 uint8 file has
+# no preset: its heatmaps are empty, docs/TFLITE.md).
+EVAL_MODELS="${EVAL_MODELS:-mobilenet-v2-small mobilenet-v2-0.5 mobilenet-v2-0.75 mobilenet-v2-1.0 mobilenet-v2-1.4 mobilenet-v2-1.4-uint8 $root/../shared/models/pinto-mobilenetv2-pose/mobilenet_v2_1.0_224_uint8.tflite}"
+# OpenPose's thresholds, the defaults before the measurements of docs/ACCURACY.md.
+openpose_args=(--set refine-radius=1 --set peak-threshold=0.05 --set paf-threshold=0.05
+               --set min-above-fraction=0.95)
 variant_args=()
 for v in "${variants[@]}"; do
   case "$v" in *:*) variant_args+=(--variant "$v") ;; *) variant_args+=(--variant "$v:$v") ;; esac
@@ -113,15 +132,15 @@ for section in "${sections[@]}"; do
   case "$section" in
     sizes)
       header "### Network size and scales (poseparse defaults)" "posepaf"
-      # size, scale-number, scale-gap, poseparse settings (default / recommended)
+      # size, scale-number, scale-gap, poseparse settings (default / openpose)
       for cfg in "432x368 1 0.25 default" "432x368 3 0.25 default" "-1x368 1 0.25 default" \
                  "-1x368 3 0.25 default" "-1x368 2 0.25 default" "-1x368 2 0.05 default" \
-                 "-1x448 1 0.25 default" "-1x368 1 0.25 recommended"; do
+                 "-1x448 1 0.25 default" "-1x368 1 0.25 openpose"; do
         read -r size n gap pp <<< "$cfg"
         w="${size%x*}"; h="${size#*x}"
         run="size-${size}-s${n}-g${gap}-${pp}"
         extra=()
-        [ "$pp" = recommended ] && extra=("${recommended[@]}")
+        [ "$pp" = openpose ] && extra=("${openpose_args[@]}")
         aps=()
         for s in "${sets[@]}"; do
           evaluate "$run" "$s" --net-width "$w" --net-height "$h" --scale-number "$n" \
@@ -130,7 +149,7 @@ for section in "${sections[@]}"; do
         done
         label="net ${size}, scale-number ${n}"
         [ "$n" != 1 ] && label="$label, scale-gap $gap"
-        [ "$pp" = recommended ] && label="$label, recommended poseparse settings"
+        [ "$pp" = openpose ] && label="$label, OpenPose's thresholds"
         row "$label" "${aps[@]}"
       done
       ;;
@@ -159,7 +178,46 @@ for section in "${sections[@]}"; do
         row "$kind" "${aps[@]}"
       done
       ;;
-    *) echo "eval-all: unknown section '$section' (sizes, postproc, score)" >&2; exit 2 ;;
+    models)
+      header "### Models (poseparse defaults; in brackets: OpenPose's thresholds)" "model, net"
+      for m in $EVAL_MODELS; do
+        case "$m" in
+          *.tflite | *.pb) model_args=(--model-file "$m"); m="$(basename "$m")" ;;
+          *) model_args=(--model "$m") ;;
+        esac
+        for size in 432x368 -1x368; do
+          run="model-$m-$size"
+          evaluate "$run" pooled "${model_args[@]}" --net-width "${size%x*}" --net-height "${size#*x}" \
+            --variant "$openpose_variant"
+          # Per set: the pooled results of that set's images (ids offset by
+          # set number * 1e8, as written above), re-scored with --evaluate-only.
+          aps=() ops=()
+          for i in "${!sets[@]}"; do
+            s="${sets[$i]}"
+            [ "$s" = pooled ] && continue
+            for kind in main openpose; do
+              src="$out/$run/pooled.json"; [ "$kind" = openpose ] && src="$out/$run/pooled.openpose.json"
+              python3 - "$src" "$out/$run/$s.$kind.json" "$((i + 1))" <<'PY'
+import json, sys
+src, dest, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+off = n * 100000000
+res = [dict(r, image_id=r["image_id"] - off) for r in json.load(open(src))
+       if off <= r["image_id"] < off + 100000000]
+json.dump(res, open(dest, "w"))
+PY
+              "$tool" --annotations "$data/$s/annotations.json" --results "$out/$run/$s.$kind.json" \
+                --evaluate-only > "$out/$run/$s.$kind.txt" 2> "$out/$run/$s.$kind.log"
+            done
+            aps+=("$(ap_of "$out/$run/$s.main.txt")")
+            ops+=("$(ap_of "$out/$run/$s.openpose.txt")")
+          done
+          aps+=("$(ap_of "$out/$run/pooled.txt")")
+          ops+=("$(variant_ap_of "$out/$run/pooled.txt" openpose)")
+          row_pair "$m, $size" aps ops
+        done
+      done
+      ;;
+    *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models)" >&2; exit 2 ;;
   esac
 done
 echo "tables written to $tables" >&2

@@ -3,7 +3,7 @@
 // results and prints pycocotools' ten keypoint numbers, then "AP=<value>".
 //
 //   gst-pose-eval --annotations A.json --images DIR --results OUT.json
-//       [--model-file F] [--model-config C] [--net-width W] [--net-height H]
+//       [--model NAME] [--model-file F] [--model-config C] [--net-width W] [--net-height H]
 //       [--scale-number N] [--scale-gap G] [--set PROPERTY=VALUE ...]
 //       [--variant NAME:PROPERTY=VALUE[,PROPERTY=VALUE...] ...]
 //   gst-pose-eval --annotations A.json --results R.json --evaluate-only
@@ -57,6 +57,7 @@ struct Options {
   gchar *annotations = nullptr;
   gchar *images = nullptr;
   gchar *results = nullptr;
+  gchar *model = nullptr;  // posepaf's model preset (default, fast, accurate, ...)
   gchar *model_file = nullptr;
   gchar *model_config = nullptr;
   gint net_width = 0;  // 0: not given (the element's default)
@@ -74,6 +75,7 @@ struct Options {
     g_free(annotations);
     g_free(images);
     g_free(results);
+    g_free(model);
     g_free(model_file);
     g_free(model_config);
     g_strfreev(sets);
@@ -425,6 +427,10 @@ int main(int argc, char **argv) {
        "Folder of the images named by the annotations' file_name", "DIR"},
       {"results", 'r', 0, G_OPTION_ARG_FILENAME, &o.results,
        "COCO results file to write (or to read with --evaluate-only)", "OUT.json"},
+      {"model", 'm', 0, G_OPTION_ARG_STRING, &o.model,
+       "posepaf model by name (default, fast, accurate, mobilenet-v2-1.4, ...; gst-inspect-1.0 "
+       "posepaf lists them)",
+       "NAME"},
       {"model-file", 0, 0, G_OPTION_ARG_FILENAME, &o.model_file, "posepaf model-file", "F"},
       {"model-config", 0, 0, G_OPTION_ARG_FILENAME, &o.model_config, "posepaf model-config", "C"},
       {"net-width", 0, 0, G_OPTION_ARG_INT, &o.net_width,
@@ -495,6 +501,7 @@ int main(int argc, char **argv) {
 
   // Settings in order: the dedicated options, then --set (later wins).
   std::vector<Setting> settings;
+  if (o.model) settings.push_back({"model", o.model});
   if (o.model_file) settings.push_back({"model-file", o.model_file});
   if (o.model_config) settings.push_back({"model-config", o.model_config});
   if (o.net_width != 0) settings.push_back({"net-width", std::to_string(o.net_width)});

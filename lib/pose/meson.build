@@ -1,12 +1,9 @@
-# Each algorithm step in its own file. (The list is filtered by existence only
-# while the tree is being built up.)
+# Each algorithm step in its own file.
 pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
-                'tflite_import', 'render', 'opencl_postprocess']
-  if fs.exists(name + '.cpp')
-    pose_core_sources += files(name + '.cpp')
-  endif
+                'tflite_import', 'render', 'opencl_postprocess', 'model_presets']
+  pose_core_sources += files(name + '.cpp')
 endforeach
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
@@ -15,45 +12,37 @@ endforeach
 pose_core_extra_deps = []
 pose_core_cpp_args = []
 pose_have_opencl = false
-if fs.exists('opencl_postprocess.cpp')
-  if get_option('opencl').allowed() and opencl_dep.found()
-    pose_cl_kernels = files('kernels/common.cl', 'kernels/peaks.cl', 'kernels/limbs.cl')
-    pose_core_sources += custom_target('pose-opencl-kernels',
-      input : pose_cl_kernels,
-      output : 'opencl_kernels.h',
-      depend_files : files('embed_cl.py'),
-      command : [find_program('python3'), files('embed_cl.py'), '@OUTPUT@', '@INPUT@'])
-    pose_core_extra_deps += opencl_dep
-    pose_core_cpp_args += '-DPOSE_HAVE_OPENCL=1'
-    pose_have_opencl = true
-  elif get_option('opencl').enabled()
-    error('-Dopencl=enabled but no OpenCL found: install ocl-icd-opencl-dev and opencl-headers (and pocl-opencl-icd for a CPU device)')
-  endif
-  if pose_have_opencl
-    message('OpenCL post-processing: built')
-  elif opencl_dep.found()
-    message('OpenCL post-processing: not built (-Dopencl=disabled)')
-  else
-    message('OpenCL post-processing: not built (no OpenCL headers/loader found)')
-  endif
+if get_option('opencl').allowed() and opencl_dep.found()
+  pose_cl_kernels = files('kernels/common.cl', 'kernels/peaks.cl', 'kernels/limbs.cl')
+  pose_core_sources += custom_target('pose-opencl-kernels',
+    input : pose_cl_kernels,
+    output : 'opencl_kernels.h',
+    depend_files : files('embed_cl.py'),
+    command : [find_program('python3'), files('embed_cl.py'), '@OUTPUT@', '@INPUT@'])
+  pose_core_extra_deps += opencl_dep
+  pose_core_cpp_args += '-DPOSE_HAVE_OPENCL=1'
+  pose_have_opencl = true
+elif get_option('opencl').enabled()
+  error('-Dopencl=enabled but no OpenCL found: install ocl-icd-opencl-dev and opencl-headers (and pocl-opencl-icd for a CPU device)')
+endif
+if pose_have_opencl
+  message('OpenCL post-processing: built')
+elif opencl_dep.found()
+  message('OpenCL post-processing: not built (-Dopencl=disabled)')
+else
+  message('OpenCL post-processing: not built (no OpenCL headers/loader found)')
 endif
 
 # TensorFlow Lite import (tflite_import.cpp): flatc compiles our subset of
 # TensorFlow Lite's schema into a header-only reader/builder (the tests build
 # small models with it too, through pose_tflite_schema_h).
-pose_tflite_schema_h = []
-if not is_variable('pose_core_extra_deps')
-  pose_core_extra_deps = []
-endif
-if fs.exists('tflite_import.cpp')
-  pose_flatbuffers_dep = dependency('flatbuffers').partial_dependency(compile_args : true, includes : true)
-  pose_tflite_schema_h = custom_target('pose-tflite-schema',
-    input : 'tflite_schema.fbs',
-    output : 'tflite_schema_generated.h',
-    command : [find_program('flatc'), '--cpp', '-o', '@OUTDIR@', '@INPUT@'])
-  pose_core_sources += pose_tflite_schema_h
-  pose_core_extra_deps += pose_flatbuffers_dep
-endif
+pose_flatbuffers_dep = dependency('flatbuffers').partial_dependency(compile_args : true, includes : true)
+pose_tflite_schema_h = custom_target('pose-tflite-schema',
+  input : 'tflite_schema.fbs',
+  output : 'tflite_schema_generated.h',
+  command : [find_program('flatc'), '--cpp', '-o', '@OUTDIR@', '@INPUT@'])
+pose_core_sources += pose_tflite_schema_h
+pose_core_extra_deps += pose_flatbuffers_dep
 
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,

@@ -50,7 +50,12 @@ ModelDef make_coco18() {
                     {0, 85, 255},   {0, 0, 255},   {255, 0, 170},  {170, 0, 255},
                     {255, 0, 255},  {85, 0, 255}};
   m.layout = {57, 0, 18, 19, 38};
-  m.defaults = {0.05f, 0.05f, 0.95f, 3, 0.4f};
+  // Measured, not OpenPose's 0.05 / 0.05 / 0.95 / radius 1: on the shipped
+  // MobileNetV2 PAF models these give pooled COCO AP 0.159 -> 0.185 at -1x368
+  // and lose on no evaluation set (docs/ACCURACY.md, "What the defaults are").
+  // The small network's PAFs are weak, so OpenPose's 95 % rule splits real
+  // limbs; a 5x5 refinement window places peaks closer than 3x3 does.
+  m.defaults = {0.02f, 0.01f, 0.75f, 3, 0.4f, 2};
   fill_render_tables(m);
   return m;
 }
@@ -81,7 +86,7 @@ ModelDef make_body25() {
                     {255, 0, 170}, {170, 0, 255}, {255, 0, 255}, {85, 0, 255},  {0, 0, 255},
                     {0, 0, 255},   {0, 0, 255},   {0, 255, 255}, {0, 255, 255}, {0, 255, 255}};
   m.layout = {78, 0, 25, 26, 52};
-  m.defaults = {0.05f, 0.05f, 0.95f, 3, 0.4f};
+  m.defaults = {0.05f, 0.05f, 0.95f, 3, 0.4f, 1};
   fill_render_tables(m);
   return m;
 }
@@ -101,7 +106,7 @@ ModelDef make_mpi15() {
                     {0, 255, 170}, {0, 255, 255}, {0, 170, 255}, {0, 85, 255},  {0, 0, 255}};
   m.layout = {44, 0, 15, 16, 28};
   // OpenPose's MPI_15 overrides: NMS 0.6 and inter threshold 0.01 (§1.4).
-  m.defaults = {0.6f, 0.01f, 0.95f, 3, 0.4f};
+  m.defaults = {0.6f, 0.01f, 0.95f, 3, 0.4f, 1};
   fill_render_tables(m);
   return m;
 }

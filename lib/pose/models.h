@@ -40,13 +40,17 @@ struct OutputLayout {
   int num_pafs;         // PAF channels (2 per limb)
 };
 
-// OpenPose's / the paper's thresholds for this model (see docs/ALGORITHM.md).
-struct DefaultThresholds {
+// The post-processing defaults for this layout. COCO-18's were chosen by
+// measurement with gst-pose-eval on the models gst-pose ships (docs/ACCURACY.md);
+// BODY_25's and MPI-15's are OpenPose's (docs/ALGORITHM.md), as nothing here
+// can measure those models.
+struct ParseDefaults {
   float peak_threshold;      // heatmap NMS threshold
   float paf_threshold;       // per-sample PAF score threshold
   float min_above_fraction;  // fraction of samples that must pass
   int min_parts;             // people with fewer parts are dropped
   float min_score;           // people with a lower mean score are dropped
+  int refine_radius;         // sub-cell peak refinement window half-size
 };
 
 struct ModelDef {
@@ -60,7 +64,7 @@ struct ModelDef {
   std::vector<Rgb> render_pair_colours;
   std::vector<Rgb> part_colours;
   OutputLayout layout;
-  DefaultThresholds defaults;
+  ParseDefaults defaults;
   int num_parts() const { return static_cast<int>(part_names.size()); }
 };
 

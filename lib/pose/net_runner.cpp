@@ -11,10 +11,7 @@
 #include "gst_pose_config.h"
 #include "pose/tf_graph_patch.h"
 
-#if __has_include("pose/tflite_import.h") && !defined(POSE_DISABLE_TFLITE)
 #include "pose/tflite_import.h"
-#define POSE_HAVE_TFLITE 1
-#endif
 
 namespace pose {
 namespace fs = std::filesystem;
@@ -148,22 +145,8 @@ InputSpec default_input_spec(ModelFormat format) {
   }
 }
 
-std::string default_model_path() {
-  const char *kRelative = "tf-pose-mobilenet-v2-small/graph_opt.pb";
-  std::vector<std::string> dirs;
-  if (const char *env = std::getenv("GST_POSE_MODEL_DIR"); env && *env) dirs.emplace_back(env);
-  dirs.emplace_back(GST_POSE_SOURCE_MODEL_DIR);
-  dirs.emplace_back(GST_POSE_INSTALLED_MODEL_DIR);
-  std::error_code ec;
-  for (const auto &d : dirs) {
-    fs::path p = fs::path(d) / kRelative;
-    if (fs::exists(p, ec)) return p.string();
-  }
-  return {};
-}
-
 cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
-                          std::string *error) {
+                          std::string *error, const LoadOptions &options) {
   std::string local_error;
   if (!error) error = &local_error;
   error->clear();
@@ -194,17 +177,14 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
         break;
       }
       case ModelFormat::kOnnx: net = cv::dnn::readNetFromONNX(model_file); break;
-      case ModelFormat::kTflite:
-#ifdef POSE_HAVE_TFLITE
-        net = read_tflite_net(model_file, error);
+      case ModelFormat::kTflite: {
+        TfliteImportOptions tflite;
+        if (options.tflite_real_input) tflite.input_mode = TfliteInputMode::kReal;
+        net = read_tflite_net(model_file, nullptr, error, tflite);
         if (net.empty() && error->empty()) *error = "cannot read TensorFlow Lite model";
         if (net.empty()) *error = "model file '" + model_file + "': " + *error;
         return net;
-#else
-        *error = "model file '" + model_file +
-                 "' is TensorFlow Lite, but TensorFlow Lite support not built into gst-pose";
-        return {};
-#endif
+      }
       default: break;
     }
     if (net.empty() && error->empty())
@@ -262,11 +242,12 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
 
 std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
                                              const std::string &model_config,
-                                             const RunnerConfig &config, std::string *error) {
-  cv::dnn::Net net = load_network(model_file, model_config, error);
+                                             const RunnerConfig &config, std::string *error,
+                                             const LoadOptions &options) {
+  cv::dnn::Net net = load_network(model_file, model_config, error, options);
   if (net.empty()) return nullptr;
-  return create(std::move(net), config, error, [model_file, model_config](std::string *e) {
-    return load_network(model_file, model_config, e);
+  return create(std::move(net), config, error, [model_file, model_config, options](std::string *e) {
+    return load_network(model_file, model_config, e, options);
   });
 }
 

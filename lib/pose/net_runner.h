@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pose/geometry.h"
+#include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/multiscale.h"
 #include "pose/preprocess.h"
@@ -29,6 +30,15 @@ ModelFormat model_format_from_path(const std::string &model_file, const std::str
 // OpenPose models take x/256 - 0.5 letterboxed (openpose_input_spec).
 InputSpec default_input_spec(ModelFormat format);
 
+// What load_network needs besides the files.
+struct LoadOptions {
+  // TensorFlow Lite files with a quantized input: feed real values straight to
+  // the float network instead of applying the file's input quantisation
+  // (TfliteInputMode::kReal; ModelPreset::tflite_real_input). No effect on
+  // other formats or on float inputs.
+  bool tflite_real_input = false;
+};
+
 // Loads a network, dispatching on the extension:
 //   .pb                 TensorFlow frozen graph; patched in memory when it has
 //                       run-time-sized resizes (see tf_graph_patch.h), or read
@@ -38,14 +48,10 @@ InputSpec default_input_spec(ModelFormat format);
 //                       weights is used. A .prototxt model_file with a
 //                       .caffemodel config is accepted too.
 //   .onnx               ONNX
-//   .tflite             TensorFlow Lite (when built with pose/tflite_import.h)
+//   .tflite             TensorFlow Lite (pose/tflite_import.h)
 // Returns an empty net and sets *error (a sentence naming the file) on failure.
 cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
-                          std::string *error);
-
-// The default model, found without configuration: $GST_POSE_MODEL_DIR, then the
-// source tree's models/, then the installed data dir. Empty if none exists.
-std::string default_model_path();
+                          std::string *error, const LoadOptions &options = {});
 
 struct RunnerConfig {
   int net_width = 432;  // -1: keep the frame's aspect ratio (multiple of 16)
@@ -82,7 +88,8 @@ class NetRunner {
   // Loads model_file / model_config with load_network() for every instance.
   static std::unique_ptr<NetRunner> create(const std::string &model_file,
                                            const std::string &model_config,
-                                           const RunnerConfig &config, std::string *error);
+                                           const RunnerConfig &config, std::string *error,
+                                           const LoadOptions &options = {});
 
   // Runs one forward on a mid-grey frame of the given size and returns the
   // output channel count (checks that the model and its config fit together).

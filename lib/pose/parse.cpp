@@ -69,13 +69,14 @@ bool find_non_finite(const TensorView &t, int first, int last, int *bad_c, int *
 }  // namespace
 
 ParseParams ParseParams::defaults_for(ModelType type) {
-  const DefaultThresholds &d = model_def(type).defaults;
+  const ParseDefaults &d = model_def(type).defaults;
   ParseParams p;
   p.peak_threshold = d.peak_threshold;
   p.paf_threshold = d.paf_threshold;
   p.min_above_fraction = d.min_above_fraction;
   p.min_parts = d.min_parts;
   p.min_score = d.min_score;
+  p.refine_radius = d.refine_radius;
   return p;
 }
 

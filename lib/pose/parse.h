@@ -13,6 +13,8 @@
 
 namespace pose {
 
+// A default-constructed ParseParams holds OpenPose's values; use
+// defaults_for() for the layout's defaults (COCO-18's differ, by measurement).
 struct ParseParams {
   float peak_threshold = 0.05f;     // heatmap value a peak must exceed
   float paf_threshold = 0.05f;      // per-sample PAF.direction threshold

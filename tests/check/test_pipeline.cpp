@@ -5,6 +5,9 @@
 //  - tfpose-p3.jpg gives 3 people and the overlay changes pixels at them;
 //    tfpose-cat.jpg gives 0 people and the overlay leaves the frame alone.
 // Exit 77 when the model or the shared data are absent.
+// First: gstcheck.h defines fail(), which breaks standard headers after it.
+#include "pose_test_paths.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,7 +25,7 @@
 
 namespace {
 
-std::string g_data_dir, g_model_dir, g_tmp_dir;
+std::string g_data_dir, g_tmp_dir;
 // Joints are discs of about the base size t (sqrt(W*H)/75 at most) around
 // keypoints: 24 px covers every size below 1800x1800 frames.
 constexpr float kMargin = 24.f;
@@ -250,21 +253,13 @@ int main(int argc, char **argv) {
   // with OpenCV threads can deadlock under AddressSanitizer.
   g_setenv("CK_FORK", "no", FALSE);
   gst_check_init(&argc, &argv);
-  const char *root_env = g_getenv("GST_POSE_SOURCE_ROOT");
-  const std::string root = root_env && *root_env ? root_env : GST_POSE_SOURCE_ROOT;
-  g_data_dir = g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)
-                   ? GST_POSE_SHARED_DATA_DIR
-                   : root + "/../shared/data";
-  const char *model_env = g_getenv("GST_POSE_MODEL_DIR");
-  g_model_dir = model_env && *model_env ? model_env : GST_POSE_SOURCE_MODEL_DIR;
-  if (!g_file_test((g_data_dir + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS)) {
-    g_print("SKIP: shared data not found at %s\n", g_data_dir.c_str());
+  g_data_dir = pose_test_shared_data_dir();
+  if (g_data_dir.empty() || !g_file_test((g_data_dir + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS)) {
+    g_print("SKIP: shared data (../shared/data/video/video.avi) not found\n");
     return 77;
   }
-  if (!g_file_test((g_model_dir + "/tf-pose-mobilenet-v2-small/graph_opt.pb").c_str(),
-                   G_FILE_TEST_EXISTS)) {
-    g_print("SKIP: default model not found under %s (run scripts/fetch-model.sh)\n",
-            g_model_dir.c_str());
+  if (pose_test_default_model().empty()) {
+    g_print("SKIP: default model not found (run scripts/fetch-model.sh)\n");
     return 77;
   }
   gchar *tmp = g_dir_make_tmp("pose-pipeline-XXXXXX", nullptr);

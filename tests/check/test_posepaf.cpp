@@ -3,6 +3,9 @@
 // every failure the issue lists (a clear ERROR on the bus, never a crash).
 // Needs the default model and ../shared/data; exits 77 (skipped) without them.
 // C++ and OpenCV headers first: gstcheck.h defines macros that clash with them.
+// First: gstcheck.h defines fail(), which breaks standard headers after it.
+#include "pose_test_paths.h"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -34,17 +37,6 @@ cv::Mat g_p3;  // BGR 600x471
 
 // Positions checked by eye on an overlay of the peaks on tfpose-p3.jpg.
 const double kNecks[3][2] = {{294, 179}, {127, 261}, {450, 271}};
-
-std::string find_data_dir() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
-    fs::path p = fs::path(root) / ".." / "shared" / "data";
-    if (fs::is_directory(p / "images", ec)) return p.string();
-  }
-  return {};
-}
 
 std::string find_model() {
   // The element's own default; the tests check it is found without settings.
@@ -189,19 +181,22 @@ GST_START_TEST(test_default_model_tensor_meta) {
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr);
   fail_unless_equals_int(m->channels, 57);
+  // The default size is -1x368 (measured more accurate than 432x368,
+  // docs/ACCURACY.md): 16 * round(368 * 600 / 471 / 16) = 464 wide.
   fail_unless_equals_int(m->height, 46);
-  fail_unless_equals_int(m->width, 54);
+  fail_unless_equals_int(m->width, 58);
   fail_unless_equals_int(m->model_type, GST_POSE_MODEL_TYPE_COCO_18);
   fail_unless_equals_int(m->frame_width, 600);
   fail_unless_equals_int(m->frame_height, 471);
-  fail_unless_equals_int(m->net_width, 432);
+  fail_unless_equals_int(m->net_width, 464);
   fail_unless_equals_int(m->net_height, 368);
   fail_unless_equals_float(m->stride, 8.0f);
   fail_unless(!m->stale);
-  fail_unless_equals_int(m->channel_stride, 46 * 54);
-  fail_unless(g_bytes_get_size(m->bytes) == 57u * 46 * 54 * sizeof(float));
-  // Stretch: cell 0 -> net 3.5 -> frame 4 * 600 / 432 - 0.5.
-  fail_unless(std::fabs(m->scale_x * 0 + m->offset_x - (4.0 * 600 / 432 - 0.5)) < 1e-9);
+  fail_unless_equals_int(m->channel_stride, 46 * 58);
+  fail_unless(g_bytes_get_size(m->bytes) == 57u * 46 * 58 * sizeof(float));
+  // Stretch (to the nearest multiple of 16): cell 0 -> net 3.5 -> frame
+  // 4 * 600 / 464 - 0.5.
+  fail_unless(std::fabs(m->scale_x * 0 + m->offset_x - (4.0 * 600 / 464 - 0.5)) < 1e-9);
   check_necks(m, 16.0);
   // The frame is untouched.
   GstMapInfo map;
@@ -239,13 +234,15 @@ GST_START_TEST(test_all_formats) {
 }
 GST_END_TEST;
 
-GST_START_TEST(test_net_width_auto_and_sizes) {
-  GstHarness *h = harness("posepaf net-width=-1 net-height=368", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+GST_START_TEST(test_net_width_fixed_and_sizes) {
+  // The model's training size, stretched (the default is -1, above).
+  GstHarness *h = harness("posepaf net-width=432 net-height=368", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr);
-  fail_unless_equals_int(m->net_width, 464);  // 16 * round(368 * 600 / 471 / 16)
-  fail_unless_equals_int(m->width, 58);
+  fail_unless_equals_int(m->net_width, 432);
+  fail_unless_equals_int(m->width, 54);
+  fail_unless(std::fabs(m->scale_x - 8.0 * 600 / 432) < 1e-9);
   check_necks(m, 16.0);
   gst_buffer_unref(out);
   gst_harness_teardown(h);
@@ -261,7 +258,7 @@ GST_START_TEST(test_net_width_auto_and_sizes) {
 GST_END_TEST;
 
 GST_START_TEST(test_letterbox_and_scaling_properties) {
-  GstHarness *h = harness("posepaf resize-mode=letterbox", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h = harness("posepaf net-width=432 resize-mode=letterbox", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   // 600x471 into 432x368: content 432x339 (whole pixels), so nearly the same
@@ -281,7 +278,7 @@ GST_START_TEST(test_letterbox_and_scaling_properties) {
   GstPoseTensorMeta *r = gst_buffer_get_pose_tensor_meta(rout);
   check_necks(r, 16.0);  // raw is this model's auto choice
   float diff = 0;
-  for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+  for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
   fail_unless(diff > 0.1f, "pixel-scaling had no effect (%.4f)", diff);
   gst_buffer_unref(out);
   gst_buffer_unref(rout);
@@ -299,7 +296,7 @@ GST_START_TEST(test_scale_number) {
   fail_unless_equals_int(m2->width, m1->width);
   fail_unless_equals_int(m2->height, m1->height);
   float diff = 0;
-  for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m1->data[i] - m2->data[i]));
+  for (gsize i = 0; i < gsize(m1->channels) * m1->height * m1->width; ++i) diff = std::max(diff, std::fabs(m1->data[i] - m2->data[i]));
   fail_unless(diff > 0.05f, "two scales identical to one (%.4f)", diff);
   check_necks(m2, 16.0);
   gst_buffer_unref(o1);
@@ -349,7 +346,7 @@ GST_START_TEST(test_threads_property) {
 GST_END_TEST;
 
 GST_START_TEST(test_caps_change_midstream) {
-  GstHarness *h = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h = harness("posepaf net-width=432", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   fail_unless_equals_int(gst_buffer_get_pose_tensor_meta(out)->frame_width, 600);
   gst_buffer_unref(out);
@@ -380,7 +377,7 @@ GST_START_TEST(test_meta_survives_queue_tee_videoconvert_and_scales) {
   gst_buffer_unref(out);
   gst_harness_teardown(h);
 
-  h = harness("posepaf ! videoscale ! capsfilter caps=video/x-raw,width=300,height=157", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  h = harness("posepaf net-width=432 ! videoscale ! capsfilter caps=video/x-raw,width=300,height=157", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr, "meta lost through videoscale");
@@ -406,11 +403,12 @@ GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
     std::string launch;
     guint channels;
     GstPoseModelType type;
-  } cases[] = {{"posepaf model-file=" + caffe_dir + "/pose_iter.caffemodel", 78, GST_POSE_MODEL_TYPE_BODY_25},
-               {"posepaf model-file=" + caffe_dir + "/pose_iter.caffemodel model-config=" + caffe_dir +
-                    "/pose_iter.prototxt model-type=body-25",
+  } cases[] = {{"posepaf net-width=432 model-file=" + caffe_dir + "/pose_iter.caffemodel", 78,
+                GST_POSE_MODEL_TYPE_BODY_25},
+               {"posepaf net-width=432 model-file=" + caffe_dir + "/pose_iter.caffemodel model-config=" +
+                    caffe_dir + "/pose_iter.prototxt model-type=body-25",
                 78, GST_POSE_MODEL_TYPE_BODY_25},
-               {"posepaf model-file=" + onnx, 44, GST_POSE_MODEL_TYPE_MPI_15}};
+               {"posepaf net-width=432 model-file=" + onnx, 44, GST_POSE_MODEL_TYPE_MPI_15}};
   cv::Mat grey(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
   for (const Case &c : cases) {
     GstHarness *h = harness(c.launch.c_str(), GST_VIDEO_FORMAT_BGR, grey.cols, grey.rows);
@@ -419,7 +417,8 @@ GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
     fail_unless(m != nullptr);
     fail_unless_equals_int(m->channels, c.channels);
     fail_unless_equals_int(m->model_type, c.type);
-    // OpenPose input: x/256 - 0.5, letterbox top-left (320x240 -> 432x324).
+    // OpenPose input: x/256 - 0.5, letterbox top-left (320x240 -> 432x324 in
+    // 432x368: the same scale on both axes).
     const float x[3] = {200 / 256.f - .5f, 100 / 256.f - .5f, 50 / 256.f - .5f};
     fail_unless(std::fabs(m->data[5 * m->channel_stride + 10 * m->row_stride + 10] - tiny::tiny_expected(5, x)) < 1e-5);
     fail_unless(std::fabs(m->scale_x - m->scale_y) < 1e-9);
@@ -462,6 +461,65 @@ GST_START_TEST(test_errors_fail_the_state_change) {
 }
 GST_END_TEST;
 
+// The model property: names resolve to the files set-up installs, model-file
+// makes it custom, and the 1.4 uint8 file needs its input quantisation ignored
+// (docs/TFLITE.md), which its preset does by itself.
+GST_START_TEST(test_model_presets) {
+  GstElement *paf = gst_element_factory_make("posepaf", nullptr);
+  auto model_nick = [&](GstElement *e) {
+    GValue v = G_VALUE_INIT;
+    g_value_init(&v, g_type_from_name("GstPosePafModel"));
+    g_object_get_property(G_OBJECT(e), "model", &v);
+    GEnumValue *ev = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(G_VALUE_TYPE(&v))), g_value_get_enum(&v));
+    g_value_unset(&v);
+    return std::string(ev ? ev->value_nick : "?");
+  };
+  fail_unless_equals_string(model_nick(paf).c_str(), "default");
+  gchar *file = nullptr;
+  g_object_get(paf, "model-file", &file, nullptr);
+  fail_unless_equals_string(file, g_model.c_str());
+  g_free(file);
+  gst_util_set_object_arg(G_OBJECT(paf), "model", "mobilenet-v2-1.4");
+  g_object_get(paf, "model-file", &file, nullptr);
+  fail_unless(g_str_has_suffix(file, "/pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"), "%s", file);
+  const bool have_pinto = g_file_test(file, G_FILE_TEST_EXISTS);
+  g_free(file);
+  g_object_set(paf, "model-file", g_model.c_str(), nullptr);
+  fail_unless_equals_string(model_nick(paf).c_str(), "custom");
+  gst_object_unref(paf);
+
+  // A custom model-file that is empty is the user's setting, said as such.
+  expect_contains(expect_start_error(paf_with("model-file", "")), "model-file is empty");
+
+  if (!have_pinto) {
+    g_print("test_model_presets: models/pinto-mobilenetv2-pose not installed; skipping the runs\n");
+    return;
+  }
+  // Read faithfully, the 1.4 uint8 file finds nobody (its input claims -1..1);
+  // its preset ignores the input quantisation and finds the three necks.
+  GstHarness *h = harness("posepaf model=mobilenet-v2-1.4-uint8", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+  h = harness("posepaf model=mobilenet-v2-1.4-uint8 input-quantization=apply", GST_VIDEO_FORMAT_BGR,
+              g_p3.cols, g_p3.rows);
+  out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  double fx, fy;
+  float neck_max;
+  channel_max(gst_buffer_get_pose_tensor_meta(out), 1, &fx, &fy, &neck_max);
+  fail_unless(neck_max < 0.1f, "input-quantization=apply: neck max %.3f", neck_max);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+  // The accurate alias runs its TFLite file on the same frame.
+  h = harness("posepaf model=accurate", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+  check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_opencl_device) {
   // PoCL's CPU device is expected here; without any OpenCL device the element
   // must refuse to start with a clear error instead.
@@ -478,7 +536,7 @@ GST_START_TEST(test_opencl_device) {
     GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out), *r = gst_buffer_get_pose_tensor_meta(rout);
     fail_unless(m && r);
     float diff = 0;
-    for (gsize i = 0; i < 57u * 46 * 54; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+    for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
     fail_unless(diff < 1e-3f, "OpenCL differs from CPU by %g", diff);
     gst_buffer_unref(out);
   }
@@ -495,7 +553,7 @@ static Suite *posepaf_suite(void) {
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_default_model_tensor_meta);
   tcase_add_test(tc, test_all_formats);
-  tcase_add_test(tc, test_net_width_auto_and_sizes);
+  tcase_add_test(tc, test_net_width_fixed_and_sizes);
   tcase_add_test(tc, test_letterbox_and_scaling_properties);
   tcase_add_test(tc, test_scale_number);
   tcase_add_test(tc, test_inference_interval_stale);
@@ -504,13 +562,14 @@ static Suite *posepaf_suite(void) {
   tcase_add_test(tc, test_meta_survives_queue_tee_videoconvert_and_scales);
   tcase_add_test(tc, test_tiny_caffe_body25_and_onnx_mpi);
   tcase_add_test(tc, test_errors_fail_the_state_change);
+  tcase_add_test(tc, test_model_presets);
   tcase_add_test(tc, test_opencl_device);
   return s;
 }
 
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
-  g_data_dir = find_data_dir();
+  g_data_dir = pose_test_shared_data_dir();
   g_model = find_model();
   if (g_data_dir.empty() || g_model.empty()) {
     g_print("SKIP: %s\n", g_data_dir.empty() ? "shared data (../shared/data/images) not found"

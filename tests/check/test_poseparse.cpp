@@ -2,6 +2,9 @@
 // and PAFs drawn along the limbs, as the paper defines them), properties in
 // PLAYING, drop-tensor, missing-tensor warning, bad-tensor errors, and the
 // real model on tfpose-p3.jpg (3 people) and tfpose-cat.jpg (0).
+// First: gstcheck.h defines fail(), which breaks standard headers after it.
+#include "pose_test_paths.h"
+
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstcheck.h>
 #include <gst/check/gstharness.h>
@@ -15,7 +18,6 @@
 
 #include "gst_pose_config.h"
 #include "pose/models.h"
-#include "pose_test_data.h"
 
 namespace {
 
@@ -320,7 +322,7 @@ static Suite *poseparse_suite() {
 
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
-  g_real_data = !pose_test_shared_data_dir().empty() && pose_test_have_default_model();
+  g_real_data = !pose_test_shared_data_dir().empty() && !pose_test_default_model().empty();
   if (!g_real_data)
     g_print("poseparse: shared data (../shared/data) or the default model is absent; "
             "the real-image test is skipped (run scripts/fetch-model.sh)\n");

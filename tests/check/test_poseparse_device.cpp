@@ -3,6 +3,9 @@
 // CPU-only OpenCL device, and device=opencl without a usable device fails at
 // start-up with a message. Exits 77 without an OpenCL device, the model or
 // ../shared/data.
+// First: gstcheck.h defines fail(), which breaks standard headers after it.
+#include "pose_test_paths.h"
+
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstcheck.h>
 #include <gst/gst.h>
@@ -12,7 +15,6 @@
 #include <vector>
 
 #include "gst/pose/pose_meta.h"
-#include "pose_test_data.h"
 #include "gst_pose_config.h"
 #include "pose/opencl_postprocess.h"
 
@@ -114,7 +116,7 @@ int main(int argc, char **argv) {
     g_print("poseparse device: no OpenCL device (%s); skipped\n", why.c_str());
     return 77;
   }
-  if (g_image.empty() || !pose_test_have_default_model()) {
+  if (g_image.empty() || pose_test_default_model().empty()) {
     g_print("poseparse device: the default model or ../shared/data is absent; skipped\n");
     return 77;
   }

@@ -2,6 +2,9 @@
 // the kernel) serves the shared video's H.264 track; a client pipeline with
 // rtspsrc runs posepaf ! poseparse on it and must receive GstPoseMeta with
 // people. Exit 77 when the model or the shared data are absent.
+// First: gstcheck.h defines fail(), which breaks standard headers after it.
+#include "pose_test_paths.h"
+
 #include <atomic>
 #include <string>
 #include <thread>
@@ -14,7 +17,7 @@
 
 namespace {
 
-std::string g_video, g_model_dir;
+std::string g_video;
 
 // Frames seen by the client, with a pose meta, and with people.
 struct Counts {
@@ -130,21 +133,14 @@ int main(int argc, char **argv) {
   // with OpenCV threads can deadlock under AddressSanitizer.
   g_setenv("CK_FORK", "no", FALSE);
   gst_check_init(&argc, &argv);
-  const char *root_env = g_getenv("GST_POSE_SOURCE_ROOT");
-  const std::string root = root_env && *root_env ? root_env : GST_POSE_SOURCE_ROOT;
-  const std::string data = g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)
-                               ? GST_POSE_SHARED_DATA_DIR
-                               : root + "/../shared/data";
+  const std::string data = pose_test_shared_data_dir();
   g_video = data + "/video/video.avi";
-  const char *model_env = g_getenv("GST_POSE_MODEL_DIR");
-  g_model_dir = model_env && *model_env ? model_env : GST_POSE_SOURCE_MODEL_DIR;
-  if (!g_file_test(g_video.c_str(), G_FILE_TEST_EXISTS)) {
-    g_print("SKIP: shared video not found at %s\n", g_video.c_str());
+  if (data.empty() || !g_file_test(g_video.c_str(), G_FILE_TEST_EXISTS)) {
+    g_print("SKIP: shared video (../shared/data/video/video.avi) not found\n");
     return 77;
   }
-  if (!g_file_test((g_model_dir + "/tf-pose-mobilenet-v2-small/graph_opt.pb").c_str(),
-                   G_FILE_TEST_EXISTS)) {
-    g_print("SKIP: default model not found under %s\n", g_model_dir.c_str());
+  if (pose_test_default_model().empty()) {
+    g_print("SKIP: default model not found (run scripts/fetch-model.sh)\n");
     return 77;
   }
   return gst_check_run_suite(rtsp_suite(), "rtsp", __FILE__) == 0 ? 0 : 1;

@@ -16,9 +16,7 @@ endforeach
 
 # parse() on the real network output (needs the default model and the shared
 # images; exits 77 otherwise).
-if fs.exists('test_parse_model.cpp') and fs.exists('../../lib/pose/net_runner.cpp')
-  exe = executable('test_parse_model', 'test_parse_model.cpp',
-    include_directories : [config_inc],
-    dependencies : [pose_core_dep, dependency('gtest', main : false)])
-  test('test_parse_model', exe, env : test_env, suite : 'core', timeout : 300)
-endif
+exe = executable('test_parse_model', 'test_parse_model.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, dependency('gtest', main : false)])
+test('test_parse_model', exe, env : test_env, suite : 'core', timeout : 300)

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/parse.h"
 
@@ -106,18 +107,61 @@ TEST(Models, Lookups) {
   EXPECT_FALSE(model_type_from_name("").has_value());
 }
 
+// COCO-18's defaults are the ones measured best on the shipped models with
+// gst-pose-eval (docs/ACCURACY.md): pooled AP 0.185 against 0.159 with
+// OpenPose's values. A change here must come with a new measurement there and
+// a new constant in tests/eval/test_gst_pose_eval.cpp.
 TEST(Models, DefaultParams) {
   const ParseParams coco = ParseParams::defaults_for(ModelType::kCoco18);
-  EXPECT_FLOAT_EQ(coco.peak_threshold, 0.05f);
-  EXPECT_FLOAT_EQ(coco.paf_threshold, 0.05f);
-  EXPECT_FLOAT_EQ(coco.min_above_fraction, 0.95f);
+  EXPECT_FLOAT_EQ(coco.peak_threshold, 0.02f);
+  EXPECT_FLOAT_EQ(coco.paf_threshold, 0.01f);
+  EXPECT_FLOAT_EQ(coco.min_above_fraction, 0.75f);
   EXPECT_EQ(coco.min_parts, 3);
   EXPECT_FLOAT_EQ(coco.min_score, 0.4f);
+  EXPECT_EQ(coco.refine_radius, 2);
   EXPECT_EQ(coco.max_people, 0);
   EXPECT_EQ(coco.max_peaks_per_part, 127);
+  // BODY_25 and MPI-15 keep OpenPose's values: nothing here can measure them.
+  const ParseParams b25 = ParseParams::defaults_for(ModelType::kBody25);
+  EXPECT_FLOAT_EQ(b25.peak_threshold, 0.05f);
+  EXPECT_FLOAT_EQ(b25.paf_threshold, 0.05f);
+  EXPECT_FLOAT_EQ(b25.min_above_fraction, 0.95f);
+  EXPECT_EQ(b25.refine_radius, 1);
   const ParseParams mpi = ParseParams::defaults_for(ModelType::kMpi15);
   EXPECT_FLOAT_EQ(mpi.peak_threshold, 0.6f);
   EXPECT_FLOAT_EQ(mpi.paf_threshold, 0.01f);
+  EXPECT_EQ(mpi.refine_radius, 1);
+}
+
+// posepaf's `model` names: unique, each alias lands on a preset, and the
+// files are where scripts/fetch-model.sh puts them.
+TEST(ModelPresets, NamesAndAliasesResolve) {
+  std::set<std::string_view> names;
+  for (const ModelPreset &p : model_presets()) {
+    EXPECT_TRUE(names.insert(p.name).second) << p.name;
+    EXPECT_EQ(resolve_model_alias(p.name), p.name);
+    EXPECT_FALSE(p.relative_path.empty());
+    EXPECT_FALSE(p.description.empty());
+  }
+  for (const char *alias : {"default", "fast", "accurate"}) {
+    const auto p = find_model_preset(alias);
+    ASSERT_TRUE(p) << alias;
+    EXPECT_TRUE(names.count(p->name)) << alias;
+  }
+  EXPECT_EQ(default_model_preset().name, find_model_preset("default")->name);
+  EXPECT_FALSE(find_model_preset("mobilenet-v3"));
+  EXPECT_TRUE(resolve_model_alias("").empty());
+  // Only the 1.4 uint8 file needs its input quantisation ignored.
+  EXPECT_TRUE(find_model_preset("mobilenet-v2-1.4-uint8")->tflite_real_input);
+  EXPECT_FALSE(find_model_preset("mobilenet-v2-1.4")->tflite_real_input);
+  EXPECT_EQ(find_model_preset("mobilenet-v2-small")->relative_path,
+            "tf-pose-mobilenet-v2-small/graph_opt.pb");
+}
+
+TEST(ModelPresets, SearchDirsAndMissingFiles) {
+  const auto dirs = model_search_dirs();
+  ASSERT_GE(dirs.size(), 2u);
+  EXPECT_TRUE(find_model_file("no-such-folder/no-such-model.tflite").empty());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/net_runner.h"
 #include "pose/parse.h"
 
@@ -19,16 +20,6 @@ namespace fs = std::filesystem;
 
 std::string g_data_dir;
 std::string g_model;
-
-std::string find_data_dir() {
-  std::error_code ec;
-  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
-    const fs::path p = fs::path(root) / ".." / "shared" / "data";
-    if (fs::is_directory(p / "images", ec)) return p.string();
-  }
-  return {};
-}
 
 pose::ParseResult parse_image(const std::string &name) {
   const cv::Mat img = cv::imread(g_data_dir + "/images/" + name, cv::IMREAD_COLOR);
@@ -84,8 +75,8 @@ TEST(ParseModel, NobodyOnTheCat) {
 
 int main(int argc, char **argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  g_data_dir = find_data_dir();
-  g_model = pose::default_model_path();
+  g_data_dir = pose_test_shared_data_dir();
+  g_model = pose_test_default_model();
   if (g_data_dir.empty() || g_model.empty()) {
     std::fprintf(stderr, "SKIP: %s\n",
                  g_data_dir.empty() ? "shared data (../shared/data/images) not found"

@@ -19,6 +19,7 @@
 
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/net_runner.h"
 
 namespace {
@@ -41,12 +42,7 @@ struct Frame {
 
 std::vector<Frame> g_frames;
 
-std::string data_dir() {
-  std::error_code ec;
-  if (std::filesystem::is_directory(GST_POSE_SHARED_DATA_DIR, ec)) return GST_POSE_SHARED_DATA_DIR;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) return std::string(root) + "/../shared/data";
-  return {};
-}
+std::string data_dir() { return pose_test_shared_data_dir(); }
 
 // The first `n` frames of the video as I420, the decoder's own format.
 bool load_frames(int n) {

@@ -4,13 +4,13 @@
 gtest_nomain_dep = dependency('gtest', main : false, required : get_option('tests'))
 foreach t : ['test_net_core', 'test_net_model']
   exe = executable(t, t + '.cpp',
-    include_directories : [config_inc],
+    include_directories : [config_inc, test_common_inc],
     dependencies : [gtest_nomain_dep, pose_core_dep])
   test(t, exe, env : test_env, suite : 'net', timeout : 300)
 endforeach
 
-if benchmark_dep.found() and fs.exists('bench_net.cpp')
+if benchmark_dep.found()
   bench_net = executable('bench_net', 'bench_net.cpp',
-    include_directories : [config_inc],
+    include_directories : [config_inc, test_common_inc],
     dependencies : [benchmark_dep, pose_core_dep, gstpose_dep, gst_dep, gstvideo_dep, gstapp_dep])
 endif

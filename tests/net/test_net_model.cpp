@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/models.h"
 #include "pose/multiscale.h"
 #include "pose/net_runner.h"
@@ -20,16 +21,6 @@ namespace fs = std::filesystem;
 
 std::string g_data_dir;
 std::string g_model;
-
-std::string find_data_dir() {
-  std::error_code ec;
-  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
-    fs::path p = fs::path(root) / ".." / "shared" / "data";
-    if (fs::is_directory(p / "images", ec)) return p.string();
-  }
-  return {};
-}
 
 pose::FrameView view_of(const cv::Mat &m) {
   pose::FrameView v;
@@ -169,7 +160,9 @@ TEST(TfModel, P3HeatmapPeaksLandOnThePeople) {
     pose::RunResult res;
     std::string e;
     ASSERT_TRUE(r->run(view_of(img), &res, &e)) << e;
-    if (net_width == -1) EXPECT_EQ(res.geometry.net_width, 464);  // 368 * 600 / 471 = 468.8
+    if (net_width == -1) {
+      EXPECT_EQ(res.geometry.net_width, 464);  // 368 * 600 / 471 = 468.8
+    }
     const float thr = 0.1f;
     expect_peaks_at(peaks(res, 1, thr), kP3Necks, 15.0, "neck");
     expect_peaks_at(peaks(res, 0, thr), kP3Noses, 15.0, "nose");
@@ -243,8 +236,8 @@ TEST(TfModel, MultiScaleAveragesContentAlignedScales) {
 
 int main(int argc, char **argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  g_data_dir = find_data_dir();
-  g_model = pose::default_model_path();
+  g_data_dir = pose_test_shared_data_dir();
+  g_model = pose_test_default_model();
   if (g_data_dir.empty() || g_model.empty()) {
     std::fprintf(stderr, "SKIP: %s\n",
                  g_data_dir.empty() ? "shared data (../shared/data/images) not found"

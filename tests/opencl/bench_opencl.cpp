@@ -28,6 +28,7 @@
 #include "crowd.h"
 #include "field_renderer.h"
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/geometry.h"
 #include "pose/net_runner.h"
 #include "pose/opencl_postprocess.h"
@@ -200,12 +201,8 @@ void BM_KernelBuild(benchmark::State &state) {
 // ---- Real network output -----------------------------------------------------
 
 std::string images_dir() {
-  std::vector<std::string> roots = {GST_POSE_SHARED_DATA_DIR};
-  if (const char *src = std::getenv("GST_POSE_SOURCE_ROOT"))
-    roots.push_back(std::string(src) + "/../shared/data");
-  for (const std::string &r : roots)
-    if (!cv::imread(r + "/images/tfpose-p3.jpg", cv::IMREAD_COLOR).empty()) return r + "/images";
-  return {};
+  const std::string shared = pose_test_shared_data_dir();
+  return shared.empty() ? std::string() : shared + "/images";
 }
 
 std::unique_ptr<NetRunner> make_runner(DnnDevice device, std::string *error) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "opencl_compare.h"
 #include "pose/net_runner.h"
 #include "pose/opencl_postprocess.h"
@@ -128,14 +129,8 @@ INSTANTIATE_TEST_SUITE_P(SharedImages, OnImage,
                          });
 
 std::string find_images() {
-  std::vector<std::string> roots = {GST_POSE_SHARED_DATA_DIR};
-  if (const char *src = std::getenv("GST_POSE_SOURCE_ROOT"))
-    roots.push_back(std::string(src) + "/../shared/data");
-  for (const std::string &r : roots) {
-    const std::string dir = r + "/images";
-    if (!cv::imread(dir + "/tfpose-p3.jpg", cv::IMREAD_COLOR).empty()) return dir;
-  }
-  return {};
+  const std::string shared = pose_test_shared_data_dir();
+  return shared.empty() ? std::string() : shared + "/images";
 }
 
 }  // namespace

@@ -16,16 +16,16 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/tf_graph_patch.h"
 #include "pose/tflite_import.h"
 
 namespace {
 
+// ../shared: its data/ and models/ (the .pb baseline and the PINTO files).
 std::string shared_dir() {
-  std::string d = GST_POSE_SHARED_DATA_DIR;
-  if (std::ifstream(d + "/images/tfpose-p3.jpg").good()) return d + "/..";
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) return std::string(root) + "/../shared";
-  return {};
+  const std::string data = pose_test_shared_data_dir();
+  return data.empty() ? std::string() : data + "/..";
 }
 
 // The default TensorFlow model, loaded the way OpenCV 4.6 needs (text graph

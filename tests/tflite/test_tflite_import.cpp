@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 #include "pose/tflite_import.h"
 #include "tflite_builder.h"
 
@@ -513,15 +514,7 @@ TEST(TfliteErrors, ErrorNamesTheFile) {
 
 namespace {
 
-std::string shared_data_dir() {
-  std::string d = GST_POSE_SHARED_DATA_DIR;
-  if (std::ifstream(d + "/images/tfpose-p3.jpg").good()) return d;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
-    d = std::string(root) + "/../shared/data";
-    if (std::ifstream(d + "/images/tfpose-p3.jpg").good()) return d;
-  }
-  return {};
-}
+std::string shared_data_dir() { return pose_test_shared_data_dir(); }
 
 std::string pinto_dir() { return shared_data_dir().empty() ? std::string() : shared_data_dir() + "/../models/pinto-mobilenetv2-pose"; }
 

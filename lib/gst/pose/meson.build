@@ -3,12 +3,8 @@
 gstpose_headers = []
 gstpose_sources = []
 foreach name : ['pose_types', 'pose_tensor_meta', 'pose_meta', 'pose_json']
-  if fs.exists(name + '.h')
-    gstpose_headers += files(name + '.h')
-  endif
-  if fs.exists(name + '.cpp')
-    gstpose_sources += files(name + '.cpp')
-  endif
+  gstpose_headers += files(name + '.h')
+  gstpose_sources += files(name + '.cpp')
 endforeach
 
 gstpose_inc = include_directories('../..')

@@ -1,0 +1,98 @@
+#include "pose/model_presets.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "gst_pose_config.h"
+
+namespace fs = std::filesystem;
+
+namespace pose {
+namespace {
+
+constexpr std::string_view kPinto = "pinto-mobilenetv2-pose/";
+
+struct Alias {
+  std::string_view alias, target;
+};
+// Chosen by measurement (docs/ACCURACY.md, "Choosing the default model"):
+// default = the most accurate model that keeps the full pipeline at two thirds
+// or more of the previous default's frame rate on a 2-core machine (1.4 has
+// +0.039 AP at about half the frame rate); accurate = the highest AP whatever
+// it costs. fast is the default too: the only quicker file (0.5) has half the
+// AP and is slower than the default model at a smaller net size.
+constexpr Alias kAliases[] = {
+    {"default", "mobilenet-v2-small"},
+    {"fast", "mobilenet-v2-small"},
+    {"accurate", "mobilenet-v2-1.4"},
+};
+
+std::string pinto(std::string_view file) { return std::string(kPinto) + std::string(file); }
+
+}  // namespace
+
+const std::vector<ModelPreset> &model_presets() {
+  // string_views into these static strings stay valid for the program's life.
+  static const std::string dm05 = pinto("mobilenet_v2_pose_dm05_368_432_weight_quant.tflite");
+  static const std::string dm07 = pinto("mobilenet_v2_pose_dm07_368_432_weight_quant.tflite");
+  static const std::string dm10 = pinto("mobilenet_v2_pose_dm10_368_432_weight_quant.tflite");
+  static const std::string dm14 = pinto("mobilenet_v2_pose_dm14_368_432_weight_quant.tflite");
+  static const std::string u14 = pinto("mobilenet_v2_1.4_224_uint8.tflite");
+  static const std::vector<ModelPreset> table = {
+      {"mobilenet-v2-small", "tf-pose-mobilenet-v2-small/graph_opt.pb",
+       "tf-pose-estimation MobileNetV2 width 0.5, TensorFlow graph (Apache-2.0)", false},
+      {"mobilenet-v2-0.5", dm05, "PINTO MobileNetV2 width 0.5, TFLite, 8-bit weights (MIT)", false},
+      {"mobilenet-v2-0.75", dm07, "PINTO MobileNetV2 width 0.75, TFLite, 8-bit weights (MIT)", false},
+      {"mobilenet-v2-1.0", dm10, "PINTO MobileNetV2 width 1.0, TFLite, 8-bit weights (MIT)", false},
+      {"mobilenet-v2-1.4", dm14, "PINTO MobileNetV2 width 1.4, TFLite, 8-bit weights (MIT)", false},
+      // Its uint8 input claims -1..1 but the weights were trained on 0..255
+      // (docs/TFLITE.md): read faithfully it finds nobody.
+      {"mobilenet-v2-1.4-uint8", u14,
+       "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true},
+      // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
+      // calibration clips every activation to [0, 6] and its heatmaps are
+      // empty on any input (docs/TFLITE.md).
+  };
+  return table;
+}
+
+std::string_view resolve_model_alias(std::string_view name) {
+  for (const Alias &a : kAliases)
+    if (a.alias == name) return a.target;
+  for (const ModelPreset &p : model_presets())
+    if (p.name == name) return p.name;
+  return {};
+}
+
+std::optional<ModelPreset> find_model_preset(std::string_view name) {
+  const std::string_view target = resolve_model_alias(name);
+  for (const ModelPreset &p : model_presets())
+    if (p.name == target) return p;
+  return std::nullopt;
+}
+
+const ModelPreset &default_model_preset() {
+  static const ModelPreset preset = *find_model_preset("default");
+  return preset;
+}
+
+std::vector<std::string> model_search_dirs() {
+  std::vector<std::string> dirs;
+  if (const char *env = std::getenv("GST_POSE_MODEL_DIR"); env && *env) dirs.emplace_back(env);
+  dirs.emplace_back(GST_POSE_SOURCE_MODEL_DIR);
+  dirs.emplace_back(GST_POSE_INSTALLED_MODEL_DIR);
+  return dirs;
+}
+
+std::string find_model_file(std::string_view relative_path) {
+  std::error_code ec;
+  for (const auto &d : model_search_dirs()) {
+    fs::path p = fs::path(d) / fs::path(std::string(relative_path));
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return {};
+}
+
+std::string default_model_path() { return find_model_file(default_model_preset().relative_path); }
+
+}  // namespace pose
