@@ -6,18 +6,17 @@
 // BM_ParseReal/<image>: parse() alone on the real network output of the
 // shared images (the default model run once by pose::NetRunner before timing);
 // registered only when the model and ../shared/data are found.
-// TODO(lead): the end-to-end real-model benchmark (network + parse) belongs
-// in tests/net/bench_net.cpp; this one times the post-processing only.
+// The network's cost is tests/net/bench_net.cpp's; this one times the
+// post-processing only.
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "field_renderer.h"
 #include "gst_pose_config.h"
 #include "pose/net_runner.h"
+#include "pose_test_paths.h"
 #include "pose/parse.h"
 
 namespace {
@@ -38,11 +37,14 @@ pose::testing::Fields scene(const pose::ModelDef &m, int people) {
   return pose::testing::render_fields(m, truth);
 }
 
+// Args: people, thresholds (0: COCO-18's defaults, what poseparse uses;
+// 1: OpenPose's values, a default-constructed ParseParams).
 void BM_Parse(benchmark::State &state) {
   const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
   const int n = static_cast<int>(state.range(0));
   const pose::testing::Fields f = scene(m, n);
-  const pose::ParseParams params;
+  const pose::ParseParams params =
+      state.range(1) == 0 ? pose::ParseParams::defaults_for(pose::ModelType::kCoco18) : pose::ParseParams();
   const pose::CellTransform t;
   size_t found = 0;
   for (auto _ : state) {
@@ -53,7 +55,10 @@ void BM_Parse(benchmark::State &state) {
   state.counters["people_found"] = static_cast<double>(found);
   if (static_cast<int>(found) != n) state.SkipWithError("wrong number of people found");
 }
-BENCHMARK(BM_Parse)->Arg(1)->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Parse)
+    ->ArgsProduct({{1, 5, 10, 20, 40}, {0, 1}})
+    ->ArgNames({"people", "openpose"})
+    ->Unit(benchmark::kMicrosecond);
 
 // The peak step alone (all 18 heatmaps), to see where the time goes.
 void BM_FindPeaks(benchmark::State &state) {
@@ -66,17 +71,6 @@ void BM_FindPeaks(benchmark::State &state) {
   }
 }
 BENCHMARK(BM_FindPeaks)->Arg(1)->Arg(10)->Arg(40)->Unit(benchmark::kMicrosecond);
-
-std::string find_data_dir() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
-  if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT")) {
-    const fs::path p = fs::path(root) / ".." / "shared" / "data";
-    if (fs::is_directory(p / "images", ec)) return p.string();
-  }
-  return {};
-}
 
 // The network output of one image, computed once.
 bool real_output(const std::string &path, cv::Mat *tensor, pose::CellTransform *t) {
@@ -107,7 +101,8 @@ void register_real(const std::string &data_dir, const char *name) {
                                  const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
                                  const pose::TensorView v = pose::TensorView::chw(
                                      tensor->ptr<float>(), tensor->size[0], tensor->size[1], tensor->size[2]);
-                                 const pose::ParseParams params;
+                                 const pose::ParseParams params =
+                                     pose::ParseParams::defaults_for(pose::ModelType::kCoco18);
                                  size_t found = 0;
                                  for (auto _ : state) {
                                    pose::ParseResult r = pose::parse(m, v, *t, params, 8.f);
@@ -124,7 +119,7 @@ void register_real(const std::string &data_dir, const char *name) {
 int main(int argc, char **argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const std::string data = find_data_dir();
+  const std::string data = pose_test_shared_data_dir();
   if (!data.empty()) {
     register_real(data, "tfpose-p3.jpg");
     register_real(data, "tfpose-apink2.jpg");
