@@ -28,6 +28,14 @@ inline std::string pose_test_shared_data_dir() {
 // is not installed (scripts/fetch-model.sh).
 inline std::string pose_test_default_model() { return pose::default_model_path(); }
 
+// Why a test that needs both cannot run ("shared data ... not found" or
+// "default model not found ..."), or nullptr when both are there.
+inline const char *pose_test_missing_data_or_model() {
+  if (pose_test_shared_data_dir().empty()) return "shared data (../shared/data/images) not found";
+  if (pose_test_default_model().empty()) return "default model not found; run scripts/fetch-model.sh";
+  return nullptr;
+}
+
 // The file of a model preset ("mobilenet-v2-1.4"); empty when not installed.
 inline std::string pose_test_model_file(const char *preset) {
   const auto p = pose::find_model_preset(preset);

@@ -75,13 +75,11 @@ TEST(ParseModel, NobodyOnTheCat) {
 
 int main(int argc, char **argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  g_data_dir = pose_test_shared_data_dir();
-  g_model = pose_test_default_model();
-  if (g_data_dir.empty() || g_model.empty()) {
-    std::fprintf(stderr, "SKIP: %s\n",
-                 g_data_dir.empty() ? "shared data (../shared/data/images) not found"
-                                    : "default model not found; run scripts/fetch-model.sh");
+  if (const char *missing = pose_test_missing_data_or_model()) {
+    std::fprintf(stderr, "SKIP: %s\n", missing);
     return 77;
   }
+  g_data_dir = pose_test_shared_data_dir();
+  g_model = pose_test_default_model();
   return RUN_ALL_TESTS();
 }
