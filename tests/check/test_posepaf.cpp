@@ -474,7 +474,9 @@ GST_START_TEST(test_model_presets) {
     g_value_unset(&v);
     return std::string(ev ? ev->value_nick : "?");
   };
-  fail_unless_equals_string(model_nick(paf).c_str(), "default");
+  // (The nick is held in a named string: the check macro keeps the pointer.)
+  const std::string nick_default = model_nick(paf);
+  fail_unless_equals_string(nick_default.c_str(), "default");
   gchar *file = nullptr;
   g_object_get(paf, "model-file", &file, nullptr);
   fail_unless_equals_string(file, g_model.c_str());
@@ -485,7 +487,8 @@ GST_START_TEST(test_model_presets) {
   const bool have_pinto = g_file_test(file, G_FILE_TEST_EXISTS);
   g_free(file);
   g_object_set(paf, "model-file", g_model.c_str(), nullptr);
-  fail_unless_equals_string(model_nick(paf).c_str(), "custom");
+  const std::string nick_custom = model_nick(paf);
+  fail_unless_equals_string(nick_custom.c_str(), "custom");
   gst_object_unref(paf);
 
   // A custom model-file that is empty is the user's setting, said as such.
