@@ -20,7 +20,8 @@ struct Alias {
 // or more of the previous default's frame rate on a 2-core machine (1.4 has
 // +0.039 AP at about half the frame rate); accurate = the highest AP whatever
 // it costs. fast is the default too: the only quicker file (0.5) has half the
-// AP and is slower than the default model at a smaller net size.
+// AP and is no faster than the default model at net-width=432, which is more
+// accurate than it.
 constexpr Alias kAliases[] = {
     {"default", "mobilenet-v2-small"},
     {"fast", "mobilenet-v2-small"},
