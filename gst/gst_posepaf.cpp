@@ -139,28 +139,35 @@ static GType gst_pose_paf_pixel_scaling_get_type(void) {
  * The models posepaf knows by name (`pose::model_presets()`): `custom` is
  * whatever #GstPosePaf:model-file names; `default`, `fast` and `accurate` are
  * aliases chosen by measurement (docs/ACCURACY.md); the others name one model
- * each. Values past `accurate` follow the order of the preset table.
+ * each. The values: 0 custom, then the aliases (`pose::model_alias_names()`,
+ * `default` first), then the preset table in its order.
  */
-enum { GST_POSE_PAF_MODEL_CUSTOM = 0, GST_POSE_PAF_MODEL_DEFAULT = 1, GST_POSE_PAF_MODEL_FIRST_NAMED = 4 };
-static const char *const kModelAliases[] = {"default", "fast", "accurate"};
+enum { GST_POSE_PAF_MODEL_CUSTOM = 0, GST_POSE_PAF_MODEL_DEFAULT = 1 };
+
+// The enum value of the first preset of the table (after the aliases).
+static int first_named_model_value() {
+  return GST_POSE_PAF_MODEL_DEFAULT + static_cast<int>(pose::model_alias_names().size());
+}
 
 static GType gst_pose_paf_model_get_type() {
   static gsize type = 0;
   if (g_once_init_enter(&type)) {
     // Built from the preset table once; the strings live as long as the type.
     const auto &presets = pose::model_presets();
-    auto *values = g_new0(GEnumValue, GST_POSE_PAF_MODEL_FIRST_NAMED + presets.size() + 1);
+    const auto &aliases = pose::model_alias_names();
+    const int first = first_named_model_value();
+    auto *values = g_new0(GEnumValue, first + presets.size() + 1);
     values[0] = {GST_POSE_PAF_MODEL_CUSTOM, "The file named by model-file", "custom"};
-    for (int i = 0; i < 3; ++i) {
-      const auto target = std::string(pose::resolve_model_alias(kModelAliases[i]));
-      values[1 + i] = {1 + i, g_strdup_printf("%s (%s)", kModelAliases[i], target.c_str()),
-                       kModelAliases[i]};
+    for (size_t i = 0; i < aliases.size(); ++i) {
+      const std::string alias(aliases[i]), target(pose::resolve_model_alias(aliases[i]));
+      values[GST_POSE_PAF_MODEL_DEFAULT + i] = {
+          static_cast<gint>(GST_POSE_PAF_MODEL_DEFAULT + i),
+          g_strdup_printf("%s (%s)", alias.c_str(), target.c_str()), g_strdup(alias.c_str())};
     }
     for (size_t i = 0; i < presets.size(); ++i) {
       const auto &p = presets[i];
-      values[GST_POSE_PAF_MODEL_FIRST_NAMED + i] = {
-          static_cast<gint>(GST_POSE_PAF_MODEL_FIRST_NAMED + i),
-          g_strdup(std::string(p.description).c_str()), g_strdup(std::string(p.name).c_str())};
+      values[first + i] = {static_cast<gint>(first + i), g_strdup(std::string(p.description).c_str()),
+                           g_strdup(std::string(p.name).c_str())};
     }
     GType t = g_enum_register_static("GstPosePafModel", values);
     g_once_init_leave(&type, t);
@@ -170,11 +177,11 @@ static GType gst_pose_paf_model_get_type() {
 
 // The preset an enum value stands for (nullopt for custom).
 static std::optional<pose::ModelPreset> preset_of_model_value(int value) {
-  if (value >= GST_POSE_PAF_MODEL_DEFAULT && value < GST_POSE_PAF_MODEL_FIRST_NAMED)
-    return pose::find_model_preset(kModelAliases[value - 1]);
-  const size_t i = static_cast<size_t>(value - GST_POSE_PAF_MODEL_FIRST_NAMED);
-  if (value >= GST_POSE_PAF_MODEL_FIRST_NAMED && i < pose::model_presets().size())
-    return pose::model_presets()[i];
+  const int first = first_named_model_value();
+  if (value >= GST_POSE_PAF_MODEL_DEFAULT && value < first)
+    return pose::find_model_preset(pose::model_alias_names()[value - GST_POSE_PAF_MODEL_DEFAULT]);
+  const size_t i = static_cast<size_t>(value - first);
+  if (value >= first && i < pose::model_presets().size()) return pose::model_presets()[i];
   return std::nullopt;
 }
 

@@ -101,6 +101,15 @@ evaluate() {
 ap_of() { sed -n 's/^AP=//p' "$1"; }
 variant_ap_of() { sed -n "s/^variant $2: AP=\([0-9.]*\) .*/\1/p" "$1"; }
 
+# OpenPose's values of the thresholds that COCO-18's defaults change: the
+# defaults before the measurements of docs/ACCURACY.md. One definition, used as
+# a --variant (postproc, models) and as --set options (sizes).
+openpose_settings="peak-threshold=0.05,paf-threshold=0.05,min-above-fraction=0.95,refine-radius=1"
+openpose_variant="openpose:$openpose_settings"
+openpose_args=()
+IFS=, read -r -a openpose_pairs <<< "$openpose_settings"
+for kv in "${openpose_pairs[@]}"; do openpose_args+=(--set "$kv"); done
+
 # One post-processing setting at a time against poseparse's defaults; each is
 # a --variant, so one network run per image serves all of them.
 variants=(
@@ -112,17 +121,12 @@ variants=(
   refine-radius=0 refine-radius=2
   "tf-pose:min-parts=4,min-score=0.3"
   "maximize-positives:peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75,min-parts=2,min-score=0.05"
-  "openpose:refine-radius=1,peak-threshold=0.05,paf-threshold=0.05,min-above-fraction=0.95"
+  "$openpose_variant"
 )
-# OpenPose's values of the thresholds that COCO-18's defaults change (models section).
-openpose_variant="openpose:peak-threshold=0.05,paf-threshold=0.05,min-above-fraction=0.95,refine-radius=1"
 # The presets measured by the models section (posepaf's model property).
 # A path to a .tflite/.pb file is run with --model-file (the 1.0 uint8 file has
 # no preset: its heatmaps are empty, docs/TFLITE.md).
 EVAL_MODELS="${EVAL_MODELS:-mobilenet-v2-small mobilenet-v2-0.5 mobilenet-v2-0.75 mobilenet-v2-1.0 mobilenet-v2-1.4 mobilenet-v2-1.4-uint8 $root/../shared/models/pinto-mobilenetv2-pose/mobilenet_v2_1.0_224_uint8.tflite}"
-# OpenPose's thresholds, the defaults before the measurements of docs/ACCURACY.md.
-openpose_args=(--set refine-radius=1 --set peak-threshold=0.05 --set paf-threshold=0.05
-               --set min-above-fraction=0.95)
 variant_args=()
 for v in "${variants[@]}"; do
   case "$v" in *:*) variant_args+=(--variant "$v") ;; *) variant_args+=(--variant "$v:$v") ;; esac

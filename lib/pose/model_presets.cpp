@@ -57,6 +57,15 @@ const std::vector<ModelPreset> &model_presets() {
   return table;
 }
 
+const std::vector<std::string_view> &model_alias_names() {
+  static const std::vector<std::string_view> names = [] {
+    std::vector<std::string_view> n;
+    for (const Alias &a : kAliases) n.push_back(a.alias);
+    return n;
+  }();
+  return names;
+}
+
 std::string_view resolve_model_alias(std::string_view name) {
   for (const Alias &a : kAliases)
     if (a.alias == name) return a.target;

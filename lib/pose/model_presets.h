@@ -25,6 +25,8 @@ struct ModelPreset {
 const std::vector<ModelPreset> &model_presets();
 // The default model's preset (posepaf's model-file when nothing is set).
 const ModelPreset &default_model_preset();
+// The alias names, "default" first (posepaf's model enum values follow this order).
+const std::vector<std::string_view> &model_alias_names();
 // By name, aliases included ("default", "fast", "accurate"); nullopt if unknown.
 std::optional<ModelPreset> find_model_preset(std::string_view name);
 // What an alias stands for ("accurate" -> "mobilenet-v2-1.4"); a plain name

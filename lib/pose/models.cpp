@@ -52,9 +52,9 @@ ModelDef make_coco18() {
   m.layout = {57, 0, 18, 19, 38};
   // Measured, not OpenPose's 0.05 / 0.05 / 0.95 / radius 1: on the shipped
   // MobileNetV2 PAF models these give pooled COCO AP 0.159 -> 0.185 at -1x368
-  // and lose on no evaluation set (docs/ACCURACY.md, "What the defaults are").
-  // The small network's PAFs are weak, so OpenPose's 95 % rule splits real
-  // limbs; a 5x5 refinement window places peaks closer than 3x3 does.
+  // and lose on no evaluation set (docs/ACCURACY.md, "The defaults, and why").
+  // Likely reason: the small network's PAFs are weak, so OpenPose's 95 % rule
+  // splits real limbs; and sub-cell precision counts at the AP75 end.
   m.defaults = {0.02f, 0.01f, 0.75f, 3, 0.4f, 2};
   fill_render_tables(m);
   return m;

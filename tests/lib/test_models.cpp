@@ -143,6 +143,9 @@ TEST(ModelPresets, NamesAndAliasesResolve) {
     EXPECT_FALSE(p.relative_path.empty());
     EXPECT_FALSE(p.description.empty());
   }
+  // posepaf's enum puts the aliases right after custom, default first.
+  const std::vector<std::string_view> want = {"default", "fast", "accurate"};
+  EXPECT_EQ(model_alias_names(), want);
   for (const char *alias : {"default", "fast", "accurate"}) {
     const auto p = find_model_preset(alias);
     ASSERT_TRUE(p) << alias;
