@@ -17,12 +17,14 @@ AddressSanitizer or UndefinedBehaviorSanitizer report, a GstCheck failure or
 error, or a FAIL line of our own tests. Anything else fails CI at once. Each
 crashed test is run again, alone, up to twice; it must then pass for real.
 
-Usage: rerun-lsan-crashes.py BUILD_DIR SETUP [--dry-run]
+Usage: rerun-lsan-crashes.py [--dry-run] LOG -- MESON_TEST_COMMAND...
+LOG is meson's JSON test log of the failed run (BUILD/meson-logs/testlog-SETUP.json);
+each rerun is MESON_TEST_COMMAND with the test's name appended, the very command that
+failed, so both runs use the same setup and options.
 Exit status: 0 when every failure was a tracer crash and passed on a rerun,
 1 otherwise.
 """
 import json
-import os
 import re
 import subprocess
 import sys
@@ -62,12 +64,14 @@ def short_name(meson_name):
 
 
 def main(argv):
-    if len(argv) < 3:
+    args = argv[1:]
+    dry_run = "--dry-run" in args
+    if dry_run:
+        args.remove("--dry-run")
+    if len(args) < 3 or args[1] != "--":
         print(__doc__, file=sys.stderr)
         return 2
-    build_dir, setup = argv[1], argv[2]
-    dry_run = "--dry-run" in argv[3:]
-    log_path = os.path.join(build_dir, "meson-logs", f"testlog-{setup}.json")
+    log_path, command = args[0], args[2:]
     try:
         results = read_log(log_path)
     except (OSError, ValueError) as e:
@@ -91,10 +95,7 @@ def main(argv):
         if dry_run:
             continue
         for attempt in range(1, ATTEMPTS + 1):
-            rc = subprocess.call(["meson", "test", "-C", build_dir, "--setup", setup,
-                                  "--timeout-multiplier", "4", "--print-errorlogs",
-                                  short_name(name)])
-            if rc == 0:
+            if subprocess.call(command + [short_name(name)]) == 0:
                 print(f"rerun-lsan-crashes: {name} passed on rerun {attempt}")
                 break
             again = [r for r in read_log(log_path) if r["name"] == name]

@@ -65,34 +65,55 @@ class Classify(unittest.TestCase):
 
 
 class DryRun(unittest.TestCase):
-    def run_on(self, entries):
+    def run_on(self, entries, dry_run=True, rerun_rc=0):
+        """The script on a log of `entries`; each rerun appends the test's name to a file
+        and exits with rerun_rc."""
         with tempfile.TemporaryDirectory() as build:
-            os.mkdir(os.path.join(build, "meson-logs"))
-            with open(os.path.join(build, "meson-logs", "testlog-sanitized.json"), "w") as f:
+            log = os.path.join(build, "testlog-sanitized.json")
+            with open(log, "w") as f:
                 for e in entries:
                     f.write(json.dumps(e) + "\n")
-            p = subprocess.run([sys.executable, SCRIPT, build, "sanitized", "--dry-run"],
-                               capture_output=True, text=True)
-            return p.returncode, p.stdout + p.stderr
+            reruns = os.path.join(build, "reruns")
+            command = ["sh", "-c", f'echo "$0" >> {reruns}; exit {rerun_rc}']
+            p = subprocess.run([sys.executable, SCRIPT] + (["--dry-run"] if dry_run else []) +
+                               [log, "--"] + command, capture_output=True, text=True)
+            ran = open(reruns).read().split() if os.path.exists(reruns) else []
+            return p.returncode, p.stdout + p.stderr, ran
 
     def test_only_crashes_reruns_them(self):
-        rc, out = self.run_on([entry("test_posepaf", "OK", CHECK_OK),
-                               entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)])
+        rc, out, ran = self.run_on([entry("test_posepaf", "OK", CHECK_OK),
+                                    entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)])
         self.assertEqual(rc, 0, out)
         self.assertIn("test_launch_lines: LeakSanitizer's tracer crashed", out)
         self.assertNotIn("test_posepaf", out)
+        self.assertEqual(ran, [])  # --dry-run decides without running
+
+    def test_rerun_is_the_failed_command_with_the_test_name(self):
+        rc, out, ran = self.run_on([entry("test_posepaf", "OK", CHECK_OK),
+                                    entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)],
+                                   dry_run=False)
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(ran, ["test_launch_lines"])
+        self.assertIn("passed on rerun 1", out)
+
+    def test_rerun_that_fails_again_fails_ci(self):
+        rc, out, ran = self.run_on([entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)],
+                                   dry_run=False, rerun_rc=1)
+        self.assertEqual(rc, 1, out)
+        self.assertEqual(ran, ["test_launch_lines", "test_launch_lines"])  # two reruns, no more
 
     def test_one_real_failure_fails_at_once(self):
-        rc, out = self.run_on([entry("test_posepaf", "FAIL", "Failures: 1\n", TRACER),
-                               entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)])
+        rc, out, ran = self.run_on([entry("test_posepaf", "FAIL", "Failures: 1\n", TRACER),
+                                    entry("test_launch_lines", "FAIL", LAUNCH_OK, TRACER)],
+                                   dry_run=False)
         self.assertEqual(rc, 1, out)
         self.assertIn("test_posepaf failed for real", out)
-        self.assertNotIn("running it again", out)
+        self.assertEqual(ran, [])
 
     def test_missing_log_fails(self):
         with tempfile.TemporaryDirectory() as build:
-            p = subprocess.run([sys.executable, SCRIPT, build, "sanitized"],
-                               capture_output=True, text=True)
+            p = subprocess.run([sys.executable, SCRIPT, os.path.join(build, "none.json"), "--",
+                                "true"], capture_output=True, text=True)
         self.assertEqual(p.returncode, 1)
         self.assertIn("cannot read", p.stderr)
 
