@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Rerun, once, the sanitized tests that failed only because LeakSanitizer itself crashed.
+"""Rerun (twice at most) the sanitized tests that failed only because LeakSanitizer crashed.
 
 LeakSanitizer checks for leaks at process exit by stopping every thread with a
 "tracer" and scanning their stacks and thread-local storage. That tracer

@@ -18,9 +18,10 @@
  * (peak-threshold 0.02, paf-threshold 0.01, min-above-fraction 0.75,
  * refine-radius 2; docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's.
  * OpenPose's own COCO values are peak-threshold=0.05 paf-threshold=0.05
- * min-above-fraction=0.95 refine-radius=1. Each person's `score` is OpenPose's person score divided by its
- * number of parts (the value #GstPoseParse:min-score is compared with); ids are
- * the person's index in the frame (no tracking).
+ * min-above-fraction=0.95 refine-radius=1. Each person's `score` is
+ * OpenPose's person score divided by its number of parts (the value
+ * #GstPoseParse:min-score is compared with); ids are the person's index in
+ * the frame (no tracking).
  *
  * A buffer without a tensor meta passes through unchanged and the element
  * warns once (a WARNING message on the bus). A tensor that cannot be parsed

@@ -2,7 +2,8 @@
 """CI reruns a sanitized test only when LeakSanitizer's tracer crashed and nothing else went
 wrong (.ci/rerun-lsan-crashes.py). These cases pin that rule: a crash after a clean run is
 rerun; a real leak, an ASan or UBSan report, a GstCheck failure or a failed launch line never
-is, even when the tracer crashed too; and --dry-run on a log decides without running anything.
+is, even when the tracer crashed too; the rerun is the given command with the test's name,
+at most twice; and --dry-run decides without running anything.
 """
 import importlib.util
 import json
@@ -64,7 +65,7 @@ class Classify(unittest.TestCase):
                          "failed")
 
 
-class DryRun(unittest.TestCase):
+class Reruns(unittest.TestCase):
     def run_on(self, entries, dry_run=True, rerun_rc=0):
         """The script on a log of `entries`; each rerun appends the test's name to a file
         and exits with rerun_rc."""
