@@ -12,3 +12,15 @@ test('test_gst_pose_eval', test_gst_pose_eval,
   args : [gst_pose_eval_exe.full_path()],
   depends : [gst_pose_eval_exe, gstpose_plugin],
   env : test_env, timeout : 600, is_parallel : false)
+
+# The metric against an independent implementation (coco_keypoints_reference.py)
+# on seeded random data sets and, when present, the shared annotation files.
+coco_eval_stats = executable('coco-eval-stats', 'coco_eval_stats.cpp',
+  include_directories : [config_inc],
+  dependencies : [pose_eval_dep])
+cross_check_python = find_program('/usr/bin/python3', 'python3')
+test('test_coco_cross_check', cross_check_python,
+  args : [files('test_coco_cross_check.py'), coco_eval_stats.full_path(),
+          meson.project_source_root() / '..' / 'shared' / 'data' / 'eval'],
+  depends : [coco_eval_stats],
+  timeout : 300)
