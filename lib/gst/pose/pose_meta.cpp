@@ -229,9 +229,11 @@ gboolean pose_meta_transform(GstBuffer *dest, GstMeta *meta, GstBuffer * /*buffe
   const auto *src = reinterpret_cast<const GstPoseMeta *>(meta);
   if (GST_META_TRANSFORM_IS_COPY(type)) {
     auto *copy = static_cast<GstMetaTransformCopy *>(data);
-    // A region copy (a sub-buffer) no longer is the frame the coordinates
-    // refer to.
-    if (copy->region) return FALSE;
+    // A region copy (a sub-buffer: payloaders, parsers) no longer is the frame
+    // the coordinates refer to: skip it. TRUE, as upstream's metas return for
+    // copies they leave out (GstVideoRegionOfInterestMeta): FALSE makes
+    // GstBuffer log an ERROR for every packet.
+    if (copy->region) return TRUE;
     return pose_meta_copy_to(dest, src) != nullptr;
   }
   if (GST_VIDEO_META_TRANSFORM_IS_SCALE(type)) {
@@ -240,7 +242,7 @@ gboolean pose_meta_transform(GstBuffer *dest, GstMeta *meta, GstBuffer * /*buffe
     const int in_h = GST_VIDEO_INFO_HEIGHT(trans->in_info);
     const int out_w = GST_VIDEO_INFO_WIDTH(trans->out_info);
     const int out_h = GST_VIDEO_INFO_HEIGHT(trans->out_info);
-    if (in_w <= 0 || in_h <= 0 || out_w <= 0 || out_h <= 0) return FALSE;
+    if (in_w <= 0 || in_h <= 0 || out_w <= 0 || out_h <= 0) return TRUE;  // nothing to map: skip
     GstPoseMeta *d = pose_meta_copy_to(dest, src);
     if (!d) return FALSE;
     const double sx = static_cast<double>(out_w) / in_w;
@@ -253,9 +255,10 @@ gboolean pose_meta_transform(GstBuffer *dest, GstMeta *meta, GstBuffer * /*buffe
     p->height = static_cast<guint>(std::lround(p->height * sy));
     return TRUE;
   }
-  // Crops, flips and rotations would silently put keypoints in the wrong
-  // place, so the meta is dropped for them.
-  return FALSE;
+  // Crops, flips, rotations and transforms unknown to us would silently put
+  // keypoints in the wrong place, so the meta is not copied for them (quietly:
+  // TRUE means "handled", as for a region copy).
+  return TRUE;
 }
 
 }  // namespace

@@ -77,8 +77,10 @@ static gboolean pose_tensor_meta_transform(GstBuffer *dest, GstMeta *meta, GstBu
   const auto *src = reinterpret_cast<const GstPoseTensorMeta *>(meta);
   if (GST_META_TRANSFORM_IS_COPY(type)) {
     auto *copy = static_cast<GstMetaTransformCopy *>(data);
-    // A region copy does not keep the frame geometry; only whole copies are valid.
-    if (copy->region) return FALSE;
+    // A region copy (a sub-buffer: payloaders, parsers) does not keep the frame
+    // geometry: skip it quietly (TRUE, as GstVideoRegionOfInterestMeta does;
+    // FALSE makes GstBuffer log an ERROR for every packet).
+    if (copy->region) return TRUE;
     return pose_tensor_meta_copy_to(dest, src) != nullptr;
   }
   if (GST_VIDEO_META_TRANSFORM_IS_SCALE(type)) {
@@ -89,7 +91,7 @@ static gboolean pose_tensor_meta_transform(GstBuffer *dest, GstMeta *meta, GstBu
                                        : GST_VIDEO_INFO_HEIGHT(trans->in_info);
     const int out_w = GST_VIDEO_INFO_WIDTH(trans->out_info);
     const int out_h = GST_VIDEO_INFO_HEIGHT(trans->out_info);
-    if (in_w <= 0 || in_h <= 0 || out_w <= 0 || out_h <= 0) return FALSE;
+    if (in_w <= 0 || in_h <= 0 || out_w <= 0 || out_h <= 0) return TRUE;  // nothing to map: skip
     GstPoseTensorMeta *d = pose_tensor_meta_copy_to(dest, src);
     if (!d) return FALSE;
     // Pixel-centre convention: the frame spans [-0.5, W - 0.5], so a point x
@@ -105,8 +107,8 @@ static gboolean pose_tensor_meta_transform(GstBuffer *dest, GstMeta *meta, GstBu
     return TRUE;
   }
   // Unknown transforms (crops, rotations, ...) would silently break the cell
-  // -> frame mapping, so the meta is dropped instead.
-  return FALSE;
+  // -> frame mapping, so the meta is not copied (quietly, as above).
+  return TRUE;
 }
 
 const GstMetaInfo *gst_pose_tensor_meta_get_info(void) {
