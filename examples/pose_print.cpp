@@ -53,6 +53,15 @@ int main(int argc, char **argv) {
   // Lets the example run from the build tree without GST_PLUGIN_PATH.
   gst_registry_scan_path(gst_registry_get(), POSE_PLUGIN_DIR);
 #endif
+#ifdef POSE_SOURCE_MODEL_DIR
+  {  // built, not installed: the source tree's models/ too
+    const gchar *dirs = g_getenv("GST_POSE_MODEL_DIR");
+    gchar *path = dirs && *dirs ? g_strconcat(dirs, ":", POSE_SOURCE_MODEL_DIR, nullptr)
+                                : g_strdup(POSE_SOURCE_MODEL_DIR);
+    g_setenv("GST_POSE_MODEL_DIR", path, TRUE);
+    g_free(path);
+  }
+#endif
   std::string video = argc > 1 ? argv[1] : "";
 #ifdef POSE_DEFAULT_VIDEO
   if (video.empty()) video = POSE_DEFAULT_VIDEO;

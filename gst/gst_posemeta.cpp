@@ -183,7 +183,13 @@ struct _GstPoseMetaElement {
   GstBaseTransform parent;
   PoseMetaElementPriv *priv;
 };
-G_DEFINE_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST_TYPE_BASE_TRANSFORM)
+// The GType is named "GstPosemeta" (not "GstPoseMetaElement", nor
+// "GstPoseMeta", which gst_meta_register() already took for the meta) so that
+// GStreamer's default instance names are posemeta0, posemeta1, ... like the
+// factory name; the C names stay as they are.
+typedef GstPoseMetaElement GstPosemeta;
+typedef GstPoseMetaElementClass GstPosemetaClass;
+G_DEFINE_TYPE(GstPosemeta, gst_pose_meta_element, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(posemeta, "posemeta", GST_RANK_NONE, gst_pose_meta_element_get_type());
 
 static GstStaticPadTemplate sink_template =

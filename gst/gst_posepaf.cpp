@@ -13,11 +13,18 @@
  *
  * #GstPosePaf:model picks a model by name (`default`, `fast`, `accurate`, or
  * one of the MobileNetV2 PAF models set-up installs, listed by gst-inspect);
- * the file is found without configuration (`$GST_POSE_MODEL_DIR`, the source
- * tree's `models/`, the installed data dir). #GstPosePaf:model-file loads any
+ * the file is found without configuration (the folders of `$GST_POSE_MODEL_DIR`,
+ * then the installed `<prefix>/share/gst-pose/models`, which gst-pose-fetch-model
+ * fills). #GstPosePaf:model-file loads any
  * other network: TensorFlow `.pb` (patched in memory when OpenCV cannot import
  * its run-time-sized resize), Caffe `.caffemodel` + `.prototxt`, ONNX and
  * TensorFlow Lite `.tflite` (float, 8-bit weights, or fully quantized).
+ *
+ * Live sources: with #GstBaseTransform:qos (default %TRUE) the frames that a
+ * syncing sink reports late through QoS events are dropped before the network
+ * runs (a QoS message is posted for each), so the pipeline keeps up with a
+ * live camera however slow the network is; `qos=false` processes every frame.
+ * docs/USAGE.md has the RTSP recipe (leaky queue, rtspsrc latency).
  *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
  * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
@@ -347,12 +354,14 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     if (preset) {
       const std::string name(preset->name), rel(preset->relative_path);
       GEnumValue *v = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(gst_pose_paf_model_get_type())), s.model);
+      std::string searched;
+      for (const std::string &d : pose::model_search_dirs()) searched += (searched.empty() ? "" : ", ") + d;
       GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Pose model not installed"),
-                        ("model '%s' (%s) needs %s, which is not under $GST_POSE_MODEL_DIR, %s "
-                         "or %s; run scripts/fetch-model.sh (it links the models from "
-                         "../shared/models or downloads them) or set model-file",
+                        ("model '%s' (%s) needs %s, which is not under %s (GST_POSE_MODEL_DIR "
+                         "adds folders); run gst-pose-fetch-model (installed) or "
+                         "scripts/fetch-model.sh (source tree), or set model-file",
                          v ? v->value_nick : name.c_str(), name.c_str(), rel.c_str(),
-                         GST_POSE_SOURCE_MODEL_DIR, GST_POSE_INSTALLED_MODEL_DIR));
+                         searched.c_str()));
     } else {
       GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No pose model set"),
                         ("model-file is empty; set it to a network file or use the model "
@@ -672,6 +681,11 @@ static void gst_pose_paf_init(GstPosePaf *self) {
   // meta; the frame data itself is only read.
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
   gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), FALSE);
+  // Live sources: frames that a syncing sink already reported late (QoS
+  // events) are dropped before the network runs, as GstVideoFilter elements
+  // do, so a slow network does not fall further and further behind. The base
+  // class's `qos` property turns it off (every frame processed).
+  gst_base_transform_set_qos_enabled(GST_BASE_TRANSFORM(self), TRUE);
 }
 
 static void gst_pose_paf_finalize(GObject *object) {
@@ -738,7 +752,8 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           ready));
   g_object_class_install_property(gobject_class, PROP_DEVICE,
       g_param_spec_enum("device", "Device",
-          "OpenCV DNN target (opencl uses PoCL's CPU device here: about 10x slower)",
+          "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
+          "CPU OpenCL device such as PoCL it is several times slower than cpu)",
           gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
   g_object_class_install_property(gobject_class, PROP_THREADS,
       g_param_spec_int("threads", "Threads",

@@ -476,7 +476,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
       g_param_spec_enum("device", "Device",
                         "Where peaks and limb scores are computed: cpu, opencl (kernels on any "
                         "OpenCL device, PoCL included; error at start-up without one) or auto "
-                        "(OpenCL only on a GPU: on CPU devices the CPU path is measured faster; "
+                        "(OpenCL only on a GPU: on CPU devices the CPU path is faster; "
                         "probing loads the OpenCL drivers)",
                         gst_pose_parse_device_get_type(), DEFAULT_DEVICE,
                         static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |

@@ -6,6 +6,10 @@ gstpose_plugin = library('gstpose', plugin_sources,
   include_directories : [config_inc],
   dependencies : [gst_dep, gstbase_dep, gstvideo_dep, jsonglib_dep, opencv_dep, gstpose_dep,
                   pose_core_dep, thread_dep],
+  # Only gst_plugin_pose_get_desc (GST_PLUGIN_EXPORT) is exported.
+  gnu_symbol_visibility : 'hidden',
+  link_args : cc_version_script_arg ? ['-Wl,--version-script=' + meson.current_source_dir() / 'plugin.map'] : [],
+  link_depends : files('plugin.map'),
   install : true,
   install_dir : plugins_install_dir)
 plugin_build_dir = meson.current_build_dir()

@@ -2,13 +2,31 @@
 #include <gst/gst.h>
 
 #include "gst_pose_config.h"
+#include "pose/model_presets.h"
 
 GST_ELEMENT_REGISTER_DECLARE(posepaf);
 GST_ELEMENT_REGISTER_DECLARE(poseparse);
 GST_ELEMENT_REGISTER_DECLARE(poseoverlay);
 GST_ELEMENT_REGISTER_DECLARE(posemeta);
 
+// An installed plugin (in <prefix>/GST_POSE_PLUGIN_SUBDIR) finds the models
+// folder of its own prefix, wherever that prefix is now.
+static void find_installed_models(GstPlugin *plugin) {
+  const gchar *file = gst_plugin_get_filename(plugin);
+  if (!file || !*GST_POSE_PLUGIN_TO_MODELS) return;
+  gchar *dir = g_path_get_dirname(file);
+  if (g_str_has_suffix(dir, "/" GST_POSE_PLUGIN_SUBDIR)) {
+    gchar *models = g_build_filename(dir, GST_POSE_PLUGIN_TO_MODELS, nullptr);
+    gchar *canonical = g_canonicalize_filename(models, nullptr);
+    pose::set_installed_model_dir(canonical);
+    g_free(canonical);
+    g_free(models);
+  }
+  g_free(dir);
+}
+
 static gboolean plugin_init(GstPlugin *plugin) {
+  find_installed_models(plugin);
   gboolean ok = TRUE;
   ok &= GST_ELEMENT_REGISTER(posepaf, plugin);
   ok &= GST_ELEMENT_REGISTER(poseparse, plugin);

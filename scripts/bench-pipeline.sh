@@ -31,6 +31,8 @@ paf_props="${BENCH_POSEPAF:-}"
 [ -f "$input" ] || { echo "bench-pipeline: input '$input' not found" >&2; exit 1; }
 [ -x /usr/bin/time ] || { echo "bench-pipeline: /usr/bin/time missing (apt-get install time)" >&2; exit 1; }
 export GST_PLUGIN_PATH="$build/gst"
+# The source tree's models (scripts/fetch-model.sh), after any folders already set.
+export GST_POSE_MODEL_DIR="${GST_POSE_MODEL_DIR:+$GST_POSE_MODEL_DIR:}$root/models"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 

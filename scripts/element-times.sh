@@ -17,6 +17,8 @@ shift || true
 build="${GST_POSE_BUILD_DIR:-$root/build}"
 [ -f "$input" ] || { echo "element-times: input '$input' not found" >&2; exit 1; }
 export GST_PLUGIN_PATH="$build/gst"
+# The source tree's models (scripts/fetch-model.sh), after any folders already set.
+export GST_POSE_MODEL_DIR="${GST_POSE_MODEL_DIR:+$GST_POSE_MODEL_DIR:}$root/models"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
@@ -33,7 +35,7 @@ for line in open(sys.argv[1]):
     m = pattern.search(line)
     if m:
         times.setdefault(m.group(1), []).append(int(m.group(2)) / 1e6)
-wanted = ["posepaf0", "poseparse0", "posemetaelement0", "poseoverlay0"]
+wanted = ["posepaf0", "poseparse0", "posemeta0", "poseoverlay0"]
 missing = [w for w in wanted if w not in times]
 if missing:
     sys.exit("element-times: no latency records for " + ", ".join(missing))

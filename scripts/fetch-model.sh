@@ -1,42 +1,52 @@
 #!/usr/bin/env bash
-# Puts the models posepaf knows by name (lib/pose/model_presets.cpp) under
-# models/ and checks each one's sha256:
-#   tf-pose-mobilenet-v2-small/graph_opt.pb   tf-pose-estimation, Apache-2.0
-#   pinto-mobilenetv2-pose/*.tflite           PINTO0309, MIT
-# For each file, in order: an existing good copy, ../shared/models (linked),
-# the upstream repository. The default model (DEFAULT below, the file of
-# posepaf model=default) must be found; the others are optional and only
-# warned about.
+# Puts the models posepaf knows by name under a models folder and checks each
+# file's sha256 against the catalogue (scripts/model-catalogue.txt: file, sha256,
+# upstream URL, one a line; origins and licences in MODELS-LICENCES.md).
+#
+#   fetch-model.sh [--models-dir DIR] [--from DIR] [--copy] [--catalogue FILE]
+#
+# For each file, in order: an existing good copy in the models folder, the
+# local copy (--from, default ../shared/models next to the source tree; '' for
+# none: linked, or copied with --copy), the upstream URL. The `required` file (posepaf
+# model=default) must be had; the others are optional and only warned about.
+#
+# From the source tree (no options) it fills models/, which the build tree's
+# tests and `meson devenv` find through GST_POSE_MODEL_DIR. Installed, it is
+# run as gst-pose-fetch-model, which passes the installed catalogue and models
+# folder (<prefix>/share/gst-pose/models, where the installed plugin looks) and
+# --copy; later options override those.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 models="$root/models"
-shared="$root/../shared/models"
+from="$root/../shared/models"
+catalogue="$root/scripts/model-catalogue.txt"
+copy=0
+prog="${GST_POSE_FETCH_MODEL_NAME:-fetch-model}"
 
-tfpose_commit=9aaf34708e9863eeab9685a7ec52a45f3b576e2d
-tfpose_url="https://raw.githubusercontent.com/ildoonet/tf-pose-estimation/${tfpose_commit}/models/graph/mobilenet_v2_small"
-pinto_commit=d4a4b5419ea4506a41deb960a2573759de40bd6e
-pinto_url="https://raw.githubusercontent.com/PINTO0309/MobileNetV2-PoseEstimation/${pinto_commit}/models/train/test/tflite"
-
-# folder/file  sha256  upstream URL
-catalogue=(
-  "tf-pose-mobilenet-v2-small/graph_opt.pb 428a9d6e7bfc0319e1ce4de8c0191a9111cd281bea6ae2b496fd42c92d574160 $tfpose_url/graph_opt.pb"
-  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite 675e862f911f980af495ecfb1feb3cff9598d4a04252dce8f6932f0a54e283b4 $pinto_url/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite"
-  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm07_368_432_weight_quant.tflite e9041ac26a9d9ba67036f840a8360cb7403a48ed165f20c7f0ed0f4ef31dc83b $pinto_url/mobilenet_v2_pose_dm07_368_432_weight_quant.tflite"
-  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite d6c2cd7a13b5e996c2be18c15ba3a67cd0a53abe1d64c163295679d5f8895061 $pinto_url/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite"
-  "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite 44ca354020f47ae9976fefbc2febd6410000aa8a059ca750300b2cbbb6d2b7d7 $pinto_url/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"
-  "pinto-mobilenetv2-pose/mobilenet_v2_1.4_224_uint8.tflite d413980638121ea0b176e90d7594feb900a41b676d6ea777550cdcc0e7ff3f48 $pinto_url/mobilenet_v2_1.4_224_uint8.tflite"
-)
-# Must match the "default" alias in lib/pose/model_presets.cpp.
-DEFAULT="tf-pose-mobilenet-v2-small/graph_opt.pb"
+usage() {
+  sed -n 's/^#   fetch-model.sh/  '"$prog"'/p' "${BASH_SOURCE[0]}"
+}
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --models-dir) models="$2"; shift 2 ;;
+    --from) from="$2"; shift 2 ;;
+    --copy) copy=1; shift ;;
+    --catalogue) catalogue="$2"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "$prog: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+[ -f "$catalogue" ] || { echo "$prog: no catalogue at $catalogue" >&2; exit 2; }
+mkdir -p "$models" || { echo "$prog: cannot create $models (use --models-dir DIR and set GST_POSE_MODEL_DIR=DIR)" >&2; exit 1; }
 
 good() { [ -f "$1" ] && [ "$(sha256sum "$1" | cut -d' ' -f1)" = "$2" ]; }
 
 # An older set-up linked the whole pinto folder; files are linked one by one now.
 [ -L "$models/pinto-mobilenetv2-pose" ] && rm "$models/pinto-mobilenetv2-pose"
 
-missing_default=0
-for entry in "${catalogue[@]}"; do
-  read -r rel sha url <<< "$entry"
+missing_required=0
+while read -r rel sha url flag; do
+  case "$rel" in ''|'#'*) continue ;; esac
   dest="$models/$rel"
   mkdir -p "$(dirname "$dest")"
   if good "$dest" "$sha"; then
@@ -44,30 +54,37 @@ for entry in "${catalogue[@]}"; do
     continue
   fi
   rm -f "$dest"
-  if good "$shared/$rel" "$sha"; then
-    ln -s "$(cd "$(dirname "$shared/$rel")" && pwd)/$(basename "$rel")" "$dest"
-    echo "model: linked models/$rel -> ../shared/models/$rel (sha256 ok)"
+  if [ -n "$from" ] && good "$from/$rel" "$sha"; then
+    src="$(cd "$(dirname "$from/$rel")" && pwd)/$(basename "$rel")"
+    if [ "$copy" = 1 ]; then
+      cp "$src" "$dest.part" && mv "$dest.part" "$dest"
+      echo "model: copied $dest from $src (sha256 ok)"
+    else
+      ln -s "$src" "$dest"
+      echo "model: linked $dest -> $src (sha256 ok)"
+    fi
     continue
   fi
-  echo "model: ../shared/models/$rel not found; downloading from upstream"
+  echo "model: ${from:+$from/$rel not found; }downloading $rel from upstream"
   if curl -fsL --retry 2 -o "$dest.part" "$url" && good "$dest.part" "$sha"; then
     mv "$dest.part" "$dest"
-    echo "model: downloaded models/$rel (sha256 ok)"
+    echo "model: downloaded $dest (sha256 ok)"
     continue
   fi
   rm -f "$dest.part"
-  if [ "$rel" = "$DEFAULT" ]; then
-    missing_default=1
+  if [ "${flag:-}" = required ]; then
+    missing_required=1
     cat >&2 <<MSG
 model: could not get the default model.
   Put $(basename "$rel") (sha256 $sha) at
     $dest
   It is $url,
+  or give a folder holding $rel with --from DIR,
   or set GST_POSE_MODEL_DIR to a folder holding $rel.
 MSG
   else
-    echo "model: warning: models/$rel not installed (optional; posepaf's model presets that" \
+    echo "model: warning: $dest not installed (optional; posepaf's model presets that" \
          "need it fail with a message naming it). Get it from $url (sha256 $sha)." >&2
   fi
-done
-exit "$missing_default"
+done < "$catalogue"
+exit "$missing_required"

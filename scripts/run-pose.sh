@@ -37,6 +37,8 @@ json_out="$outdir/$stem-pose.jsonl"
 rm -f "$video_out" "$json_out"
 
 export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+# The source tree's models (scripts/fetch-model.sh), after any folders already set.
+export GST_POSE_MODEL_DIR="${GST_POSE_MODEL_DIR:+$GST_POSE_MODEL_DIR:}$root/models"
 gst-inspect-1.0 posepaf >/dev/null 2>&1 || {
   echo "run-pose: the pose plugin in $build/gst does not load (gst-inspect-1.0 posepaf)" >&2
   exit 1

@@ -9,6 +9,9 @@ test_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'registry.bin')
 test_env.set('GST_REGISTRY_FORK', 'no')
 test_env.set('GST_DEBUG', '*:2')
 test_env.set('GST_POSE_SOURCE_ROOT', meson.project_source_root())
+# The source tree's models (scripts/fetch-model.sh): uninstalled builds find
+# them only through this search path (nothing installed knows the source tree).
+test_env.append('GST_POSE_MODEL_DIR', meson.project_source_root() / 'models', separator : ':')
 test_env.set('OPENCV_LOG_LEVEL', 'ERROR')
 # No fork per check test: forking after OpenCV's, PoCL's or GStreamer's threads
 # started deadlocks children (seen under ASan and with PoCL).
@@ -29,4 +32,11 @@ endforeach
 subdir('check')
 if benchmark_dep.found()
   subdir('bench')
+endif
+
+# tests/install: meson install into a temporary DESTDIR, then a pipeline, a C
+# program (pkg-config) and a Python GI script run from the prefix alone. Not in
+# sanitizer builds (installed ASan objects need the runtime preloaded).
+if get_option('b_sanitize') == 'none'
+  subdir('install')
 endif

@@ -14,3 +14,23 @@ gst_pose_eval_exe = executable('gst-pose-eval', 'gst_pose_eval.cpp',
   include_directories : [config_inc],
   dependencies : [pose_eval_dep, gst_dep, gstapp_dep, gstvideo_dep, gstpose_dep, jsonglib_dep],
   install : true)
+
+# gst-pose-fetch-model: scripts/fetch-model.sh with the installed catalogue and
+# models folder (<datadir>/gst-pose/models, where the installed plugin looks).
+# The wrapper finds them relative to its own place (BIN_TO_PKGDATADIR).
+bin_up = []
+foreach part : get_option('bindir').split('/')
+  bin_up += '..'
+endforeach
+pose_pkgdatadir_rel = get_option('datadir') / 'gst-pose'
+fetch_conf = configuration_data()
+fetch_conf.set('BIN_TO_PKGDATADIR', get_option('bindir').startswith('/') or pose_pkgdatadir_rel.startswith('/')
+               ? pose_datadir : '/'.join(bin_up) / pose_pkgdatadir_rel)
+configure_file(input : 'gst-pose-fetch-model.in', output : 'gst-pose-fetch-model',
+  configuration : fetch_conf,
+  install : true, install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+install_data(files('../scripts/fetch-model.sh', '../scripts/model-catalogue.txt'),
+  install_dir : get_option('datadir') / 'gst-pose')
+install_emptydir(get_option('datadir') / 'gst-pose' / 'models')
+install_data(files('../COPYING', '../MODELS-LICENCES.md'),
+  install_dir : get_option('datadir') / 'doc' / 'gst-pose')

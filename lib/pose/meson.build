@@ -51,6 +51,9 @@ pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
   dependencies : [opencv_dep, eigen_dep, thread_dep] + pose_core_extra_deps,
   cpp_args : pose_core_cpp_args,
+  # Linked statically into libgstpose-1.0, the plugin and the tools: hidden, so
+  # no shared object exports a pose:: symbol.
+  gnu_symbol_visibility : 'hidden',
   pic : true)
 pose_core_dep = declare_dependency(link_with : pose_core_lib,
   include_directories : pose_core_inc,

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 
 #include "gst_pose_config.h"
 
@@ -86,10 +87,34 @@ const ModelPreset &default_model_preset() {
   return preset;
 }
 
+namespace {
+std::mutex g_installed_dir_lock;
+std::string g_relocated_dir;  // set_installed_model_dir(); empty: the configured one only
+}  // namespace
+
+void set_installed_model_dir(std::string dir) {
+  std::lock_guard<std::mutex> g(g_installed_dir_lock);
+  g_relocated_dir = std::move(dir);
+}
+
 std::vector<std::string> model_search_dirs() {
   std::vector<std::string> dirs;
-  if (const char *env = std::getenv("GST_POSE_MODEL_DIR"); env && *env) dirs.emplace_back(env);
-  dirs.emplace_back(GST_POSE_SOURCE_MODEL_DIR);
+  // A search path, like GST_PLUGIN_PATH: "a:b" searches a, then b.
+  if (const char *env = std::getenv("GST_POSE_MODEL_DIR"); env && *env) {
+    std::string_view rest(env);
+    while (!rest.empty()) {
+      const size_t colon = rest.find(':');
+      const std::string_view one = rest.substr(0, colon);
+      if (!one.empty()) dirs.emplace_back(one);
+      if (colon == std::string_view::npos) break;
+      rest.remove_prefix(colon + 1);
+    }
+  }
+  {
+    std::lock_guard<std::mutex> g(g_installed_dir_lock);
+    if (!g_relocated_dir.empty() && g_relocated_dir != GST_POSE_INSTALLED_MODEL_DIR)
+      dirs.push_back(g_relocated_dir);
+  }
   dirs.emplace_back(GST_POSE_INSTALLED_MODEL_DIR);
   return dirs;
 }

@@ -33,9 +33,16 @@ std::optional<ModelPreset> find_model_preset(std::string_view name);
 // gives itself, an unknown one an empty view.
 std::string_view resolve_model_alias(std::string_view name);
 
-// The folders searched for models, in order: $GST_POSE_MODEL_DIR, the source
-// tree's models/ (filled by scripts/fetch-model.sh), the installed data dir.
+// The folders searched for models, in order: each of $GST_POSE_MODEL_DIR
+// (':'-separated), the installed models folder found at run time
+// (set_installed_model_dir), the configured <prefix>/share/gst-pose/models.
+// No source-tree folder: meson test and meson devenv put the source tree's
+// models/ (scripts/fetch-model.sh) in GST_POSE_MODEL_DIR.
 std::vector<std::string> model_search_dirs();
+// The installed models folder as the caller found it next to itself (the
+// plugin from its own file name: an installation moved elsewhere or staged
+// with DESTDIR); searched before the configured one. Empty: none.
+void set_installed_model_dir(std::string dir);
 // The first existing `dir/relative_path` over model_search_dirs(); empty if
 // there is none.
 std::string find_model_file(std::string_view relative_path);

@@ -1,21 +1,25 @@
-// Every gst-launch-1.0 line documented in the gtk-doc blocks of gst/*.cpp must
-// parse and run to EOS without an error, so the element docs cannot rot.
+// Every gst-launch-1.0 line the project documents must parse and run to EOS
+// without an error, so the docs cannot rot: the gtk-doc blocks of gst/*.cpp,
+// the code blocks of docs/*.md and examples/*.md, and the comments of
+// examples/*.cpp and *.py.
 //
-// Lines are taken from the comment blocks (` * ` prefixes stripped, `\`
-// continuations joined) and then adapted, as docs/ELEMENTS.md documents:
+// Lines are taken as written (` * ` prefixes stripped, `\` continuations
+// joined); lines in docs/ and examples/ must run from the repository root as
+// they stand. What the test changes, as docs/ELEMENTS.md documents:
 //   - `../shared/data/` is the shared data dir; the shared video is replaced by
 //     an 8-frame H.264 MP4 cut from it (same size and codec), so each line
 //     takes seconds, not the whole clip;
-//   - a bare file name that is a shared image or video (`location=tfpose-p3.jpg`)
-//     is that file;
+//   - in gtk-doc blocks only (element docs name files as a user would), a bare
+//     file name that is a shared image or video (`location=tfpose-p3.jpg`) is
+//     that file;
 //   - lines run in a fresh temporary directory (with an `out/` in it), so
 //     relative output paths land there; `models/` is the source tree's;
 //   - display sinks (autovideosink, xvimagesink, ...) become fakesink;
 //     v4l2src becomes videotestsrc num-buffers=8, and videotestsrc gets a
 //     num-buffers limit when it has none;
 //   - gst-launch options (-e, -v, -q, ...) and leading VAR=value are dropped.
-// Lines with rtspsrc are not run here (test_rtsp runs a real server).
-// Exit 77 when the model or the shared data are absent.
+// Lines with rtspsrc are not run here (test_rtsp runs the live recipe against
+// a real server). Exit 77 when the model or the shared data are absent.
 #include <glib/gstdio.h>
 #include <gst/gst.h>
 
@@ -24,12 +28,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "gst_pose_config.h"
+#include "pose_test_paths.h"
 
 namespace {
 
@@ -41,7 +47,72 @@ std::string env_or(const char *name, const std::string &fallback) {
 struct DocLine {
   std::string file;
   std::string line;
+  bool element_doc;  // from a gtk-doc block: bare shared file names allowed
 };
+
+// gst-launch lines in the ``` code blocks of a Markdown file.
+std::vector<std::string> launch_lines_in_markdown(const std::string &text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string raw, joined;
+  bool code = false;
+  while (std::getline(in, raw)) {
+    const size_t first = raw.find_first_not_of(" \t");
+    if (first != std::string::npos && raw.compare(first, 3, "```") == 0) {
+      code = !code;
+      joined.clear();
+      continue;
+    }
+    if (!code) continue;
+    const size_t last = raw.find_last_not_of(" \t");
+    raw = last == std::string::npos ? "" : raw.substr(0, last + 1);
+    if (!raw.empty() && raw.back() == '\\') {
+      joined += raw.substr(0, raw.size() - 1) + " ";
+      continue;
+    }
+    joined += raw;
+    // A command line: optional VAR=value words, then gst-launch-1.0.
+    static const std::regex cmd(R"(^\s*(?:[A-Z_][A-Z0-9_]*=\S*\s+)*gst-launch-1\.0\s+(.*)$)");
+    std::smatch m;
+    if (std::regex_match(joined, m, cmd)) out.push_back(m[1].str());
+    joined.clear();
+  }
+  return out;
+}
+
+// gst-launch lines in the comments of an example program (one line each).
+std::vector<std::string> launch_lines_in_comments(const std::string &text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string raw;
+  while (std::getline(in, raw)) {
+    const size_t c = raw.find_first_of("/#");
+    const size_t at = raw.find("gst-launch-1.0 ");
+    if (c == std::string::npos || at == std::string::npos || at < c) continue;
+    out.push_back(raw.substr(at + strlen("gst-launch-1.0 ")));
+  }
+  return out;
+}
+
+std::string read_file(const std::string &path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The names in `dir` that end with one of `suffixes`, sorted.
+std::vector<std::string> files_in(const std::string &dir, std::initializer_list<const char *> suffixes) {
+  std::vector<std::string> names;
+  GDir *d = g_dir_open(dir.c_str(), 0, nullptr);
+  if (!d) return names;
+  while (const gchar *name = g_dir_read_name(d))
+    for (const char *suffix : suffixes)
+      if (g_str_has_suffix(name, suffix)) names.push_back(name);
+  g_dir_close(d);
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 // gst-launch lines inside /** ... */ blocks.
 std::vector<std::string> launch_lines_in(const std::string &text) {
@@ -87,16 +158,16 @@ struct Subst {
   std::string data_dir, out_dir, model_dir, short_video;
 };
 
-std::string adapt(std::string l, const Subst &s) {
+std::string adapt(std::string l, const Subst &s, bool element_doc) {
   // Options before the description.
   l = std::regex_replace(l, std::regex(R"(^(\s*-[a-zA-Z-]+\s+)+)"), "");
   l = replace_all(l, "../shared/data/video/video.avi", s.short_video);
   l = replace_all(l, "../shared/data/", s.data_dir + "/");
-  // Bare shared file names.
+  // Bare shared file names (element docs only).
   std::smatch m;
   std::string rest = l, done;
   const std::regex bare(R"(location=("?)([^/\s"]+\.(jpg|jpeg|png|avi|mp4))\1)");
-  while (std::regex_search(rest, m, bare)) {
+  while (element_doc && std::regex_search(rest, m, bare)) {
     std::string path = m[2].str();
     for (const char *sub : {"/images/", "/video/"}) {
       const std::string cand = s.data_dir + sub + m[2].str();
@@ -180,7 +251,8 @@ int main(int argc, char **argv) {
   const std::string data_dir = g_file_test(GST_POSE_SHARED_DATA_DIR, G_FILE_TEST_IS_DIR)
                                    ? std::string(GST_POSE_SHARED_DATA_DIR)
                                    : root + "/../shared/data";
-  const std::string model_dir = env_or("GST_POSE_MODEL_DIR", GST_POSE_SOURCE_MODEL_DIR);
+  // `models/` in a line is the source tree's (the lines run from the repository root).
+  const std::string model_dir = GST_POSE_SOURCE_MODEL_DIR;
   const std::string video = data_dir + "/video/video.avi";
   if (!g_file_test(video.c_str(), G_FILE_TEST_EXISTS)) {
     std::printf("SKIP: shared data not found at %s\n", data_dir.c_str());
@@ -193,41 +265,39 @@ int main(int argc, char **argv) {
     return 77;
   }
 
-  // Collect the lines of every element file.
-  GError *error = nullptr;
-  const std::string gst_dir = root + "/gst";
-  GDir *dir = g_dir_open(gst_dir.c_str(), 0, &error);
-  if (!dir) {
-    std::printf("FAIL: cannot read %s: %s\n", gst_dir.c_str(), error->message);
-    return 1;
-  }
+  // Collect the lines of every element file, then of docs/ and examples/.
   std::vector<DocLine> lines;
   int failures = 0;
-  std::vector<std::string> files;
-  while (const gchar *name = g_dir_read_name(dir)) {
-    const std::string n = name;
-    if (n.rfind("gst_", 0) == 0 && n.size() > 4 && n.substr(n.size() - 4) == ".cpp")
-      files.push_back(n);
-  }
-  g_dir_close(dir);
-  std::sort(files.begin(), files.end());
-  for (const std::string &n : files) {
-    std::ifstream in(gst_dir + "/" + n);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const auto found = launch_lines_in(ss.str());
+  for (const std::string &n : files_in(root + "/gst", {".cpp"})) {
+    if (n.rfind("gst_", 0) != 0) continue;
+    const auto found = launch_lines_in(read_file(root + "/gst/" + n));
     if (found.empty()) {
-      std::printf("FAIL: %s documents no gst-launch-1.0 line in its gtk-doc block\n", n.c_str());
+      std::printf("FAIL: gst/%s documents no gst-launch-1.0 line in its gtk-doc block\n", n.c_str());
       ++failures;
     }
-    for (const auto &l : found) lines.push_back({n, l});
+    for (const auto &l : found) lines.push_back({"gst/" + n, l, true});
   }
   if (lines.empty()) {
-    std::printf("FAIL: no documented launch lines found under %s\n", gst_dir.c_str());
+    std::printf("FAIL: no documented launch lines found under %s/gst\n", root.c_str());
+    return 1;
+  }
+  size_t element_lines = lines.size();
+  for (const char *sub : {"docs", "examples"}) {
+    const std::string dir = root + "/" + sub;
+    for (const std::string &n : files_in(dir, {".md"}))
+      for (const auto &l : launch_lines_in_markdown(read_file(dir + "/" + n)))
+        lines.push_back({std::string(sub) + "/" + n, l, false});
+    for (const std::string &n : files_in(dir, {".cpp", ".py"}))
+      for (const auto &l : launch_lines_in_comments(read_file(dir + "/" + n)))
+        lines.push_back({std::string(sub) + "/" + n, l, false});
+  }
+  if (lines.size() == element_lines) {
+    std::printf("FAIL: no launch lines found in docs/ or examples/\n");
     return 1;
   }
 
   // Temp dir for outputs and the short clip.
+  GError *error = nullptr;
   gchar *tmp = g_dir_make_tmp("pose-launch-XXXXXX", &error);
   if (!tmp) {
     std::printf("FAIL: no temp dir: %s\n", error->message);
@@ -256,7 +326,7 @@ int main(int argc, char **argv) {
                   d.line.c_str());
       continue;
     }
-    const std::string desc = adapt(d.line, s);
+    const std::string desc = adapt(d.line, s, d.element_doc);
     std::printf("%s: %s\n  as: %s\n", d.file.c_str(), d.line.c_str(), desc.c_str());
     std::fflush(stdout);
     const std::string why = run(desc);

@@ -10,6 +10,20 @@
 #include "gst_pose_config.h"
 #include "pose/model_presets.h"
 
+// The build tree's test and benchmark programs are not installed: they also
+// search the source tree's models/ (scripts/fetch-model.sh), after what
+// GST_POSE_MODEL_DIR already holds, also when run by hand rather than by meson
+// test (which sets the same). Installed programs never know this path.
+inline const bool pose_test_source_models_searched = [] {
+  const std::string source_models = GST_POSE_SOURCE_MODEL_DIR;
+  const char *env = std::getenv("GST_POSE_MODEL_DIR");
+  std::string path = env ? env : "";
+  if (("::" + path + ":").find(":" + source_models + ":") == std::string::npos)
+    path = path.empty() ? source_models : path + ":" + source_models;
+  setenv("GST_POSE_MODEL_DIR", path.c_str(), 1);
+  return true;
+}();
+
 // The shared data folder (it holds images/, video/, eval/):
 // GST_POSE_SHARED_DATA_DIR, else $GST_POSE_SOURCE_ROOT/../shared/data; empty
 // if neither exists.

@@ -11,6 +11,7 @@ if gi_python.found() and is_variable('gstpose_gir')
   gi_env.set('GST_DEBUG', '*:2')
   gi_env.set('GST_POSE_SOURCE_ROOT', meson.project_source_root())
   gi_env.set('OPENCV_LOG_LEVEL', 'ERROR')
+  gi_env.append('GST_POSE_MODEL_DIR', meson.project_source_root() / 'models', separator : ':')
   gi_env.prepend('GI_TYPELIB_PATH', meson.project_build_root() / 'lib' / 'gst' / 'pose')
   gi_env.prepend('LD_LIBRARY_PATH', meson.project_build_root() / 'lib' / 'gst' / 'pose')
   test('test_pose_gi', gi_python,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <gst/gst.h>
+#include <gst/pose/pose_prelude.h>
 #include <gst/pose/pose_meta.h>
 
 G_BEGIN_DECLS
@@ -15,6 +16,7 @@ G_BEGIN_DECLS
  * Error domain of the JSON readers.
  */
 #define GST_POSE_JSON_ERROR (gst_pose_json_error_quark ())
+GST_POSE_API
 GQuark gst_pose_json_error_quark (void);
 
 /**
@@ -55,6 +57,7 @@ typedef enum {
  *
  * Returns: (transfer full): the JSON text, without a trailing newline
  */
+GST_POSE_API
 gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
     const gchar *layout_name, guint width, guint height);
 
@@ -72,6 +75,7 @@ gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTi
  *
  * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
  */
+GST_POSE_API
 GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar *json, guint line,
     guint64 *frame, GstClockTime *pts, GError **error);
 
@@ -85,6 +89,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar 
  *
  * Returns: (transfer full): the JSON text
  */
+GST_POSE_API
 gchar *gst_pose_meta_to_openpose_json (const GstPoseMeta *meta);
 
 /**
@@ -104,6 +109,7 @@ gchar *gst_pose_meta_to_openpose_json (const GstPoseMeta *meta);
  *
  * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
  */
+GST_POSE_API
 GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, const gchar *json,
     const gchar *layout_name, guint width, guint height, GError **error);
 
@@ -114,6 +120,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, con
  * Returns: (transfer full): OpenPose's file name for a frame,
  * "<12-digit frame>_keypoints.json", e.g. "000000000042_keypoints.json"
  */
+GST_POSE_API
 gchar *gst_pose_openpose_json_filename (guint64 frame);
 
 G_END_DECLS

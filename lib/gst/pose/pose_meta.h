@@ -16,6 +16,7 @@
 #pragma once
 
 #include <gst/gst.h>
+#include <gst/pose/pose_prelude.h>
 #include <gst/pose/pose_types.h>
 
 G_BEGIN_DECLS
@@ -40,6 +41,7 @@ typedef struct _GstPoseKeypoint {
 } GstPoseKeypoint;
 
 #define GST_POSE_TYPE_KEYPOINT (gst_pose_keypoint_get_type ())
+GST_POSE_API
 GType gst_pose_keypoint_get_type (void);
 
 /**
@@ -48,12 +50,14 @@ GType gst_pose_keypoint_get_type (void);
  *
  * Returns: (transfer full): a newly allocated copy of @keypoint
  */
+GST_POSE_API
 GstPoseKeypoint *gst_pose_keypoint_copy (const GstPoseKeypoint *keypoint);
 
 /**
  * gst_pose_keypoint_free:
  * @keypoint: (transfer full): a #GstPoseKeypoint from gst_pose_keypoint_copy()
  */
+GST_POSE_API
 void gst_pose_keypoint_free (GstPoseKeypoint *keypoint);
 
 /* ---- GstPoseLayout ------------------------------------------------------ */
@@ -68,6 +72,7 @@ void gst_pose_keypoint_free (GstPoseKeypoint *keypoint);
 typedef struct _GstPoseLayout GstPoseLayout;
 
 #define GST_POSE_TYPE_LAYOUT (gst_pose_layout_get_type ())
+GST_POSE_API
 GType gst_pose_layout_get_type (void);
 
 /**
@@ -78,6 +83,7 @@ GType gst_pose_layout_get_type (void);
  * Returns: (transfer full) (nullable): the layout, or %NULL if @name is not a
  * built-in layout
  */
+GST_POSE_API
 GstPoseLayout *gst_pose_layout_new_from_name (const gchar *name);
 
 /**
@@ -87,6 +93,7 @@ GstPoseLayout *gst_pose_layout_new_from_name (const gchar *name);
  * Returns: (transfer full) (nullable): the layout of @model_type, %NULL if the
  * value is out of range
  */
+GST_POSE_API
 GstPoseLayout *gst_pose_layout_new_from_model (GstPoseModelType model_type);
 
 /**
@@ -103,6 +110,7 @@ GstPoseLayout *gst_pose_layout_new_from_model (GstPoseModelType model_type);
  * Returns: (transfer full) (nullable): the layout, or %NULL if @name is empty,
  * @n_keypoints is 0, @n_pair_indices is odd or a pair index is out of range
  */
+GST_POSE_API
 GstPoseLayout *gst_pose_layout_new_custom (const gchar *name, const gchar *const *keypoint_names,
     guint n_keypoints, const guint *pairs, guint n_pair_indices);
 
@@ -112,12 +120,14 @@ GstPoseLayout *gst_pose_layout_new_custom (const gchar *name, const gchar *const
  *
  * Returns: (transfer full): @layout
  */
+GST_POSE_API
 GstPoseLayout *gst_pose_layout_ref (GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_unref:
  * @layout: (transfer full): a #GstPoseLayout
  */
+GST_POSE_API
 void gst_pose_layout_unref (GstPoseLayout *layout);
 
 /**
@@ -126,6 +136,7 @@ void gst_pose_layout_unref (GstPoseLayout *layout);
  *
  * Returns: (transfer none): the layout name, e.g. "coco-18"
  */
+GST_POSE_API
 const gchar *gst_pose_layout_get_name (const GstPoseLayout *layout);
 
 /**
@@ -135,6 +146,7 @@ const gchar *gst_pose_layout_get_name (const GstPoseLayout *layout);
  *
  * Returns: %TRUE if @layout is one of the built-in models
  */
+GST_POSE_API
 gboolean gst_pose_layout_get_model_type (const GstPoseLayout *layout,
     GstPoseModelType *model_type);
 
@@ -144,6 +156,7 @@ gboolean gst_pose_layout_get_model_type (const GstPoseLayout *layout,
  *
  * Returns: the number of keypoints of every person in this layout
  */
+GST_POSE_API
 guint gst_pose_layout_get_n_keypoints (const GstPoseLayout *layout);
 
 /**
@@ -154,6 +167,7 @@ guint gst_pose_layout_get_n_keypoints (const GstPoseLayout *layout);
  * Returns: (transfer none) (nullable): the name of keypoint @index (e.g.
  * "Nose"), %NULL if out of range
  */
+GST_POSE_API
 const gchar *gst_pose_layout_get_keypoint_name (const GstPoseLayout *layout, guint index);
 
 /**
@@ -163,6 +177,7 @@ const gchar *gst_pose_layout_get_keypoint_name (const GstPoseLayout *layout, gui
  *
  * Returns: the index of the keypoint called @name, or -1
  */
+GST_POSE_API
 gint gst_pose_layout_find_keypoint (const GstPoseLayout *layout, const gchar *name);
 
 /**
@@ -172,6 +187,7 @@ gint gst_pose_layout_find_keypoint (const GstPoseLayout *layout, const gchar *na
  * Returns: the number of limb pairs (for built-in models: the limbs
  * OpenPose draws, i.e. without the redundant ear-shoulder limbs)
  */
+GST_POSE_API
 guint gst_pose_layout_get_n_pairs (const GstPoseLayout *layout);
 
 /**
@@ -183,6 +199,7 @@ guint gst_pose_layout_get_n_pairs (const GstPoseLayout *layout);
  *
  * Returns: %TRUE if @index is in range
  */
+GST_POSE_API
 gboolean gst_pose_layout_get_pair (const GstPoseLayout *layout, guint index, guint *keypoint_a,
     guint *keypoint_b);
 
@@ -208,7 +225,9 @@ struct _GstPoseMeta {
   gpointer _gst_reserved[GST_PADDING];
 };
 
+GST_POSE_API
 GType gst_pose_meta_api_get_type (void);
+GST_POSE_API
 const GstMetaInfo *gst_pose_meta_get_info (void);
 
 /**
@@ -223,6 +242,7 @@ const GstMetaInfo *gst_pose_meta_get_info (void);
  *
  * Returns: (transfer none) (nullable): the new meta, %NULL on bad arguments
  */
+GST_POSE_API
 GstPoseMeta *gst_buffer_add_pose_meta (GstBuffer *buffer, GstPoseLayout *layout, guint width,
     guint height);
 
@@ -236,6 +256,7 @@ GstPoseMeta *gst_buffer_add_pose_meta (GstBuffer *buffer, GstPoseLayout *layout,
  * Returns: (transfer none) (nullable): the new meta, %NULL if the layout name
  * is unknown
  */
+GST_POSE_API
 GstPoseMeta *gst_buffer_add_pose_meta_from_name (GstBuffer *buffer, const gchar *layout_name,
     guint width, guint height);
 
@@ -245,6 +266,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_name (GstBuffer *buffer, const gchar 
  *
  * Returns: (transfer none) (nullable): the pose meta of @buffer, if any
  */
+GST_POSE_API
 GstPoseMeta *gst_buffer_get_pose_meta (GstBuffer *buffer);
 
 /**
@@ -253,6 +275,7 @@ GstPoseMeta *gst_buffer_get_pose_meta (GstBuffer *buffer);
  *
  * Returns: (transfer none): the skeleton layout
  */
+GST_POSE_API
 GstPoseLayout *gst_pose_meta_get_layout (const GstPoseMeta *meta);
 
 /**
@@ -261,6 +284,7 @@ GstPoseLayout *gst_pose_meta_get_layout (const GstPoseMeta *meta);
  *
  * Returns: (transfer none): the layout name, e.g. "coco-18"
  */
+GST_POSE_API
 const gchar *gst_pose_meta_get_layout_name (const GstPoseMeta *meta);
 
 /**
@@ -269,6 +293,7 @@ const gchar *gst_pose_meta_get_layout_name (const GstPoseMeta *meta);
  *
  * Returns: keypoints per person (the layout's count)
  */
+GST_POSE_API
 guint gst_pose_meta_get_n_keypoints (const GstPoseMeta *meta);
 
 /**
@@ -278,6 +303,7 @@ guint gst_pose_meta_get_n_keypoints (const GstPoseMeta *meta);
  *
  * Returns: (transfer none) (nullable): the layout's name of keypoint @index
  */
+GST_POSE_API
 const gchar *gst_pose_meta_get_keypoint_name (const GstPoseMeta *meta, guint index);
 
 /**
@@ -286,6 +312,7 @@ const gchar *gst_pose_meta_get_keypoint_name (const GstPoseMeta *meta, guint ind
  *
  * Returns: the layout's number of limb pairs
  */
+GST_POSE_API
 guint gst_pose_meta_get_n_pairs (const GstPoseMeta *meta);
 
 /**
@@ -297,6 +324,7 @@ guint gst_pose_meta_get_n_pairs (const GstPoseMeta *meta);
  *
  * Returns: %TRUE if @index is in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_get_pair (const GstPoseMeta *meta, guint index, guint *keypoint_a,
     guint *keypoint_b);
 
@@ -306,6 +334,7 @@ gboolean gst_pose_meta_get_pair (const GstPoseMeta *meta, guint index, guint *ke
  *
  * Returns: width of the frame the coordinates refer to
  */
+GST_POSE_API
 guint gst_pose_meta_get_width (const GstPoseMeta *meta);
 
 /**
@@ -314,6 +343,7 @@ guint gst_pose_meta_get_width (const GstPoseMeta *meta);
  *
  * Returns: height of the frame the coordinates refer to
  */
+GST_POSE_API
 guint gst_pose_meta_get_height (const GstPoseMeta *meta);
 
 /**
@@ -325,6 +355,7 @@ guint gst_pose_meta_get_height (const GstPoseMeta *meta);
  * Changes the frame size only; coordinates are left alone (see
  * gst_pose_meta_scale() to rescale them).
  */
+GST_POSE_API
 void gst_pose_meta_set_frame_size (GstPoseMeta *meta, guint width, guint height);
 
 /**
@@ -337,6 +368,7 @@ void gst_pose_meta_set_frame_size (GstPoseMeta *meta, guint width, guint height)
  * multiplied by @width / old width, y likewise (the convention of the scale
  * transform, see docs/METADATA.md), then sets the frame size.
  */
+GST_POSE_API
 void gst_pose_meta_scale (GstPoseMeta *meta, guint width, guint height);
 
 /**
@@ -345,6 +377,7 @@ void gst_pose_meta_scale (GstPoseMeta *meta, guint width, guint height);
  *
  * Returns: the number of people
  */
+GST_POSE_API
 guint gst_pose_meta_get_n_people (const GstPoseMeta *meta);
 
 /**
@@ -359,6 +392,7 @@ guint gst_pose_meta_get_n_people (const GstPoseMeta *meta);
  *
  * Returns: the index of the new person
  */
+GST_POSE_API
 guint gst_pose_meta_add_person (GstPoseMeta *meta, gint id, gfloat score);
 
 /**
@@ -370,6 +404,7 @@ guint gst_pose_meta_add_person (GstPoseMeta *meta, gint id, gfloat score);
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_remove_person (GstPoseMeta *meta, guint person);
 
 /**
@@ -378,6 +413,7 @@ gboolean gst_pose_meta_remove_person (GstPoseMeta *meta, guint person);
  *
  * Removes all people.
  */
+GST_POSE_API
 void gst_pose_meta_clear_people (GstPoseMeta *meta);
 
 /**
@@ -387,6 +423,7 @@ void gst_pose_meta_clear_people (GstPoseMeta *meta);
  *
  * Returns: the id of @person, -1 if @person is out of range or not tracked
  */
+GST_POSE_API
 gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
 
 /**
@@ -397,6 +434,7 @@ gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
 
 /**
@@ -406,6 +444,7 @@ gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
  *
  * Returns: the score of @person, 0 if out of range
  */
+GST_POSE_API
 gfloat gst_pose_meta_get_person_score (const GstPoseMeta *meta, guint person);
 
 /**
@@ -416,6 +455,7 @@ gfloat gst_pose_meta_get_person_score (const GstPoseMeta *meta, guint person);
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_person_score (GstPoseMeta *meta, guint person, gfloat score);
 
 /**
@@ -429,6 +469,7 @@ gboolean gst_pose_meta_set_person_score (GstPoseMeta *meta, guint person, gfloat
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_get_person_bbox (const GstPoseMeta *meta, guint person, gfloat *x,
     gfloat *y, gfloat *width, gfloat *height);
 
@@ -443,6 +484,7 @@ gboolean gst_pose_meta_get_person_bbox (const GstPoseMeta *meta, guint person, g
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_person_bbox (GstPoseMeta *meta, guint person, gfloat x, gfloat y,
     gfloat width, gfloat height);
 
@@ -456,6 +498,7 @@ gboolean gst_pose_meta_set_person_bbox (GstPoseMeta *meta, guint person, gfloat 
  *
  * Returns: %TRUE if @person was in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_update_person_bbox (GstPoseMeta *meta, guint person);
 
 /**
@@ -468,6 +511,7 @@ gboolean gst_pose_meta_update_person_bbox (GstPoseMeta *meta, guint person);
  * Returns: %TRUE if @person and @index were in range (else @keypoint is
  * zeroed)
  */
+GST_POSE_API
 gboolean gst_pose_meta_get_keypoint (const GstPoseMeta *meta, guint person, guint index,
     GstPoseKeypoint *keypoint);
 
@@ -480,6 +524,7 @@ gboolean gst_pose_meta_get_keypoint (const GstPoseMeta *meta, guint person, guin
  *
  * Returns: %TRUE if @person and @index were in range
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_keypoint (GstPoseMeta *meta, guint person, guint index,
     const GstPoseKeypoint *keypoint);
 
@@ -495,6 +540,7 @@ gboolean gst_pose_meta_set_keypoint (GstPoseMeta *meta, guint person, guint inde
  * Returns: (transfer none) (array length=n_keypoints) (nullable): the
  * keypoints, %NULL if @person is out of range
  */
+GST_POSE_API
 const GstPoseKeypoint *gst_pose_meta_get_keypoints (const GstPoseMeta *meta, guint person,
     guint *n_keypoints);
 
@@ -507,6 +553,7 @@ const GstPoseKeypoint *gst_pose_meta_get_keypoints (const GstPoseMeta *meta, gui
  *
  * Returns: %TRUE if @person was in range and the count matched
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_keypoints (GstPoseMeta *meta, guint person,
     const GstPoseKeypoint *keypoints, guint n_keypoints);
 
@@ -517,6 +564,7 @@ gboolean gst_pose_meta_set_keypoints (GstPoseMeta *meta, guint person,
  *
  * Returns: how many keypoints of @person are visible (0 if out of range)
  */
+GST_POSE_API
 guint gst_pose_meta_get_n_visible_keypoints (const GstPoseMeta *meta, guint person);
 
 G_END_DECLS

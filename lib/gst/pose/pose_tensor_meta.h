@@ -5,6 +5,7 @@
 #pragma once
 
 #include <gst/gst.h>
+#include <gst/pose/pose_prelude.h>
 #include <gst/pose/pose_types.h>
 
 G_BEGIN_DECLS
@@ -68,7 +69,9 @@ struct _GstPoseTensorMeta {
   guint64 source_frame;
 };
 
+GST_POSE_API
 GType gst_pose_tensor_meta_api_get_type (void);
+GST_POSE_API
 const GstMetaInfo *gst_pose_tensor_meta_get_info (void);
 
 /**
@@ -85,6 +88,7 @@ const GstMetaInfo *gst_pose_tensor_meta_get_info (void);
  *
  * Returns: (transfer none) (nullable): the meta, or %NULL if @bytes is too small.
  */
+GST_POSE_API
 GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta (GstBuffer *buffer, GBytes *bytes,
     GstPoseModelType model_type, guint channels, guint height, guint width);
 
@@ -94,6 +98,7 @@ GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta (GstBuffer *buffer, GBytes *b
  *
  * Returns: (transfer none) (nullable): the tensor meta of @buffer, if any.
  */
+GST_POSE_API
 GstPoseTensorMeta *gst_buffer_get_pose_tensor_meta (GstBuffer *buffer);
 
 G_END_DECLS

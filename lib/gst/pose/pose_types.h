@@ -2,6 +2,7 @@
 #pragma once
 
 #include <glib-object.h>
+#include <gst/pose/pose_prelude.h>
 
 G_BEGIN_DECLS
 
@@ -19,6 +20,7 @@ typedef enum {
   GST_POSE_MODEL_TYPE_MPI_15 = 2,
 } GstPoseModelType;
 
+GST_POSE_API
 GType gst_pose_model_type_get_type (void);
 #define GST_POSE_TYPE_MODEL_TYPE (gst_pose_model_type_get_type ())
 
