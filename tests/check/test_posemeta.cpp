@@ -319,11 +319,25 @@ GST_START_TEST(test_malformed_import) {
 }
 GST_END_TEST;
 
+// Default instance names follow the factory name (the GType is GstPosemeta),
+// so gst_bin_get_by_name(bin, "posemeta0") finds the first one.
+GST_START_TEST(test_default_instance_name) {
+  GstElement *pipe = gst_parse_launch("videotestsrc num-buffers=1 ! posemeta location=- ! fakesink", nullptr);
+  fail_unless(pipe != nullptr);
+  GstElement *e = gst_bin_get_by_name(GST_BIN(pipe), "posemeta0");
+  fail_unless(e != nullptr, "no element named posemeta0");
+  fail_unless_equals_string(G_OBJECT_TYPE_NAME(e), "GstPosemeta");
+  gst_object_unref(e);
+  gst_object_unref(pipe);
+}
+GST_END_TEST;
+
 static Suite *posemeta_suite() {
   Suite *s = suite_create("posemeta");
   TCase *tc = tcase_create("general");
   tcase_set_timeout(tc, 120);
   suite_add_tcase(s, tc);
+  tcase_add_test(tc, test_default_instance_name);
   tcase_add_test(tc, test_export_n_frames_n_lines);
   tcase_add_test(tc, test_import_export_round_trip);
   tcase_add_test(tc, test_openpose_directory_round_trip);

@@ -549,6 +549,38 @@ GST_START_TEST(test_opencl_device) {
 }
 GST_END_TEST;
 
+// Live sources (QoS): once a sink reports the stream late, frames whose
+// running time is before the reported earliest time are dropped before the
+// network runs; with qos=false they are processed; later frames always are.
+GST_START_TEST(test_qos_drops_late_frames) {
+  for (const bool qos : {true, false}) {
+    GstHarness *h = harness(qos ? "posepaf" : "posepaf qos=false", GST_VIDEO_FORMAT_BGR, g_p3.cols,
+                            g_p3.rows);
+    auto frame_at = [](GstClockTime pts) {
+      GstBuffer *b = frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR);
+      GST_BUFFER_PTS(b) = pts;
+      GST_BUFFER_DURATION(b) = 40 * GST_MSECOND;
+      return b;
+    };
+    GstBuffer *out = gst_harness_push_and_pull(h, frame_at(0));
+    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+    gst_buffer_unref(out);
+    // A sink rendered the frame at 40 ms one second late: earliest is 1.04 s.
+    fail_unless(gst_harness_push_upstream_event(
+        h, gst_event_new_qos(GST_QOS_TYPE_UNDERFLOW, 0.5, GST_SECOND, 40 * GST_MSECOND)));
+    fail_unless_equals_int(gst_harness_push(h, frame_at(80 * GST_MSECOND)), GST_FLOW_OK);
+    fail_unless_equals_int(gst_harness_buffers_in_queue(h), qos ? 0 : 1);
+    if (!qos) gst_buffer_unref(gst_harness_pull(h));
+    // A frame after the earliest time is processed.
+    out = gst_harness_push_and_pull(h, frame_at(2 * GST_SECOND));
+    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+    fail_unless_equals_uint64(GST_BUFFER_PTS(out), 2 * GST_SECOND);
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
 static Suite *posepaf_suite(void) {
   Suite *s = suite_create("posepaf");
   TCase *tc = tcase_create("general");
@@ -560,6 +592,7 @@ static Suite *posepaf_suite(void) {
   tcase_add_test(tc, test_letterbox_and_scaling_properties);
   tcase_add_test(tc, test_scale_number);
   tcase_add_test(tc, test_inference_interval_stale);
+  tcase_add_test(tc, test_qos_drops_late_frames);
   tcase_add_test(tc, test_threads_property);
   tcase_add_test(tc, test_caps_change_midstream);
   tcase_add_test(tc, test_meta_survives_queue_tee_videoconvert_and_scales);
