@@ -8,6 +8,6 @@ foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_posep
              'test_launch_lines', 'test_rtsp', 'test_payloaders']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
-    dependencies : check_deps + (t == 'test_rtsp' ? [dependency('gstreamer-rtsp-server-1.0')] : []))
+    dependencies : check_deps + (t in ['test_rtsp', 'test_launch_lines'] ? [dependency('gstreamer-rtsp-server-1.0')] : []))
   test(t, exe, env : test_env, timeout : 600, is_parallel : false)
 endforeach

@@ -18,10 +18,13 @@
 //     v4l2src becomes videotestsrc num-buffers=8, and videotestsrc gets a
 //     num-buffers limit when it has none;
 //   - gst-launch options (-e, -v, -q, ...) and leading VAR=value are dropped.
-// Lines with rtspsrc are not run here (test_rtsp runs the live recipe against
-// a real server). Exit 77 when the model or the shared data are absent.
+//   - rtsp:// URLs point at a gst-rtsp-server that this test runs on
+//     127.0.0.1 (a free port), serving the 8-frame clip (test_rtsp measures
+//     the live recipe's latency against a live server).
+// Exit 77 when the model or the shared data are absent.
 #include <glib/gstdio.h>
 #include <gst/gst.h>
+#include <gst/rtsp-server/rtsp-server.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -32,6 +35,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gst_pose_config.h"
@@ -156,12 +160,56 @@ std::string replace_all(std::string s, const std::string &from, const std::strin
 
 struct Subst {
   std::string data_dir, out_dir, model_dir, short_video;
+  std::string rtsp_url;  // the test's server
+};
+
+// An RTSP server on its own main context and thread, serving `video` (an MP4
+// with H.264) at every path.
+struct RtspServer {
+  GMainContext *ctx = nullptr;
+  GMainLoop *loop = nullptr;
+  GstRTSPServer *server = nullptr;
+  guint source = 0;
+  std::thread thread;
+  int port = 0;
+
+  bool start(const std::string &video) {
+    ctx = g_main_context_new();
+    loop = g_main_loop_new(ctx, FALSE);
+    server = gst_rtsp_server_new();
+    gst_rtsp_server_set_address(server, "127.0.0.1");
+    gst_rtsp_server_set_service(server, "0");
+    GstRTSPMediaFactory *factory = gst_rtsp_media_factory_new();
+    const std::string launch =
+        "( filesrc location=\"" + video + "\" ! qtdemux ! h264parse ! rtph264pay name=pay0 pt=96 )";
+    gst_rtsp_media_factory_set_launch(factory, launch.c_str());
+    GstRTSPMountPoints *mounts = gst_rtsp_server_get_mount_points(server);
+    gst_rtsp_mount_points_add_factory(mounts, "/stream", factory);
+    g_object_unref(mounts);
+    source = gst_rtsp_server_attach(server, ctx);
+    if (source == 0) return false;
+    port = gst_rtsp_server_get_bound_port(server);
+    thread = std::thread([this] { g_main_loop_run(loop); });
+    return port > 0;
+  }
+  ~RtspServer() {
+    if (thread.joinable()) {
+      g_main_loop_quit(loop);
+      thread.join();
+    }
+    if (ctx && source)
+      if (GSource *s = g_main_context_find_source_by_id(ctx, source)) g_source_destroy(s);
+    if (server) g_object_unref(server);
+    if (loop) g_main_loop_unref(loop);
+    if (ctx) g_main_context_unref(ctx);
+  }
 };
 
 std::string adapt(std::string l, const Subst &s, bool element_doc) {
   // Options before the description.
   l = std::regex_replace(l, std::regex(R"(^(\s*-[a-zA-Z-]+\s+)+)"), "");
   l = replace_all(l, "../shared/data/video/video.avi", s.short_video);
+  l = std::regex_replace(l, std::regex(R"(rtsp://[^\s"]+)"), s.rtsp_url);
   l = replace_all(l, "../shared/data/", s.data_dir + "/");
   // Bare shared file names (element docs only).
   std::smatch m;
@@ -303,7 +351,7 @@ int main(int argc, char **argv) {
     std::printf("FAIL: no temp dir: %s\n", error->message);
     return 1;
   }
-  Subst s{data_dir, tmp, model_dir, std::string(tmp) + "/video-8-frames.mp4"};
+  Subst s{data_dir, tmp, model_dir, std::string(tmp) + "/video-8-frames.mp4", ""};
   const std::string out_dir = std::string(tmp) + "/out";
   if (g_mkdir_with_parents(out_dir.c_str(), 0755) != 0 || g_chdir(tmp) != 0) {
     std::printf("FAIL: cannot prepare %s\n", out_dir.c_str());
@@ -319,13 +367,15 @@ int main(int argc, char **argv) {
     return 1;
   }
 
+  RtspServer rtsp;
+  if (!rtsp.start(s.short_video)) {
+    std::printf("FAIL: the RTSP server could not listen on 127.0.0.1\n");
+    return 1;
+  }
+  s.rtsp_url = "rtsp://127.0.0.1:" + std::to_string(rtsp.port) + "/stream";
+
   int ran = 0;
   for (const DocLine &d : lines) {
-    if (d.line.find("rtspsrc") != std::string::npos) {
-      std::printf("not run (needs an RTSP server, see test_rtsp): %s: %s\n", d.file.c_str(),
-                  d.line.c_str());
-      continue;
-    }
     const std::string desc = adapt(d.line, s, d.element_doc);
     std::printf("%s: %s\n  as: %s\n", d.file.c_str(), d.line.c_str(), desc.c_str());
     std::fflush(stdout);
