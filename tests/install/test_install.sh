@@ -12,11 +12,12 @@
 # and checks that no installed file contains the source or build path and that
 # libgstpose-1.0 exports only its C API (nm -D).
 #
-#   test_install.sh BUILD_ROOT SOURCE_ROOT PREFIX LIBDIR BINDIR PLUGINSDIR SYSTEM_PLUGINSDIR
+#   test_install.sh BUILD_ROOT SOURCE_ROOT PREFIX LIBDIR BINDIR PLUGINSDIR SYSTEM_PLUGINSDIR gir|no-gir
 #
+# no-gir (built with -Dintrospection=disabled): no GIR/typelib checks, no Python step.
 # Exit 77 (skipped) without ../shared/data or ../shared/models.
 set -euo pipefail
-build="$(readlink -f "$1")" source="$(readlink -f "$2")" prefix="$3" libdir="$4" bindir="$5" pluginsdir="$6" system_plugins="$7"
+build="$(readlink -f "$1")" source="$(readlink -f "$2")" prefix="$3" libdir="$4" bindir="$5" pluginsdir="$6" system_plugins="$7" gir="${8:-gir}"
 SKIP=77
 
 shared="$(readlink -f "$source/../shared" || true)"
@@ -42,8 +43,10 @@ check '[ -f "$plugins/libgstpose.so" ]' "plugin installed in $pluginsdir"
 check '[ -f "$lib/libgstpose-1.0.so.0" ]' "libgstpose-1.0 installed"
 check '[ -f "$root/include/gstreamer-1.0/gst/pose/pose_meta.h" ]' "headers installed"
 check '[ -f "$lib/pkgconfig/gstreamer-pose-1.0.pc" ]' "pkg-config file installed"
-check '[ -f "$lib/girepository-1.0/GstPose-1.0.typelib" ]' "typelib installed"
-check '[ -f "$root/share/gir-1.0/GstPose-1.0.gir" ]' "GIR installed"
+if [ "$gir" = gir ]; then
+  check '[ -f "$lib/girepository-1.0/GstPose-1.0.typelib" ]' "typelib installed"
+  check '[ -f "$root/share/gir-1.0/GstPose-1.0.gir" ]' "GIR installed"
+fi
 check '[ -x "$bin/gst-pose-fetch-model" ]' "gst-pose-fetch-model installed"
 check '[ -f "$root/share/gst-pose/model-catalogue.txt" ]' "models catalogue installed"
 
@@ -147,8 +150,12 @@ flags="\$(pkg-config --cflags --libs gstreamer-pose-1.0)" \
 cc -std=c11 -Wall -Werror -o "$tmp/count_people" "$tmp/count_people.c" \$flags \
   && "$tmp/count_people" "$image" && echo "ok: C program built with pkg-config found people" \
   || { echo "FAIL: C program (pkg-config flags: \$flags)"; fail=1; }
-/usr/bin/python3 "$tmp/count_people.py" "$image" && echo "ok: Python GI script found people" \
-  || { echo "FAIL: Python GI script"; fail=1; }
+if [ "$gir" = gir ]; then
+  /usr/bin/python3 "$tmp/count_people.py" "$image" && echo "ok: Python GI script found people" \
+    || { echo "FAIL: Python GI script"; fail=1; }
+else
+  echo "note: built without introspection: no Python GI step"
+fi
 exit \$fail
 EOF
 env_keep=(PATH="/usr/bin:/bin" HOME="$tmp" LANG=C.UTF-8)
