@@ -9,7 +9,8 @@
 // notes when it sent it; the client's sink reads the number back when it
 // renders the frame (after its clock sync), so the end-to-end latency of every
 // frame is measured on one clock. It must stay bounded (below a bound made of
-// rtspsrc's latency and the measured network time, and not growing) although the network is slower than the frame rate.
+// rtspsrc's latency and the measured network time, and not growing) although
+// the network is slower than the frame rate.
 // First: gstcheck.h defines fail(), which breaks standard headers after it.
 #include "pose_test_paths.h"
 
