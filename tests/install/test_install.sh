@@ -79,6 +79,17 @@ check '! grep -q "Requires.private" "$lib/pkgconfig/gstreamer-pose-1.0.pc"' "pkg
 check '[ -f "$root/share/gst-pose/models/tf-pose-mobilenet-v2-small/graph_opt.pb" ] && [ ! -L "$root/share/gst-pose/models/tf-pose-mobilenet-v2-small/graph_opt.pb" ]' \
   "gst-pose-fetch-model copied the default model into share/gst-pose/models"
 
+# pkg-config: the .pc is relocatable (prefix=${pcfiledir}/..., meson's
+# pkgconfig.relocatable, set by default_options on a fresh setup); a build dir
+# set up before that option gets a copy pointed at the stage instead.
+pcdir="$lib/pkgconfig"
+if ! grep -q '^prefix=${pcfiledir}' "$pcdir/gstreamer-pose-1.0.pc"; then
+  echo "note: gstreamer-pose-1.0.pc is not relocatable (meson configure -Dpkgconfig.relocatable=true); using a copy with prefix=$root"
+  mkdir -p "$tmp/pkgconfig"
+  sed "s|^prefix=.*|prefix=$root|" "$pcdir/gstreamer-pose-1.0.pc" >"$tmp/pkgconfig/gstreamer-pose-1.0.pc"
+  pcdir="$tmp/pkgconfig"
+fi
+
 # The programs that run from the prefix alone.
 cat >"$tmp/count_people.c" <<'EOF'
 /* Runs posepaf ! poseparse on an image and prints the people found. */
@@ -137,7 +148,7 @@ cd "$tmp"
 export GST_PLUGIN_PATH_1_0="$plugins" GST_PLUGIN_SYSTEM_PATH_1_0="$system_plugins"
 export GST_REGISTRY_1_0="$tmp/registry.bin" GST_REGISTRY_FORK=no OPENCV_LOG_LEVEL=ERROR
 export LD_LIBRARY_PATH="$lib" GI_TYPELIB_PATH="$lib/girepository-1.0"
-export PKG_CONFIG_PATH="$lib/pkgconfig"
+export PKG_CONFIG_PATH="$pcdir"
 unset GST_POSE_MODEL_DIR GST_POSE_SOURCE_ROOT
 fail=0
 if [ -e "$source/meson.build" ]; then echo "note: source tree still visible (no mount namespace)"; else echo "ok: source and build trees hidden"; fi
