@@ -7,6 +7,8 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
 pose_core_sources += files('net/graph.cpp')
+# Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
+pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

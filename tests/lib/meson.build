@@ -1,14 +1,14 @@
 # Core library tests (GoogleTest, no GStreamer): each algorithm step on
 # hand-checked inputs, and parse() end to end on the paper's ground-truth
 # fields drawn by field_renderer.
-pose_field_renderer = static_library('pose-field-renderer', 'field_renderer.cpp',
+pose_field_renderer = static_library('pose-field-renderer', 'field_renderer.cpp', 'track_scenes.cpp',
   dependencies : [pose_core_dep])
 pose_field_renderer_dep = declare_dependency(link_with : pose_field_renderer,
   include_directories : include_directories('.'),
   dependencies : [pose_core_dep])
 
 foreach t : ['test_models', 'test_geometry', 'test_peaks', 'test_limbs',
-             'test_association', 'test_parse']
+             'test_association', 'test_parse', 'test_track']
   exe = executable(t, t + '.cpp',
     dependencies : [pose_field_renderer_dep, gtest_dep])
   test(t, exe, env : test_env, suite : 'core')

@@ -1,0 +1,312 @@
+#include "pose/track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+#include <tuple>
+
+namespace pose::track {
+
+namespace {
+
+constexpr float kMinArea = 16.f;  // pixels^2: keeps OKS finite for a point-sized person
+
+// Tight box of the valid keypoints; false if there are none.
+bool keypoint_box(const std::vector<Keypoint> &kps, float box[4]) {
+  bool any = false;
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  for (const Keypoint &k : kps) {
+    if (!k.valid) continue;
+    if (!any) {
+      x0 = x1 = k.x;
+      y0 = y1 = k.y;
+      any = true;
+      continue;
+    }
+    x0 = std::min(x0, k.x);
+    y0 = std::min(y0, k.y);
+    x1 = std::max(x1, k.x);
+    y1 = std::max(y1, k.y);
+  }
+  box[0] = x0;
+  box[1] = y0;
+  box[2] = x1 - x0;
+  box[3] = y1 - y0;
+  return any;
+}
+
+float box_iou(const float a[4], const float b[4]) {
+  const float ix = std::max(0.f, std::min(a[0] + a[2], b[0] + b[2]) - std::max(a[0], b[0]));
+  const float iy = std::max(0.f, std::min(a[1] + a[3], b[1] + b[3]) - std::max(a[1], b[1]));
+  const float inter = ix * iy;
+  const float uni = a[2] * a[3] + b[2] * b[3] - inter;
+  return uni > 0 ? inter / uni : 0.f;
+}
+
+// A person's size: the square root of its box area (the side of the box
+// when it is degenerate), at least 1 pixel.
+float person_size(float w, float h) {
+  const float area = w * h;
+  return std::max(1.f, area > 0 ? std::sqrt(area) : std::max(w, h));
+}
+
+}  // namespace
+
+std::string TrackerParams::validate() const {
+  if (!(min_similarity >= 0.f && min_similarity <= 1.f))
+    return "min_similarity " + std::to_string(min_similarity) + " is not in [0, 1]";
+  if (max_lost_frames < 0) return "max_lost_frames " + std::to_string(max_lost_frames) + " is negative";
+  if (min_hits < 1) return "min_hits " + std::to_string(min_hits) + " must be at least 1";
+  if (!(smoothing.min_cutoff > 0.f))
+    return "smoothing min_cutoff " + std::to_string(smoothing.min_cutoff) + " must be > 0 Hz";
+  if (!(smoothing.beta >= 0.f)) return "smoothing beta " + std::to_string(smoothing.beta) + " is negative";
+  if (!(smoothing.derivative_cutoff > 0.f))
+    return "smoothing derivative_cutoff " + std::to_string(smoothing.derivative_cutoff) + " must be > 0 Hz";
+  if (!(measurement_noise > 0.f) || !(acceleration_noise > 0.f))
+    return "motion noise must be > 0";
+  if (!(max_extrapolation >= 0.0))
+    return "max_extrapolation " + std::to_string(max_extrapolation) + " is negative";
+  return {};
+}
+
+std::vector<float> oks_sigmas(const ModelDef &model) {
+  // COCO's per-keypoint standard deviations (cocoapi, Ronchi and Perona 2017),
+  // by body part; BODY_25's feet take the ankles' value, MPI's head top and
+  // chest the ears' and hips'.
+  static const std::pair<std::string_view, float> kByName[] = {
+      {"Nose", 0.026f},  {"Eye", 0.025f},   {"Ear", 0.035f},   {"Shoulder", 0.079f},
+      {"Neck", 0.079f},  {"Elbow", 0.072f}, {"Wrist", 0.062f}, {"Hip", 0.107f},
+      {"Knee", 0.087f},  {"Ankle", 0.089f}, {"Toe", 0.089f},   {"Heel", 0.089f},
+      {"Head", 0.035f},  {"Chest", 0.107f}};
+  std::vector<float> sigmas;
+  for (std::string_view name : model.part_names) {
+    float s = 0.07f;
+    for (const auto &[part, sigma] : kByName)
+      if (name.find(part) != std::string_view::npos) {
+        s = sigma;
+        break;
+      }
+    sigmas.push_back(s);
+  }
+  return sigmas;
+}
+
+float object_keypoint_similarity(const std::vector<Keypoint> &a, const std::vector<Keypoint> &b,
+                                 const std::vector<float> &sigmas, float area, int *common,
+                                 const std::vector<float> *extra_variance) {
+  const size_t n = std::min({a.size(), b.size(), sigmas.size()});
+  const float s2 = std::max(area, kMinArea);
+  float sum = 0;
+  int count = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (!a[k].valid || !b[k].valid) continue;
+    const float dx = a[k].x - b[k].x, dy = a[k].y - b[k].y;
+    const float kappa = 2.f * sigmas[k];  // COCO's k_i = 2 sigma_i
+    const float extra = extra_variance && k < extra_variance->size() ? (*extra_variance)[k] : 0.f;
+    sum += std::exp(-(dx * dx + dy * dy) / (2.f * (s2 * kappa * kappa + extra)));
+    ++count;
+  }
+  if (common) *common = count;
+  return count > 0 ? sum / static_cast<float>(count) : 0.f;
+}
+
+Tracker::Tracker(std::vector<float> sigmas, TrackerParams params)
+    : sigmas_(std::move(sigmas)), params_(params) {}
+
+void Tracker::reset() {
+  tracks_.clear();
+  frame_ = 0;
+  last_update_frame_ = -1;
+}
+
+MotionNoise Tracker::noise_for(const Track &track) const {
+  MotionNoise n;
+  n.measurement = params_.measurement_noise * track.size;
+  n.acceleration = params_.acceleration_noise * track.size;
+  n.initial_velocity = params_.initial_velocity_noise * track.size;
+  return n;
+}
+
+std::vector<Keypoint> Tracker::predicted_pose(const Track &track, double t,
+                                              std::vector<float> *variance) const {
+  std::vector<Keypoint> out(track.keypoints.size());
+  const MotionNoise noise = noise_for(track);
+  if (variance) variance->assign(track.keypoints.size(), 0.f);
+  for (size_t k = 0; k < track.keypoints.size(); ++k) {
+    const KeypointTrack &kt = track.keypoints[k];
+    if (kt.last_seen < 0 || t - kt.last_seen > params_.max_extrapolation) continue;
+    const Eigen::Vector2f p = kt.motion.predict(t, params_.max_extrapolation);
+    out[k].x = p.x();
+    out[k].y = p.y();
+    out[k].confidence = kt.confidence;
+    out[k].valid = true;
+    if (variance) (*variance)[k] = kt.motion.predict_variance(t, params_.max_extrapolation, noise);
+  }
+  return out;
+}
+
+float Tracker::similarity(const Track &track, const std::vector<Keypoint> &predicted,
+                          const std::vector<float> &variance, const Person &person) const {
+  const float area = std::max(track.size * track.size, person.bbox_w * person.bbox_h);
+  int common = 0;
+  const float oks =
+      object_keypoint_similarity(predicted, person.keypoints, sigmas_, area, &common, &variance);
+  if (common >= 2) return oks;
+  // Too few keypoints in common: the boxes, the track's moved by its
+  // predicted keypoints (or left where it was).
+  float box[4];
+  if (!keypoint_box(predicted, box)) std::copy(track.box, track.box + 4, box);
+  const float det[4] = {person.bbox_x, person.bbox_y, person.bbox_w, person.bbox_h};
+  // A box of one keypoint has no area: pad both by a tenth of the size.
+  const float pad = 0.1f * track.size;
+  const float a[4] = {box[0] - pad, box[1] - pad, box[2] + 2 * pad, box[3] + 2 * pad};
+  const float b[4] = {det[0] - pad, det[1] - pad, det[2] + 2 * pad, det[3] + 2 * pad};
+  return box_iou(a, b);
+}
+
+void Tracker::start_track(Track &track, const Person &person, double t) {
+  track.keypoints.assign(sigmas_.size(), KeypointTrack{});
+  track.hits = 0;
+  apply_detection(track, person, t);
+}
+
+void Tracker::apply_detection(Track &track, const Person &person, double t) {
+  // The person's mean velocity gives a keypoint seen for the first time (or
+  // again after a long gap) its start velocity.
+  Eigen::Vector2f mean_velocity = Eigen::Vector2f::Zero();
+  int moving = 0;
+  for (const KeypointTrack &kt : track.keypoints)
+    if (kt.last_seen >= 0 && t - kt.last_seen <= params_.max_extrapolation) {
+      mean_velocity += kt.motion.velocity();
+      ++moving;
+    }
+  if (moving > 0) mean_velocity /= static_cast<float>(moving);
+
+  track.size = person_size(person.bbox_w, person.bbox_h);
+  const MotionNoise noise = noise_for(track);
+  const size_t n = std::min(track.keypoints.size(), person.keypoints.size());
+  for (size_t k = 0; k < n; ++k) {
+    const Keypoint &kp = person.keypoints[k];
+    if (!kp.valid) continue;
+    KeypointTrack &kt = track.keypoints[k];
+    if (kt.last_seen < 0 || t - kt.last_seen > params_.max_extrapolation)
+      kt.motion.init(kp.x, kp.y, mean_velocity.x(), mean_velocity.y(), t, noise);
+    else
+      kt.motion.update(kp.x, kp.y, t, noise);
+    kt.last_seen = t;
+    kt.confidence = kp.confidence;
+  }
+  ++track.hits;
+  track.last_matched_frame = frame_;
+  track.last_matched_time = t;
+  track.score = person.mean_score();
+  track.box[0] = person.bbox_x;
+  track.box[1] = person.bbox_y;
+  track.box[2] = person.bbox_w;
+  track.box[3] = person.bbox_h;
+  if (track.id < 0 && track.hits >= params_.min_hits) track.id = next_id_++;
+}
+
+TrackedPerson Tracker::output(Track &track, std::vector<Keypoint> keypoints, double t,
+                              bool predicted) {
+  TrackedPerson out;
+  out.id = track.id;
+  out.predicted = predicted;
+  out.score = track.score;
+  if (params_.smooth) {
+    for (size_t k = 0; k < keypoints.size() && k < track.keypoints.size(); ++k) {
+      KeypointTrack &kt = track.keypoints[k];
+      if (!keypoints[k].valid) continue;
+      // A keypoint back after a long absence starts afresh, not from where it
+      // was.
+      if (kt.last_smoothed < 0 || t - kt.last_smoothed > params_.max_extrapolation)
+        kt.smoother.reset();
+      kt.smoother.filter(&keypoints[k].x, &keypoints[k].y, t, params_.smoothing, track.size);
+      kt.last_smoothed = t;
+    }
+  }
+  out.keypoints = std::move(keypoints);
+  float box[4] = {0, 0, 0, 0};
+  keypoint_box(out.keypoints, box);
+  out.bbox_x = box[0];
+  out.bbox_y = box[1];
+  out.bbox_w = box[2];
+  out.bbox_h = box[3];
+  return out;
+}
+
+std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, double t) {
+  ++frame_;
+  last_update_frame_ = frame_;
+
+  // Every (similarity, track, detection) pair that passes, best first.
+  std::vector<std::tuple<float, size_t, size_t>> pairs;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    std::vector<float> variance;
+    const std::vector<Keypoint> predicted = predicted_pose(tracks_[i], t, &variance);
+    for (size_t j = 0; j < people.size(); ++j) {
+      const float s = similarity(tracks_[i], predicted, variance, people[j]);
+      if (s >= params_.min_similarity && s > 0.f) pairs.emplace_back(s, i, j);
+    }
+  }
+  // Ties (equal similarity) go to the older track, then the earlier
+  // detection, so the result does not depend on the sort's whims.
+  std::sort(pairs.begin(), pairs.end(), [](const auto &a, const auto &b) {
+    if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
+    if (std::get<1>(a) != std::get<1>(b)) return std::get<1>(a) < std::get<1>(b);
+    return std::get<2>(a) < std::get<2>(b);
+  });
+  std::vector<int> track_of(people.size(), -1);
+  std::vector<bool> track_used(tracks_.size(), false);
+  for (const auto &[s, i, j] : pairs) {
+    if (track_used[i] || track_of[j] >= 0) continue;
+    track_used[i] = true;
+    track_of[j] = static_cast<int>(i);
+  }
+
+  std::vector<TrackedPerson> out(people.size());
+  for (size_t j = 0; j < people.size(); ++j) {
+    if (track_of[j] >= 0) {
+      apply_detection(tracks_[static_cast<size_t>(track_of[j])], people[j], t);
+      continue;
+    }
+    Track track;
+    start_track(track, people[j], t);
+    tracks_.push_back(std::move(track));
+    track_used.push_back(true);
+    track_of[j] = static_cast<int>(tracks_.size() - 1);
+  }
+  for (size_t j = 0; j < people.size(); ++j) {
+    Track &track = tracks_[static_cast<size_t>(track_of[j])];
+    out[j] = output(track, people[j].keypoints, t, false);
+    out[j].detection = static_cast<int>(j);
+    out[j].raw = people[j].keypoints;
+    out[j].score = people[j].mean_score();
+  }
+
+  // Drop tentative tracks that missed (they were probably false detections)
+  // and tracks lost for too long.
+  std::vector<Track> kept;
+  kept.reserve(tracks_.size());
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track &track = tracks_[i];
+    const bool matched = track.last_matched_frame == frame_;
+    if (!matched && track.id < 0) continue;
+    if (frame_ - track.last_matched_frame > params_.max_lost_frames) continue;
+    kept.push_back(std::move(track));
+  }
+  tracks_ = std::move(kept);
+  return out;
+}
+
+std::vector<TrackedPerson> Tracker::predict(double t) {
+  ++frame_;
+  std::vector<TrackedPerson> out;
+  for (Track &track : tracks_) {
+    if (track.last_matched_frame != last_update_frame_) continue;
+    out.push_back(output(track, predicted_pose(track, t), t, true));
+  }
+  return out;
+}
+
+}  // namespace pose::track

@@ -1,0 +1,269 @@
+// The tracker (lib/pose/track/): the One Euro filter, the constant-velocity
+// motion model, OKS, the tracker's id rules on hand-made people, and the
+// CLEAR MOT figures on the synthetic sequences (tests/lib/track_scenes.h),
+// printed for docs/TRACKING.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <set>
+
+#include "track_scenes.h"
+#include "pose/track/motion.h"
+#include "pose/track/one_euro.h"
+#include "pose/track/tracker.h"
+
+namespace {
+
+using pose::Keypoint;
+using pose::Person;
+using pose::track::OneEuroFilter2d;
+using pose::track::OneEuroParams;
+using pose::track::TrackedPerson;
+using pose::track::Tracker;
+using pose::track::TrackerParams;
+
+const pose::ModelDef &coco() { return pose::model_def(pose::ModelType::kCoco18); }
+
+// A person of COCO-18 whose 18 keypoints sit on a 3 x 6 grid, spacing 20 px,
+// top left at (x, y).
+Person grid_person(float x, float y, float score = 0.8f) {
+  Person p;
+  p.keypoints.resize(18);
+  for (int k = 0; k < 18; ++k) p.keypoints[k] = {x + 20.f * (k % 3), y + 20.f * (k / 3), 0.9f, true};
+  p.num_parts = 18;
+  p.score = score * 18;
+  p.bbox_x = x;
+  p.bbox_y = y;
+  p.bbox_w = 40;
+  p.bbox_h = 100;
+  return p;
+}
+
+TEST(OneEuro, ConstantInputStaysPut) {
+  OneEuroFilter2d f;
+  OneEuroParams p;
+  for (int i = 0; i < 50; ++i) {
+    float x = 10, y = -3;
+    f.filter(&x, &y, i / 30.0, p);
+    EXPECT_FLOAT_EQ(x, 10.f);
+    EXPECT_FLOAT_EQ(y, -3.f);
+  }
+}
+
+TEST(OneEuro, AlphaFollowsTheCutoff) {
+  // tau = 1 / (2 pi fc); fc = 1 Hz, dt = 1/30: alpha = 1 / (1 + 30 / (2 pi)).
+  EXPECT_NEAR(pose::track::one_euro_alpha(1.f, 1 / 30.0), 1.0 / (1.0 + 30.0 / (2 * M_PI)), 1e-6);
+}
+
+TEST(OneEuro, CutsJitterAndBetaCutsLag) {
+  // A still point with noise: the output varies much less than the input.
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.f, 2.f);
+  OneEuroFilter2d still;
+  OneEuroParams p{1.f, 0.f, 1.f};
+  double in_var = 0, out_var = 0;
+  for (int i = 0; i < 300; ++i) {
+    float x = noise(rng), y = 0;
+    in_var += x * x;
+    still.filter(&x, &y, i / 30.0, p);
+    if (i > 30) out_var += x * x;
+  }
+  EXPECT_LT(out_var, 0.2 * in_var);
+  // A ramp of 300 px/s: with beta the filter lags less.
+  auto lag = [](float beta) {
+    OneEuroFilter2d f;
+    OneEuroParams q{1.f, beta, 1.f};
+    float x = 0, y = 0;
+    for (int i = 0; i <= 60; ++i) {
+      x = 10.f * i;
+      y = 0;
+      f.filter(&x, &y, i / 30.0, q, 100.f);
+    }
+    return 600.f - x;
+  };
+  // Without beta it is a plain low-pass filter: a ramp of v px per step lags
+  // by v (1 - alpha) / alpha = 10 * 30 / (2 pi) px.
+  EXPECT_NEAR(lag(0.f), 10.0 * 30.0 / (2 * M_PI), 0.5);
+  EXPECT_LT(lag(1.f), 0.5f * lag(0.f));
+  // A repeated timestamp returns the last output.
+  OneEuroFilter2d f;
+  float x = 1, y = 1;
+  f.filter(&x, &y, 0.0, p);
+  x = 5;
+  f.filter(&x, &y, 0.0, p);
+  EXPECT_FLOAT_EQ(x, 1.f);
+}
+
+TEST(Motion, ConstantVelocityIsLearnedAndExtrapolationCapped) {
+  pose::track::KeypointMotion m;
+  pose::track::MotionNoise n;
+  m.init(0, 0, 0, 0, 0.0, n);
+  for (int i = 1; i <= 30; ++i) m.update(6.f * i, -3.f * i, i / 30.0, n);  // 180, -90 px/s
+  EXPECT_NEAR(m.velocity().x(), 180.f, 5.f);
+  EXPECT_NEAR(m.velocity().y(), -90.f, 5.f);
+  const Eigen::Vector2f two_frames = m.predict(32 / 30.0, 1.0);
+  EXPECT_NEAR(two_frames.x(), 192.f, 1.f);
+  EXPECT_NEAR(two_frames.y(), -96.f, 1.f);
+  // 10 s later, but at most 0.5 s of motion.
+  const Eigen::Vector2f far = m.predict(11.0, 0.5);
+  EXPECT_NEAR(far.x(), 180.f + 90.f, 3.f);
+}
+
+TEST(Similarity, OksAndSigmas) {
+  const std::vector<float> s = pose::track::oks_sigmas(coco());
+  ASSERT_EQ(s.size(), 18u);
+  EXPECT_FLOAT_EQ(s[0], 0.026f);   // Nose
+  EXPECT_FLOAT_EQ(s[1], 0.079f);   // Neck: the shoulders'
+  EXPECT_FLOAT_EQ(s[8], 0.107f);   // RHip
+  EXPECT_FLOAT_EQ(s[17], 0.035f);  // LEar
+  const Person a = grid_person(0, 0), b = grid_person(0, 0), far = grid_person(500, 0);
+  int common = 0;
+  EXPECT_FLOAT_EQ(pose::track::object_keypoint_similarity(a.keypoints, b.keypoints, s, 4000, &common), 1.f);
+  EXPECT_EQ(common, 18);
+  EXPECT_LT(pose::track::object_keypoint_similarity(a.keypoints, far.keypoints, s, 4000, &common), 1e-6f);
+  std::vector<Keypoint> none(18);
+  EXPECT_EQ(pose::track::object_keypoint_similarity(a.keypoints, none, s, 4000, &common), 0.f);
+  EXPECT_EQ(common, 0);
+}
+
+TEST(Params, BadValuesAreNamed) {
+  TrackerParams p;
+  EXPECT_EQ(p.validate(), "");
+  p.min_similarity = 1.5f;
+  EXPECT_NE(p.validate().find("min_similarity"), std::string::npos);
+  p = {};
+  p.min_hits = 0;
+  EXPECT_NE(p.validate().find("min_hits"), std::string::npos);
+  p = {};
+  p.smoothing.min_cutoff = 0;
+  EXPECT_NE(p.validate().find("min_cutoff"), std::string::npos);
+  p = {};
+  p.max_lost_frames = -1;
+  EXPECT_NE(p.validate().find("max_lost_frames"), std::string::npos);
+}
+
+TEST(Tracker, IdsFollowPeopleWhateverTheirOrder) {
+  Tracker tracker(coco());
+  int id_a = -1, id_b = -1;
+  for (int f = 0; f < 20; ++f) {
+    const Person a = grid_person(100 + 5.f * f, 100), b = grid_person(400 - 5.f * f, 100);
+    // The detection order flips every frame (as poseparse's does).
+    std::vector<Person> people = f % 2 ? std::vector<Person>{b, a} : std::vector<Person>{a, b};
+    const auto out = tracker.update(people, f / 30.0);
+    ASSERT_EQ(out.size(), 2u);
+    const int got_a = out[f % 2 ? 1 : 0].id, got_b = out[f % 2 ? 0 : 1].id;
+    EXPECT_FALSE(out[0].predicted);
+    EXPECT_EQ(out[0].raw.size(), 18u);
+    if (f == 0) {
+      id_a = got_a;
+      id_b = got_b;
+      EXPECT_EQ(id_a, 0);
+      EXPECT_EQ(id_b, 1);
+    }
+    EXPECT_EQ(got_a, id_a) << "frame " << f;
+    EXPECT_EQ(got_b, id_b) << "frame " << f;
+  }
+}
+
+TEST(Tracker, ShortGapKeepsTheIdLongGapAndNewPeopleGetNewIds) {
+  TrackerParams p;
+  p.max_lost_frames = 10;
+  Tracker tracker(coco(), p);
+  double t = 0;
+  int f = 0;
+  auto step = [&](std::vector<Person> people) { return tracker.update(people, (f++) / 30.0); };
+  for (int i = 0; i < 10; ++i) step({grid_person(100 + 4.f * f, 100)});
+  // Hidden for 6 frames, back where constant velocity puts it.
+  for (int i = 0; i < 6; ++i) step({});
+  auto out = step({grid_person(100 + 4.f * f, 100)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].id, 0);
+  // Gone for longer than max-lost-frames: the same place gives a new id.
+  for (int i = 0; i < 12; ++i) step({});
+  out = step({grid_person(100 + 4.f * f, 100)});
+  EXPECT_EQ(out[0].id, 1);
+  // reset() forgets the tracks but not the count.
+  tracker.reset();
+  EXPECT_EQ(tracker.n_tracks(), 0u);
+  out = tracker.update({grid_person(100, 100)}, 10.0);
+  EXPECT_EQ(out[0].id, 2);
+  (void)t;
+}
+
+TEST(Tracker, TentativeTracksAreUntracked) {
+  TrackerParams p;
+  p.min_hits = 3;
+  Tracker tracker(coco(), p);
+  std::vector<int> ids;
+  for (int f = 0; f < 4; ++f) ids.push_back(tracker.update({grid_person(100, 100)}, f / 30.0)[0].id);
+  EXPECT_EQ(ids, (std::vector<int>{-1, -1, 0, 0}));
+  // A one-frame false detection never takes an id.
+  auto out = tracker.update({grid_person(100, 100), grid_person(600, 600)}, 4 / 30.0);
+  EXPECT_EQ(out[1].id, -1);
+  out = tracker.update({grid_person(100, 100)}, 5 / 30.0);
+  out = tracker.update({grid_person(100, 100), grid_person(600, 600)}, 6 / 30.0);
+  EXPECT_EQ(out[1].id, -1);
+  EXPECT_EQ(tracker.next_id(), 1);
+}
+
+TEST(Tracker, PredictsSkippedFramesByConstantVelocity) {
+  Tracker tracker(coco());
+  for (int f = 0; f < 10; f += 2) tracker.update({grid_person(100 + 6.f * f, 50)}, f / 30.0);
+  const auto pred = tracker.predict(9 / 30.0);
+  ASSERT_EQ(pred.size(), 1u);
+  EXPECT_TRUE(pred[0].predicted);
+  EXPECT_EQ(pred[0].id, 0);
+  EXPECT_EQ(pred[0].detection, -1);
+  EXPECT_TRUE(pred[0].raw.empty());
+  // Keypoint 0 moves 6 px a frame: at frame 9 it is at 154.
+  ASSERT_TRUE(pred[0].keypoints[0].valid);
+  EXPECT_NEAR(pred[0].keypoints[0].x, 154.f, 1.5f);
+  EXPECT_NEAR(pred[0].keypoints[0].y, 50.f, 0.5f);
+  EXPECT_NEAR(pred[0].bbox_w, 40.f, 0.5f);
+}
+
+TEST(Tracker, SmoothingCutsJitterKeepsRaw) {
+  TrackerParams p;
+  p.smooth = true;
+  Tracker tracker(coco(), p);
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.f, 2.f);
+  double raw_var = 0, out_var = 0;
+  for (int f = 0; f < 120; ++f) {
+    Person a = grid_person(100, 100);
+    for (Keypoint &k : a.keypoints) k.x += noise(rng);
+    const auto out = tracker.update({a}, f / 30.0);
+    if (f < 30) continue;
+    raw_var += std::pow(out[0].raw[4].x - 120.f, 2);
+    out_var += std::pow(out[0].keypoints[4].x - 120.f, 2);
+  }
+  EXPECT_LT(out_var, 0.3 * raw_var);
+}
+
+// The synthetic sequences: figures printed for docs/TRACKING.md, and the
+// bounds a regression would break.
+TEST(Scenes, ClearMotFigures) {
+  for (const pose::testing::Scene &scene : pose::testing::standard_scenes()) {
+    const auto detections = pose::testing::detect_scene(scene);
+    for (int interval : {1, 2, 3}) {
+      for (bool smooth : {false, true}) {
+        TrackerParams p;
+        p.smooth = smooth;
+        const pose::testing::MotMetrics m = pose::testing::track_and_score(scene, detections, p, interval);
+        std::printf("scene %-12s interval %d smooth %d: people %d ids %d truth %d misses %d fp %d "
+                    "idsw %d frag %d MOTA %.3f\n",
+                    scene.name.c_str(), interval, smooth, m.people, m.distinct_ids, m.truth,
+                    m.misses, m.false_positives, m.id_switches, m.fragmentations, m.mota());
+        const std::string where = scene.name + " interval " + std::to_string(interval) +
+                                  (smooth ? " smoothed" : "");
+        EXPECT_EQ(m.id_switches, 0) << where;
+        EXPECT_EQ(m.distinct_ids, m.people) << where;
+        EXPECT_GE(m.mota(), interval == 1 ? 0.95 : 0.9) << where;
+      }
+    }
+  }
+}
+
+}  // namespace
