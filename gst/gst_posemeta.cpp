@@ -42,9 +42,10 @@
  * - `width`, `height` (guint): frame size the coordinates refer to
  * - `n-people` (guint): number of people
  * - `json` (string): the frame in the gst-pose JSON schema (one line)
- * - `people` (GstValueList of GstStructure `person`): per person `id` (gint),
- *   `score` (gfloat), `bbox-x`, `bbox-y`, `bbox-width`, `bbox-height` (gfloat)
- *   and `keypoints` (GstValueArray of gfloat: x, y, confidence per layout
+ * - `people` (GstValueList of GstStructure `person`): per person `id` (gint,
+ *   -1 unless posetrack ran), `score` (gfloat), `bbox-x`, `bbox-y`,
+ *   `bbox-width`, `bbox-height` (gfloat), `predicted` (gboolean, %TRUE for a
+ *   pose posetrack predicted on a frame the network skipped) and `keypoints` (GstValueArray of gfloat: x, y, confidence per layout
  *   keypoint, 0, 0, 0 for a missing one)
  *
  * Metadata read: #GstPoseMeta (export). Written: #GstPoseMeta (import).
@@ -372,7 +373,8 @@ static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
                                       G_TYPE_FLOAT, gst_pose_meta_get_person_score(meta, person),
                                       "bbox-x", G_TYPE_FLOAT, x, "bbox-y", G_TYPE_FLOAT, y,
                                       "bbox-width", G_TYPE_FLOAT, w, "bbox-height", G_TYPE_FLOAT, h,
-                                      nullptr);
+                                      "predicted", G_TYPE_BOOLEAN,
+                                      gst_pose_meta_get_person_predicted(meta, person), nullptr);
   GValue arr = G_VALUE_INIT;
   gst_value_array_init(&arr, 0);
   guint n = 0;

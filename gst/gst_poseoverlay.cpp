@@ -22,6 +22,9 @@
  * NV12 a colour's Y goes to the luma plane and its U, V (BT.601 or BT.709 from
  * the caps' colorimetry) to the half-size chroma planes.
  *
+ * With #GstPoseOverlay:color-by=id every tracked person (an id from
+ * `posetrack`) is drawn in one colour of their own, the same on every frame.
+ *
  * Reads: #GstPoseMeta, #GstPoseTensorMeta (only with show-channel). Writes:
  * nothing but pixels. Posts no messages. An out-of-range show-channel is an
  * error (GST_STREAM_ERROR_FAILED) naming the tensor's channel count.
@@ -69,6 +72,7 @@ enum {
   PROP_DRAW_BOXES,
   PROP_SHOW_CHANNEL,
   PROP_CHANNEL_ALPHA,
+  PROP_COLOR_BY,
 };
 
 #define DEFAULT_RENDER_THRESHOLD 0.05f
@@ -79,6 +83,7 @@ enum {
 #define DEFAULT_DRAW_BOXES FALSE
 #define DEFAULT_SHOW_CHANNEL -1
 #define DEFAULT_CHANNEL_ALPHA 0.7  // OpenPose's --alpha_heatmap
+#define DEFAULT_COLOR_BY GST_POSE_OVERLAY_COLOR_BY_PART
 #define MAX_SIZE 1000
 #define MAX_CHANNEL 4095
 
@@ -89,6 +94,31 @@ static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
     "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
     "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
+
+/**
+ * GstPoseOverlayColorBy:
+ * @GST_POSE_OVERLAY_COLOR_BY_PART: OpenPose's colour per keypoint and limb
+ * @GST_POSE_OVERLAY_COLOR_BY_ID: one colour per person id, the same for the
+ *   same id on every frame (put posetrack before; untracked people, id -1,
+ *   keep the part colours)
+ */
+typedef enum {
+  GST_POSE_OVERLAY_COLOR_BY_PART = 0,
+  GST_POSE_OVERLAY_COLOR_BY_ID = 1,
+} GstPoseOverlayColorBy;
+
+static GType gst_pose_overlay_color_by_get_type(void) {
+  static GType type = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_OVERLAY_COLOR_BY_PART, "Per keypoint and limb (OpenPose)", "part"},
+      {GST_POSE_OVERLAY_COLOR_BY_ID, "Per person id", "id"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&type)) {
+    GType t = g_enum_register_static("GstPoseOverlayColorBy", values);
+    g_once_init_leave(&type, t);
+  }
+  return type;
+}
 
 namespace {
 
@@ -332,6 +362,11 @@ static void gst_pose_overlay_set_property(GObject *object, guint prop_id, const 
     case PROP_CHANNEL_ALPHA:
       s.channel_alpha = g_value_get_double(value);
       break;
+    case PROP_COLOR_BY:
+      s.render.colour_by = g_value_get_enum(value) == GST_POSE_OVERLAY_COLOR_BY_ID
+                               ? pose::ColourBy::kId
+                               : pose::ColourBy::kPart;
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
       break;
@@ -367,6 +402,11 @@ static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue
       break;
     case PROP_CHANNEL_ALPHA:
       g_value_set_double(value, s.channel_alpha);
+      break;
+    case PROP_COLOR_BY:
+      g_value_set_enum(value, s.render.colour_by == pose::ColourBy::kId
+                                  ? GST_POSE_OVERLAY_COLOR_BY_ID
+                                  : GST_POSE_OVERLAY_COLOR_BY_PART);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -437,6 +477,13 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
       g_param_spec_double("channel-alpha", "Channel alpha",
                           "Opacity of the show-channel view (OpenPose's --alpha_heatmap)", 0.0,
                           1.0, DEFAULT_CHANNEL_ALPHA, flags));
+  g_object_class_install_property(
+      gobject_class, PROP_COLOR_BY,
+      g_param_spec_enum("color-by", "Colour by",
+                        "What the skeleton colours follow: part (OpenPose's colour per "
+                        "keypoint and limb) or id (one stable colour per tracked person; "
+                        "put posetrack before)",
+                        gst_pose_overlay_color_by_get_type(), DEFAULT_COLOR_BY, flags));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose overlay", "Filter/Effect/Video",

@@ -20,8 +20,8 @@
  * OpenPose's own COCO values are peak-threshold=0.05 paf-threshold=0.05
  * min-above-fraction=0.95 refine-radius=1. Each person's `score` is
  * OpenPose's person score divided by its number of parts (the value
- * #GstPoseParse:min-score is compared with); ids are the person's index in
- * the frame (no tracking).
+ * #GstPoseParse:min-score is compared with); ids are -1 ("not tracked"):
+ * put `posetrack` after it for ids that follow each person.
  *
  * A buffer without a tensor meta passes through unchanged and the element
  * warns once (a WARNING message on the bus). A tensor that cannot be parsed
@@ -325,7 +325,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   const guint n_kp = gst_pose_meta_get_n_keypoints(meta);
   for (size_t i = 0; i < result.people.size(); ++i) {
     const pose::Person &person = result.people[i];
-    const guint idx = gst_pose_meta_add_person(meta, static_cast<gint>(i), person.mean_score());
+    // -1: not tracked; posetrack gives ids that last.
+    const guint idx = gst_pose_meta_add_person(meta, -1, person.mean_score());
     for (guint k = 0; k < n_kp && k < person.keypoints.size(); ++k) {
       const pose::Keypoint &kp = person.keypoints[k];
       if (!kp.valid) continue;

@@ -7,6 +7,7 @@ GST_ELEMENT_REGISTER_DECLARE(posepaf);
 GST_ELEMENT_REGISTER_DECLARE(poseparse);
 GST_ELEMENT_REGISTER_DECLARE(poseoverlay);
 GST_ELEMENT_REGISTER_DECLARE(posemeta);
+GST_ELEMENT_REGISTER_DECLARE(posetrack);
 
 static gboolean plugin_init(GstPlugin *plugin) {
   gboolean ok = TRUE;
@@ -14,6 +15,7 @@ static gboolean plugin_init(GstPlugin *plugin) {
   ok &= GST_ELEMENT_REGISTER(poseparse, plugin);
   ok &= GST_ELEMENT_REGISTER(poseoverlay, plugin);
   ok &= GST_ELEMENT_REGISTER(posemeta, plugin);
+  ok &= GST_ELEMENT_REGISTER(posetrack, plugin);
   return ok;
 }
 

@@ -58,6 +58,27 @@ Rgb person_colour(const ModelDef &model, int id) {
   return model.part_colours[(static_cast<size_t>(std::max(id, 0)) * 7) % n];
 }
 
+}  // namespace
+
+Rgb id_colour(int id) {
+  // Hue in [0, 6) sectors; S = V = 1 (the HSV to RGB conversion, plainly).
+  const double golden = 0.6180339887498949;
+  const double h = std::fmod(0.1 + std::max(id, 0) * golden, 1.0) * 6.0;
+  const int sector = static_cast<int>(h) % 6;
+  const double f = h - std::floor(h);
+  const auto c = [](double v) { return static_cast<uint8_t>(std::lround(255.0 * v)); };
+  switch (sector) {
+    case 0: return {255, c(f), 0};
+    case 1: return {c(1 - f), 255, 0};
+    case 2: return {0, 255, c(f)};
+    case 3: return {0, c(1 - f), 255};
+    case 4: return {c(f), 0, 255};
+    default: return {255, 0, c(1 - f)};
+  }
+}
+
+namespace {
+
 // 3x4 matrix: (Y, U, V) = M * (R, G, B, 1), values 0..255.
 std::array<double, 12> yuv_matrix(YuvMatrix matrix, bool full_range) {
   const double kr = matrix == YuvMatrix::kBt709 ? 0.2126 : 0.299;
@@ -167,6 +188,8 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
              drawable(kps[static_cast<size_t>(part)], params.render_threshold);
     };
     const PersonSize size = person_size(person, width, height);
+    const bool by_id = params.colour_by == ColourBy::kId && person.id >= 0;
+    const Rgb own = by_id ? id_colour(person.id) : Rgb{255, 255, 255};
     const int line_w = params.line_thickness > 0
                            ? params.line_thickness
                            : std::max(1, static_cast<int>(std::lround(0.75 * size.base)));
@@ -179,8 +202,9 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
       p.a = {kps[pair[0]].x, kps[pair[0]].y};
       p.b = {kps[pair[1]].x, kps[pair[1]].y};
       p.thickness = line_w;
-      p.colour = k < model.render_pair_colours.size() ? model.render_pair_colours[k]
-                                                      : Rgb{255, 255, 255};
+      p.colour = by_id                                  ? own
+                 : k < model.render_pair_colours.size() ? model.render_pair_colours[k]
+                                                        : Rgb{255, 255, 255};
       lines.push_back(p);
     }
 
@@ -208,7 +232,8 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
         p.radius = size.base / 2;
         p.thickness = size.ratio > 0.05 ? size.base : 1;
       }
-      p.colour = static_cast<size_t>(part) < model.part_colours.size()
+      p.colour = by_id ? own
+                 : static_cast<size_t>(part) < model.part_colours.size()
                      ? model.part_colours[static_cast<size_t>(part)]
                      : Rgb{255, 255, 255};
       joints.push_back(p);
@@ -216,7 +241,7 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
     if (n == 0) continue;
 
     const int id = person.id >= 0 ? person.id : static_cast<int>(index);
-    const Rgb colour = person_colour(model, id);
+    const Rgb colour = by_id ? own : person_colour(model, id);
     if (params.draw_boxes) {
       Primitive p;
       p.kind = Primitive::Kind::kRect;

@@ -20,6 +20,16 @@
 
 namespace pose {
 
+// What a skeleton's colours follow: OpenPose's per-part colours, or one
+// colour per person id (id_colour(); untracked people, id -1, keep the part
+// colours).
+enum class ColourBy { kPart, kId };
+
+// A stable, distinct colour for a person id: hues stepped by the golden
+// ratio (neighbouring ids far apart on the colour wheel), full saturation
+// and value. The same id always gives the same colour.
+Rgb id_colour(int id);
+
 struct RenderParams {
   float render_threshold = 0.05f;  // OpenPose's --render_threshold
   int line_thickness = 0;          // 0 = scale with the person
@@ -27,6 +37,7 @@ struct RenderParams {
   double alpha = 1.0;              // 1 = opaque, 0 = invisible
   bool draw_ids = false;
   bool draw_boxes = false;
+  ColourBy colour_by = ColourBy::kPart;
 };
 
 // One drawing operation in frame pixel coordinates (integers are pixel centres).

@@ -269,8 +269,8 @@ LayoutPtr read_layout(const Reader &rd, JsonObject *root) {
 
 // Keypoints of one person: n arrays [x, y, c].
 bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
-                    std::vector<GstPoseKeypoint> *out) {
-  const std::string where = "people[" + std::to_string(person) + "].keypoints";
+                    std::vector<GstPoseKeypoint> *out, const char *member = "keypoints") {
+  const std::string where = "people[" + std::to_string(person) + "]." + member;
   JsonArray *arr = nullptr;
   if (!rd.array(node, where, &arr)) return false;
   if (json_array_get_length(arr) != n)
@@ -345,6 +345,14 @@ gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTim
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
     for (guint k = 0; k < n; ++k) w.begin('[').keypoint(kps[k]).end(']');
     w.end(']');
+    // Written only when set, so untracked output keeps its old form.
+    if (gst_pose_meta_get_person_predicted(meta, p)) w.key("predicted").raw("true");
+    guint n_raw = 0;
+    if (const GstPoseKeypoint *raw = gst_pose_meta_get_raw_keypoints(meta, p, &n_raw)) {
+      w.key("raw_keypoints").begin('[');
+      for (guint k = 0; k < n_raw; ++k) w.begin('[').keypoint(raw[k]).end(']');
+      w.end(']');
+    }
     w.end('}');
   }
   w.end(']');
@@ -385,6 +393,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     bool has_box = false;
     double box[4] = {0, 0, 0, 0};
     std::vector<GstPoseKeypoint> kps;
+    bool predicted = false;
+    std::vector<GstPoseKeypoint> raw;
   };
   const guint n_kp = gst_pose_layout_get_n_keypoints(layout.get());
   std::vector<PersonIn> in(json_array_get_length(people));
@@ -415,6 +425,15 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     }
     if (!read_keypoints(rd, json_object_get_member(po, "keypoints"), p, n_kp, &in[p].kps))
       return nullptr;
+    if (JsonNode *pr = json_object_get_member(po, "predicted")) {
+      if (!JSON_NODE_HOLDS_VALUE(pr) || json_node_get_value_type(pr) != G_TYPE_BOOLEAN) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".predicted\" must be true or false");
+        return nullptr;
+      }
+      in[p].predicted = json_node_get_boolean(pr);
+    }
+    if (JsonNode *raw = json_object_get_member(po, "raw_keypoints"))
+      if (!read_keypoints(rd, raw, p, n_kp, &in[p].raw, "raw_keypoints")) return nullptr;
   }
 
   GstPoseMeta *meta = gst_buffer_add_pose_meta(buffer, layout.get(), static_cast<guint>(width),
@@ -427,6 +446,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     const guint idx =
         gst_pose_meta_add_person(meta, static_cast<gint>(pi.id), static_cast<gfloat>(pi.score));
     gst_pose_meta_set_keypoints(meta, idx, pi.kps.data(), n_kp);
+    gst_pose_meta_set_person_predicted(meta, idx, pi.predicted);
+    if (!pi.raw.empty()) gst_pose_meta_set_raw_keypoints(meta, idx, pi.raw.data(), n_kp);
     if (pi.has_box)
       gst_pose_meta_set_person_bbox(meta, idx, static_cast<gfloat>(pi.box[0]),
                                     static_cast<gfloat>(pi.box[1]), static_cast<gfloat>(pi.box[2]),

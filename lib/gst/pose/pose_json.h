@@ -51,7 +51,9 @@ typedef enum {
  *  "people": [{"id": i, "score": s, "bbox": [x, y, w, h],
  *  "keypoints": [[x, y, c], ...]}]}
  * with one [x, y, c] per layout keypoint and [0, 0, 0] for a missing one. A
- * custom layout also writes "keypoint_names" and "pairs".
+ * custom layout also writes "keypoint_names" and "pairs". A predicted person
+ * (gst_pose_meta_get_person_predicted()) also has "predicted": true, and one
+ * with raw keypoints "raw_keypoints" in the form of "keypoints".
  *
  * Returns: (transfer full): the JSON text, without a trailing newline
  */

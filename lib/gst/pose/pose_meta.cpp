@@ -162,6 +162,8 @@ struct PersonRecord {
   gfloat score = 0;
   gfloat bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;
   std::vector<GstPoseKeypoint> keypoints;
+  bool predicted = false;
+  std::vector<GstPoseKeypoint> raw_keypoints;  // empty: none kept
 };
 
 struct PoseMetaPriv {
@@ -216,11 +218,12 @@ void scale_people(PoseMetaPriv *p, double sx, double sy) {
     r.bbox_y = static_cast<gfloat>(r.bbox_y * sy);
     r.bbox_w = static_cast<gfloat>(r.bbox_w * sx);
     r.bbox_h = static_cast<gfloat>(r.bbox_h * sy);
-    for (GstPoseKeypoint &kp : r.keypoints) {
-      if (!kp.visible) continue;
-      kp.x = static_cast<gfloat>(kp.x * sx);
-      kp.y = static_cast<gfloat>(kp.y * sy);
-    }
+    for (auto *kps : {&r.keypoints, &r.raw_keypoints})
+      for (GstPoseKeypoint &kp : *kps) {
+        if (!kp.visible) continue;
+        kp.x = static_cast<gfloat>(kp.x * sx);
+        kp.y = static_cast<gfloat>(kp.y * sy);
+      }
   }
 }
 
@@ -412,6 +415,45 @@ gboolean gst_pose_meta_set_person_id(GstPoseMeta *meta, guint person, gint id) {
   PersonRecord *r = person_of(meta, person);
   if (!r) return FALSE;
   r->id = id;
+  return TRUE;
+}
+
+gboolean gst_pose_meta_get_person_predicted(const GstPoseMeta *meta, guint person) {
+  g_return_val_if_fail(meta != nullptr, FALSE);
+  const PersonRecord *r = person_of(meta, person);
+  return r && r->predicted ? TRUE : FALSE;
+}
+
+gboolean gst_pose_meta_set_person_predicted(GstPoseMeta *meta, guint person, gboolean predicted) {
+  g_return_val_if_fail(meta != nullptr, FALSE);
+  PersonRecord *r = person_of(meta, person);
+  if (!r) return FALSE;
+  r->predicted = predicted != FALSE;
+  return TRUE;
+}
+
+const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints(const GstPoseMeta *meta, guint person,
+                                                       guint *n_keypoints) {
+  g_return_val_if_fail(meta != nullptr, nullptr);
+  const PersonRecord *r = person_of(meta, person);
+  const bool have = r && !r->raw_keypoints.empty();
+  if (n_keypoints) *n_keypoints = have ? static_cast<guint>(r->raw_keypoints.size()) : 0;
+  return have ? r->raw_keypoints.data() : nullptr;
+}
+
+gboolean gst_pose_meta_set_raw_keypoints(GstPoseMeta *meta, guint person,
+                                         const GstPoseKeypoint *keypoints, guint n_keypoints) {
+  g_return_val_if_fail(meta != nullptr, FALSE);
+  PersonRecord *r = person_of(meta, person);
+  if (!r) return FALSE;
+  if (!keypoints) {
+    if (n_keypoints != 0) return FALSE;
+    r->raw_keypoints.clear();
+    return TRUE;
+  }
+  if (n_keypoints != r->keypoints.size()) return FALSE;
+  r->raw_keypoints.assign(keypoints, keypoints + n_keypoints);
+  for (GstPoseKeypoint &k : r->raw_keypoints) k.visible = k.visible ? TRUE : FALSE;
   return TRUE;
 }
 

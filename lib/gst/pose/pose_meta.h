@@ -3,7 +3,9 @@
  * One meta per buffer. It holds the skeleton layout (its name, keypoint names
  * and the limb pairs to draw), the frame size its coordinates refer to, and
  * the people: per person an id, a score, a bounding box and one keypoint per
- * layout entry (float x, y in frame pixels, a confidence, a visible flag).
+ * layout entry (float x, y in frame pixels, a confidence, a visible flag),
+ * a predicted flag and, optionally, the raw (unsmoothed)
+ * keypoints. Ids are -1 until a tracker (`posetrack`) assigns them.
  *
  * Coordinates: frame pixels with pixel centres at integers (pixel i covers
  * [i - 0.5, i + 0.5)), as in lib/pose/geometry.h. The meta's scale transform
@@ -398,6 +400,59 @@ gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
  * Returns: %TRUE if @person was in range
  */
 gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
+
+/**
+ * gst_pose_meta_get_person_predicted:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * A predicted person was not detected on this frame: `posetrack` placed it
+ * where its track's motion says it is (a frame the network skipped with
+ * posepaf's inference-interval).
+ *
+ * Returns: %TRUE if @person is predicted; %FALSE if detected or out of range
+ */
+gboolean gst_pose_meta_get_person_predicted (const GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_set_person_predicted:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @predicted: %TRUE if the person comes from a prediction, not a detection
+ *
+ * Returns: %TRUE if @person was in range
+
+ */
+gboolean gst_pose_meta_set_person_predicted (GstPoseMeta *meta, guint person,
+    gboolean predicted);
+
+/**
+ * gst_pose_meta_get_raw_keypoints:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @n_keypoints: (out): the number of keypoints returned (0 if none)
+ *
+ * The keypoints as detected, before smoothing (`posetrack` keeps them when
+ * its keep-raw property is set); valid until the meta or its people change.
+ *
+ * Returns: (transfer none) (array length=n_keypoints) (nullable): the raw
+ * keypoints in layout order, %NULL if @person is out of range or has none
+ */
+const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints (const GstPoseMeta *meta, guint person,
+    guint *n_keypoints);
+
+/**
+ * gst_pose_meta_set_raw_keypoints:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @keypoints: (array length=n_keypoints) (nullable): keypoints in layout
+ *   order, or %NULL to remove them
+ * @n_keypoints: gst_pose_meta_get_n_keypoints(), or 0 with %NULL
+ *
+ * Returns: %TRUE if @person was in range and the count matched
+ */
+gboolean gst_pose_meta_set_raw_keypoints (GstPoseMeta *meta, guint person,
+    const GstPoseKeypoint *keypoints, guint n_keypoints);
 
 /**
  * gst_pose_meta_get_person_score:

@@ -110,8 +110,8 @@ float object_keypoint_similarity(const std::vector<Keypoint> &a, const std::vect
   return count > 0 ? sum / static_cast<float>(count) : 0.f;
 }
 
-Tracker::Tracker(std::vector<float> sigmas, TrackerParams params)
-    : sigmas_(std::move(sigmas)), params_(params) {}
+Tracker::Tracker(std::vector<float> sigmas, TrackerParams params, int first_id)
+    : sigmas_(std::move(sigmas)), params_(params), next_id_(first_id) {}
 
 void Tracker::reset() {
   tracks_.clear();

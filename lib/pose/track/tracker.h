@@ -85,7 +85,9 @@ float object_keypoint_similarity(const std::vector<Keypoint> &a, const std::vect
 
 class Tracker {
  public:
-  Tracker(std::vector<float> sigmas, TrackerParams params);
+  // Ids start at first_id (a caller that must replace its tracker, e.g. for
+  // a new layout, passes the old one's next_id() so ids stay unique).
+  Tracker(std::vector<float> sigmas, TrackerParams params, int first_id = 0);
   explicit Tracker(const ModelDef &model, TrackerParams params = {})
       : Tracker(oks_sigmas(model), params) {}
 
@@ -96,6 +98,8 @@ class Tracker {
   // the last update(), at time t, marked predicted. Tracks that are lost are
   // not shown.
   std::vector<TrackedPerson> predict(double t);
+  // A frame that is neither tracked nor predicted: counts for max_lost_frames.
+  void skip() { ++frame_; }
   // Forgets every track (after a seek or a format change); ids keep counting.
   void reset();
 
