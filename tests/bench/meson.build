@@ -4,3 +4,7 @@ bench_parse_exe = executable('bench_parse', 'bench_parse.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_field_renderer_dep, benchmark_dep])
 benchmark('bench_parse', bench_parse_exe, env : test_env, timeout : 300)
+# Tracking figures on a real video's JSON lines (docs/TRACKING.md; run by
+# scripts/measure-tracking.sh). A measurement program, not a test.
+executable('track_video_figures', 'track_video_figures.cpp',
+  dependencies : [pose_core_dep, gstpose_dep])

@@ -253,9 +253,10 @@ TEST(Scenes, ClearMotFigures) {
         p.smooth = smooth;
         const pose::testing::MotMetrics m = pose::testing::track_and_score(scene, detections, p, interval);
         std::printf("scene %-12s interval %d smooth %d: people %d ids %d truth %d misses %d fp %d "
-                    "idsw %d frag %d MOTA %.3f\n",
+                    "idsw %d frag %d MOTA %.3f keypoint error %.2f px\n",
                     scene.name.c_str(), interval, smooth, m.people, m.distinct_ids, m.truth,
-                    m.misses, m.false_positives, m.id_switches, m.fragmentations, m.mota());
+                    m.misses, m.false_positives, m.id_switches, m.fragmentations, m.mota(),
+                    m.keypoint_error);
         const std::string where = scene.name + " interval " + std::to_string(interval) +
                                   (smooth ? " smoothed" : "");
         EXPECT_EQ(m.id_switches, 0) << where;

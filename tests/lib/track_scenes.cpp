@@ -1,6 +1,7 @@
 #include "track_scenes.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -129,6 +130,8 @@ MotMetrics track_and_score(const Scene &scene, const std::vector<std::vector<Per
   std::map<int, int> last_id;         // truth id -> tracker id of its last match
   std::map<int, bool> was_tracked;    // truth id -> matched on its previous frame
   std::set<int> truth_ids, hyp_ids;
+  double error_sum = 0;
+  long error_n = 0;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
     const std::vector<track::TrackedPerson> out =
@@ -162,6 +165,12 @@ MotMetrics track_and_score(const Scene &scene, const std::vector<std::vector<Per
     for (const auto &[s, g, h] : pairs) {
       if (g_used[g] || h_used[h]) continue;
       g_used[g] = h_used[h] = true;
+      for (size_t k = 0; k < truth.keypoints[g].size() && k < out[h].keypoints.size(); ++k) {
+        const Keypoint &a = truth.keypoints[g][k], &b = out[h].keypoints[k];
+        if (!a.valid || !b.valid) continue;
+        error_sum += std::hypot(a.x - b.x, a.y - b.y);
+        ++error_n;
+      }
       const int gid = truth.ids[g], hid = out[h].id;
       const auto it = last_id.find(gid);
       if (it != last_id.end() && it->second != hid) ++m.id_switches;
@@ -178,6 +187,7 @@ MotMetrics track_and_score(const Scene &scene, const std::vector<std::vector<Per
       if (!h_used[h]) ++m.false_positives;
   }
   m.distinct_ids = static_cast<int>(hyp_ids.size());
+  m.keypoint_error = error_n > 0 ? error_sum / error_n : 0;
   m.people = static_cast<int>(truth_ids.size());
   return m;
 }

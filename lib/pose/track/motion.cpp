@@ -8,6 +8,7 @@ void KeypointMotion::init(float x, float y, float vx, float vy, double t, const 
   initialised_ = true;
   t_ = t;
   state_ << x, y, vx, vy;
+  measured_ << x, y;
   covariance_.setZero();
   covariance_(0, 0) = noise.measurement * noise.measurement;
   covariance_(1, 1) = noise.initial_velocity * noise.initial_velocity;
@@ -31,13 +32,14 @@ void KeypointMotion::update(float x, float y, double t, const MotionNoise &noise
   const Eigen::Vector2f gain = covariance_.col(0) / s;
   const Eigen::RowVector2f innovation(x - state_(0, 0), y - state_(0, 1));
   state_ += gain * innovation;
+  measured_ << x, y;
   const Eigen::Matrix2f p = covariance_;
   covariance_ = p - gain * p.row(0);
 }
 
 Eigen::Vector2f KeypointMotion::predict(double t, double max_extrapolation) const {
   const double dt = std::clamp(t - t_, 0.0, std::max(0.0, max_extrapolation));
-  return position() + static_cast<float>(dt) * velocity();
+  return measured_ + static_cast<float>(dt) * velocity();
 }
 
 float KeypointMotion::predict_variance(double t, double max_extrapolation,

@@ -33,8 +33,12 @@ class KeypointMotion {
   // Advances to time t (no-op if t is not later) and folds in the
   // measurement (x, y).
   void update(float x, float y, double t, const MotionNoise &noise);
-  // Position at time t, extrapolating at most `max_extrapolation` seconds
-  // past the last measurement (so a lost keypoint does not fly away).
+  // Position at time t: the last measurement moved by the filtered velocity,
+  // for at most `max_extrapolation` seconds past it (so a lost keypoint does
+  // not fly away). From the measurement, not the filtered position, because
+  // on the shared video that measured closer to the network's next pose
+  // (docs/TRACKING.md): people move little between frames, and the filtered
+  // position lags.
   Eigen::Vector2f predict(double t, double max_extrapolation) const;
   // The variance (pixels^2, per axis) of that position, process noise
   // included: how far the keypoint may be from the prediction.
@@ -50,6 +54,7 @@ class KeypointMotion {
   // Row 0: position (x, y); row 1: velocity (vx, vy).
   Eigen::Matrix2f state_ = Eigen::Matrix2f::Zero();
   Eigen::Matrix2f covariance_ = Eigen::Matrix2f::Zero();
+  Eigen::Vector2f measured_ = Eigen::Vector2f::Zero();  // the last measurement
 };
 
 }  // namespace pose::track

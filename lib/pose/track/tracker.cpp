@@ -132,10 +132,24 @@ std::vector<Keypoint> Tracker::predicted_pose(const Track &track, double t,
   std::vector<Keypoint> out(track.keypoints.size());
   const MotionNoise noise = noise_for(track);
   if (variance) variance->assign(track.keypoints.size(), 0.f);
+  // The body's velocity, the mean of its keypoints': a limb's own velocity
+  // is noisier (keypoint_velocity_weight blends the two).
+  Eigen::Vector2f body = Eigen::Vector2f::Zero();
+  int live = 0;
+  for (const KeypointTrack &kt : track.keypoints)
+    if (kt.last_seen >= 0 && t - kt.last_seen <= params_.max_extrapolation) {
+      body += kt.motion.velocity();
+      ++live;
+    }
+  if (live > 0) body /= static_cast<float>(live);
+  const float w = params_.keypoint_velocity_weight;
   for (size_t k = 0; k < track.keypoints.size(); ++k) {
     const KeypointTrack &kt = track.keypoints[k];
     if (kt.last_seen < 0 || t - kt.last_seen > params_.max_extrapolation) continue;
-    const Eigen::Vector2f p = kt.motion.predict(t, params_.max_extrapolation);
+    const float dt = static_cast<float>(
+        std::clamp(t - kt.motion.time(), 0.0, std::max(0.0, params_.max_extrapolation)));
+    const Eigen::Vector2f p = kt.motion.predict(t, params_.max_extrapolation) +
+                              (1.f - w) * dt * (body - kt.motion.velocity());
     out[k].x = p.x();
     out[k].y = p.y();
     out[k].confidence = kt.confidence;

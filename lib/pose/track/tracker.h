@@ -48,9 +48,12 @@ struct TrackerParams {
   // of a new person in sizes / s (walking is about 1.5). The prediction's
   // uncertainty widens the similarity, so a fast newcomer or a person lost
   // for a while is still found.
-  float measurement_noise = 0.02f;
+  float measurement_noise = 0.1f;
   float acceleration_noise = 3.0f;
   float initial_velocity_noise = 2.0f;
+  // Predicted keypoints move with w * their own velocity + (1 - w) * the
+  // body's (the mean of its keypoints').
+  float keypoint_velocity_weight = 0.0f;
   // Lost tracks and missing keypoints are extrapolated at most this long
   // (seconds); a keypoint unseen for longer is left out of predictions.
   double max_extrapolation = 0.5;

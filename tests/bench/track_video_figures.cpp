@@ -1,0 +1,239 @@
+// Tracking figures on a real video, from the JSON lines of a run of
+// posepaf ! poseparse ! posemeta (the network on every frame): ids per person,
+// keypoint jitter with and without smoothing, and, for inference-interval 2
+// and 3, how far posetrack's predictions lie from what the network finds on
+// the frames it would skip (OKS), against keeping the stale poses. The
+// tracker is fed exactly what posetrack would get: with interval N, the
+// detections of every N-th frame. Used for docs/TRACKING.md:
+//   scripts/measure-tracking.sh
+// or by hand:
+//   build/tests/bench/track_video_figures raw.jsonl
+#include <gst/gst.h>
+#include <gst/pose/pose_json.h>
+#include <gst/pose/pose_meta.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "pose/models.h"
+#include "pose/track/tracker.h"
+
+namespace {
+
+struct Frame {
+  double t = 0;
+  std::vector<pose::Person> people;
+};
+
+bool read_frames(const char *path, std::vector<Frame> *frames, std::string *error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = std::string("cannot open ") + path;
+    return false;
+  }
+  std::string line;
+  guint n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    GstBuffer *buf = gst_buffer_new();
+    GError *err = nullptr;
+    GstClockTime pts = GST_CLOCK_TIME_NONE;
+    GstPoseMeta *meta = gst_buffer_add_pose_meta_from_json(buf, line.c_str(), n, nullptr, &pts, &err);
+    if (!meta) {
+      *error = err ? err->message : "bad line";
+      g_clear_error(&err);
+      gst_buffer_unref(buf);
+      return false;
+    }
+    Frame f;
+    f.t = GST_CLOCK_TIME_IS_VALID(pts) ? static_cast<double>(pts) / GST_SECOND : frames->size() / 30.0;
+    for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
+      pose::Person person;
+      guint nk = 0;
+      const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &nk);
+      for (guint k = 0; k < nk; ++k) {
+        person.keypoints.push_back({kps[k].x, kps[k].y, kps[k].confidence, kps[k].visible != FALSE});
+        person.num_parts += kps[k].visible ? 1 : 0;
+      }
+      person.score = gst_pose_meta_get_person_score(meta, p) * person.num_parts;
+      gst_pose_meta_get_person_bbox(meta, p, &person.bbox_x, &person.bbox_y, &person.bbox_w,
+                                    &person.bbox_h);
+      f.people.push_back(std::move(person));
+    }
+    frames->push_back(std::move(f));
+    gst_buffer_unref(buf);
+  }
+  return true;
+}
+
+float size_of(const pose::Person &p) { return std::max(1.f, std::sqrt(std::max(1.f, p.bbox_w * p.bbox_h))); }
+
+// Mean |x(t+1) - 2 x(t) + x(t-1)| over keypoints of one id seen on three
+// consecutive frames, in pixels and in person sizes.
+struct Jitter {
+  double pixels = 0, sizes = 0;
+  long samples = 0;
+};
+
+Jitter jitter_of(const std::vector<std::vector<pose::track::TrackedPerson>> &out,
+                 const std::vector<Frame> &frames) {
+  Jitter j;
+  for (size_t f = 2; f < out.size(); ++f) {
+    for (const auto &c : out[f]) {
+      if (c.id < 0) continue;
+      const pose::track::TrackedPerson *b = nullptr, *a = nullptr;
+      for (const auto &x : out[f - 1]) if (x.id == c.id) b = &x;
+      for (const auto &x : out[f - 2]) if (x.id == c.id) a = &x;
+      if (!a || !b) continue;
+      const float size = c.detection >= 0 ? size_of(frames[f].people[static_cast<size_t>(c.detection)]) : 1.f;
+      for (size_t k = 0; k < c.keypoints.size(); ++k) {
+        if (!c.keypoints[k].valid || !b->keypoints[k].valid || !a->keypoints[k].valid) continue;
+        const double ax = c.keypoints[k].x - 2.0 * b->keypoints[k].x + a->keypoints[k].x;
+        const double ay = c.keypoints[k].y - 2.0 * b->keypoints[k].y + a->keypoints[k].y;
+        const double acc = std::hypot(ax, ay);
+        j.pixels += acc;
+        j.sizes += acc / size;
+        ++j.samples;
+      }
+    }
+  }
+  if (j.samples) {
+    j.pixels /= j.samples;
+    j.sizes /= j.samples;
+  }
+  return j;
+}
+
+std::vector<std::vector<pose::track::TrackedPerson>> run(const std::vector<Frame> &frames,
+                                                         const pose::track::TrackerParams &params,
+                                                         int interval) {
+  pose::track::Tracker tracker(pose::model_def(pose::ModelType::kCoco18), params);
+  std::vector<std::vector<pose::track::TrackedPerson>> out;
+  for (size_t f = 0; f < frames.size(); ++f)
+    out.push_back(f % interval == 0 ? tracker.update(frames[f].people, frames[f].t)
+                                    : tracker.predict(frames[f].t));
+  return out;
+}
+
+// Greedy OKS pairing of `poses` with the network's people of a frame: the
+// mean OKS over the network's people (0 for one left unpaired).
+double mean_oks_against(const std::vector<std::vector<pose::Keypoint>> &poses,
+                        const std::vector<pose::Person> &truth, const std::vector<float> &sigmas,
+                        int *people, int *matched_05) {
+  std::vector<std::tuple<float, size_t, size_t>> pairs;
+  for (size_t g = 0; g < truth.size(); ++g)
+    for (size_t h = 0; h < poses.size(); ++h) {
+      int common = 0;
+      const float oks = pose::track::object_keypoint_similarity(
+          truth[g].keypoints, poses[h], sigmas, truth[g].bbox_w * truth[g].bbox_h, &common);
+      if (common > 0) pairs.emplace_back(oks, g, h);
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
+  std::vector<bool> gu(truth.size()), hu(poses.size());
+  double sum = 0;
+  for (const auto &[s, g, h] : pairs) {
+    if (gu[g] || hu[h]) continue;
+    gu[g] = hu[h] = true;
+    sum += s;
+    if (s >= 0.5f) ++*matched_05;
+  }
+  *people += static_cast<int>(truth.size());
+  return sum;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  gst_init(&argc, &argv);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s RAW.jsonl (posepaf ! poseparse ! posemeta on every frame)\n", argv[0]);
+    return 2;
+  }
+  std::vector<Frame> frames;
+  std::string error;
+  if (!read_frames(argv[1], &frames, &error)) {
+    std::fprintf(stderr, "%s: %s\n", argv[1], error.c_str());
+    return 1;
+  }
+  const std::vector<float> sigmas = pose::track::oks_sigmas(pose::model_def(pose::ModelType::kCoco18));
+  size_t max_people = 0, total_people = 0;
+  for (const Frame &f : frames) {
+    max_people = std::max(max_people, f.people.size());
+    total_people += f.people.size();
+  }
+  std::printf("frames %zu, people per frame: mean %.2f, max %zu\n", frames.size(),
+              static_cast<double>(total_people) / frames.size(), max_people);
+
+  // Ids per person.
+  {
+    pose::track::TrackerParams p;
+    const auto out = run(frames, p, 1);
+    std::set<int> ids;
+    for (const auto &f : out) for (const auto &x : f) ids.insert(x.id);
+    std::printf("ids: %zu distinct, %.2f per person (max people per frame), %.2f per mean people per frame\n",
+                ids.size(), static_cast<double>(ids.size()) / max_people,
+                ids.size() / (static_cast<double>(total_people) / frames.size()));
+  }
+
+  // Jitter, and how far smoothing moves keypoints from the detections.
+  std::printf("\nsmoothing (min-cutoff Hz, beta): jitter px, jitter in sizes, mean |out - raw| in sizes, OKS(out, raw)\n");
+  struct Setting { bool smooth; float min_cutoff, beta; };
+  for (const Setting &s : {Setting{false, 1, 0}, Setting{true, 1, 0}, Setting{true, 1, 1}, Setting{true, 1, 3},
+                           Setting{true, 1, 10}, Setting{true, 0.5f, 3}, Setting{true, 2, 3}, Setting{true, 3, 10}}) {
+    pose::track::TrackerParams p;
+    p.smooth = s.smooth;
+    p.smoothing.min_cutoff = s.min_cutoff;
+    p.smoothing.beta = s.beta;
+    const auto out = run(frames, p, 1);
+    const Jitter j = jitter_of(out, frames);
+    double dev = 0, oks = 0;
+    long n = 0, np = 0;
+    for (size_t f = 0; f < out.size(); ++f)
+      for (const auto &x : out[f]) {
+        const float size = size_of(frames[f].people[static_cast<size_t>(x.detection)]);
+        int common = 0;
+        oks += pose::track::object_keypoint_similarity(x.keypoints, x.raw, sigmas, size * size, &common);
+        ++np;
+        for (size_t k = 0; k < x.keypoints.size(); ++k)
+          if (x.keypoints[k].valid) {
+            dev += std::hypot(x.keypoints[k].x - x.raw[k].x, x.keypoints[k].y - x.raw[k].y) / size;
+            ++n;
+          }
+      }
+    if (s.smooth)
+      std::printf("  smooth %.1f %4.1f: %.3f px  %.4f  %.4f  %.3f\n", s.min_cutoff, s.beta, j.pixels, j.sizes,
+                  n ? dev / n : 0, np ? oks / np : 0);
+    else
+      std::printf("  raw         : %.3f px  %.4f\n", j.pixels, j.sizes);
+  }
+
+  // Predicted poses against the network's on the frames it would skip.
+  std::printf("\ninterval: mean OKS against the network's people on skipped frames (share with OKS >= 0.5), predicted vs stale\n");
+  for (int interval : {2, 3}) {
+    pose::track::TrackerParams p;
+    const auto out = run(frames, p, interval);
+    int people_pred = 0, m_pred = 0, people_stale = 0, m_stale = 0;
+    double sum_pred = 0, sum_stale = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      if (f % interval == 0) continue;
+      std::vector<std::vector<pose::Keypoint>> pred, stale;
+      for (const auto &x : out[f]) pred.push_back(x.keypoints);
+      for (const auto &x : frames[f - f % interval].people) stale.push_back(x.keypoints);
+      sum_pred += mean_oks_against(pred, frames[f].people, sigmas, &people_pred, &m_pred);
+      sum_stale += mean_oks_against(stale, frames[f].people, sigmas, &people_stale, &m_stale);
+    }
+    std::printf("  %d: predicted %.3f (%.1f%%), stale %.3f (%.1f%%) over %d people\n", interval,
+                sum_pred / std::max(1, people_pred), 100.0 * m_pred / std::max(1, people_pred),
+                sum_stale / std::max(1, people_stale), 100.0 * m_stale / std::max(1, people_stale),
+                people_pred);
+  }
+  return 0;
+}
