@@ -8,3 +8,8 @@ benchmark('bench_parse', bench_parse_exe, env : test_env, timeout : 300)
 # scripts/measure-tracking.sh). A measurement program, not a test.
 executable('track_video_figures', 'track_video_figures.cpp',
   dependencies : [pose_core_dep, gstpose_dep])
+# bench_track: the tracker per frame against the number of people
+# (docs/PERFORMANCE.md).
+bench_track_exe = executable('bench_track', 'bench_track.cpp',
+  dependencies : [pose_core_dep, benchmark_dep])
+benchmark('bench_track', bench_track_exe, env : test_env, timeout : 300)
