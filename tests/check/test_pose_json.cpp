@@ -5,6 +5,7 @@
 #include <json-glib/json-glib.h>
 
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -241,6 +242,51 @@ GST_START_TEST(test_openpose_round_trip) {
 }
 GST_END_TEST;
 
+GST_START_TEST(test_tracking_fields) {
+  GstBuffer *buf = gst_buffer_new();
+  GstPoseMeta *meta = add_people(buf);
+  // Untracked, detected: no "predicted", no "raw_keypoints" (the old form).
+  gchar *plain = gst_pose_meta_to_json(meta, 0, 0, nullptr, 0, 0);
+  fail_unless(strstr(plain, "predicted") == nullptr && strstr(plain, "raw_keypoints") == nullptr, "%s", plain);
+  g_free(plain);
+  gst_pose_meta_set_person_predicted(meta, 1, TRUE);
+  std::vector<GstPoseKeypoint> raw(18, GstPoseKeypoint{0, 0, 0, FALSE});
+  raw[2] = GstPoseKeypoint{1.5f, 2.25f, 0.5f, TRUE};
+  gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), 18);
+  gchar *json = gst_pose_meta_to_json(meta, 3, 0, nullptr, 0, 0);
+  fail_unless(strstr(json, "\"predicted\":true") != nullptr, "%s", json);
+  fail_unless(strstr(json, "\"raw_keypoints\":[[0,0,0],[0,0,0],[1.5,2.25,0.5],") != nullptr, "%s", json);
+  GstBuffer *back = gst_buffer_new();
+  GError *err = nullptr;
+  GstPoseMeta *read = gst_buffer_add_pose_meta_from_json(back, json, 0, nullptr, nullptr, &err);
+  fail_unless(read != nullptr, "%s", err ? err->message : "");
+  assert_same_people(meta, read, true);
+  fail_if(gst_pose_meta_get_person_predicted(read, 0));
+  fail_unless(gst_pose_meta_get_person_predicted(read, 1));
+  guint n = 0;
+  const GstPoseKeypoint *rk = gst_pose_meta_get_raw_keypoints(read, 0, &n);
+  fail_unless(rk != nullptr && n == 18 && rk[2].visible && rk[2].x == 1.5f);
+  fail_unless(gst_pose_meta_get_raw_keypoints(read, 1, &n) == nullptr);
+  // The OpenPose form carries the tracked id.
+  gst_pose_meta_set_person_id(meta, 0, 42);
+  gchar *op = gst_pose_meta_to_openpose_json(meta);
+  fail_unless(strstr(op, "\"person_id\":[42]") != nullptr, "%s", op);
+  g_free(op);
+  g_free(json);
+  gst_buffer_unref(back);
+  gst_buffer_unref(buf);
+  // A "predicted" that is not a boolean is named.
+  std::string bad = "{\"frame\":0,\"pts\":null,\"width\":4,\"height\":4,\"layout\":\"mpi-15\",\"people\":[{\"keypoints\":[";
+  for (int k = 0; k < 15; ++k) bad += k ? ",[0,0,0]" : "[0,0,0]";
+  gchar *msg = expect_error((bad + "],\"predicted\":1}]}").c_str(), 2, GST_POSE_JSON_ERROR_SCHEMA);
+  fail_unless(strstr(msg, "line 2: \"people[0].predicted\" must be true or false") != nullptr, "%s", msg);
+  g_free(msg);
+  msg = expect_error((bad + "],\"raw_keypoints\":[[0,0,0]]}]}").c_str(), 0, GST_POSE_JSON_ERROR_SCHEMA);
+  fail_unless(strstr(msg, "people[0].raw_keypoints") != nullptr, "%s", msg);
+  g_free(msg);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_errors) {
   const char *good_head = "{\"frame\":0,\"pts\":null,\"width\":8,\"height\":8,\"layout\":\"coco-18\",";
   gchar *msg = expect_error("{\"frame\": 0, \"people\": [", 7, GST_POSE_JSON_ERROR_SYNTAX);
@@ -307,6 +353,7 @@ static Suite *pose_json_suite() {
   tcase_add_test(tc, test_custom_layout_round_trip);
   tcase_add_test(tc, test_openpose_round_trip);
   tcase_add_test(tc, test_errors);
+  tcase_add_test(tc, test_tracking_fields);
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <gst/video/video.h>
 
 #include <string>
+#include <vector>
 
 #include "pose/models.h"
 
@@ -329,6 +330,43 @@ GST_START_TEST(test_convert_queue_tee_scale) {
 }
 GST_END_TEST;
 
+// The predicted flag and the raw keypoints: default off / none, set, copied
+// with the buffer, scaled with the keypoints, removable, range-checked.
+GST_START_TEST(test_predicted_and_raw_keypoints) {
+  GstBuffer *buf = gst_buffer_new();
+  GstPoseMeta *meta = add_sample_meta(buf);
+  fail_if(gst_pose_meta_get_person_predicted(meta, 0));
+  guint n = 9;
+  fail_unless(gst_pose_meta_get_raw_keypoints(meta, 0, &n) == nullptr);
+  fail_unless_equals_int(n, 0);
+  fail_unless(gst_pose_meta_set_person_predicted(meta, 0, TRUE));
+  fail_unless(gst_pose_meta_get_person_predicted(meta, 0));
+  fail_if(gst_pose_meta_set_person_predicted(meta, 3, TRUE));
+  fail_if(gst_pose_meta_get_person_predicted(meta, 3));
+
+  std::vector<GstPoseKeypoint> raw(gst_pose_meta_get_n_keypoints(meta), GstPoseKeypoint{0, 0, 0, FALSE});
+  raw[0] = make_kp(11.f, 21.f, 0.5f);
+  fail_if(gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), 3), "wrong count accepted");
+  fail_unless(gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), raw.size()));
+  GstBuffer *copy = gst_buffer_copy(buf);
+  GstPoseMeta *cm = gst_buffer_get_pose_meta(copy);
+  fail_unless(gst_pose_meta_get_person_predicted(cm, 0));
+  const GstPoseKeypoint *got = gst_pose_meta_get_raw_keypoints(cm, 0, &n);
+  fail_unless(got != nullptr && n == raw.size());
+  fail_unless_equals_float(got[0].x, 11.f);
+  // Scaled like the keypoints (100x100 -> 200x50).
+  gst_pose_meta_scale(cm, 200, 50);
+  got = gst_pose_meta_get_raw_keypoints(cm, 0, &n);
+  fail_unless_equals_float(got[0].x, 22.f);
+  fail_unless_equals_float(got[0].y, 10.5f);
+  // NULL, 0 removes them.
+  fail_unless(gst_pose_meta_set_raw_keypoints(cm, 0, nullptr, 0));
+  fail_unless(gst_pose_meta_get_raw_keypoints(cm, 0, &n) == nullptr);
+  gst_buffer_unref(copy);
+  gst_buffer_unref(buf);
+}
+GST_END_TEST;
+
 static Suite *pose_meta_api_suite() {
   Suite *s = suite_create("pose_meta_api");
   TCase *tc = tcase_create("general");
@@ -339,6 +377,7 @@ static Suite *pose_meta_api_suite() {
   tcase_add_test(tc, test_add_get_iterate);
   tcase_add_test(tc, test_buffer_copy_is_deep);
   tcase_add_test(tc, test_scale_method);
+  tcase_add_test(tc, test_predicted_and_raw_keypoints);
   tcase_add_test(tc, test_videoscale_scales_keypoints);
   tcase_add_test(tc, test_convert_queue_tee_scale);
   return s;

@@ -175,6 +175,34 @@ GST_START_TEST(test_render_ids_and_boxes) {
 }
 GST_END_TEST;
 
+GST_START_TEST(test_render_colour_by_id) {
+  // Stable: the same id, the same colour; distinct for the first ids.
+  for (int id = 0; id < 12; ++id) {
+    const pose::Rgb a = pose::id_colour(id), b = pose::id_colour(id);
+    fail_unless(a.r == b.r && a.g == b.g && a.b == b.b);
+    for (int other = 0; other < id; ++other) {
+      const pose::Rgb c = pose::id_colour(other);
+      fail_unless(std::abs(a.r - c.r) + std::abs(a.g - c.g) + std::abs(a.b - c.b) > 60,
+                  "ids %d and %d look alike", id, other);
+    }
+  }
+  const auto &coco = pose::model_def(pose::ModelType::kCoco18);
+  pose::RenderParams params;
+  params.colour_by = pose::ColourBy::kId;
+  params.draw_boxes = true;
+  pose::RenderPerson tracked = two_point_person(40, 40, 120, 90), untracked = tracked;
+  tracked.id = 3;
+  const pose::Rgb own = pose::id_colour(3);
+  for (const auto &pr : pose::build_primitives(coco, {tracked}, kW, kH, params))
+    fail_unless(pr.colour.r == own.r && pr.colour.g == own.g && pr.colour.b == own.b);
+  // Untracked people keep OpenPose's colours.
+  const auto prims = pose::build_primitives(coco, {untracked}, kW, kH, params);
+  fail_unless(prims[0].kind == pose::Primitive::Kind::kLine);
+  fail_unless(prims[0].colour.r == kLimbColour.r && prims[0].colour.g == kLimbColour.g &&
+              prims[0].colour.b == kLimbColour.b);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_render_yuv_colours) {
   const auto white = pose::rgb_to_yuv({255, 255, 255}, pose::YuvMatrix::kBt601, false);
   fail_unless(white.y == 235 && white.u == 128 && white.v == 128);
@@ -394,6 +422,30 @@ GST_START_TEST(test_element_render_threshold_property) {
 }
 GST_END_TEST;
 
+GST_START_TEST(test_element_color_by_id) {
+  GstHarness *h = gst_harness_new("poseoverlay");
+  g_object_set(h->element, "line-thickness", 3, "point-radius", 1, NULL);
+  gst_util_set_object_arg(G_OBJECT(h->element), "color-by", "id");
+  gst_harness_set_src_caps_str(h, "video/x-raw,format=RGB,width=160,height=120,framerate=30/1");
+  GstVideoInfo info;
+  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_RGB, kW, kH);
+  GstBuffer *in = black_frame(&info);
+  add_person(in, 20, 60, 140, 60);
+  gst_pose_meta_set_person_id(gst_buffer_get_pose_meta(in), 0, 5);
+  fail_unless_equals_int(gst_harness_push(h, in), GST_FLOW_OK);
+  GstBuffer *out = gst_harness_pull(h);
+  GstVideoFrame frame;
+  fail_unless(gst_video_frame_map(&frame, &info, out, GST_MAP_READ));
+  // The middle of the limb has the id's colour, not the limb's.
+  const std::vector<int> px = pixel(&frame, 80, 60);
+  const pose::Rgb want = pose::id_colour(5);
+  fail_unless(px[0] == want.r && px[1] == want.g && px[2] == want.b, "(%d, %d, %d)", px[0], px[1], px[2]);
+  gst_video_frame_unmap(&frame);
+  gst_buffer_unref(out);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_element_meta_size_rescaled) {
   // The meta refers to a 80x60 frame: coordinates are scaled to 160x120.
   GstHarness *h = gst_harness_new("poseoverlay");
@@ -480,6 +532,7 @@ static Suite *poseoverlay_suite(void) {
   tcase_add_test(core, test_render_alpha_blend);
   tcase_add_test(core, test_render_ids_and_boxes);
   tcase_add_test(core, test_render_yuv_colours);
+  tcase_add_test(core, test_render_colour_by_id);
   tcase_add_test(core, test_render_bad_canvas);
   tcase_add_test(core, test_render_channel_view);
   suite_add_tcase(s, core);
@@ -488,6 +541,7 @@ static Suite *poseoverlay_suite(void) {
   tcase_add_test(el, test_element_no_meta_passes_frame);
   tcase_add_test(el, test_element_render_threshold_property);
   tcase_add_test(el, test_element_meta_size_rescaled);
+  tcase_add_test(el, test_element_color_by_id);
   tcase_add_test(el, test_element_show_channel);
   tcase_add_test(el, test_element_show_channel_out_of_range);
   suite_add_tcase(s, el);
