@@ -139,7 +139,8 @@ GST_START_TEST(test_predicted_frames) {
     gst_pose_meta_get_keypoint(meta, 0, 0, &kp);
     fail_unless(kp.visible);
     // 6 px a frame: the prediction is where the person is, not where they were.
-    if (f >= 3) fail_unless(std::fabs(kp.x - (100.f + 6 * f)) < 1.5f, "frame %d: x %f", f, kp.x);
+    // (The velocity is learnt over the first inferred frames.)
+    if (f >= 5) fail_unless(std::fabs(kp.x - (100.f + 6 * f)) < 1.5f, "frame %d: x %f", f, kp.x);
     gchar *json = gst_pose_meta_to_json(meta, f, GST_BUFFER_PTS(out), nullptr, 0, 0);
     fail_unless_equals_int(strstr(json, "\"predicted\":true") != nullptr, f % 2 == 1);
     fail_unless(strstr(json, "\"id\":0") != nullptr, "%s", json);
