@@ -27,11 +27,38 @@ fi
 # The element: every second frame inferred, the others predicted.
 gst-launch-1.0 -q $decode ! posepaf inference-interval=2 ! poseparse ! posetrack ! \
   posemeta location="$out/interval2.jsonl" ! fakesink
-python3 - "$out/interval2.jsonl" <<'PY'
-import json, sys
+python3 - "$out/interval2.jsonl" "$out/raw.jsonl" <<'PY'
+# Cross-check of track_video_figures' simulation: the element's predicted
+# poses against the network's poses on the same frames (OKS, greedy pairing,
+# COCO's sigmas for COCO-18 as in lib/pose/track/tracker.cpp).
+import json, math, sys
 frames = [json.loads(l) for l in open(sys.argv[1])]
+raw = [json.loads(l) for l in open(sys.argv[2])]
+sig = [.026, .079, .079, .072, .062, .079, .072, .062, .107, .087, .089, .107, .087, .089,
+       .025, .025, .035, .035]
+def oks(a, b, area):
+    s, n = 0.0, 0
+    for k, (p, q) in enumerate(zip(a, b)):
+        if p[2] <= 0 or q[2] <= 0: continue
+        d2 = (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2
+        s += math.exp(-d2 / (2 * max(area, 16) * (2 * sig[k]) ** 2)); n += 1
+    return s / n if n else None
 pred = sum(1 for f in frames if any(p.get("predicted") for p in f["people"]))
 ids = {p["id"] for f in frames for p in f["people"]}
+total, people = 0.0, 0
+for f, r in zip(frames, raw):
+    if not any(p.get("predicted") for p in f["people"]): continue
+    pairs = []
+    for g, t in enumerate(r["people"]):
+        for h, q in enumerate(f["people"]):
+            o = oks(t["keypoints"], q["keypoints"], t["bbox"][2] * t["bbox"][3])
+            if o is not None: pairs.append((o, g, h))
+    pairs.sort(reverse=True); gu, hu = set(), set()
+    for o, g, h in pairs:
+        if g in gu or h in hu: continue
+        gu.add(g); hu.add(h); total += o
+    people += len(r["people"])
 print(f"\nposetrack, inference-interval=2: {len(frames)} frames, {pred} with predicted people, "
-      f"{len(ids)} distinct ids, untracked {sum(1 for f in frames for p in f['people'] if p['id'] < 0)}")
+      f"{len(ids)} distinct ids, untracked {sum(1 for f in frames for p in f['people'] if p['id'] < 0)}; "
+      f"predicted vs network on those frames: mean OKS {total / max(people, 1):.3f} over {people} people")
 PY
