@@ -270,7 +270,9 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
   double t = GST_BUFFER_PTS_IS_VALID(buf)
                  ? static_cast<double>(GST_BUFFER_PTS(buf)) / GST_SECOND
                  : static_cast<double>(p->frames) / p->fps;
-  if (p->last_time >= 0 && t <= p->last_time) {
+  // Backwards only: a repeated timestamp is a zero time step, which the
+  // tracker takes.
+  if (p->last_time >= 0 && t < p->last_time) {
     GST_INFO_OBJECT(self, "time went back from %.3f s to %.3f s: forgetting the tracks",
                     p->last_time, t);
     p->reset_tracks();
