@@ -271,6 +271,8 @@ GST_START_TEST(test_messages) {
   gint id = -5;
   gfloat score = 0;
   fail_unless(gst_structure_get_int(p1, "id", &id) && id == 1);
+  gboolean predicted = TRUE;
+  fail_unless(gst_structure_get_boolean(p1, "predicted", &predicted) && !predicted);
   fail_unless(gst_structure_get(p1, "score", G_TYPE_FLOAT, &score, nullptr) && score == 1.5f);
   const GValue *kps = gst_structure_get_value(p1, "keypoints");
   fail_unless(kps && GST_VALUE_HOLDS_ARRAY(kps));
