@@ -57,6 +57,21 @@ def check_meta(meta, where):
     check(ok and (a, b) == (1, 2), f"{where}: pair 0 is ({a}, {b})")
     ok, x, y, w, h = meta.get_person_bbox(0)
     check(ok and (x, y, w, h) == (10.5, 20.25, 19.5, 19.75), f"{where}: bbox")
+    # Tracking fields: a detected person, no raw keypoints kept.
+    check(not meta.get_person_predicted(0), f"{where}: predicted")
+    check(not meta.get_raw_keypoints(0), f"{where}: raw keypoints")
+
+
+def check_tracking_fields():
+    buf = Gst.Buffer.new()
+    meta = GstPose.add_pose_meta_from_name(buf, "coco-18", 10, 10)
+    meta.add_person(3, 0.5)
+    check(meta.set_person_predicted(0, True) and meta.get_person_predicted(0), "set predicted")
+    raw = [GstPose.Keypoint() for _ in range(18)]
+    raw[1].x, raw[1].confidence, raw[1].visible = 4.0, 0.5, True
+    check(meta.set_raw_keypoints(0, raw), "set raw keypoints")
+    got = meta.get_raw_keypoints(0)
+    check(len(got) == 18 and got[1].x == 4.0 and got[1].visible, "raw keypoints read back")
 
 
 def main():
@@ -64,6 +79,7 @@ def main():
     if Gst.ElementFactory.find("posemeta") is None:
         print("FAIL: the posemeta element is not registered")
         return 1
+    check_tracking_fields()
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "one.jsonl")
         with open(path, "w") as f:
