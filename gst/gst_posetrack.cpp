@@ -24,7 +24,11 @@
  *
  * On frames where posepaf did not run the network (inference-interval=N; the
  * #GstPoseTensorMeta says so with `stale`), the people are predicted from
- * their tracks and marked predicted (gst_pose_meta_get_person_predicted(),
+ * their tracks and marked predicted: by default their last detected keypoints
+ * are followed through the pixels by Lucas-Kanade optical flow (grey or
+ * luma of GRAY8, I420, YV12, NV12, NV21, Y41B, Y42B, Y444 and packed 8-bit
+ * RGB), the keypoints the flow loses by the constant-velocity model
+ * (#GstPoseTrack:predict-with) (gst_pose_meta_get_person_predicted(),
  * "predicted": true in JSON). This needs the tensor meta, so keep
  * poseparse's drop-tensor=false (the default); without a tensor meta every
  * frame counts as inferred.
@@ -57,6 +61,7 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
+#include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_track_debug);
@@ -72,6 +77,7 @@ enum {
   PROP_SMOOTH_BETA,
   PROP_KEEP_RAW,
   PROP_PREDICT,
+  PROP_PREDICT_WITH,
 };
 
 #define DEFAULT_MAX_LOST_FRAMES 30
@@ -82,6 +88,35 @@ enum {
 #define DEFAULT_SMOOTH_BETA 3.0f
 #define DEFAULT_KEEP_RAW FALSE
 #define DEFAULT_PREDICT TRUE
+#define DEFAULT_PREDICT_WITH GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW
+
+/**
+ * GstPoseTrackPredictWith:
+ * @GST_POSE_TRACK_PREDICT_WITH_MOTION: the tracks' constant-velocity motion model
+ * @GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW: the last detected keypoints carried to the frame
+ *   by Lucas-Kanade optical flow on the pixels (a keypoint the flow loses, and frames whose
+ *   format gives no grey image, use the motion model)
+ *
+ * How posetrack places people on frames the network skipped.
+ */
+typedef enum {
+  GST_POSE_TRACK_PREDICT_WITH_MOTION = 0,
+  GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW = 1,
+} GstPoseTrackPredictWith;
+
+static GType gst_pose_track_predict_with_get_type(void) {
+  static GType type = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_TRACK_PREDICT_WITH_MOTION, "Constant-velocity motion model", "motion"},
+      {GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW, "Lucas-Kanade optical flow on the frames",
+       "optical-flow"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&type)) {
+    GType t = g_enum_register_static("GstPoseTrackPredictWith", values);
+    g_once_init_leave(&type, t);
+  }
+  return type;
+}
 
 namespace {
 
@@ -96,6 +131,7 @@ struct Settings {
   float smooth_beta = DEFAULT_SMOOTH_BETA;
   bool keep_raw = DEFAULT_KEEP_RAW;
   bool predict = DEFAULT_PREDICT;
+  GstPoseTrackPredictWith predict_with = DEFAULT_PREDICT_WITH;
 
   pose::track::TrackerParams tracker_params() const {
     pose::track::TrackerParams p;
@@ -123,12 +159,19 @@ struct PoseTrackPriv {
   std::vector<gint> last_ids;  // ids of the last inferred frame (predict=false)
   bool have_size = false;
   gint width = 0, height = 0;
+  GstVideoInfo info;
+  bool have_info = false;
+  cv::Mat last_grey;  // the last inferred frame, for optical flow
+  bool warned_no_grey = false;
+
+  PoseTrackPriv() { gst_video_info_init(&info); }
 
   void reset_tracks() {
     if (tracker) tracker->reset();
     frames = 0;
     last_time = -1;
     last_ids.clear();
+    last_grey.release();
   }
 };
 
@@ -177,6 +220,56 @@ static std::vector<pose::Person> people_of(const GstPoseMeta *meta) {
                                   &person.bbox_h);
   }
   return people;
+}
+
+// The frame as a grey image (a copy): the luma plane of planar and
+// semi-planar YUV, a weighted sum of R, G, B for packed RGB. False for other
+// formats (or memory that cannot be mapped).
+static bool grey_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *grey) {
+  GstVideoFrame frame;
+  if (!gst_video_frame_map(&frame, info, buf,
+                           static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF)))
+    return false;
+  const int w = GST_VIDEO_FRAME_WIDTH(&frame), h = GST_VIDEO_FRAME_HEIGHT(&frame);
+  bool ok = true;
+  switch (GST_VIDEO_FRAME_FORMAT(&frame)) {
+    case GST_VIDEO_FORMAT_GRAY8:
+    case GST_VIDEO_FORMAT_I420:
+    case GST_VIDEO_FORMAT_YV12:
+    case GST_VIDEO_FORMAT_NV12:
+    case GST_VIDEO_FORMAT_NV21:
+    case GST_VIDEO_FORMAT_Y41B:
+    case GST_VIDEO_FORMAT_Y42B:
+    case GST_VIDEO_FORMAT_Y444:
+      cv::Mat(h, w, CV_8UC1, GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+              static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0)))
+          .copyTo(*grey);
+      break;
+    default: {
+      const GstVideoInfo *fi = &frame.info;
+      const int pstride = GST_VIDEO_FRAME_COMP_PSTRIDE(&frame, 0);
+      if (!GST_VIDEO_INFO_IS_RGB(fi) || GST_VIDEO_INFO_N_PLANES(fi) != 1 ||
+          (pstride != 3 && pstride != 4) || GST_VIDEO_FRAME_COMP_DEPTH(&frame, 0) != 8) {
+        ok = false;
+        break;
+      }
+      const int r = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_R);
+      const int g = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_G);
+      const int b = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_B);
+      grey->create(h, w, CV_8UC1);
+      const auto *data = static_cast<const uint8_t *>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0));
+      const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
+      for (int y = 0; y < h; ++y) {
+        const uint8_t *row = data + static_cast<ptrdiff_t>(y) * stride;
+        uint8_t *out = grey->ptr<uint8_t>(y);
+        // BT.601 luma weights in 1/256.
+        for (int x = 0; x < w; ++x, row += pstride)
+          out[x] = static_cast<uint8_t>((77 * row[r] + 150 * row[g] + 29 * row[b]) >> 8);
+      }
+    }
+  }
+  gst_video_frame_unmap(&frame);
+  return ok;
 }
 
 static std::vector<GstPoseKeypoint> to_meta_keypoints(const std::vector<pose::Keypoint> &kps) {
@@ -230,6 +323,8 @@ static gboolean gst_pose_track_set_caps(GstBaseTransform *trans, GstCaps *incaps
   p->have_size = have_info;
   p->width = w;
   p->height = h;
+  p->have_info = have_info;
+  if (have_info) p->info = info;
   p->fps = have_info && GST_VIDEO_INFO_FPS_N(&info) > 0 && GST_VIDEO_INFO_FPS_D(&info) > 0
                ? static_cast<double>(GST_VIDEO_INFO_FPS_N(&info)) / GST_VIDEO_INFO_FPS_D(&info)
                : kFallbackFps;
@@ -294,8 +389,43 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
     p->tracker->skip();  // counts the frame for max-lost-frames
     return GST_FLOW_OK;
   }
+  // Optical flow needs the frame's pixels; the meta's coordinates are scaled
+  // to them if the two sizes differ.
+  const bool use_flow = s.predict && s.predict_with == GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW &&
+                        p->have_info;
+  const double to_video_x = use_flow && gst_pose_meta_get_width(meta) > 0
+                                ? double(GST_VIDEO_INFO_WIDTH(&p->info)) / gst_pose_meta_get_width(meta)
+                                : 1.0;
+  const double to_video_y = use_flow && gst_pose_meta_get_height(meta) > 0
+                                ? double(GST_VIDEO_INFO_HEIGHT(&p->info)) / gst_pose_meta_get_height(meta)
+                                : 1.0;
+  cv::Mat grey;
+  if (use_flow && (skipped || tm) && !grey_of_buffer(&p->info, buf, &grey)) {
+    grey.release();
+    if (!p->warned_no_grey) {
+      p->warned_no_grey = true;
+      GST_WARNING_OBJECT(self, "no grey image from %s frames: predicting with the motion model",
+                         gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&p->info)));
+    }
+  }
+
   if (skipped) {
-    const std::vector<pose::track::TrackedPerson> predicted = p->tracker->predict(t);
+    std::vector<std::vector<pose::Keypoint>> observed;
+    if (!grey.empty() && !p->last_grey.empty()) {
+      std::vector<std::vector<pose::Keypoint>> from = p->tracker->last_detected_poses();
+      for (auto &pose_kps : from)
+        for (pose::Keypoint &k : pose_kps) {
+          k.x = static_cast<float>(k.x * to_video_x);
+          k.y = static_cast<float>(k.y * to_video_y);
+        }
+      observed = pose::track::follow_keypoints(p->last_grey, grey, from);
+      for (auto &pose_kps : observed)
+        for (pose::Keypoint &k : pose_kps) {
+          k.x = static_cast<float>(k.x / to_video_x);
+          k.y = static_cast<float>(k.y / to_video_y);
+        }
+    }
+    const std::vector<pose::track::TrackedPerson> predicted = p->tracker->predict(t, observed);
     gst_pose_meta_clear_people(meta);
     for (const pose::track::TrackedPerson &tp : predicted) {
       const guint idx = gst_pose_meta_add_person(meta, tp.id, tp.score);
@@ -309,6 +439,9 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
   }
 
   const std::vector<pose::track::TrackedPerson> tracked = p->tracker->update(people_of(meta), t);
+  // The grey image of an inferred frame is where the next skipped frames'
+  // flow starts (only kept when posepaf marks frames, i.e. a tensor meta).
+  p->last_grey = grey;
   p->last_ids.clear();
   for (guint i = 0; i < tracked.size(); ++i) {
     const pose::track::TrackedPerson &tp = tracked[i];
@@ -345,6 +478,9 @@ static void gst_pose_track_set_property(GObject *object, guint prop_id, const GV
     case PROP_SMOOTH_BETA: s.smooth_beta = g_value_get_float(value); break;
     case PROP_KEEP_RAW: s.keep_raw = g_value_get_boolean(value); break;
     case PROP_PREDICT: s.predict = g_value_get_boolean(value); break;
+    case PROP_PREDICT_WITH:
+      s.predict_with = static_cast<GstPoseTrackPredictWith>(g_value_get_enum(value));
+      break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
@@ -363,6 +499,7 @@ static void gst_pose_track_get_property(GObject *object, guint prop_id, GValue *
     case PROP_SMOOTH_BETA: g_value_set_float(value, s.smooth_beta); break;
     case PROP_KEEP_RAW: g_value_set_boolean(value, s.keep_raw); break;
     case PROP_PREDICT: g_value_set_boolean(value, s.predict); break;
+    case PROP_PREDICT_WITH: g_value_set_enum(value, s.predict_with); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
@@ -445,6 +582,14 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
                            "On frames posepaf skipped (inference-interval), replace the stale "
                            "poses by poses predicted from the tracks, marked predicted",
                            DEFAULT_PREDICT, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_PREDICT_WITH,
+      g_param_spec_enum("predict-with", "Predict with",
+                        "How skipped frames' poses are found: optical-flow (the last detections "
+                        "followed through the pixels, Lucas-Kanade; measured closest to the "
+                        "network's poses, docs/TRACKING.md) or motion (the tracks' "
+                        "constant-velocity model, no pixels needed)",
+                        gst_pose_track_predict_with_get_type(), DEFAULT_PREDICT_WITH, playing));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose tracker", "Filter/Analyzer/Video",

@@ -22,7 +22,7 @@ decode="filesrc location=$video ! qtdemux ! h264parse ! avdec_h264 ! videoconver
 if [[ ! -s "$out/raw.jsonl" ]]; then
   gst-launch-1.0 -q $decode ! posepaf ! poseparse ! posemeta location="$out/raw.jsonl" ! fakesink
 fi
-"$build/tests/bench/track_video_figures" "$out/raw.jsonl"
+"$build/tests/bench/track_video_figures" "$out/raw.jsonl" "$video"
 
 # The element: every second frame inferred, the others predicted.
 gst-launch-1.0 -q $decode ! posepaf inference-interval=2 ! poseparse ! posetrack ! \

@@ -8,7 +8,8 @@ endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
 pose_core_sources += files('net/graph.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
-pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp')
+pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
+                            'track/optical_flow.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

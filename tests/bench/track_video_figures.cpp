@@ -15,12 +15,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <set>
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "pose/models.h"
 #include "pose/track/tracker.h"
@@ -234,6 +239,61 @@ int main(int argc, char **argv) {
                 sum_pred / std::max(1, people_pred), 100.0 * m_pred / std::max(1, people_pred),
                 sum_stale / std::max(1, people_stale), 100.0 * m_stale / std::max(1, people_stale),
                 people_pred);
+  }
+  if (argc < 3) return 0;
+
+  // Lucas-Kanade: the keypoints of the last inferred frame followed through
+  // the pixels to the skipped frame (a keypoint LK loses is left out).
+  std::vector<cv::Mat> gray;
+  {
+    cv::VideoCapture capture(argv[2]);
+    cv::Mat frame;
+    while (capture.read(frame)) {
+      cv::Mat g;
+      cv::cvtColor(frame, g, cv::COLOR_BGR2GRAY);
+      gray.push_back(g);
+    }
+  }
+  if (gray.size() != frames.size()) {
+    std::fprintf(stderr, "%s: %zu frames decoded, the JSON lines have %zu\n", argv[2], gray.size(),
+                 frames.size());
+    return 1;
+  }
+  std::printf("\nLucas-Kanade (21x21 window, 3 pyramid levels) from the last inferred frame: mean OKS (share >= 0.5)\n");
+  for (int interval : {2, 3}) {
+    int people = 0, matched = 0, skipped = 0;
+    double sum = 0, seconds = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      if (f % interval == 0) continue;
+      ++skipped;
+      const std::clock_t start = std::clock();
+      const size_t src = f - f % interval;
+      // All keypoints of the frame in one call: one image pyramid.
+      std::vector<cv::Point2f> from, to;
+      std::vector<std::pair<size_t, size_t>> index;  // (person, keypoint)
+      for (size_t i = 0; i < frames[src].people.size(); ++i)
+        for (size_t k = 0; k < frames[src].people[i].keypoints.size(); ++k)
+          if (frames[src].people[i].keypoints[k].valid) {
+            from.emplace_back(frames[src].people[i].keypoints[k].x, frames[src].people[i].keypoints[k].y);
+            index.emplace_back(i, k);
+          }
+      std::vector<std::vector<pose::Keypoint>> moved;
+      for (const pose::Person &p : frames[src].people) moved.emplace_back(p.keypoints.size());
+      if (!from.empty()) {
+        std::vector<uchar> status;
+        std::vector<float> err;
+        cv::calcOpticalFlowPyrLK(gray[src], gray[f], from, to, status, err, cv::Size(21, 21), 3);
+        for (size_t i = 0; i < index.size(); ++i)
+          if (status[i])
+            moved[index[i].first][index[i].second] = {
+                to[i].x, to[i].y, frames[src].people[index[i].first].keypoints[index[i].second].confidence, true};
+      }
+      seconds += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+      sum += mean_oks_against(moved, frames[f].people, sigmas, &people, &matched);
+    }
+    std::printf("  %d: %.3f (%.1f%%) over %d people; %.2f ms of CPU per skipped frame\n", interval,
+                sum / std::max(1, people), 100.0 * matched / std::max(1, people), people,
+                1e3 * seconds / std::max(1, skipped));
   }
   return 0;
 }

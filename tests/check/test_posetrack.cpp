@@ -151,6 +151,69 @@ GST_START_TEST(test_predicted_frames) {
 }
 GST_END_TEST;
 
+// Optical flow on skipped frames: a textured frame whose texture moves right
+// for the inferred frames and then back on the skipped one. The motion model
+// carries the person on (wrong here), the flow follows the pixels.
+GST_START_TEST(test_optical_flow_follows_pixels) {
+  // Smoothed noise, wider than the frame; frame f shows it from offset(f).
+  const int kTexW = kWidth + 64;
+  std::vector<guint8> texture(static_cast<size_t>(kTexW) * kHeight);
+  guint32 state = 12345;
+  for (guint8 &v : texture) v = static_cast<guint8>((state = state * 1664525u + 1013904223u) >> 24);
+  // A 5x5 box blur twice: smooth enough for the flow's gradients.
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<guint8> out(texture.size());
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kTexW; ++x) {
+        int sum = 0, n = 0;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            const int yy = y + dy, xx = x + dx;
+            if (yy < 0 || yy >= kHeight || xx < 0 || xx >= kTexW) continue;
+            sum += texture[static_cast<size_t>(yy) * kTexW + xx];
+            ++n;
+          }
+        out[static_cast<size_t>(y) * kTexW + x] = static_cast<guint8>(sum / n);
+      }
+    texture.swap(out);
+  }
+  // Content moves right 4 px a frame on frames 0..4, then back 8 px on frame 5.
+  auto shift = [](int f) { return f <= 4 ? 4 * f : 16 - 8 * (f - 4); };
+  auto frame = [&](int f, bool stale) {
+    const int detected_at = f - f % 2;
+    GstBuffer *buf = make_buffer(f, {{100.f + shift(detected_at), 100}}, true, stale);
+    GstMapInfo map;
+    fail_unless(gst_buffer_map(buf, &map, GST_MAP_WRITE));
+    // Pixel x of the frame shows texture column x - shift + 32.
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x)
+        map.data[static_cast<size_t>(y) * kWidth + x] =
+            texture[static_cast<size_t>(y) * kTexW + (x - shift(f) + 32)];
+    gst_buffer_unmap(buf, &map);
+    return buf;
+  };
+  for (const char *with : {"optical-flow", "motion"}) {
+    GstHarness *h = new_harness((std::string("predict-with=") + with).c_str());
+    float x5 = 0;
+    for (int f = 0; f <= 5; ++f) {
+      GstBuffer *out = gst_harness_push_and_pull(h, frame(f, f % 2 == 1));
+      GstPoseMeta *meta = gst_buffer_get_pose_meta(out);
+      fail_unless_equals_int(gst_pose_meta_get_n_people(meta), 1);
+      GstPoseKeypoint kp;
+      gst_pose_meta_get_keypoint(meta, 0, 0, &kp);
+      if (f == 5) x5 = kp.x;
+      gst_buffer_unref(out);
+    }
+    // Frame 5: detected at 116 on frame 4, the content is at 108 now.
+    if (std::string(with) == "optical-flow")
+      fail_unless(std::fabs(x5 - 108.f) < 1.f, "optical flow: x %f", x5);
+    else
+      fail_unless(x5 > 116.f, "motion model: x %f", x5);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
 GST_START_TEST(test_predict_off_keeps_stale_poses) {
   GstHarness *h = new_harness("predict=false");
   for (int f = 0; f < 6; ++f) {
@@ -365,6 +428,7 @@ static Suite *posetrack_suite(bool real) {
   tcase_add_test(tc, test_ids_follow_people);
   tcase_add_test(tc, test_new_people_new_ids_never_reused);
   tcase_add_test(tc, test_predicted_frames);
+  tcase_add_test(tc, test_optical_flow_follows_pixels);
   tcase_add_test(tc, test_predict_off_keeps_stale_poses);
   tcase_add_test(tc, test_smoothing_keeps_raw);
   tcase_add_test(tc, test_tentative_tracks_untracked);

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "track_scenes.h"
 #include "pose/track/motion.h"
 #include "pose/track/one_euro.h"
+#include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
 
 namespace {
@@ -222,6 +224,47 @@ TEST(Tracker, PredictsSkippedFramesByConstantVelocity) {
   EXPECT_NEAR(pred[0].keypoints[0].x, 154.f, 1.5f);
   EXPECT_NEAR(pred[0].keypoints[0].y, 50.f, 0.5f);
   EXPECT_NEAR(pred[0].bbox_w, 40.f, 0.5f);
+}
+
+TEST(OpticalFlow, FollowsAShiftedTexture) {
+  // Smoothed noise, shifted by (3, -2) pixels: every keypoint moves by that.
+  cv::Mat noise(240, 320, CV_8UC1);
+  cv::RNG rng(9);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat from;
+  cv::GaussianBlur(noise, from, cv::Size(0, 0), 2.0);
+  cv::Mat to = cv::Mat::zeros(from.size(), from.type());
+  from(cv::Rect(0, 2, 317, 238)).copyTo(to(cv::Rect(3, 0, 317, 238)));
+  std::vector<std::vector<Keypoint>> poses = {{{100, 100, 0.5f, true}, {}, {200, 150, 0.7f, true}},
+                                              {{-5, 10, 0.9f, true}}};
+  const auto moved = pose::track::follow_keypoints(from, to, poses);
+  ASSERT_EQ(moved.size(), 2u);
+  ASSERT_TRUE(moved[0][0].valid);
+  EXPECT_NEAR(moved[0][0].x, 103.f, 0.2f);
+  EXPECT_NEAR(moved[0][0].y, 98.f, 0.2f);
+  EXPECT_FLOAT_EQ(moved[0][0].confidence, 0.5f);
+  EXPECT_FALSE(moved[0][1].valid);  // missing stays missing
+  EXPECT_NEAR(moved[0][2].x, 203.f, 0.2f);
+  EXPECT_FALSE(moved[1][0].valid);  // outside the image
+  // Images that do not fit give no keypoints, not a crash.
+  const auto none = pose::track::follow_keypoints(from, cv::Mat(10, 10, CV_8UC1), poses);
+  EXPECT_FALSE(none[0][0].valid);
+}
+
+TEST(Tracker, PredictTakesObservedKeypoints) {
+  Tracker tracker(coco());
+  tracker.update({grid_person(100, 50), grid_person(400, 50)}, 0.0);
+  const auto last = tracker.last_detected_poses();
+  ASSERT_EQ(last.size(), 2u);
+  EXPECT_FLOAT_EQ(last[1][0].x, 400.f);
+  // Keypoint 0 of the first person observed elsewhere; the rest from the model.
+  std::vector<std::vector<Keypoint>> observed(2, std::vector<Keypoint>(18));
+  observed[0][0] = {130.f, 55.f, 0.9f, true};
+  const auto out = tracker.predict(1 / 30.0, observed);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_FLOAT_EQ(out[0].keypoints[0].x, 130.f);
+  EXPECT_NEAR(out[0].keypoints[1].x, 120.f, 0.5f);  // still (velocity 0)
+  EXPECT_NEAR(out[1].keypoints[0].x, 400.f, 0.5f);
 }
 
 TEST(Tracker, SmoothingCutsJitterKeepsRaw) {

@@ -210,6 +210,7 @@ void Tracker::apply_detection(Track &track, const Person &person, double t) {
     kt.last_seen = t;
     kt.confidence = kp.confidence;
   }
+  track.last_detection = person.keypoints;
   ++track.hits;
   track.last_matched_frame = frame_;
   track.last_matched_time = t;
@@ -313,14 +314,35 @@ std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, do
   return out;
 }
 
-std::vector<TrackedPerson> Tracker::predict(double t) {
+std::vector<TrackedPerson> Tracker::predict(double t) { return predict(t, {}); }
+
+std::vector<TrackedPerson> Tracker::predict(double t,
+                                            const std::vector<std::vector<Keypoint>> &observed) {
   ++frame_;
   std::vector<TrackedPerson> out;
+  size_t shown = 0;
+  for (const Track &track : tracks_) shown += track.last_matched_frame == last_update_frame_;
+  const bool use_observed = observed.size() == shown && shown > 0;
+  size_t i = 0;
   for (Track &track : tracks_) {
     if (track.last_matched_frame != last_update_frame_) continue;
-    out.push_back(output(track, predicted_pose(track, t), t, true));
+    std::vector<Keypoint> pose = predicted_pose(track, t);
+    if (use_observed) {
+      const std::vector<Keypoint> &seen = observed[i];
+      for (size_t k = 0; k < pose.size() && k < seen.size(); ++k)
+        if (seen[k].valid) pose[k] = seen[k];
+    }
+    ++i;
+    out.push_back(output(track, std::move(pose), t, true));
   }
   return out;
+}
+
+std::vector<std::vector<Keypoint>> Tracker::last_detected_poses() const {
+  std::vector<std::vector<Keypoint>> poses;
+  for (const Track &track : tracks_)
+    if (track.last_matched_frame == last_update_frame_) poses.push_back(track.last_detection);
+  return poses;
 }
 
 }  // namespace pose::track

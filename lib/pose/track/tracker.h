@@ -101,6 +101,14 @@ class Tracker {
   // the last update(), at time t, marked predicted. Tracks that are lost are
   // not shown.
   std::vector<TrackedPerson> predict(double t);
+  // The same with positions measured otherwise (optical flow): observed[i]
+  // is the pose of the i-th track predict() returns, i.e. the i-th of
+  // last_detected_poses() moved to time t; its invalid keypoints are
+  // predicted by the motion model. A size mismatch ignores `observed`.
+  std::vector<TrackedPerson> predict(double t, const std::vector<std::vector<Keypoint>> &observed);
+  // The detected keypoints, on the last update(), of the tracks predict()
+  // returns, in its order.
+  std::vector<std::vector<Keypoint>> last_detected_poses() const;
   // A frame that is neither tracked nor predicted: counts for max_lost_frames.
   void skip() { ++frame_; }
   // Forgets every track (after a seek or a format change); ids keep counting.
@@ -128,6 +136,7 @@ class Tracker {
     float score = 0;
     float box[4] = {0, 0, 0, 0};
     std::vector<KeypointTrack> keypoints;
+    std::vector<Keypoint> last_detection;  // the keypoints of its last match
   };
 
   std::vector<Keypoint> predicted_pose(const Track &track, double t,
