@@ -4,9 +4,11 @@
 # build/tests/bench/track_video_figures on those JSON lines: ids per person,
 # keypoint jitter with and without smoothing, and for inference-interval 2
 # and 3 how far posetrack's predicted poses lie from what the network finds
-# on the skipped frames (OKS), against keeping the stale poses. It then runs
-# the element itself with posepaf inference-interval=2 ! posetrack and counts
-# the predicted frames and ids in its output.
+# on the skipped frames (OKS), by the motion model and by Lucas-Kanade
+# optical flow, against keeping the stale poses. It then runs the element
+# itself with posepaf inference-interval=2 ! posetrack (POSETRACK_ARGS adds
+# properties, e.g. "predict-with=motion") and compares its predicted poses
+# with the network's on the same frames.
 #
 #   scripts/measure-tracking.sh [VIDEO] [OUTDIR]   (defaults: shared video, out/tracking)
 set -euo pipefail
@@ -25,7 +27,7 @@ fi
 "$build/tests/bench/track_video_figures" "$out/raw.jsonl" "$video"
 
 # The element: every second frame inferred, the others predicted.
-gst-launch-1.0 -q $decode ! posepaf inference-interval=2 ! poseparse ! posetrack ! \
+gst-launch-1.0 -q $decode ! posepaf inference-interval=2 ! poseparse ! posetrack ${POSETRACK_ARGS:-} ! \
   posemeta location="$out/interval2.jsonl" ! fakesink
 python3 - "$out/interval2.jsonl" "$out/raw.jsonl" <<'PY'
 # Cross-check of track_video_figures' simulation: the element's predicted
