@@ -28,10 +28,12 @@ std::vector<std::vector<pose::Person>> sequence(int n) {
   for (int f = 0; f < kFrames; ++f)
     for (int i = 0; i < n; ++i) {
       pose::Person p;
-      const float x0 = 60.f + 120.f * (i % 10) + vx[i] * f, y0 = 100.f + 300.f * (i / 10) + vy[i] * f;
+      const float x0 = 60.f + 120.f * (i % 10) + vx[i] * f,
+                  y0 = 100.f + 300.f * (i / 10) + vy[i] * f;
       p.keypoints.resize(18);
       for (int k = 0; k < 18; ++k)
-        p.keypoints[k] = {x0 + 20.f * (k % 3) + noise(rng), y0 + 30.f * (k / 3) + noise(rng), 0.8f, true};
+        p.keypoints[k] = {x0 + 20.f * (k % 3) + noise(rng), y0 + 30.f * (k / 3) + noise(rng), 0.8f,
+                          true};
       p.num_parts = 18;
       p.score = 0.8f * 18;
       p.bbox_x = x0;

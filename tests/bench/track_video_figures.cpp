@@ -51,7 +51,8 @@ bool read_frames(const char *path, std::vector<Frame> *frames, std::string *erro
     GstBuffer *buf = gst_buffer_new();
     GError *err = nullptr;
     GstClockTime pts = GST_CLOCK_TIME_NONE;
-    GstPoseMeta *meta = gst_buffer_add_pose_meta_from_json(buf, line.c_str(), n, nullptr, &pts, &err);
+    GstPoseMeta *meta =
+        gst_buffer_add_pose_meta_from_json(buf, line.c_str(), n, nullptr, &pts, &err);
     if (!meta) {
       *error = err ? err->message : "bad line";
       g_clear_error(&err);
@@ -59,13 +60,15 @@ bool read_frames(const char *path, std::vector<Frame> *frames, std::string *erro
       return false;
     }
     Frame f;
-    f.t = GST_CLOCK_TIME_IS_VALID(pts) ? static_cast<double>(pts) / GST_SECOND : frames->size() / 30.0;
+    f.t = GST_CLOCK_TIME_IS_VALID(pts) ? static_cast<double>(pts) / GST_SECOND
+                                       : frames->size() / 30.0;
     for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
       pose::Person person;
       guint nk = 0;
       const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &nk);
       for (guint k = 0; k < nk; ++k) {
-        person.keypoints.push_back({kps[k].x, kps[k].y, kps[k].confidence, kps[k].visible != FALSE});
+        person.keypoints.push_back(
+            {kps[k].x, kps[k].y, kps[k].confidence, kps[k].visible != FALSE});
         person.num_parts += kps[k].visible ? 1 : 0;
       }
       person.score = gst_pose_meta_get_person_score(meta, p) * person.num_parts;
@@ -79,7 +82,9 @@ bool read_frames(const char *path, std::vector<Frame> *frames, std::string *erro
   return true;
 }
 
-float size_of(const pose::Person &p) { return std::max(1.f, std::sqrt(std::max(1.f, p.bbox_w * p.bbox_h))); }
+float size_of(const pose::Person &p) {
+  return std::max(1.f, std::sqrt(std::max(1.f, p.bbox_w * p.bbox_h)));
+}
 
 // Mean |x(t+1) - 2 x(t) + x(t-1)| over keypoints of one id seen on three
 // consecutive frames, in pixels and in person sizes.
@@ -95,10 +100,13 @@ Jitter jitter_of(const std::vector<std::vector<pose::track::TrackedPerson>> &out
     for (const auto &c : out[f]) {
       if (c.id < 0) continue;
       const pose::track::TrackedPerson *b = nullptr, *a = nullptr;
-      for (const auto &x : out[f - 1]) if (x.id == c.id) b = &x;
-      for (const auto &x : out[f - 2]) if (x.id == c.id) a = &x;
+      for (const auto &x : out[f - 1])
+        if (x.id == c.id) b = &x;
+      for (const auto &x : out[f - 2])
+        if (x.id == c.id) a = &x;
       if (!a || !b) continue;
-      const float size = c.detection >= 0 ? size_of(frames[f].people[static_cast<size_t>(c.detection)]) : 1.f;
+      const float size =
+          c.detection >= 0 ? size_of(frames[f].people[static_cast<size_t>(c.detection)]) : 1.f;
       for (size_t k = 0; k < c.keypoints.size(); ++k) {
         if (!c.keypoints[k].valid || !b->keypoints[k].valid || !a->keypoints[k].valid) continue;
         const double ax = c.keypoints[k].x - 2.0 * b->keypoints[k].x + a->keypoints[k].x;
@@ -141,7 +149,8 @@ double mean_oks_against(const std::vector<std::vector<pose::Keypoint>> &poses,
           truth[g].keypoints, poses[h], sigmas, truth[g].bbox_w * truth[g].bbox_h, &common);
       if (common > 0) pairs.emplace_back(oks, g, h);
     }
-  std::sort(pairs.begin(), pairs.end(), [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
+  std::sort(pairs.begin(), pairs.end(),
+            [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
   std::vector<bool> gu(truth.size()), hu(poses.size());
   double sum = 0;
   for (const auto &[s, g, h] : pairs) {
@@ -159,7 +168,8 @@ double mean_oks_against(const std::vector<std::vector<pose::Keypoint>> &poses,
 int main(int argc, char **argv) {
   gst_init(&argc, &argv);
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s RAW.jsonl (posepaf ! poseparse ! posemeta on every frame)\n", argv[0]);
+    std::fprintf(stderr, "usage: %s RAW.jsonl (posepaf ! poseparse ! posemeta on every frame)\n",
+                 argv[0]);
     return 2;
   }
   std::vector<Frame> frames;
@@ -168,7 +178,8 @@ int main(int argc, char **argv) {
     std::fprintf(stderr, "%s: %s\n", argv[1], error.c_str());
     return 1;
   }
-  const std::vector<float> sigmas = pose::track::oks_sigmas(pose::model_def(pose::ModelType::kCoco18));
+  const std::vector<float> sigmas =
+      pose::track::oks_sigmas(pose::model_def(pose::ModelType::kCoco18));
   size_t max_people = 0, total_people = 0;
   for (const Frame &f : frames) {
     max_people = std::max(max_people, f.people.size());
@@ -182,17 +193,26 @@ int main(int argc, char **argv) {
     pose::track::TrackerParams p;
     const auto out = run(frames, p, 1);
     std::set<int> ids;
-    for (const auto &f : out) for (const auto &x : f) ids.insert(x.id);
-    std::printf("ids: %zu distinct, %.2f per person (max people per frame), %.2f per mean people per frame\n",
-                ids.size(), static_cast<double>(ids.size()) / max_people,
-                ids.size() / (static_cast<double>(total_people) / frames.size()));
+    for (const auto &f : out)
+      for (const auto &x : f) ids.insert(x.id);
+    std::printf(
+        "ids: %zu distinct, %.2f per person (max people per frame), %.2f per mean people per "
+        "frame\n",
+        ids.size(), static_cast<double>(ids.size()) / max_people,
+        ids.size() / (static_cast<double>(total_people) / frames.size()));
   }
 
   // Jitter, and how far smoothing moves keypoints from the detections.
-  std::printf("\nsmoothing (min-cutoff Hz, beta): jitter px, jitter in sizes, mean |out - raw| in sizes, OKS(out, raw)\n");
-  struct Setting { bool smooth; float min_cutoff, beta; };
-  for (const Setting &s : {Setting{false, 1, 0}, Setting{true, 1, 0}, Setting{true, 1, 1}, Setting{true, 1, 3},
-                           Setting{true, 1, 10}, Setting{true, 0.5f, 3}, Setting{true, 2, 3}, Setting{true, 3, 10}}) {
+  std::printf(
+      "\nsmoothing (min-cutoff Hz, beta): jitter px, jitter in sizes, mean |out - raw| in sizes, "
+      "OKS(out, raw)\n");
+  struct Setting {
+    bool smooth;
+    float min_cutoff, beta;
+  };
+  for (const Setting &s :
+       {Setting{false, 1, 0}, Setting{true, 1, 0}, Setting{true, 1, 1}, Setting{true, 1, 3},
+        Setting{true, 1, 10}, Setting{true, 0.5f, 3}, Setting{true, 2, 3}, Setting{true, 3, 10}}) {
     pose::track::TrackerParams p;
     p.smooth = s.smooth;
     p.smoothing.min_cutoff = s.min_cutoff;
@@ -205,7 +225,8 @@ int main(int argc, char **argv) {
       for (const auto &x : out[f]) {
         const float size = size_of(frames[f].people[static_cast<size_t>(x.detection)]);
         int common = 0;
-        oks += pose::track::object_keypoint_similarity(x.keypoints, x.raw, sigmas, size * size, &common);
+        oks += pose::track::object_keypoint_similarity(x.keypoints, x.raw, sigmas, size * size,
+                                                       &common);
         ++np;
         for (size_t k = 0; k < x.keypoints.size(); ++k)
           if (x.keypoints[k].valid) {
@@ -214,14 +235,16 @@ int main(int argc, char **argv) {
           }
       }
     if (s.smooth)
-      std::printf("  smooth %.1f %4.1f: %.3f px  %.4f  %.4f  %.3f\n", s.min_cutoff, s.beta, j.pixels, j.sizes,
-                  n ? dev / n : 0, np ? oks / np : 0);
+      std::printf("  smooth %.1f %4.1f: %.3f px  %.4f  %.4f  %.3f\n", s.min_cutoff, s.beta,
+                  j.pixels, j.sizes, n ? dev / n : 0, np ? oks / np : 0);
     else
       std::printf("  raw         : %.3f px  %.4f\n", j.pixels, j.sizes);
   }
 
   // Predicted poses against the network's on the frames it would skip.
-  std::printf("\ninterval: mean OKS against the network's people on skipped frames (share with OKS >= 0.5), predicted vs stale\n");
+  std::printf(
+      "\ninterval: mean OKS against the network's people on skipped frames (share with OKS >= "
+      "0.5), predicted vs stale\n");
   for (int interval : {2, 3}) {
     pose::track::TrackerParams p;
     const auto out = run(frames, p, interval);
@@ -259,7 +282,9 @@ int main(int argc, char **argv) {
                  frames.size());
     return 1;
   }
-  std::printf("\nLucas-Kanade (21x21 window, 3 pyramid levels) from the last inferred frame: mean OKS (share >= 0.5)\n");
+  std::printf(
+      "\nLucas-Kanade (21x21 window, 3 pyramid levels) from the last inferred frame: mean OKS "
+      "(share >= 0.5)\n");
   for (int interval : {2, 3}) {
     int people = 0, matched = 0, skipped = 0;
     double sum = 0, seconds = 0;
@@ -274,7 +299,8 @@ int main(int argc, char **argv) {
       for (size_t i = 0; i < frames[src].people.size(); ++i)
         for (size_t k = 0; k < frames[src].people[i].keypoints.size(); ++k)
           if (frames[src].people[i].keypoints[k].valid) {
-            from.emplace_back(frames[src].people[i].keypoints[k].x, frames[src].people[i].keypoints[k].y);
+            from.emplace_back(frames[src].people[i].keypoints[k].x,
+                              frames[src].people[i].keypoints[k].y);
             index.emplace_back(i, k);
           }
       std::vector<std::vector<pose::Keypoint>> moved;
@@ -286,7 +312,8 @@ int main(int argc, char **argv) {
         for (size_t i = 0; i < index.size(); ++i)
           if (status[i])
             moved[index[i].first][index[i].second] = {
-                to[i].x, to[i].y, frames[src].people[index[i].first].keypoints[index[i].second].confidence, true};
+                to[i].x, to[i].y,
+                frames[src].people[index[i].first].keypoints[index[i].second].confidence, true};
       }
       seconds += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
       sum += mean_oks_against(moved, frames[f].people, sigmas, &people, &matched);

@@ -82,8 +82,8 @@ GST_START_TEST(test_ids_follow_people) {
   for (int f = 0; f < 20; ++f) {
     const Body a{100.f + 4 * f, 100}, b{400.f - 4 * f, 120};
     // poseparse's order changes from frame to frame; ids must not.
-    GstBuffer *out = gst_harness_push_and_pull(h, make_buffer(f, f % 2 ? std::vector<Body>{b, a}
-                                                                        : std::vector<Body>{a, b}));
+    GstBuffer *out = gst_harness_push_and_pull(
+        h, make_buffer(f, f % 2 ? std::vector<Body>{b, a} : std::vector<Body>{a, b}));
     const std::vector<gint> ids = ids_of(out);
     fail_unless_equals_int(ids.size(), 2);
     fail_unless_equals_int(ids[f % 2 ? 1 : 0], 0);
@@ -108,13 +108,15 @@ GST_START_TEST(test_new_people_new_ids_never_reused) {
   int f = 0;
   for (; f < 5; ++f) gst_buffer_unref(gst_harness_push_and_pull(h, make_buffer(f, {{100, 100}})));
   // Gone for 3 frames: back with id 0.
-  for (int i = 0; i < 3; ++i, ++f) gst_buffer_unref(gst_harness_push_and_pull(h, make_buffer(f, {})));
+  for (int i = 0; i < 3; ++i, ++f)
+    gst_buffer_unref(gst_harness_push_and_pull(h, make_buffer(f, {})));
   GstBuffer *out = gst_harness_push_and_pull(h, make_buffer(f++, {{100, 100}, {400, 300}}));
   std::vector<gint> ids = ids_of(out);
   gst_buffer_unref(out);
   fail_unless(ids == (std::vector<gint>{0, 1}), "ids %d %d", ids[0], ids[1]);
   // Gone for longer than max-lost-frames: a new id, 0 and 1 are not reused.
-  for (int i = 0; i < 8; ++i, ++f) gst_buffer_unref(gst_harness_push_and_pull(h, make_buffer(f, {})));
+  for (int i = 0; i < 8; ++i, ++f)
+    gst_buffer_unref(gst_harness_push_and_pull(h, make_buffer(f, {})));
   out = gst_harness_push_and_pull(h, make_buffer(f++, {{100, 100}}));
   ids = ids_of(out);
   gst_buffer_unref(out);
@@ -255,7 +257,8 @@ GST_START_TEST(test_smoothing_keeps_raw) {
       // ... and reads back.
       GstBuffer *back = gst_buffer_new();
       GError *error = nullptr;
-      GstPoseMeta *read = gst_buffer_add_pose_meta_from_json(back, json, 0, nullptr, nullptr, &error);
+      GstPoseMeta *read =
+          gst_buffer_add_pose_meta_from_json(back, json, 0, nullptr, nullptr, &error);
       fail_unless(read != nullptr, "%s", error ? error->message : "");
       guint n = 0;
       const GstPoseKeypoint *rr = gst_pose_meta_get_raw_keypoints(read, 0, &n);
@@ -332,7 +335,7 @@ GST_START_TEST(test_bad_properties) {
     const char *name;
     double bad;
   } cases[] = {{"min-similarity", 1.5}, {"min-similarity", -0.1}, {"smooth-min-cutoff", 0.0},
-               {"smooth-beta", -1.0},   {"max-lost-frames", -1},   {"min-hits", 0}};
+               {"smooth-beta", -1.0},   {"max-lost-frames", -1},  {"min-hits", 0}};
   for (const Case &c : cases) {
     GParamSpec *spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), c.name);
     fail_unless(spec != nullptr, "%s", c.name);
@@ -361,18 +364,20 @@ GST_END_TEST;
 GST_START_TEST(test_real_video_interval_2) {
   const std::string data = pose_test_shared_data_dir();
   const std::string jsonl = std::string(g_get_tmp_dir()) + "/posetrack-video.jsonl";
-  const std::string desc = "filesrc location=\"" + data + "/video/video.avi\" ! qtdemux ! "
+  const std::string desc = "filesrc location=\"" + data +
+                           "/video/video.avi\" ! qtdemux ! "
                            "h264parse ! avdec_h264 ! videoconvert ! videoscale ! "
                            "video/x-raw,width=640,height=360 ! identity eos-after=60 ! "
                            "posepaf inference-interval=2 ! poseparse ! posetrack ! "
-                           "posemeta location=\"" + jsonl + "\" ! fakesink";
+                           "posemeta location=\"" +
+                           jsonl + "\" ! fakesink";
   GError *error = nullptr;
   GstElement *pipeline = gst_parse_launch(desc.c_str(), &error);
   fail_unless(pipeline != nullptr, "%s", error ? error->message : "");
   fail_unless(gst_element_set_state(pipeline, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE);
   GstBus *bus = gst_element_get_bus(pipeline);
-  GstMessage *msg = gst_bus_timed_pop_filtered(bus, 300 * GST_SECOND,
-                                               static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  GstMessage *msg = gst_bus_timed_pop_filtered(
+      bus, 300 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
   fail_unless(msg != nullptr && GST_MESSAGE_TYPE(msg) == GST_MESSAGE_EOS, "no EOS");
   gst_message_unref(msg);
   gst_object_unref(bus);
@@ -386,7 +391,8 @@ GST_START_TEST(test_real_video_interval_2) {
   size_t max_people = 0;
   while (std::getline(in, line)) {
     GstBuffer *buf = gst_buffer_new();
-    GstPoseMeta *meta = gst_buffer_add_pose_meta_from_json(buf, line.c_str(), 0, nullptr, nullptr, &error);
+    GstPoseMeta *meta =
+        gst_buffer_add_pose_meta_from_json(buf, line.c_str(), 0, nullptr, nullptr, &error);
     fail_unless(meta != nullptr, "%s", error ? error->message : "");
     const guint n = gst_pose_meta_get_n_people(meta);
     max_people = std::max<size_t>(max_people, n);
@@ -415,7 +421,8 @@ GST_START_TEST(test_real_video_interval_2) {
   fail_unless(predicted_frames >= 25, "%d predicted frames", predicted_frames);
   // Ids per person: the video shows a handful of people; a tracker that
   // lost them often would need many more ids.
-  fail_unless(ids.size() <= 2 * max_people + 2, "%zu ids for at most %zu people a frame", ids.size(), max_people);
+  fail_unless(ids.size() <= 2 * max_people + 2, "%zu ids for at most %zu people a frame",
+              ids.size(), max_people);
 }
 GST_END_TEST;
 
@@ -450,8 +457,9 @@ int main(int argc, char **argv) {
   const bool real = !data.empty() && !pose_test_default_model().empty() &&
                     g_file_test((data + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS);
   if (!real)
-    g_print("posetrack: the shared video or the default model is absent; the real-video test "
-            "is skipped\n");
+    g_print(
+        "posetrack: the shared video or the default model is absent; the real-video test "
+        "is skipped\n");
   const int failures = gst_check_run_suite(posetrack_suite(real), "posetrack", __FILE__);
   if (failures) return 1;
   return real ? 0 : 77;

@@ -33,7 +33,8 @@ const pose::ModelDef &coco() { return pose::model_def(pose::ModelType::kCoco18);
 Person grid_person(float x, float y, float score = 0.8f) {
   Person p;
   p.keypoints.resize(18);
-  for (int k = 0; k < 18; ++k) p.keypoints[k] = {x + 20.f * (k % 3), y + 20.f * (k / 3), 0.9f, true};
+  for (int k = 0; k < 18; ++k)
+    p.keypoints[k] = {x + 20.f * (k % 3), y + 20.f * (k / 3), 0.9f, true};
   p.num_parts = 18;
   p.score = score * 18;
   p.bbox_x = x;
@@ -122,9 +123,11 @@ TEST(Similarity, OksAndSigmas) {
   EXPECT_FLOAT_EQ(s[17], 0.035f);  // LEar
   const Person a = grid_person(0, 0), b = grid_person(0, 0), far = grid_person(500, 0);
   int common = 0;
-  EXPECT_FLOAT_EQ(pose::track::object_keypoint_similarity(a.keypoints, b.keypoints, s, 4000, &common), 1.f);
+  EXPECT_FLOAT_EQ(
+      pose::track::object_keypoint_similarity(a.keypoints, b.keypoints, s, 4000, &common), 1.f);
   EXPECT_EQ(common, 18);
-  EXPECT_LT(pose::track::object_keypoint_similarity(a.keypoints, far.keypoints, s, 4000, &common), 1e-6f);
+  EXPECT_LT(pose::track::object_keypoint_similarity(a.keypoints, far.keypoints, s, 4000, &common),
+            1e-6f);
   std::vector<Keypoint> none(18);
   EXPECT_EQ(pose::track::object_keypoint_similarity(a.keypoints, none, s, 4000, &common), 0.f);
   EXPECT_EQ(common, 0);
@@ -199,7 +202,8 @@ TEST(Tracker, TentativeTracksAreUntracked) {
   p.min_hits = 3;
   Tracker tracker(coco(), p);
   std::vector<int> ids;
-  for (int f = 0; f < 4; ++f) ids.push_back(tracker.update({grid_person(100, 100)}, f / 30.0)[0].id);
+  for (int f = 0; f < 4; ++f)
+    ids.push_back(tracker.update({grid_person(100, 100)}, f / 30.0)[0].id);
   EXPECT_EQ(ids, (std::vector<int>{-1, -1, 0, 0}));
   // A one-frame false detection never takes an id.
   auto out = tracker.update({grid_person(100, 100), grid_person(600, 600)}, 4 / 30.0);
@@ -294,14 +298,15 @@ TEST(Scenes, ClearMotFigures) {
       for (bool smooth : {false, true}) {
         TrackerParams p;
         p.smooth = smooth;
-        const pose::testing::MotMetrics m = pose::testing::track_and_score(scene, detections, p, interval);
-        std::printf("scene %-12s interval %d smooth %d: people %d ids %d truth %d misses %d fp %d "
-                    "idsw %d frag %d MOTA %.3f keypoint error %.2f px\n",
-                    scene.name.c_str(), interval, smooth, m.people, m.distinct_ids, m.truth,
-                    m.misses, m.false_positives, m.id_switches, m.fragmentations, m.mota(),
-                    m.keypoint_error);
-        const std::string where = scene.name + " interval " + std::to_string(interval) +
-                                  (smooth ? " smoothed" : "");
+        const pose::testing::MotMetrics m =
+            pose::testing::track_and_score(scene, detections, p, interval);
+        std::printf(
+            "scene %-12s interval %d smooth %d: people %d ids %d truth %d misses %d fp %d "
+            "idsw %d frag %d MOTA %.3f keypoint error %.2f px\n",
+            scene.name.c_str(), interval, smooth, m.people, m.distinct_ids, m.truth, m.misses,
+            m.false_positives, m.id_switches, m.fragmentations, m.mota(), m.keypoint_error);
+        const std::string where =
+            scene.name + " interval " + std::to_string(interval) + (smooth ? " smoothed" : "");
         EXPECT_EQ(m.id_switches, 0) << where;
         EXPECT_EQ(m.distinct_ids, m.people) << where;
         EXPECT_GE(m.mota(), interval == 1 ? 0.95 : 0.9) << where;

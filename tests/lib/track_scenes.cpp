@@ -127,15 +127,16 @@ MotMetrics track_and_score(const Scene &scene, const std::vector<std::vector<Per
   track::Tracker tracker(coco(), params);
   const std::vector<float> sigmas = track::oks_sigmas(coco());
   MotMetrics m;
-  std::map<int, int> last_id;         // truth id -> tracker id of its last match
-  std::map<int, bool> was_tracked;    // truth id -> matched on its previous frame
+  std::map<int, int> last_id;       // truth id -> tracker id of its last match
+  std::map<int, bool> was_tracked;  // truth id -> matched on its previous frame
   std::set<int> truth_ids, hyp_ids;
   double error_sum = 0;
   long error_n = 0;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
     const std::vector<track::TrackedPerson> out =
-        f % interval == 0 ? tracker.update(detections[static_cast<size_t>(f)], t) : tracker.predict(t);
+        f % interval == 0 ? tracker.update(detections[static_cast<size_t>(f)], t)
+                          : tracker.predict(t);
     const TruthFrame truth = truth_at(scene, f);
     m.truth += static_cast<int>(truth.ids.size());
 
@@ -160,7 +161,8 @@ MotMetrics track_and_score(const Scene &scene, const std::vector<std::vector<Per
         pairs.emplace_back(oks + (kept ? 1.f : 0.f), g, h);
       }
     }
-    std::sort(pairs.begin(), pairs.end(), [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
+    std::sort(pairs.begin(), pairs.end(),
+              [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
     std::vector<bool> g_used(truth.ids.size(), false), h_used(out.size(), false);
     for (const auto &[s, g, h] : pairs) {
       if (g_used[g] || h_used[h]) continue;

@@ -50,11 +50,12 @@ std::vector<std::vector<Person>> detect_scene(const Scene &scene, unsigned seed 
 struct MotMetrics {
   int truth = 0;  // ground-truth person-frames
   int misses = 0, false_positives = 0, id_switches = 0, fragmentations = 0;
-  int distinct_ids = 0;  // tracker ids seen
-  int people = 0;        // distinct truth ids
+  int distinct_ids = 0;       // tracker ids seen
+  int people = 0;             // distinct truth ids
   double keypoint_error = 0;  // mean distance of matched keypoints to the truth, pixels
   double mota() const {
-    return truth > 0 ? 1.0 - static_cast<double>(misses + false_positives + id_switches) / truth : 0;
+    return truth > 0 ? 1.0 - static_cast<double>(misses + false_positives + id_switches) / truth
+                     : 0;
   }
 };
 

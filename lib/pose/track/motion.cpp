@@ -4,7 +4,8 @@
 
 namespace pose::track {
 
-void KeypointMotion::init(float x, float y, float vx, float vy, double t, const MotionNoise &noise) {
+void KeypointMotion::init(float x, float y, float vx, float vy, double t,
+                          const MotionNoise &noise) {
   initialised_ = true;
   t_ = t;
   state_ << x, y, vx, vy;

@@ -55,15 +55,17 @@ float person_size(float w, float h) {
 std::string TrackerParams::validate() const {
   if (!(min_similarity >= 0.f && min_similarity <= 1.f))
     return "min_similarity " + std::to_string(min_similarity) + " is not in [0, 1]";
-  if (max_lost_frames < 0) return "max_lost_frames " + std::to_string(max_lost_frames) + " is negative";
+  if (max_lost_frames < 0)
+    return "max_lost_frames " + std::to_string(max_lost_frames) + " is negative";
   if (min_hits < 1) return "min_hits " + std::to_string(min_hits) + " must be at least 1";
   if (!(smoothing.min_cutoff > 0.f))
     return "smoothing min_cutoff " + std::to_string(smoothing.min_cutoff) + " must be > 0 Hz";
-  if (!(smoothing.beta >= 0.f)) return "smoothing beta " + std::to_string(smoothing.beta) + " is negative";
+  if (!(smoothing.beta >= 0.f))
+    return "smoothing beta " + std::to_string(smoothing.beta) + " is negative";
   if (!(smoothing.derivative_cutoff > 0.f))
-    return "smoothing derivative_cutoff " + std::to_string(smoothing.derivative_cutoff) + " must be > 0 Hz";
-  if (!(measurement_noise > 0.f) || !(acceleration_noise > 0.f))
-    return "motion noise must be > 0";
+    return "smoothing derivative_cutoff " + std::to_string(smoothing.derivative_cutoff) +
+           " must be > 0 Hz";
+  if (!(measurement_noise > 0.f) || !(acceleration_noise > 0.f)) return "motion noise must be > 0";
   if (!(max_extrapolation >= 0.0))
     return "max_extrapolation " + std::to_string(max_extrapolation) + " is negative";
   return {};
@@ -74,10 +76,10 @@ std::vector<float> oks_sigmas(const ModelDef &model) {
   // by body part; BODY_25's feet take the ankles' value, MPI's head top and
   // chest the ears' and hips'.
   static const std::pair<std::string_view, float> kByName[] = {
-      {"Nose", 0.026f},  {"Eye", 0.025f},   {"Ear", 0.035f},   {"Shoulder", 0.079f},
-      {"Neck", 0.079f},  {"Elbow", 0.072f}, {"Wrist", 0.062f}, {"Hip", 0.107f},
-      {"Knee", 0.087f},  {"Ankle", 0.089f}, {"Toe", 0.089f},   {"Heel", 0.089f},
-      {"Head", 0.035f},  {"Chest", 0.107f}};
+      {"Nose", 0.026f}, {"Eye", 0.025f},   {"Ear", 0.035f},   {"Shoulder", 0.079f},
+      {"Neck", 0.079f}, {"Elbow", 0.072f}, {"Wrist", 0.062f}, {"Hip", 0.107f},
+      {"Knee", 0.087f}, {"Ankle", 0.089f}, {"Toe", 0.089f},   {"Heel", 0.089f},
+      {"Head", 0.035f}, {"Chest", 0.107f}};
   std::vector<float> sigmas;
   for (std::string_view name : model.part_names) {
     float s = 0.07f;

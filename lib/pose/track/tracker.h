@@ -64,9 +64,9 @@ struct TrackerParams {
 
 // One person of a frame as the tracker returns it.
 struct TrackedPerson {
-  int id = -1;            // -1 while the track is tentative (min_hits)
-  bool predicted = false; // true: from the motion model, no detection
-  int detection = -1;     // index into update()'s people, -1 if predicted
+  int id = -1;             // -1 while the track is tentative (min_hits)
+  bool predicted = false;  // true: from the motion model, no detection
+  int detection = -1;      // index into update()'s people, -1 if predicted
   float score = 0;
   std::vector<Keypoint> keypoints;  // smoothed if smoothing is on
   std::vector<Keypoint> raw;        // the detection's keypoints (empty if predicted)
@@ -132,7 +132,7 @@ class Tracker {
     int hits = 0;
     int64_t last_matched_frame = 0;
     double last_matched_time = 0;
-    float size = 1;   // sqrt of the box area at the last match, pixels
+    float size = 1;  // sqrt of the box area at the last match, pixels
     float score = 0;
     float box[4] = {0, 0, 0, 0};
     std::vector<KeypointTrack> keypoints;
@@ -152,7 +152,7 @@ class Tracker {
   TrackerParams params_;
   std::vector<Track> tracks_;
   int next_id_ = 0;
-  int64_t frame_ = 0;              // calls of update() and predict()
+  int64_t frame_ = 0;               // calls of update() and predict()
   int64_t last_update_frame_ = -1;  // frame_ of the last update()
 };
 
