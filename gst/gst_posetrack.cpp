@@ -163,6 +163,9 @@ struct PoseTrackPriv {
   bool have_info = false;
   cv::Mat last_grey;  // the last inferred frame, for optical flow
   bool warned_no_grey = false;
+  // Grey images are kept only once a skipped frame was seen, so a stream
+  // with the network on every frame pays nothing for the flow.
+  bool seen_skipped = false;
 
   PoseTrackPriv() { gst_video_info_init(&info); }
 
@@ -288,6 +291,8 @@ static gboolean gst_pose_track_start(GstBaseTransform *trans) {
   p->layout_name.clear();
   p->next_id = 0;
   p->have_size = false;
+  p->seen_skipped = false;
+  p->warned_no_grey = false;
   p->fps = kFallbackFps;
   p->reset_tracks();
   std::string error;
@@ -399,8 +404,9 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
   const double to_video_y = use_flow && gst_pose_meta_get_height(meta) > 0
                                 ? double(GST_VIDEO_INFO_HEIGHT(&p->info)) / gst_pose_meta_get_height(meta)
                                 : 1.0;
+  if (skipped) p->seen_skipped = true;
   cv::Mat grey;
-  if (use_flow && (skipped || tm) && !grey_of_buffer(&p->info, buf, &grey)) {
+  if (use_flow && p->seen_skipped && !grey_of_buffer(&p->info, buf, &grey)) {
     grey.release();
     if (!p->warned_no_grey) {
       p->warned_no_grey = true;
