@@ -8,6 +8,7 @@ GST_ELEMENT_REGISTER_DECLARE(posepaf);
 GST_ELEMENT_REGISTER_DECLARE(poseparse);
 GST_ELEMENT_REGISTER_DECLARE(poseoverlay);
 GST_ELEMENT_REGISTER_DECLARE(posemeta);
+GST_ELEMENT_REGISTER_DECLARE(posetrack);
 
 // An installed plugin (in <prefix>/GST_POSE_PLUGIN_SUBDIR) finds the models
 // folder of its own prefix, wherever that prefix is now.
@@ -32,6 +33,7 @@ static gboolean plugin_init(GstPlugin *plugin) {
   ok &= GST_ELEMENT_REGISTER(poseparse, plugin);
   ok &= GST_ELEMENT_REGISTER(poseoverlay, plugin);
   ok &= GST_ELEMENT_REGISTER(posemeta, plugin);
+  ok &= GST_ELEMENT_REGISTER(posetrack, plugin);
   return ok;
 }
 
