@@ -16,6 +16,7 @@ const char *op_name(OpKind op) {
     case OpKind::kMaxPool: return "MaxPool";
     case OpKind::kAvgPool: return "AvgPool";
     case OpKind::kActivation: return "Activation";
+    case OpKind::kMeanVarianceNorm: return "MeanVarianceNorm";
   }
   return "?";
 }
@@ -108,8 +109,11 @@ bool validate_graph(Graph &graph, std::string *error) {
           return fail(error, id, n, "bias size differs from the output channels");
         break;
       }
-      case OpKind::kChannelAffine: {
+      case OpKind::kChannelAffine:
+      case OpKind::kMeanVarianceNorm: {
         if (!need_inputs(1, 1)) return fail(error, id, n, "needs one input");
+        if (n.op == OpKind::kMeanVarianceNorm && !(n.epsilon >= 0.0f))
+          return fail(error, id, n, "negative or NaN epsilon");
         n.channels = in_ch(0);
         auto ok = [&](const std::vector<float> &v) {
           return v.empty() || v.size() == 1 || v.size() == static_cast<size_t>(n.channels);
