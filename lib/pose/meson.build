@@ -6,7 +6,8 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
-pose_core_sources += files('net/graph.cpp')
+pose_core_sources += files('net/graph.cpp', 'net/tflite_graph.cpp', 'net/tf_graph.cpp',
+                             'net/import.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

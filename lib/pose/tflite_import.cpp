@@ -436,28 +436,16 @@ cv::dnn::Net read_tflite_net_from_buffer(const void *data, std::size_t size, Tfl
 
 cv::dnn::Net read_tflite_net(const std::string &path, TfliteModelInfo *info, std::string *error,
                              const TfliteImportOptions &options) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = "cannot open TensorFlow Lite model '" + path + "'";
-    return cv::dnn::Net();
-  }
-  // flatbuffers needs the bytes 8-aligned for its scalar reads; a vector of
-  // uint64_t gives that.
-  f.seekg(0, std::ios::end);
-  const std::streamoff len = f.tellg();
-  f.seekg(0, std::ios::beg);
-  if (len < 0 || static_cast<std::uint64_t>(len) > (std::uint64_t{1} << 31)) {
-    if (error) *error = "TensorFlow Lite model '" + path + "' cannot be read or is over 2 GiB";
-    return cv::dnn::Net();
-  }
-  std::vector<std::uint64_t> storage((static_cast<std::size_t>(len) + 7) / 8);
-  if (len > 0 && !f.read(reinterpret_cast<char *>(storage.data()), len)) {
-    if (error) *error = "cannot read TensorFlow Lite model '" + path + "'";
+  std::size_t size = 0;
+  std::vector<std::uint64_t> storage;
+  try {
+    storage = read_model_file(path, &size);
+  } catch (const TfliteError &e) {
+    if (error) *error = e.what();
     return cv::dnn::Net();
   }
   std::string detail;
-  cv::dnn::Net net = read_tflite_net_from_buffer(storage.data(), static_cast<std::size_t>(len), info,
-                                                 &detail, options);
+  cv::dnn::Net net = read_tflite_net_from_buffer(storage.data(), size, info, &detail, options);
   if (error) *error = net.empty() ? "TensorFlow Lite model '" + path + "': " + detail : std::string();
   return net;
 }

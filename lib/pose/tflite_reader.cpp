@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 
 namespace pose::tflite_detail {
 namespace {
@@ -69,6 +70,21 @@ const char *const kSupportedOperators =
     "QUANTIZE, DEQUANTIZE";
 
 void fail(const std::string &msg) { throw TfliteError(msg); }
+
+std::vector<std::uint64_t> read_model_file(const std::string &path, std::size_t *size) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail("cannot open TensorFlow Lite model '" + path + "'");
+  f.seekg(0, std::ios::end);
+  const std::streamoff len = f.tellg();
+  f.seekg(0, std::ios::beg);
+  if (len < 0 || static_cast<std::uint64_t>(len) > (std::uint64_t{1} << 31))
+    fail("TensorFlow Lite model '" + path + "' cannot be read or is over 2 GiB");
+  std::vector<std::uint64_t> storage((static_cast<std::size_t>(len) + 7) / 8);
+  if (len > 0 && !f.read(reinterpret_cast<char *>(storage.data()), len))
+    fail("cannot read TensorFlow Lite model '" + path + "'");
+  *size = static_cast<std::size_t>(len);
+  return storage;
+}
 
 void expect_arity(const tflite::Operator &op, std::size_t min_inputs, std::size_t max_inputs,
                   const std::string &label, const char *what) {

@@ -150,6 +150,10 @@ class TfliteFile {
   std::set<int> quantized_constants_;
 };
 
+// Reads a model file into 8-aligned storage (flatbuffers' scalar reads need
+// it); *size gets the byte count. Throws TfliteError naming the file.
+std::vector<std::uint64_t> read_model_file(const std::string &path, std::size_t *size);
+
 // One operator's inputs/outputs count check.
 void expect_arity(const tflite::Operator &op, std::size_t min_inputs, std::size_t max_inputs,
                   const std::string &label, const char *what);

@@ -14,3 +14,11 @@ if benchmark_dep.found()
     include_directories : [config_inc, test_common_inc],
     dependencies : [benchmark_dep, pose_core_dep, gstpose_dep, gst_dep, gstvideo_dep, gstapp_dep])
 endif
+
+# The graph importers (lib/pose/net/): each shipped model's Graph against
+# today's loader on a real frame (skipped without the models or shared data),
+# and small generated TFLite / GraphDef files for each operator and error.
+test_graph_import = executable('test_graph_import', 'test_graph_import.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_dep, pose_core_dep])
+test('test_graph_import', test_graph_import, env : test_env, suite : 'net', timeout : 300)

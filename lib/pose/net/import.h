@@ -1,0 +1,31 @@
+// One entry point from a model file to a pose::net::Graph, dispatching on the
+// extension (as load_network() does for OpenCV DNN):
+//   .tflite  TensorFlow Lite (tflite_graph.h)
+//   .pb      TensorFlow frozen GraphDef (tf_graph.h)
+// Other formats (Caffe, ONNX) have no Graph importer: they stay on OpenCV DNN.
+#pragma once
+
+#include <string>
+
+#include "pose/net/graph.h"
+
+namespace pose::net {
+
+// What load_network()'s LoadOptions carries, for the same file.
+struct ImportOptions {
+  // TensorFlow Lite files with a quantized input: feed real values straight to
+  // the float graph instead of dequantising the input (TfliteInputMode::kReal;
+  // ModelPreset::tflite_real_input).
+  bool tflite_real_input = false;
+};
+
+// True when `model_file`'s extension has a Graph importer.
+bool can_import_graph(const std::string &model_file);
+
+// Reads `model_file` (and `model_config`, which no Graph importer uses yet:
+// one given is an error rather than silently ignored) into *graph, validated.
+// Returns false and sets *error, a sentence naming the file, on failure.
+bool import_graph(const std::string &model_file, const std::string &model_config,
+                  const ImportOptions &options, Graph *graph, std::string *error);
+
+}  // namespace pose::net
