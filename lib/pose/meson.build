@@ -6,7 +6,7 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
-pose_core_sources += files('net/graph.cpp')
+pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

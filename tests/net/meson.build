@@ -1,8 +1,9 @@
 # posepaf's core: graph patch, preprocessing, multi-scale merge, model loading
-# (tiny generated Caffe/ONNX nets), and tests with the real model on the shared
-# images (exit 77 when the model or ../shared/data is absent).
+# (tiny generated Caffe/ONNX nets), the Graph -> OpenCV DNN builder
+# (test_opencv_graph: tiny graphs against hand-computed outputs), and tests with
+# the real model on the shared images (exit 77 when the model or ../shared/data is absent).
 gtest_nomain_dep = dependency('gtest', main : false, required : get_option('tests'))
-foreach t : ['test_net_core', 'test_net_model']
+foreach t : ['test_net_core', 'test_net_model', 'test_opencv_graph']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : [gtest_nomain_dep, pose_core_dep])
