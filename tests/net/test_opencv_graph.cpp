@@ -16,6 +16,15 @@ using pose::net::OpKind;
 using pose::net::PadMode;
 using pose::net::ResizeCoordinates;
 
+pose::net::QuantRange range(float lo, float hi, int levels) {
+  pose::net::QuantRange r;
+  r.valid = true;
+  r.lo = lo;
+  r.hi = hi;
+  r.levels = levels;
+  return r;
+}
+
 Graph with_input(int channels) {
   Graph g;
   Node in;
@@ -296,8 +305,8 @@ TEST(OpenCvGraph, QuantisationRangesEmulatedOrIgnored) {
     // input_range [0, 1] in 3 levels (0, 0.5, 1) on the conv's input, output
     // range [-2, 2] in 5 levels (steps of 1) on its output; weight 1.
     Node c = conv(0, 1, 1, {1});
-    c.input_range = {true, 0.0f, 1.0f, 3};
-    c.output_range = {true, -2.0f, 2.0f, 5};
+    c.input_range = range(0.0f, 1.0f, 3);
+    c.output_range = range(-2.0f, 2.0f, 5);
     c.bias = {0.3f};
     g.output = g.add(c);
     const auto out = run(g, 1, 1, 4, {-1, 0.2f, 0.3f, 3});
@@ -309,11 +318,27 @@ TEST(OpenCvGraph, QuantisationRangesEmulatedOrIgnored) {
   }
 }
 
+TEST(OpenCvGraph, PerChannelQuantisationRanges) {
+  Graph g = with_input(2);
+  g.emulate_quantization = true;
+  // Depthwise identity; channel 0 in [0, 1] (3 levels), channel 1 in [-4, 4]
+  // (3 levels: -4, 0, 4).
+  Node c = conv(0, 2, 1, {1, 1}, 1, 2);
+  c.input_range.valid = true;
+  c.input_range.levels = 3;
+  c.input_range.lo = -4;
+  c.input_range.hi = 4;
+  c.input_range.channel_lo = {0, -4};
+  c.input_range.channel_hi = {1, 4};
+  g.output = g.add(c);
+  expect_near(run(g, 2, 1, 3, {0.2f, 0.3f, 7, -3, 1.9f, 2.1f}), {0, 0.5f, 1, -4, 0, 4});
+}
+
 TEST(OpenCvGraph, SharedQuantisedInputAndOutputNotLast) {
   Graph g = with_input(1);
   g.emulate_quantization = true;
   Node a = conv(0, 1, 1, {1});
-  a.input_range = {true, 0.0f, 2.0f, 3};
+  a.input_range = range(0.0f, 2.0f, 3);
   Node b = a;
   b.name = "second";
   b.weights = {-1};

@@ -57,6 +57,11 @@ struct QuantRange {
   bool valid = false;
   float lo = 0.0f, hi = 0.0f;
   int levels = 256;
+  // Per-channel ranges, when the file gives one per channel (OpenVINO puts
+  // such a FakeQuantize on the input of depthwise convolutions): one value per
+  // channel of the tensor, and lo/hi are then the smallest channel_lo and the
+  // largest channel_hi. Empty for a per-tensor range.
+  std::vector<float> channel_lo, channel_hi;
 };
 
 // How a convolution or pooling window is padded. kExplicit uses the node's

@@ -14,6 +14,11 @@ struct BuildError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+bool same_range(const QuantRange &a, const QuantRange &b) {
+  return a.valid && b.valid && a.lo == b.lo && a.hi == b.hi && a.levels == b.levels &&
+         a.channel_lo == b.channel_lo && a.channel_hi == b.channel_hi;
+}
+
 class Builder {
  public:
   Builder(const Graph &graph, const OpenCvNetOptions &options) : graph_(graph), options_(options) {}
@@ -29,7 +34,7 @@ class Builder {
   int add_layer(const std::string &name, const std::string &type, cv::dnn::LayerParams &params,
                 const std::vector<int> &inputs);
   int add_activation(const std::string &name, const Activation &act, int input);
-  int add_quantization(const std::string &name, const QuantRange &range, int input);
+  int add_quantization(const std::string &name, const QuantRange &range, int input, int channels);
   // The layer holding node `id`'s input value quantised with `range` (the
   // value itself when not emulating).
   int quantized_input(int input_node, const QuantRange &range);
@@ -45,7 +50,8 @@ class Builder {
   cv::dnn::Net net_;
   std::set<std::string> names_;
   std::vector<int> layer_of_;  // node id -> layer id holding its value
-  std::map<std::tuple<int, float, float, int>, int> quantized_inputs_;
+  std::map<std::tuple<int, float, float, int, std::vector<float>, std::vector<float>>, int>
+      quantized_inputs_;
   std::vector<int> heights_, widths_;  // per node, when the input size is known
   bool sizes_known_ = false;
   int last_layer_ = 0;
@@ -95,35 +101,68 @@ int Builder::add_activation(const std::string &name, const Activation &act, int 
 // What an 8-bit runtime computes for a FakeQuantize whose input and output
 // ranges are equal: clamp to [lo, hi], then snap to one of `levels` evenly
 // spaced values: lo + round((x - lo) / step) * step, step = (hi - lo) / (levels - 1).
-int Builder::add_quantization(const std::string &name, const QuantRange &range, int input) {
+// As layers: x -> (x - lo) / step (Power, or Scale for per-channel ranges),
+// clamp to [0, levels - 1], Round, and back.
+int Builder::add_quantization(const std::string &name, const QuantRange &range, int input,
+                              int channels) {
   if (!range.valid || !graph_.emulate_quantization) return input;
-  if (!(range.hi > range.lo) || range.levels < 2)
-    throw BuildError("'" + name + "': quantisation range [" + std::to_string(range.lo) + ", " +
-                     std::to_string(range.hi) + "] with " + std::to_string(range.levels) +
-                     " levels cannot be emulated");
-  const float step = (range.hi - range.lo) / static_cast<float>(range.levels - 1);
-  cv::dnn::LayerParams clamp, to_steps, round, back;
-  clamp.set("min_value", range.lo);
-  clamp.set("max_value", range.hi);
-  int l = add_layer(name + "/fq_clamp", "ReLU6", clamp, {input});
-  to_steps.set("power", 1.0f);
-  to_steps.set("scale", 1.0f / step);
-  to_steps.set("shift", -range.lo / step);
-  l = add_layer(name + "/fq_scale", "Power", to_steps, {l});
+  const bool per_channel = !range.channel_lo.empty() || !range.channel_hi.empty();
+  if (per_channel && (range.channel_lo.size() != static_cast<size_t>(channels) ||
+                      range.channel_hi.size() != static_cast<size_t>(channels)))
+    throw BuildError("'" + name + "': per-channel quantisation ranges for " +
+                     std::to_string(range.channel_lo.size()) + " channels on a value of " +
+                     std::to_string(channels));
+  const std::vector<float> lo = per_channel ? range.channel_lo : std::vector<float>{range.lo};
+  const std::vector<float> hi = per_channel ? range.channel_hi : std::vector<float>{range.hi};
+  std::vector<float> step(lo.size());
+  for (size_t c = 0; c < lo.size(); ++c) {
+    if (!(hi[c] > lo[c]) || range.levels < 2)
+      throw BuildError("'" + name + "': quantisation range [" + std::to_string(lo[c]) + ", " +
+                       std::to_string(hi[c]) + "] with " + std::to_string(range.levels) +
+                       " levels cannot be emulated");
+    step[c] = (hi[c] - lo[c]) / static_cast<float>(range.levels - 1);
+  }
+  // y = a * x + b, per channel or for all.
+  auto affine = [&](const std::string &suffix, const std::vector<float> &a,
+                    const std::vector<float> &b, int from) {
+    cv::dnn::LayerParams p;
+    if (!per_channel) {
+      p.set("power", 1.0f);
+      p.set("scale", a[0]);
+      p.set("shift", b[0]);
+      return add_layer(name + suffix, "Power", p, {from});
+    }
+    p.set("axis", 1);
+    p.set("bias_term", true);
+    p.blobs.push_back(cv::Mat(a, true).reshape(1, 1));
+    p.blobs.push_back(cv::Mat(b, true).reshape(1, 1));
+    return add_layer(name + suffix, "Scale", p, {from});
+  };
+  std::vector<float> inv_step(lo.size()), offset(lo.size());
+  for (size_t c = 0; c < lo.size(); ++c) {
+    inv_step[c] = 1.0f / step[c];
+    offset[c] = -lo[c] / step[c];
+  }
+  int l = affine("/fq_to_steps", inv_step, offset, input);
+  cv::dnn::LayerParams clamp, round;
+  clamp.set("min_value", 0.0f);
+  clamp.set("max_value", static_cast<float>(range.levels - 1));
+  l = add_layer(name + "/fq_clamp", "ReLU6", clamp, {l});
   l = add_layer(name + "/fq_round", "Round", round, {l});
-  back.set("power", 1.0f);
-  back.set("scale", step);
-  back.set("shift", range.lo);
-  return add_layer(name + "/fq", "Power", back, {l});
+  return affine("/fq", step, lo, l);
 }
 
 int Builder::quantized_input(int input_node, const QuantRange &range) {
   const int layer = layer_of_[input_node];
   if (!range.valid || !graph_.emulate_quantization) return layer;
-  const auto key = std::make_tuple(input_node, range.lo, range.hi, range.levels);
+  // Already quantised the same way by its producer's output_range.
+  if (same_range(range, graph_.nodes[input_node].output_range)) return layer;
+  const auto key = std::make_tuple(input_node, range.lo, range.hi, range.levels, range.channel_lo,
+                                   range.channel_hi);
   auto it = quantized_inputs_.find(key);
   if (it != quantized_inputs_.end()) return it->second;
-  const int q = add_quantization(graph_.nodes[input_node].name + "/input_q", range, layer);
+  const int q = add_quantization(graph_.nodes[input_node].name + "/input_q", range, layer,
+                                 graph_.nodes[input_node].channels);
   quantized_inputs_.emplace(key, q);
   return q;
 }
@@ -294,7 +333,7 @@ cv::dnn::Net Builder::run() {
     }
     if (n.op == OpKind::kActivation && layer < 0) layer = ins[0];
     layer = add_activation(n.name, n.activation, layer);
-    layer = add_quantization(n.name, n.output_range, layer);
+    layer = add_quantization(n.name, n.output_range, layer, n.channels);
     layer_of_[i] = layer;
   }
   const int out = layer_of_[graph_.output];

@@ -25,10 +25,12 @@
 // (build_opencv_net then fails naming the node).
 //
 // Graph::emulate_quantization: each QuantRange becomes clamp to [lo, hi] and
-// rounding to `levels` steps (ReLU6, Power, Round, Power): output_range after
-// the node's activation, input_range in front of the convolution (shared by
-// the convolutions that read the same value with the same range). Without it
-// the ranges are ignored.
+// rounding to `levels` steps (to steps with Power, or Scale for per-channel
+// ranges; ReLU6 to [0, levels - 1]; Round; back): output_range after the
+// node's activation, input_range in front of the convolution (shared by the
+// convolutions that read the same value with the same range, and left out when
+// the producer's output_range already is that range). Without it the ranges
+// are ignored.
 //
 // The output node's value is the net's last layer, so net.forward() with no
 // name returns it (an Identity is added when the output is not last).
