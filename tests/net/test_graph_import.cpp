@@ -12,6 +12,7 @@
 #include "graph_reference.h"
 #include "pose/model_presets.h"
 #include "pose/net/import.h"
+#include "pose/net/opencv_graph.h"
 #include "pose/net_runner.h"
 #include "pose_test_paths.h"
 
@@ -143,6 +144,47 @@ TEST_P(ShippedModelGraph, MatchesTodaysLoaderOnARealFrame) {
   EXPECT_LT(rel, 1e-4) << "channel " << channel << " of " << path;
   std::printf("%s: %zu nodes, max error %.2e of the channel range (channel %d: %.2e of %.3g)\n",
               path.c_str(), graph.nodes.size(), rel, channel, abs_error, range);
+}
+
+// The Graph built into OpenCV DNN by build_opencv_net() == load_network's net,
+// on tfpose-p3.jpg at posepaf's default 432x368 (and 656x368 for the default
+// model, a size the file was not made for): engine against engine, each with
+// OpenCV's own kernels.
+TEST_P(ShippedModelGraph, OpenCvNetOfTheGraphMatchesTodaysLoader) {
+  bool real_input = false;
+  const std::string path = model_path(GetParam(), &real_input);
+  if (path.empty() || pose_test_shared_data_dir().empty())
+    GTEST_SKIP() << "model or shared data absent";
+  pose::net::ImportOptions options;
+  options.tflite_real_input = real_input;
+  Graph graph;
+  std::string error;
+  ASSERT_TRUE(pose::net::import_graph(path, "", options, &graph, &error)) << error;
+  pose::LoadOptions load;
+  load.tflite_real_input = real_input;
+  const bool is_default = GetParam().preset && std::string(GetParam().preset) == "mobilenet-v2-small";
+  for (const cv::Size size : {cv::Size(432, 368), cv::Size(656, 368)}) {
+    if (size.width != 432 && !is_default) continue;
+    const cv::Mat blob = frame_blob(size.width, size.height);
+    ASSERT_FALSE(blob.empty());
+    cv::dnn::Net want_net = pose::load_network(path, "", &error, load);
+    ASSERT_FALSE(want_net.empty()) << error;
+    want_net.setInput(blob);
+    const cv::Mat want = want_net.forward().clone();
+    cv::dnn::Net got_net = pose::net::build_opencv_net(graph, &error);
+    ASSERT_FALSE(got_net.empty()) << error;
+    got_net.setInput(blob);
+    const cv::Mat out = got_net.forward();
+    ASSERT_EQ(out.total(), want.total());
+    RefTensor got = to_ref(out);
+    int channel = -1;
+    double abs_error = 0, range = 0;
+    const double rel = max_rel_error(want, got, &channel, &abs_error, &range);
+    EXPECT_LT(rel, 1e-4) << "channel " << channel << " of " << path << " at " << size;
+    std::printf("%s at %dx%d through build_opencv_net: max error %.2e of the channel range "
+                "(channel %d: %.2e of %.3g)\n",
+                path.c_str(), size.width, size.height, rel, channel, abs_error, range);
+  }
 }
 
 std::string model_name(const ::testing::TestParamInfo<ShippedModel> &info) {
