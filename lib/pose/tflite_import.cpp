@@ -236,7 +236,8 @@ void Importer::resize(const tflite::Operator &op, bool bilinear, const std::stri
   p.set("half_pixel_centers", r.half_pixel_centers);
   // An exact integer zoom keeps the net usable at other input sizes (the
   // file's sizes are only those of its nominal input); otherwise fixed size.
-  if (r.zoom_h > 0) {
+  // (Not with align_corners: OpenCV's zoomed Resize is only checked without it.)
+  if (r.zoom_h > 0 && !r.align_corners) {
     p.set("zoom_factor_y", r.zoom_h);
     p.set("zoom_factor_x", r.zoom_w);
   } else {

@@ -473,8 +473,7 @@ ResizeParams TfliteFile::resize_params(const tflite::Operator &op, bool bilinear
   }
   if (p.align_corners && p.half_pixel_centers)
     fail(label + ": align_corners and half_pixel_centers cannot both be set");
-  if (xs[1] > 0 && xs[2] > 0 && p.out_h % xs[1] == 0 && p.out_w % xs[2] == 0 &&
-      !p.align_corners) {
+  if (xs[1] > 0 && xs[2] > 0 && p.out_h % xs[1] == 0 && p.out_w % xs[2] == 0) {
     p.zoom_h = p.out_h / xs[1];
     p.zoom_w = p.out_w / xs[2];
   }

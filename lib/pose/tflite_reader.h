@@ -78,8 +78,7 @@ struct PoolParams {
 struct ResizeParams {
   int out_h = 0, out_w = 0;
   bool align_corners = false, half_pixel_centers = false;
-  // The file's size as a whole zoom of its nominal input (0 when it is not
-  // one, or with align_corners, whose coordinates depend on the size).
+  // The file's size as a whole zoom of its nominal input (0 when it is not one).
   int zoom_h = 0, zoom_w = 0;
 };
 

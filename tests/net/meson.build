@@ -23,3 +23,8 @@ test_graph_import = executable('test_graph_import', 'test_graph_import.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [gtest_dep, pose_core_dep])
 test('test_graph_import', test_graph_import, env : test_env, suite : 'net', timeout : 300)
+test_graph_import_ops = executable('test_graph_import_ops', 'test_graph_import_ops.cpp',
+  pose_tflite_schema_h,
+  include_directories : [config_inc, test_common_inc, include_directories('../tflite')],
+  dependencies : [gtest_dep, pose_core_dep])
+test('test_graph_import_ops', test_graph_import_ops, env : test_env, suite : 'net', timeout : 120)

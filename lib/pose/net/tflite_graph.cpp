@@ -172,8 +172,8 @@ void GraphBuilder::resize(const tflite::Operator &op, bool bilinear, const std::
   if (r.zoom_h <= 0)
     fail(label + ": resizes " + file_.tensor_label(x) + " to " + std::to_string(r.out_w) + "x" +
          std::to_string(r.out_h) +
-         ", which is not a whole zoom of its input (or uses align_corners); the graph "
-         "representation only has zoom factors");
+         ", which is not a whole zoom of its input; the graph representation only has "
+         "zoom factors");
   const Value &in = value(x, label);
   Node n;
   n.op = OpKind::kResize;
