@@ -25,7 +25,7 @@ struct TfError : std::runtime_error {
 constexpr std::size_t kMaxNodes = 1 << 20;
 constexpr std::size_t kMaxInputs = 1 << 16;
 constexpr std::size_t kMaxRank = 8;
-constexpr std::int64_t kMaxElements = std::int64_t{1} << 28;
+constexpr std::int64_t kMaxElements = std::int64_t{1} << 24;  // 64 MiB of floats
 
 // ---------------------------------------------------------------------------
 // Protobuf wire format: varints, fixed 32/64-bit values and length-delimited
@@ -352,7 +352,7 @@ Constant decode_constant(const Tensor &t, const std::string &where) {
   for (std::int64_t d : t.shape.dims) {
     if (d < 0) fail(where + ": constant with a negative dimension");
     count *= d;
-    if (count > kMaxElements) fail(where + ": constant over 2^28 elements");
+    if (count > kMaxElements) fail(where + ": constant over 2^24 elements");
   }
   c.shape = t.shape.dims;
   const auto n = static_cast<std::size_t>(count);
@@ -1023,6 +1023,15 @@ void Importer::run(Graph *graph) {
   *graph = std::move(graph_);
 }
 
+// Names in a corrupt file may hold any bytes: messages keep printable ASCII
+// (they end up in GStreamer errors, which must be UTF-8).
+std::string printable(const std::string &s) {
+  std::string out = s;
+  for (char &c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return out;
+}
+
 }  // namespace
 
 bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error) {
@@ -1034,7 +1043,7 @@ bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std:
     if (error) error->clear();
     return true;
   } catch (const TfError &e) {
-    if (error) *error = e.what();
+    if (error) *error = printable(e.what());
   } catch (const std::bad_alloc &) {
     if (error) *error = "out of memory reading the TensorFlow graph";
   }
