@@ -479,6 +479,18 @@ TEST(TfGraph, TrainingBatchNormIsAPerFrameNormalisation) {
   const float want[] = {std::max(0.0f, -1.5f * s + 1), std::max(0.0f, -0.5f * s + 1),
                         0.5f * s + 1, 1.5f * s + 1};
   for (int x = 0; x < 4; ++x) EXPECT_NEAR(out.at(0, 0, x), want[x], 1e-5) << x;
+
+  // TensorFlow's own formula: (x - 2.5) / sqrt(1.25 + 0.001) * 2 + 1.
+  pose::net::TfGraphOptions tf;
+  tf.tensorflow_training_batch_norm = true;
+  const std::string bytes = b.finish();
+  Graph exact;
+  std::string error;
+  ASSERT_TRUE(pose::net::tf_graph_from_buffer(bytes.data(), bytes.size(), &exact, &error, tf))
+      << error;
+  EXPECT_FLOAT_EQ(exact.nodes[2].epsilon, 0.001f);
+  const RefTensor tf_out = run_graph(exact, chw_from_nhwc(1, 4, 1, {1, 2, 3, 4}));
+  EXPECT_NEAR(tf_out.at(0, 0, 3), 1.5f / std::sqrt(1.251f) * 2 + 1, 1e-5);
 }
 
 TEST(TfGraph, RunTimeSizedResizeConcatAndAdds) {

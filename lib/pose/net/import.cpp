@@ -39,7 +39,11 @@ bool import_graph(const std::string &model_file, const std::string &model_config
     if (options.tflite_real_input) tflite.input_mode = TfliteInputMode::kReal;
     return read_tflite_graph(model_file, tflite, graph, error);
   }
-  if (e == ".pb") return read_tf_graph(model_file, graph, error);
+  if (e == ".pb") {
+    TfGraphOptions tf;
+    tf.tensorflow_training_batch_norm = options.tf_tensorflow_batch_norm;
+    return read_tf_graph(model_file, graph, error, tf);
+  }
   *error = "model '" + model_file + "' has no graph importer for its extension (expected " +
            ".tflite or .pb)";
   return false;

@@ -17,6 +17,10 @@ struct ImportOptions {
   // the float graph instead of dequantising the input (TfliteInputMode::kReal;
   // ModelPreset::tflite_real_input).
   bool tflite_real_input = false;
+  // TensorFlow graphs: per-frame batch norms with TensorFlow's formula instead
+  // of OpenCV DNN's reading (TfGraphOptions::tensorflow_training_batch_norm;
+  // off gives what load_network gives).
+  bool tf_tensorflow_batch_norm = false;
 };
 
 // True when `model_file`'s extension has a Graph importer.

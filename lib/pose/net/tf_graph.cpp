@@ -433,7 +433,8 @@ struct Value {
 
 class Importer {
  public:
-  explicit Importer(std::vector<NodeDef> nodes) : defs_(std::move(nodes)) {}
+  Importer(std::vector<NodeDef> nodes, const TfGraphOptions &options)
+      : defs_(std::move(nodes)), options_(options) {}
   void run(Graph *graph);
 
  private:
@@ -463,6 +464,7 @@ class Importer {
   void strided_slice(int i);
 
   std::vector<NodeDef> defs_;
+  TfGraphOptions options_;
   std::unordered_map<std::string, int> by_name_;
   std::vector<std::vector<int>> data_inputs_;  // TF indices, control inputs dropped
   std::vector<int> consumers_;
@@ -695,16 +697,18 @@ void Importer::batch_norm(int i) {
   sized(beta, "the offset");
   const AttrValue *training = attr(i, "is_training");
   if (training && training->b) {
-    // Normalised by the frame's own statistics. Written as OpenCV DNN 4.6
-    // imports it (load_network's output is the reference): a mean-variance
-    // normalisation with epsilon 1e-9, then the scale as a batch norm of mean 0
-    // and variance 1, gamma / sqrt(1 + epsilon).
+    // Normalised by the frame's own statistics. By default written as OpenCV
+    // DNN 4.6 imports it (load_network's output is the reference): a
+    // mean-variance normalisation with epsilon 1e-9, then the scale as a batch
+    // norm of mean 0 and variance 1, gamma / sqrt(1 + epsilon). TensorFlow's
+    // own formula on request (TfGraphOptions).
+    const bool tf = options_.tensorflow_training_batch_norm;
     Node n;
     n.op = OpKind::kMeanVarianceNorm;
     n.inputs = {x.node};
-    n.epsilon = 1e-9f;
+    n.epsilon = tf ? eps : 1e-9f;
     n.scale.resize(c);
-    for (int k = 0; k < c; ++k) n.scale[k] = gamma.values[k] / std::sqrt(1.0f + eps);
+    for (int k = 0; k < c; ++k) n.scale[k] = tf ? gamma.values[k] : gamma.values[k] / std::sqrt(1.0f + eps);
     n.shift = beta.values;
     values_[i] = tensor_value(i, std::move(n), 1, 1, &x);
     return;
@@ -1034,11 +1038,12 @@ std::string printable(const std::string &s) {
 
 }  // namespace
 
-bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error) {
+bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error,
+                          const TfGraphOptions &options) {
   try {
     if (!data && size) fail("no data");
     std::string_view bytes(static_cast<const char *>(data), size);
-    Importer importer(parse_graph(bytes));
+    Importer importer(parse_graph(bytes), options);
     importer.run(graph);
     if (error) error->clear();
     return true;
@@ -1050,7 +1055,8 @@ bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std:
   return false;
 }
 
-bool read_tf_graph(const std::string &path, Graph *graph, std::string *error) {
+bool read_tf_graph(const std::string &path, Graph *graph, std::string *error,
+                   const TfGraphOptions &options) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
     if (error) *error = "cannot open TensorFlow graph '" + path + "'";
@@ -1069,7 +1075,7 @@ bool read_tf_graph(const std::string &path, Graph *graph, std::string *error) {
     return false;
   }
   std::string detail;
-  if (!tf_graph_from_buffer(bytes.data(), bytes.size(), graph, &detail)) {
+  if (!tf_graph_from_buffer(bytes.data(), bytes.size(), graph, &detail, options)) {
     if (error) *error = "TensorFlow graph '" + path + "': " + detail;
     return false;
   }

@@ -14,8 +14,9 @@
 // and HWCM filters -> OIHW), BiasAdd, Add/AddV2 (two tensors, or a tensor and a
 // per-channel constant), Mul (by a per-channel constant), FusedBatchNorm(V3)
 // (inference: folded into the convolution before it or a kChannelAffine;
-// is_training = true: kMeanVarianceNorm, as OpenCV DNN computes it: per-frame
-// statistics with epsilon 1e-9, then the scale over sqrt(1 + epsilon)), Relu,
+// is_training = true: kMeanVarianceNorm, by default as OpenCV DNN computes it:
+// per-frame statistics with epsilon 1e-9, then the scale over sqrt(1 +
+// epsilon); TfGraphOptions for TensorFlow's own formula), Relu,
 // Relu6, Elu, Sigmoid, Tanh (fused into the producer when it has no other
 // reader), ConcatV2 along channels, MaxPool/AvgPool, ResizeBilinear and
 // ResizeNearestNeighbor with a constant size or the run-time size
@@ -34,11 +35,24 @@
 
 namespace pose::net {
 
+struct TfGraphOptions {
+  // FusedBatchNorm with is_training = true as TensorFlow computes it:
+  // (x - mean) / sqrt(var + epsilon) * gamma + beta. The default (false) is
+  // OpenCV DNN 4.6's reading, (x - mean) / sqrt(var + 1e-9) * gamma /
+  // sqrt(1 + epsilon) + beta, which load_network() gives and every measured AP
+  // of the default model used. The two differ by up to 0.14-0.38 on the
+  // default model's heatmaps/PAFs (tfpose-p3, -apink1, -golf at 432x368):
+  // channels of small variance are amplified much more by OpenCV's reading.
+  bool tensorflow_training_batch_norm = false;
+};
+
 // From a GraphDef in memory. Returns false and sets *error (naming the node)
 // on failure.
-bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error);
+bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error,
+                          const TfGraphOptions &options = {});
 
 // From a .pb file; errors name the file.
-bool read_tf_graph(const std::string &path, Graph *graph, std::string *error);
+bool read_tf_graph(const std::string &path, Graph *graph, std::string *error,
+                   const TfGraphOptions &options = {});
 
 }  // namespace pose::net
