@@ -111,11 +111,11 @@ double max_rel_error(const cv::Mat &want, const RefTensor &got, int *worst_chann
 class ShippedModelGraph : public ::testing::TestWithParam<ShippedModel> {};
 
 // Graph (reference executor) == load_network (OpenCV DNN) on tfpose-p3.jpg at
-// 160x128, within 1e-4 of each channel's range.
+// 128x96, within 1e-4 of each channel's range.
 TEST_P(ShippedModelGraph, MatchesTodaysLoaderOnARealFrame) {
   bool real_input = false;
   const std::string path = model_path(GetParam(), &real_input);
-  const cv::Mat blob = frame_blob(160, 128);
+  const cv::Mat blob = frame_blob(128, 96);
   if (path.empty() || blob.empty()) GTEST_SKIP() << "model or shared data absent";
 
   pose::LoadOptions load;

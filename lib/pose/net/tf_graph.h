@@ -43,6 +43,7 @@ struct TfGraphOptions {
   // of the default model used. The two differ by up to 0.14-0.38 on the
   // default model's heatmaps/PAFs (tfpose-p3, -apink1, -golf at 432x368):
   // channels of small variance are amplified much more by OpenCV's reading.
+  // Both give the same pooled COCO AP (0.185 vs 0.184, docs/POSEPAF.md).
   bool tensorflow_training_batch_norm = false;
 };
 
