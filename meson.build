@@ -18,6 +18,8 @@ gstcheck_dep = dependency('gstreamer-check-1.0', version : gst_req, required : g
 opencv_dep = dependency('opencv4', version : '>= 4.5')
 eigen_dep = dependency('eigen3', version : '>= 3.3')
 jsonglib_dep = dependency('json-glib-1.0')
+# The OpenVINO IR reader (lib/pose/net/openvino_ir.cpp) parses the .xml with libxml2.
+libxml2_dep = dependency('libxml-2.0', version : '>= 2.9')
 opencl_dep = dependency('OpenCL', required : false)
 gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))

@@ -363,8 +363,9 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   // Net size problems are the user's settings, reported as such before loading.
   std::string error;
   int probe_w = 0, probe_h = 0;
+  const pose::ModelFormat format = pose::model_format_from_path(s.model_file, s.model_config);
   if (!pose::resolve_net_size(s.net_width, s.net_height, 4 * s.net_height / 3, s.net_height,
-                              &probe_w, &probe_h, &error)) {
+                              &probe_w, &probe_h, &error, pose::net_size_multiple(format))) {
     GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
     return FALSE;
   }
@@ -379,6 +380,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
                            (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
                             preset->tflite_real_input);
+  load.emulate_quantization = preset && preset->emulate_quantization;
   cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
   if (net.empty()) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
@@ -390,7 +392,8 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   cfg.scale_number = static_cast<int>(s.scale_number);
   cfg.scale_gap = s.scale_gap;
   cfg.device = s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
-  cfg.input = pose::default_input_spec(pose::model_format_from_path(s.model_file, s.model_config));
+  cfg.size_multiple = pose::net_size_multiple(format);
+  cfg.input = pose::default_input_spec(format);
   if (s.pixel_scaling == GST_POSE_PAF_SCALING_RAW) {
     cfg.input.scale = 1.0;
     cfg.input.offset = 0.0;

@@ -3,6 +3,8 @@
 # models/ and checks each one's sha256:
 #   tf-pose-mobilenet-v2-small/graph_opt.pb   tf-pose-estimation, Apache-2.0
 #   pinto-mobilenetv2-pose/*.tflite           PINTO0309, MIT
+#   omz-human-pose-estimation-0001/FP16-INT8/  Open Model Zoo (Lightweight
+#                                              OpenPose, OpenVINO IR .xml + .bin), Apache-2.0
 # For each file, in order: an existing good copy, ../shared/models (linked),
 # the upstream repository. The default model (DEFAULT below, the file of
 # posepaf model=default) must be found; the others are optional and only
@@ -16,6 +18,9 @@ tfpose_commit=9aaf34708e9863eeab9685a7ec52a45f3b576e2d
 tfpose_url="https://raw.githubusercontent.com/ildoonet/tf-pose-estimation/${tfpose_commit}/models/graph/mobilenet_v2_small"
 pinto_commit=d4a4b5419ea4506a41deb960a2573759de40bd6e
 pinto_url="https://raw.githubusercontent.com/PINTO0309/MobileNetV2-PoseEstimation/${pinto_commit}/models/train/test/tflite"
+# The Open Model Zoo 2021.2 release (model.yml in ../shared/models/omz-human-pose-estimation-0001).
+omz_url="https://download.01.org/opencv/2021/openvinotoolkit/2021.2/open_model_zoo/models_bin/3/human-pose-estimation-0001/FP16-INT8"
+omz="omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001"
 
 # folder/file  sha256  upstream URL
 catalogue=(
@@ -25,6 +30,8 @@ catalogue=(
   "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite d6c2cd7a13b5e996c2be18c15ba3a67cd0a53abe1d64c163295679d5f8895061 $pinto_url/mobilenet_v2_pose_dm10_368_432_weight_quant.tflite"
   "pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite 44ca354020f47ae9976fefbc2febd6410000aa8a059ca750300b2cbbb6d2b7d7 $pinto_url/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"
   "pinto-mobilenetv2-pose/mobilenet_v2_1.4_224_uint8.tflite d413980638121ea0b176e90d7594feb900a41b676d6ea777550cdcc0e7ff3f48 $pinto_url/mobilenet_v2_1.4_224_uint8.tflite"
+  "$omz.xml c3a47de94906e6b3256eb16af7274141b2fc9f6c7889a02d96ef430b9bc321d3 $omz_url/human-pose-estimation-0001.xml"
+  "$omz.bin fc7e9dde0f4a34876cfbbd266388a59526a8c8c1bc9394ce4827b7a007d20f82 $omz_url/human-pose-estimation-0001.bin"
 )
 # Must match the "default" alias in lib/pose/model_presets.cpp.
 DEFAULT="tf-pose-mobilenet-v2-small/graph_opt.pb"

@@ -6,7 +6,7 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
-pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp')
+pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a
@@ -49,9 +49,9 @@ pose_core_extra_deps += pose_flatbuffers_dep
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
-  dependencies : [opencv_dep, eigen_dep, thread_dep] + pose_core_extra_deps,
+  dependencies : [opencv_dep, eigen_dep, thread_dep, libxml2_dep] + pose_core_extra_deps,
   cpp_args : pose_core_cpp_args,
   pic : true)
 pose_core_dep = declare_dependency(link_with : pose_core_lib,
   include_directories : pose_core_inc,
-  dependencies : [opencv_dep, eigen_dep] + pose_core_extra_deps)
+  dependencies : [opencv_dep, eigen_dep, libxml2_dep] + pose_core_extra_deps)

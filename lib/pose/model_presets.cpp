@@ -50,6 +50,18 @@ const std::vector<ModelPreset> &model_presets() {
       // (docs/TFLITE.md): read faithfully it finds nobody.
       {"mobilenet-v2-1.4-uint8", u14,
        "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true},
+      // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR; its
+      // FakeQuantize ranges are left out (float inference), see docs/ACCURACY.md.
+      {"lightweight-openpose", "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
+       "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
+       "(Apache-2.0)",
+       false, false},
+      // The same file with its activation FakeQuantize ranges run as clamps and
+      // rounding: what an 8-bit runtime computes, at about twice the cost here.
+      {"lightweight-openpose-fq", "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
+       "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8, "
+       "FakeQuantize emulated (Apache-2.0)",
+       false, true},
       // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
       // calibration clips every activation to [0, 6] and its heatmaps are
       // empty on any input (docs/TFLITE.md).

@@ -19,6 +19,9 @@ struct ModelPreset {
   // The file's input quantisation does not match what the network was trained
   // on: feed real BGR 0..255 values instead (TfliteInputMode::kReal).
   bool tflite_real_input = false;
+  // OpenVINO IR: emulate the activation FakeQuantize ranges in the float
+  // engine (LoadOptions::emulate_quantization), chosen by AP (docs/ACCURACY.md).
+  bool emulate_quantization = false;
 };
 
 // Every preset, in a fixed order (posepaf's model enum values follow it).

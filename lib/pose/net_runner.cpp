@@ -11,6 +11,8 @@
 #include "gst_pose_config.h"
 #include "pose/tf_graph_patch.h"
 
+#include "pose/net/opencv_graph.h"
+#include "pose/net/openvino_ir.h"
 #include "pose/tflite_import.h"
 
 namespace pose {
@@ -133,6 +135,7 @@ ModelFormat model_format_from_path(const std::string &model_file, const std::str
   if (e == ".caffemodel" || e == ".prototxt") return ModelFormat::kCaffe;
   if (e == ".onnx") return ModelFormat::kOnnx;
   if (e == ".tflite") return ModelFormat::kTflite;
+  if (e == ".xml") return ModelFormat::kOpenVino;
   if (lower_ext(model_config) == ".prototxt") return ModelFormat::kCaffe;
   return ModelFormat::kUnknown;
 }
@@ -145,6 +148,8 @@ InputSpec default_input_spec(ModelFormat format) {
   }
 }
 
+int net_size_multiple(ModelFormat format) { return format == ModelFormat::kOpenVino ? 8 : 16; }
+
 cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
                           std::string *error, const LoadOptions &options) {
   std::string local_error;
@@ -153,7 +158,8 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
   const ModelFormat format = model_format_from_path(model_file, model_config);
   if (format == ModelFormat::kUnknown) {
     *error = "model file '" + model_file +
-             "' has an unknown extension (expected .pb, .caffemodel, .prototxt, .onnx or .tflite)";
+             "' has an unknown extension (expected .pb, .caffemodel, .prototxt, .onnx, .tflite or "
+             ".xml)";
     return {};
   }
   if (!check_readable(model_file, "model file", error)) return {};
@@ -185,6 +191,14 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
         if (net.empty()) *error = "model file '" + model_file + "': " + *error;
         return net;
       }
+      case ModelFormat::kOpenVino: {
+        net::Graph graph;
+        if (!net::read_openvino_ir(model_file, model_config, &graph, error)) return {};
+        graph.emulate_quantization = options.emulate_quantization;
+        net = net::build_opencv_net(graph, error);
+        if (net.empty()) *error = "model file '" + model_file + "': " + *error;
+        return net;
+      }
       default: break;
     }
     if (net.empty() && error->empty())
@@ -209,7 +223,8 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
   }
   // Sizes are validated up front so bad properties fail at start, not per frame.
   int w = 0, h = 0;
-  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error))
+  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error,
+                        config.size_multiple))
     return nullptr;
   if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
   std::unique_ptr<NetRunner> r(new NetRunner());
@@ -365,7 +380,7 @@ bool NetRunner::run(const FrameView &frame, RunResult *result, std::string *erro
   if (!error) error = &local_error;
   int base_w = 0, base_h = 0;
   if (!resolve_net_size(config_.net_width, config_.net_height, frame.width, frame.height, &base_w,
-                        &base_h, error))
+                        &base_h, error, config_.size_multiple))
     return false;
   std::vector<ScaleLevel> levels =
       scale_levels(base_w, base_h, config_.scale_number, config_.scale_gap, error);

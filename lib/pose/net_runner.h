@@ -1,4 +1,5 @@
-// Loading PAF networks (TensorFlow with the graph patch, Caffe, ONNX, TFLite)
+// Loading PAF networks (TensorFlow with the graph patch, Caffe, ONNX, TFLite,
+// OpenVINO IR)
 // and running them: preprocessing, forward, multi-scale merge.
 //
 // The only place in gst-pose that talks to OpenCV DNN. No GStreamer types.
@@ -20,15 +21,20 @@
 
 namespace pose {
 
-enum class ModelFormat { kUnknown, kTensorflow, kCaffe, kOnnx, kTflite };
+enum class ModelFormat { kUnknown, kTensorflow, kCaffe, kOnnx, kTflite, kOpenVino };
 enum class DnnDevice { kCpu, kOpenCL };
 
 // By extension of the model file (or of the config for Caffe).
 ModelFormat model_format_from_path(const std::string &model_file, const std::string &model_config);
 // The preprocessing each family was trained with: TF and TFLite graphs from
 // tf-pose-estimation take raw BGR (tf_pose_input_spec); Caffe and ONNX
-// OpenPose models take x/256 - 0.5 letterboxed (openpose_input_spec).
+// OpenPose models take x/256 - 0.5 letterboxed (openpose_input_spec). OpenVINO
+// IR models carry their preprocessing in the graph (the Open Model Zoo's
+// convert the raw BGR 0..255 input themselves): raw BGR, stretched.
 InputSpec default_input_spec(ModelFormat format);
+// The multiple the net input sizes must be of: 8 for OpenVINO IR (the Open
+// Model Zoo's Lightweight OpenPose runs at 456x256), 16 for the others.
+int net_size_multiple(ModelFormat format);
 
 // What load_network needs besides the files.
 struct LoadOptions {
@@ -37,6 +43,10 @@ struct LoadOptions {
   // (TfliteInputMode::kReal; ModelPreset::tflite_real_input). No effect on
   // other formats or on float inputs.
   bool tflite_real_input = false;
+  // OpenVINO IR: run the activation FakeQuantize ranges as clamps and rounding
+  // (what the INT8 model computes) instead of leaving them out
+  // (pose::net::Graph::emulate_quantization; ModelPreset::emulate_quantization).
+  bool emulate_quantization = false;
 };
 
 // Loads a network, dispatching on the extension:
@@ -49,13 +59,17 @@ struct LoadOptions {
 //                       .caffemodel config is accepted too.
 //   .onnx               ONNX
 //   .tflite             TensorFlow Lite (pose/tflite_import.h)
+//   .xml                OpenVINO IR v10/v11 (pose/net/openvino_ir.h), weights
+//                       from model_config (.bin) or the .bin next to it; run
+//                       through pose::net::build_opencv_net
 // Returns an empty net and sets *error (a sentence naming the file) on failure.
 cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
                           std::string *error, const LoadOptions &options = {});
 
 struct RunnerConfig {
-  int net_width = 432;  // -1: keep the frame's aspect ratio (multiple of 16)
+  int net_width = 432;  // -1: keep the frame's aspect ratio (multiple of size_multiple)
   int net_height = 368;
+  int size_multiple = 16;  // net sizes must be multiples of it (net_size_multiple())
   int scale_number = 1;
   double scale_gap = 0.25;
   DnnDevice device = DnnDevice::kCpu;

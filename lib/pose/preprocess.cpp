@@ -25,11 +25,13 @@ InputSpec openpose_input_spec() {
 }
 
 bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_height,
-                      int *out_width, int *out_height, std::string *error) {
-  if (net_height <= 0 || net_height % 16 != 0) {
+                      int *out_width, int *out_height, std::string *error, int multiple) {
+  if (multiple <= 0) multiple = 16;
+  const std::string m = std::to_string(multiple);
+  if (net_height <= 0 || net_height % multiple != 0) {
     if (error)
-      *error = "net-height " + std::to_string(net_height) +
-               " is not a positive multiple of 16 (the network's stride needs it; try 368)";
+      *error = "net-height " + std::to_string(net_height) + " is not a positive multiple of " + m +
+               " (the network's stride needs it; try 368)";
     return false;
   }
   if (net_width == -1) {
@@ -38,11 +40,12 @@ bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_
       return false;
     }
     const double w = static_cast<double>(net_height) * frame_width / frame_height;
-    *out_width = std::max(16, static_cast<int>(std::lround(w / 16.0)) * 16);
-  } else if (net_width <= 0 || net_width % 16 != 0) {
+    *out_width =
+        std::max(multiple, static_cast<int>(std::lround(w / multiple)) * multiple);
+  } else if (net_width <= 0 || net_width % multiple != 0) {
     if (error)
-      *error = "net-width " + std::to_string(net_width) +
-               " is not a positive multiple of 16 or -1 (try 432, or -1 to keep the aspect ratio)";
+      *error = "net-width " + std::to_string(net_width) + " is not a positive multiple of " + m +
+               " or -1 (try 432, or -1 to keep the aspect ratio)";
     return false;
   } else {
     *out_width = net_width;

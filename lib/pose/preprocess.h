@@ -38,10 +38,12 @@ InputSpec tf_pose_input_spec();
 InputSpec openpose_input_spec();
 
 // The network input size for a frame: net_width == -1 keeps the frame's aspect
-// ratio with the width rounded to a multiple of 16 (OpenPose's -1x368).
-// Returns false (and sets *error) for sizes that are not multiples of 16.
+// ratio with the width rounded to a multiple of `multiple` (OpenPose's -1x368).
+// Returns false (and sets *error) for sizes that are not multiples of it. 16
+// for most models; 8 where the network allows it (OpenVINO IR models, whose
+// own sizes such as 456x256 are multiples of 8 only: net_size_multiple()).
 bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_height,
-                      int *out_width, int *out_height, std::string *error);
+                      int *out_width, int *out_height, std::string *error, int multiple = 16);
 
 // Reusable preprocessing state: buffers are kept across frames so the per-frame
 // cost is the conversion itself, not allocation.
