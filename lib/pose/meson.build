@@ -2,11 +2,12 @@
 pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
-                'tflite_import', 'render', 'opencl_postprocess', 'model_presets']
+                'tflite_import', 'tflite_reader', 'render', 'opencl_postprocess', 'model_presets']
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
-pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp')
+pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
+                             'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/import.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

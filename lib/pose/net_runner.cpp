@@ -11,8 +11,8 @@
 #include "gst_pose_config.h"
 #include "pose/tf_graph_patch.h"
 
+#include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
-#include "pose/net/openvino_ir.h"
 #include "pose/tflite_import.h"
 
 namespace pose {
@@ -193,8 +193,9 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
       }
       case ModelFormat::kOpenVino: {
         net::Graph graph;
-        if (!net::read_openvino_ir(model_file, model_config, &graph, error)) return {};
-        graph.emulate_quantization = options.emulate_quantization;
+        net::ImportOptions import;
+        import.emulate_quantization = options.emulate_quantization;
+        if (!net::import_graph(model_file, model_config, import, &graph, error)) return {};
         net = net::build_opencv_net(graph, error);
         if (net.empty()) *error = "model file '" + model_file + "': " + *error;
         return net;

@@ -43,7 +43,8 @@ class Builder {
   int convolution(int id);
   int pooling(int id, bool max);
   int resize(int id);
-  int channel_affine(int id);
+  // Scale with bias; on `input_layer` when given (>= 0), else the node's input.
+  int channel_affine(int id, int input_layer = -1);
 
   const Graph &graph_;
   OpenCvNetOptions options_;
@@ -263,7 +264,7 @@ int Builder::resize(int id) {
   return add_layer(n.name, "Resize", p, {layer_of_[n.inputs[0]]});
 }
 
-int Builder::channel_affine(int id) {
+int Builder::channel_affine(int id, int input_layer) {
   const Node &n = graph_.nodes[id];
   const int c = n.channels;
   auto per_channel = [&](const std::vector<float> &v, float empty_value) {
@@ -277,7 +278,7 @@ int Builder::channel_affine(int id) {
   p.set("bias_term", true);
   p.blobs.push_back(per_channel(n.scale, 1.0f));
   p.blobs.push_back(per_channel(n.shift, 0.0f));
-  return add_layer(n.name, "Scale", p, {layer_of_[n.inputs[0]]});
+  return add_layer(n.name, "Scale", p, {input_layer >= 0 ? input_layer : layer_of_[n.inputs[0]]});
 }
 
 cv::dnn::Net Builder::run() {
@@ -325,6 +326,14 @@ cv::dnn::Net Builder::run() {
         break;
       case OpKind::kAvgPool:
         layer = pooling(id, false);
+        break;
+      case OpKind::kMeanVarianceNorm:
+        // MVN per channel with the node's epsilon, then the scale and shift
+        // (OpenCV fuses the Scale into the MVN).
+        p.set("eps", n.epsilon);
+        p.set("normalize_variance", true);
+        p.set("across_channels", false);
+        layer = channel_affine(id, add_layer(n.name + "/mvn", "MVN", p, ins));
         break;
       case OpKind::kActivation:
         if (n.activation.kind == ActivationKind::kNone)
