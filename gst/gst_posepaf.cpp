@@ -49,6 +49,7 @@
 #include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/net_runner.h"
+#include "pose_parse_defaults.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
 #define GST_CAT_DEFAULT gst_pose_paf_debug
@@ -289,6 +290,9 @@ struct State {
   GBytes *last_bytes = nullptr;  // tensor of the last inference (shared with metas)
   pose::RunResult last;
   guint64 last_source_frame = 0;
+  // The network's parser thresholds (its preset's), sent downstream once per start.
+  pose::PresetParseThresholds parse_defaults;
+  bool parse_defaults_sent = false;
 
   void clear_last() {
     if (last_bytes) g_bytes_unref(last_bytes);
@@ -381,6 +385,12 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
                            (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
                             preset->tflite_real_input);
   load.emulate_quantization = preset && preset->emulate_quantization;
+  // The network's own thresholds: its preset's, or those of the preset whose
+  // file model-file is.
+  const std::optional<pose::ModelPreset> network =
+      preset ? preset : pose::find_model_preset_for_file(s.model_file);
+  st.parse_defaults = network ? network->parse : pose::PresetParseThresholds();
+  st.parse_defaults_sent = false;
   cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
   if (net.empty()) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
@@ -501,6 +511,16 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
   {
     std::lock_guard<std::mutex> g(st.lock);
     interval = st.settings.inference_interval;
+  }
+  if (!st.parse_defaults_sent) {
+    st.parse_defaults_sent = true;
+    GstPoseModelType type;
+    {
+      std::lock_guard<std::mutex> g(st.lock);
+      type = st.active_model_type;
+    }
+    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans),
+                       gst_pose_parse_defaults_event_new(st.parse_defaults, type));
   }
   const guint64 index = st.frame_index++;
   const bool infer = st.last_bytes == nullptr || interval <= 1 ||

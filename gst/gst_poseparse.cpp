@@ -59,6 +59,7 @@
 #include "pose/models.h"
 #include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
+#include "pose_parse_defaults.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
 #define GST_CAT_DEFAULT gst_pose_parse_debug
@@ -133,9 +134,16 @@ struct Settings {
   bool drop_tensor = DEFAULT_DROP_TENSOR;
   GstPoseParseDevice device = DEFAULT_DEVICE;
 
-  // The model's defaults with every value that is not -1 overriding them.
+  // The network's thresholds (from posepaf's GstPoseParseDefaults event) for
+  // this skeleton; -1 where it has none.
+  pose::PresetParseThresholds network;
+  int network_model = -1;
+
+  // The model's defaults, then the network's, with every property that is not
+  // -1 overriding them.
   pose::ParseParams resolve(pose::ModelType model) const {
     pose::ParseParams p = pose::ParseParams::defaults_for(model);
+    if (network_model == static_cast<int>(model)) pose::apply_preset_parse(network, &p);
     if (peak_threshold >= 0) p.peak_threshold = peak_threshold;
     if (paf_threshold >= 0) p.paf_threshold = paf_threshold;
     if (min_above_fraction >= 0) p.min_above_fraction = min_above_fraction;
@@ -229,6 +237,18 @@ static gboolean gst_pose_parse_set_caps(GstBaseTransform *trans, GstCaps *incaps
   if (!p->have_info)
     GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT, incaps);
   return TRUE;
+}
+
+static gboolean gst_pose_parse_sink_event(GstBaseTransform *trans, GstEvent *event) {
+  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
+  pose::PresetParseThresholds t;
+  int model_type = -1;
+  if (gst_pose_parse_defaults_event_parse(event, &t, &model_type)) {
+    std::lock_guard<std::mutex> guard(p->lock);
+    p->settings.network = t;
+    p->settings.network_model = model_type;
+  }
+  return GST_BASE_TRANSFORM_CLASS(gst_pose_parse_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
@@ -493,4 +513,5 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_parse_stop);
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_parse_set_caps);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_parse_sink_event);
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "gst_pose_config.h"
+#include "pose/parse.h"
 
 namespace fs = std::filesystem;
 
@@ -28,6 +29,13 @@ constexpr Alias kAliases[] = {
     {"accurate", "mobilenet-v2-1.4"},
 };
 
+constexpr std::string_view kLightweightOpenPose =
+    "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml";
+// Lightweight OpenPose's parser thresholds, measured on the shared sets
+// (docs/ACCURACY.md, "Lightweight OpenPose"): its heatmaps are sharper than the
+// mobilenets', so a higher peak threshold and four parts per person.
+constexpr PresetParseThresholds kLightweightOpenPoseParse = {0.1f, 0.05f, 0.75f, 4, -1.0f, -1};
+
 std::string pinto(std::string_view file) { return std::string(kPinto) + std::string(file); }
 
 }  // namespace
@@ -41,27 +49,25 @@ const std::vector<ModelPreset> &model_presets() {
   static const std::string u14 = pinto("mobilenet_v2_1.4_224_uint8.tflite");
   static const std::vector<ModelPreset> table = {
       {"mobilenet-v2-small", "tf-pose-mobilenet-v2-small/graph_opt.pb",
-       "tf-pose-estimation MobileNetV2 width 0.5, TensorFlow graph (Apache-2.0)", false},
-      {"mobilenet-v2-0.5", dm05, "PINTO MobileNetV2 width 0.5, TFLite, 8-bit weights (MIT)", false},
-      {"mobilenet-v2-0.75", dm07, "PINTO MobileNetV2 width 0.75, TFLite, 8-bit weights (MIT)", false},
-      {"mobilenet-v2-1.0", dm10, "PINTO MobileNetV2 width 1.0, TFLite, 8-bit weights (MIT)", false},
-      {"mobilenet-v2-1.4", dm14, "PINTO MobileNetV2 width 1.4, TFLite, 8-bit weights (MIT)", false},
+       "tf-pose-estimation MobileNetV2 width 0.5, TensorFlow graph (Apache-2.0)", false, false, {}},
+      {"mobilenet-v2-0.5", dm05, "PINTO MobileNetV2 width 0.5, TFLite, 8-bit weights (MIT)", false, false, {}},
+      {"mobilenet-v2-0.75", dm07, "PINTO MobileNetV2 width 0.75, TFLite, 8-bit weights (MIT)", false, false, {}},
+      {"mobilenet-v2-1.0", dm10, "PINTO MobileNetV2 width 1.0, TFLite, 8-bit weights (MIT)", false, false, {}},
+      {"mobilenet-v2-1.4", dm14, "PINTO MobileNetV2 width 1.4, TFLite, 8-bit weights (MIT)", false, false, {}},
       // Its uint8 input claims -1..1 but the weights were trained on 0..255
       // (docs/TFLITE.md): read faithfully it finds nobody.
       {"mobilenet-v2-1.4-uint8", u14,
-       "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true},
+       "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true, false, {}},
       // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR; its
       // FakeQuantize ranges are left out (float inference), see docs/ACCURACY.md.
-      {"lightweight-openpose", "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
+      {"lightweight-openpose", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
-       "(Apache-2.0)",
-       false, false},
+       "(Apache-2.0)", false, false, kLightweightOpenPoseParse},
       // The same file with its activation FakeQuantize ranges run as clamps and
       // rounding: what an 8-bit runtime computes, at about twice the cost here.
-      {"lightweight-openpose-fq", "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
+      {"lightweight-openpose-fq", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8, "
-       "FakeQuantize emulated (Apache-2.0)",
-       false, true},
+       "FakeQuantize emulated (Apache-2.0)", false, true, kLightweightOpenPoseParse},
       // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
       // calibration clips every activation to [0, 6] and its heatmaps are
       // empty on any input (docs/TFLITE.md).
@@ -84,6 +90,26 @@ std::string_view resolve_model_alias(std::string_view name) {
   for (const ModelPreset &p : model_presets())
     if (p.name == name) return p.name;
   return {};
+}
+
+void apply_preset_parse(const PresetParseThresholds &t, ParseParams *p) {
+  if (t.peak_threshold >= 0) p->peak_threshold = t.peak_threshold;
+  if (t.paf_threshold >= 0) p->paf_threshold = t.paf_threshold;
+  if (t.min_above_fraction >= 0) p->min_above_fraction = t.min_above_fraction;
+  if (t.min_parts >= 0) p->min_parts = t.min_parts;
+  if (t.min_score >= 0) p->min_score = t.min_score;
+  if (t.refine_radius >= 0) p->refine_radius = t.refine_radius;
+}
+
+std::optional<ModelPreset> find_model_preset_for_file(std::string_view model_file) {
+  for (const ModelPreset &p : model_presets()) {
+    const std::string_view rel = p.relative_path;
+    if (model_file.size() >= rel.size() &&
+        model_file.substr(model_file.size() - rel.size()) == rel &&
+        (model_file.size() == rel.size() || model_file[model_file.size() - rel.size() - 1] == '/'))
+      return p;
+  }
+  return std::nullopt;
 }
 
 std::optional<ModelPreset> find_model_preset(std::string_view name) {

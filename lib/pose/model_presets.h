@@ -12,6 +12,26 @@
 
 namespace pose {
 
+// Parser thresholds measured for one network (docs/ACCURACY.md); a negative
+// value keeps the skeleton's default (ParseParams::defaults_for). posepaf sends
+// them downstream and poseparse uses them where its own properties are unset.
+struct PresetParseThresholds {
+  float peak_threshold = -1.0f;
+  float paf_threshold = -1.0f;
+  float min_above_fraction = -1.0f;
+  int min_parts = -1;
+  float min_score = -1.0f;
+  int refine_radius = -1;
+  bool any() const {
+    return peak_threshold >= 0 || paf_threshold >= 0 || min_above_fraction >= 0 || min_parts >= 0 ||
+           min_score >= 0 || refine_radius >= 0;
+  }
+};
+
+struct ParseParams;
+// Sets the thresholds `t` has (>= 0) on *params.
+void apply_preset_parse(const PresetParseThresholds &t, ParseParams *params);
+
 struct ModelPreset {
   std::string_view name;           // "mobilenet-v2-1.4"
   std::string_view relative_path;  // under a model dir: "pinto-mobilenetv2-pose/....tflite"
@@ -22,6 +42,8 @@ struct ModelPreset {
   // OpenVINO IR: emulate the activation FakeQuantize ranges in the float
   // engine (LoadOptions::emulate_quantization), chosen by AP (docs/ACCURACY.md).
   bool emulate_quantization = false;
+  // Thresholds that differ from the skeleton's defaults for this network.
+  PresetParseThresholds parse;
 };
 
 // Every preset, in a fixed order (posepaf's model enum values follow it).
@@ -32,6 +54,10 @@ const ModelPreset &default_model_preset();
 const std::vector<std::string_view> &model_alias_names();
 // By name, aliases included ("default", "fast", "accurate"); nullopt if unknown.
 std::optional<ModelPreset> find_model_preset(std::string_view name);
+// The preset whose file `model_file` is (its path ends with the preset's
+// relative path), so that a model given by file gets its network's settings;
+// the first such preset, nullopt when none.
+std::optional<ModelPreset> find_model_preset_for_file(std::string_view model_file);
 // What an alias stands for ("accurate" -> "mobilenet-v2-1.4"); a plain name
 // gives itself, an unknown one an empty view.
 std::string_view resolve_model_alias(std::string_view name);

@@ -207,6 +207,40 @@ GST_START_TEST(test_properties_while_playing) {
 }
 GST_END_TEST;
 
+// posepaf's GstPoseParseDefaults event (gst/pose_parse_defaults.h): the
+// network's thresholds replace the skeleton's defaults, properties still win,
+// and thresholds for another skeleton are ignored.
+GST_START_TEST(test_network_defaults_event) {
+  SyntheticTensor t;
+  t.add_person(20, 14);
+  t.add_person(40, 30);  // each with 4 parts
+  GstHarness *h = new_harness();
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  auto push_defaults = [&](int model_type, int min_parts) {
+    GstStructure *st = gst_structure_new("GstPoseParseDefaults", "model-type", G_TYPE_INT,
+                                         model_type, "min-parts", G_TYPE_INT, min_parts,
+                                         "peak-threshold", G_TYPE_FLOAT, 0.5f, nullptr);
+    fail_unless(gst_harness_push_event(h, gst_event_new_custom(GST_EVENT_CUSTOM_DOWNSTREAM_STICKY, st)));
+  };
+  push_defaults(GST_POSE_MODEL_TYPE_COCO_18, 5);
+  fail_unless_equals_int(people_after_push(h, t), 0);
+  g_object_set(h->element, "min-parts", 4, nullptr);  // the property wins
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  g_object_set(h->element, "min-parts", -1, nullptr);
+  push_defaults(GST_POSE_MODEL_TYPE_BODY_25, 5);  // another skeleton's: ignored
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  // An event with no thresholds resets them.
+  push_defaults(GST_POSE_MODEL_TYPE_COCO_18, 5);
+  fail_unless_equals_int(people_after_push(h, t), 0);
+  fail_unless(gst_harness_push_event(
+      h, gst_event_new_custom(GST_EVENT_CUSTOM_DOWNSTREAM_STICKY,
+                              gst_structure_new("GstPoseParseDefaults", "model-type", G_TYPE_INT,
+                                                GST_POSE_MODEL_TYPE_COCO_18, nullptr))));
+  fail_unless_equals_int(people_after_push(h, t), 2);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_drop_tensor) {
   SyntheticTensor t;
   t.add_person(20, 14);
@@ -308,6 +342,7 @@ static Suite *poseparse_suite() {
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_synthetic_person);
   tcase_add_test(tc, test_properties_while_playing);
+  tcase_add_test(tc, test_network_defaults_event);
   tcase_add_test(tc, test_drop_tensor);
   tcase_add_test(tc, test_no_tensor_warns_once);
   tcase_add_test(tc, test_bad_tensor_errors);

@@ -3,7 +3,8 @@
 # (test_opencv_graph: tiny graphs against hand-computed outputs), and tests with
 # the real model on the shared images (exit 77 when the model or ../shared/data is absent).
 gtest_nomain_dep = dependency('gtest', main : false, required : get_option('tests'))
-foreach t : ['test_net_core', 'test_net_model', 'test_opencv_graph', 'test_openvino_ir']
+foreach t : ['test_net_core', 'test_net_model', 'test_opencv_graph', 'test_openvino_ir',
+             'test_openvino_model']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : [gtest_nomain_dep, pose_core_dep])
