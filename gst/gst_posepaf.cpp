@@ -16,8 +16,12 @@
  * the file is found without configuration (`$GST_POSE_MODEL_DIR`, the source
  * tree's `models/`, the installed data dir). #GstPosePaf:model-file loads any
  * other network: TensorFlow `.pb` (patched in memory when OpenCV cannot import
- * its run-time-sized resize), Caffe `.caffemodel` + `.prototxt`, ONNX and
- * TensorFlow Lite `.tflite` (float, 8-bit weights, or fully quantized).
+ * its run-time-sized resize), Caffe `.caffemodel` + `.prototxt`, ONNX,
+ * TensorFlow Lite `.tflite` (float, 8-bit weights, or fully quantized) and
+ * OpenVINO IR `.xml` (its `.bin` beside it or as model-config; net sizes
+ * multiples of 8). A network that has a preset gets the preset's settings
+ * (parser thresholds, sent to poseparse as a sticky event) also when loaded
+ * by model-file.
  *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
  * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
@@ -384,12 +388,12 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
                            (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
                             preset->tflite_real_input);
-  load.emulate_quantization = preset && preset->emulate_quantization;
   // The network's own thresholds: its preset's, or those of the preset whose
   // file model-file is.
   const std::optional<pose::ModelPreset> network =
       preset ? preset : pose::find_model_preset_for_file(s.model_file);
   st.parse_defaults = network ? network->parse : pose::PresetParseThresholds();
+  load.emulate_quantization = network && network->emulate_quantization;
   st.parse_defaults_sent = false;
   cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
   if (net.empty()) {
@@ -732,13 +736,15 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_FILE,
       g_param_spec_string("model-file", "Model file",
-          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx or TensorFlow Lite .tflite "
+          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
+          "OpenVINO IR .xml "
           "(default: the file of model=default; setting it makes model custom)",
           nullptr, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_CONFIG,
       g_param_spec_string("model-config", "Model config",
-          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset) "
-          "or TensorFlow .pbtxt text graph",
+          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
+          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
+          "if unset)",
           DEFAULT_MODEL_CONFIG, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_TYPE,
       g_param_spec_enum("model-type", "Model type",

@@ -58,16 +58,19 @@ const std::vector<ModelPreset> &model_presets() {
       // (docs/TFLITE.md): read faithfully it finds nobody.
       {"mobilenet-v2-1.4-uint8", u14,
        "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true, false, {}},
-      // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR; its
-      // FakeQuantize ranges are left out (float inference), see docs/ACCURACY.md.
+      // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR, its
+      // activation FakeQuantize ranges run as clamps and rounding (what an
+      // 8-bit runtime computes): +0.012 pooled AP over leaving them out
+      // (docs/ACCURACY.md). First of the two, so model-file=<its .xml> gets it.
       {"lightweight-openpose", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
-       "(Apache-2.0)", false, false, kLightweightOpenPoseParse},
-      // The same file with its activation FakeQuantize ranges run as clamps and
-      // rounding: what an 8-bit runtime computes, at about twice the cost here.
-      {"lightweight-openpose-fq", kLightweightOpenPose,
-       "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8, "
-       "FakeQuantize emulated (Apache-2.0)", false, true, kLightweightOpenPoseParse},
+       "(Apache-2.0)", false, true, kLightweightOpenPoseParse},
+      // The same file with the FakeQuantize ranges left out (float inference):
+      // less AP, but several times faster on OpenCV DNN, which runs the
+      // emulation as extra layers.
+      {"lightweight-openpose-float", kLightweightOpenPose,
+       "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
+       "weights, float activations (Apache-2.0)", false, false, kLightweightOpenPoseParse},
       // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
       // calibration clips every activation to [0, 6] and its heatmaps are
       // empty on any input (docs/TFLITE.md).

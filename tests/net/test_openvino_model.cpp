@@ -51,8 +51,10 @@ bool run_image(const std::string &name, const pose::RunnerConfig &config, pose::
   return ok;
 }
 
-pose::ParseResult parse_image(const std::string &name, const pose::RunnerConfig &config,
-                              bool emulate = false) {
+// With the preset's settings (FakeQuantize emulation, parser thresholds), as
+// posepaf model-file=<the .xml> runs it.
+pose::ParseResult parse_image(const std::string &name, const pose::RunnerConfig &config) {
+  const bool emulate = pose::find_model_preset_for_file(g_model)->emulate_quantization;
   pose::RunResult run;
   if (!run_image(name, config, &run, emulate)) return {};
   const pose::TensorView t = pose::TensorView::chw(run.tensor.ptr<float>(), run.tensor.size[0],
@@ -161,6 +163,8 @@ TEST(OpenVinoModel, PresetByFile) {
   const auto p = pose::find_model_preset_for_file(g_model);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->name, "lightweight-openpose");
+  EXPECT_TRUE(p->emulate_quantization);
+  EXPECT_FALSE(pose::find_model_preset("lightweight-openpose-float")->emulate_quantization);
   EXPECT_TRUE(p->parse.any());
   EXPECT_FALSE(pose::find_model_preset_for_file("/x/other-human-pose-estimation-0001.xml"));
 }
