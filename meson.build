@@ -23,6 +23,8 @@ opencv_dep = dependency('opencv4', version : '>= 4.5')
 # in the installed pkg-config file.
 eigen_dep = dependency('eigen3', version : '>= 3.3')
 jsonglib_dep = dependency('json-glib-1.0')
+# The OpenVINO IR reader (lib/pose/net/openvino_ir.cpp) parses the .xml with libxml2.
+libxml2_dep = dependency('libxml-2.0', version : '>= 2.9')
 opencl_dep = dependency('OpenCL', required : false)
 gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))

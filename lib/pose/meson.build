@@ -2,11 +2,12 @@
 pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
-                'tflite_import', 'render', 'opencl_postprocess', 'model_presets']
+                'tflite_import', 'tflite_reader', 'render', 'opencl_postprocess', 'model_presets']
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
-pose_core_sources += files('net/graph.cpp')
+pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
+                             'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/import.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
                             'track/optical_flow.cpp')
@@ -52,7 +53,7 @@ pose_core_extra_deps += pose_flatbuffers_dep
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
-  dependencies : [opencv_dep, eigen_dep, thread_dep] + pose_core_extra_deps,
+  dependencies : [opencv_dep, eigen_dep, thread_dep, libxml2_dep] + pose_core_extra_deps,
   cpp_args : pose_core_cpp_args,
   # Linked statically into libgstpose-1.0, the plugin and the tools: hidden, so
   # no shared object exports a pose:: symbol.
@@ -60,4 +61,4 @@ pose_core_lib = static_library('pose-core', pose_core_sources,
   pic : true)
 pose_core_dep = declare_dependency(link_with : pose_core_lib,
   include_directories : pose_core_inc,
-  dependencies : [opencv_dep, eigen_dep] + pose_core_extra_deps)
+  dependencies : [opencv_dep, eigen_dep, libxml2_dep] + pose_core_extra_deps)

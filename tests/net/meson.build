@@ -1,8 +1,10 @@
 # posepaf's core: graph patch, preprocessing, multi-scale merge, model loading
-# (tiny generated Caffe/ONNX nets), and tests with the real model on the shared
-# images (exit 77 when the model or ../shared/data is absent).
+# (tiny generated Caffe/ONNX nets), the Graph -> OpenCV DNN builder
+# (test_opencv_graph: tiny graphs against hand-computed outputs), and tests with
+# the real model on the shared images (exit 77 when the model or ../shared/data is absent).
 gtest_nomain_dep = dependency('gtest', main : false, required : get_option('tests'))
-foreach t : ['test_net_core', 'test_net_model']
+foreach t : ['test_net_core', 'test_net_model', 'test_opencv_graph', 'test_openvino_ir',
+             'test_openvino_model']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : [gtest_nomain_dep, pose_core_dep])
@@ -14,3 +16,16 @@ if benchmark_dep.found()
     include_directories : [config_inc, test_common_inc],
     dependencies : [benchmark_dep, pose_core_dep, gstpose_dep, gst_dep, gstvideo_dep, gstapp_dep])
 endif
+
+# The graph importers (lib/pose/net/): each shipped model's Graph against
+# today's loader on a real frame (skipped without the models or shared data),
+# and small generated TFLite / GraphDef files for each operator and error.
+test_graph_import = executable('test_graph_import', 'test_graph_import.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_dep, pose_core_dep])
+test('test_graph_import', test_graph_import, env : test_env, suite : 'net', timeout : 300)
+test_graph_import_ops = executable('test_graph_import_ops', 'test_graph_import_ops.cpp',
+  pose_tflite_schema_h,
+  include_directories : [config_inc, test_common_inc, include_directories('../tflite')],
+  dependencies : [gtest_dep, pose_core_dep])
+test('test_graph_import_ops', test_graph_import_ops, env : test_env, suite : 'net', timeout : 120)
