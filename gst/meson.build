@@ -5,7 +5,7 @@ plugin_sources = files('plugin.cpp', 'gst_posepaf.cpp', 'gst_poseparse.cpp',
 gstpose_plugin = library('gstpose', plugin_sources,
   include_directories : [config_inc],
   dependencies : [gst_dep, gstbase_dep, gstvideo_dep, jsonglib_dep, opencv_dep, gstpose_dep,
-                  pose_core_dep, thread_dep],
+                  pose_core_dep, thread_dep] + pose_mqtt_deps,
   install : true,
   install_dir : plugins_install_dir)
 plugin_build_dir = meson.current_build_dir()

@@ -55,3 +55,21 @@ pose_core_lib = static_library('pose-core', pose_core_sources,
 pose_core_dep = declare_dependency(link_with : pose_core_lib,
   include_directories : pose_core_inc,
   dependencies : [opencv_dep, eigen_dep] + pose_core_extra_deps)
+
+# MQTT publishing (mqtt_publisher.cpp) over libmosquitto, optional: without it
+# posemeta reports an mqtt:// location as an error at start-up.
+mosquitto_dep = dependency('libmosquitto', required : false)
+pose_mqtt_deps = []
+if mosquitto_dep.found()
+  pose_mqtt_lib = static_library('pose-mqtt', files('mqtt_publisher.cpp'),
+    include_directories : [pose_core_inc],
+    dependencies : [mosquitto_dep, thread_dep],
+    pic : true)
+  pose_mqtt_deps = [declare_dependency(link_with : pose_mqtt_lib,
+    include_directories : pose_core_inc,
+    compile_args : ['-DGST_POSE_HAVE_MQTT=1'],
+    dependencies : [mosquitto_dep, thread_dep])]
+  message('MQTT publishing: built (libmosquitto ' + mosquitto_dep.version() + ')')
+else
+  message('MQTT publishing: not built (no libmosquitto; install libmosquitto-dev)')
+endif

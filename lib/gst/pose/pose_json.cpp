@@ -301,10 +301,11 @@ bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
 
 }  // namespace
 
-gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
-                             const gchar *layout_name, guint width, guint height) {
-  Writer w;
-  w.begin('{');
+namespace {
+
+// The members of a frame after "{" (and after the message envelope, if any).
+void write_frame(Writer &w, const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                 const gchar *layout_name, guint width, guint height) {
   w.key("frame").integer(static_cast<gint64>(frame));
   w.key("pts");
   if (GST_CLOCK_TIME_IS_VALID(pts))
@@ -348,6 +349,36 @@ gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTim
     w.end('}');
   }
   w.end(']');
+}
+
+}  // namespace
+
+gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                             const gchar *layout_name, guint width, guint height) {
+  Writer w;
+  w.begin('{');
+  write_frame(w, meta, frame, pts, layout_name, width, height);
+  w.end('}');
+  return w.take();
+}
+
+gchar *gst_pose_meta_to_json_message(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                                     const gchar *layout_name, guint width, guint height,
+                                     const gchar *source, gint64 wall_time_us) {
+  Writer w;
+  w.begin('{');
+  w.key("schema").string(GST_POSE_JSON_SCHEMA);
+  w.key("source").string(source ? source : "");
+  // ISO 8601 UTC with milliseconds, e.g. 2026-12-15T08:49:36.123Z.
+  GDateTime *utc = g_date_time_new_from_unix_utc(wall_time_us / G_USEC_PER_SEC);
+  gchar *seconds = utc ? g_date_time_format(utc, "%Y-%m-%dT%H:%M:%S") : g_strdup("1970-01-01T00:00:00");
+  gchar *stamp = g_strdup_printf("%s.%03dZ", seconds,
+                                 static_cast<int>((wall_time_us % G_USEC_PER_SEC) / 1000));
+  w.key("timestamp").string(stamp);
+  g_free(stamp);
+  g_free(seconds);
+  if (utc) g_date_time_unref(utc);
+  write_frame(w, meta, frame, pts, layout_name, width, height);
   w.end('}');
   return w.take();
 }
@@ -360,6 +391,20 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
   GObjectPtr<JsonParser> parser;
   JsonObject *root = nullptr;
   if (!rd.parse(json, parser, &root)) return nullptr;
+  // Lines without "schema" (written before gst-pose/1) read the same way; a
+  // later incompatible schema has another name and is refused.
+  if (JsonNode *schema = json_object_get_member(root, "schema")) {
+    if (!JSON_NODE_HOLDS_VALUE(schema) || json_node_get_value_type(schema) != G_TYPE_STRING) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"schema\" must be a string");
+      return nullptr;
+    }
+    if (g_strcmp0(json_node_get_string(schema), GST_POSE_JSON_SCHEMA) != 0) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("schema \"") + json_node_get_string(schema) +
+                                              "\" is not " GST_POSE_JSON_SCHEMA
+                                              ", the one this reader knows");
+      return nullptr;
+    }
+  }
 
   gint64 frame_v = 0, width = 0, height = 0;
   if (!rd.integer(root, "frame", 0, G_MAXINT64, &frame_v)) return nullptr;

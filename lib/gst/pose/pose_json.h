@@ -59,9 +59,43 @@ gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTi
     const gchar *layout_name, guint width, guint height);
 
 /**
+ * GST_POSE_JSON_SCHEMA:
+ *
+ * The name of the message schema gst_pose_meta_to_json_message() writes:
+ * "gst-pose/1". Its members only ever gain optional additions; a change that
+ * could break a reader gets a new name (docs/METADATA.md, docs/gst-pose-1.schema.json).
+ */
+#define GST_POSE_JSON_SCHEMA "gst-pose/1"
+
+/**
+ * gst_pose_meta_to_json_message:
+ * @meta: (nullable): as for gst_pose_meta_to_json()
+ * @frame: frame index
+ * @pts: the buffer's presentation time in ns, or %GST_CLOCK_TIME_NONE
+ * @layout_name: (nullable): layout used when @meta is %NULL
+ * @width: frame width used when @meta is %NULL
+ * @height: frame height used when @meta is %NULL
+ * @source: (nullable): the stream's name (a camera, a pipeline)
+ * @wall_time_us: wall-clock time of the frame in microseconds since the Unix
+ *   epoch (g_get_real_time())
+ *
+ * Writes the frame as a gst-pose/1 message, what `posemeta` writes to files
+ * and MQTT: gst_pose_meta_to_json()'s object preceded by
+ * "schema": "gst-pose/1", "source" and "timestamp" (ISO 8601 UTC with
+ * milliseconds, e.g. "2026-12-15T08:49:36.123Z").
+ *
+ * Returns: (transfer full): the JSON text, without a trailing newline
+ */
+gchar *gst_pose_meta_to_json_message (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+    const gchar *layout_name, guint width, guint height, const gchar *source,
+    gint64 wall_time_us);
+
+/**
  * gst_buffer_add_pose_meta_from_json:
  * @buffer: a writable #GstBuffer
- * @json: one frame in the form gst_pose_meta_to_json() writes
+ * @json: one frame in the form gst_pose_meta_to_json() or
+ *   gst_pose_meta_to_json_message() writes ("schema", when present, must be
+ *   "gst-pose/1"; "source" and "timestamp" are not read)
  * @line: the line number of @json in a JSON-lines file (1-based), used in
  *   error messages; 0 if not from a file
  * @frame: (out) (optional): the "frame" member
