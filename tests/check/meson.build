@@ -11,3 +11,12 @@ foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_posep
     dependencies : check_deps + (t == 'test_rtsp' ? [dependency('gstreamer-rtsp-server-1.0')] : []))
   test(t, exe, env : test_env, timeout : 600, is_parallel : false)
 endforeach
+
+# MQTT against a real mosquitto (started by the test; skipped without the
+# mosquitto, mosquitto_passwd and openssl programs).
+if mosquitto_dep.found()
+  exe = executable('test_mqtt', 'test_mqtt.cpp',
+    include_directories : [config_inc, test_common_inc],
+    dependencies : check_deps + [mosquitto_dep])
+  test('test_mqtt', exe, env : test_env, timeout : 300, is_parallel : false)
+endif
