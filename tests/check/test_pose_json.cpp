@@ -112,6 +112,31 @@ GST_START_TEST(test_schema_of_written_frame) {
 }
 GST_END_TEST;
 
+// The gst-pose/1 message: the envelope first, then the frame's members; it
+// reads back, and a later schema name is refused.
+GST_START_TEST(test_message_form) {
+  // 2026-12-15T08:49:36.123Z = 1797324576.123456 s since the epoch.
+  const gint64 t_us = G_GINT64_CONSTANT(1797324576123456);
+  gchar *text = gst_pose_meta_to_json_message(nullptr, 7, 0, "body-25", 64, 48, "cam\"1", t_us);
+  fail_unless_equals_string(text, "{\"schema\":\"gst-pose/1\",\"source\":\"cam\\\"1\",\"timestamp\":"
+                                  "\"2026-12-15T08:49:36.123Z\",\"frame\":7,\"pts\":0,\"width\":64,"
+                                  "\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
+  GstBuffer *buf = gst_buffer_new();
+  guint64 frame = 0;
+  GError *err = nullptr;
+  fail_unless(gst_buffer_add_pose_meta_from_json(buf, text, 1, &frame, nullptr, &err), "%s",
+              err ? err->message : "");
+  fail_unless_equals_int(frame, 7);
+  gst_buffer_unref(buf);
+  g_free(text);
+  gchar *msg = expect_error("{\"schema\":\"gst-pose/2\",\"frame\":0,\"width\":8,\"height\":8,"
+                            "\"layout\":\"coco-18\",\"people\":[]}",
+                            2, GST_POSE_JSON_ERROR_SCHEMA);
+  fail_unless_equals_string(msg, "line 2: schema \"gst-pose/2\" is not gst-pose/1, the one this reader knows");
+  g_free(msg);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_round_trip) {
   GstBuffer *buf = gst_buffer_new();
   GstPoseMeta *meta = add_people(buf);
@@ -303,6 +328,7 @@ static Suite *pose_json_suite() {
   TCase *tc = tcase_create("general");
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_schema_of_written_frame);
+  tcase_add_test(tc, test_message_form);
   tcase_add_test(tc, test_round_trip);
   tcase_add_test(tc, test_custom_layout_round_trip);
   tcase_add_test(tc, test_openpose_round_trip);

@@ -7,7 +7,9 @@
 #include <gst/pose/pose_json.h>
 #include <gst/pose/pose_meta.h>
 #include <glib/gstdio.h>
+#include <json-glib/json-glib.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -211,7 +213,14 @@ GST_START_TEST(test_import_export_round_trip) {
   fail_if(r2.error, "%s", r2.error_text.c_str());
   std::vector<std::string> a = read_lines(first), b = read_lines(second);
   fail_unless_equals_int(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) fail_unless_equals_string(a[i].c_str(), b[i].c_str());
+  // The frames are the same text; the envelope (source, wall-clock timestamp)
+  // belongs to each run.
+  for (size_t i = 0; i < a.size(); ++i) {
+    fail_unless(g_str_has_prefix(a[i].c_str(), "{\"schema\":\"gst-pose/1\",\"source\":"), "%s",
+                a[i].c_str());
+    fail_unless_equals_string(a[i].substr(a[i].find("\"frame\"")).c_str(),
+                              b[i].substr(b[i].find("\"frame\"")).c_str());
+  }
 }
 GST_END_TEST;
 
@@ -248,6 +257,46 @@ GST_START_TEST(test_openpose_directory_round_trip) {
 }
 GST_END_TEST;
 
+// Every line is a gst-pose/1 message: "source" is the property, or by default
+// "<pipeline name>.<element name>"; "timestamp" is the wall clock, ISO 8601 UTC.
+GST_START_TEST(test_message_envelope) {
+  TempDir dir;
+  const std::string path = dir.file("out.jsonl");
+  GRegex *stamp = g_regex_new("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z$", G_REGEX_DEFAULT,
+                              G_REGEX_MATCH_DEFAULT, nullptr);
+  for (const std::string &props : {std::string(), std::string("source=cam7 ")}) {
+    RunResult r;
+    const gint64 before = g_get_real_time();
+    run(props + "location=" + path, 3, true, &r);
+    const gint64 after = g_get_real_time();
+    fail_if(r.error, "%s", r.error_text.c_str());
+    const std::vector<std::string> lines = read_lines(path);
+    fail_unless_equals_int(lines.size(), 3);
+    for (const std::string &line : lines) {
+      JsonParser *parser = json_parser_new();
+      fail_unless(json_parser_load_from_data(parser, line.c_str(), -1, nullptr), "%s", line.c_str());
+      JsonObject *o = json_node_get_object(json_parser_get_root(parser));
+      fail_unless_equals_string(json_object_get_string_member(o, "schema"), "gst-pose/1");
+      const gchar *source = json_object_get_string_member(o, "source");
+      if (props.empty())
+        fail_unless(g_str_has_prefix(source, "pipeline") && g_str_has_suffix(source, ".pm"),
+                    "default source \"%s\"", source);
+      else
+        fail_unless_equals_string(source, "cam7");
+      const gchar *ts = json_object_get_string_member(o, "timestamp");
+      fail_unless(g_regex_match(stamp, ts, G_REGEX_MATCH_DEFAULT, nullptr), "timestamp %s", ts);
+      GDateTime *t = g_date_time_new_from_iso8601(ts, nullptr);
+      fail_unless(t != nullptr, "%s", ts);
+      const gint64 us = g_date_time_to_unix(t) * G_USEC_PER_SEC + g_date_time_get_microsecond(t);
+      fail_unless(us >= before - 1000 && us <= after, "timestamp %s outside the run", ts);
+      g_date_time_unref(t);
+      g_object_unref(parser);
+    }
+  }
+  g_regex_unref(stamp);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_messages) {
   RunResult r;
   run("post-messages=true", 3, true, &r);
@@ -262,7 +311,9 @@ GST_START_TEST(test_messages) {
   fail_unless(gst_structure_get_uint(s, "width", &w) && w == kWidth);
   fail_unless_equals_string(gst_structure_get_string(s, "layout"), "coco-18");
   const gchar *json = gst_structure_get_string(s, "json");
-  fail_unless(json && g_str_has_prefix(json, "{\"frame\":2,"), "json: %s", json);
+  fail_unless(json && g_str_has_prefix(json, "{\"schema\":\"gst-pose/1\",\"source\":\"") &&
+                  strstr(json, ",\"frame\":2,\"pts\":200000000,"),
+              "json: %s", json);
   const GValue *people = gst_structure_get_value(s, "people");
   fail_unless(people && GST_VALUE_HOLDS_LIST(people));
   fail_unless_equals_int(gst_value_list_get_size(people), 2);
@@ -328,6 +379,7 @@ static Suite *posemeta_suite() {
   tcase_add_test(tc, test_import_export_round_trip);
   tcase_add_test(tc, test_openpose_directory_round_trip);
   tcase_add_test(tc, test_messages);
+  tcase_add_test(tc, test_message_envelope);
   tcase_add_test(tc, test_unwritable_location);
   tcase_add_test(tc, test_malformed_import);
   return s;
