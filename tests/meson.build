@@ -23,7 +23,7 @@ add_test_setup('sanitized',
 test_common_inc = include_directories('common')
 
 subdir('lib')
-foreach d : ['net', 'tflite', 'eval', 'opencl', 'gi', 'ci']
+foreach d : ['net', 'tflite', 'eval', 'opencl', 'gi', 'ci', 'schema']
   subdir(d)
 endforeach
 subdir('check')
