@@ -18,6 +18,17 @@
  * The file is opened in start() (an unwritable location fails the state
  * change with an error) and flushed after every frame and at EOS.
  *
+ * With a location `mqtt://[user[:password]@]host[:port]/topic` (`mqtts://` for
+ * TLS) each frame's message is published to an MQTT broker instead (the topic's
+ * `{source}` is #GstPoseMetaElement:source), from a network thread that never
+ * holds up the stream: a bounded queue (#GstPoseMetaElement:max-queued,
+ * #GstPoseMetaElement:queue-full), reconnection with backoff, QoS 1 messages
+ * resent until acknowledged, EOS held until the queue is delivered (at most
+ * #GstPoseMetaElement:flush-timeout). docs/METADATA.md, section MQTT.
+ *
+ * Every message (file line, MQTT payload, bus `json`) is the same gst-pose/1
+ * object: `schema`, `source`, wall-clock `timestamp`, then the frame.
+ *
  * #GstPoseMetaElement:mode=import reads such a JSON-lines file (the whole file
  * in start(), so a malformed line fails at once, with its line number), or a
  * directory of OpenPose files (any `*_keypoints.json` whose name ends in a

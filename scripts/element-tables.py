@@ -13,7 +13,7 @@ import gi
 gi.require_version("Gst", "1.0")
 from gi.repository import GObject, Gst  # noqa: E402
 
-SKIP = {"name", "parent", "qos"}
+SKIP = {"name", "parent"}  # and every inherited property (owner_type)
 
 
 def is_enum(spec):
