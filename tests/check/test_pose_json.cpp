@@ -137,6 +137,29 @@ GST_START_TEST(test_message_form) {
 }
 GST_END_TEST;
 
+// docs/METADATA.md lists the built-in layouts' keypoint names as part of the
+// gst-pose/1 schema ("| `coco-18` | 0 Nose, 1 Neck, ..."): they are the
+// layouts' own.
+GST_START_TEST(test_documented_layouts) {
+  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
+  fail_unless(root != nullptr, "GST_POSE_SOURCE_ROOT not set");
+  gchar *path = g_build_filename(root, "docs", "METADATA.md", nullptr);
+  gchar *doc = nullptr;
+  fail_unless(g_file_get_contents(path, &doc, nullptr, nullptr), "cannot read %s", path);
+  for (const char *name : {"coco-18", "body-25", "mpi-15"}) {
+    GstPoseLayout *layout = gst_pose_layout_new_from_name(name);
+    std::string row = std::string("| `") + name + "` | ";
+    for (guint k = 0; k < gst_pose_layout_get_n_keypoints(layout); ++k)
+      row += (k ? ", " : "") + std::to_string(k) + " " + gst_pose_layout_get_keypoint_name(layout, k);
+    row += " |\n";
+    fail_unless(strstr(doc, row.c_str()) != nullptr, "METADATA.md lacks the row\n%s", row.c_str());
+    gst_pose_layout_unref(layout);
+  }
+  g_free(doc);
+  g_free(path);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_round_trip) {
   GstBuffer *buf = gst_buffer_new();
   GstPoseMeta *meta = add_people(buf);
@@ -329,6 +352,7 @@ static Suite *pose_json_suite() {
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_schema_of_written_frame);
   tcase_add_test(tc, test_message_form);
+  tcase_add_test(tc, test_documented_layouts);
   tcase_add_test(tc, test_round_trip);
   tcase_add_test(tc, test_custom_layout_round_trip);
   tcase_add_test(tc, test_openpose_round_trip);
