@@ -13,3 +13,17 @@ if rtsp_server_dep.found()
     cpp_args : example_args,
     dependencies : [gst_dep, rtsp_server_dep])
 endif
+
+# Many cameras, one broker: the consumer side of examples/many_cameras.sh.
+if mosquitto_dep.found()
+  pose_mqtt_consumer = executable('pose_mqtt_consumer', 'pose_mqtt_consumer.cpp',
+    dependencies : [mosquitto_dep, jsonglib_dep, dependency('glib-2.0'), thread_dep])
+endif
+if mosquitto_dep.found() and is_variable('test_env')
+  test('test_many_cameras', find_program('/usr/bin/python3'),
+    args : [files('../tests/examples/test_many_cameras.py'), pose_mqtt_consumer],
+    depends : [gstpose_plugin],
+    env : test_env,
+    timeout : 300,
+    is_parallel : false)
+endif

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""examples/many_cameras.sh and examples/pose_mqtt_consumer end to end: a
+mosquitto broker on a free loopback port (own config, stopped at the end), the
+consumer subscribed to gst-pose/+/poses, two cameras running the real model on
+tfpose-p3.jpg (3 people) for 3 frames each. The consumer must report both
+cameras, 3 messages each, 3 people per frame, in order. Skips (77) without
+mosquitto, the model or the shared images."""
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+SKIP = 77
+root = os.environ.get("GST_POSE_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "..", ".."))
+consumer = sys.argv[1]
+broker_bin = shutil.which("mosquitto") or ("/usr/sbin/mosquitto" if os.path.exists("/usr/sbin/mosquitto") else None)
+image = os.path.join(root, "..", "shared", "data", "images", "tfpose-p3.jpg")
+models = os.path.join(root, "models")
+if not broker_bin:
+    print("skipping: mosquitto not installed")
+    sys.exit(SKIP)
+if not os.path.exists(image) or not os.path.isdir(models) or not os.listdir(models):
+    print("skipping: the shared images or the model (scripts/fetch-model.sh) are absent")
+    sys.exit(SKIP)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_port(port, seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return True
+        time.sleep(0.02)
+    return False
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    port = free_port()
+    conf = os.path.join(tmp, "mosquitto.conf")
+    with open(conf, "w") as f:
+        # "user": as root, mosquitto would otherwise switch to user mosquitto.
+        f.write(f"listener {port} 127.0.0.1\nallow_anonymous true\nuser {os.environ.get('USER') or 'root'}\n")
+    broker = subprocess.Popen([broker_bin, "-c", conf], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        if not wait_port(port, 5):
+            sys.exit("FAIL: mosquitto did not start")
+        cons = subprocess.Popen([consumer, "-p", str(port), "-c", "6", "-w", "90"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # Wait for the subscription before the cameras publish.
+        line = cons.stderr.readline()
+        if "subscribed" not in line:
+            sys.exit("FAIL: consumer did not subscribe: " + line)
+        cams = subprocess.run(["bash", os.path.join(root, "examples", "many_cameras.sh"),
+                               "-b", f"127.0.0.1:{port}", "-p", "cam", "-n", "3", image, image],
+                              capture_output=True, text=True, timeout=240)
+        if cams.returncode != 0:
+            cons.kill()
+            sys.exit("FAIL: many_cameras.sh failed:\n" + cams.stderr)
+        out, err = cons.communicate(timeout=60)
+    finally:
+        broker.terminate()
+        broker.wait(timeout=10)
+    print(out)
+    failures = []
+    for want in ["summary: 2 cameras, 6 messages",
+                 "cam0: 3 messages, 3.00 people per frame, last frame 2, 0 out of order",
+                 "cam1: 3 messages, 3.00 people per frame, last frame 2, 0 out of order"]:
+        if want not in out:
+            failures.append(f"missing '{want}'")
+    if "cam0" not in out.split("summary")[0] or "3 people, scores" not in out:
+        failures.append("no per-message lines")
+    if failures:
+        print("\n".join("FAIL: " + f for f in failures))
+        sys.exit(1)
+print("two cameras, six messages, three people each")
