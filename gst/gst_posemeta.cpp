@@ -77,6 +77,7 @@
 
 #include <glib/gstdio.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -84,9 +85,13 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "gst/pose/pose_json.h"
 #include "gst/pose/pose_meta.h"
+#include "gst/pose/pose_tensor_meta.h"
+#include "pose/models.h"
+#include "pose/parse.h"
 #ifdef GST_POSE_HAVE_MQTT
 #include "pose/mqtt_publisher.h"
 #endif
@@ -158,6 +163,21 @@ static GType gst_pose_meta_auth_failure_get_type(void) {
   return static_cast<GType>(id);
 }
 
+static GType gst_pose_meta_keypoint_scale_get_type(void) {
+  static gsize id = 0;
+  // The values are OpenPose's --keypoint_scale numbers.
+  static const GEnumValue values[] = {
+      {GST_POSE_KEYPOINT_SCALE_PIXELS, "Frame pixels (OpenPose --keypoint_scale 0)", "pixels"},
+      {GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, "0..1, top-left to bottom-right pixel (OpenPose 3)",
+       "zero-to-one"},
+      {GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, "-1..1, top-left to bottom-right pixel (OpenPose 4)",
+       "plus-minus-one"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaKeypointScale", values));
+  return static_cast<GType>(id);
+}
+
 static GType gst_pose_meta_mode_get_type(void) {
   static gsize id = 0;
   static const GEnumValue values[] = {
@@ -200,6 +220,8 @@ enum {
   PROP_QUEUE_FULL,
   PROP_FLUSH_TIMEOUT,
   PROP_AUTH_FAILURE,
+  PROP_KEYPOINT_SCALE,
+  PROP_PART_CANDIDATES,
 };
 
 #define DEFAULT_MODE GST_POSE_META_MODE_EXPORT
@@ -215,6 +237,8 @@ enum {
 #define DEFAULT_QUEUE_FULL GST_POSE_META_QUEUE_FULL_DROP_OLDEST
 #define DEFAULT_FLUSH_TIMEOUT 5000
 #define DEFAULT_AUTH_FAILURE GST_POSE_META_AUTH_FAILURE_ERROR
+#define DEFAULT_KEYPOINT_SCALE GST_POSE_KEYPOINT_SCALE_PIXELS
+#define DEFAULT_PART_CANDIDATES FALSE
 
 namespace {
 
@@ -237,6 +261,9 @@ struct Settings {
   GstPoseMetaQueueFull queue_full = DEFAULT_QUEUE_FULL;
   guint flush_timeout_ms = DEFAULT_FLUSH_TIMEOUT;
   GstPoseMetaAuthFailure auth_failure = DEFAULT_AUTH_FAILURE;
+  // format=openpose export
+  GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
+  bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
 
 bool is_mqtt_location(const std::string &location) {
@@ -257,6 +284,11 @@ struct PoseMetaElementPriv {
   // Imported frames: a holder buffer per frame index carrying the meta.
   std::map<guint64, GstBuffer *> imported;
   std::string source;  // resolved in start()
+  // OpenPose export names: the input file (upstream URI query), once per stream.
+  bool input_known = false;
+  std::string input_path;  // empty: a stream
+  bool input_is_image = false;
+  bool warned_no_tensor = false;
 #ifdef GST_POSE_HAVE_MQTT
   std::unique_ptr<pose::mqtt::Publisher> publisher;  // location mqtt://...
   std::string topic;
@@ -357,11 +389,26 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     g_error_free(err);
     return false;
   }
-  bool ok = true;
+  // Names with a frame number ("[video_]000000000042_keypoints.json") give
+  // their frame; without any, the "<image>_keypoints.json" files of an image
+  // export count as frames 0, 1, ... in name order (OpenPose's image_dir order).
+  std::vector<std::pair<guint64, std::string>> files;
+  std::vector<std::string> unnumbered;
   while (const gchar *name = g_dir_read_name(dir)) {
     guint64 frame = 0;
-    if (!openpose_frame_of(name, &frame)) continue;
-    gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
+    if (openpose_frame_of(name, &frame))
+      files.emplace_back(frame, name);
+    else if (g_str_has_suffix(name, kKeypointsSuffix))
+      unnumbered.emplace_back(name);
+  }
+  g_dir_close(dir);
+  if (files.empty()) {
+    std::sort(unnumbered.begin(), unnumbered.end());
+    for (size_t i = 0; i < unnumbered.size(); ++i) files.emplace_back(i, unnumbered[i]);
+  }
+  bool ok = true;
+  for (const auto &[frame, name] : files) {
+    gchar *path = g_build_filename(s.location.c_str(), name.c_str(), nullptr);
     gchar *contents = nullptr;
     GstBuffer *holder = gst_buffer_new();
     // Width and height 0: filled in from the video when attached.
@@ -382,7 +429,6 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     g_free(path);
     if (!ok) break;
   }
-  g_dir_close(dir);
   GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", p->imported.size(), s.location.c_str());
   return ok;
 }
@@ -546,7 +592,70 @@ static bool flush_export(GstPoseMetaElement *self) {
   return true;
 }
 
-static bool write_frame(GstPoseMetaElement *self, const GstPoseMeta *meta, const gchar *json_line) {
+// OpenPose's --part_candidates: every heatmap peak of each part, from the
+// tensor meta posepaf attached (poseparse keeps it unless drop-tensor=true),
+// found as poseparse finds them with the model's default threshold.
+static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
+                               std::vector<gfloat> *candidates, std::vector<guint> *counts) {
+  GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
+  const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
+  if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
+    if (!self->priv->warned_no_tensor) {
+      self->priv->warned_no_tensor = true;
+      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
+                          ("part-candidates needs the pose tensor of posepaf on the buffers"),
+                          ("no GstPoseTensorMeta: keep posepaf upstream and poseparse "
+                           "drop-tensor=false; the files get empty part candidates"));
+    }
+    return;
+  }
+  const auto model = static_cast<pose::ModelType>(model_index);
+  const pose::ModelDef &def = pose::model_def(model);
+  const pose::ParseParams params = pose::ParseParams::defaults_for(model);
+  const auto stride = [](gsize v) { return static_cast<std::ptrdiff_t>(v); };
+  for (int part = 0; part < def.num_parts(); ++part) {
+    const int channel = def.layout.heatmap_offset + part;
+    std::vector<pose::Peak> peaks;
+    if (channel < static_cast<int>(tm->channels))
+      peaks = pose::find_peaks(tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
+                               static_cast<int>(tm->width), stride(tm->row_stride),
+                               stride(tm->col_stride), params.peak_threshold,
+                               params.max_peaks_per_part, params.refine_radius);
+    for (const pose::Peak &pk : peaks) {
+      candidates->push_back(static_cast<gfloat>(tm->scale_x * pk.x + tm->offset_x));
+      candidates->push_back(static_cast<gfloat>(tm->scale_y * pk.y + tm->offset_y));
+      candidates->push_back(pk.score);
+    }
+    counts->push_back(static_cast<guint>(peaks.size()));
+  }
+}
+
+// The input file of the stream, as OpenPose names its output after it.
+static void find_input(GstPoseMetaElement *self) {
+  PoseMetaElementPriv *p = self->priv;
+  if (p->input_known) return;
+  p->input_known = true;
+  GstQuery *query = gst_query_new_uri();
+  if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query)) {
+    gchar *uri = nullptr;
+    gst_query_parse_uri(query, &uri);
+    if (uri && g_str_has_prefix(uri, "file:")) {
+      gchar *path = g_filename_from_uri(uri, nullptr, nullptr);
+      if (path) p->input_path = path;
+      g_free(path);
+    }
+    g_free(uri);
+  }
+  gst_query_unref(query);
+  // A decoded still image has frame rate 0/1.
+  p->input_is_image = !p->input_path.empty() && p->have_info && GST_VIDEO_INFO_FPS_N(&p->info) == 0;
+  GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
+                  p->input_path.empty() ? "a stream" : p->input_path.c_str(),
+                  p->input_is_image ? "image" : "video");
+}
+
+static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
+                        const gchar *json_line) {
   PoseMetaElementPriv *p = self->priv;
   const Settings &s = p->active;
   if (s.location.empty()) return true;
@@ -561,8 +670,19 @@ static bool write_frame(GstPoseMetaElement *self, const GstPoseMeta *meta, const
   }
 #endif
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    gchar *text = gst_pose_meta_to_openpose_json(meta);
-    gchar *name = gst_pose_openpose_json_filename(p->frame);
+    const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
+    const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+    std::vector<gfloat> candidates;
+    std::vector<guint> counts;
+    if (s.part_candidates) part_candidates_of(self, buf, &candidates, &counts);
+    gchar *text = gst_pose_meta_to_openpose_json_full(meta, s.keypoint_scale, width, height,
+                                                      candidates.data(), counts.data(),
+                                                      static_cast<guint>(counts.size()));
+    // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
+    // with a still-image frame rate get the video form).
+    gchar *name = gst_pose_openpose_json_filename_for_input(
+        p->input_path.empty() ? nullptr : p->input_path.c_str(),
+        p->input_is_image && p->frame == 0, p->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -653,6 +773,9 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
   }
   p->frame = 0;
   p->have_info = false;
+  p->input_known = false;
+  p->input_path.clear();
+  p->warned_no_tensor = false;
   p->clear_imported();
   const Settings &s = p->active;
   p->source = s.source;
@@ -754,7 +877,10 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
                                                 p->source.c_str(), g_get_real_time())
                 : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, meta, json_line))
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT && p->active.format == GST_POSE_META_FORMAT_OPENPOSE &&
+      !p->active.location.empty())
+    find_input(self);
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
   if (ret == GST_FLOW_OK && post)
     post_pose_message(self, buf, meta, json_line, p->active.layout.c_str(), width, height);
@@ -865,6 +991,12 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
     case PROP_AUTH_FAILURE:
       s.auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
       break;
+    case PROP_KEYPOINT_SCALE:
+      s.keypoint_scale = static_cast<GstPoseKeypointScale>(g_value_get_enum(value));
+      break;
+    case PROP_PART_CANDIDATES:
+      s.part_candidates = g_value_get_boolean(value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
@@ -926,6 +1058,12 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
       break;
     case PROP_AUTH_FAILURE:
       g_value_set_enum(value, s.auth_failure);
+      break;
+    case PROP_KEYPOINT_SCALE:
+      g_value_set_enum(value, s.keypoint_scale);
+      break;
+    case PROP_PART_CANDIDATES:
+      g_value_set_boolean(value, s.part_candidates);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -1060,6 +1198,19 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                         "keeps it running and retries",
                         gst_pose_meta_auth_failure_get_type(), DEFAULT_AUTH_FAILURE, ready));
 
+  g_object_class_install_property(
+      gobject_class, PROP_KEYPOINT_SCALE,
+      g_param_spec_enum("keypoint-scale", "Keypoint scale",
+                        "format=openpose: coordinates in frame pixels, 0..1 or -1..1 (OpenPose's "
+                        "--keypoint_scale 0, 3, 4)",
+                        gst_pose_meta_keypoint_scale_get_type(), DEFAULT_KEYPOINT_SCALE, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_PART_CANDIDATES,
+      g_param_spec_boolean("part-candidates", "Part candidates",
+                           "format=openpose: also write every heatmap peak per part "
+                           "(OpenPose's --part_candidates), from posepaf's tensor",
+                           DEFAULT_PART_CANDIDATES, ready));
+
   gst_element_class_set_static_metadata(
       element_class, "Pose metadata export/import", "Filter/Metadata/Video",
       "Writes GstPoseMeta as JSON lines or OpenPose JSON files and bus messages, or attaches "
@@ -1080,4 +1231,5 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(), static_cast<GstPluginAPIFlags>(0));
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -485,6 +486,36 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
 }
 
 gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
+  return gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0, nullptr,
+                                             nullptr, 0);
+}
+
+gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypointScale scale,
+                                           guint width, guint height, const gfloat *candidates,
+                                           const guint *counts, guint n_parts) {
+  if (meta) {
+    width = gst_pose_meta_get_width(meta);
+    height = gst_pose_meta_get_height(meta);
+  }
+  // OpenPose's --keypoint_scale 3 and 4: pixel centres 0 and W - 1 map to the
+  // ends of the range.
+  const float sx = width > 1 ? 1.f / static_cast<float>(width - 1) : 1.f;
+  const float sy = height > 1 ? 1.f / static_cast<float>(height - 1) : 1.f;
+  auto point = [&](Writer &w, float x, float y, float c) {
+    switch (scale) {
+      case GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE:
+        x *= sx;
+        y *= sy;
+        break;
+      case GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE:
+        x = 2.f * x * sx - 1.f;
+        y = 2.f * y * sy - 1.f;
+        break;
+      default:
+        break;
+    }
+    w.number(x).number(y).number(c);
+  };
   Writer w;
   w.begin('{');
   w.key("version").raw(kOpenPoseVersion);
@@ -496,12 +527,27 @@ gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
     w.key("pose_keypoints_2d").begin('[');
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
-    for (guint k = 0; k < n; ++k) w.keypoint(kps[k]);
+    for (guint k = 0; k < n; ++k) {
+      if (kps[k].visible)
+        point(w, kps[k].x, kps[k].y, kps[k].confidence);
+      else
+        w.keypoint(kps[k]);  // 0, 0, 0 in every scale
+    }
     w.end(']');
     for (const char *name : kOpenPoseEmptyArrays) w.key(name).begin('[').end(']');
     w.end('}');
   }
   w.end(']');
+  if (n_parts > 0 && counts) {
+    w.key("part_candidates").begin('[').begin('{');
+    const gfloat *c = candidates;
+    for (guint part = 0; part < n_parts; ++part) {
+      w.key(std::to_string(part).c_str()).begin('[');
+      for (guint i = 0; i < counts[part]; ++i, c += 3) point(w, c[0], c[1], c[2]);
+      w.end(']');
+    }
+    w.end('}').end(']');
+  }
   w.end('}');
   return w.take();
 }
@@ -618,4 +664,15 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
 
 gchar *gst_pose_openpose_json_filename(guint64 frame) {
   return g_strdup_printf("%012" G_GUINT64_FORMAT "_keypoints.json", frame);
+}
+
+gchar *gst_pose_openpose_json_filename_for_input(const gchar *input, gboolean is_image,
+                                                 guint64 frame) {
+  if (!input || !*input) return gst_pose_openpose_json_filename(frame);
+  gchar *base = g_path_get_basename(input);
+  if (gchar *dot = strrchr(base, '.'); dot && dot != base) *dot = '\0';
+  gchar *name = is_image ? g_strdup_printf("%s_keypoints.json", base)
+                         : g_strdup_printf("%s_%012" G_GUINT64_FORMAT "_keypoints.json", base, frame);
+  g_free(base);
+  return name;
 }

@@ -122,6 +122,42 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar 
 gchar *gst_pose_meta_to_openpose_json (const GstPoseMeta *meta);
 
 /**
+ * GstPoseKeypointScale:
+ * @GST_POSE_KEYPOINT_SCALE_PIXELS: frame pixels (OpenPose --keypoint_scale 0)
+ * @GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE: x / (width - 1), y / (height - 1): the
+ *   top-left pixel centre is (0, 0), the bottom-right one (1, 1) (OpenPose 3)
+ * @GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE: the same mapped to [-1, 1] (OpenPose 4)
+ *
+ * Coordinates of an OpenPose export, as OpenPose's --keypoint_scale. Missing
+ * keypoints stay 0, 0, 0 in every scale.
+ */
+typedef enum {
+  GST_POSE_KEYPOINT_SCALE_PIXELS = 0,
+  GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE = 3,
+  GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE = 4,
+} GstPoseKeypointScale;
+
+/**
+ * gst_pose_meta_to_openpose_json_full:
+ * @meta: (nullable): the people of the frame; %NULL gives an empty people list
+ * @scale: the coordinate scale
+ * @width: frame width for @scale when @meta is %NULL (else the meta's)
+ * @height: see @width
+ * @candidates: (nullable) (array): part candidates x, y, score, part after part
+ * @counts: (nullable) (array length=n_parts): the number of candidates of each part
+ * @n_parts: parts in @counts; 0 writes no "part_candidates"
+ *
+ * gst_pose_meta_to_openpose_json() with a coordinate scale and, when @n_parts
+ * > 0, OpenPose's --part_candidates member: "part_candidates":[{"0":[x, y,
+ * score, ...], "1": [...], ...}] with every heatmap peak of each part (before
+ * the association into people), in the same scale.
+ *
+ * Returns: (transfer full): the JSON text
+ */
+gchar *gst_pose_meta_to_openpose_json_full (const GstPoseMeta *meta, GstPoseKeypointScale scale,
+    guint width, guint height, const gfloat *candidates, const guint *counts, guint n_parts);
+
+/**
  * gst_buffer_add_pose_meta_from_openpose_json:
  * @buffer: a writable #GstBuffer
  * @json: an OpenPose --write_json document
@@ -145,9 +181,27 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, con
  * gst_pose_openpose_json_filename:
  * @frame: frame index
  *
- * Returns: (transfer full): OpenPose's file name for a frame,
+ * Returns: (transfer full): OpenPose's file name for a frame of a stream,
  * "<12-digit frame>_keypoints.json", e.g. "000000000042_keypoints.json"
  */
 gchar *gst_pose_openpose_json_filename (guint64 frame);
+
+/**
+ * gst_pose_openpose_json_filename_for_input:
+ * @input: (nullable): the input's file name or path ("dir/clip.mp4"), %NULL
+ *   for a stream (camera, network)
+ * @is_image: %TRUE when @input is a still image
+ * @frame: frame index
+ *
+ * OpenPose's names: "<image name>_keypoints.json" for an image
+ * ("COCO_val2014_000000000192.jpg" gives "COCO_val2014_000000000192_keypoints.json"),
+ * "<video name>_<12-digit frame>_keypoints.json" for a video file, and
+ * gst_pose_openpose_json_filename() for a stream. The name is the file name
+ * without directory and extension.
+ *
+ * Returns: (transfer full): the file name
+ */
+gchar *gst_pose_openpose_json_filename_for_input (const gchar *input, gboolean is_image,
+    guint64 frame);
 
 G_END_DECLS
