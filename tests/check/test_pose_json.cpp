@@ -4,6 +4,7 @@
 #include <gst/pose/pose_json.h>
 #include <json-glib/json-glib.h>
 
+#include <cstring>
 #include <string>
 
 namespace {
@@ -157,6 +158,62 @@ GST_START_TEST(test_documented_layouts) {
   }
   g_free(doc);
   g_free(path);
+}
+GST_END_TEST;
+
+// OpenPose's --keypoint_scale 3 and 4: pixel centres 0 and W - 1 are the ends
+// of the range; missing keypoints stay 0, 0, 0; part candidates in the same scale.
+GST_START_TEST(test_openpose_scale_and_candidates) {
+  GstBuffer *buf = gst_buffer_new();
+  GstPoseMeta *meta = gst_buffer_add_pose_meta_from_name(buf, "mpi-15", 101, 51);
+  const guint p = gst_pose_meta_add_person(meta, -1, 1.f);
+  GstPoseKeypoint a{0.f, 0.f, 0.5f, TRUE}, b{100.f, 50.f, 0.25f, TRUE}, c{25.f, 12.5f, 1.f, TRUE};
+  gst_pose_meta_set_keypoint(meta, p, 0, &a);
+  gst_pose_meta_set_keypoint(meta, p, 1, &b);
+  gst_pose_meta_set_keypoint(meta, p, 3, &c);
+  const std::string missing = ",0,0,0";
+  auto keypoints = [](const gchar *text) {
+    const std::string t(text);
+    const size_t from = t.find("\"pose_keypoints_2d\":[") + 21;
+    return t.substr(from, t.find(']', from) - from);
+  };
+  gchar *text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0, nullptr, nullptr, 0);
+  gchar *plain = gst_pose_meta_to_openpose_json(meta);
+  fail_unless_equals_string(text, plain);
+  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,100,50,0.25,0,0,0,25,12.5,1,0,0,0"),
+              "%s", text);
+  g_free(plain);
+  g_free(text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 0, 0, nullptr, nullptr, 0);
+  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,1,1,0.25,0,0,0,0.25,0.25,1,0,0,0"), "%s", text);
+  g_free(text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, 0, 0, nullptr, nullptr, 0);
+  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "-1,-1,0.5,1,1,0.25,0,0,0,-0.5,-0.5,1,0,0,0"), "%s", text);
+  fail_unless(strstr(text, "part_candidates") == nullptr);
+  g_free(text);
+  // Two parts: part 0 with two candidates, part 1 with none; a frame without meta.
+  const gfloat cand[] = {0.f, 0.f, 0.5f, 100.f, 50.f, 0.75f};
+  const guint counts[] = {2, 0};
+  text = gst_pose_meta_to_openpose_json_full(nullptr, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 101, 51, cand, counts, 2);
+  fail_unless_equals_string(text, "{\"version\":1.3,\"people\":[],\"part_candidates\":[{\"0\":[0,0,0.5,1,1,0.75],\"1\":[]}]}");
+  g_free(text);
+  gst_buffer_unref(buf);
+
+  // OpenPose's file names.
+  const struct {
+    const gchar *input;
+    gboolean image;
+    guint64 frame;
+    const gchar *name;
+  } names[] = {{"/data/COCO_val2014_000000000192.jpg", TRUE, 0, "COCO_val2014_000000000192_keypoints.json"},
+               {"clip.v2.mp4", FALSE, 42, "clip.v2_000000000042_keypoints.json"},
+               {nullptr, FALSE, 7, "000000000007_keypoints.json"},
+               {"", TRUE, 7, "000000000007_keypoints.json"}};
+  for (const auto &n : names) {
+    gchar *name = gst_pose_openpose_json_filename_for_input(n.input, n.image, n.frame);
+    fail_unless_equals_string(name, n.name);
+    g_free(name);
+  }
 }
 GST_END_TEST;
 
@@ -353,6 +410,7 @@ static Suite *pose_json_suite() {
   tcase_add_test(tc, test_schema_of_written_frame);
   tcase_add_test(tc, test_message_form);
   tcase_add_test(tc, test_documented_layouts);
+  tcase_add_test(tc, test_openpose_scale_and_candidates);
   tcase_add_test(tc, test_round_trip);
   tcase_add_test(tc, test_custom_layout_round_trip);
   tcase_add_test(tc, test_openpose_round_trip);
