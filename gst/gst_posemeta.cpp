@@ -11,9 +11,13 @@
  * #GstPoseMetaElement:mode=export (default) writes one JSON object per frame
  * to #GstPoseMetaElement:location: with format=json one line per frame into a
  * file (`-` is stdout), the gst-pose schema of docs/METADATA.md; with
- * format=openpose one OpenPose `--write_json` file per frame
- * (`<12-digit frame>_keypoints.json`) into the directory `location` (created
- * if missing). A frame without a #GstPoseMeta is written with an empty people
+ * format=openpose one OpenPose `--write_json` file per frame into the
+ * directory `location` (created if missing), named as OpenPose names them:
+ * `<image>_keypoints.json` for a still image, `<video>_<12-digit
+ * frame>_keypoints.json` for a video file, `<12-digit frame>_keypoints.json`
+ * for a stream (#GstPoseMetaElement:keypoint-scale and
+ * #GstPoseMetaElement:part-candidates are OpenPose's --keypoint_scale and
+ * --part_candidates). A frame without a #GstPoseMeta is written with an empty people
  * list. Without a location nothing is written (useful with post-messages).
  * The file is opened in start() (an unwritable location fails the state
  * change with an error) and flushed after every frame and at EOS.
