@@ -360,6 +360,11 @@ void Publisher::run() {
         break;
       }
       error = !refusal_.empty() ? "broker refused the connection: " + refusal_ : describe(rc);
+      if (rc == MOSQ_ERR_TLS)
+        error += " (check that tls-ca-file signed the broker's certificate and that the "
+                 "certificate names the host in location)";
+      else if (rc == MOSQ_ERR_EAI)
+        error += " (the host name does not resolve)";
       mosquitto_destroy(mosq);
     }
     bool was_connected, first, fatal;

@@ -420,6 +420,39 @@ GST_START_TEST(test_qos1_survives_broker_restart) {
 }
 GST_END_TEST;
 
+// The broker is down when the pipeline starts and comes up 0.5 s later: the
+// publisher keeps retrying (one warning) and delivers every frame once it is
+// up. The subscriber's persistent session was made before, so the broker
+// keeps what arrives before the subscriber is back.
+GST_START_TEST(test_broker_down_at_start) {
+  TempDir dir;
+  Broker broker(dir, "allow_anonymous true\n");
+  constexpr int kFrames = 150;
+  Subscriber sub(broker.port(), "late/poses");
+  broker.stop();
+  std::thread starter;
+  const BusLog log = run_pipeline(
+      "videotestsrc is-live=true num-buffers=150 ! video/x-raw,width=32,height=32,framerate=100/1 ! "
+      "posemeta flush-timeout=15000 location=" + location(broker.port(), "late/poses") + " ! fakesink",
+      30, [&](GstElement *) {
+        starter = std::thread([&] {
+          g_usleep(500000);
+          broker.start();
+        });
+      });
+  starter.join();
+  fail_unless(log.eos && log.errors.empty(), "no EOS or errors:\n%s", joined(log.errors).c_str());
+  bool warned = false;
+  for (const auto &w : log.warnings) warned |= w.find("cannot connect to 127.0.0.1") != std::string::npos;
+  fail_unless(warned, "no warning about the absent broker:\n%s", joined(log.warnings).c_str());
+  const auto msgs = sub.wait_for(kFrames, 10);
+  std::set<gint64> frames;
+  for (const auto &m : msgs) frames.insert(frame_of(m.payload));
+  fail_unless_equals_int(frames.size(), kFrames);
+  fail_unless(*frames.begin() == 0 && *frames.rbegin() == kFrames - 1);
+}
+GST_END_TEST;
+
 // TLS with a CA made here: a broker certificate for 127.0.0.1 signed by it is
 // verified; with another CA the connection is refused (a warning, nothing sent).
 GST_START_TEST(test_tls_ca_verified) {
@@ -582,6 +615,7 @@ static Suite *mqtt_suite(void) {
   tcase_add_test(tc, test_wrong_password);
   tcase_add_test(tc, test_tls_ca_verified);
   tcase_add_test(tc, test_qos1_survives_broker_restart);
+  tcase_add_test(tc, test_broker_down_at_start);
   tcase_add_test(tc, test_ten_thousand_frames);
   suite_add_tcase(s, tc);
   return s;
