@@ -57,18 +57,21 @@ void on_connect(mosquitto *mosq, void *obj, int rc) {
 }
 
 void on_subscribe(mosquitto *, void *obj, int, int, const int *) {
-  std::fprintf(stderr, "pose_mqtt_consumer: subscribed to %s\n", static_cast<State *>(obj)->topic.c_str());
+  std::fprintf(stderr, "pose_mqtt_consumer: subscribed to %s\n",
+               static_cast<State *>(obj)->topic.c_str());
 }
 
 void on_message(mosquitto *, void *obj, const mosquitto_message *msg) {
   auto *st = static_cast<State *>(obj);
-  const std::string payload(static_cast<const char *>(msg->payload), static_cast<size_t>(msg->payloadlen));
+  const std::string payload(static_cast<const char *>(msg->payload),
+                            static_cast<size_t>(msg->payloadlen));
   JsonParser *parser = json_parser_new();
   JsonNode *root = json_parser_load_from_data(parser, payload.c_str(), -1, nullptr)
                        ? json_parser_get_root(parser)
                        : nullptr;
   JsonObject *o = root && JSON_NODE_HOLDS_OBJECT(root) ? json_node_get_object(root) : nullptr;
-  if (!o || g_strcmp0(json_object_get_string_member_with_default(o, "schema", ""), "gst-pose/1") != 0) {
+  if (!o ||
+      g_strcmp0(json_object_get_string_member_with_default(o, "schema", ""), "gst-pose/1") != 0) {
     std::fprintf(stderr, "pose_mqtt_consumer: %s: not a gst-pose/1 message\n", msg->topic);
     g_object_unref(parser);
     return;
@@ -79,7 +82,8 @@ void on_message(mosquitto *, void *obj, const mosquitto_message *msg) {
   const guint n = people ? json_array_get_length(people) : 0;
   // Delay from the camera's wall clock to ours (meaningful with synced clocks).
   double delay_ms = -1;
-  if (GDateTime *t = g_date_time_new_from_iso8601(json_object_get_string_member_with_default(o, "timestamp", ""), nullptr)) {
+  if (GDateTime *t = g_date_time_new_from_iso8601(
+          json_object_get_string_member_with_default(o, "timestamp", ""), nullptr)) {
     const gint64 us = g_date_time_to_unix(t) * G_USEC_PER_SEC + g_date_time_get_microsecond(t);
     delay_ms = (g_get_real_time() - us) / 1000.0;
     g_date_time_unref(t);
@@ -97,7 +101,8 @@ void on_message(mosquitto *, void *obj, const mosquitto_message *msg) {
     for (guint i = 0; i < n; ++i) {
       JsonObject *p = json_array_get_object_element(people, i);
       char buf[32];
-      std::snprintf(buf, sizeof buf, " %.2f", json_object_get_double_member_with_default(p, "score", 0));
+      std::snprintf(buf, sizeof buf, " %.2f",
+                    json_object_get_double_member_with_default(p, "score", 0));
       scores += buf;
     }
     std::printf("%-20s frame %6" G_GINT64_FORMAT "  %u %s%s%s  (%.0f ms after the camera)\n",
@@ -111,8 +116,9 @@ void on_message(mosquitto *, void *obj, const mosquitto_message *msg) {
 }
 
 void usage() {
-  std::fprintf(stderr,
-               "usage: pose_mqtt_consumer [-h HOST] [-p PORT] [-t TOPIC] [-c COUNT] [-w SECONDS] [-q]\n");
+  std::fprintf(
+      stderr,
+      "usage: pose_mqtt_consumer [-h HOST] [-p PORT] [-t TOPIC] [-c COUNT] [-w SECONDS] [-q]\n");
 }
 
 }  // namespace
@@ -127,12 +133,18 @@ int main(int argc, char **argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
-    if (a == "-h" && has_value) host = argv[++i];
-    else if (a == "-p" && has_value) port = std::atoi(argv[++i]);
-    else if (a == "-t" && has_value) st.topic = argv[++i];
-    else if (a == "-c" && has_value) count = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "-w" && has_value) idle_s = std::atof(argv[++i]);
-    else if (a == "-q") st.quiet = true;
+    if (a == "-h" && has_value)
+      host = argv[++i];
+    else if (a == "-p" && has_value)
+      port = std::atoi(argv[++i]);
+    else if (a == "-t" && has_value)
+      st.topic = argv[++i];
+    else if (a == "-c" && has_value)
+      count = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "-w" && has_value)
+      idle_s = std::atof(argv[++i]);
+    else if (a == "-q")
+      st.quiet = true;
     else {
       usage();
       return 2;
@@ -173,7 +185,8 @@ int main(int argc, char **argv) {
   std::printf("summary: %zu cameras, %" G_GUINT64_FORMAT " messages\n", st.cameras.size(),
               static_cast<guint64>(st.total));
   for (const auto &[name, c] : st.cameras)
-    std::printf("%s: %" G_GUINT64_FORMAT " messages, %.2f people per frame, last frame %" G_GINT64_FORMAT
+    std::printf("%s: %" G_GUINT64_FORMAT
+                " messages, %.2f people per frame, last frame %" G_GINT64_FORMAT
                 ", %" G_GUINT64_FORMAT " out of order\n",
                 name.c_str(), c.messages, c.messages ? double(c.people) / c.messages : 0.0,
                 c.last_frame, c.out_of_order);

@@ -271,7 +271,8 @@ struct Settings {
 };
 
 bool is_mqtt_location(const std::string &location) {
-  return g_str_has_prefix(location.c_str(), "mqtt://") || g_str_has_prefix(location.c_str(), "mqtts://");
+  return g_str_has_prefix(location.c_str(), "mqtt://") ||
+         g_str_has_prefix(location.c_str(), "mqtts://");
 }
 
 struct PoseMetaElementPriv {
@@ -441,7 +442,8 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
 
 #ifdef GST_POSE_HAVE_MQTT
 // Runs on the publisher's network thread: warnings and errors go to the bus.
-static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event, const std::string &detail) {
+static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event,
+                          const std::string &detail) {
   PoseMetaElementPriv *p = self->priv;
   const Settings &s = p->active;
   switch (event) {
@@ -449,11 +451,12 @@ static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event, con
       GST_INFO_OBJECT(self, "connected to the MQTT broker at %s", detail.c_str());
       break;
     case pose::mqtt::Event::ConnectionFailed:
-      GST_ELEMENT_WARNING(self, RESOURCE, OPEN_WRITE,
-                          ("MQTT broker at %s unreachable, retrying with backoff", p->broker.c_str()),
-                          ("%s; meanwhile up to max-queued=%u messages wait (queue-full decides "
-                           "what happens beyond)",
-                           detail.c_str(), s.max_queued));
+      GST_ELEMENT_WARNING(
+          self, RESOURCE, OPEN_WRITE,
+          ("MQTT broker at %s unreachable, retrying with backoff", p->broker.c_str()),
+          ("%s; meanwhile up to max-queued=%u messages wait (queue-full decides "
+           "what happens beyond)",
+           detail.c_str(), s.max_queued));
       break;
     case pose::mqtt::Event::AuthFailed:
       if (s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR)
@@ -471,10 +474,10 @@ static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event, con
                              "(mqtt://user:password@host:port/topic)"));
       break;
     case pose::mqtt::Event::Dropped:
-      GST_ELEMENT_WARNING(self, RESOURCE, WRITE,
-                          ("MQTT messages dropped: broker at %s too slow or unreachable",
-                           p->broker.c_str()),
-                          ("%s", detail.c_str()));
+      GST_ELEMENT_WARNING(
+          self, RESOURCE, WRITE,
+          ("MQTT messages dropped: broker at %s too slow or unreachable", p->broker.c_str()),
+          ("%s", detail.c_str()));
       break;
   }
 }
@@ -504,28 +507,28 @@ static bool open_mqtt(GstPoseMetaElement *self, const Settings &s) {
   config.cert_file = s.tls_cert_file;
   config.key_file = s.tls_key_file;
   config.max_queued = s.max_queued;
-  config.full_policy = s.queue_full == GST_POSE_META_QUEUE_FULL_BLOCK ? pose::mqtt::FullPolicy::Block
-                                                                      : pose::mqtt::FullPolicy::DropOldest;
+  config.full_policy = s.queue_full == GST_POSE_META_QUEUE_FULL_BLOCK
+                           ? pose::mqtt::FullPolicy::Block
+                           : pose::mqtt::FullPolicy::DropOldest;
   config.auth_failure = s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR
                             ? pose::mqtt::AuthFailure::Fatal
                             : pose::mqtt::AuthFailure::Retry;
   p->publisher = std::make_unique<pose::mqtt::Publisher>(
       config, [self](pose::mqtt::Event e, const std::string &d) { on_mqtt_event(self, e, d); });
   if (!p->publisher->start(&error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Cannot publish to %s: %s", s.location.c_str(),
-                                                 error.c_str()),
-                      (nullptr));
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
+                      ("Cannot publish to %s: %s", s.location.c_str(), error.c_str()), (nullptr));
     p->publisher.reset();
     return false;
   }
-  GST_INFO_OBJECT(self, "publishing to %s topic \"%s\" (QoS %d)", p->broker.c_str(), p->topic.c_str(),
-                  s.qos);
+  GST_INFO_OBJECT(self, "publishing to %s topic \"%s\" (QoS %d)", p->broker.c_str(),
+                  p->topic.c_str(), s.qos);
   return true;
 #else
-  GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
-                    ("Cannot publish to \"%s\": gst-pose was built without MQTT support",
-                     s.location.c_str()),
-                    ("install libmosquitto-dev and rebuild (meson finds it automatically)"));
+  GST_ELEMENT_ERROR(
+      self, RESOURCE, SETTINGS,
+      ("Cannot publish to \"%s\": gst-pose was built without MQTT support", s.location.c_str()),
+      ("install libmosquitto-dev and rebuild (meson finds it automatically)"));
   return false;
 #endif
 }
@@ -621,10 +624,10 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
     const int channel = def.layout.heatmap_offset + part;
     std::vector<pose::Peak> peaks;
     if (channel < static_cast<int>(tm->channels))
-      peaks = pose::find_peaks(tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
-                               static_cast<int>(tm->width), stride(tm->row_stride),
-                               stride(tm->col_stride), params.peak_threshold,
-                               params.max_peaks_per_part, params.refine_radius);
+      peaks = pose::find_peaks(
+          tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
+          static_cast<int>(tm->width), stride(tm->row_stride), stride(tm->col_stride),
+          params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
     for (const pose::Peak &pk : peaks) {
       candidates->push_back(static_cast<gfloat>(tm->scale_x * pk.x + tm->offset_x));
       candidates->push_back(static_cast<gfloat>(tm->scale_y * pk.y + tm->offset_y));
@@ -685,8 +688,8 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
     // with a still-image frame rate get the video form).
     gchar *name = gst_pose_openpose_json_filename_for_input(
-        p->input_path.empty() ? nullptr : p->input_path.c_str(),
-        p->input_is_image && p->frame == 0, p->frame);
+        p->input_path.empty() ? nullptr : p->input_path.c_str(), p->input_is_image && p->frame == 0,
+        p->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -875,14 +878,13 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
                                   !p->active.location.empty() &&
                                   p->active.format == GST_POSE_META_FORMAT_JSON);
   // The same gst-pose/1 message for files, MQTT and the bus.
-  gchar *json_line =
-      need_json ? gst_pose_meta_to_json_message(meta, p->frame, GST_BUFFER_PTS(buf),
-                                                p->active.layout.c_str(), width, height,
-                                                p->source.c_str(), g_get_real_time())
-                : nullptr;
+  gchar *json_line = need_json ? gst_pose_meta_to_json_message(
+                                     meta, p->frame, GST_BUFFER_PTS(buf), p->active.layout.c_str(),
+                                     width, height, p->source.c_str(), g_get_real_time())
+                               : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT && p->active.format == GST_POSE_META_FORMAT_OPENPOSE &&
-      !p->active.location.empty())
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT &&
+      p->active.format == GST_POSE_META_FORMAT_OPENPOSE && !p->active.location.empty())
     find_input(self);
   if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
@@ -1137,7 +1139,7 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                                                    GST_PARAM_MUTABLE_READY)));
 
   const auto ready = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                             GST_PARAM_MUTABLE_READY);
+                                              GST_PARAM_MUTABLE_READY);
   g_object_class_install_property(
       gobject_class, PROP_SOURCE,
       g_param_spec_string("source", "Source",
@@ -1146,17 +1148,21 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                           DEFAULT_SOURCE, ready));
   g_object_class_install_property(
       gobject_class, PROP_QOS,
-      g_param_spec_int("qos", "QoS", "MQTT quality of service: 0 at most once, 1 at least once, 2 "
-                       "exactly once", 0, 2, DEFAULT_QOS, ready));
+      g_param_spec_int("qos", "QoS",
+                       "MQTT quality of service: 0 at most once, 1 at least once, 2 "
+                       "exactly once",
+                       0, 2, DEFAULT_QOS, ready));
   g_object_class_install_property(
       gobject_class, PROP_RETAIN,
-      g_param_spec_boolean("retain", "Retain",
-                           "MQTT retain flag: the broker keeps the last message for new subscribers",
-                           DEFAULT_RETAIN, ready));
+      g_param_spec_boolean(
+          "retain", "Retain",
+          "MQTT retain flag: the broker keeps the last message for new subscribers", DEFAULT_RETAIN,
+          ready));
   g_object_class_install_property(
       gobject_class, PROP_CLIENT_ID,
       g_param_spec_string("client-id", "Client id",
-                          "MQTT client id (unique per broker); none: a random one", nullptr, ready));
+                          "MQTT client id (unique per broker); none: a random one", nullptr,
+                          ready));
   g_object_class_install_property(
       gobject_class, PROP_KEEP_ALIVE,
       g_param_spec_int("keep-alive", "Keep-alive",
@@ -1171,9 +1177,10 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                           nullptr, ready));
   g_object_class_install_property(
       gobject_class, PROP_TLS_CERT_FILE,
-      g_param_spec_string("tls-cert-file", "TLS certificate file",
-                          "PEM client certificate, for brokers that require one (with tls-key-file)",
-                          nullptr, ready));
+      g_param_spec_string(
+          "tls-cert-file", "TLS certificate file",
+          "PEM client certificate, for brokers that require one (with tls-key-file)", nullptr,
+          ready));
   g_object_class_install_property(
       gobject_class, PROP_TLS_KEY_FILE,
       g_param_spec_string("tls-key-file", "TLS key file",
@@ -1233,7 +1240,10 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
 
   gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 }

@@ -151,12 +151,13 @@ bool Publisher::start(std::string *error) {
     *error = "QoS " + std::to_string(config_.qos) + " is not 0, 1 or 2";
     return false;
   }
-  for (const auto &[what, path] : {std::pair<const char *, const std::string &>{"CA", config_.ca_file},
-                                   {"certificate", config_.cert_file},
-                                   {"key", config_.key_file}}) {
+  for (const auto &[what, path] :
+       {std::pair<const char *, const std::string &>{"CA", config_.ca_file},
+        {"certificate", config_.cert_file},
+        {"key", config_.key_file}}) {
     if (!path.empty() && !readable(path)) {
-      *error = std::string("cannot read the TLS ") + what + " file \"" + path + "\": " +
-               std::strerror(errno);
+      *error = std::string("cannot read the TLS ") + what + " file \"" + path +
+               "\": " + std::strerror(errno);
       return false;
     }
   }
@@ -187,8 +188,8 @@ bool Publisher::check_topic(const std::string &topic, std::string *error) {
 }
 
 mosquitto *Publisher::create_client(std::string *error) {
-  mosquitto *mosq = mosquitto_new(config_.client_id.empty() ? nullptr : config_.client_id.c_str(),
-                                  true, this);
+  mosquitto *mosq =
+      mosquitto_new(config_.client_id.empty() ? nullptr : config_.client_id.c_str(), true, this);
   if (!mosq) {
     *error = std::string("cannot create an MQTT client: ") + std::strerror(errno);
     return nullptr;
@@ -197,7 +198,8 @@ mosquitto *Publisher::create_client(std::string *error) {
   int rc = MOSQ_ERR_SUCCESS;
   const Url &u = config_.url;
   if (!u.user.empty())
-    rc = mosquitto_username_pw_set(mosq, u.user.c_str(), u.has_password ? u.password.c_str() : nullptr);
+    rc = mosquitto_username_pw_set(mosq, u.user.c_str(),
+                                   u.has_password ? u.password.c_str() : nullptr);
   const bool tls = u.tls || !config_.ca_file.empty() || !config_.cert_file.empty();
   if (rc == MOSQ_ERR_SUCCESS && tls) {
     // No CA file: the system's certificates verify the broker.
@@ -248,7 +250,8 @@ void Publisher::on_connect_cb(mosquitto *, void *obj, int rc) {
     }
     self->backoff_ = self->config_.reconnect_min;
     self->changed_.notify_all();
-    self->report(Event::Connected, self->config_.url.host + ":" + std::to_string(self->config_.url.port));
+    self->report(Event::Connected,
+                 self->config_.url.host + ":" + std::to_string(self->config_.url.port));
     return;
   }
   // MQTT 3.1.1 CONNACK codes 4 (bad user name or password) and 5 (not
@@ -292,15 +295,17 @@ void Publisher::hand_over(mosquitto *mosq) {
     // Unlocked: with QoS 0 libmosquitto may call on_publish from inside.
     lk.unlock();
     int mid = 0;
-    const int rc = mosquitto_publish(mosq, &mid, m.topic.c_str(), static_cast<int>(m.payload.size()),
-                                     m.payload.data(), config_.qos, config_.retain);
+    const int rc =
+        mosquitto_publish(mosq, &mid, m.topic.c_str(), static_cast<int>(m.payload.size()),
+                          m.payload.data(), config_.qos, config_.retain);
     lk.lock();
     if (rc == MOSQ_ERR_SUCCESS) {
       if (config_.qos == 0)
         ++stats_.delivered;
       else
         in_flight_.emplace(mid, std::move(m));
-    } else if (rc == MOSQ_ERR_PAYLOAD_SIZE || rc == MOSQ_ERR_INVAL || rc == MOSQ_ERR_MALFORMED_UTF8) {
+    } else if (rc == MOSQ_ERR_PAYLOAD_SIZE || rc == MOSQ_ERR_INVAL ||
+               rc == MOSQ_ERR_MALFORMED_UTF8) {
       ++stats_.dropped;  // can never be sent
     } else {
       queue_.push_front(std::move(m));  // connection trouble: mosquitto_loop() reports it
@@ -315,7 +320,8 @@ void Publisher::requeue_in_flight() {
   std::vector<Message> back;
   for (auto &kv : in_flight_) back.push_back(std::move(kv.second));
   in_flight_.clear();
-  std::sort(back.begin(), back.end(), [](const Message &a, const Message &b) { return a.seq < b.seq; });
+  std::sort(back.begin(), back.end(),
+            [](const Message &a, const Message &b) { return a.seq < b.seq; });
   for (auto it = back.rbegin(); it != back.rend(); ++it) queue_.push_front(std::move(*it));
 }
 
@@ -361,8 +367,9 @@ void Publisher::run() {
       }
       error = !refusal_.empty() ? "broker refused the connection: " + refusal_ : describe(rc);
       if (rc == MOSQ_ERR_TLS)
-        error += " (check that tls-ca-file signed the broker's certificate and that the "
-                 "certificate names the host in location)";
+        error +=
+            " (check that tls-ca-file signed the broker's certificate and that the "
+            "certificate names the host in location)";
       else if (rc == MOSQ_ERR_EAI)
         error += " (the host name does not resolve)";
       mosquitto_destroy(mosq);

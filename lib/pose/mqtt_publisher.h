@@ -62,18 +62,18 @@ struct Config {
 
 // What the network thread reports (from that thread).
 enum class Event {
-  Connected,          // CONNACK accepted (also after a reconnect)
-  ConnectionFailed,   // attempt failed or connection lost (first of an outage); retrying
-  AuthFailed,         // broker refused the credentials (Fatal: no more attempts)
-  Dropped,            // the queue was full and the oldest message was dropped (first time per outage)
+  Connected,         // CONNACK accepted (also after a reconnect)
+  ConnectionFailed,  // attempt failed or connection lost (first of an outage); retrying
+  AuthFailed,        // broker refused the credentials (Fatal: no more attempts)
+  Dropped,  // the queue was full and the oldest message was dropped (first time per outage)
 };
 using EventCallback = std::function<void(Event, const std::string &detail)>;
 
 struct Stats {
-  uint64_t queued = 0;     // accepted by publish()
-  uint64_t delivered = 0;  // acknowledged (QoS 1/2) or written (QoS 0)
-  uint64_t dropped = 0;    // dropped because the queue was full
-  uint64_t reconnects = 0; // successful connections after the first
+  uint64_t queued = 0;      // accepted by publish()
+  uint64_t delivered = 0;   // acknowledged (QoS 1/2) or written (QoS 0)
+  uint64_t dropped = 0;     // dropped because the queue was full
+  uint64_t reconnects = 0;  // successful connections after the first
 };
 
 class Publisher {
@@ -132,7 +132,7 @@ class Publisher {
   EventCallback on_event_;
 
   mutable std::mutex lock_;
-  std::condition_variable changed_;  // queue, in-flight, connection or stop changed
+  std::condition_variable changed_;   // queue, in-flight, connection or stop changed
   std::deque<Message> queue_;         // not yet handed to libmosquitto
   std::map<int, Message> in_flight_;  // by message id, awaiting PUBACK/PUBCOMP
   uint64_t next_seq_ = 0;

@@ -98,8 +98,8 @@ void run_or_fail(const std::vector<std::string> &argv) {
   gint status = 0;
   gchar *err = nullptr;
   GError *error = nullptr;
-  const gboolean ok = g_spawn_sync(nullptr, args.data(), nullptr, G_SPAWN_STDOUT_TO_DEV_NULL, nullptr,
-                                   nullptr, nullptr, &err, &status, &error);
+  const gboolean ok = g_spawn_sync(nullptr, args.data(), nullptr, G_SPAWN_STDOUT_TO_DEV_NULL,
+                                   nullptr, nullptr, nullptr, &err, &status, &error);
   fail_unless(ok && g_spawn_check_wait_status(status, nullptr), "%s failed: %s", argv[0].c_str(),
               error ? error->message : err);
   g_free(err);
@@ -166,8 +166,7 @@ class Broker {
 // that keeps every payload.
 class Subscriber {
  public:
-  Subscriber(int port, const std::string &topic, const std::string &ca_file = "")
-      : topic_(topic) {
+  Subscriber(int port, const std::string &topic, const std::string &ca_file = "") : topic_(topic) {
     const std::string id = "test-sub-" + std::to_string(getpid());
     mosq_ = mosquitto_new(id.c_str(), false, this);
     mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311);
@@ -242,7 +241,8 @@ BusLog run_pipeline(const std::string &launch, double timeout_s,
                     const std::function<void(GstElement *)> &on_playing = nullptr) {
   GError *error = nullptr;
   GstElement *pipeline = gst_parse_launch(launch.c_str(), &error);
-  fail_unless(pipeline && !error, "cannot parse %s: %s", launch.c_str(), error ? error->message : "");
+  fail_unless(pipeline && !error, "cannot parse %s: %s", launch.c_str(),
+              error ? error->message : "");
   const auto t0 = Clock::now();
   gst_element_set_state(pipeline, GST_STATE_PLAYING);
   if (on_playing) on_playing(pipeline);
@@ -304,7 +304,8 @@ gint64 frame_of(const std::string &payload) {
   gint64 frame = -1;
   if (json_parser_load_from_data(parser, payload.c_str(), -1, nullptr)) {
     JsonObject *o = json_node_get_object(json_parser_get_root(parser));
-    if (o && g_strcmp0(json_object_get_string_member_with_default(o, "schema", ""), "gst-pose/1") == 0)
+    if (o &&
+        g_strcmp0(json_object_get_string_member_with_default(o, "schema", ""), "gst-pose/1") == 0)
       frame = json_object_get_int_member_with_default(o, "frame", -1);
   }
   g_object_unref(parser);
@@ -312,8 +313,8 @@ gint64 frame_of(const std::string &payload) {
 }
 
 std::string location(int port, const std::string &topic, const std::string &userinfo = "") {
-  return "mqtt://" + (userinfo.empty() ? "" : userinfo + "@") + "127.0.0.1:" +
-         std::to_string(port) + "/" + topic;
+  return "mqtt://" + (userinfo.empty() ? "" : userinfo + "@") +
+         "127.0.0.1:" + std::to_string(port) + "/" + topic;
 }
 
 bool have_tools() {
@@ -332,7 +333,8 @@ GST_START_TEST(test_in_order_with_content) {
   Subscriber sub(broker.port(), "gst-pose/+/poses");
   constexpr int kFrames = 30, kW = 64, kH = 48;
   const BusLog log = run_pipeline(
-      "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=64,height=48,framerate=30/1 ! "
+      "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=64,height=48,framerate=30/1 "
+      "! "
       "posemeta source=cam1 post-messages=true location=" +
           location(broker.port(), "gst-pose/{source}/poses") + " ! fakesink",
       20, [&](GstElement *pipeline) {
@@ -392,7 +394,8 @@ GST_START_TEST(test_qos1_survives_broker_restart) {
   {
     Subscriber sub(broker.port(), "restart/poses");
     const BusLog log = run_pipeline(
-        "videotestsrc is-live=true num-buffers=200 ! video/x-raw,width=32,height=32,framerate=100/1 ! "
+        "videotestsrc is-live=true num-buffers=200 ! "
+        "video/x-raw,width=32,height=32,framerate=100/1 ! "
         "posemeta qos=1 flush-timeout=15000 location=" +
             location(broker.port(), "restart/poses") + " ! fakesink",
         30, [&](GstElement *) {
@@ -432,8 +435,10 @@ GST_START_TEST(test_broker_down_at_start) {
   broker.stop();
   std::thread starter;
   const BusLog log = run_pipeline(
-      "videotestsrc is-live=true num-buffers=150 ! video/x-raw,width=32,height=32,framerate=100/1 ! "
-      "posemeta flush-timeout=15000 location=" + location(broker.port(), "late/poses") + " ! fakesink",
+      "videotestsrc is-live=true num-buffers=150 ! video/x-raw,width=32,height=32,framerate=100/1 "
+      "! "
+      "posemeta flush-timeout=15000 location=" +
+          location(broker.port(), "late/poses") + " ! fakesink",
       30, [&](GstElement *) {
         starter = std::thread([&] {
           g_usleep(500000);
@@ -443,7 +448,8 @@ GST_START_TEST(test_broker_down_at_start) {
   starter.join();
   fail_unless(log.eos && log.errors.empty(), "no EOS or errors:\n%s", joined(log.errors).c_str());
   bool warned = false;
-  for (const auto &w : log.warnings) warned |= w.find("cannot connect to 127.0.0.1") != std::string::npos;
+  for (const auto &w : log.warnings)
+    warned |= w.find("cannot connect to 127.0.0.1") != std::string::npos;
   fail_unless(warned, "no warning about the absent broker:\n%s", joined(log.warnings).c_str());
   const auto msgs = sub.wait_for(kFrames, 10);
   std::set<gint64> frames;
@@ -475,10 +481,11 @@ GST_START_TEST(test_tls_ca_verified) {
   Broker broker(dir, "allow_anonymous true\ncafile " + dir.file("ca.pem") + "\ncertfile " +
                          dir.file("server.pem") + "\nkeyfile " + dir.file("server.key") + "\n");
   Subscriber sub(broker.port(), "tls/poses", dir.file("ca.pem"));
-  BusLog log = run_pipeline("videotestsrc num-buffers=5 ! video/x-raw,width=32,height=32 ! "
-                            "posemeta tls-ca-file=" + dir.file("ca.pem") + " location=" +
-                                location(broker.port(), "tls/poses") + " ! fakesink",
-                            20);
+  BusLog log = run_pipeline(
+      "videotestsrc num-buffers=5 ! video/x-raw,width=32,height=32 ! "
+      "posemeta tls-ca-file=" +
+          dir.file("ca.pem") + " location=" + location(broker.port(), "tls/poses") + " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty() && log.warnings.empty(), "errors/warnings:\n%s%s",
               joined(log.errors).c_str(), joined(log.warnings).c_str());
   auto msgs = sub.wait_for(5, 5);
@@ -486,10 +493,12 @@ GST_START_TEST(test_tls_ca_verified) {
   for (int i = 0; i < 5; ++i) fail_unless_equals_int(frame_of(msgs[i].payload), i);
 
   // The wrong CA: the broker's certificate does not verify.
-  log = run_pipeline("videotestsrc num-buffers=3 ! video/x-raw,width=32,height=32 ! "
-                     "posemeta flush-timeout=300 tls-ca-file=" + dir.file("other-ca.pem") +
-                         " location=" + location(broker.port(), "tls/poses") + " ! fakesink",
-                     20);
+  log = run_pipeline(
+      "videotestsrc num-buffers=3 ! video/x-raw,width=32,height=32 ! "
+      "posemeta flush-timeout=300 tls-ca-file=" +
+          dir.file("other-ca.pem") + " location=" + location(broker.port(), "tls/poses") +
+          " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
   bool refused = false, undelivered = false;
   for (const auto &w : log.warnings) {
@@ -501,11 +510,13 @@ GST_START_TEST(test_tls_ca_verified) {
   fail_unless_equals_int(sub.wait_for(6, 0).size(), 5);
 
   // A CA file that does not exist is an error at start-up, naming it.
-  log = run_pipeline("videotestsrc num-buffers=3 ! posemeta tls-ca-file=/nonexistent/ca.pem location=" +
-                         location(broker.port(), "tls/poses") + " ! fakesink",
-                     20);
-  fail_unless(log.errors.size() == 1 && log.errors[0].find("/nonexistent/ca.pem") != std::string::npos,
-              "errors:\n%s", joined(log.errors).c_str());
+  log = run_pipeline(
+      "videotestsrc num-buffers=3 ! posemeta tls-ca-file=/nonexistent/ca.pem location=" +
+          location(broker.port(), "tls/poses") + " ! fakesink",
+      20);
+  fail_unless(
+      log.errors.size() == 1 && log.errors[0].find("/nonexistent/ca.pem") != std::string::npos,
+      "errors:\n%s", joined(log.errors).c_str());
 }
 GST_END_TEST;
 
@@ -514,19 +525,21 @@ GST_END_TEST;
 // the pipeline running to EOS (auth-failure=warning).
 GST_START_TEST(test_wrong_password) {
   TempDir dir;
-  run_or_fail({find_program("mosquitto_passwd"), "-b", "-c", dir.file("passwd"), "camera", "s3cret"});
+  run_or_fail(
+      {find_program("mosquitto_passwd"), "-b", "-c", dir.file("passwd"), "camera", "s3cret"});
   Broker broker(dir, "allow_anonymous false\npassword_file " + dir.file("passwd") + "\n");
-  const std::string src = "videotestsrc is-live=true num-buffers=50 ! "
-                          "video/x-raw,width=32,height=32,framerate=100/1 ! ";
-  BusLog log = run_pipeline(src + "posemeta location=" +
-                                location(broker.port(), "auth/poses", "camera:s3cret") +
-                                " ! fakesink",
-                            20);
+  const std::string src =
+      "videotestsrc is-live=true num-buffers=50 ! "
+      "video/x-raw,width=32,height=32,framerate=100/1 ! ";
+  BusLog log = run_pipeline(
+      src + "posemeta location=" + location(broker.port(), "auth/poses", "camera:s3cret") +
+          " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty() && log.warnings.empty(), "right password:\n%s%s",
               joined(log.errors).c_str(), joined(log.warnings).c_str());
 
-  log = run_pipeline(src + "posemeta location=" + location(broker.port(), "auth/poses", "camera:wrong") +
-                         " ! fakesink",
+  log = run_pipeline(src + "posemeta location=" +
+                         location(broker.port(), "auth/poses", "camera:wrong") + " ! fakesink",
                      20);
   fail_unless(!log.eos && log.errors.size() == 1, "wrong password should stop the pipeline:\n%s",
               joined(log.errors).c_str());
@@ -540,7 +553,8 @@ GST_START_TEST(test_wrong_password) {
   fail_unless(log.eos && log.errors.empty(), "auth-failure=warning must reach EOS:\n%s",
               joined(log.errors).c_str());
   bool refused = false;
-  for (const auto &w : log.warnings) refused |= w.find("refused the credentials") != std::string::npos;
+  for (const auto &w : log.warnings)
+    refused |= w.find("refused the credentials") != std::string::npos;
   fail_unless(refused, "warnings:\n%s", joined(log.warnings).c_str());
 }
 GST_END_TEST;
@@ -550,10 +564,11 @@ GST_END_TEST;
 // time; EOS waits only flush-timeout.
 GST_START_TEST(test_unreachable_never_blocks) {
   const int port = free_port();
-  BusLog log = run_pipeline("videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
-                            "posemeta max-queued=50 flush-timeout=200 location=" +
-                                location(port, "nowhere/poses") + " ! fakesink",
-                            20);
+  BusLog log = run_pipeline(
+      "videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
+      "posemeta max-queued=50 flush-timeout=200 location=" +
+          location(port, "nowhere/poses") + " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
   fail_unless(log.seconds < 3.0, "2000 frames took %.2f s", log.seconds);
   bool unreachable = false, dropped = false;
@@ -563,10 +578,12 @@ GST_START_TEST(test_unreachable_never_blocks) {
   }
   fail_unless(unreachable && dropped, "warnings:\n%s", joined(log.warnings).c_str());
 
-  log = run_pipeline("videotestsrc is-live=true num-buffers=50 ! "
-                     "video/x-raw,width=16,height=16,framerate=50/1 ! posemeta flush-timeout=200 "
-                     "location=" + location(port, "nowhere/poses") + " ! fakesink",
-                     20);
+  log = run_pipeline(
+      "videotestsrc is-live=true num-buffers=50 ! "
+      "video/x-raw,width=16,height=16,framerate=50/1 ! posemeta flush-timeout=200 "
+      "location=" +
+          location(port, "nowhere/poses") + " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty());
   fail_unless(log.seconds < 2.5, "a 1 s live stream took %.2f s", log.seconds);
 }
@@ -579,10 +596,11 @@ GST_START_TEST(test_ten_thousand_frames) {
   Broker broker(dir, "allow_anonymous true\n");
   Subscriber sub(broker.port(), "bulk/poses");
   constexpr int kFrames = 10000;
-  const BusLog log = run_pipeline("videotestsrc num-buffers=10000 ! video/x-raw,width=16,height=16 ! "
-                                  "posemeta qos=1 max-queued=20000 flush-timeout=30000 location=" +
-                                      location(broker.port(), "bulk/poses") + " ! fakesink",
-                                  60);
+  const BusLog log = run_pipeline(
+      "videotestsrc num-buffers=10000 ! video/x-raw,width=16,height=16 ! "
+      "posemeta qos=1 max-queued=20000 flush-timeout=30000 location=" +
+          location(broker.port(), "bulk/poses") + " ! fakesink",
+      60);
   fail_unless(log.eos && log.errors.empty() && log.warnings.empty(), "errors/warnings:\n%s%s",
               joined(log.errors).c_str(), joined(log.warnings).c_str());
   const auto msgs = sub.wait_for(kFrames, 20);
@@ -596,10 +614,10 @@ GST_END_TEST;
 
 // A location that cannot be a broker URL is an error at start-up.
 GST_START_TEST(test_bad_location) {
-  for (const char *loc : {"mqtt://127.0.0.1:99999/t", "mqtt://127.0.0.1:1883", "mqtt://host/a/+/b"}) {
-    const BusLog log = run_pipeline(std::string("videotestsrc num-buffers=1 ! posemeta location=") +
-                                        loc + " ! fakesink",
-                                    10);
+  for (const char *loc :
+       {"mqtt://127.0.0.1:99999/t", "mqtt://127.0.0.1:1883", "mqtt://host/a/+/b"}) {
+    const BusLog log = run_pipeline(
+        std::string("videotestsrc num-buffers=1 ! posemeta location=") + loc + " ! fakesink", 10);
     fail_unless(log.errors.size() == 1, "%s: errors:\n%s", loc, joined(log.errors).c_str());
   }
 }

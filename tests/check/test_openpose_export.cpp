@@ -22,12 +22,18 @@ std::string image() { return pose_test_shared_data_dir() + "/images/tfpose-p3.jp
 
 struct TempDir {
   gchar *path = g_dir_make_tmp("openpose-XXXXXX", nullptr);
-  ~TempDir() { remove(path); g_free(path); }
+  ~TempDir() {
+    remove(path);
+    g_free(path);
+  }
   static void remove(const gchar *dir) {
     if (GDir *d = g_dir_open(dir, 0, nullptr)) {
       while (const gchar *n = g_dir_read_name(d)) {
         gchar *f = g_build_filename(dir, n, nullptr);
-        if (g_file_test(f, G_FILE_TEST_IS_DIR)) remove(f); else g_unlink(f);
+        if (g_file_test(f, G_FILE_TEST_IS_DIR))
+          remove(f);
+        else
+          g_unlink(f);
         g_free(f);
       }
       g_dir_close(d);
@@ -43,8 +49,8 @@ void run(const std::string &launch) {
   fail_unless(pipeline && !error, "%s: %s", launch.c_str(), error ? error->message : "");
   gst_element_set_state(pipeline, GST_STATE_PLAYING);
   GstBus *bus = gst_element_get_bus(pipeline);
-  GstMessage *m = gst_bus_timed_pop_filtered(bus, 120 * GST_SECOND,
-                                             static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  GstMessage *m = gst_bus_timed_pop_filtered(
+      bus, 120 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
   fail_unless(m != nullptr, "timeout: %s", launch.c_str());
   if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) {
     GError *e = nullptr;
@@ -73,7 +79,8 @@ struct OpenPoseFile {
 
 std::vector<double> numbers(JsonArray *a) {
   std::vector<double> v;
-  for (guint i = 0; i < json_array_get_length(a); ++i) v.push_back(json_array_get_double_element(a, i));
+  for (guint i = 0; i < json_array_get_length(a); ++i)
+    v.push_back(json_array_get_double_element(a, i));
   return v;
 }
 
@@ -86,12 +93,14 @@ OpenPoseFile read_openpose(const std::string &path) {
   OpenPoseFile f;
   JsonArray *people = json_object_get_array_member(root, "people");
   for (guint i = 0; i < json_array_get_length(people); ++i)
-    f.people.push_back(numbers(json_object_get_array_member(json_array_get_object_element(people, i),
-                                                            "pose_keypoints_2d")));
+    f.people.push_back(numbers(json_object_get_array_member(
+        json_array_get_object_element(people, i), "pose_keypoints_2d")));
   if (json_object_has_member(root, "part_candidates")) {
-    JsonObject *pc = json_array_get_object_element(json_object_get_array_member(root, "part_candidates"), 0);
+    JsonObject *pc =
+        json_array_get_object_element(json_object_get_array_member(root, "part_candidates"), 0);
     for (guint part = 0; json_object_has_member(pc, std::to_string(part).c_str()); ++part)
-      f.candidates.push_back(numbers(json_object_get_array_member(pc, std::to_string(part).c_str())));
+      f.candidates.push_back(
+          numbers(json_object_get_array_member(pc, std::to_string(part).c_str())));
   }
   g_object_unref(parser);
   return f;
@@ -124,9 +133,11 @@ GST_START_TEST(test_image_name_and_candidates) {
       bool found = false;
       const auto &c = f.candidates[k];
       for (size_t i = 0; i + 2 < c.size() && !found; i += 3)
-        found = std::fabs(c[i] - person[3 * k]) < 1e-3 && std::fabs(c[i + 1] - person[3 * k + 1]) < 1e-3 &&
+        found = std::fabs(c[i] - person[3 * k]) < 1e-3 &&
+                std::fabs(c[i + 1] - person[3 * k + 1]) < 1e-3 &&
                 std::fabs(c[i + 2] - person[3 * k + 2]) < 1e-6;
-      fail_unless(found, "keypoint %zu (%.2f, %.2f) is no candidate", k, person[3 * k], person[3 * k + 1]);
+      fail_unless(found, "keypoint %zu (%.2f, %.2f) is no candidate", k, person[3 * k],
+                  person[3 * k + 1]);
       ++matched;
     }
   }
@@ -134,8 +145,9 @@ GST_START_TEST(test_image_name_and_candidates) {
 
   // Back in: the unnumbered image file is frame 0.
   const std::string jsonl = tmp.file("back.jsonl");
-  run("filesrc location=" + image() + " ! jpegdec ! videoconvert ! posemeta mode=import format=openpose location=" +
-      dir + " ! posemeta location=" + jsonl + " ! fakesink");
+  run("filesrc location=" + image() +
+      " ! jpegdec ! videoconvert ! posemeta mode=import format=openpose location=" + dir +
+      " ! posemeta location=" + jsonl + " ! fakesink");
   gchar *text = nullptr;
   fail_unless(g_file_get_contents(jsonl.c_str(), &text, nullptr, nullptr));
   JsonParser *parser = json_parser_new();
@@ -153,7 +165,8 @@ GST_START_TEST(test_keypoint_scale) {
   run(export_line(tmp.file("unit"), "keypoint-scale=zero-to-one"));
   run(export_line(tmp.file("pm1"), "keypoint-scale=plus-minus-one"));
   const std::string name = "/tfpose-p3_keypoints.json";
-  const OpenPoseFile px = read_openpose(tmp.file("px") + name), unit = read_openpose(tmp.file("unit") + name),
+  const OpenPoseFile px = read_openpose(tmp.file("px") + name),
+                     unit = read_openpose(tmp.file("unit") + name),
                      pm1 = read_openpose(tmp.file("pm1") + name);
   fail_unless_equals_int(px.people.size(), 3);
   fail_unless(px.candidates.empty(), "part candidates without part-candidates=true");
@@ -161,10 +174,12 @@ GST_START_TEST(test_keypoint_scale) {
   fail_unless_equals_int(pm1.people.size(), 3);
   for (size_t p = 0; p < 3; ++p) {
     for (size_t k = 0; k < 18; ++k) {
-      const double x = px.people[p][3 * k], y = px.people[p][3 * k + 1], c = px.people[p][3 * k + 2];
+      const double x = px.people[p][3 * k], y = px.people[p][3 * k + 1],
+                   c = px.people[p][3 * k + 2];
       fail_unless(unit.people[p][3 * k + 2] == c && pm1.people[p][3 * k + 2] == c);
       if (c <= 0) {
-        fail_unless(unit.people[p][3 * k] == 0 && pm1.people[p][3 * k] == 0, "missing keypoint moved");
+        fail_unless(unit.people[p][3 * k] == 0 && pm1.people[p][3 * k] == 0,
+                    "missing keypoint moved");
         continue;
       }
       fail_unless(std::fabs(unit.people[p][3 * k] - x / (kW - 1)) < 1e-5);

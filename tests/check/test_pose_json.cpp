@@ -119,9 +119,10 @@ GST_START_TEST(test_message_form) {
   // 2026-12-15T08:49:36.123Z = 1797324576.123456 s since the epoch.
   const gint64 t_us = G_GINT64_CONSTANT(1797324576123456);
   gchar *text = gst_pose_meta_to_json_message(nullptr, 7, 0, "body-25", 64, 48, "cam\"1", t_us);
-  fail_unless_equals_string(text, "{\"schema\":\"gst-pose/1\",\"source\":\"cam\\\"1\",\"timestamp\":"
-                                  "\"2026-12-15T08:49:36.123Z\",\"frame\":7,\"pts\":0,\"width\":64,"
-                                  "\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
+  fail_unless_equals_string(text,
+                            "{\"schema\":\"gst-pose/1\",\"source\":\"cam\\\"1\",\"timestamp\":"
+                            "\"2026-12-15T08:49:36.123Z\",\"frame\":7,\"pts\":0,\"width\":64,"
+                            "\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
   GstBuffer *buf = gst_buffer_new();
   guint64 frame = 0;
   GError *err = nullptr;
@@ -130,10 +131,12 @@ GST_START_TEST(test_message_form) {
   fail_unless_equals_int(frame, 7);
   gst_buffer_unref(buf);
   g_free(text);
-  gchar *msg = expect_error("{\"schema\":\"gst-pose/2\",\"frame\":0,\"width\":8,\"height\":8,"
-                            "\"layout\":\"coco-18\",\"people\":[]}",
-                            2, GST_POSE_JSON_ERROR_SCHEMA);
-  fail_unless_equals_string(msg, "line 2: schema \"gst-pose/2\" is not gst-pose/1, the one this reader knows");
+  gchar *msg = expect_error(
+      "{\"schema\":\"gst-pose/2\",\"frame\":0,\"width\":8,\"height\":8,"
+      "\"layout\":\"coco-18\",\"people\":[]}",
+      2, GST_POSE_JSON_ERROR_SCHEMA);
+  fail_unless_equals_string(
+      msg, "line 2: schema \"gst-pose/2\" is not gst-pose/1, the one this reader knows");
   g_free(msg);
 }
 GST_END_TEST;
@@ -151,7 +154,8 @@ GST_START_TEST(test_documented_layouts) {
     GstPoseLayout *layout = gst_pose_layout_new_from_name(name);
     std::string row = std::string("| `") + name + "` | ";
     for (guint k = 0; k < gst_pose_layout_get_n_keypoints(layout); ++k)
-      row += (k ? ", " : "") + std::to_string(k) + " " + gst_pose_layout_get_keypoint_name(layout, k);
+      row +=
+          (k ? ", " : "") + std::to_string(k) + " " + gst_pose_layout_get_keypoint_name(layout, k);
     row += " |\n";
     fail_unless(strstr(doc, row.c_str()) != nullptr, "METADATA.md lacks the row\n%s", row.c_str());
     gst_pose_layout_unref(layout);
@@ -177,25 +181,35 @@ GST_START_TEST(test_openpose_scale_and_candidates) {
     const size_t from = t.find("\"pose_keypoints_2d\":[") + 21;
     return t.substr(from, t.find(']', from) - from);
   };
-  gchar *text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0, nullptr, nullptr, 0);
+  gchar *text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0,
+                                                    nullptr, nullptr, 0);
   gchar *plain = gst_pose_meta_to_openpose_json(meta);
   fail_unless_equals_string(text, plain);
-  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,100,50,0.25,0,0,0,25,12.5,1,0,0,0"),
-              "%s", text);
+  fail_unless(
+      g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,100,50,0.25,0,0,0,25,12.5,1,0,0,0"), "%s",
+      text);
   g_free(plain);
   g_free(text);
-  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 0, 0, nullptr, nullptr, 0);
-  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,1,1,0.25,0,0,0,0.25,0.25,1,0,0,0"), "%s", text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 0, 0,
+                                             nullptr, nullptr, 0);
+  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,1,1,0.25,0,0,0,0.25,0.25,1,0,0,0"),
+              "%s", text);
   g_free(text);
-  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, 0, 0, nullptr, nullptr, 0);
-  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "-1,-1,0.5,1,1,0.25,0,0,0,-0.5,-0.5,1,0,0,0"), "%s", text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, 0, 0,
+                                             nullptr, nullptr, 0);
+  fail_unless(
+      g_str_has_prefix(keypoints(text).c_str(), "-1,-1,0.5,1,1,0.25,0,0,0,-0.5,-0.5,1,0,0,0"), "%s",
+      text);
   fail_unless(strstr(text, "part_candidates") == nullptr);
   g_free(text);
   // Two parts: part 0 with two candidates, part 1 with none; a frame without meta.
   const gfloat cand[] = {0.f, 0.f, 0.5f, 100.f, 50.f, 0.75f};
   const guint counts[] = {2, 0};
-  text = gst_pose_meta_to_openpose_json_full(nullptr, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 101, 51, cand, counts, 2);
-  fail_unless_equals_string(text, "{\"version\":1.3,\"people\":[],\"part_candidates\":[{\"0\":[0,0,0.5,1,1,0.75],\"1\":[]}]}");
+  text = gst_pose_meta_to_openpose_json_full(nullptr, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 101, 51,
+                                             cand, counts, 2);
+  fail_unless_equals_string(
+      text,
+      "{\"version\":1.3,\"people\":[],\"part_candidates\":[{\"0\":[0,0,0.5,1,1,0.75],\"1\":[]}]}");
   g_free(text);
   gst_buffer_unref(buf);
 
@@ -205,10 +219,11 @@ GST_START_TEST(test_openpose_scale_and_candidates) {
     gboolean image;
     guint64 frame;
     const gchar *name;
-  } names[] = {{"/data/COCO_val2014_000000000192.jpg", TRUE, 0, "COCO_val2014_000000000192_keypoints.json"},
-               {"clip.v2.mp4", FALSE, 42, "clip.v2_000000000042_keypoints.json"},
-               {nullptr, FALSE, 7, "000000000007_keypoints.json"},
-               {"", TRUE, 7, "000000000007_keypoints.json"}};
+  } names[] = {
+      {"/data/COCO_val2014_000000000192.jpg", TRUE, 0, "COCO_val2014_000000000192_keypoints.json"},
+      {"clip.v2.mp4", FALSE, 42, "clip.v2_000000000042_keypoints.json"},
+      {nullptr, FALSE, 7, "000000000007_keypoints.json"},
+      {"", TRUE, 7, "000000000007_keypoints.json"}};
   for (const auto &n : names) {
     gchar *name = gst_pose_openpose_json_filename_for_input(n.input, n.image, n.frame);
     fail_unless_equals_string(name, n.name);

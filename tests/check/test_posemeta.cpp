@@ -262,8 +262,8 @@ GST_END_TEST;
 GST_START_TEST(test_message_envelope) {
   TempDir dir;
   const std::string path = dir.file("out.jsonl");
-  GRegex *stamp = g_regex_new("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z$", G_REGEX_DEFAULT,
-                              G_REGEX_MATCH_DEFAULT, nullptr);
+  GRegex *stamp = g_regex_new("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z$",
+                              G_REGEX_DEFAULT, G_REGEX_MATCH_DEFAULT, nullptr);
   for (const std::string &props : {std::string(), std::string("source=cam7 ")}) {
     RunResult r;
     const gint64 before = g_get_real_time();
@@ -274,7 +274,8 @@ GST_START_TEST(test_message_envelope) {
     fail_unless_equals_int(lines.size(), 3);
     for (const std::string &line : lines) {
       JsonParser *parser = json_parser_new();
-      fail_unless(json_parser_load_from_data(parser, line.c_str(), -1, nullptr), "%s", line.c_str());
+      fail_unless(json_parser_load_from_data(parser, line.c_str(), -1, nullptr), "%s",
+                  line.c_str());
       JsonObject *o = json_node_get_object(json_parser_get_root(parser));
       fail_unless_equals_string(json_object_get_string_member(o, "schema"), "gst-pose/1");
       const gchar *source = json_object_get_string_member(o, "source");

@@ -372,7 +372,8 @@ gchar *gst_pose_meta_to_json_message(const GstPoseMeta *meta, guint64 frame, Gst
   w.key("source").string(source ? source : "");
   // ISO 8601 UTC with milliseconds, e.g. 2026-12-15T08:49:36.123Z.
   GDateTime *utc = g_date_time_new_from_unix_utc(wall_time_us / G_USEC_PER_SEC);
-  gchar *seconds = utc ? g_date_time_format(utc, "%Y-%m-%dT%H:%M:%S") : g_strdup("1970-01-01T00:00:00");
+  gchar *seconds =
+      utc ? g_date_time_format(utc, "%Y-%m-%dT%H:%M:%S") : g_strdup("1970-01-01T00:00:00");
   gchar *stamp = g_strdup_printf("%s.%03dZ", seconds,
                                  static_cast<int>((wall_time_us % G_USEC_PER_SEC) / 1000));
   w.key("timestamp").string(stamp);
@@ -671,8 +672,9 @@ gchar *gst_pose_openpose_json_filename_for_input(const gchar *input, gboolean is
   if (!input || !*input) return gst_pose_openpose_json_filename(frame);
   gchar *base = g_path_get_basename(input);
   if (gchar *dot = strrchr(base, '.'); dot && dot != base) *dot = '\0';
-  gchar *name = is_image ? g_strdup_printf("%s_keypoints.json", base)
-                         : g_strdup_printf("%s_%012" G_GUINT64_FORMAT "_keypoints.json", base, frame);
+  gchar *name = is_image
+                    ? g_strdup_printf("%s_keypoints.json", base)
+                    : g_strdup_printf("%s_%012" G_GUINT64_FORMAT "_keypoints.json", base, frame);
   g_free(base);
   return name;
 }
