@@ -180,7 +180,7 @@ bool Publisher::start(std::string *error) {
 }
 
 bool Publisher::check_topic(const std::string &topic, std::string *error) {
-  if (mosquitto_pub_topic_check(topic.c_str()) != MOSQ_ERR_SUCCESS) {
+  if (topic.empty() || mosquitto_pub_topic_check(topic.c_str()) != MOSQ_ERR_SUCCESS) {
     *error = "\"" + topic + "\" is not a valid MQTT topic to publish to (no '+' or '#', not empty)";
     return false;
   }

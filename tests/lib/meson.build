@@ -20,3 +20,10 @@ exe = executable('test_parse_model', 'test_parse_model.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_core_dep, dependency('gtest', main : false)])
 test('test_parse_model', exe, env : test_env, suite : 'core', timeout : 300)
+
+# pose::mqtt without a broker (test_mqtt in tests/check runs a real one).
+if mosquitto_dep.found()
+  exe = executable('test_mqtt_publisher', 'test_mqtt_publisher.cpp',
+    dependencies : pose_mqtt_deps + [gtest_dep])
+  test('test_mqtt_publisher', exe, env : test_env, suite : 'core', timeout : 60)
+endif
