@@ -105,6 +105,13 @@ void run_or_fail(const std::vector<std::string> &argv) {
   g_free(err);
 }
 
+// Brokers still running: a failed check leaves its test by longjmp (no
+// destructors with CK_FORK=no), so main() stops what is left.
+std::set<GPid> &running_brokers() {
+  static std::set<GPid> pids;
+  return pids;
+}
+
 // A mosquitto broker on 127.0.0.1:port with the given extra config lines,
 // persistence in its directory (so a restart keeps subscriber sessions).
 class Broker {
@@ -133,6 +140,7 @@ class Broker {
                                                        G_SPAWN_STDERR_TO_DEV_NULL),
                               nullptr, nullptr, &pid_, &error),
                 "cannot start mosquitto: %s", error ? error->message : "");
+    running_brokers().insert(pid_);
     for (int i = 0; i < 200 && !port_open(port_); ++i) g_usleep(10000);
     fail_unless(port_open(port_), "mosquitto did not listen on port %d (see %s)", port_,
                 dir_.file("broker.log").c_str());
@@ -141,6 +149,7 @@ class Broker {
   void stop() {
     if (pid_ <= 0) return;
     kill(pid_, SIGTERM);
+    kill(pid_, SIGCONT);  // in case a test stopped it
     int status = 0;
     for (int i = 0; i < 300 && waitpid(pid_, &status, WNOHANG) == 0; ++i) g_usleep(10000);
     if (waitpid(pid_, &status, WNOHANG) == 0) {
@@ -148,7 +157,11 @@ class Broker {
       waitpid(pid_, &status, 0);
     }
     g_spawn_close_pid(pid_);
+    running_brokers().erase(pid_);
     pid_ = 0;
+  }
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
   }
   static const std::string &mosquitto_path() {
     static const std::string p = find_program("mosquitto");
@@ -589,6 +602,29 @@ GST_START_TEST(test_unreachable_never_blocks) {
 }
 GST_END_TEST;
 
+// A broker that stops answering (SIGSTOP: the connection stays open, nothing
+// is acknowledged) is a slow broker at its worst: 3000 frames still pass at
+// full speed, the queue drops the oldest, EOS waits flush-timeout only.
+GST_START_TEST(test_stalled_broker_never_blocks) {
+  TempDir dir;
+  Broker broker(dir, "allow_anonymous true\n");
+  broker.signal(SIGSTOP);
+  const BusLog log = run_pipeline("videotestsrc num-buffers=3000 ! video/x-raw,width=16,height=16 ! "
+                                  "posemeta max-queued=100 flush-timeout=300 location=" +
+                                      location(broker.port(), "stalled/poses") + " ! fakesink",
+                                  20);
+  broker.signal(SIGCONT);
+  fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
+  fail_unless(log.seconds < 3.0, "3000 frames took %.2f s", log.seconds);
+  bool dropped = false, undelivered = false;
+  for (const auto &w : log.warnings) {
+    dropped |= w.find("dropped") != std::string::npos;
+    undelivered |= w.find("not delivered") != std::string::npos;
+  }
+  fail_unless(dropped && undelivered, "warnings:\n%s", joined(log.warnings).c_str());
+}
+GST_END_TEST;
+
 // 10,000 frames as fast as videotestsrc makes them, QoS 1, a queue big
 // enough: every frame arrives, in order.
 GST_START_TEST(test_ten_thousand_frames) {
@@ -630,6 +666,7 @@ static Suite *mqtt_suite(void) {
   tcase_add_test(tc, test_bad_location);
   tcase_add_test(tc, test_in_order_with_content);
   tcase_add_test(tc, test_unreachable_never_blocks);
+  tcase_add_test(tc, test_stalled_broker_never_blocks);
   tcase_add_test(tc, test_wrong_password);
   tcase_add_test(tc, test_tls_ca_verified);
   tcase_add_test(tc, test_qos1_survives_broker_restart);
@@ -651,6 +688,10 @@ int main(int argc, char **argv) {
   srunner_run_all(sr, CK_NORMAL);
   const int failed = srunner_ntests_failed(sr);
   srunner_free(sr);
+  for (GPid pid : running_brokers()) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
   mosquitto_lib_cleanup();
   return failed == 0 ? 0 : 1;
 }
