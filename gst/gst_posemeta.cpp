@@ -1188,7 +1188,7 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_MAX_QUEUED,
       g_param_spec_uint("max-queued", "Max queued",
-                        "MQTT messages waiting for the broker (not counting up to 100 sent and "
+                        "MQTT messages waiting for the broker (not counting up to 20 sent and "
                         "awaiting acknowledgement); beyond it queue-full applies",
                         1, G_MAXINT, DEFAULT_MAX_QUEUED, ready));
   g_object_class_install_property(

@@ -57,7 +57,10 @@ struct Config {
   // Reconnect backoff: doubles from min to max after each failed attempt.
   std::chrono::milliseconds reconnect_min{250}, reconnect_max{8000};
   // QoS 1/2 messages sent and awaiting the broker's acknowledgement at once.
-  size_t max_in_flight = 100;
+  // 20 is mosquitto's max_inflight_messages default; mosquitto 2.0 acknowledges
+  // but drops incoming QoS 2 messages beyond it (measured: 7224 of 20000 reached
+  // a subscriber with a window of 100).
+  size_t max_in_flight = 20;
 };
 
 // What the network thread reports (from that thread).

@@ -123,7 +123,7 @@ class Broker {
     // read the temporary directory; "user" keeps the current one.
     write_file(conf_, "listener " + std::to_string(port_) + " 127.0.0.1\n" + extra +
                           "persistence true\npersistence_location " + std::string(dir.path) +
-                          "/\nmax_queued_messages 100000\nmax_inflight_messages 100\nuser " +
+                          "/\nmax_queued_messages 100000\nuser " +
                           g_get_user_name() + "\nlog_dest file " + dir.file("broker.log") + "\n");
     start();
   }
@@ -648,6 +648,26 @@ GST_START_TEST(test_ten_thousand_frames) {
 }
 GST_END_TEST;
 
+// QoS 2 at full speed against mosquitto's default limits (20 messages in
+// flight; mosquitto 2.0 acknowledges but drops incoming QoS 2 beyond them):
+// every frame reaches the subscriber.
+GST_START_TEST(test_qos2_default_broker) {
+  TempDir dir;
+  Broker broker(dir, "allow_anonymous true\n");
+  Subscriber sub(broker.port(), "qos2/poses");
+  constexpr int kFrames = 2000;
+  const BusLog log = run_pipeline("videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
+                                  "posemeta qos=2 max-queued=5000 flush-timeout=30000 location=" +
+                                      location(broker.port(), "qos2/poses") + " ! fakesink",
+                                  60);
+  fail_unless(log.eos && log.errors.empty() && log.warnings.empty(), "errors/warnings:\n%s%s",
+              joined(log.errors).c_str(), joined(log.warnings).c_str());
+  const auto msgs = sub.wait_for(kFrames, 20);
+  fail_unless_equals_int(msgs.size(), kFrames);
+  for (int i = 0; i < kFrames; ++i) fail_unless_equals_int(frame_of(msgs[i].payload), i);
+}
+GST_END_TEST;
+
 // A location that cannot be a broker URL is an error at start-up.
 GST_START_TEST(test_bad_location) {
   for (const char *loc :
@@ -672,6 +692,7 @@ static Suite *mqtt_suite(void) {
   tcase_add_test(tc, test_qos1_survives_broker_restart);
   tcase_add_test(tc, test_broker_down_at_start);
   tcase_add_test(tc, test_ten_thousand_frames);
+  tcase_add_test(tc, test_qos2_default_broker);
   suite_add_tcase(s, tc);
   return s;
 }
