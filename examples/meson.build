@@ -19,7 +19,8 @@ if mosquitto_dep.found()
   pose_mqtt_consumer = executable('pose_mqtt_consumer', 'pose_mqtt_consumer.cpp',
     dependencies : [mosquitto_dep, jsonglib_dep, dependency('glib-2.0'), thread_dep])
 endif
-if mosquitto_dep.found() and is_variable('test_env')
+# Not in a sanitizer build: gst-launch-1.0 cannot load an ASan-built plugin.
+if mosquitto_dep.found() and is_variable('test_env') and get_option('b_sanitize') == 'none'
   test('test_many_cameras', find_program('/usr/bin/python3'),
     args : [files('../tests/examples/test_many_cameras.py'), pose_mqtt_consumer],
     depends : [gstpose_plugin],

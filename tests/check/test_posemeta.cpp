@@ -218,8 +218,9 @@ GST_START_TEST(test_import_export_round_trip) {
   for (size_t i = 0; i < a.size(); ++i) {
     fail_unless(g_str_has_prefix(a[i].c_str(), "{\"schema\":\"gst-pose/1\",\"source\":"), "%s",
                 a[i].c_str());
-    fail_unless_equals_string(a[i].substr(a[i].find("\"frame\"")).c_str(),
-                              b[i].substr(b[i].find("\"frame\"")).c_str());
+    const std::string frame_a = a[i].substr(a[i].find("\"frame\"")),
+                      frame_b = b[i].substr(b[i].find("\"frame\""));
+    fail_unless_equals_string(frame_a.c_str(), frame_b.c_str());
   }
 }
 GST_END_TEST;
