@@ -106,17 +106,22 @@ OpenPoseFile read_openpose(const std::string &path) {
   return f;
 }
 
-std::string export_line(const std::string &dir, const std::string &props) {
-  return "filesrc location=" + image() + " ! jpegdec ! videoconvert ! posepaf ! poseparse ! " +
-         "posemeta format=openpose location=" + dir + " " + props + " ! fakesink";
+// One inference, three exports (a tee): pixels with part candidates, 0..1, -1..1.
+void export_all(const TempDir &tmp) {
+  const std::string out = " ! queue ! posemeta format=openpose location=";
+  run("filesrc location=" + image() + " ! jpegdec ! videoconvert ! posepaf ! poseparse ! tee name=t " +
+      "t." + out + tmp.file("px") + " part-candidates=true ! fakesink " +
+      "t." + out + tmp.file("unit") + " keypoint-scale=zero-to-one ! fakesink " +
+      "t." + out + tmp.file("pm1") + " keypoint-scale=plus-minus-one ! fakesink");
 }
 
 }  // namespace
 
+// (Each test runs the model once; under ASan that is the cost that counts.)
 GST_START_TEST(test_image_name_and_candidates) {
   TempDir tmp;
-  const std::string dir = tmp.file("op");
-  run(export_line(dir, "part-candidates=true"));
+  export_all(tmp);
+  const std::string dir = tmp.file("px");
   const std::vector<std::string> names = names_in(dir);
   fail_unless_equals_int(names.size(), 1);
   fail_unless_equals_string(names[0].c_str(), "tfpose-p3_keypoints.json");
@@ -161,15 +166,13 @@ GST_END_TEST;
 
 GST_START_TEST(test_keypoint_scale) {
   TempDir tmp;
-  run(export_line(tmp.file("px"), ""));
-  run(export_line(tmp.file("unit"), "keypoint-scale=zero-to-one"));
-  run(export_line(tmp.file("pm1"), "keypoint-scale=plus-minus-one"));
+  export_all(tmp);
   const std::string name = "/tfpose-p3_keypoints.json";
   const OpenPoseFile px = read_openpose(tmp.file("px") + name),
                      unit = read_openpose(tmp.file("unit") + name),
                      pm1 = read_openpose(tmp.file("pm1") + name);
   fail_unless_equals_int(px.people.size(), 3);
-  fail_unless(px.candidates.empty(), "part candidates without part-candidates=true");
+  fail_unless(unit.candidates.empty(), "part candidates without part-candidates=true");
   fail_unless_equals_int(unit.people.size(), 3);
   fail_unless_equals_int(pm1.people.size(), 3);
   for (size_t p = 0; p < 3; ++p) {
