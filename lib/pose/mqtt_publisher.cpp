@@ -261,13 +261,18 @@ void Publisher::on_connect_cb(mosquitto *, void *obj, int rc) {
     bool first;
     {
       std::lock_guard<std::mutex> guard(self->lock_);
-      if (self->config_.auth_failure == AuthFailure::Fatal) self->fatal_ = true;
       first = !self->auth_reported_;
       self->auth_reported_ = true;
       self->outage_reported_ = true;  // no second warning for the same outage
     }
-    self->changed_.notify_all();
+    // Reported before failed() turns true, so the caller's own error (a flow
+    // error once publish() refuses) comes after this one.
     if (first) self->report(Event::AuthFailed, why);
+    if (self->config_.auth_failure == AuthFailure::Fatal) {
+      std::lock_guard<std::mutex> guard(self->lock_);
+      self->fatal_ = true;
+    }
+    self->changed_.notify_all();
   } else {
     self->refusal_ = why;
   }
