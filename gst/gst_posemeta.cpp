@@ -11,12 +11,27 @@
  * #GstPoseMetaElement:mode=export (default) writes one JSON object per frame
  * to #GstPoseMetaElement:location: with format=json one line per frame into a
  * file (`-` is stdout), the gst-pose schema of docs/METADATA.md; with
- * format=openpose one OpenPose `--write_json` file per frame
- * (`<12-digit frame>_keypoints.json`) into the directory `location` (created
- * if missing). A frame without a #GstPoseMeta is written with an empty people
+ * format=openpose one OpenPose `--write_json` file per frame into the
+ * directory `location` (created if missing), named as OpenPose names them:
+ * `<image>_keypoints.json` for a still image, `<video>_<12-digit
+ * frame>_keypoints.json` for a video file, `<12-digit frame>_keypoints.json`
+ * for a stream (#GstPoseMetaElement:keypoint-scale and
+ * #GstPoseMetaElement:part-candidates are OpenPose's --keypoint_scale and
+ * --part_candidates). A frame without a #GstPoseMeta is written with an empty people
  * list. Without a location nothing is written (useful with post-messages).
  * The file is opened in start() (an unwritable location fails the state
  * change with an error) and flushed after every frame and at EOS.
+ *
+ * With a location `mqtt://[user[:password]@]host[:port]/topic` (`mqtts://` for
+ * TLS) each frame's message is published to an MQTT broker instead (the topic's
+ * `{source}` is #GstPoseMetaElement:source), from a network thread that never
+ * holds up the stream: a bounded queue (#GstPoseMetaElement:max-queued,
+ * #GstPoseMetaElement:queue-full), reconnection with backoff, QoS 1 messages
+ * resent until acknowledged, EOS held until the queue is delivered (at most
+ * #GstPoseMetaElement:flush-timeout). docs/METADATA.md, section MQTT.
+ *
+ * Every message (file line, MQTT payload, bus `json`) is the same gst-pose/1
+ * object: `schema`, `source`, wall-clock `timestamp`, then the frame.
  *
  * #GstPoseMetaElement:mode=import reads such a JSON-lines file (the whole file
  * in start(), so a malformed line fails at once, with its line number), or a
@@ -67,15 +82,24 @@
 
 #include <glib/gstdio.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "gst/pose/pose_json.h"
 #include "gst/pose/pose_meta.h"
+#include "gst/pose/pose_tensor_meta.h"
+#include "pose/models.h"
+#include "pose/parse.h"
+#ifdef GST_POSE_HAVE_MQTT
+#include "pose/mqtt_publisher.h"
+#endif
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_meta_element_debug);
 #define GST_CAT_DEFAULT gst_pose_meta_element_debug
@@ -101,6 +125,63 @@ typedef enum {
   GST_POSE_META_FORMAT_JSON = 0,
   GST_POSE_META_FORMAT_OPENPOSE = 1,
 } GstPoseMetaFormat;
+
+/**
+ * GstPoseMetaQueueFull:
+ * @GST_POSE_META_QUEUE_FULL_DROP_OLDEST: drop the oldest waiting message
+ * @GST_POSE_META_QUEUE_FULL_BLOCK: wait for room (the pipeline waits for the broker)
+ */
+typedef enum {
+  GST_POSE_META_QUEUE_FULL_DROP_OLDEST = 0,
+  GST_POSE_META_QUEUE_FULL_BLOCK = 1,
+} GstPoseMetaQueueFull;
+
+/**
+ * GstPoseMetaAuthFailure:
+ * @GST_POSE_META_AUTH_FAILURE_ERROR: post an error (the pipeline stops)
+ * @GST_POSE_META_AUTH_FAILURE_WARNING: post a warning and keep retrying
+ */
+typedef enum {
+  GST_POSE_META_AUTH_FAILURE_ERROR = 0,
+  GST_POSE_META_AUTH_FAILURE_WARNING = 1,
+} GstPoseMetaAuthFailure;
+
+static GType gst_pose_meta_queue_full_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_META_QUEUE_FULL_DROP_OLDEST, "Drop the oldest waiting message", "drop-oldest"},
+      {GST_POSE_META_QUEUE_FULL_BLOCK, "Wait for room (stalls the pipeline)", "block"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaQueueFull", values));
+  return static_cast<GType>(id);
+}
+
+static GType gst_pose_meta_auth_failure_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_META_AUTH_FAILURE_ERROR, "Post an error: the pipeline stops", "error"},
+      {GST_POSE_META_AUTH_FAILURE_WARNING, "Post a warning and keep retrying", "warning"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaAuthFailure", values));
+  return static_cast<GType>(id);
+}
+
+static GType gst_pose_meta_keypoint_scale_get_type(void) {
+  static gsize id = 0;
+  // The values are OpenPose's --keypoint_scale numbers.
+  static const GEnumValue values[] = {
+      {GST_POSE_KEYPOINT_SCALE_PIXELS, "Frame pixels (OpenPose --keypoint_scale 0)", "pixels"},
+      {GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, "0..1, top-left to bottom-right pixel (OpenPose 3)",
+       "zero-to-one"},
+      {GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, "-1..1, top-left to bottom-right pixel (OpenPose 4)",
+       "plus-minus-one"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaKeypointScale", values));
+  return static_cast<GType>(id);
+}
 
 static GType gst_pose_meta_mode_get_type(void) {
   static gsize id = 0;
@@ -132,6 +213,20 @@ enum {
   PROP_LOCATION,
   PROP_POST_MESSAGES,
   PROP_LAYOUT,
+  PROP_SOURCE,
+  PROP_QOS,
+  PROP_RETAIN,
+  PROP_CLIENT_ID,
+  PROP_KEEP_ALIVE,
+  PROP_TLS_CA_FILE,
+  PROP_TLS_CERT_FILE,
+  PROP_TLS_KEY_FILE,
+  PROP_MAX_QUEUED,
+  PROP_QUEUE_FULL,
+  PROP_FLUSH_TIMEOUT,
+  PROP_AUTH_FAILURE,
+  PROP_KEYPOINT_SCALE,
+  PROP_PART_CANDIDATES,
 };
 
 #define DEFAULT_MODE GST_POSE_META_MODE_EXPORT
@@ -139,6 +234,16 @@ enum {
 #define DEFAULT_LOCATION nullptr
 #define DEFAULT_POST_MESSAGES FALSE
 #define DEFAULT_LAYOUT "coco-18"
+#define DEFAULT_SOURCE nullptr
+#define DEFAULT_QOS 1
+#define DEFAULT_RETAIN FALSE
+#define DEFAULT_KEEP_ALIVE 60
+#define DEFAULT_MAX_QUEUED 1000
+#define DEFAULT_QUEUE_FULL GST_POSE_META_QUEUE_FULL_DROP_OLDEST
+#define DEFAULT_FLUSH_TIMEOUT 5000
+#define DEFAULT_AUTH_FAILURE GST_POSE_META_AUTH_FAILURE_ERROR
+#define DEFAULT_KEYPOINT_SCALE GST_POSE_KEYPOINT_SCALE_PIXELS
+#define DEFAULT_PART_CANDIDATES FALSE
 
 namespace {
 
@@ -151,7 +256,25 @@ struct Settings {
   std::string location;  // empty: none
   bool post_messages = DEFAULT_POST_MESSAGES;
   std::string layout = DEFAULT_LAYOUT;
+  std::string source;  // empty: "<pipeline>.<element>"
+  // MQTT (location mqtt://...)
+  int qos = DEFAULT_QOS;
+  bool retain = DEFAULT_RETAIN;
+  std::string client_id, tls_ca_file, tls_cert_file, tls_key_file;
+  int keep_alive = DEFAULT_KEEP_ALIVE;
+  guint max_queued = DEFAULT_MAX_QUEUED;
+  GstPoseMetaQueueFull queue_full = DEFAULT_QUEUE_FULL;
+  guint flush_timeout_ms = DEFAULT_FLUSH_TIMEOUT;
+  GstPoseMetaAuthFailure auth_failure = DEFAULT_AUTH_FAILURE;
+  // format=openpose export
+  GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
+  bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
+
+bool is_mqtt_location(const std::string &location) {
+  return g_str_has_prefix(location.c_str(), "mqtt://") ||
+         g_str_has_prefix(location.c_str(), "mqtts://");
+}
 
 struct PoseMetaElementPriv {
   std::mutex lock;  // guards settings
@@ -166,6 +289,17 @@ struct PoseMetaElementPriv {
   bool have_info = false;
   // Imported frames: a holder buffer per frame index carrying the meta.
   std::map<guint64, GstBuffer *> imported;
+  std::string source;  // resolved in start()
+  // OpenPose export names: the input file (upstream URI query), once per stream.
+  bool input_known = false;
+  std::string input_path;  // empty: a stream
+  bool input_is_image = false;
+  bool warned_no_tensor = false;
+#ifdef GST_POSE_HAVE_MQTT
+  std::unique_ptr<pose::mqtt::Publisher> publisher;  // location mqtt://...
+  std::string topic;
+  std::string broker;  // host:port, for messages
+#endif
 
   PoseMetaElementPriv() { gst_video_info_init(&info); }
   ~PoseMetaElementPriv() { clear_imported(); }
@@ -267,11 +401,26 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     g_error_free(err);
     return false;
   }
-  bool ok = true;
+  // Names with a frame number ("[video_]000000000042_keypoints.json") give
+  // their frame; without any, the "<image>_keypoints.json" files of an image
+  // export count as frames 0, 1, ... in name order (OpenPose's image_dir order).
+  std::vector<std::pair<guint64, std::string>> files;
+  std::vector<std::string> unnumbered;
   while (const gchar *name = g_dir_read_name(dir)) {
     guint64 frame = 0;
-    if (!openpose_frame_of(name, &frame)) continue;
-    gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
+    if (openpose_frame_of(name, &frame))
+      files.emplace_back(frame, name);
+    else if (g_str_has_suffix(name, kKeypointsSuffix))
+      unnumbered.emplace_back(name);
+  }
+  g_dir_close(dir);
+  if (files.empty()) {
+    std::sort(unnumbered.begin(), unnumbered.end());
+    for (size_t i = 0; i < unnumbered.size(); ++i) files.emplace_back(i, unnumbered[i]);
+  }
+  bool ok = true;
+  for (const auto &[frame, name] : files) {
+    gchar *path = g_build_filename(s.location.c_str(), name.c_str(), nullptr);
     gchar *contents = nullptr;
     GstBuffer *holder = gst_buffer_new();
     // Width and height 0: filled in from the video when attached.
@@ -292,16 +441,116 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     g_free(path);
     if (!ok) break;
   }
-  g_dir_close(dir);
   GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", p->imported.size(), s.location.c_str());
   return ok;
 }
 
 /* --- export --------------------------------------------------------------- */
 
+#ifdef GST_POSE_HAVE_MQTT
+// Runs on the publisher's network thread: warnings and errors go to the bus.
+static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event,
+                          const std::string &detail) {
+  PoseMetaElementPriv *p = self->priv;
+  const Settings &s = p->active;
+  switch (event) {
+    case pose::mqtt::Event::Connected:
+      GST_INFO_OBJECT(self, "connected to the MQTT broker at %s", detail.c_str());
+      break;
+    case pose::mqtt::Event::ConnectionFailed:
+      GST_ELEMENT_WARNING(
+          self, RESOURCE, OPEN_WRITE,
+          ("MQTT broker at %s unreachable, retrying with backoff", p->broker.c_str()),
+          ("%s; meanwhile up to max-queued=%u messages wait (queue-full decides "
+           "what happens beyond)",
+           detail.c_str(), s.max_queued));
+      break;
+    case pose::mqtt::Event::AuthFailed:
+      if (s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR)
+        GST_ELEMENT_ERROR(self, RESOURCE, NOT_AUTHORIZED,
+                          ("The MQTT broker at %s refused the credentials: %s", p->broker.c_str(),
+                           detail.c_str()),
+                          ("check user and password in location "
+                           "(mqtt://user:password@host:port/topic) against the broker's password "
+                           "file; auth-failure=warning keeps the pipeline running"));
+      else
+        GST_ELEMENT_WARNING(self, RESOURCE, NOT_AUTHORIZED,
+                            ("The MQTT broker at %s refused the credentials: %s; retrying",
+                             p->broker.c_str(), detail.c_str()),
+                            ("check user and password in location "
+                             "(mqtt://user:password@host:port/topic)"));
+      break;
+    case pose::mqtt::Event::Dropped:
+      GST_ELEMENT_WARNING(
+          self, RESOURCE, WRITE,
+          ("MQTT messages dropped: broker at %s too slow or unreachable", p->broker.c_str()),
+          ("%s", detail.c_str()));
+      break;
+  }
+}
+#endif
+
+static bool open_mqtt(GstPoseMetaElement *self, const Settings &s) {
+#ifdef GST_POSE_HAVE_MQTT
+  PoseMetaElementPriv *p = self->priv;
+  pose::mqtt::Config config;
+  std::string error;
+  if (!pose::mqtt::parse_url(s.location, &config.url, &error)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT location: %s", error.c_str()),
+                      ("expected mqtt://[user[:password]@]host[:port]/topic"));
+    return false;
+  }
+  p->topic = pose::mqtt::expand_topic(config.url.topic, p->source);
+  if (!pose::mqtt::Publisher::check_topic(p->topic, &error)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT topic: %s", error.c_str()), (nullptr));
+    return false;
+  }
+  p->broker = config.url.host + ":" + std::to_string(config.url.port);
+  config.client_id = s.client_id;
+  config.keep_alive_s = s.keep_alive;
+  config.qos = s.qos;
+  config.retain = s.retain;
+  config.ca_file = s.tls_ca_file;
+  config.cert_file = s.tls_cert_file;
+  config.key_file = s.tls_key_file;
+  config.max_queued = s.max_queued;
+  config.full_policy = s.queue_full == GST_POSE_META_QUEUE_FULL_BLOCK
+                           ? pose::mqtt::FullPolicy::Block
+                           : pose::mqtt::FullPolicy::DropOldest;
+  config.auth_failure = s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR
+                            ? pose::mqtt::AuthFailure::Fatal
+                            : pose::mqtt::AuthFailure::Retry;
+  p->publisher = std::make_unique<pose::mqtt::Publisher>(
+      config, [self](pose::mqtt::Event e, const std::string &d) { on_mqtt_event(self, e, d); });
+  if (!p->publisher->start(&error)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
+                      ("Cannot publish to %s: %s", s.location.c_str(), error.c_str()), (nullptr));
+    p->publisher.reset();
+    return false;
+  }
+  GST_INFO_OBJECT(self, "publishing to %s topic \"%s\" (QoS %d)", p->broker.c_str(),
+                  p->topic.c_str(), s.qos);
+  return true;
+#else
+  GST_ELEMENT_ERROR(
+      self, RESOURCE, SETTINGS,
+      ("Cannot publish to \"%s\": gst-pose was built without MQTT support", s.location.c_str()),
+      ("install libmosquitto-dev and rebuild (meson finds it automatically)"));
+  return false;
+#endif
+}
+
 static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   PoseMetaElementPriv *p = self->priv;
   if (s.location.empty()) return true;
+  if (is_mqtt_location(s.location)) {
+    if (s.format != GST_POSE_META_FORMAT_JSON) {
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
+                        ("An MQTT location takes format=json (gst-pose/1 messages)"), (nullptr));
+      return false;
+    }
+    return open_mqtt(self, s);
+  }
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
     if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
         g_access(s.location.c_str(), W_OK) != 0) {
@@ -329,6 +578,22 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   return true;
 }
 
+// Waits (up to flush-timeout) until the broker has every queued message.
+static void flush_mqtt(GstPoseMetaElement *self) {
+#ifdef GST_POSE_HAVE_MQTT
+  PoseMetaElementPriv *p = self->priv;
+  if (!p->publisher) return;
+  const auto timeout = std::chrono::milliseconds(p->active.flush_timeout_ms);
+  if (!p->publisher->flush(timeout) && !p->publisher->failed())
+    GST_ELEMENT_WARNING(self, RESOURCE, WRITE,
+                        ("%zu MQTT messages not delivered to %s within flush-timeout=%u ms",
+                         p->publisher->pending(), p->broker.c_str(), p->active.flush_timeout_ms),
+                        ("the broker is slow or unreachable; raise flush-timeout to wait longer"));
+#else
+  (void)self;
+#endif
+}
+
 static bool flush_export(GstPoseMetaElement *self) {
   PoseMetaElementPriv *p = self->priv;
   if (p->file && fflush(p->file) != 0) {
@@ -341,13 +606,97 @@ static bool flush_export(GstPoseMetaElement *self) {
   return true;
 }
 
-static bool write_frame(GstPoseMetaElement *self, const GstPoseMeta *meta, const gchar *json_line) {
+// OpenPose's --part_candidates: every heatmap peak of each part, from the
+// tensor meta posepaf attached (poseparse keeps it unless drop-tensor=true),
+// found as poseparse finds them with the model's default threshold.
+static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
+                               std::vector<gfloat> *candidates, std::vector<guint> *counts) {
+  GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
+  const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
+  if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
+    if (!self->priv->warned_no_tensor) {
+      self->priv->warned_no_tensor = true;
+      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
+                          ("part-candidates needs the pose tensor of posepaf on the buffers"),
+                          ("no GstPoseTensorMeta: keep posepaf upstream and poseparse "
+                           "drop-tensor=false; the files get empty part candidates"));
+    }
+    return;
+  }
+  const auto model = static_cast<pose::ModelType>(model_index);
+  const pose::ModelDef &def = pose::model_def(model);
+  const pose::ParseParams params = pose::ParseParams::defaults_for(model);
+  const auto stride = [](gsize v) { return static_cast<std::ptrdiff_t>(v); };
+  for (int part = 0; part < def.num_parts(); ++part) {
+    const int channel = def.layout.heatmap_offset + part;
+    std::vector<pose::Peak> peaks;
+    if (channel < static_cast<int>(tm->channels))
+      peaks = pose::find_peaks(
+          tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
+          static_cast<int>(tm->width), stride(tm->row_stride), stride(tm->col_stride),
+          params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+    for (const pose::Peak &pk : peaks) {
+      candidates->push_back(static_cast<gfloat>(tm->scale_x * pk.x + tm->offset_x));
+      candidates->push_back(static_cast<gfloat>(tm->scale_y * pk.y + tm->offset_y));
+      candidates->push_back(pk.score);
+    }
+    counts->push_back(static_cast<guint>(peaks.size()));
+  }
+}
+
+// The input file of the stream, as OpenPose names its output after it.
+static void find_input(GstPoseMetaElement *self) {
+  PoseMetaElementPriv *p = self->priv;
+  if (p->input_known) return;
+  p->input_known = true;
+  GstQuery *query = gst_query_new_uri();
+  if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query)) {
+    gchar *uri = nullptr;
+    gst_query_parse_uri(query, &uri);
+    if (uri && g_str_has_prefix(uri, "file:")) {
+      gchar *path = g_filename_from_uri(uri, nullptr, nullptr);
+      if (path) p->input_path = path;
+      g_free(path);
+    }
+    g_free(uri);
+  }
+  gst_query_unref(query);
+  // A decoded still image has frame rate 0/1.
+  p->input_is_image = !p->input_path.empty() && p->have_info && GST_VIDEO_INFO_FPS_N(&p->info) == 0;
+  GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
+                  p->input_path.empty() ? "a stream" : p->input_path.c_str(),
+                  p->input_is_image ? "image" : "video");
+}
+
+static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
+                        const gchar *json_line) {
   PoseMetaElementPriv *p = self->priv;
   const Settings &s = p->active;
   if (s.location.empty()) return true;
+#ifdef GST_POSE_HAVE_MQTT
+  if (p->publisher) {
+    // Off the streaming thread: this only queues (or waits with queue-full=block).
+    if (!p->publisher->publish(p->topic, json_line)) {
+      if (p->publisher->failed()) return false;  // the error is on the bus already
+      GST_DEBUG_OBJECT(self, "publish refused (flushing or stopping)");
+    }
+    return true;
+  }
+#endif
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    gchar *text = gst_pose_meta_to_openpose_json(meta);
-    gchar *name = gst_pose_openpose_json_filename(p->frame);
+    const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
+    const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+    std::vector<gfloat> candidates;
+    std::vector<guint> counts;
+    if (s.part_candidates) part_candidates_of(self, buf, &candidates, &counts);
+    gchar *text = gst_pose_meta_to_openpose_json_full(meta, s.keypoint_scale, width, height,
+                                                      candidates.data(), counts.data(),
+                                                      static_cast<guint>(counts.size()));
+    // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
+    // with a still-image frame rate get the video form).
+    gchar *name = gst_pose_openpose_json_filename_for_input(
+        p->input_path.empty() ? nullptr : p->input_path.c_str(), p->input_is_image && p->frame == 0,
+        p->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -439,8 +788,26 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
   }
   p->frame = 0;
   p->have_info = false;
+  p->input_known = false;
+  p->input_path.clear();
+  p->warned_no_tensor = false;
   p->clear_imported();
   const Settings &s = p->active;
+  p->source = s.source;
+  if (p->source.empty()) {
+    // Stable across runs of the same launch line: "<pipeline>.<element>".
+    auto *top = static_cast<GstObject *>(gst_object_ref(self));
+    while (GstObject *parent = gst_object_get_parent(top)) {
+      gst_object_unref(top);
+      top = parent;
+    }
+    gchar *top_name = gst_object_get_name(top);
+    gchar *own = gst_object_get_name(GST_OBJECT(self));
+    p->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
+    g_free(own);
+    g_free(top_name);
+    gst_object_unref(top);
+  }
   if (s.mode == GST_POSE_META_MODE_IMPORT) {
     // Import writes metas, so buffers must be writable: no passthrough.
     gst_base_transform_set_passthrough(trans, FALSE);
@@ -468,9 +835,19 @@ static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps 
 
 static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEvent *event) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  // Everything written is on disk before EOS travels on (and reaches the
-  // application).
-  if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) flush_export(self);
+  // Everything written is on disk (or at the broker) before EOS travels on
+  // (and reaches the application).
+  if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
+    flush_export(self);
+    flush_mqtt(self);
+  }
+#ifdef GST_POSE_HAVE_MQTT
+  // A publish() waiting for room (queue-full=block) lets go on a flushing seek.
+  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START)
+    self->priv->publisher->set_cancelled(true);
+  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP)
+    self->priv->publisher->set_cancelled(false);
+#endif
   return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
 }
 
@@ -508,11 +885,16 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
   const bool need_json = post || (p->active.mode == GST_POSE_META_MODE_EXPORT &&
                                   !p->active.location.empty() &&
                                   p->active.format == GST_POSE_META_FORMAT_JSON);
-  gchar *json_line = need_json ? gst_pose_meta_to_json(meta, p->frame, GST_BUFFER_PTS(buf),
-                                                       p->active.layout.c_str(), width, height)
+  // The same gst-pose/1 message for files, MQTT and the bus.
+  gchar *json_line = need_json ? gst_pose_meta_to_json_message(
+                                     meta, p->frame, GST_BUFFER_PTS(buf), p->active.layout.c_str(),
+                                     width, height, p->source.c_str(), g_get_real_time())
                                : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, meta, json_line))
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT &&
+      p->active.format == GST_POSE_META_FORMAT_OPENPOSE && !p->active.location.empty())
+    find_input(self);
+  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
   if (ret == GST_FLOW_OK && post)
     post_pose_message(self, buf, meta, json_line, p->active.layout.c_str(), width, height);
@@ -534,7 +916,30 @@ static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   p->file = nullptr;
   p->file_is_stdout = false;
   p->clear_imported();
+#ifdef GST_POSE_HAVE_MQTT
+  if (p->publisher) {
+    p->publisher->stop();
+    const pose::mqtt::Stats st = p->publisher->stats();
+    GST_INFO_OBJECT(self,
+                    "MQTT: %" G_GUINT64_FORMAT " queued, %" G_GUINT64_FORMAT
+                    " delivered, %" G_GUINT64_FORMAT " dropped, %" G_GUINT64_FORMAT " reconnects",
+                    st.queued, st.delivered, st.dropped, st.reconnects);
+    p->publisher.reset();
+  }
+#endif
   return ok;
+}
+
+static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *element,
+                                                               GstStateChange transition) {
+#ifdef GST_POSE_HAVE_MQTT
+  // Going down: release a streaming thread waiting for queue room, or the
+  // pads could not be deactivated.
+  auto *self = GST_POSE_META_ELEMENT(element);
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY && self->priv->publisher)
+    self->priv->publisher->set_cancelled(true);
+#endif
+  return GST_ELEMENT_CLASS(gst_pose_meta_element_parent_class)->change_state(element, transition);
 }
 
 /* --- GObject --------------------------------------------------------------- */
@@ -564,6 +969,48 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
       s.layout = l && *l ? l : DEFAULT_LAYOUT;
       break;
     }
+    case PROP_SOURCE:
+      s.source = g_value_get_string(value) ? g_value_get_string(value) : "";
+      break;
+    case PROP_QOS:
+      s.qos = g_value_get_int(value);
+      break;
+    case PROP_RETAIN:
+      s.retain = g_value_get_boolean(value);
+      break;
+    case PROP_CLIENT_ID:
+      s.client_id = g_value_get_string(value) ? g_value_get_string(value) : "";
+      break;
+    case PROP_KEEP_ALIVE:
+      s.keep_alive = g_value_get_int(value);
+      break;
+    case PROP_TLS_CA_FILE:
+      s.tls_ca_file = g_value_get_string(value) ? g_value_get_string(value) : "";
+      break;
+    case PROP_TLS_CERT_FILE:
+      s.tls_cert_file = g_value_get_string(value) ? g_value_get_string(value) : "";
+      break;
+    case PROP_TLS_KEY_FILE:
+      s.tls_key_file = g_value_get_string(value) ? g_value_get_string(value) : "";
+      break;
+    case PROP_MAX_QUEUED:
+      s.max_queued = g_value_get_uint(value);
+      break;
+    case PROP_QUEUE_FULL:
+      s.queue_full = static_cast<GstPoseMetaQueueFull>(g_value_get_enum(value));
+      break;
+    case PROP_FLUSH_TIMEOUT:
+      s.flush_timeout_ms = g_value_get_uint(value);
+      break;
+    case PROP_AUTH_FAILURE:
+      s.auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
+      break;
+    case PROP_KEYPOINT_SCALE:
+      s.keypoint_scale = static_cast<GstPoseKeypointScale>(g_value_get_enum(value));
+      break;
+    case PROP_PART_CANDIDATES:
+      s.part_candidates = g_value_get_boolean(value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
@@ -589,6 +1036,48 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
       break;
     case PROP_LAYOUT:
       g_value_set_string(value, s.layout.c_str());
+      break;
+    case PROP_SOURCE:
+      g_value_set_string(value, s.source.empty() ? nullptr : s.source.c_str());
+      break;
+    case PROP_QOS:
+      g_value_set_int(value, s.qos);
+      break;
+    case PROP_RETAIN:
+      g_value_set_boolean(value, s.retain);
+      break;
+    case PROP_CLIENT_ID:
+      g_value_set_string(value, s.client_id.empty() ? nullptr : s.client_id.c_str());
+      break;
+    case PROP_KEEP_ALIVE:
+      g_value_set_int(value, s.keep_alive);
+      break;
+    case PROP_TLS_CA_FILE:
+      g_value_set_string(value, s.tls_ca_file.empty() ? nullptr : s.tls_ca_file.c_str());
+      break;
+    case PROP_TLS_CERT_FILE:
+      g_value_set_string(value, s.tls_cert_file.empty() ? nullptr : s.tls_cert_file.c_str());
+      break;
+    case PROP_TLS_KEY_FILE:
+      g_value_set_string(value, s.tls_key_file.empty() ? nullptr : s.tls_key_file.c_str());
+      break;
+    case PROP_MAX_QUEUED:
+      g_value_set_uint(value, s.max_queued);
+      break;
+    case PROP_QUEUE_FULL:
+      g_value_set_enum(value, s.queue_full);
+      break;
+    case PROP_FLUSH_TIMEOUT:
+      g_value_set_uint(value, s.flush_timeout_ms);
+      break;
+    case PROP_AUTH_FAILURE:
+      g_value_set_enum(value, s.auth_failure);
+      break;
+    case PROP_KEYPOINT_SCALE:
+      g_value_set_enum(value, s.keypoint_scale);
+      break;
+    case PROP_PART_CANDIDATES:
+      g_value_set_boolean(value, s.part_candidates);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -637,8 +1126,10 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_LOCATION,
       g_param_spec_string("location", "Location",
-                          "File (format=json; '-' is stdout on export) or directory "
-                          "(format=openpose); none: export writes nothing",
+                          "File (format=json; '-' is stdout on export), directory "
+                          "(format=openpose), or on export an MQTT broker and topic "
+                          "mqtt://[user[:password]@]host[:port]/topic ({source} in the topic is "
+                          "the source property); none: export writes nothing",
                           DEFAULT_LOCATION,
                           static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                                    GST_PARAM_MUTABLE_READY)));
@@ -655,6 +1146,90 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                           static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                                    GST_PARAM_MUTABLE_READY)));
 
+  const auto ready = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                              GST_PARAM_MUTABLE_READY);
+  g_object_class_install_property(
+      gobject_class, PROP_SOURCE,
+      g_param_spec_string("source", "Source",
+                          "Stream name written as \"source\" in every message and put in the "
+                          "topic's {source}; none: \"<pipeline name>.<element name>\"",
+                          DEFAULT_SOURCE, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_QOS,
+      g_param_spec_int("qos", "QoS",
+                       "MQTT quality of service: 0 at most once, 1 at least once, 2 "
+                       "exactly once",
+                       0, 2, DEFAULT_QOS, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_RETAIN,
+      g_param_spec_boolean(
+          "retain", "Retain",
+          "MQTT retain flag: the broker keeps the last message for new subscribers", DEFAULT_RETAIN,
+          ready));
+  g_object_class_install_property(
+      gobject_class, PROP_CLIENT_ID,
+      g_param_spec_string("client-id", "Client id",
+                          "MQTT client id (unique per broker); none: a random one", nullptr,
+                          ready));
+  g_object_class_install_property(
+      gobject_class, PROP_KEEP_ALIVE,
+      g_param_spec_int("keep-alive", "Keep-alive",
+                       "MQTT keep-alive in seconds: a silent connection is pinged, a dead one "
+                       "detected and reconnected",
+                       5, 65535, DEFAULT_KEEP_ALIVE, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_TLS_CA_FILE,
+      g_param_spec_string("tls-ca-file", "TLS CA file",
+                          "PEM CA certificate(s) that verify the broker; setting it turns TLS on "
+                          "(mqtts:// uses the system's CAs without it)",
+                          nullptr, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_TLS_CERT_FILE,
+      g_param_spec_string(
+          "tls-cert-file", "TLS certificate file",
+          "PEM client certificate, for brokers that require one (with tls-key-file)", nullptr,
+          ready));
+  g_object_class_install_property(
+      gobject_class, PROP_TLS_KEY_FILE,
+      g_param_spec_string("tls-key-file", "TLS key file",
+                          "PEM private key of tls-cert-file (unencrypted)", nullptr, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_MAX_QUEUED,
+      g_param_spec_uint("max-queued", "Max queued",
+                        "MQTT messages waiting for the broker (not counting up to 20 sent and "
+                        "awaiting acknowledgement); beyond it queue-full applies",
+                        1, G_MAXINT, DEFAULT_MAX_QUEUED, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_QUEUE_FULL,
+      g_param_spec_enum("queue-full", "Queue full",
+                        "When max-queued messages wait: drop the oldest, or block the pipeline",
+                        gst_pose_meta_queue_full_get_type(), DEFAULT_QUEUE_FULL, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_FLUSH_TIMEOUT,
+      g_param_spec_uint("flush-timeout", "Flush timeout",
+                        "At EOS, how long (ms) to wait for the broker to acknowledge every queued "
+                        "message before EOS goes on",
+                        0, G_MAXUINT, DEFAULT_FLUSH_TIMEOUT, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_AUTH_FAILURE,
+      g_param_spec_enum("auth-failure", "Auth failure",
+                        "When the broker refuses user/password: error stops the pipeline, warning "
+                        "keeps it running and retries",
+                        gst_pose_meta_auth_failure_get_type(), DEFAULT_AUTH_FAILURE, ready));
+
+  g_object_class_install_property(
+      gobject_class, PROP_KEYPOINT_SCALE,
+      g_param_spec_enum("keypoint-scale", "Keypoint scale",
+                        "format=openpose: coordinates in frame pixels, 0..1 or -1..1 (OpenPose's "
+                        "--keypoint_scale 0, 3, 4)",
+                        gst_pose_meta_keypoint_scale_get_type(), DEFAULT_KEYPOINT_SCALE, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_PART_CANDIDATES,
+      g_param_spec_boolean("part-candidates", "Part candidates",
+                           "format=openpose: also write every heatmap peak per part "
+                           "(OpenPose's --part_candidates), from posepaf's tensor",
+                           DEFAULT_PART_CANDIDATES, ready));
+
   gst_element_class_set_static_metadata(
       element_class, "Pose metadata export/import", "Filter/Metadata/Video",
       "Writes GstPoseMeta as JSON lines or OpenPose JSON files and bus messages, or attaches "
@@ -663,6 +1238,7 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
+  element_class->change_state = GST_DEBUG_FUNCPTR(gst_pose_meta_element_change_state);
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_meta_element_start);
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_meta_element_set_caps);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_meta_element_sink_event);
@@ -672,4 +1248,10 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
 
   gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 }

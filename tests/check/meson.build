@@ -5,9 +5,19 @@ check_deps = [gstcheck_dep, gst_dep, gstbase_dep, gstvideo_dep, gstapp_dep, gstp
               pose_core_dep, opencv_dep, jsonglib_dep]
 foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_poseparse',
              'test_poseparse_device', 'test_posemeta', 'test_poseoverlay', 'test_pipeline',
-             'test_launch_lines', 'test_rtsp', 'test_payloaders', 'test_posetrack']
+             'test_launch_lines', 'test_rtsp', 'test_payloaders', 'test_posetrack',
+             'test_openpose_export']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : check_deps + (t in ['test_rtsp', 'test_launch_lines'] ? [dependency('gstreamer-rtsp-server-1.0')] : []))
   test(t, exe, env : test_env, timeout : 600, is_parallel : false)
 endforeach
+
+# MQTT against a real mosquitto (started by the test; skipped without the
+# mosquitto, mosquitto_passwd and openssl programs).
+if mosquitto_dep.found()
+  exe = executable('test_mqtt', 'test_mqtt.cpp',
+    include_directories : [config_inc, test_common_inc],
+    dependencies : check_deps + [mosquitto_dep])
+  test('test_mqtt', exe, env : test_env, timeout : 300, is_parallel : false)
+endif

@@ -4,6 +4,7 @@
 #include <gst/pose/pose_json.h>
 #include <json-glib/json-glib.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,125 @@ GST_START_TEST(test_schema_of_written_frame) {
       text, "{\"frame\":7,\"pts\":null,\"width\":64,\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
   g_free(text);
   gst_buffer_unref(buf);
+}
+GST_END_TEST;
+
+// The gst-pose/1 message: the envelope first, then the frame's members; it
+// reads back, and a later schema name is refused.
+GST_START_TEST(test_message_form) {
+  // 2026-12-15T08:49:36.123Z = 1797324576.123456 s since the epoch.
+  const gint64 t_us = G_GINT64_CONSTANT(1797324576123456);
+  gchar *text = gst_pose_meta_to_json_message(nullptr, 7, 0, "body-25", 64, 48, "cam\"1", t_us);
+  fail_unless_equals_string(text,
+                            "{\"schema\":\"gst-pose/1\",\"source\":\"cam\\\"1\",\"timestamp\":"
+                            "\"2026-12-15T08:49:36.123Z\",\"frame\":7,\"pts\":0,\"width\":64,"
+                            "\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
+  GstBuffer *buf = gst_buffer_new();
+  guint64 frame = 0;
+  GError *err = nullptr;
+  fail_unless(gst_buffer_add_pose_meta_from_json(buf, text, 1, &frame, nullptr, &err), "%s",
+              err ? err->message : "");
+  fail_unless_equals_int(frame, 7);
+  gst_buffer_unref(buf);
+  g_free(text);
+  gchar *msg = expect_error(
+      "{\"schema\":\"gst-pose/2\",\"frame\":0,\"width\":8,\"height\":8,"
+      "\"layout\":\"coco-18\",\"people\":[]}",
+      2, GST_POSE_JSON_ERROR_SCHEMA);
+  fail_unless_equals_string(
+      msg, "line 2: schema \"gst-pose/2\" is not gst-pose/1, the one this reader knows");
+  g_free(msg);
+}
+GST_END_TEST;
+
+// docs/METADATA.md lists the built-in layouts' keypoint names as part of the
+// gst-pose/1 schema ("| `coco-18` | 0 Nose, 1 Neck, ..."): they are the
+// layouts' own.
+GST_START_TEST(test_documented_layouts) {
+  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
+  fail_unless(root != nullptr, "GST_POSE_SOURCE_ROOT not set");
+  gchar *path = g_build_filename(root, "docs", "METADATA.md", nullptr);
+  gchar *doc = nullptr;
+  fail_unless(g_file_get_contents(path, &doc, nullptr, nullptr), "cannot read %s", path);
+  for (const char *name : {"coco-18", "body-25", "mpi-15"}) {
+    GstPoseLayout *layout = gst_pose_layout_new_from_name(name);
+    std::string row = std::string("| `") + name + "` | ";
+    for (guint k = 0; k < gst_pose_layout_get_n_keypoints(layout); ++k)
+      row +=
+          (k ? ", " : "") + std::to_string(k) + " " + gst_pose_layout_get_keypoint_name(layout, k);
+    row += " |\n";
+    fail_unless(strstr(doc, row.c_str()) != nullptr, "METADATA.md lacks the row\n%s", row.c_str());
+    gst_pose_layout_unref(layout);
+  }
+  g_free(doc);
+  g_free(path);
+}
+GST_END_TEST;
+
+// OpenPose's --keypoint_scale 3 and 4: pixel centres 0 and W - 1 are the ends
+// of the range; missing keypoints stay 0, 0, 0; part candidates in the same scale.
+GST_START_TEST(test_openpose_scale_and_candidates) {
+  GstBuffer *buf = gst_buffer_new();
+  GstPoseMeta *meta = gst_buffer_add_pose_meta_from_name(buf, "mpi-15", 101, 51);
+  const guint p = gst_pose_meta_add_person(meta, -1, 1.f);
+  GstPoseKeypoint a{0.f, 0.f, 0.5f, TRUE}, b{100.f, 50.f, 0.25f, TRUE}, c{25.f, 12.5f, 1.f, TRUE};
+  gst_pose_meta_set_keypoint(meta, p, 0, &a);
+  gst_pose_meta_set_keypoint(meta, p, 1, &b);
+  gst_pose_meta_set_keypoint(meta, p, 3, &c);
+  const std::string missing = ",0,0,0";
+  auto keypoints = [](const gchar *text) {
+    const std::string t(text);
+    const size_t from = t.find("\"pose_keypoints_2d\":[") + 21;
+    return t.substr(from, t.find(']', from) - from);
+  };
+  gchar *text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0,
+                                                    nullptr, nullptr, 0);
+  gchar *plain = gst_pose_meta_to_openpose_json(meta);
+  fail_unless_equals_string(text, plain);
+  fail_unless(
+      g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,100,50,0.25,0,0,0,25,12.5,1,0,0,0"), "%s",
+      text);
+  g_free(plain);
+  g_free(text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 0, 0,
+                                             nullptr, nullptr, 0);
+  fail_unless(g_str_has_prefix(keypoints(text).c_str(), "0,0,0.5,1,1,0.25,0,0,0,0.25,0.25,1,0,0,0"),
+              "%s", text);
+  g_free(text);
+  text = gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, 0, 0,
+                                             nullptr, nullptr, 0);
+  fail_unless(
+      g_str_has_prefix(keypoints(text).c_str(), "-1,-1,0.5,1,1,0.25,0,0,0,-0.5,-0.5,1,0,0,0"), "%s",
+      text);
+  fail_unless(strstr(text, "part_candidates") == nullptr);
+  g_free(text);
+  // Two parts: part 0 with two candidates, part 1 with none; a frame without meta.
+  const gfloat cand[] = {0.f, 0.f, 0.5f, 100.f, 50.f, 0.75f};
+  const guint counts[] = {2, 0};
+  text = gst_pose_meta_to_openpose_json_full(nullptr, GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, 101, 51,
+                                             cand, counts, 2);
+  fail_unless_equals_string(
+      text,
+      "{\"version\":1.3,\"people\":[],\"part_candidates\":[{\"0\":[0,0,0.5,1,1,0.75],\"1\":[]}]}");
+  g_free(text);
+  gst_buffer_unref(buf);
+
+  // OpenPose's file names.
+  const struct {
+    const gchar *input;
+    gboolean image;
+    guint64 frame;
+    const gchar *name;
+  } names[] = {
+      {"/data/COCO_val2014_000000000192.jpg", TRUE, 0, "COCO_val2014_000000000192_keypoints.json"},
+      {"clip.v2.mp4", FALSE, 42, "clip.v2_000000000042_keypoints.json"},
+      {nullptr, FALSE, 7, "000000000007_keypoints.json"},
+      {"", TRUE, 7, "000000000007_keypoints.json"}};
+  for (const auto &n : names) {
+    gchar *name = gst_pose_openpose_json_filename_for_input(n.input, n.image, n.frame);
+    fail_unless_equals_string(name, n.name);
+    g_free(name);
+  }
 }
 GST_END_TEST;
 
@@ -349,6 +469,9 @@ static Suite *pose_json_suite() {
   TCase *tc = tcase_create("general");
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_schema_of_written_frame);
+  tcase_add_test(tc, test_message_form);
+  tcase_add_test(tc, test_documented_layouts);
+  tcase_add_test(tc, test_openpose_scale_and_candidates);
   tcase_add_test(tc, test_round_trip);
   tcase_add_test(tc, test_custom_layout_round_trip);
   tcase_add_test(tc, test_openpose_round_trip);

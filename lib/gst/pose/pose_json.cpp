@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -301,10 +302,11 @@ bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
 
 }  // namespace
 
-gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
-                             const gchar *layout_name, guint width, guint height) {
-  Writer w;
-  w.begin('{');
+namespace {
+
+// The members of a frame after "{" (and after the message envelope, if any).
+void write_frame(Writer &w, const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                 const gchar *layout_name, guint width, guint height) {
   w.key("frame").integer(static_cast<gint64>(frame));
   w.key("pts");
   if (GST_CLOCK_TIME_IS_VALID(pts))
@@ -356,6 +358,37 @@ gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTim
     w.end('}');
   }
   w.end(']');
+}
+
+}  // namespace
+
+gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                             const gchar *layout_name, guint width, guint height) {
+  Writer w;
+  w.begin('{');
+  write_frame(w, meta, frame, pts, layout_name, width, height);
+  w.end('}');
+  return w.take();
+}
+
+gchar *gst_pose_meta_to_json_message(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                                     const gchar *layout_name, guint width, guint height,
+                                     const gchar *source, gint64 wall_time_us) {
+  Writer w;
+  w.begin('{');
+  w.key("schema").string(GST_POSE_JSON_SCHEMA);
+  w.key("source").string(source ? source : "");
+  // ISO 8601 UTC with milliseconds, e.g. 2026-12-15T08:49:36.123Z.
+  GDateTime *utc = g_date_time_new_from_unix_utc(wall_time_us / G_USEC_PER_SEC);
+  gchar *seconds =
+      utc ? g_date_time_format(utc, "%Y-%m-%dT%H:%M:%S") : g_strdup("1970-01-01T00:00:00");
+  gchar *stamp = g_strdup_printf("%s.%03dZ", seconds,
+                                 static_cast<int>((wall_time_us % G_USEC_PER_SEC) / 1000));
+  w.key("timestamp").string(stamp);
+  g_free(stamp);
+  g_free(seconds);
+  if (utc) g_date_time_unref(utc);
+  write_frame(w, meta, frame, pts, layout_name, width, height);
   w.end('}');
   return w.take();
 }
@@ -368,6 +401,20 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
   GObjectPtr<JsonParser> parser;
   JsonObject *root = nullptr;
   if (!rd.parse(json, parser, &root)) return nullptr;
+  // Lines without "schema" (written before gst-pose/1) read the same way; a
+  // later incompatible schema has another name and is refused.
+  if (JsonNode *schema = json_object_get_member(root, "schema")) {
+    if (!JSON_NODE_HOLDS_VALUE(schema) || json_node_get_value_type(schema) != G_TYPE_STRING) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"schema\" must be a string");
+      return nullptr;
+    }
+    if (g_strcmp0(json_node_get_string(schema), GST_POSE_JSON_SCHEMA) != 0) {
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("schema \"") + json_node_get_string(schema) +
+                                              "\" is not " GST_POSE_JSON_SCHEMA
+                                              ", the one this reader knows");
+      return nullptr;
+    }
+  }
 
   gint64 frame_v = 0, width = 0, height = 0;
   if (!rd.integer(root, "frame", 0, G_MAXINT64, &frame_v)) return nullptr;
@@ -461,6 +508,36 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
 }
 
 gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
+  return gst_pose_meta_to_openpose_json_full(meta, GST_POSE_KEYPOINT_SCALE_PIXELS, 0, 0, nullptr,
+                                             nullptr, 0);
+}
+
+gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypointScale scale,
+                                           guint width, guint height, const gfloat *candidates,
+                                           const guint *counts, guint n_parts) {
+  if (meta) {
+    width = gst_pose_meta_get_width(meta);
+    height = gst_pose_meta_get_height(meta);
+  }
+  // OpenPose's --keypoint_scale 3 and 4: pixel centres 0 and W - 1 map to the
+  // ends of the range.
+  const float sx = width > 1 ? 1.f / static_cast<float>(width - 1) : 1.f;
+  const float sy = height > 1 ? 1.f / static_cast<float>(height - 1) : 1.f;
+  auto point = [&](Writer &w, float x, float y, float c) {
+    switch (scale) {
+      case GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE:
+        x *= sx;
+        y *= sy;
+        break;
+      case GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE:
+        x = 2.f * x * sx - 1.f;
+        y = 2.f * y * sy - 1.f;
+        break;
+      default:
+        break;
+    }
+    w.number(x).number(y).number(c);
+  };
   Writer w;
   w.begin('{');
   w.key("version").raw(kOpenPoseVersion);
@@ -472,12 +549,27 @@ gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta) {
     w.key("pose_keypoints_2d").begin('[');
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
-    for (guint k = 0; k < n; ++k) w.keypoint(kps[k]);
+    for (guint k = 0; k < n; ++k) {
+      if (kps[k].visible)
+        point(w, kps[k].x, kps[k].y, kps[k].confidence);
+      else
+        w.keypoint(kps[k]);  // 0, 0, 0 in every scale
+    }
     w.end(']');
     for (const char *name : kOpenPoseEmptyArrays) w.key(name).begin('[').end(']');
     w.end('}');
   }
   w.end(']');
+  if (n_parts > 0 && counts) {
+    w.key("part_candidates").begin('[').begin('{');
+    const gfloat *c = candidates;
+    for (guint part = 0; part < n_parts; ++part) {
+      w.key(std::to_string(part).c_str()).begin('[');
+      for (guint i = 0; i < counts[part]; ++i, c += 3) point(w, c[0], c[1], c[2]);
+      w.end(']');
+    }
+    w.end('}').end(']');
+  }
   w.end('}');
   return w.take();
 }
@@ -594,4 +686,16 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
 
 gchar *gst_pose_openpose_json_filename(guint64 frame) {
   return g_strdup_printf("%012" G_GUINT64_FORMAT "_keypoints.json", frame);
+}
+
+gchar *gst_pose_openpose_json_filename_for_input(const gchar *input, gboolean is_image,
+                                                 guint64 frame) {
+  if (!input || !*input) return gst_pose_openpose_json_filename(frame);
+  gchar *base = g_path_get_basename(input);
+  if (gchar *dot = strrchr(base, '.'); dot && dot != base) *dot = '\0';
+  gchar *name = is_image
+                    ? g_strdup_printf("%s_keypoints.json", base)
+                    : g_strdup_printf("%s_%012" G_GUINT64_FORMAT "_keypoints.json", base, frame);
+  g_free(base);
+  return name;
 }
