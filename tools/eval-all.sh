@@ -6,13 +6,17 @@
 #   tools/eval-all.sh [BUILD_DIR] [SECTION...]
 #
 # BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score,
-# models (default: sizes, postproc, score). postproc and score run at EVAL_NET
+# models, lightweight (default: sizes, postproc, score). postproc and score run at EVAL_NET
 # (WxH, default 432x368; docs/ACCURACY.md also has EVAL_NET=-1x368). models
 # runs every posepaf model preset at 432x368 and -1x368 on the pooled set (one
 # network run per image; the per-set APs are re-scored from its results). Results and logs go to
 # out/eval/<run>/<set>.*; the Markdown tables go to stdout and
 # out/eval/tables.md (or EVAL_TABLES).
 # Needs ../shared/data/eval and the default model (scripts/fetch-model.sh).
+# lightweight runs Lightweight OpenPose (lightweight-openpose, emulated
+# FakeQuantize, and lightweight-openpose-float) at -1x368, 456x256 and with 2
+# and 3 scales on the pooled set, with its preset's thresholds and, in
+# brackets, the COCO-18 defaults (a --variant); 1-2 hours on 2 cores.
 # Takes about 15-25 minutes on 2 cores (the sizes section is most of it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -221,7 +225,44 @@ PY
         done
       done
       ;;
-    *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models)" >&2; exit 2 ;;
+    lightweight)
+      header "### Lightweight OpenPose (preset thresholds; in brackets: the COCO-18 defaults)" "model, net"
+      coco18_variant="coco18:peak-threshold=0.02,paf-threshold=0.01,min-above-fraction=0.75,min-parts=3"
+      for cfg in "lightweight-openpose -1x368 1" "lightweight-openpose-float -1x368 1" \
+                 "lightweight-openpose-float 456x256 1" "lightweight-openpose 456x256 1" \
+                 "lightweight-openpose-float -1x368 2" "lightweight-openpose-float -1x368 3"; do
+        read -r m size n <<< "$cfg"
+        run="lightweight-$m-$size-s$n"
+        evaluate "$run" pooled --model "$m" --net-width "${size%x*}" --net-height "${size#*x}" \
+          --scale-number "$n" --variant "$coco18_variant"
+        aps=() ops=()
+        for i in "${!sets[@]}"; do
+          s="${sets[$i]}"
+          [ "$s" = pooled ] && continue
+          for kind in main coco18; do
+            src="$out/$run/pooled.json"; [ "$kind" = coco18 ] && src="$out/$run/pooled.coco18.json"
+            python3 - "$src" "$out/$run/$s.$kind.json" "$((i + 1))" <<'PY'
+import json, sys
+src, dest, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+off = n * 100000000
+res = [dict(r, image_id=r["image_id"] - off) for r in json.load(open(src))
+       if off <= r["image_id"] < off + 100000000]
+json.dump(res, open(dest, "w"))
+PY
+            "$tool" --annotations "$data/$s/annotations.json" --results "$out/$run/$s.$kind.json" \
+              --evaluate-only > "$out/$run/$s.$kind.txt" 2> "$out/$run/$s.$kind.log"
+          done
+          aps+=("$(ap_of "$out/$run/$s.main.txt")")
+          ops+=("$(ap_of "$out/$run/$s.coco18.txt")")
+        done
+        aps+=("$(ap_of "$out/$run/pooled.txt")")
+        ops+=("$(variant_ap_of "$out/$run/pooled.txt" coco18)")
+        label="$m, $size"
+        [ "$n" != 1 ] && label="$label, scale-number $n"
+        row_pair "$label" aps ops
+      done
+      ;;
+    *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models, lightweight)" >&2; exit 2 ;;
   esac
 done
 echo "tables written to $tables" >&2
