@@ -46,12 +46,35 @@ pose_tflite_schema_h = custom_target('pose-tflite-schema',
 pose_core_sources += pose_tflite_schema_h
 pose_core_extra_deps += pose_flatbuffers_dep
 
+# oneDNN engine (net/onednn_engine.cpp, the only file that includes dnnl.hpp):
+# optional; without it the same API is built and reports that it is absent, and
+# posepaf runs every model on OpenCV DNN. Debian's libdnnl-dev ships a CMake
+# package (no pkg-config file) and uses the OpenMP runtime; the engine sets
+# the OpenMP thread count of the calling thread (threads property), so it needs
+# OpenMP itself.
+dnnl_dep = dependency('dnnl', method : 'cmake', modules : ['DNNL::dnnl'],
+                      required : get_option('onednn'))
+openmp_dep = dependency('openmp', required : get_option('onednn'))
+pose_have_onednn = dnnl_dep.found() and openmp_dep.found() and get_option('onednn').allowed()
+pose_onednn_args = pose_have_onednn ? ['-DPOSE_HAVE_ONEDNN=1'] : []
+pose_onednn_lib = static_library('pose-onednn', 'net/onednn_engine.cpp',
+  include_directories : [include_directories('..'), config_inc],
+  dependencies : pose_have_onednn ? [dnnl_dep, openmp_dep] : [],
+  cpp_args : pose_onednn_args,
+  pic : true)
+message(pose_have_onednn ? 'oneDNN engine: built' : 'oneDNN engine: not built (no libdnnl-dev or -Donednn=disabled)')
+pose_core_cpp_args += pose_onednn_args
+if pose_have_onednn
+  pose_core_extra_deps += [dnnl_dep.partial_dependency(links : true), openmp_dep]
+endif
+
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
   dependencies : [opencv_dep, eigen_dep, thread_dep] + pose_core_extra_deps,
   cpp_args : pose_core_cpp_args,
+  link_with : pose_onednn_lib,
   pic : true)
-pose_core_dep = declare_dependency(link_with : pose_core_lib,
+pose_core_dep = declare_dependency(link_with : [pose_core_lib, pose_onednn_lib],
   include_directories : pose_core_inc,
   dependencies : [opencv_dep, eigen_dep] + pose_core_extra_deps)

@@ -9,6 +9,12 @@ foreach t : ['test_net_core', 'test_net_model']
   test(t, exe, env : test_env, suite : 'net', timeout : 300)
 endforeach
 
+# The oneDNN engine op by op against the plain-loop reference (graph_reference.h).
+test_onednn_engine = executable('test_onednn_engine', 'test_onednn_engine.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_nomain_dep, pose_core_dep])
+test('test_onednn_engine', test_onednn_engine, env : test_env, suite : 'net', timeout : 120)
+
 if benchmark_dep.found()
   bench_net = executable('bench_net', 'bench_net.cpp',
     include_directories : [config_inc, test_common_inc],

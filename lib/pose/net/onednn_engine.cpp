@@ -1,0 +1,855 @@
+#include "pose/net/onednn_engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <memory>
+#include <tuple>
+#include <unordered_map>
+
+#ifdef POSE_HAVE_ONEDNN
+#include <omp.h>
+
+#include <dnnl.hpp>
+#include <dnnl_debug.h>
+#endif
+
+namespace pose::net {
+
+const char *precision_name(Precision p) {
+  switch (p) {
+    case Precision::kAuto: return "auto";
+    case Precision::kFp32: return "fp32";
+    case Precision::kBf16: return "bf16";
+    case Precision::kInt8: return "int8";
+  }
+  return "?";
+}
+
+Precision auto_precision(const Graph &graph) {
+  int convs = 0, quantized = 0;
+  for (const Node &n : graph.nodes) {
+    if (n.op != OpKind::kConvolution) continue;
+    ++convs;
+    if (n.input_range.valid) ++quantized;
+  }
+  // A quantized model quantises (nearly) every convolution's input; a model
+  // with weight-only quantisation has no activation ranges at all.
+  return convs > 0 && quantized * 2 > convs ? Precision::kInt8 : Precision::kFp32;
+}
+
+#ifndef POSE_HAVE_ONEDNN
+
+bool onednn_built() { return false; }
+
+bool onednn_supports(Precision, std::string *why) {
+  if (why) *why = "gst-pose was built without oneDNN (install libdnnl-dev and reconfigure)";
+  return false;
+}
+
+struct OneDnnEngine::Impl {};
+OneDnnEngine::OneDnnEngine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+OneDnnEngine::~OneDnnEngine() = default;
+std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &, int, int, const Options &,
+                                                   std::string *error) {
+  onednn_supports(Precision::kFp32, error);
+  return nullptr;
+}
+bool OneDnnEngine::forward(const float *, float *, std::string *error) {
+  return onednn_supports(Precision::kFp32, error);
+}
+bool OneDnnEngine::forward_profiled(const float *, float *, std::vector<StepProfile> *,
+                                    std::string *error) {
+  return onednn_supports(Precision::kFp32, error);
+}
+int OneDnnEngine::input_channels() const { return 0; }
+int OneDnnEngine::output_channels() const { return 0; }
+int OneDnnEngine::output_height() const { return 0; }
+int OneDnnEngine::output_width() const { return 0; }
+Precision OneDnnEngine::precision() const { return Precision::kFp32; }
+std::string OneDnnEngine::describe() const { return "oneDNN (not built)"; }
+
+#else  // POSE_HAVE_ONEDNN
+
+namespace {
+
+using dnnl::memory;
+using tag = dnnl::memory::format_tag;
+using dt = dnnl::memory::data_type;
+
+bool fail(std::string *error, const std::string &what) {
+  if (error) *error = what;
+  return false;
+}
+
+std::string node_label(const Graph &g, int id) {
+  return "node " + std::to_string(id) + " '" + g.nodes[id].name + "'";
+}
+
+std::string md_string(const memory::desc &md) {
+  // Data type, dims, strides and inner blocks (what tells layouts apart).
+  std::string s = dnnl_dt2str(md.data.data_type);
+  const auto &b = md.data.format_desc.blocking;
+  s += " dims";
+  for (int i = 0; i < md.data.ndims; ++i) s += " " + std::to_string(md.data.dims[i]);
+  s += " strides";
+  for (int i = 0; i < md.data.ndims; ++i) s += " " + std::to_string(b.strides[i]);
+  for (int i = 0; i < b.inner_nblks; ++i)
+    s += " block" + std::to_string(b.inner_idxs[i]) + ":" + std::to_string(b.inner_blks[i]);
+  return s;
+}
+
+bool isa_at_least(dnnl_cpu_isa_t want) {
+  const auto have = static_cast<unsigned>(dnnl_get_effective_cpu_isa());
+  return (have & static_cast<unsigned>(want)) == static_cast<unsigned>(want);
+}
+
+const char *isa_name() {
+  if (isa_at_least(dnnl_cpu_isa_avx512_core_amx)) return "avx512_core_amx";
+  if (isa_at_least(dnnl_cpu_isa_avx512_core_bf16)) return "avx512_core_bf16";
+  if (isa_at_least(dnnl_cpu_isa_avx512_core_vnni)) return "avx512_core_vnni";
+  if (isa_at_least(dnnl_cpu_isa_avx512_core)) return "avx512_core";
+  if (isa_at_least(dnnl_cpu_isa_avx2)) return "avx2";
+  return "sse41";
+}
+
+// One entry of a fused chain after a convolution/binary: an activation or the
+// residual sum (in that order of application).
+struct PostOp {
+  bool sum = false;
+  Activation act;
+};
+
+// A unit of work after the graph-level fusions: a node, plus what was fused
+// into it.
+struct Op {
+  int node = -1;             // the node giving the attributes
+  std::vector<float> weights, bias;  // convolutions: possibly folded copies
+  int sum_value = -1;        // convolution + Add: the other operand's node
+  std::vector<PostOp> post;  // applied in order after the op itself
+};
+
+bool append_eltwise(dnnl::post_ops &po, const Activation &a) {
+  switch (a.kind) {
+    case ActivationKind::kNone: return true;
+    case ActivationKind::kRelu: po.append_eltwise(1.f, dnnl::algorithm::eltwise_relu, 0.f, 0.f); return true;
+    case ActivationKind::kClip: po.append_eltwise(1.f, dnnl::algorithm::eltwise_clip, a.lo, a.hi); return true;
+    case ActivationKind::kElu: po.append_eltwise(1.f, dnnl::algorithm::eltwise_elu, a.alpha, 0.f); return true;
+    case ActivationKind::kSigmoid: po.append_eltwise(1.f, dnnl::algorithm::eltwise_logistic, 0.f, 0.f); return true;
+    case ActivationKind::kTanh: po.append_eltwise(1.f, dnnl::algorithm::eltwise_tanh, 0.f, 0.f); return true;
+  }
+  return false;
+}
+
+void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *beta) {
+  *alpha = 0.f;
+  *beta = 0.f;
+  switch (a.kind) {
+    case ActivationKind::kNone:
+      *alg = dnnl::algorithm::eltwise_linear;
+      *alpha = 1.f;
+      break;
+    case ActivationKind::kRelu: *alg = dnnl::algorithm::eltwise_relu; break;
+    case ActivationKind::kClip:
+      *alg = dnnl::algorithm::eltwise_clip;
+      *alpha = a.lo;
+      *beta = a.hi;
+      break;
+    case ActivationKind::kElu:
+      *alg = dnnl::algorithm::eltwise_elu;
+      *alpha = a.alpha;
+      break;
+    case ActivationKind::kSigmoid: *alg = dnnl::algorithm::eltwise_logistic; break;
+    case ActivationKind::kTanh: *alg = dnnl::algorithm::eltwise_tanh; break;
+  }
+}
+
+// Sample positions of a resize along one axis (kAsymmetric / kAlignCorners /
+// kHalfPixel), as two source indices and the weight of the second.
+void resize_axis(int in, int out, ResizeCoordinates mode, bool bilinear, std::vector<int> *i0,
+                 std::vector<int> *i1, std::vector<float> *w1) {
+  i0->resize(out);
+  i1->resize(out);
+  w1->resize(out);
+  const float scale = static_cast<float>(out) / in;
+  for (int o = 0; o < out; ++o) {
+    float x = 0.f;
+    switch (mode) {
+      case ResizeCoordinates::kAsymmetric: x = o / scale; break;
+      case ResizeCoordinates::kHalfPixel: x = std::max((o + 0.5f) / scale - 0.5f, 0.f); break;
+      case ResizeCoordinates::kAlignCorners:
+        x = out > 1 ? static_cast<float>(o) * (in - 1) / (out - 1) : 0.f;
+        break;
+    }
+    if (!bilinear) {
+      // Nearest: the cell that holds the sample (floor); align-corners rounds.
+      int n = mode == ResizeCoordinates::kAlignCorners ? static_cast<int>(std::lround(x))
+              : mode == ResizeCoordinates::kHalfPixel
+                  ? static_cast<int>(std::floor((o + 0.5f) / scale))
+                  : static_cast<int>(std::floor(x));
+      n = std::min(std::max(n, 0), in - 1);
+      (*i0)[o] = (*i1)[o] = n;
+      (*w1)[o] = 0.f;
+      continue;
+    }
+    const int f = std::min(static_cast<int>(std::floor(x)), in - 1);
+    (*i0)[o] = f;
+    (*i1)[o] = std::min(f + 1, in - 1);
+    (*w1)[o] = x - f;
+  }
+}
+
+}  // namespace
+
+bool onednn_built() { return true; }
+
+bool onednn_supports(Precision p, std::string *why) {
+  switch (p) {
+    case Precision::kAuto:
+    case Precision::kFp32: return true;
+    case Precision::kBf16:
+      if (isa_at_least(dnnl_cpu_isa_avx512_core_bf16)) return true;
+      if (why) *why = std::string("precision=bf16 needs AVX512-BF16; this CPU has ") + isa_name();
+      return false;
+    case Precision::kInt8:
+      if (isa_at_least(dnnl_cpu_isa_avx512_core_vnni)) return true;
+      if (why) *why = std::string("precision=int8 needs AVX512-VNNI; this CPU has ") + isa_name();
+      return false;
+  }
+  return false;
+}
+
+struct OneDnnEngine::Impl {
+  struct Tensor {
+    memory::desc md;
+    memory mem;
+    int first = -1, last = -1;  // steps that write first / read last
+    bool external = false;      // the caller's input/output: not planned
+  };
+  struct Step {
+    dnnl::primitive prim;
+    bool has_prim = false;
+    std::vector<std::pair<int, int>> tensor_args;  // (DNNL_ARG_*, tensor)
+    std::vector<std::pair<int, memory>> const_args;
+    std::function<void()> custom;
+    std::string kind;
+    std::int64_t macs = 0;
+    std::unordered_map<int, memory> args;  // built after planning
+  };
+
+  dnnl::engine eng{dnnl::engine::kind::cpu, 0};
+  dnnl::stream strm{eng};
+  Options options;
+  dt act = dt::f32;
+  std::vector<Tensor> tensors;
+  std::vector<Step> steps;
+  std::vector<std::tuple<int, memory::desc, int>> converted;  // (tensor, md) -> tensor
+  int input_tensor = -1, output_tensor = -1;
+  int in_c = 0, out_c = 0, out_h = 0, out_w = 0;
+  std::vector<std::unique_ptr<char[], void (*)(char *)>> buffers;
+  memory scratchpad;
+  size_t scratch_bytes = 0;
+  dnnl::primitive_attr base_attr;  // no post-ops, user scratchpad: never modified
+
+  Impl() { base_attr = fresh_attr(); }
+
+  // A new attribute object each time: dnnl::primitive_attr is a shared handle,
+  // so setting post-ops on a copy would change every primitive's attributes.
+  static dnnl::primitive_attr fresh_attr() {
+    dnnl::primitive_attr a;
+    a.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+    return a;
+  }
+
+  int add_tensor(const memory::desc &md, bool external = false) {
+    Tensor t;
+    t.md = md;
+    t.external = external;
+    t.mem = memory(md, eng, DNNL_MEMORY_NONE);
+    tensors.push_back(std::move(t));
+    return static_cast<int>(tensors.size()) - 1;
+  }
+
+  void note_scratch(const memory::desc &md) { scratch_bytes = std::max(scratch_bytes, md.get_size()); }
+
+  Step &add_step(dnnl::primitive prim, const std::string &kind) {
+    Step s;
+    s.prim = std::move(prim);
+    s.has_prim = true;
+    s.kind = kind;
+    steps.push_back(std::move(s));
+    return steps.back();
+  }
+
+  void use(Step &s, int arg, int tensor, bool writes) {
+    s.tensor_args.emplace_back(arg, tensor);
+    const int idx = static_cast<int>(steps.size()) - 1;
+    Tensor &t = tensors[tensor];
+    if (writes && t.first < 0) t.first = idx;
+    t.last = std::max(t.last, idx);
+    if (!writes && t.first < 0) t.first = idx;
+  }
+
+  // Copies `src` into `dst` with a reorder (layout and data type conversion).
+  void add_reorder(int src, int dst, const std::string &kind = "reorder") {
+    dnnl::reorder::primitive_desc pd;
+    try {
+      pd = dnnl::reorder::primitive_desc(eng, tensors[src].md, eng, tensors[dst].md, base_attr);
+    } catch (const dnnl::error &e) {
+      throw std::runtime_error("no reorder from " + md_string(tensors[src].md) + " to " +
+                               md_string(tensors[dst].md));
+    }
+    note_scratch(pd.scratchpad_desc());
+    Step &s = add_step(dnnl::reorder(pd), kind);
+    use(s, DNNL_ARG_FROM, src, false);
+    use(s, DNNL_ARG_TO, dst, true);
+  }
+
+  // Tensor `t` in layout `want`: itself, or a reordered copy (made once).
+  int as(int t, const memory::desc &want) {
+    if (tensors[t].md == want) return t;
+    for (auto &[from, md, to] : converted)
+      if (from == t && md == want) return to;
+    const int c = add_tensor(want);
+    add_reorder(t, c);
+    converted.emplace_back(t, want, c);
+    return c;
+  }
+
+  memory const_memory(const memory::desc &md, const void *data) {
+    memory m(md, eng);
+    std::memcpy(m.get_data_handle(), data, md.get_size());
+    return m;
+  }
+
+  // Plans the intermediate tensors into shared buffers by lifetime and
+  // allocates them (the only allocation of activations).
+  void plan_memory() {
+    struct Buffer {
+      size_t bytes = 0;
+      int free_after = -1;  // the last step that reads the tensor in it
+    };
+    std::vector<Buffer> pool;
+    std::vector<int> order;
+    for (size_t i = 0; i < tensors.size(); ++i)
+      if (!tensors[i].external && tensors[i].first >= 0) order.push_back(static_cast<int>(i));
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return tensors[a].first < tensors[b].first; });
+    std::vector<int> assigned(tensors.size(), -1);
+    for (int t : order) {
+      const size_t need = tensors[t].md.get_size();
+      int best = -1;
+      for (size_t b = 0; b < pool.size(); ++b) {
+        if (pool[b].free_after >= tensors[t].first) continue;
+        if (best < 0) {
+          best = static_cast<int>(b);
+          continue;
+        }
+        // Best fit among those big enough, else the biggest (it grows).
+        const bool fits = pool[b].bytes >= need, best_fits = pool[best].bytes >= need;
+        if ((fits && (!best_fits || pool[b].bytes < pool[best].bytes)) ||
+            (!fits && !best_fits && pool[b].bytes > pool[best].bytes))
+          best = static_cast<int>(b);
+      }
+      if (best < 0) {
+        pool.push_back({});
+        best = static_cast<int>(pool.size()) - 1;
+      }
+      pool[best].bytes = std::max(pool[best].bytes, need);
+      pool[best].free_after = tensors[t].last;
+      assigned[t] = best;
+    }
+    auto alloc = [](size_t bytes) {
+      return std::unique_ptr<char[], void (*)(char *)>(
+          static_cast<char *>(std::aligned_alloc(64, (std::max<size_t>(bytes, 64) + 63) / 64 * 64)),
+          [](char *p) { std::free(p); });
+    };
+    for (const Buffer &b : pool) buffers.push_back(alloc(b.bytes));
+    for (size_t t = 0; t < tensors.size(); ++t)
+      if (assigned[t] >= 0) tensors[t].mem.set_data_handle(buffers[assigned[t]].get());
+    if (scratch_bytes > 0) {
+      buffers.push_back(alloc(scratch_bytes));
+      scratchpad = memory({{static_cast<memory::dim>(scratch_bytes)}, dt::u8, tag::a}, eng,
+                          buffers.back().get());
+    }
+    for (Step &s : steps) {
+      if (!s.has_prim) continue;
+      for (auto &[arg, t] : s.tensor_args) s.args[arg] = tensors[t].mem;
+      for (auto &[arg, m] : s.const_args) s.args[arg] = m;
+      if (scratch_bytes > 0) s.args[DNNL_ARG_SCRATCHPAD] = scratchpad;
+    }
+  }
+
+  bool run(const float *input, float *output, std::vector<StepProfile> *profile,
+           std::string *error) {
+    if (options.threads > 0) omp_set_num_threads(options.threads);
+    try {
+      tensors[input_tensor].mem.set_data_handle(const_cast<float *>(input));
+      tensors[output_tensor].mem.set_data_handle(output);
+      for (Step &s : steps) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (s.has_prim) {
+          s.prim.execute(strm, s.args);
+          if (profile) strm.wait();
+        } else {
+          strm.wait();
+          s.custom();
+        }
+        if (profile) {
+          const double sec =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          auto it = std::find_if(profile->begin(), profile->end(),
+                                 [&](const StepProfile &p) { return p.kind == s.kind; });
+          if (it == profile->end()) {
+            profile->push_back({s.kind, 0, 0.0, 0});
+            it = profile->end() - 1;
+          }
+          it->seconds += sec;
+          it->count += 1;
+          it->macs += s.macs;
+        }
+      }
+      strm.wait();
+    } catch (const dnnl::error &e) {
+      return fail(error, std::string("oneDNN forward failed: ") + e.what());
+    }
+    return true;
+  }
+
+  bool build(const Graph &graph, int in_w, int in_h, std::string *error);
+};
+
+bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *error) {
+  std::vector<int> hs, ws;
+  if (!infer_sizes(g, in_h, in_w, &hs, &ws, error)) return false;
+  const int n_nodes = static_cast<int>(g.nodes.size());
+
+  // --- Graph-level fusion into Ops -----------------------------------------
+  std::vector<int> consumers(n_nodes, 0);
+  for (const Node &n : g.nodes)
+    for (int in : n.inputs) ++consumers[in];
+  ++consumers[g.output];
+  // Convolutions whose only consumer is an Add: executed at the Add with a
+  // sum post-op (the other operand copied into the output first).
+  std::vector<int> add_of_conv(n_nodes, -1);
+  for (int id = 0; id < n_nodes; ++id) {
+    const Node &n = g.nodes[id];
+    if (n.op != OpKind::kAdd || n.inputs[0] == n.inputs[1]) continue;
+    for (int k = 1; k >= 0; --k) {  // prefer the second operand (the later branch)
+      const int c = n.inputs[k];
+      if (g.nodes[c].op == OpKind::kConvolution && consumers[c] == 1 && add_of_conv[c] < 0) {
+        add_of_conv[c] = id;
+        break;
+      }
+    }
+  }
+  std::vector<Op> ops;
+  std::vector<int> op_of(n_nodes, -1);  // node -> op holding its value
+  for (int id = 0; id < n_nodes; ++id) {
+    const Node &n = g.nodes[id];
+    auto emit = [&](int node) {
+      Op op;
+      op.node = node;
+      const Node &src = g.nodes[node];
+      if (src.op == OpKind::kConvolution) {
+        op.weights = src.weights;
+        op.bias = src.bias;
+        if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
+      } else if (src.op == OpKind::kChannelAffine || src.op == OpKind::kAdd) {
+        if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
+      }
+      ops.push_back(std::move(op));
+      return static_cast<int>(ops.size()) - 1;
+    };
+    switch (n.op) {
+      case OpKind::kConvolution:
+        if (add_of_conv[id] >= 0) break;  // emitted at its Add
+        op_of[id] = emit(id);
+        break;
+      case OpKind::kAdd: {
+        int conv = -1;
+        for (int in : n.inputs)
+          if (add_of_conv[in] == id) conv = in;
+        if (conv < 0) {
+          op_of[id] = emit(id);
+          break;
+        }
+        const int o = emit(conv);
+        ops[o].sum_value = n.inputs[0] == conv ? n.inputs[1] : n.inputs[0];
+        ops[o].post.push_back({true, {}});
+        if (n.activation.kind != ActivationKind::kNone) ops[o].post.push_back({false, n.activation});
+        op_of[conv] = op_of[id] = o;
+        break;
+      }
+      case OpKind::kChannelAffine: {
+        // After a convolution with nothing fused: folded into its weights.
+        const int in = n.inputs[0];
+        const int p = op_of[in];
+        if (p >= 0 && consumers[in] == 1 && in != g.output &&
+            g.nodes[ops[p].node].op == OpKind::kConvolution && ops[p].post.empty()) {
+          Op &op = ops[p];
+          const int oc = g.nodes[op.node].channels;
+          const size_t per = op.weights.size() / oc;
+          if (op.bias.empty()) op.bias.assign(oc, 0.f);
+          for (int o = 0; o < oc; ++o) {
+            const float s = n.scale.empty() ? 1.f : n.scale[n.scale.size() == 1 ? 0 : o];
+            const float b = n.shift.empty() ? 0.f : n.shift[n.shift.size() == 1 ? 0 : o];
+            for (size_t k = 0; k < per; ++k) op.weights[o * per + k] *= s;
+            op.bias[o] = op.bias[o] * s + b;
+          }
+          if (n.activation.kind != ActivationKind::kNone) op.post.push_back({false, n.activation});
+          op_of[id] = p;
+          break;
+        }
+        op_of[id] = emit(id);
+        break;
+      }
+      case OpKind::kActivation: {
+        const int in = n.inputs[0];
+        const int p = op_of[in];
+        const OpKind pk = p >= 0 ? g.nodes[ops[p].node].op : OpKind::kInput;
+        if (p >= 0 && consumers[in] == 1 &&
+            (pk == OpKind::kConvolution || pk == OpKind::kChannelAffine || pk == OpKind::kAdd)) {
+          ops[p].post.push_back({false, n.activation});
+          op_of[id] = p;
+          break;
+        }
+        op_of[id] = emit(id);
+        break;
+      }
+      default: op_of[id] = emit(id); break;
+    }
+  }
+
+  // --- Primitives ----------------------------------------------------------
+  std::vector<int> tensor_of_op(ops.size(), -1);
+  auto value = [&](int node) { return tensor_of_op[op_of[node]]; };
+  auto dims4 = [&](int c, int h, int w) { return memory::dims{1, c, h, w}; };
+  auto f32_plain = [&](int c, int h, int w) { return memory::desc(dims4(c, h, w), dt::f32, tag::nchw); };
+
+  int current = g.output;
+  try {
+    for (size_t oi = 0; oi < ops.size(); ++oi) {
+      Op &op = ops[oi];
+      const int id = op.node;
+      current = id;
+      const Node &n = g.nodes[id];
+      // The output size of the op: of the last node folded into it (same size).
+      const int oh = hs[id], ow = ws[id], oc = n.channels;
+      switch (n.op) {
+        case OpKind::kInput: {
+          in_c = n.channels;
+          tensor_of_op[oi] = input_tensor = add_tensor(f32_plain(oc, in_h, in_w), true);
+          break;
+        }
+        case OpKind::kConvolution: {
+          const int in = n.inputs[0];
+          const int ic = g.nodes[in].channels;
+          const int ih = hs[in], iw = ws[in];
+          int t, l, b, r;
+          resolve_padding(n, ih, iw, &t, &l, &b, &r);
+          const memory::desc src_md(dims4(ic, ih, iw), act, tag::any);
+          const memory::desc dst_md(dims4(oc, oh, ow), act, tag::any);
+          const bool grouped = n.groups > 1;
+          const memory::dims wdims =
+              grouped ? memory::dims{n.groups, oc / n.groups, ic / n.groups, n.kernel_h, n.kernel_w}
+                      : memory::dims{oc, ic, n.kernel_h, n.kernel_w};
+          const memory::desc w_any(wdims, act, tag::any);
+          const memory::desc w_user(wdims, dt::f32, grouped ? tag::goihw : tag::oihw);
+          const memory::desc bias_md({oc}, dt::f32, tag::a);
+          dnnl::primitive_attr attr = fresh_attr();
+          dnnl::post_ops po;
+          for (const PostOp &p : op.post) {
+            if (p.sum)
+              po.append_sum(1.f);
+            else
+              append_eltwise(po, p.act);
+          }
+          attr.set_post_ops(po);
+          dnnl::convolution_forward::desc d(
+              dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src_md,
+              w_any, bias_md, dst_md, {n.stride_h, n.stride_w},
+              {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
+          dnnl::convolution_forward::primitive_desc pd(d, attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          // Weights: reordered once into the layout the kernel wants.
+          memory w_src(w_user, eng, op.weights.data());
+          memory w(pd.weights_desc(), eng);
+          dnnl::reorder(w_src, w).execute(strm, w_src, w);
+          std::vector<float> bias = op.bias.empty() ? std::vector<float>(oc, 0.f) : op.bias;
+          memory bm = const_memory(bias_md, bias.data());
+          strm.wait();
+          const int src = as(value(in), pd.src_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          if (op.sum_value >= 0) add_reorder(value(op.sum_value), dst, "residual copy");
+          const bool dw = n.groups == ic && n.groups == oc && n.groups > 1;
+          std::string kind = "conv " + std::to_string(n.kernel_h) + "x" + std::to_string(n.kernel_w);
+          if (dw) kind += " dw";
+          else if (n.groups > 1) kind += " grouped";
+          if (n.stride_h > 1 || n.stride_w > 1) kind += " s" + std::to_string(n.stride_h);
+          if (n.dilation_h > 1 || n.dilation_w > 1) kind += " dil";
+          if (id == 1 || ic <= 4) kind = "conv first";
+          Step &s = add_step(dnnl::convolution_forward(pd), kind);
+          s.macs = static_cast<std::int64_t>(oh) * ow * static_cast<std::int64_t>(op.weights.size());
+          use(s, DNNL_ARG_SRC, src, false);
+          s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
+          s.const_args.emplace_back(DNNL_ARG_BIAS, bm);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kChannelAffine:
+        case OpKind::kAdd: {
+          const int a = value(n.inputs[0]);
+          const memory::desc a_md = tensors[a].md;
+          std::vector<float> scale = n.scale, shift = n.shift;
+          const bool add = n.op == OpKind::kAdd;
+          int b = -1;
+          memory::desc b_md;
+          if (add) {
+            b = as(value(n.inputs[1]), a_md);
+            b_md = tensors[b].md;
+          } else {
+            if (scale.empty() && shift.empty()) scale = {1.f};
+            if (scale.empty()) std::swap(scale, shift);  // shift only: one binary add
+            b_md = memory::desc({1, scale.size() == 1 ? 1 : oc, 1, 1}, dt::f32, tag::nchw);
+          }
+          dnnl::primitive_attr attr = fresh_attr();
+          dnnl::post_ops po;
+          memory shift_mem;
+          const bool affine_shift = !add && !shift.empty() && !n.scale.empty();
+          if (affine_shift) {
+            const memory::desc s_md({1, shift.size() == 1 ? 1 : oc, 1, 1}, dt::f32, tag::nchw);
+            po.append_binary(dnnl::algorithm::binary_add, s_md);
+            shift_mem = const_memory(s_md, shift.data());
+          }
+          for (const PostOp &p : op.post) append_eltwise(po, p.act);
+          attr.set_post_ops(po);
+          const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
+          const auto alg = add || n.scale.empty() ? dnnl::algorithm::binary_add
+                                                  : dnnl::algorithm::binary_mul;
+          dnnl::binary::desc d(alg, a_md, b_md, dst_any);
+          dnnl::binary::primitive_desc pd(d, attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::binary(pd), add ? "add" : "channel affine");
+          use(s, DNNL_ARG_SRC_0, a, false);
+          if (add)
+            use(s, DNNL_ARG_SRC_1, b, false);
+          else
+            s.const_args.emplace_back(DNNL_ARG_SRC_1, const_memory(b_md, scale.data()));
+          if (affine_shift)
+            s.const_args.emplace_back(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1, shift_mem);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kConcat: {
+          std::vector<int> srcs;
+          std::vector<memory::desc> mds;
+          for (int in : n.inputs) {
+            int t = value(in);
+            // Concat wants one data type; a custom op's f32 output is converted.
+            if (tensors[t].md.data_type() != act)
+              t = as(t, memory::desc(tensors[t].md.dims(), act, tag::nchw));
+            srcs.push_back(t);
+            mds.push_back(tensors[t].md);
+          }
+          const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
+          dnnl::concat::primitive_desc pd(dst_any, 1, mds, eng, base_attr);
+          note_scratch(pd.scratchpad_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::concat(pd), "concat");
+          for (size_t k = 0; k < srcs.size(); ++k) use(s, DNNL_ARG_MULTIPLE_SRC + static_cast<int>(k), srcs[k], false);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kResize: {
+          const int in = n.inputs[0];
+          const int ih = hs[in], iw = ws[in];
+          const bool native = n.coordinates == ResizeCoordinates::kHalfPixel || !n.bilinear;
+          if (native) {
+            // oneDNN's linear resampling is half-pixel with edge clamping, and
+            // its nearest picks floor(x_out / zoom) for integer zooms: both
+            // what the graph means here.
+            const int src = value(in);
+            const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
+            dnnl::resampling_forward::desc d(
+                dnnl::prop_kind::forward_inference,
+                n.bilinear ? dnnl::algorithm::resampling_linear
+                           : dnnl::algorithm::resampling_nearest,
+                tensors[src].md, dst_any);
+            dnnl::resampling_forward::primitive_desc pd(d, base_attr, eng);
+            note_scratch(pd.scratchpad_desc());
+            const int dst = add_tensor(pd.dst_desc());
+            Step &s = add_step(dnnl::resampling_forward(pd), "resize");
+            use(s, DNNL_ARG_SRC, src, false);
+            use(s, DNNL_ARG_DST, dst, true);
+            tensor_of_op[oi] = dst;
+            break;
+          }
+          // Asymmetric / align-corners bilinear: our own loop on plain f32.
+          const int src = as(value(in), f32_plain(oc, ih, iw));
+          const int dst = add_tensor(f32_plain(oc, oh, ow));
+          Step s;
+          s.kind = "resize";
+          steps.push_back(std::move(s));
+          Step &st = steps.back();
+          use(st, 0, src, false);
+          use(st, 0, dst, true);
+          auto y0 = std::make_shared<std::vector<int>>(), y1 = std::make_shared<std::vector<int>>(),
+               x0 = std::make_shared<std::vector<int>>(), x1 = std::make_shared<std::vector<int>>();
+          auto wy = std::make_shared<std::vector<float>>(), wx = std::make_shared<std::vector<float>>();
+          resize_axis(ih, oh, n.coordinates, true, y0.get(), y1.get(), wy.get());
+          resize_axis(iw, ow, n.coordinates, true, x0.get(), x1.get(), wx.get());
+          memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
+          st.custom = [=]() {
+            const float *in_p = static_cast<const float *>(src_mem.get_data_handle());
+            float *out_p = static_cast<float *>(dst_mem.get_data_handle());
+#pragma omp parallel for schedule(static)
+            for (int c = 0; c < oc; ++c) {
+              const float *plane = in_p + static_cast<size_t>(c) * ih * iw;
+              float *o = out_p + static_cast<size_t>(c) * oh * ow;
+              for (int y = 0; y < oh; ++y) {
+                const float *r0 = plane + (*y0)[y] * iw, *r1 = plane + (*y1)[y] * iw;
+                const float fy = (*wy)[y];
+                for (int x = 0; x < ow; ++x) {
+                  const float fx = (*wx)[x];
+                  const float top = r0[(*x0)[x]] + fx * (r0[(*x1)[x]] - r0[(*x0)[x]]);
+                  const float bot = r1[(*x0)[x]] + fx * (r1[(*x1)[x]] - r1[(*x0)[x]]);
+                  o[y * ow + x] = top + fy * (bot - top);
+                }
+              }
+            }
+          };
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kMaxPool:
+        case OpKind::kAvgPool: {
+          const int in = n.inputs[0];
+          int t, l, b, r;
+          resolve_padding(n, hs[in], ws[in], &t, &l, &b, &r);
+          const int src = value(in);
+          const memory::desc dst_any(dims4(oc, oh, ow), tensors[src].md.data_type(), tag::any);
+          dnnl::pooling_forward::desc d(
+              dnnl::prop_kind::forward_inference,
+              n.op == OpKind::kMaxPool ? dnnl::algorithm::pooling_max
+                                       : dnnl::algorithm::pooling_avg_exclude_padding,
+              tensors[src].md, dst_any, {n.stride_h, n.stride_w}, {n.kernel_h, n.kernel_w},
+              {t, l}, {b, r});
+          dnnl::pooling_forward::primitive_desc pd(d, base_attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::pooling_forward(pd), "pool");
+          use(s, DNNL_ARG_SRC, src, false);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kActivation: {
+          const int src = value(n.inputs[0]);
+          dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
+          float alpha, beta;
+          eltwise_of(n.activation, &alg, &alpha, &beta);
+          dnnl::eltwise_forward::desc d(dnnl::prop_kind::forward_inference, alg, tensors[src].md,
+                                        alpha, beta);
+          dnnl::eltwise_forward::primitive_desc pd(d, base_attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::eltwise_forward(pd), "activation");
+          use(s, DNNL_ARG_SRC, src, false);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+      }
+      if (tensor_of_op[oi] < 0) return fail(error, node_label(g, id) + ": not built");
+    }
+    // The output, as the caller's contiguous NCHW float.
+    const int out = value(g.output);
+    current = g.output;
+    out_c = g.nodes[g.output].channels;
+    out_h = hs[g.output];
+    out_w = ws[g.output];
+    output_tensor = add_tensor(f32_plain(out_c, out_h, out_w), true);
+    add_reorder(out, output_tensor, "output reorder");
+  } catch (const std::exception &e) {
+    return fail(error, "oneDNN cannot build " + node_label(g, current) + ": " + e.what());
+  }
+  plan_memory();
+  return true;
+}
+
+OneDnnEngine::OneDnnEngine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+OneDnnEngine::~OneDnnEngine() = default;
+
+std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_width,
+                                                   int in_height, const Options &options,
+                                                   std::string *error) {
+  std::string local;
+  if (!error) error = &local;
+  Graph g = graph;
+  if (!validate_graph(g, error)) return nullptr;
+  if (in_width <= 0 || in_height <= 0) {
+    *error = "input size " + std::to_string(in_width) + "x" + std::to_string(in_height) +
+             " is not positive";
+    return nullptr;
+  }
+  Options opt = options;
+  if (opt.precision == Precision::kAuto) opt.precision = auto_precision(g);
+  if (!onednn_supports(opt.precision, error)) return nullptr;
+  if (opt.precision == Precision::kInt8) {
+    *error = "precision=int8 is not implemented in the oneDNN engine yet";
+    return nullptr;
+  }
+  if (opt.threads < 0) {
+    *error = "threads must be >= 0";
+    return nullptr;
+  }
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  auto impl = std::make_unique<Impl>();
+  impl->options = opt;
+  impl->act = opt.precision == Precision::kBf16 ? dt::bf16 : dt::f32;
+  try {
+    if (!impl->build(g, in_width, in_height, error)) return nullptr;
+  } catch (const dnnl::error &e) {
+    *error = std::string("oneDNN: ") + e.what();
+    return nullptr;
+  }
+  return std::unique_ptr<OneDnnEngine>(new OneDnnEngine(std::move(impl)));
+}
+
+bool OneDnnEngine::forward(const float *input, float *output, std::string *error) {
+  return impl_->run(input, output, nullptr, error);
+}
+
+bool OneDnnEngine::forward_profiled(const float *input, float *output,
+                                    std::vector<StepProfile> *profile, std::string *error) {
+  return impl_->run(input, output, profile, error);
+}
+
+int OneDnnEngine::input_channels() const { return impl_->in_c; }
+int OneDnnEngine::output_channels() const { return impl_->out_c; }
+int OneDnnEngine::output_height() const { return impl_->out_h; }
+int OneDnnEngine::output_width() const { return impl_->out_w; }
+Precision OneDnnEngine::precision() const { return impl_->options.precision; }
+
+std::string OneDnnEngine::describe() const {
+  const dnnl_version_t *v = dnnl_version();
+  std::string s = "oneDNN " + std::to_string(v->major) + "." + std::to_string(v->minor) + "." +
+                  std::to_string(v->patch) + " " + precision_name(impl_->options.precision) + ", ";
+  s += impl_->options.threads > 0 ? std::to_string(impl_->options.threads) + " threads"
+                                  : std::to_string(omp_get_max_threads()) + " threads (default)";
+  s += ", " + std::to_string(impl_->steps.size()) + " steps, " + isa_name();
+  return s;
+}
+
+#endif  // POSE_HAVE_ONEDNN
+
+}  // namespace pose::net

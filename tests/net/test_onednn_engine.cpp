@@ -1,0 +1,358 @@
+// The oneDNN engine, op by op, on small generated graphs against the plain-loop
+// reference (graph_reference.h): FP32 within 1e-4 (relative to the output's
+// range), BF16 within 2 % of it; bad graphs and sizes give error strings.
+// Skipped (77) when gst-pose was built without oneDNN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "graph_reference.h"
+#include "pose/net/graph.h"
+#include "pose/net/onednn_engine.h"
+
+namespace {
+
+using namespace pose::net;
+using pose_test::RefTensor;
+
+std::mt19937 &rng() {
+  static std::mt19937 r(1234);
+  return r;
+}
+
+std::vector<float> uniform(size_t n, float lo, float hi) {
+  std::uniform_real_distribution<float> d(lo, hi);
+  std::vector<float> v(n);
+  for (float &x : v) x = d(rng());
+  return v;
+}
+
+Graph start(int channels) {
+  Graph g;
+  Node in;
+  in.op = OpKind::kInput;
+  in.name = "input";
+  in.channels = channels;
+  g.add(in);
+  return g;
+}
+
+int channels_of(Graph &g, int id) {
+  std::string e;
+  Graph copy = g;
+  copy.output = id;
+  EXPECT_TRUE(validate_graph(copy, &e)) << e;
+  return copy.nodes[id].channels;
+}
+
+// Positional so the cases read as one line each; trailing fields default.
+struct ConvSpec {
+  ConvSpec(int out_ = 8, int k_ = 3, int stride_ = 1, int dilation_ = 1, int groups_ = 1,
+           int pad_ = -1, PadMode mode_ = PadMode::kExplicit, Activation act_ = {},
+           bool bias_ = true)
+      : out(out_), k(k_), stride(stride_), dilation(dilation_), groups(groups_), pad(pad_),
+        mode(mode_), act(act_), bias(bias_) {}
+  int out, k, stride, dilation, groups, pad;  // pad -1: same (k/2 * dilation)
+  PadMode mode;
+  Activation act;
+  bool bias;
+};
+
+int conv(Graph &g, int in, ConvSpec s) {
+  const int ic = channels_of(g, in);
+  Node n;
+  n.op = OpKind::kConvolution;
+  n.name = "conv" + std::to_string(g.nodes.size());
+  n.inputs = {in};
+  n.channels = s.out;
+  n.kernel_h = n.kernel_w = s.k;
+  n.stride_h = n.stride_w = s.stride;
+  n.dilation_h = n.dilation_w = s.dilation;
+  n.groups = s.groups;
+  n.pad_mode = s.mode;
+  const int pad = s.pad < 0 ? (s.k / 2) * s.dilation : s.pad;
+  n.pad_top = n.pad_left = n.pad_bottom = n.pad_right = pad;
+  const size_t fan = static_cast<size_t>(ic / s.groups) * s.k * s.k;
+  const float lim = 1.5f / std::sqrt(static_cast<float>(fan));
+  n.weights = uniform(s.out * fan, -lim, lim);
+  if (s.bias) n.bias = uniform(s.out, -0.2f, 0.2f);
+  n.activation = s.act;
+  return g.add(n);
+}
+
+int op(Graph &g, OpKind kind, std::vector<int> inputs, Activation act = {}) {
+  Node n;
+  n.op = kind;
+  n.name = "op" + std::to_string(g.nodes.size());
+  n.inputs = std::move(inputs);
+  n.activation = act;
+  return g.add(n);
+}
+
+int resize(Graph &g, int in, int zh, int zw, ResizeCoordinates mode, bool bilinear = true) {
+  Node n;
+  n.op = OpKind::kResize;
+  n.name = "resize" + std::to_string(g.nodes.size());
+  n.inputs = {in};
+  n.zoom_h = zh;
+  n.zoom_w = zw;
+  n.coordinates = mode;
+  n.bilinear = bilinear;
+  return g.add(n);
+}
+
+int pool(Graph &g, int in, OpKind kind, int k, int stride, PadMode mode, int pad = 0) {
+  Node n;
+  n.op = kind;
+  n.name = "pool" + std::to_string(g.nodes.size());
+  n.inputs = {in};
+  n.kernel_h = n.kernel_w = k;
+  n.stride_h = n.stride_w = stride;
+  n.pad_mode = mode;
+  n.pad_top = n.pad_left = n.pad_bottom = n.pad_right = pad;
+  return g.add(n);
+}
+
+int affine(Graph &g, int in, std::vector<float> scale, std::vector<float> shift, Activation act = {}) {
+  Node n;
+  n.op = OpKind::kChannelAffine;
+  n.name = "affine" + std::to_string(g.nodes.size());
+  n.inputs = {in};
+  n.scale = std::move(scale);
+  n.shift = std::move(shift);
+  n.activation = act;
+  return g.add(n);
+}
+
+// Runs the engine and the reference on one random input; returns the largest
+// difference divided by max(1, the reference output's range).
+double engine_error(Graph g, int out, int w, int h, Precision p = Precision::kFp32,
+                    int threads = 0) {
+  g.output = out;
+  std::string e;
+  EXPECT_TRUE(validate_graph(g, &e)) << e;
+  RefTensor in;
+  in.c = g.nodes[0].channels;
+  in.h = h;
+  in.w = w;
+  in.v = uniform(static_cast<size_t>(in.c) * h * w, -1.f, 1.f);
+  const RefTensor ref = pose_test::reference_forward(g, in);
+  OneDnnEngine::Options opt;
+  opt.precision = p;
+  opt.threads = threads;
+  auto eng = OneDnnEngine::create(g, w, h, opt, &e);
+  EXPECT_TRUE(eng) << e;
+  if (!eng) return 1e9;
+  EXPECT_EQ(eng->output_channels(), ref.c);
+  EXPECT_EQ(eng->output_height(), ref.h);
+  EXPECT_EQ(eng->output_width(), ref.w);
+  std::vector<float> got(ref.v.size(), -7.f);
+  // Twice: the planned buffers must not carry state from one frame to the next.
+  for (int pass = 0; pass < 2; ++pass) EXPECT_TRUE(eng->forward(in.v.data(), got.data(), &e)) << e;
+  const auto [mn, mx] = std::minmax_element(ref.v.begin(), ref.v.end());
+  double worst = 0;
+  for (size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - ref.v[i]));
+  return worst / std::max(1.0, double(*mx - *mn));
+}
+
+constexpr double kFp32Tol = 1e-4;
+
+TEST(OneDnnEngine, Convolutions) {
+  struct Case {
+    const char *what;
+    ConvSpec spec;
+    int in_c;
+  };
+  const Case cases[] = {
+      {"1x1", {16, 1, 1, 1, 1, 0}, 24},
+      {"3x3 pad 1 relu", {8, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()}, 5},
+      {"3x3 s2 same-upper relu6", {8, 3, 2, 1, 1, 0, PadMode::kSameUpper, Activation::relu6()}, 3},
+      {"3x3 s2 same-lower", {8, 3, 2, 1, 1, 0, PadMode::kSameLower, Activation::none()}, 4},
+      {"3x3 valid no bias", {8, 3, 1, 1, 1, 0, PadMode::kValid, Activation::none(), false}, 6},
+      {"3x3 dilation 2", {8, 3, 1, 2, 1, -1, PadMode::kExplicit, Activation::elu(1.0f)}, 8},
+      {"3x3 depthwise relu6", {32, 3, 1, 1, 32, -1, PadMode::kExplicit, Activation::relu6()}, 32},
+      {"3x3 depthwise s2", {24, 3, 2, 1, 24, 0, PadMode::kSameUpper, Activation::relu()}, 24},
+      {"3x3 grouped", {16, 3, 1, 1, 4, -1}, 8},
+      {"7x7 elu", {8, 7, 1, 1, 1, -1, PadMode::kExplicit, Activation::elu(0.5f)}, 8},
+      {"1x1 sigmoid", {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kSigmoid, 0.f, 0.f, 1.f}}, 16},
+      {"1x1 tanh", {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kTanh, 0.f, 0.f, 1.f}}, 16},
+  };
+  for (const Case &c : cases) {
+    Graph g = start(c.in_c);
+    const int out = conv(g, 0, c.spec);
+    EXPECT_LT(engine_error(g, out, 13, 11), kFp32Tol) << c.what;
+  }
+}
+
+TEST(OneDnnEngine, ResidualAddFusedAndPlain) {
+  Graph g = start(8);
+  const int a = conv(g, 0, {16, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu6()});
+  const int b = conv(g, a, {16, 3, 1, 1, 16, -1, PadMode::kExplicit, Activation::relu6()});
+  const int c = conv(g, b, {16, 1, 1, 1, 1, 0});
+  const int sum = op(g, OpKind::kAdd, {a, c}, Activation::relu());  // fused: sum post-op
+  EXPECT_LT(engine_error(g, sum, 12, 10), kFp32Tol);
+  // Both operands used elsewhere too: a plain binary add.
+  Graph h = start(8);
+  const int x = conv(h, 0, {8, 1, 1, 1, 1, 0});
+  const int y = conv(h, 0, {8, 3, 1, 1, 1, -1});
+  const int s = op(h, OpKind::kAdd, {x, y});
+  const int cat = op(h, OpKind::kConcat, {s, x, y});
+  EXPECT_LT(engine_error(h, cat, 12, 10), kFp32Tol);
+  // An Add of the input with itself after an activation node.
+  Graph k = start(3);
+  const int r = op(k, OpKind::kActivation, {0}, Activation::relu());
+  const int d = op(k, OpKind::kAdd, {r, r}, Activation::clip(-0.5f, 0.7f));
+  EXPECT_LT(engine_error(k, d, 9, 7), kFp32Tol);
+}
+
+TEST(OneDnnEngine, ChannelAffineAtInputAndFolded) {
+  Graph g = start(3);
+  const int pre = affine(g, 0, {1 / 255.f, 2.f, 0.5f}, {-0.5f, 0.1f, 0.f});
+  const int c = conv(g, pre, {8, 3, 2, 1, 1, 0, PadMode::kSameUpper});
+  const int bn = affine(g, c, uniform(8, 0.5f, 2.f), uniform(8, -1.f, 1.f), Activation::relu());
+  EXPECT_LT(engine_error(g, bn, 20, 16), kFp32Tol);
+  Graph s = start(4);
+  const int sc = affine(s, 0, {3.f}, {});
+  const int sh = affine(s, sc, {}, {0.25f}, Activation::relu6());
+  EXPECT_LT(engine_error(s, sh, 9, 9), kFp32Tol);
+}
+
+TEST(OneDnnEngine, ConcatOfUnalignedChannelCounts) {
+  Graph g = start(8);
+  const int a = conv(g, 0, {19, 1, 1, 1, 1, 0});
+  const int b = conv(g, 0, {38, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()});
+  const int c = conv(g, 0, {32, 1, 1, 1, 1, 0});
+  const int cat = op(g, OpKind::kConcat, {a, b, c, 0});
+  const int after = conv(g, cat, {16, 3, 1, 1, 1, -1});
+  EXPECT_LT(engine_error(g, after, 15, 12), kFp32Tol);
+  EXPECT_LT(engine_error(g, cat, 15, 12), kFp32Tol);
+}
+
+TEST(OneDnnEngine, ResizeEveryCoordinateMode) {
+  const ResizeCoordinates modes[] = {ResizeCoordinates::kAsymmetric, ResizeCoordinates::kHalfPixel,
+                                     ResizeCoordinates::kAlignCorners};
+  for (ResizeCoordinates m : modes)
+    for (bool bilinear : {true, false})
+      for (auto [zh, zw] : {std::pair{2, 2}, std::pair{4, 4}, std::pair{2, 3}}) {
+        Graph g = start(4);
+        const int c = conv(g, 0, {20, 3, 1, 1, 1, -1});
+        const int r = resize(g, c, zh, zw, m, bilinear);
+        const int cat = op(g, OpKind::kConcat, {r, resize(g, 0, zh, zw, m, bilinear)});
+        EXPECT_LT(engine_error(g, cat, 7, 5), kFp32Tol)
+            << "mode " << static_cast<int>(m) << " bilinear " << bilinear << " zoom " << zh << "x" << zw;
+      }
+}
+
+TEST(OneDnnEngine, Pooling) {
+  for (OpKind k : {OpKind::kMaxPool, OpKind::kAvgPool}) {
+    Graph g = start(6);
+    const int c = conv(g, 0, {16, 3, 1, 1, 1, -1});
+    const int p1 = pool(g, c, k, 3, 2, PadMode::kSameUpper);
+    const int p2 = pool(g, p1, k, 2, 2, PadMode::kValid);
+    const int p3 = pool(g, p2, k, 3, 1, PadMode::kExplicit, 1);
+    EXPECT_LT(engine_error(g, p3, 23, 19), kFp32Tol) << static_cast<int>(k);
+  }
+}
+
+// A mobilenet-v2-like PAF network: strided stem, inverted residuals,
+// multi-scale features resized and concatenated, two stages whose outputs
+// (heatmaps, PAFs) feed the next with the features.
+Graph mobilenet_like(int width_mult = 16) {
+  Graph g = start(3);
+  const int pre = affine(g, 0, {1 / 128.f}, {-1.f});
+  int x = conv(g, pre, {width_mult, 3, 2, 1, 1, 0, PadMode::kSameUpper, Activation::relu6()});
+  auto block = [&](int in, int out, int stride, bool residual) {
+    const int ic = channels_of(g, in);
+    const int e = conv(g, in, {ic * 6, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu6()});
+    const int d = conv(g, e, {ic * 6, 3, stride, 1, ic * 6, 0, PadMode::kSameUpper, Activation::relu6()});
+    const int p = conv(g, d, {out, 1, 1, 1, 1, 0});
+    return residual ? op(g, OpKind::kAdd, {in, p}) : p;
+  };
+  x = block(x, width_mult, 1, true);
+  const int s4 = block(x, width_mult * 3 / 2, 2, false);
+  const int s8 = block(block(s4, width_mult * 2, 2, false), width_mult * 2, 1, true);
+  const int s16 = block(s8, width_mult * 4, 2, false);
+  const int s4p = pool(g, s4, OpKind::kMaxPool, 2, 2, PadMode::kSameUpper);
+  const int up = resize(g, s16, 2, 2, ResizeCoordinates::kAsymmetric);
+  const int feat = op(g, OpKind::kConcat, {s4p, s8, up});
+  int prev = -1;
+  std::vector<int> outs;
+  for (int stage = 0; stage < 2; ++stage) {
+    const int in = prev < 0 ? feat : prev;
+    const int h1 = conv(g, in, {32, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()});
+    const int heat = conv(g, h1, {19, 1, 1, 1, 1, 0});
+    const int p1 = conv(g, in, {32, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()});
+    const int paf = conv(g, p1, {38, 1, 1, 1, 1, 0});
+    outs = {heat, paf};
+    prev = op(g, OpKind::kConcat, {heat, paf, feat});
+  }
+  g.output = op(g, OpKind::kConcat, outs);
+  return g;
+}
+
+TEST(OneDnnEngine, MobilenetLikeNetworkOneAndTwoThreads) {
+  Graph g = mobilenet_like();
+  EXPECT_LT(engine_error(g, g.output, 64, 48, Precision::kFp32, 1), kFp32Tol);
+  EXPECT_LT(engine_error(g, g.output, 80, 48, Precision::kFp32, 2), kFp32Tol);
+}
+
+TEST(OneDnnEngine, Bf16WhereTheCpuHasIt) {
+  std::string why;
+  if (!onednn_supports(Precision::kBf16, &why)) GTEST_SKIP() << why;
+  Graph g = mobilenet_like();
+  EXPECT_LT(engine_error(g, g.output, 64, 48, Precision::kBf16), 0.03);
+}
+
+TEST(OneDnnEngine, AutoPrecisionFollowsQuantisation) {
+  Graph g = mobilenet_like();
+  EXPECT_EQ(auto_precision(g), Precision::kFp32);
+  for (Node &n : g.nodes)
+    if (n.op == OpKind::kConvolution) n.input_range = {true, 0.f, 6.f, 256};
+  EXPECT_EQ(auto_precision(g), Precision::kInt8);
+}
+
+TEST(OneDnnEngine, BadInputIsAClearError) {
+  std::string e;
+  // Wrong weight count: validate_graph's message, naming the node.
+  Graph g = start(3);
+  const int c = conv(g, 0, {8, 3, 1, 1, 1, -1});
+  g.nodes[c].weights.pop_back();
+  g.output = c;
+  EXPECT_FALSE(OneDnnEngine::create(g, 16, 16, {}, &e));
+  EXPECT_NE(e.find("conv1"), std::string::npos) << e;
+  EXPECT_NE(e.find("weights"), std::string::npos) << e;
+  // A window larger than the input.
+  Graph h = start(3);
+  h.output = conv(h, 0, {8, 7, 1, 1, 1, 0, PadMode::kValid});
+  e.clear();
+  EXPECT_FALSE(OneDnnEngine::create(h, 4, 4, {}, &e));
+  EXPECT_NE(e.find("does not fit"), std::string::npos) << e;
+  // Non-positive sizes and thread counts.
+  e.clear();
+  EXPECT_FALSE(OneDnnEngine::create(h, 0, 16, {}, &e));
+  EXPECT_NE(e.find("not positive"), std::string::npos) << e;
+  OneDnnEngine::Options bad;
+  bad.threads = -2;
+  e.clear();
+  EXPECT_FALSE(OneDnnEngine::create(h, 16, 16, bad, &e));
+  EXPECT_NE(e.find("threads"), std::string::npos) << e;
+  // Concat of different sizes.
+  Graph k = start(3);
+  const int s2 = conv(k, 0, {4, 3, 2, 1, 1, 0, PadMode::kSameUpper});
+  k.output = op(k, OpKind::kConcat, {0, s2});
+  e.clear();
+  EXPECT_FALSE(OneDnnEngine::create(k, 16, 16, {}, &e));
+  EXPECT_NE(e.find("different sizes"), std::string::npos) << e;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (!onednn_built()) {
+    std::printf("SKIP: gst-pose was built without oneDNN\n");
+    return 77;
+  }
+  return RUN_ALL_TESTS();
+}
