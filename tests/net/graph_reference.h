@@ -99,6 +99,23 @@ inline RefTensor reference_forward(const Graph &g, const RefTensor &input) {
         }
         break;
       }
+      case OpKind::kMeanVarianceNorm: {
+        out = in(0);
+        const size_t hw = static_cast<size_t>(out.h) * out.w;
+        for (int c = 0; c < out.c; ++c) {
+          double mean = 0, var = 0;
+          for (size_t i = 0; i < hw; ++i) mean += out.v[c * hw + i];
+          mean /= hw;
+          for (size_t i = 0; i < hw; ++i) var += (out.v[c * hw + i] - mean) * (out.v[c * hw + i] - mean);
+          var /= hw;
+          const double sc = n.scale.empty() ? 1.0 : n.scale[n.scale.size() == 1 ? 0 : c];
+          const double sh = n.shift.empty() ? 0.0 : n.shift[n.shift.size() == 1 ? 0 : c];
+          for (size_t i = 0; i < hw; ++i)
+            out.v[c * hw + i] = ref_activate(
+                n.activation, (out.v[c * hw + i] - mean) / std::sqrt(var + n.epsilon) * sc + sh);
+        }
+        break;
+      }
       case OpKind::kAdd: {
         out = in(0);
         for (size_t i = 0; i < out.v.size(); ++i)

@@ -255,6 +255,24 @@ TEST(OneDnnEngine, Pooling) {
   }
 }
 
+TEST(OneDnnEngine, MeanVarianceNormPerFrame) {
+  for (Activation act : {Activation::none(), Activation::relu(), Activation::relu6()}) {
+    Graph g = start(5);
+    const int c = conv(g, 0, {24, 3, 2, 1, 1, 0, PadMode::kSameUpper});
+    Node n;
+    n.op = OpKind::kMeanVarianceNorm;
+    n.name = "mvn";
+    n.inputs = {c};
+    n.scale = uniform(24, 0.5f, 2.f);
+    n.shift = uniform(24, -1.f, 1.f);
+    n.epsilon = 1e-3f;
+    n.activation = act;
+    const int m = g.add(n);
+    const int after = conv(g, m, {16, 1, 1, 1, 1, 0});
+    EXPECT_LT(engine_error(g, after, 30, 22), kFp32Tol) << static_cast<int>(act.kind);
+  }
+}
+
 // A mobilenet-v2-like PAF network: strided stem, inverted residuals,
 // multi-scale features resized and concatenated, two stages whose outputs
 // (heatmaps, PAFs) feed the next with the features.
@@ -308,7 +326,10 @@ TEST(OneDnnEngine, AutoPrecisionFollowsQuantisation) {
   Graph g = mobilenet_like();
   EXPECT_EQ(auto_precision(g), Precision::kFp32);
   for (Node &n : g.nodes)
-    if (n.op == OpKind::kConvolution) n.input_range = {true, 0.f, 6.f, 256};
+    if (n.op == OpKind::kConvolution) {
+      n.input_range.valid = true;
+      n.input_range.hi = 6.f;
+    }
   EXPECT_EQ(auto_precision(g), Precision::kInt8);
 }
 

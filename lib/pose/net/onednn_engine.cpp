@@ -459,7 +459,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         op.weights = src.weights;
         op.bias = src.bias;
         if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
-      } else if (src.op == OpKind::kChannelAffine || src.op == OpKind::kAdd) {
+      } else if (src.op == OpKind::kChannelAffine || src.op == OpKind::kAdd ||
+                 src.op == OpKind::kMeanVarianceNorm) {
         if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
       }
       ops.push_back(std::move(op));
@@ -513,7 +514,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         const int p = op_of[in];
         const OpKind pk = p >= 0 ? g.nodes[ops[p].node].op : OpKind::kInput;
         if (p >= 0 && consumers[in] == 1 &&
-            (pk == OpKind::kConvolution || pk == OpKind::kChannelAffine || pk == OpKind::kAdd)) {
+            (pk == OpKind::kConvolution || pk == OpKind::kChannelAffine || pk == OpKind::kAdd ||
+             pk == OpKind::kMeanVarianceNorm)) {
           ops[p].post.push_back({false, n.activation});
           op_of[id] = p;
           break;
@@ -749,6 +751,53 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           Step &s = add_step(dnnl::pooling_forward(pd), "pool");
           use(s, DNNL_ARG_SRC, src, false);
           use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kMeanVarianceNorm: {
+          // oneDNN's batch normalisation without global statistics computes
+          // each channel's mean and (population) variance over this frame's
+          // H x W: TensorFlow's training-mode FusedBatchNorm at batch 1.
+          const int src = value(n.inputs[0]);
+          std::vector<float> scale(oc), shift(oc);
+          for (int c = 0; c < oc; ++c) {
+            scale[c] = n.scale.empty() ? 1.f : n.scale[n.scale.size() == 1 ? 0 : c];
+            shift[c] = n.shift.empty() ? 0.f : n.shift[n.shift.size() == 1 ? 0 : c];
+          }
+          const bool relu = op.post.size() == 1 && op.post[0].act.kind == ActivationKind::kRelu;
+          auto flags = dnnl::normalization_flags::use_scale | dnnl::normalization_flags::use_shift;
+          if (relu) flags = flags | dnnl::normalization_flags::fuse_norm_relu;
+          dnnl::batch_normalization_forward::desc d(dnnl::prop_kind::forward_inference,
+                                                    tensors[src].md, n.epsilon, flags);
+          dnnl::batch_normalization_forward::primitive_desc pd(d, base_attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          const memory::desc c_md({oc}, dt::f32, tag::a);
+          int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::batch_normalization_forward(pd), "mean-variance norm");
+          use(s, DNNL_ARG_SRC, src, false);
+          s.const_args.emplace_back(DNNL_ARG_SCALE, const_memory(c_md, scale.data()));
+          s.const_args.emplace_back(DNNL_ARG_SHIFT, const_memory(c_md, shift.data()));
+          // The statistics it computes: outputs, kept per engine.
+          s.const_args.emplace_back(DNNL_ARG_MEAN, memory(pd.mean_desc(), eng));
+          s.const_args.emplace_back(DNNL_ARG_VARIANCE, memory(pd.variance_desc(), eng));
+          if (pd.workspace_desc().get_size() > 0)
+            s.const_args.emplace_back(DNNL_ARG_WORKSPACE, memory(pd.workspace_desc(), eng));
+          use(s, DNNL_ARG_DST, dst, true);
+          if (!relu) {
+            for (const PostOp &p : op.post) {
+              dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
+              float alpha, beta;
+              eltwise_of(p.act, &alg, &alpha, &beta);
+              dnnl::eltwise_forward::desc ed(dnnl::prop_kind::forward_inference, alg,
+                                             tensors[dst].md, alpha, beta);
+              dnnl::eltwise_forward::primitive_desc epd(ed, base_attr, eng);
+              const int next = add_tensor(epd.dst_desc());
+              Step &es = add_step(dnnl::eltwise_forward(epd), "activation");
+              use(es, DNNL_ARG_SRC, dst, false);
+              use(es, DNNL_ARG_DST, next, true);
+              dst = next;
+            }
+          }
           tensor_of_op[oi] = dst;
           break;
         }
