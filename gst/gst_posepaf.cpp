@@ -5,9 +5,10 @@
  * SECTION:element-posepaf
  * @title: posepaf
  *
- * Runs a PAF network (OpenPose / tf-pose-estimation family) with OpenCV DNN on
- * each video frame and attaches its raw output (part heatmaps, background and
- * PAFs) as #GstPoseTensorMeta, with the transform from output cells to frame
+ * Runs a PAF network (OpenPose / tf-pose-estimation family) on each video
+ * frame, with oneDNN or OpenCV DNN (#GstPosePaf:engine, #GstPosePaf:precision),
+ * and attaches its raw output (part heatmaps, background and PAFs) as
+ * #GstPoseTensorMeta, with the transform from output cells to frame
  * pixels. The frame itself passes through untouched (in-place, mapped
  * read-only). `poseparse` turns the tensor into people.
  *
@@ -94,6 +95,57 @@ static GType gst_pose_paf_device_get_type(void) {
        "opencl"},
       {0, nullptr, nullptr}};
   if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
+  return static_cast<GType>(id);
+}
+
+/**
+ * GstPosePafEngine:
+ * @GST_POSE_PAF_ENGINE_AUTO: oneDNN when it can run the model, else OpenCV DNN
+ * @GST_POSE_PAF_ENGINE_OPENCV: OpenCV DNN (the only engine for Caffe and ONNX)
+ * @GST_POSE_PAF_ENGINE_ONEDNN: the oneDNN engine, or an error at start saying why not
+ */
+typedef enum {
+  GST_POSE_PAF_ENGINE_AUTO = 0,
+  GST_POSE_PAF_ENGINE_OPENCV = 1,
+  GST_POSE_PAF_ENGINE_ONEDNN = 2,
+} GstPosePafEngine;
+
+static GType gst_pose_paf_engine_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_ENGINE_AUTO, "oneDNN when it can run the model, else OpenCV DNN", "auto"},
+      {GST_POSE_PAF_ENGINE_OPENCV, "OpenCV DNN", "opencv"},
+      {GST_POSE_PAF_ENGINE_ONEDNN, "oneDNN (CPU; TensorFlow, TFLite and OpenVINO IR models)",
+       "onednn"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafEngine", values));
+  return static_cast<GType>(id);
+}
+
+/**
+ * GstPosePafPrecision:
+ * @GST_POSE_PAF_PRECISION_AUTO: what the model was quantized for (int8 for a
+ *   quantized model on oneDNN), fp32 otherwise
+ * @GST_POSE_PAF_PRECISION_FP32: 32-bit float
+ * @GST_POSE_PAF_PRECISION_BF16: bfloat16 (oneDNN, CPUs with AVX512-BF16)
+ * @GST_POSE_PAF_PRECISION_INT8: 8-bit integer with the model's quantisation ranges (oneDNN, VNNI)
+ */
+typedef enum {
+  GST_POSE_PAF_PRECISION_AUTO = 0,
+  GST_POSE_PAF_PRECISION_FP32 = 1,
+  GST_POSE_PAF_PRECISION_BF16 = 2,
+  GST_POSE_PAF_PRECISION_INT8 = 3,
+} GstPosePafPrecision;
+
+static GType gst_pose_paf_precision_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_PAF_PRECISION_AUTO, "What the model was quantized for, else fp32", "auto"},
+      {GST_POSE_PAF_PRECISION_FP32, "32-bit float", "fp32"},
+      {GST_POSE_PAF_PRECISION_BF16, "bfloat16 (oneDNN, AVX512-BF16)", "bf16"},
+      {GST_POSE_PAF_PRECISION_INT8, "8-bit integer with the model's ranges (oneDNN, VNNI)", "int8"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafPrecision", values));
   return static_cast<GType>(id);
 }
 
@@ -233,6 +285,8 @@ enum {
   PROP_SCALE_GAP,
   PROP_DEVICE,
   PROP_THREADS,
+  PROP_ENGINE,
+  PROP_PRECISION,
   PROP_INFERENCE_INTERVAL,
   PROP_RESIZE_MODE,
   PROP_PIXEL_SCALING,
@@ -251,6 +305,8 @@ enum {
 #define DEFAULT_SCALE_GAP 0.25
 #define DEFAULT_DEVICE GST_POSE_PAF_DEVICE_CPU
 #define DEFAULT_THREADS 0
+#define DEFAULT_ENGINE GST_POSE_PAF_ENGINE_AUTO
+#define DEFAULT_PRECISION GST_POSE_PAF_PRECISION_AUTO
 #define DEFAULT_INFERENCE_INTERVAL 1
 #define DEFAULT_RESIZE_MODE GST_POSE_PAF_RESIZE_AUTO
 #define DEFAULT_PIXEL_SCALING GST_POSE_PAF_SCALING_AUTO
@@ -269,6 +325,8 @@ struct Settings {
   double scale_gap = DEFAULT_SCALE_GAP;
   GstPosePafDevice device = DEFAULT_DEVICE;
   int threads = DEFAULT_THREADS;
+  GstPosePafEngine engine = DEFAULT_ENGINE;
+  GstPosePafPrecision precision = DEFAULT_PRECISION;
   guint inference_interval = DEFAULT_INFERENCE_INTERVAL;
   GstPosePafResizeMode resize_mode = DEFAULT_RESIZE_MODE;
   GstPosePafPixelScaling pixel_scaling = DEFAULT_PIXEL_SCALING;
@@ -379,11 +437,6 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
                            (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
                             preset->tflite_real_input);
-  cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
-  if (net.empty()) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
-    return FALSE;
-  }
   pose::RunnerConfig cfg;
   cfg.net_width = s.net_width;
   cfg.net_height = s.net_height;
@@ -404,12 +457,50 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     case GST_POSE_PAF_RESIZE_LETTERBOX_CENTER: cfg.input.mode = pose::ResizeMode::kLetterboxCenter; break;
     default: break;
   }
-  // Further instances (one per input size, see net_runner.h) load the same files.
-  auto runner = pose::NetRunner::create(
-      std::move(net), cfg, &error,
-      [file = s.model_file, config = s.model_config, load](std::string *e) {
-        return pose::load_network(file, config, e, load);
-      });
+  cfg.threads = s.threads;
+  cfg.engine = s.engine == GST_POSE_PAF_ENGINE_OPENCV   ? pose::EngineChoice::kOpenCv
+               : s.engine == GST_POSE_PAF_ENGINE_ONEDNN ? pose::EngineChoice::kOneDnn
+                                                        : pose::EngineChoice::kAuto;
+  switch (s.precision) {
+    case GST_POSE_PAF_PRECISION_FP32: cfg.precision = pose::net::Precision::kFp32; break;
+    case GST_POSE_PAF_PRECISION_BF16: cfg.precision = pose::net::Precision::kBf16; break;
+    case GST_POSE_PAF_PRECISION_INT8: cfg.precision = pose::net::Precision::kInt8; break;
+    default: cfg.precision = pose::net::Precision::kAuto; break;
+  }
+  std::unique_ptr<pose::NetRunner> runner;
+  std::string engine_note;
+  if (cfg.engine != pose::EngineChoice::kOpenCv) {
+    runner = pose::NetRunner::create_onednn(s.model_file, s.model_config, cfg, load, &error);
+    if (!runner && cfg.engine == pose::EngineChoice::kOneDnn) {
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("The oneDNN engine cannot run this model"),
+                        ("engine=onednn: %s (engine=auto falls back to OpenCV DNN)", error.c_str()));
+      return FALSE;
+    }
+    if (!runner) engine_note = "oneDNN not used: " + error;
+  }
+  if (!runner) {
+    if (cfg.precision == pose::net::Precision::kBf16 || cfg.precision == pose::net::Precision::kInt8) {
+      if (cfg.engine == pose::EngineChoice::kOpenCv) {
+        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Precision not available on OpenCV DNN"),
+                          ("precision=%s needs engine=onednn (OpenCV DNN runs fp32)",
+                           pose::net::precision_name(cfg.precision)));
+        return FALSE;
+      }
+      engine_note += std::string("; precision=") + pose::net::precision_name(cfg.precision) +
+                     " needs oneDNN, running fp32";
+    }
+    cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
+    if (net.empty()) {
+      GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
+      return FALSE;
+    }
+    // Further instances (one per input size, see net_runner.h) load the same files.
+    runner = pose::NetRunner::create(
+        std::move(net), cfg, &error,
+        [file = s.model_file, config = s.model_config, load](std::string *e) {
+          return pose::load_network(file, config, e, load);
+        });
+  }
   if (!runner) {
     GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"), ("%s", error.c_str()));
     return FALSE;
@@ -447,6 +538,10 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   }
   GST_INFO_OBJECT(self, "loaded '%s': %d output channels, %s", s.model_file.c_str(), *channels,
                   std::string(pose::model_def(type).name).c_str());
+  GST_INFO_OBJECT(self, "engine %s (engine=%s precision=%s): %s%s%s", runner->engine_name(),
+                  pose::engine_choice_name(cfg.engine), pose::net::precision_name(cfg.precision),
+                  runner->engine_description().c_str(), engine_note.empty() ? "" : "; ",
+                  engine_note.c_str());
   {
     std::lock_guard<std::mutex> g(st.lock);
     st.output_channels = static_cast<guint>(*channels);
@@ -628,6 +723,8 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
     case PROP_SCALE_GAP: s.scale_gap = g_value_get_double(value); break;
     case PROP_DEVICE: s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value)); break;
     case PROP_THREADS: s.threads = g_value_get_int(value); break;
+    case PROP_ENGINE: s.engine = static_cast<GstPosePafEngine>(g_value_get_enum(value)); break;
+    case PROP_PRECISION: s.precision = static_cast<GstPosePafPrecision>(g_value_get_enum(value)); break;
     case PROP_INFERENCE_INTERVAL: s.inference_interval = g_value_get_uint(value); break;
     case PROP_RESIZE_MODE: s.resize_mode = static_cast<GstPosePafResizeMode>(g_value_get_enum(value)); break;
     case PROP_PIXEL_SCALING:
@@ -654,6 +751,8 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
     case PROP_SCALE_GAP: g_value_set_double(value, s.scale_gap); break;
     case PROP_DEVICE: g_value_set_enum(value, s.device); break;
     case PROP_THREADS: g_value_set_int(value, s.threads); break;
+    case PROP_ENGINE: g_value_set_enum(value, s.engine); break;
+    case PROP_PRECISION: g_value_set_enum(value, s.precision); break;
     case PROP_INFERENCE_INTERVAL: g_value_set_uint(value, s.inference_interval); break;
     case PROP_RESIZE_MODE: g_value_set_enum(value, s.resize_mode); break;
     case PROP_PIXEL_SCALING: g_value_set_enum(value, s.pixel_scaling); break;
@@ -742,9 +841,20 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
   g_object_class_install_property(gobject_class, PROP_THREADS,
       g_param_spec_int("threads", "Threads",
-          "OpenCV worker threads (0 = leave OpenCV's setting); process-global: it also affects "
-          "other OpenCV users in the process",
+          "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
+          "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
           0, 256, DEFAULT_THREADS, ready));
+  g_object_class_install_property(gobject_class, PROP_ENGINE,
+      g_param_spec_enum("engine", "Engine",
+          "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
+          "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
+          "(GST_DEBUG=posepaf:4)",
+          gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, ready));
+  g_object_class_install_property(gobject_class, PROP_PRECISION,
+      g_param_spec_enum("precision", "Precision",
+          "Arithmetic of the oneDNN engine (auto: int8 for a quantized model, fp32 otherwise; "
+          "OpenCV DNN runs fp32)",
+          gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, ready));
   g_object_class_install_property(gobject_class, PROP_INFERENCE_INTERVAL,
       g_param_spec_uint("inference-interval", "Inference interval",
           "Run the network on every N-th frame; frames in between carry the last tensor marked "

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gst_pose_config.h"
+#include "pose/net/opencv_graph.h"
 #include "pose/tf_graph_patch.h"
 
 #include "pose/tflite_import.h"
@@ -125,7 +126,27 @@ std::string sibling_prototxt(const std::string &weights) {
   return n == 1 ? found : std::string();
 }
 
+// The model's Graph from the importers, for the oneDNN engine. Sets *why when
+// the format has no Graph importer or the import fails.
+bool import_model_graph(const std::string &model_file, const std::string &model_config,
+                        const LoadOptions &options, net::Graph *graph, std::string *why) {
+  (void)model_config;
+  (void)options;
+  (void)graph;
+  *why = "no Graph importer for '" + lower_ext(model_file) + "' model files in this build";
+  return false;
+}
+
 }  // namespace
+
+const char *engine_choice_name(EngineChoice e) {
+  switch (e) {
+    case EngineChoice::kAuto: return "auto";
+    case EngineChoice::kOpenCv: return "opencv";
+    case EngineChoice::kOneDnn: return "onednn";
+  }
+  return "?";
+}
 
 ModelFormat model_format_from_path(const std::string &model_file, const std::string &model_config) {
   const std::string e = lower_ext(model_file);
@@ -240,15 +261,148 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
   return r;
 }
 
+namespace {
+
+// OpenCV DNN runs fp32 only: an explicit bf16/int8 is an error with
+// engine=opencv, and a note when auto fell back to it.
+bool opencv_precision_ok(const RunnerConfig &config, std::string *note, std::string *error) {
+  if (config.precision == net::Precision::kAuto || config.precision == net::Precision::kFp32)
+    return true;
+  const std::string p = net::precision_name(config.precision);
+  if (config.engine == EngineChoice::kOpenCv) {
+    *error = "precision=" + p + " needs engine=onednn (OpenCV DNN runs fp32)";
+    return false;
+  }
+  *note += (note->empty() ? "" : "; ") + ("precision=" + p + " unavailable, running fp32");
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
+                                                    const RunnerConfig &config,
+                                                    std::string *error) {
+  if (!net::onednn_built()) {
+    net::onednn_supports(net::Precision::kFp32, error);
+    return nullptr;
+  }
+  if (config.device == DnnDevice::kOpenCL) {
+    *error = "device=opencl is an OpenCV DNN target; the oneDNN engine runs on the CPU";
+    return nullptr;
+  }
+  int w = 0, h = 0;
+  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error))
+    return nullptr;
+  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
+  auto g = std::make_shared<net::Graph>(graph);
+  if (!net::validate_graph(*g, error)) return nullptr;
+  net::OneDnnEngine::Options opt;
+  opt.threads = config.threads;
+  opt.precision = config.precision == net::Precision::kAuto ? net::auto_precision(*g)
+                                                            : config.precision;
+  std::string note;
+  auto engine = net::OneDnnEngine::create(*g, w, h, opt, error);
+  if (!engine && config.precision == net::Precision::kAuto && opt.precision != net::Precision::kFp32) {
+    // auto asked for what the model was quantized for; fp32 is still oneDNN.
+    note = "precision auto: " + *error + "; running fp32";
+    opt.precision = net::Precision::kFp32;
+    engine = net::OneDnnEngine::create(*g, w, h, opt, error);
+  }
+  if (!engine) return nullptr;
+  std::unique_ptr<NetRunner> r(new NetRunner());
+  r->config_ = config;
+  r->config_.precision = opt.precision;
+  r->graph_ = std::move(g);
+  r->precision_ = opt.precision;
+  r->engine_note_ = note;
+  Instance inst;
+  inst.width = w;
+  inst.height = h;
+  inst.onednn = std::move(engine);
+  r->instances_.push_back(std::move(inst));
+  return r;
+}
+
+std::unique_ptr<NetRunner> NetRunner::create_onednn(const std::string &model_file,
+                                                    const std::string &model_config,
+                                                    const RunnerConfig &config,
+                                                    const LoadOptions &options,
+                                                    std::string *error) {
+  const ModelFormat format = model_format_from_path(model_file, model_config);
+  std::string why;
+  net::Graph graph;
+  if (format == ModelFormat::kCaffe || format == ModelFormat::kOnnx)
+    why = "Caffe and ONNX models run on OpenCV DNN only";
+  else if (import_model_graph(model_file, model_config, options, &graph, &why)) {
+    auto r = create_onednn(graph, config, &why);
+    if (r) return r;
+  }
+  *error = "model '" + model_file + "': " + why;
+  return nullptr;
+}
+
+std::unique_ptr<NetRunner> NetRunner::create(const net::Graph &graph, const RunnerConfig &config,
+                                             std::string *error) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  std::string note;
+  if (config.engine != EngineChoice::kOpenCv) {
+    std::string why;
+    auto r = create_onednn(graph, config, &why);
+    if (r) return r;
+    if (config.engine == EngineChoice::kOneDnn) {
+      *error = "engine=onednn: " + why;
+      return nullptr;
+    }
+    note = "oneDNN cannot run this model (" + why + "); using OpenCV DNN";
+  }
+  if (!opencv_precision_ok(config, &note, error)) return nullptr;
+  auto g = std::make_shared<net::Graph>(graph);
+  cv::dnn::Net net = net::build_opencv_net(*g, error);
+  if (net.empty()) return nullptr;
+  auto r = create(std::move(net), config, error,
+                  [g](std::string *e) { return net::build_opencv_net(*g, e); });
+  if (r) r->engine_note_ = note;
+  return r;
+}
+
 std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
                                              const std::string &model_config,
                                              const RunnerConfig &config, std::string *error,
                                              const LoadOptions &options) {
+  std::string local_error;
+  if (!error) error = &local_error;
+  std::string note;
+  if (config.engine != EngineChoice::kOpenCv) {
+    std::string why;
+    auto r = create_onednn(model_file, model_config, config, options, &why);
+    if (r) return r;
+    if (config.engine == EngineChoice::kOneDnn) {
+      *error = "engine=onednn: " + why;
+      return nullptr;
+    }
+    note = "oneDNN engine not used (" + why + "); using OpenCV DNN";
+  }
+  if (!opencv_precision_ok(config, &note, error)) return nullptr;
   cv::dnn::Net net = load_network(model_file, model_config, error, options);
   if (net.empty()) return nullptr;
-  return create(std::move(net), config, error, [model_file, model_config, options](std::string *e) {
+  auto r = create(std::move(net), config, error, [model_file, model_config, options](std::string *e) {
     return load_network(model_file, model_config, e, options);
   });
+  if (r) r->engine_note_ = note;
+  return r;
+}
+
+std::string NetRunner::engine_description() const {
+  if (graph_) {
+    for (const Instance &i : instances_)
+      if (i.onednn) return i.onednn->describe();
+    return "oneDNN";
+  }
+  std::string s = std::string("OpenCV DNN ") + CV_VERSION + " fp32, " +
+                  (config_.device == DnnDevice::kOpenCL ? "OpenCL target" : "CPU target") + ", " +
+                  std::to_string(cv::getNumThreads()) + " threads";
+  return s;
 }
 
 bool NetRunner::configure(cv::dnn::Net &net, std::vector<std::string> *out_names,
@@ -275,6 +429,20 @@ NetRunner::Instance *NetRunner::instance_for(int width, int height, std::string 
   Instance inst;
   inst.width = width;
   inst.height = height;
+  if (graph_) {
+    net::OneDnnEngine::Options opt;
+    opt.threads = config_.threads;
+    opt.precision = precision_;
+    inst.onednn = net::OneDnnEngine::create(*graph_, width, height, opt, error);
+    if (!inst.onednn) {
+      *error = "oneDNN engine for input " + std::to_string(width) + "x" + std::to_string(height) +
+               ": " + *error;
+      return nullptr;
+    }
+    if (instances_.size() >= kMaxInstances) instances_.erase(instances_.begin());
+    instances_.push_back(std::move(inst));
+    return &instances_.back();
+  }
   if (!spare_.empty()) {
     inst.net = std::move(spare_);
     spare_ = cv::dnn::Net();
@@ -299,6 +467,20 @@ NetRunner::Instance *NetRunner::instance_for(int width, int height, std::string 
 }
 
 bool NetRunner::forward(Instance &inst, const cv::Mat &blob, cv::Mat *out_chw, std::string *error) {
+  if (inst.onednn) {
+    net::OneDnnEngine &e = *inst.onednn;
+    if (blob.dims != 4 || blob.type() != CV_32F || !blob.isContinuous() || blob.size[0] != 1 ||
+        blob.size[1] != e.input_channels() || blob.size[2] != inst.height ||
+        blob.size[3] != inst.width) {
+      *error = "the input blob does not fit the oneDNN engine (1x" +
+               std::to_string(e.input_channels()) + "x" + std::to_string(inst.height) + "x" +
+               std::to_string(inst.width) + " float expected)";
+      return false;
+    }
+    const int sizes[] = {e.output_channels(), e.output_height(), e.output_width()};
+    out_chw->create(3, sizes, CV_32F);
+    return e.forward(blob.ptr<float>(), out_chw->ptr<float>(), error);
+  }
   try {
     inst.net.setInput(blob);
     inst.net.forward(outs_, inst.out_names);
@@ -414,6 +596,7 @@ bool NetRunner::forward_last_blob(cv::Mat *out, std::string *error) {
     *error = "run() has not prepared a blob yet";
     return false;
   }
+  if (inst->onednn) return forward(*inst, blobs_[0], out, error);
   try {
     inst->net.setInput(blobs_[0]);
     *out = inst->net.forward(inst->out_names[0]);

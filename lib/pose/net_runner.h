@@ -16,6 +16,8 @@
 #include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/multiscale.h"
+#include "pose/net/graph.h"
+#include "pose/net/onednn_engine.h"
 #include "pose/preprocess.h"
 
 namespace pose {
@@ -53,6 +55,14 @@ struct LoadOptions {
 cv::dnn::Net load_network(const std::string &model_file, const std::string &model_config,
                           std::string *error, const LoadOptions &options = {});
 
+// Which engine runs the network (posepaf's `engine` property).
+//   kAuto:   oneDNN when the model has a Graph importer and the oneDNN engine
+//            can run it, OpenCV DNN otherwise (the reason is in engine_note())
+//   kOpenCv: OpenCV DNN always (the only engine for Caffe and ONNX files)
+//   kOneDnn: oneDNN or an error saying why not
+enum class EngineChoice { kAuto, kOpenCv, kOneDnn };
+const char *engine_choice_name(EngineChoice e);  // "auto", "opencv", "onednn"
+
 struct RunnerConfig {
   int net_width = 432;  // -1: keep the frame's aspect ratio (multiple of 16)
   int net_height = 368;
@@ -60,6 +70,14 @@ struct RunnerConfig {
   double scale_gap = 0.25;
   DnnDevice device = DnnDevice::kCpu;
   InputSpec input = tf_pose_input_spec();
+  EngineChoice engine = EngineChoice::kAuto;
+  // kAuto: what the model was quantized for (net::auto_precision), fp32 on
+  // OpenCV DNN. bf16/int8 need the oneDNN engine.
+  net::Precision precision = net::Precision::kAuto;
+  // Worker threads of the oneDNN engine (OpenMP, per calling thread); 0 leaves
+  // the default (one per core). OpenCV DNN's count is process-global
+  // (cv::setNumThreads, set by the caller).
+  int threads = 0;
 };
 
 struct RunResult {
@@ -85,11 +103,37 @@ class NetRunner {
   // be empty: then other sizes are an error) makes instances for the others.
   static std::unique_ptr<NetRunner> create(cv::dnn::Net net, const RunnerConfig &config,
                                            std::string *error, NetFactory factory = nullptr);
-  // Loads model_file / model_config with load_network() for every instance.
+  // Picks the engine (config.engine): oneDNN from the model's Graph when it
+  // has an importer and the engine takes it, else OpenCV DNN with
+  // load_network() for every instance.
   static std::unique_ptr<NetRunner> create(const std::string &model_file,
                                            const std::string &model_config,
                                            const RunnerConfig &config, std::string *error,
                                            const LoadOptions &options = {});
+  // From a Graph: oneDNN (config.engine auto/onednn) or OpenCV DNN through
+  // build_opencv_net() (opencv, or auto when oneDNN cannot take it).
+  static std::unique_ptr<NetRunner> create(const net::Graph &graph, const RunnerConfig &config,
+                                           std::string *error);
+
+  // The oneDNN engine alone (no fallback): from a Graph, or from a model file
+  // through its Graph importer. Compiled for the first input size now, so
+  // anything it cannot take fails here with the reason in *error.
+  static std::unique_ptr<NetRunner> create_onednn(const net::Graph &graph,
+                                                  const RunnerConfig &config, std::string *error);
+  static std::unique_ptr<NetRunner> create_onednn(const std::string &model_file,
+                                                  const std::string &model_config,
+                                                  const RunnerConfig &config,
+                                                  const LoadOptions &options, std::string *error);
+
+  // The engine in use: "opencv" or "onednn".
+  const char *engine_name() const { return graph_ ? "onednn" : "opencv"; }
+  // The precision in use (kFp32 on OpenCV DNN).
+  net::Precision precision() const { return precision_; }
+  // For logs: the engine, its precision and threads ("oneDNN 2.6.3 fp32, 2
+  // threads, ..." or "OpenCV DNN 4.6.0 fp32"), and why auto did not pick
+  // oneDNN (empty when it did or was not asked).
+  std::string engine_description() const;
+  const std::string &engine_note() const { return engine_note_; }
 
   // Runs one forward on a mid-grey frame of the given size and returns the
   // output channel count (checks that the model and its config fit together).
@@ -109,6 +153,7 @@ class NetRunner {
     int width = 0, height = 0;
     cv::dnn::Net net;
     std::vector<std::string> out_names;
+    std::unique_ptr<net::OneDnnEngine> onednn;  // set when the runner uses oneDNN
   };
   static constexpr size_t kMaxInstances = 8;
 
@@ -119,6 +164,9 @@ class NetRunner {
 
   RunnerConfig config_;
   NetFactory factory_;
+  std::shared_ptr<const net::Graph> graph_;  // oneDNN: compiled per input size
+  net::Precision precision_ = net::Precision::kFp32;
+  std::string engine_note_;
   cv::dnn::Net spare_;  // the net given to create(), until a size claims it
   std::vector<Instance> instances_;
   int last_width_ = 0, last_height_ = 0;  // input size of the last base-scale forward
