@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gst_pose_config.h"
+#include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/tf_graph_patch.h"
 
@@ -130,11 +131,13 @@ std::string sibling_prototxt(const std::string &weights) {
 // the format has no Graph importer or the import fails.
 bool import_model_graph(const std::string &model_file, const std::string &model_config,
                         const LoadOptions &options, net::Graph *graph, std::string *why) {
-  (void)model_config;
-  (void)options;
-  (void)graph;
-  *why = "no Graph importer for '" + lower_ext(model_file) + "' model files in this build";
-  return false;
+  if (!net::can_import_graph(model_file)) {
+    *why = "no Graph importer for '" + lower_ext(model_file) + "' model files";
+    return false;
+  }
+  net::ImportOptions io;
+  io.tflite_real_input = options.tflite_real_input;
+  return net::import_graph(model_file, model_config, io, graph, why);
 }
 
 }  // namespace

@@ -1,198 +1,190 @@
-// A plain-loop forward of a pose::net::Graph (double accumulation, no
-// libraries): the independent oracle the engines are tested against. Slow on
-// purpose-simple code; meant for small generated graphs.
+// A plain-loop reference executor for pose::net::Graph, written from the
+// definitions in lib/pose/net/graph.h and nothing else: the oracle the importer
+// tests (and any engine test) compare against. Slow on purpose (no blocking, no
+// vectorisation): run it on small inputs.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <string>
 #include <vector>
 
 #include "pose/net/graph.h"
 
 namespace pose_test {
 
-using pose::net::ActivationKind;
-using pose::net::Graph;
-using pose::net::Node;
-using pose::net::OpKind;
-using pose::net::ResizeCoordinates;
-
 struct RefTensor {
   int c = 0, h = 0, w = 0;
-  std::vector<float> v;  // CHW
-  float &at(int ci, int y, int x) { return v[(static_cast<size_t>(ci) * h + y) * w + x]; }
-  float at(int ci, int y, int x) const { return v[(static_cast<size_t>(ci) * h + y) * w + x]; }
+  std::vector<float> data;  // CHW
+  float &at(int ch, int y, int x) { return data[(static_cast<size_t>(ch) * h + y) * w + x]; }
+  float at(int ch, int y, int x) const { return data[(static_cast<size_t>(ch) * h + y) * w + x]; }
 };
 
-inline float ref_activate(const pose::net::Activation &a, double x) {
+inline float ref_activate(const pose::net::Activation &a, float v) {
+  using pose::net::ActivationKind;
   switch (a.kind) {
-    case ActivationKind::kNone: return static_cast<float>(x);
-    case ActivationKind::kRelu: return static_cast<float>(std::max(x, 0.0));
-    case ActivationKind::kClip: return static_cast<float>(std::min(std::max(x, double(a.lo)), double(a.hi)));
-    case ActivationKind::kElu: return static_cast<float>(x > 0 ? x : a.alpha * (std::exp(x) - 1));
-    case ActivationKind::kSigmoid: return static_cast<float>(1 / (1 + std::exp(-x)));
-    case ActivationKind::kTanh: return static_cast<float>(std::tanh(x));
+    case ActivationKind::kNone: return v;
+    case ActivationKind::kRelu: return v > 0 ? v : 0;
+    case ActivationKind::kClip: return std::min(std::max(v, a.lo), a.hi);
+    case ActivationKind::kElu: return v > 0 ? v : a.alpha * (std::exp(v) - 1);
+    case ActivationKind::kSigmoid: return 1 / (1 + std::exp(-v));
+    case ActivationKind::kTanh: return std::tanh(v);
   }
-  return 0.f;
+  return v;
 }
 
-// Source coordinate of output cell o (graph.h's ResizeCoordinates).
-inline double ref_resize_coord(int o, int in, int out, ResizeCoordinates mode) {
-  const double scale = static_cast<double>(out) / in;
+inline float ref_per_channel(const std::vector<float> &v, int c, float fallback) {
+  if (v.empty()) return fallback;
+  return v.size() == 1 ? v[0] : v[c];
+}
+
+// Source coordinate of output cell `o` along an axis of `in` cells zoomed to `out`.
+inline float ref_resize_coord(pose::net::ResizeCoordinates mode, int o, int in, int out) {
+  using pose::net::ResizeCoordinates;
+  const float scale = static_cast<float>(out) / in;
   switch (mode) {
     case ResizeCoordinates::kAsymmetric: return o / scale;
-    case ResizeCoordinates::kHalfPixel: return std::max((o + 0.5) / scale - 0.5, 0.0);
-    case ResizeCoordinates::kAlignCorners: return out > 1 ? double(o) * (in - 1) / (out - 1) : 0.0;
+    case ResizeCoordinates::kHalfPixel: return std::max((o + 0.5f) / scale - 0.5f, 0.0f);
+    case ResizeCoordinates::kAlignCorners:
+      return out > 1 ? o * static_cast<float>(in - 1) / (out - 1) : 0.0f;
   }
-  return 0.0;
+  return 0;
 }
 
-// Returns the output of graph.output for a CHW input (graph validated).
-inline RefTensor reference_forward(const Graph &g, const RefTensor &input) {
-  std::vector<RefTensor> vals(g.nodes.size());
-  for (size_t id = 0; id < g.nodes.size(); ++id) {
-    const Node &n = g.nodes[id];
-    RefTensor out;
-    auto in = [&](size_t k) -> const RefTensor & { return vals[n.inputs[k]]; };
+// Runs `graph` on `input` (channels x h x w of the graph input). Returns the
+// output node's tensor; *error on a structural problem.
+inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input, RefTensor *output,
+                          std::string *error) {
+  using namespace pose::net;
+  std::vector<int> hs, ws;
+  if (!infer_sizes(graph, input.h, input.w, &hs, &ws, error)) return false;
+  std::vector<RefTensor> v(graph.nodes.size());
+  for (size_t id = 0; id < graph.nodes.size(); ++id) {
+    const Node &n = graph.nodes[id];
+    RefTensor &o = v[id];
+    o.c = n.op == OpKind::kInput ? input.c : n.channels;
+    o.h = hs[id];
+    o.w = ws[id];
+    o.data.assign(static_cast<size_t>(o.c) * o.h * o.w, 0.0f);
+    const RefTensor *x = n.inputs.empty() ? nullptr : &v[n.inputs[0]];
     switch (n.op) {
-      case OpKind::kInput: out = input; break;
+      case OpKind::kInput: o = input; break;
       case OpKind::kConvolution: {
-        const RefTensor &x = in(0);
         int t, l, b, r;
-        pose::net::resolve_padding(n, x.h, x.w, &t, &l, &b, &r);
-        const int kh_eff = (n.kernel_h - 1) * n.dilation_h + 1;
-        const int kw_eff = (n.kernel_w - 1) * n.dilation_w + 1;
-        out.c = n.channels;
-        out.h = (x.h + t + b - kh_eff) / n.stride_h + 1;
-        out.w = (x.w + l + r - kw_eff) / n.stride_w + 1;
-        out.v.assign(static_cast<size_t>(out.c) * out.h * out.w, 0.f);
-        const int icg = x.c / n.groups, ocg = n.channels / n.groups;
-        for (int oc = 0; oc < out.c; ++oc) {
-          const int grp = oc / ocg;
-          for (int oy = 0; oy < out.h; ++oy)
-            for (int ox = 0; ox < out.w; ++ox) {
+        resolve_padding(n, x->h, x->w, &t, &l, &b, &r);
+        const int icg = x->c / n.groups, ocg = n.channels / n.groups;
+        for (int oc = 0; oc < o.c; ++oc) {
+          const int g = oc / ocg;
+          for (int oy = 0; oy < o.h; ++oy)
+            for (int ox = 0; ox < o.w; ++ox) {
               double s = n.bias.empty() ? 0.0 : n.bias[oc];
               for (int ic = 0; ic < icg; ++ic)
-                for (int ky = 0; ky < n.kernel_h; ++ky)
+                for (int ky = 0; ky < n.kernel_h; ++ky) {
+                  const int iy = oy * n.stride_h - t + ky * n.dilation_h;
+                  if (iy < 0 || iy >= x->h) continue;
                   for (int kx = 0; kx < n.kernel_w; ++kx) {
-                    const int iy = oy * n.stride_h - t + ky * n.dilation_h;
                     const int ix = ox * n.stride_w - l + kx * n.dilation_w;
-                    if (iy < 0 || ix < 0 || iy >= x.h || ix >= x.w) continue;
-                    const size_t wi =
-                        ((static_cast<size_t>(oc) * icg + ic) * n.kernel_h + ky) * n.kernel_w + kx;
-                    s += double(n.weights[wi]) * x.at(grp * icg + ic, iy, ix);
+                    if (ix < 0 || ix >= x->w) continue;
+                    s += static_cast<double>(
+                             n.weights[((static_cast<size_t>(oc) * icg + ic) * n.kernel_h + ky) *
+                                           n.kernel_w +
+                                       kx]) *
+                         x->at(g * icg + ic, iy, ix);
                   }
-              out.at(oc, oy, ox) = ref_activate(n.activation, s);
+                }
+              o.at(oc, oy, ox) = ref_activate(n.activation, static_cast<float>(s));
             }
         }
         break;
       }
-      case OpKind::kChannelAffine: {
-        out = in(0);
-        for (int c = 0; c < out.c; ++c) {
-          const double sc = n.scale.empty() ? 1.0 : n.scale[n.scale.size() == 1 ? 0 : c];
-          const double sh = n.shift.empty() ? 0.0 : n.shift[n.shift.size() == 1 ? 0 : c];
-          for (int y = 0; y < out.h; ++y)
-            for (int x = 0; x < out.w; ++x)
-              out.at(c, y, x) = ref_activate(n.activation, out.at(c, y, x) * sc + sh);
+      case OpKind::kChannelAffine:
+        for (int c = 0; c < o.c; ++c)
+          for (int y = 0; y < o.h; ++y)
+            for (int xx = 0; xx < o.w; ++xx)
+              o.at(c, y, xx) = ref_activate(n.activation, x->at(c, y, xx) *
+                                                              ref_per_channel(n.scale, c, 1.0f) +
+                                                          ref_per_channel(n.shift, c, 0.0f));
+        break;
+      case OpKind::kMeanVarianceNorm:
+        for (int c = 0; c < o.c; ++c) {
+          double sum = 0, sq = 0;
+          for (int y = 0; y < o.h; ++y)
+            for (int xx = 0; xx < o.w; ++xx) sum += x->at(c, y, xx);
+          const double mean = sum / (static_cast<double>(o.h) * o.w);
+          for (int y = 0; y < o.h; ++y)
+            for (int xx = 0; xx < o.w; ++xx) sq += (x->at(c, y, xx) - mean) * (x->at(c, y, xx) - mean);
+          const double inv = 1.0 / std::sqrt(sq / (static_cast<double>(o.h) * o.w) + n.epsilon);
+          const float sc = ref_per_channel(n.scale, c, 1.0f), sh = ref_per_channel(n.shift, c, 0.0f);
+          for (int y = 0; y < o.h; ++y)
+            for (int xx = 0; xx < o.w; ++xx)
+              o.at(c, y, xx) = ref_activate(
+                  n.activation, static_cast<float>((x->at(c, y, xx) - mean) * inv) * sc + sh);
         }
         break;
-      }
-      case OpKind::kMeanVarianceNorm: {
-        out = in(0);
-        const size_t hw = static_cast<size_t>(out.h) * out.w;
-        for (int c = 0; c < out.c; ++c) {
-          double mean = 0, var = 0;
-          for (size_t i = 0; i < hw; ++i) mean += out.v[c * hw + i];
-          mean /= hw;
-          for (size_t i = 0; i < hw; ++i) var += (out.v[c * hw + i] - mean) * (out.v[c * hw + i] - mean);
-          var /= hw;
-          const double sc = n.scale.empty() ? 1.0 : n.scale[n.scale.size() == 1 ? 0 : c];
-          const double sh = n.shift.empty() ? 0.0 : n.shift[n.shift.size() == 1 ? 0 : c];
-          for (size_t i = 0; i < hw; ++i)
-            out.v[c * hw + i] = ref_activate(
-                n.activation, (out.v[c * hw + i] - mean) / std::sqrt(var + n.epsilon) * sc + sh);
-        }
+      case OpKind::kAdd:
+        for (size_t i = 0; i < o.data.size(); ++i)
+          o.data[i] = ref_activate(n.activation, x->data[i] + v[n.inputs[1]].data[i]);
         break;
-      }
-      case OpKind::kAdd: {
-        out = in(0);
-        for (size_t i = 0; i < out.v.size(); ++i)
-          out.v[i] = ref_activate(n.activation, double(out.v[i]) + in(1).v[i]);
-        break;
-      }
-      case OpKind::kActivation: {
-        out = in(0);
-        for (float &v : out.v) v = ref_activate(n.activation, v);
-        break;
-      }
       case OpKind::kConcat: {
-        out.h = in(0).h;
-        out.w = in(0).w;
-        for (size_t k = 0; k < n.inputs.size(); ++k) {
-          out.c += in(k).c;
-          out.v.insert(out.v.end(), in(k).v.begin(), in(k).v.end());
+        size_t pos = 0;
+        for (int in : n.inputs) {
+          std::copy(v[in].data.begin(), v[in].data.end(), o.data.begin() + pos);
+          pos += v[in].data.size();
         }
         break;
       }
-      case OpKind::kResize: {
-        const RefTensor &x = in(0);
-        out.c = x.c;
-        out.h = x.h * n.zoom_h;
-        out.w = x.w * n.zoom_w;
-        out.v.resize(static_cast<size_t>(out.c) * out.h * out.w);
-        for (int c = 0; c < out.c; ++c)
-          for (int oy = 0; oy < out.h; ++oy)
-            for (int ox = 0; ox < out.w; ++ox) {
+      case OpKind::kResize:
+        for (int c = 0; c < o.c; ++c)
+          for (int oy = 0; oy < o.h; ++oy) {
+            const float sy = ref_resize_coord(n.coordinates, oy, x->h, o.h);
+            for (int ox = 0; ox < o.w; ++ox) {
+              const float sx = ref_resize_coord(n.coordinates, ox, x->w, o.w);
               if (!n.bilinear) {
-                // Integer zooms: every coordinate mode picks floor(o / zoom).
-                out.at(c, oy, ox) = x.at(c, oy / n.zoom_h, ox / n.zoom_w);
+                const int iy = std::min(static_cast<int>(std::floor(sy)), x->h - 1);
+                const int ix = std::min(static_cast<int>(std::floor(sx)), x->w - 1);
+                o.at(c, oy, ox) = x->at(c, iy, ix);
                 continue;
               }
-              const double fy = ref_resize_coord(oy, x.h, out.h, n.coordinates);
-              const double fx = ref_resize_coord(ox, x.w, out.w, n.coordinates);
-              const int y0 = std::min(static_cast<int>(std::floor(fy)), x.h - 1);
-              const int x0 = std::min(static_cast<int>(std::floor(fx)), x.w - 1);
-              const int y1 = std::min(y0 + 1, x.h - 1), x1 = std::min(x0 + 1, x.w - 1);
-              const double wy = fy - y0, wx = fx - x0;
-              out.at(c, oy, ox) = static_cast<float>(
-                  (1 - wy) * ((1 - wx) * x.at(c, y0, x0) + wx * x.at(c, y0, x1)) +
-                  wy * ((1 - wx) * x.at(c, y1, x0) + wx * x.at(c, y1, x1)));
+              const int y0 = std::min(static_cast<int>(std::floor(sy)), x->h - 1);
+              const int x0 = std::min(static_cast<int>(std::floor(sx)), x->w - 1);
+              const int y1 = std::min(y0 + 1, x->h - 1), x1 = std::min(x0 + 1, x->w - 1);
+              const float fy = sy - y0, fx = sx - x0;
+              const float top = x->at(c, y0, x0) * (1 - fx) + x->at(c, y0, x1) * fx;
+              const float bot = x->at(c, y1, x0) * (1 - fx) + x->at(c, y1, x1) * fx;
+              o.at(c, oy, ox) = top * (1 - fy) + bot * fy;
             }
+          }
         break;
-      }
       case OpKind::kMaxPool:
       case OpKind::kAvgPool: {
-        const RefTensor &x = in(0);
         int t, l, b, r;
-        pose::net::resolve_padding(n, x.h, x.w, &t, &l, &b, &r);
-        out.c = x.c;
-        out.h = (x.h + t + b - n.kernel_h) / n.stride_h + 1;
-        out.w = (x.w + l + r - n.kernel_w) / n.stride_w + 1;
-        out.v.resize(static_cast<size_t>(out.c) * out.h * out.w);
-        for (int c = 0; c < out.c; ++c)
-          for (int oy = 0; oy < out.h; ++oy)
-            for (int ox = 0; ox < out.w; ++ox) {
-              double best = -std::numeric_limits<double>::infinity(), sum = 0;
+        resolve_padding(n, x->h, x->w, &t, &l, &b, &r);
+        for (int c = 0; c < o.c; ++c)
+          for (int oy = 0; oy < o.h; ++oy)
+            for (int ox = 0; ox < o.w; ++ox) {
+              float best = -INFINITY;
+              double sum = 0;
               int count = 0;
               for (int ky = 0; ky < n.kernel_h; ++ky)
                 for (int kx = 0; kx < n.kernel_w; ++kx) {
                   const int iy = oy * n.stride_h - t + ky, ix = ox * n.stride_w - l + kx;
-                  if (iy < 0 || ix < 0 || iy >= x.h || ix >= x.w) continue;
-                  best = std::max(best, double(x.at(c, iy, ix)));
-                  sum += x.at(c, iy, ix);
+                  if (iy < 0 || iy >= x->h || ix < 0 || ix >= x->w) continue;
+                  best = std::max(best, x->at(c, iy, ix));
+                  sum += x->at(c, iy, ix);
                   ++count;
                 }
-              out.at(c, oy, ox) =
-                  static_cast<float>(n.op == OpKind::kMaxPool ? best : sum / std::max(count, 1));
+              o.at(c, oy, ox) = n.op == OpKind::kMaxPool ? best
+                                                         : static_cast<float>(sum / std::max(count, 1));
             }
         break;
       }
+      case OpKind::kActivation:
+        for (size_t i = 0; i < o.data.size(); ++i) o.data[i] = ref_activate(n.activation, x->data[i]);
+        break;
     }
-    vals[id] = std::move(out);
   }
-  return vals[g.output];
+  *output = v[graph.output];
+  return true;
 }
 
 }  // namespace pose_test

@@ -1,5 +1,5 @@
 // The oneDNN engine, op by op, on small generated graphs against the plain-loop
-// reference (graph_reference.h): FP32 within 1e-4 (relative to the output's
+// reference executor (graph_reference.h, written from graph.h alone): FP32 within 1e-4 (relative to the output's
 // range), BF16 within 2 % of it; bad graphs and sizes give error strings.
 // Skipped (77) when gst-pose was built without oneDNN.
 #include <gtest/gtest.h>
@@ -136,8 +136,9 @@ double engine_error(Graph g, int out, int w, int h, Precision p = Precision::kFp
   in.c = g.nodes[0].channels;
   in.h = h;
   in.w = w;
-  in.v = uniform(static_cast<size_t>(in.c) * h * w, -1.f, 1.f);
-  const RefTensor ref = pose_test::reference_forward(g, in);
+  in.data = uniform(static_cast<size_t>(in.c) * h * w, -1.f, 1.f);
+  RefTensor ref;
+  EXPECT_TRUE(pose_test::run_reference(g, in, &ref, &e)) << e;
   OneDnnEngine::Options opt;
   opt.precision = p;
   opt.threads = threads;
@@ -147,12 +148,12 @@ double engine_error(Graph g, int out, int w, int h, Precision p = Precision::kFp
   EXPECT_EQ(eng->output_channels(), ref.c);
   EXPECT_EQ(eng->output_height(), ref.h);
   EXPECT_EQ(eng->output_width(), ref.w);
-  std::vector<float> got(ref.v.size(), -7.f);
+  std::vector<float> got(ref.data.size(), -7.f);
   // Twice: the planned buffers must not carry state from one frame to the next.
-  for (int pass = 0; pass < 2; ++pass) EXPECT_TRUE(eng->forward(in.v.data(), got.data(), &e)) << e;
-  const auto [mn, mx] = std::minmax_element(ref.v.begin(), ref.v.end());
+  for (int pass = 0; pass < 2; ++pass) EXPECT_TRUE(eng->forward(in.data.data(), got.data(), &e)) << e;
+  const auto [mn, mx] = std::minmax_element(ref.data.begin(), ref.data.end());
   double worst = 0;
-  for (size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - ref.v[i]));
+  for (size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - ref.data[i]));
   return worst / std::max(1.0, double(*mx - *mn));
 }
 
