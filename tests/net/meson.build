@@ -15,6 +15,11 @@ test_onednn_engine = executable('test_onednn_engine', 'test_onednn_engine.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [gtest_nomain_dep, pose_core_dep])
 test('test_onednn_engine', test_onednn_engine, env : test_env, suite : 'net', timeout : 120)
+# ... and on every shipped model against OpenCV DNN on a real frame.
+test_onednn_models = executable('test_onednn_models', 'test_onednn_models.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_nomain_dep, pose_core_dep])
+test('test_onednn_models', test_onednn_models, env : test_env, suite : 'net', timeout : 300)
 
 if benchmark_dep.found()
   bench_net = executable('bench_net', 'bench_net.cpp',

@@ -207,6 +207,21 @@ TEST(OneDnnEngine, ResidualAddFusedAndPlain) {
   EXPECT_LT(engine_error(k, d, 9, 7), kFp32Tol);
 }
 
+// Inverted residual blocks in a row, each Add clamped (what TFLite's uint8
+// files carry) and feeding both the next block and the next Add.
+TEST(OneDnnEngine, ChainedClampedResiduals) {
+  Graph g = start(8);
+  int x = conv(g, 0, {16, 1, 1, 1, 1, 0});
+  for (int i = 0; i < 3; ++i) {
+    const int e = conv(g, x, {48, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu6()});
+    const int d = conv(g, e, {48, 3, 1, 1, 48, -1, PadMode::kExplicit, Activation::relu6()});
+    // The projection clamped too, before the sum.
+    const int p = conv(g, d, {16, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::clip(-0.5f, 0.6f)});
+    x = op(g, OpKind::kAdd, {p, x}, Activation::clip(-0.8f, 0.9f));
+  }
+  EXPECT_LT(engine_error(g, x, 12, 10), kFp32Tol);
+}
+
 TEST(OneDnnEngine, ChannelAffineAtInputAndFolded) {
   Graph g = start(3);
   const int pre = affine(g, 0, {1 / 255.f, 2.f, 0.5f}, {-0.5f, 0.1f, 0.f});

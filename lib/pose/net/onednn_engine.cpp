@@ -168,6 +168,18 @@ void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *
   }
 }
 
+float apply_activation(const Activation &a, float v) {
+  switch (a.kind) {
+    case ActivationKind::kNone: return v;
+    case ActivationKind::kRelu: return v > 0.f ? v : 0.f;
+    case ActivationKind::kClip: return std::min(std::max(v, a.lo), a.hi);
+    case ActivationKind::kElu: return v > 0.f ? v : a.alpha * (std::exp(v) - 1.f);
+    case ActivationKind::kSigmoid: return 1.f / (1.f + std::exp(-v));
+    case ActivationKind::kTanh: return std::tanh(v);
+  }
+  return v;
+}
+
 // Sample positions of a resize along one axis (kAsymmetric / kAlignCorners /
 // kHalfPixel), as two source indices and the weight of the second.
 void resize_axis(int in, int out, ResizeCoordinates mode, bool bilinear, std::vector<int> *i0,
@@ -186,13 +198,9 @@ void resize_axis(int in, int out, ResizeCoordinates mode, bool bilinear, std::ve
         break;
     }
     if (!bilinear) {
-      // Nearest: the cell that holds the sample (floor); align-corners rounds.
-      int n = mode == ResizeCoordinates::kAlignCorners ? static_cast<int>(std::lround(x))
-              : mode == ResizeCoordinates::kHalfPixel
-                  ? static_cast<int>(std::floor((o + 0.5f) / scale))
-                  : static_cast<int>(std::floor(x));
-      n = std::min(std::max(n, 0), in - 1);
-      (*i0)[o] = (*i1)[o] = n;
+      // Nearest: the cell that holds the sample position (floor).
+      const int f = std::min(std::max(static_cast<int>(std::floor(x)), 0), in - 1);
+      (*i0)[o] = (*i1)[o] = f;
       (*w1)[o] = 0.f;
       continue;
     }
@@ -441,7 +449,11 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
     if (n.op != OpKind::kAdd || n.inputs[0] == n.inputs[1]) continue;
     for (int k = 1; k >= 0; --k) {  // prefer the second operand (the later branch)
       const int c = n.inputs[k];
-      if (g.nodes[c].op == OpKind::kConvolution && consumers[c] == 1 && add_of_conv[c] < 0) {
+      // Only without an activation of its own: oneDNN 2.6 computes an
+      // eltwise post-op in front of a sum wrongly (measured: 24 % of the
+      // range off on clamped projections; test ChainedClampedResiduals).
+      if (g.nodes[c].op == OpKind::kConvolution && consumers[c] == 1 && add_of_conv[c] < 0 &&
+          g.nodes[c].activation.kind == ActivationKind::kNone) {
         add_of_conv[c] = id;
         break;
       }
@@ -674,11 +686,12 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         case OpKind::kResize: {
           const int in = n.inputs[0];
           const int ih = hs[in], iw = ws[in];
-          const bool native = n.coordinates == ResizeCoordinates::kHalfPixel || !n.bilinear;
+          const bool native = n.bilinear ? n.coordinates == ResizeCoordinates::kHalfPixel
+                                         : n.coordinates == ResizeCoordinates::kAsymmetric;
           if (native) {
             // oneDNN's linear resampling is half-pixel with edge clamping, and
-            // its nearest picks floor(x_out / zoom) for integer zooms: both
-            // what the graph means here.
+            // its nearest picks floor(x_out / zoom) for integer zooms: what
+            // the graph means by those two.
             const int src = value(in);
             const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
             dnnl::resampling_forward::desc d(
@@ -695,7 +708,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             tensor_of_op[oi] = dst;
             break;
           }
-          // Asymmetric / align-corners bilinear: our own loop on plain f32.
+          // The other modes: our own loop on plain f32 (nearest as bilinear
+          // with both taps on the cell).
           const int src = as(value(in), f32_plain(oc, ih, iw));
           const int dst = add_tensor(f32_plain(oc, oh, ow));
           Step s;
@@ -707,8 +721,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           auto y0 = std::make_shared<std::vector<int>>(), y1 = std::make_shared<std::vector<int>>(),
                x0 = std::make_shared<std::vector<int>>(), x1 = std::make_shared<std::vector<int>>();
           auto wy = std::make_shared<std::vector<float>>(), wx = std::make_shared<std::vector<float>>();
-          resize_axis(ih, oh, n.coordinates, true, y0.get(), y1.get(), wy.get());
-          resize_axis(iw, ow, n.coordinates, true, x0.get(), x1.get(), wx.get());
+          resize_axis(ih, oh, n.coordinates, n.bilinear, y0.get(), y1.get(), wy.get());
+          resize_axis(iw, ow, n.coordinates, n.bilinear, x0.get(), x1.get(), wx.get());
           memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
           st.custom = [=]() {
             const float *in_p = static_cast<const float *>(src_mem.get_data_handle());
@@ -755,49 +769,67 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           break;
         }
         case OpKind::kMeanVarianceNorm: {
-          // oneDNN's batch normalisation without global statistics computes
-          // each channel's mean and (population) variance over this frame's
-          // H x W: TensorFlow's training-mode FusedBatchNorm at batch 1.
-          const int src = value(n.inputs[0]);
-          std::vector<float> scale(oc), shift(oc);
+          // Our own loop: oneDNN 2.6's batch normalisation (statistics of the
+          // frame) was measured 10x less accurate than OpenCV DNN against a
+          // double-precision reference on the default model (2.5e-4 vs 2e-5
+          // of the output range), which the per-frame normalisation of every
+          // backbone layer amplifies. Two passes, double sums, in the
+          // producer's layout when it is plain NCHW or NHWC (f32).
+          const int in = n.inputs[0];
+          const memory::desc nhwc(dims4(oc, oh, ow), dt::f32, tag::nhwc);
+          const memory::desc nchw = f32_plain(oc, oh, ow);
+          const memory::desc &have = tensors[value(in)].md;
+          const bool channels_last = !(have == nchw);
+          const int src = as(value(in), channels_last ? nhwc : nchw);
+          const int dst = add_tensor(channels_last ? nhwc : nchw);
+          Step st;
+          st.kind = "mean-variance norm";
+          steps.push_back(std::move(st));
+          Step &s = steps.back();
+          use(s, 0, src, false);
+          use(s, 0, dst, true);
+          auto scale = std::make_shared<std::vector<float>>(oc), shift = std::make_shared<std::vector<float>>(oc);
           for (int c = 0; c < oc; ++c) {
-            scale[c] = n.scale.empty() ? 1.f : n.scale[n.scale.size() == 1 ? 0 : c];
-            shift[c] = n.shift.empty() ? 0.f : n.shift[n.shift.size() == 1 ? 0 : c];
+            (*scale)[c] = n.scale.empty() ? 1.f : n.scale[n.scale.size() == 1 ? 0 : c];
+            (*shift)[c] = n.shift.empty() ? 0.f : n.shift[n.shift.size() == 1 ? 0 : c];
           }
-          const bool relu = op.post.size() == 1 && op.post[0].act.kind == ActivationKind::kRelu;
-          auto flags = dnnl::normalization_flags::use_scale | dnnl::normalization_flags::use_shift;
-          if (relu) flags = flags | dnnl::normalization_flags::fuse_norm_relu;
-          dnnl::batch_normalization_forward::desc d(dnnl::prop_kind::forward_inference,
-                                                    tensors[src].md, n.epsilon, flags);
-          dnnl::batch_normalization_forward::primitive_desc pd(d, base_attr, eng);
-          note_scratch(pd.scratchpad_desc());
-          const memory::desc c_md({oc}, dt::f32, tag::a);
-          int dst = add_tensor(pd.dst_desc());
-          Step &s = add_step(dnnl::batch_normalization_forward(pd), "mean-variance norm");
-          use(s, DNNL_ARG_SRC, src, false);
-          s.const_args.emplace_back(DNNL_ARG_SCALE, const_memory(c_md, scale.data()));
-          s.const_args.emplace_back(DNNL_ARG_SHIFT, const_memory(c_md, shift.data()));
-          // The statistics it computes: outputs, kept per engine.
-          s.const_args.emplace_back(DNNL_ARG_MEAN, memory(pd.mean_desc(), eng));
-          s.const_args.emplace_back(DNNL_ARG_VARIANCE, memory(pd.variance_desc(), eng));
-          if (pd.workspace_desc().get_size() > 0)
-            s.const_args.emplace_back(DNNL_ARG_WORKSPACE, memory(pd.workspace_desc(), eng));
-          use(s, DNNL_ARG_DST, dst, true);
-          if (!relu) {
-            for (const PostOp &p : op.post) {
-              dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
-              float alpha, beta;
-              eltwise_of(p.act, &alg, &alpha, &beta);
-              dnnl::eltwise_forward::desc ed(dnnl::prop_kind::forward_inference, alg,
-                                             tensors[dst].md, alpha, beta);
-              dnnl::eltwise_forward::primitive_desc epd(ed, base_attr, eng);
-              const int next = add_tensor(epd.dst_desc());
-              Step &es = add_step(dnnl::eltwise_forward(epd), "activation");
-              use(es, DNNL_ARG_SRC, dst, false);
-              use(es, DNNL_ARG_DST, next, true);
-              dst = next;
+          std::vector<Activation> acts;
+          for (const PostOp &p : op.post) acts.push_back(p.act);
+          const float eps = n.epsilon;
+          const size_t hw = static_cast<size_t>(oh) * ow;
+          memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
+          s.custom = [=]() {
+            const float *x = static_cast<const float *>(src_mem.get_data_handle());
+            float *y = static_cast<float *>(dst_mem.get_data_handle());
+            // Element (c, i) at c * cs + i * ps.
+            const size_t cs = channels_last ? 1 : hw, ps = channels_last ? oc : 1;
+            std::vector<double> mean(oc), inv(oc);
+#pragma omp parallel for schedule(static)
+            for (int c = 0; c < oc; ++c) {
+              double sum = 0;
+              for (size_t i = 0; i < hw; ++i) sum += x[c * cs + i * ps];
+              const double m = sum / hw;
+              double sq = 0;
+              for (size_t i = 0; i < hw; ++i) {
+                const double d = x[c * cs + i * ps] - m;
+                sq += d * d;
+              }
+              mean[c] = m;
+              inv[c] = 1.0 / std::sqrt(sq / hw + eps);
             }
-          }
+            std::vector<float> a(oc), b(oc);
+            for (int c = 0; c < oc; ++c) {
+              a[c] = static_cast<float>(inv[c] * (*scale)[c]);
+              b[c] = static_cast<float>((*shift)[c] - mean[c] * inv[c] * (*scale)[c]);
+            }
+#pragma omp parallel for schedule(static)
+            for (long long i = 0; i < static_cast<long long>(hw); ++i)
+              for (int c = 0; c < oc; ++c) {
+                float v = x[c * cs + i * ps] * a[c] + b[c];
+                for (const Activation &act : acts) v = apply_activation(act, v);
+                y[c * cs + i * ps] = v;
+              }
+          };
           tensor_of_op[oi] = dst;
           break;
         }
