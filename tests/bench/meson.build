@@ -4,3 +4,9 @@ bench_parse_exe = executable('bench_parse', 'bench_parse.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_field_renderer_dep, benchmark_dep])
 benchmark('bench_parse', bench_parse_exe, env : test_env, timeout : 300)
+
+# bench_engines: every shipped model per engine/precision/size/threads against
+# the FMA peak (docs/PERFORMANCE.md). Not a `benchmark()`: it takes minutes.
+bench_engines_exe = executable('bench_engines', 'bench_engines.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, benchmark_dep])

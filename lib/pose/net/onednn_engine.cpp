@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <functional>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <memory>
@@ -166,6 +168,14 @@ void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *
     case ActivationKind::kSigmoid: *alg = dnnl::algorithm::eltwise_logistic; break;
     case ActivationKind::kTanh: *alg = dnnl::algorithm::eltwise_tanh; break;
   }
+}
+
+// CPU time of the whole process: a step's cost on all its threads, and
+// independent of other processes competing for the cores.
+double process_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
 float apply_activation(const Activation &a, float v) {
@@ -399,7 +409,7 @@ struct OneDnnEngine::Impl {
       tensors[input_tensor].mem.set_data_handle(const_cast<float *>(input));
       tensors[output_tensor].mem.set_data_handle(output);
       for (Step &s : steps) {
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = profile ? process_cpu_seconds() : 0.0;
         if (s.has_prim) {
           s.prim.execute(strm, s.args);
           if (profile) strm.wait();
@@ -408,8 +418,7 @@ struct OneDnnEngine::Impl {
           s.custom();
         }
         if (profile) {
-          const double sec =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double sec = process_cpu_seconds() - t0;
           auto it = std::find_if(profile->begin(), profile->end(),
                                  [&](const StepProfile &p) { return p.kind == s.kind; });
           if (it == profile->end()) {
@@ -773,8 +782,9 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           // frame) was measured 10x less accurate than OpenCV DNN against a
           // double-precision reference on the default model (2.5e-4 vs 2e-5
           // of the output range), which the per-frame normalisation of every
-          // backbone layer amplifies. Two passes, double sums, in the
-          // producer's layout when it is plain NCHW or NHWC (f32).
+          // backbone layer amplifies. Sums of x and x^2 in double, then one
+          // scale/shift/clamp pass, in the producer's layout when it is NHWC
+          // (what oneDNN's AVX-512 f32 convolutions pick here) or NCHW.
           const int in = n.inputs[0];
           const memory::desc nhwc(dims4(oc, oh, ow), dt::f32, tag::nhwc);
           const memory::desc nchw = f32_plain(oc, oh, ow);
@@ -795,40 +805,111 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           }
           std::vector<Activation> acts;
           for (const PostOp &p : op.post) acts.push_back(p.act);
+          // ReLU/clip chains (all the models have) as one clamp in the loop.
+          bool clamps_only = true;
+          float lo = -std::numeric_limits<float>::infinity(), hi = -lo;
+          for (const Activation &a : acts) {
+            if (a.kind == ActivationKind::kRelu) {
+              lo = std::max(lo, 0.f);
+              hi = std::max(hi, 0.f);
+            } else if (a.kind == ActivationKind::kClip) {
+              lo = std::min(std::max(lo, a.lo), a.hi);
+              hi = std::min(std::max(hi, a.lo), a.hi);
+            } else if (a.kind != ActivationKind::kNone) {
+              clamps_only = false;
+            }
+          }
           const float eps = n.epsilon;
           const size_t hw = static_cast<size_t>(oh) * ow;
+          const int nt = options.threads > 0 ? options.threads : omp_get_max_threads();
+          // Per-thread partial sums and the per-channel factors: allocated here, once.
+          auto sums = std::make_shared<std::vector<double>>(static_cast<size_t>(nt) * 2 * oc);
+          auto ab = std::make_shared<std::vector<float>>(2 * static_cast<size_t>(oc));
           memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
           s.custom = [=]() {
             const float *x = static_cast<const float *>(src_mem.get_data_handle());
             float *y = static_cast<float *>(dst_mem.get_data_handle());
-            // Element (c, i) at c * cs + i * ps.
-            const size_t cs = channels_last ? 1 : hw, ps = channels_last ? oc : 1;
-            std::vector<double> mean(oc), inv(oc);
-#pragma omp parallel for schedule(static)
-            for (int c = 0; c < oc; ++c) {
-              double sum = 0;
-              for (size_t i = 0; i < hw; ++i) sum += x[c * cs + i * ps];
-              const double m = sum / hw;
-              double sq = 0;
-              for (size_t i = 0; i < hw; ++i) {
-                const double d = x[c * cs + i * ps] - m;
-                sq += d * d;
+            double *part = sums->data();
+            float *a = ab->data(), *b = a + oc;
+            // Sums of x and x^2 in double (no cancellation at these ranges).
+#pragma omp parallel num_threads(nt)
+            {
+              const int t = omp_get_thread_num(), k = omp_get_num_threads();
+              double *sx = part + static_cast<size_t>(t) * 2 * oc, *sq = sx + oc;
+              std::fill(sx, sx + 2 * oc, 0.0);
+              if (channels_last) {
+                const size_t p0 = hw * t / k, p1 = hw * (t + 1) / k;
+                for (size_t i = p0; i < p1; ++i) {
+                  const float *row = x + i * oc;
+#pragma omp simd
+                  for (int c = 0; c < oc; ++c) {
+                    const double v = row[c];
+                    sx[c] += v;
+                    sq[c] += v * v;
+                  }
+                }
+              } else {
+                for (int c = t; c < oc; c += k) {
+                  const float *plane = x + c * hw;
+                  double s1 = 0, s2 = 0;
+#pragma omp simd reduction(+ : s1, s2)
+                  for (size_t i = 0; i < hw; ++i) {
+                    const double v = plane[i];
+                    s1 += v;
+                    s2 += v * v;
+                  }
+                  sx[c] = s1;
+                  sq[c] = s2;
+                }
               }
-              mean[c] = m;
-              inv[c] = 1.0 / std::sqrt(sq / hw + eps);
-            }
-            std::vector<float> a(oc), b(oc);
-            for (int c = 0; c < oc; ++c) {
-              a[c] = static_cast<float>(inv[c] * (*scale)[c]);
-              b[c] = static_cast<float>((*shift)[c] - mean[c] * inv[c] * (*scale)[c]);
-            }
-#pragma omp parallel for schedule(static)
-            for (long long i = 0; i < static_cast<long long>(hw); ++i)
+#pragma omp barrier
+#pragma omp for schedule(static)
               for (int c = 0; c < oc; ++c) {
-                float v = x[c * cs + i * ps] * a[c] + b[c];
-                for (const Activation &act : acts) v = apply_activation(act, v);
-                y[c * cs + i * ps] = v;
+                double s1 = 0, s2 = 0;
+                for (int j = 0; j < k; ++j) {
+                  s1 += part[static_cast<size_t>(j) * 2 * oc + c];
+                  s2 += part[static_cast<size_t>(j) * 2 * oc + oc + c];
+                }
+                const double mean = s1 / hw;
+                const double var = std::max(s2 / hw - mean * mean, 0.0);
+                const double inv = 1.0 / std::sqrt(var + eps);
+                a[c] = static_cast<float>(inv * (*scale)[c]);
+                b[c] = static_cast<float>((*shift)[c] - mean * inv * (*scale)[c]);
               }
+              // (the implicit barrier of omp for)
+              if (channels_last) {
+                const size_t p0 = hw * t / k, p1 = hw * (t + 1) / k;
+                for (size_t i = p0; i < p1; ++i) {
+                  const float *row = x + i * oc;
+                  float *out = y + i * oc;
+                  if (clamps_only) {
+#pragma omp simd
+                    for (int c = 0; c < oc; ++c)
+                      out[c] = std::min(std::max(row[c] * a[c] + b[c], lo), hi);
+                  } else {
+                    for (int c = 0; c < oc; ++c) {
+                      float v = row[c] * a[c] + b[c];
+                      for (const Activation &act : acts) v = apply_activation(act, v);
+                      out[c] = v;
+                    }
+                  }
+                }
+              } else {
+                for (int c = t; c < oc; c += k) {
+                  const float *plane = x + c * hw;
+                  float *out = y + c * hw;
+                  const float ac = a[c], bc = b[c];
+                  for (size_t i = 0; i < hw; ++i) {
+                    float v = plane[i] * ac + bc;
+                    if (clamps_only)
+                      v = std::min(std::max(v, lo), hi);
+                    else
+                      for (const Activation &act : acts) v = apply_activation(act, v);
+                    out[i] = v;
+                  }
+                }
+              }
+            }
           };
           tensor_of_op[oi] = dst;
           break;
