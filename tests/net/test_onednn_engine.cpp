@@ -10,6 +10,7 @@
 #include "graph_reference.h"
 #include "pose/net/graph.h"
 #include "pose/net/onednn_engine.h"
+#include "pose/net_runner.h"
 
 namespace {
 
@@ -319,7 +320,7 @@ Graph mobilenet_like(int width_mult = 16) {
     const int p1 = conv(g, in, {32, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()});
     const int paf = conv(g, p1, {38, 1, 1, 1, 1, 0});
     outs = {heat, paf};
-    prev = op(g, OpKind::kConcat, {heat, paf, feat});
+    if (stage == 0) prev = op(g, OpKind::kConcat, {heat, paf, feat});  // no dead ends
   }
   g.output = op(g, OpKind::kConcat, outs);
   return g;
@@ -347,6 +348,56 @@ TEST(OneDnnEngine, AutoPrecisionFollowsQuantisation) {
       n.input_range.hi = 6.f;
     }
   EXPECT_EQ(auto_precision(g), Precision::kInt8);
+}
+
+// NetRunner's engine choice on a generated PAF-like graph: oneDNN and OpenCV
+// DNN (build_opencv_net) on the same frame agree to 1e-4 of the output range;
+// explicit precisions OpenCV DNN lacks are errors.
+TEST(OneDnnEngine, NetRunnerEnginesAgree) {
+  const Graph g = mobilenet_like();
+  cv::Mat frame(96, 128, CV_8UC3);
+  cv::randu(frame, 0, 255);
+  pose::FrameView view;
+  view.format = pose::PixelFormat::kBgr;
+  view.width = frame.cols;
+  view.height = frame.rows;
+  view.planes[0] = frame.data;
+  view.strides[0] = frame.step[0];
+  pose::RunnerConfig cfg;
+  cfg.net_width = 64;
+  cfg.net_height = 48;
+  cfg.threads = 1;
+  std::string e;
+  cfg.engine = pose::EngineChoice::kOpenCv;
+  auto cv_runner = pose::NetRunner::create(g, cfg, &e);
+  ASSERT_TRUE(cv_runner) << e;
+  EXPECT_STREQ(cv_runner->engine_name(), "opencv");
+  cfg.engine = pose::EngineChoice::kAuto;
+  auto dnn_runner = pose::NetRunner::create(g, cfg, &e);
+  ASSERT_TRUE(dnn_runner) << e;
+  EXPECT_STREQ(dnn_runner->engine_name(), "onednn") << dnn_runner->engine_note();
+  EXPECT_EQ(dnn_runner->precision(), Precision::kFp32);
+  pose::RunResult a, b;
+  ASSERT_TRUE(cv_runner->run(view, &a, &e)) << e;
+  ASSERT_TRUE(dnn_runner->run(view, &b, &e)) << e;
+  ASSERT_EQ(a.tensor.total(), b.tensor.total());
+  ASSERT_EQ(a.tensor.size[0], 57);
+  double lo, hi;
+  cv::minMaxLoc(a.tensor.reshape(1, 1), &lo, &hi);
+  EXPECT_LT(cv::norm(a.tensor.reshape(1, 1), b.tensor.reshape(1, 1), cv::NORM_INF) /
+                std::max(1.0, hi - lo),
+            1e-4);
+  // A second frame size (net-width=-1 follows the frame): another oneDNN instance.
+  cfg.net_width = -1;
+  auto follow = pose::NetRunner::create(g, cfg, &e);
+  ASSERT_TRUE(follow) << e;
+  ASSERT_TRUE(follow->run(view, &b, &e)) << e;
+  EXPECT_EQ(b.geometry.net_width, 64);
+  cfg.net_width = 64;
+  cfg.engine = pose::EngineChoice::kOpenCv;
+  cfg.precision = Precision::kBf16;
+  EXPECT_FALSE(pose::NetRunner::create(g, cfg, &e));
+  EXPECT_NE(e.find("needs engine=onednn"), std::string::npos) << e;
 }
 
 TEST(OneDnnEngine, BadInputIsAClearError) {
