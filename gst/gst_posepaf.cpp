@@ -17,8 +17,12 @@
  * the file is found without configuration (`$GST_POSE_MODEL_DIR`, the source
  * tree's `models/`, the installed data dir). #GstPosePaf:model-file loads any
  * other network: TensorFlow `.pb` (patched in memory when OpenCV cannot import
- * its run-time-sized resize), Caffe `.caffemodel` + `.prototxt`, ONNX and
- * TensorFlow Lite `.tflite` (float, 8-bit weights, or fully quantized).
+ * its run-time-sized resize), Caffe `.caffemodel` + `.prototxt`, ONNX,
+ * TensorFlow Lite `.tflite` (float, 8-bit weights, or fully quantized) and
+ * OpenVINO IR `.xml` (its `.bin` beside it or as model-config; net sizes
+ * multiples of 8). A network that has a preset gets the preset's settings
+ * (parser thresholds, sent to poseparse as a sticky event) also when loaded
+ * by model-file.
  *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
  * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
@@ -50,6 +54,7 @@
 #include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/net_runner.h"
+#include "pose_parse_defaults.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
 #define GST_CAT_DEFAULT gst_pose_paf_debug
@@ -347,6 +352,9 @@ struct State {
   GBytes *last_bytes = nullptr;  // tensor of the last inference (shared with metas)
   pose::RunResult last;
   guint64 last_source_frame = 0;
+  // The network's parser thresholds (its preset's), sent downstream once per start.
+  pose::PresetParseThresholds parse_defaults;
+  bool parse_defaults_sent = false;
 
   void clear_last() {
     if (last_bytes) g_bytes_unref(last_bytes);
@@ -421,8 +429,9 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   // Net size problems are the user's settings, reported as such before loading.
   std::string error;
   int probe_w = 0, probe_h = 0;
+  const pose::ModelFormat format = pose::model_format_from_path(s.model_file, s.model_config);
   if (!pose::resolve_net_size(s.net_width, s.net_height, 4 * s.net_height / 3, s.net_height,
-                              &probe_w, &probe_h, &error)) {
+                              &probe_w, &probe_h, &error, pose::net_size_multiple(format))) {
     GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
     return FALSE;
   }
@@ -437,13 +446,21 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
                            (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
                             preset->tflite_real_input);
+  // The network's own thresholds: its preset's, or those of the preset whose
+  // file model-file is.
+  const std::optional<pose::ModelPreset> network =
+      preset ? preset : pose::find_model_preset_for_file(s.model_file);
+  st.parse_defaults = network ? network->parse : pose::PresetParseThresholds();
+  load.emulate_quantization = network && network->emulate_quantization;
+  st.parse_defaults_sent = false;
   pose::RunnerConfig cfg;
   cfg.net_width = s.net_width;
   cfg.net_height = s.net_height;
   cfg.scale_number = static_cast<int>(s.scale_number);
   cfg.scale_gap = s.scale_gap;
   cfg.device = s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
-  cfg.input = pose::default_input_spec(pose::model_format_from_path(s.model_file, s.model_config));
+  cfg.size_multiple = pose::net_size_multiple(format);
+  cfg.input = pose::default_input_spec(format);
   if (s.pixel_scaling == GST_POSE_PAF_SCALING_RAW) {
     cfg.input.scale = 1.0;
     cfg.input.offset = 0.0;
@@ -593,6 +610,16 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
   {
     std::lock_guard<std::mutex> g(st.lock);
     interval = st.settings.inference_interval;
+  }
+  if (!st.parse_defaults_sent) {
+    st.parse_defaults_sent = true;
+    GstPoseModelType type;
+    {
+      std::lock_guard<std::mutex> g(st.lock);
+      type = st.active_model_type;
+    }
+    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans),
+                       gst_pose_parse_defaults_event_new(st.parse_defaults, type));
   }
   const guint64 index = st.frame_index++;
   const bool infer = st.last_bytes == nullptr || interval <= 1 ||
@@ -808,13 +835,15 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_FILE,
       g_param_spec_string("model-file", "Model file",
-          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx or TensorFlow Lite .tflite "
+          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
+          "OpenVINO IR .xml "
           "(default: the file of model=default; setting it makes model custom)",
           nullptr, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_CONFIG,
       g_param_spec_string("model-config", "Model config",
-          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset) "
-          "or TensorFlow .pbtxt text graph",
+          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
+          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
+          "if unset)",
           DEFAULT_MODEL_CONFIG, ready));
   g_object_class_install_property(gobject_class, PROP_MODEL_TYPE,
       g_param_spec_enum("model-type", "Model type",

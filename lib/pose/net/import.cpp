@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "pose/net/openvino_ir.h"
 #include "pose/net/tf_graph.h"
 #include "pose/net/tflite_graph.h"
 
@@ -21,7 +22,7 @@ std::string lower_extension(const std::string &path) {
 
 bool can_import_graph(const std::string &model_file) {
   const std::string e = lower_extension(model_file);
-  return e == ".tflite" || e == ".pb";
+  return e == ".tflite" || e == ".pb" || e == ".xml";
 }
 
 bool import_graph(const std::string &model_file, const std::string &model_config,
@@ -29,6 +30,11 @@ bool import_graph(const std::string &model_file, const std::string &model_config
   std::string ignored;
   if (!error) error = &ignored;
   const std::string e = lower_extension(model_file);
+  if (e == ".xml") {
+    if (!read_openvino_ir(model_file, model_config, graph, error)) return false;
+    graph->emulate_quantization = options.emulate_quantization;
+    return true;
+  }
   if (!model_config.empty()) {
     *error = "model '" + model_file + "': the graph importers take no model config ('" +
              model_config + "')";
@@ -41,7 +47,7 @@ bool import_graph(const std::string &model_file, const std::string &model_config
   }
   if (e == ".pb") return read_tf_graph(model_file, graph, error);
   *error = "model '" + model_file + "' has no graph importer for its extension (expected " +
-           ".tflite or .pb)";
+           ".tflite, .pb or .xml)";
   return false;
 }
 

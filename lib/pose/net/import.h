@@ -2,6 +2,8 @@
 // extension (as load_network() does for OpenCV DNN):
 //   .tflite  TensorFlow Lite (tflite_graph.h)
 //   .pb      TensorFlow frozen GraphDef (tf_graph.h)
+//   .xml     OpenVINO IR v10/v11 (openvino_ir.h); model_config is its .bin
+//            (empty: the .bin next to the .xml)
 // Other formats (Caffe, ONNX) have no Graph importer: they stay on OpenCV DNN.
 #pragma once
 
@@ -17,13 +19,17 @@ struct ImportOptions {
   // the float graph instead of dequantising the input (TfliteInputMode::kReal;
   // ModelPreset::tflite_real_input).
   bool tflite_real_input = false;
+  // Sets Graph::emulate_quantization (OpenVINO IR's activation FakeQuantize
+  // ranges run as clamps and rounding by a float engine; ModelPreset::emulate_quantization).
+  bool emulate_quantization = false;
 };
 
 // True when `model_file`'s extension has a Graph importer.
 bool can_import_graph(const std::string &model_file);
 
-// Reads `model_file` (and `model_config`, which no Graph importer uses yet:
-// one given is an error rather than silently ignored) into *graph, validated.
+// Reads `model_file` (and `model_config`: the .bin of an OpenVINO IR; the other
+// importers use none, and one given is an error rather than silently ignored)
+// into *graph, validated.
 // Returns false and sets *error, a sentence naming the file, on failure.
 bool import_graph(const std::string &model_file, const std::string &model_config,
                   const ImportOptions &options, Graph *graph, std::string *error);

@@ -970,6 +970,14 @@ std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_wi
     *error = "precision=int8 is not implemented in the oneDNN engine yet";
     return nullptr;
   }
+  if (g.emulate_quantization) {
+    // What OpenCV DNN computes for such a graph (clamps and rounding at every
+    // range) would differ from a plain float forward: refuse rather than
+    // silently compute something else (engine=auto then stays on OpenCV DNN).
+    *error = "the graph asks for its quantisation to be emulated (" + g.source +
+             "), which the oneDNN engine does not do; use the float variant of the model";
+    return nullptr;
+  }
   if (opt.threads < 0) {
     *error = "threads must be >= 0";
     return nullptr;
