@@ -16,17 +16,20 @@ constexpr std::string_view kPinto = "pinto-mobilenetv2-pose/";
 struct Alias {
   std::string_view alias, target;
 };
-// Chosen by measurement (docs/ACCURACY.md, "Choosing the default model"):
-// default = the most accurate model that keeps the full pipeline at two thirds
-// or more of the previous default's frame rate on a 2-core machine (1.4 has
-// +0.039 AP at about half the frame rate); accurate = the highest AP whatever
-// it costs. fast is the default too: the only quicker file (0.5) has half the
-// AP and is no faster than the default model at net-width=432, which is more
-// accurate than it.
+// Chosen by measurement (docs/ACCURACY.md, "Choosing the default model" and
+// "Lightweight OpenPose"): default = the most accurate model that keeps the
+// full pipeline at two thirds or more of the default's frame rate on a 2-core
+// machine (Lightweight OpenPose does not: 0.40 of it at -1x368 on the oneDNN
+// engine); accurate = the most accurate configuration at 2 fps or more
+// (lightweight-openpose-float on oneDNN: 0.358 pooled AP at 2.2 fps; the
+// emulated lightweight-openpose has +0.012 but runs on OpenCV DNN only, far
+// under 2 fps). fast is the default too: the only quicker file (0.5) has half
+// the AP and is no faster than the default model at net-width=432, which is
+// more accurate than it.
 constexpr Alias kAliases[] = {
     {"default", "mobilenet-v2-small"},
     {"fast", "mobilenet-v2-small"},
-    {"accurate", "mobilenet-v2-1.4"},
+    {"accurate", "lightweight-openpose-float"},
 };
 
 constexpr std::string_view kLightweightOpenPose =

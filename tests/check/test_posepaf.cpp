@@ -514,7 +514,11 @@ GST_START_TEST(test_model_presets) {
   fail_unless(neck_max < 0.1f, "input-quantization=apply: neck max %.3f", neck_max);
   gst_buffer_unref(out);
   gst_harness_teardown(h);
-  // The accurate alias runs its TFLite file on the same frame.
+  // The accurate alias (Lightweight OpenPose, OpenVINO IR) on the same frame.
+  if (pose_test_model_file("accurate").empty()) {
+    g_print("test_model_presets: the accurate model is not installed; skipping its run\n");
+    return;
+  }
   h = harness("posepaf model=accurate", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
