@@ -13,3 +13,9 @@ executable('track_video_figures', 'track_video_figures.cpp',
 bench_track_exe = executable('bench_track', 'bench_track.cpp',
   dependencies : [pose_core_dep, benchmark_dep])
 benchmark('bench_track', bench_track_exe, env : test_env, timeout : 300)
+
+# bench_engines: every shipped model per engine/precision/size/threads against
+# the FMA peak (docs/PERFORMANCE.md). Not a `benchmark()`: it takes minutes.
+bench_engines_exe = executable('bench_engines', 'bench_engines.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, benchmark_dep])
