@@ -210,7 +210,7 @@ int main(int argc, char **argv) {
   }
   for (const char *preset : {"mobilenet-v2-small", "mobilenet-v2-0.5", "mobilenet-v2-0.75",
                              "mobilenet-v2-1.0", "mobilenet-v2-1.4", "mobilenet-v2-1.4-uint8",
-                             "lightweight-openpose"}) {
+                             "lightweight-openpose-float"}) {
     const auto p = pose::find_model_preset(preset);
     if (!p) continue;
     Model m;
