@@ -91,6 +91,7 @@ gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTi
  *
  * Returns: (transfer full): the JSON text, without a trailing newline
  */
+GST_POSE_API
 gchar *gst_pose_meta_to_json_message (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
     const gchar *layout_name, guint width, guint height, const gchar *source,
     gint64 wall_time_us);
@@ -161,6 +162,7 @@ typedef enum {
  *
  * Returns: (transfer full): the JSON text
  */
+GST_POSE_API
 gchar *gst_pose_meta_to_openpose_json_full (const GstPoseMeta *meta, GstPoseKeypointScale scale,
     guint width, guint height, const gfloat *candidates, const guint *counts, guint n_parts);
 
@@ -210,6 +212,7 @@ gchar *gst_pose_openpose_json_filename (guint64 frame);
  *
  * Returns: (transfer full): the file name
  */
+GST_POSE_API
 gchar *gst_pose_openpose_json_filename_for_input (const gchar *input, gboolean is_image,
     guint64 frame);
 

@@ -450,6 +450,7 @@ gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
  *
  * Returns: %TRUE if @person is predicted; %FALSE if detected or out of range
  */
+GST_POSE_API
 gboolean gst_pose_meta_get_person_predicted (const GstPoseMeta *meta, guint person);
 
 /**
@@ -461,6 +462,7 @@ gboolean gst_pose_meta_get_person_predicted (const GstPoseMeta *meta, guint pers
  * Returns: %TRUE if @person was in range
 
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_person_predicted (GstPoseMeta *meta, guint person,
     gboolean predicted);
 
@@ -476,6 +478,7 @@ gboolean gst_pose_meta_set_person_predicted (GstPoseMeta *meta, guint person,
  * Returns: (transfer none) (array length=n_keypoints) (nullable): the raw
  * keypoints in layout order, %NULL if @person is out of range or has none
  */
+GST_POSE_API
 const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints (const GstPoseMeta *meta, guint person,
     guint *n_keypoints);
 
@@ -489,6 +492,7 @@ const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints (const GstPoseMeta *meta,
  *
  * Returns: %TRUE if @person was in range and the count matched
  */
+GST_POSE_API
 gboolean gst_pose_meta_set_raw_keypoints (GstPoseMeta *meta, guint person,
     const GstPoseKeypoint *keypoints, guint n_keypoints);
 
