@@ -206,20 +206,50 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     g_error_free(err);
     return false;
   }
+  // Not a text file at all (a video given by mistake): say so, with the line
+  // of the first NUL byte, instead of reading up to it.
+  if (const void *nul = std::memchr(contents, '\0', length)) {
+    const gchar *end = static_cast<const gchar *>(nul);
+    guint line_of_nul = 1;
+    for (const gchar *c = contents; c < end; ++c) line_of_nul += *c == '\n';
+    GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE,
+                      ("\"%s\" is not a JSON-lines file", s.location.c_str()),
+                      ("line %u holds a NUL byte (binary data); posemeta mode=import reads the "
+                       "JSON lines that mode=export writes",
+                       line_of_nul));
+    g_free(contents);
+    return false;
+  }
+  // A file that ends without a newline may have been cut mid-line (the writer
+  // killed, the disk full): that last line is reported and skipped, the frames
+  // before it still attach.
+  const bool ends_mid_line = length > 0 && contents[length - 1] != '\n';
   gchar **lines = g_strsplit(contents, "\n", -1);
   g_free(contents);
-  bool ok = true;
+  const guint n_lines = g_strv_length(lines);
+  bool ok = true, cut_off = false;
   for (guint i = 0; lines[i] && ok; ++i) {
     const gchar *line = g_strstrip(lines[i]);
     if (!*line) continue;  // blank lines (and the final newline) are fine
     GstBuffer *holder = gst_buffer_new();
     guint64 frame = 0;
     if (!gst_buffer_add_pose_meta_from_json(holder, line, i + 1, &frame, nullptr, &err)) {
+      gst_buffer_unref(holder);
+      if (ends_mid_line && i + 1 == n_lines && err->code == GST_POSE_JSON_ERROR_SYNTAX) {
+        GST_ELEMENT_WARNING(self, STREAM, DECODE,
+                            ("The last line of \"%s\" is cut off; it is skipped",
+                             s.location.c_str()),
+                            ("%s (the file ends without a newline); the %zu frames before it "
+                             "are attached",
+                             err->message, p->imported.size()));
+        g_clear_error(&err);
+        cut_off = true;
+        break;
+      }
       GST_ELEMENT_ERROR(self, STREAM, DECODE,
                         ("Malformed pose JSON in \"%s\": %s", s.location.c_str(), err->message),
                         (nullptr));
       g_clear_error(&err);
-      gst_buffer_unref(holder);
       ok = false;
       break;
     }
@@ -230,6 +260,14 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
       gst_buffer_unref(it->second);
     }
     p->imported[frame] = holder;
+  }
+  if (ok && p->imported.empty()) {
+    GST_ELEMENT_ERROR(self, STREAM, DECODE,
+                      ("\"%s\" holds no pose frames", s.location.c_str()),
+                      ("the file is %s; posemeta mode=import reads the JSON lines (one frame per "
+                       "line) that mode=export writes",
+                       length == 0 ? "empty" : cut_off ? "one line, cut off" : "blank"));
+    ok = false;
   }
   g_strfreev(lines);
   GST_INFO_OBJECT(self, "read %zu frames from %s", p->imported.size(), s.location.c_str());

@@ -280,6 +280,8 @@ struct State {
   guint output_channels = 0;
   GstPoseModelType active_model_type = GST_POSE_MODEL_TYPE_COCO_18;
   double inference_ms = 0.0;
+  // Between a successful start() and stop(): READY-only settings are refused.
+  bool running = false;
 
   // Streaming-thread state (start/stop/set_caps/transform_ip only).
   std::unique_ptr<pose::NetRunner> runner;
@@ -451,6 +453,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     std::lock_guard<std::mutex> g(st.lock);
     st.output_channels = static_cast<guint>(*channels);
     st.active_model_type = static_cast<GstPoseModelType>(type);
+    st.running = true;
   }
   st.runner = std::move(runner);
   return TRUE;
@@ -470,12 +473,47 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, 
                       ("caps %" GST_PTR_FORMAT " give a zero-sized frame", incaps));
     return FALSE;
   }
+  // The network size follows from the frame size with net-width=-1: a size
+  // the runner would refuse (or could not allocate) fails negotiation, with the
+  // reason, rather than the first frame.
+  int net_width = 0, net_height = 0;
+  {
+    std::lock_guard<std::mutex> g(st.lock);
+    net_width = st.settings.net_width;
+    net_height = st.settings.net_height;
+  }
+  std::string size_error;
+  int resolved_w = 0, resolved_h = 0;
+  if (!pose::resolve_net_size(net_width, net_height, GST_VIDEO_INFO_WIDTH(&info),
+                              GST_VIDEO_INFO_HEIGHT(&info), &resolved_w, &resolved_h,
+                              &size_error)) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The frame size does not fit the network settings"),
+                      ("%s", size_error.c_str()));
+    return FALSE;
+  }
   st.info = info;
   st.have_info = true;
   // A tensor of the old geometry must not be carried onto new frames.
   st.clear_last();
   GST_DEBUG_OBJECT(self, "caps %" GST_PTR_FORMAT, incaps);
   return TRUE;
+}
+
+static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event) {
+  State &st = *GST_POSE_PAF(trans)->state;
+  switch (GST_EVENT_TYPE(event)) {
+    case GST_EVENT_FLUSH_STOP:
+    case GST_EVENT_SEGMENT:
+      // After a flushing seek or a new segment the next frame is from another
+      // part of the stream: a frame skipped by inference-interval must not
+      // carry the people of a frame before the seek, so the next one runs the
+      // network. (Serialized events: the streaming thread is not in
+      // transform_ip meanwhile.)
+      st.clear_last();
+      break;
+    default: break;
+  }
+  return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->sink_event(trans, event);
 }
 
 // Unmaps on scope exit.
@@ -586,6 +624,8 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   st.clear_last();
   st.last = pose::RunResult();
   st.have_info = false;
+  std::lock_guard<std::mutex> g(st.lock);
+  st.running = false;
   return TRUE;
 }
 
@@ -594,6 +634,23 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
 static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GValue *value,
                                       GParamSpec *pspec) {
   GstPosePaf *self = GST_POSE_PAF(object);
+  // READY-only settings are read in start(); one changed while streaming would
+  // read back a value the network does not use, so it is refused instead.
+  if (pspec->flags & GST_PARAM_MUTABLE_READY) {
+    bool running = false;
+    {
+      std::lock_guard<std::mutex> g(self->state->lock);
+      running = self->state->running;
+    }
+    if (running) {
+      GST_ELEMENT_WARNING(self, LIBRARY, SETTINGS,
+                          ("Property \"%s\" cannot change while the element is running", pspec->name),
+                          ("%s is applied when the element starts; set it in the NULL or READY "
+                           "state (the change is ignored)",
+                           pspec->name));
+      return;
+    }
+  }
   std::lock_guard<std::mutex> g(self->state->lock);
   Settings &s = self->state->settings;
   switch (prop_id) {
@@ -724,10 +781,10 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   g_object_class_install_property(gobject_class, PROP_NET_WIDTH,
       g_param_spec_int("net-width", "Network width",
           "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio",
-          -1, 4096, DEFAULT_NET_WIDTH, ready));
+          -1, pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
   g_object_class_install_property(gobject_class, PROP_NET_HEIGHT,
       g_param_spec_int("net-height", "Network height", "Network input height, a multiple of 16",
-          16, 4096, DEFAULT_NET_HEIGHT, ready));
+          16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, ready));
   g_object_class_install_property(gobject_class, PROP_SCALE_NUMBER,
       g_param_spec_uint("scale-number", "Scale number",
           "Number of scales averaged (OpenPose --scale_number); each costs a forward",
@@ -778,6 +835,7 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
 
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_paf_start);
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_paf_set_caps);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_paf_sink_event);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_paf_transform_ip);
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_paf_stop);
   trans_class->passthrough_on_same_caps = FALSE;

@@ -142,7 +142,9 @@ struct Settings {
     if (min_parts >= 0) p.min_parts = min_parts;
     if (min_score >= 0) p.min_score = min_score;
     p.max_people = max_people;
-    if (max_peaks >= 0) p.max_peaks_per_part = max_peaks;
+    // 0 = no limit: every peak above peak-threshold is kept.
+    if (max_peaks == 0) p.max_peaks_per_part = G_MAXINT;
+    else if (max_peaks > 0) p.max_peaks_per_part = max_peaks;
     if (refine_radius >= 0) p.refine_radius = refine_radius;
     return p;
   }
@@ -456,7 +458,8 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEAKS,
       g_param_spec_int("max-peaks", "Maximum peaks",
-                       "Peaks kept per part heatmap, the strongest (-1 = the default, 127 as in OpenPose)",
+                       "Peaks kept per part heatmap, the strongest (-1 = the default, 127 as in "
+                       "OpenPose; 0 = no limit)",
                        -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
   g_object_class_install_property(
       gobject_class, PROP_REFINE_RADIUS,
@@ -464,7 +467,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                        "Half-size in cells of the window whose weighted mean gives the sub-cell "
                        "peak position (0 = integer cells; -1 = the model's default: 2 for "
                        "COCO-18, 1 for BODY_25 and MPI-15)",
-                       -1, 16, DEFAULT_REFINE_RADIUS, playing));
+                       -1, pose::kMaxRefineRadius, DEFAULT_REFINE_RADIUS, playing));
   g_object_class_install_property(
       gobject_class, PROP_DROP_TENSOR,
       g_param_spec_boolean("drop-tensor", "Drop tensor",

@@ -2,7 +2,8 @@
 pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
-                'tflite_import', 'render', 'opencl_postprocess', 'model_presets']
+                'tflite_import', 'render', 'opencl_postprocess', 'model_presets',
+                'json_scan']
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).

@@ -10,9 +10,6 @@
 namespace pose {
 namespace {
 
-// Larger windows mix in neighbouring people; 8 cells is already 64 net pixels.
-constexpr int kMaxRefineRadius = 8;
-
 ParseResult failure(ParseStatus status, std::string message) {
   ParseResult r;
   r.status = status;

@@ -13,6 +13,10 @@
 
 namespace pose {
 
+// Larger refinement windows mix in neighbouring people; 8 cells is already 64
+// net pixels. ParseParams::refine_radius must not exceed it.
+inline constexpr int kMaxRefineRadius = 8;
+
 // A default-constructed ParseParams holds OpenPose's values; use
 // defaults_for() for the layout's defaults (COCO-18's differ, by measurement).
 struct ParseParams {
@@ -23,7 +27,8 @@ struct ParseParams {
   float min_score = 0.4f;           // ... or with a lower person score / part count
   int max_people = 0;               // 0 = no limit; else keep the best (OpenPose)
   int max_peaks_per_part = 127;     // cap per heatmap (OpenPose's default)
-  // Refinement window half-size in cells for the sub-pixel peak position.
+  // Refinement window half-size in cells for the sub-pixel peak position,
+  // 0 .. kMaxRefineRadius.
   int refine_radius = 1;
 
   static ParseParams defaults_for(ModelType type);

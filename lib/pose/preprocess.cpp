@@ -32,12 +32,29 @@ bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_
                " is not a positive multiple of 16 (the network's stride needs it; try 368)";
     return false;
   }
+  if (net_height > kMaxNetSide || net_width > kMaxNetSide) {
+    if (error)
+      *error = "net-" + std::string(net_height > kMaxNetSide ? "height " : "width ") +
+               std::to_string(std::max(net_height, net_width)) + " is over the limit of " +
+               std::to_string(kMaxNetSide);
+    return false;
+  }
   if (net_width == -1) {
     if (frame_width <= 0 || frame_height <= 0) {
       if (error) *error = "net-width -1 needs a frame size";
       return false;
     }
     const double w = static_cast<double>(net_height) * frame_width / frame_height;
+    if (std::lround(w / 16.0) > kMaxNetSide / 16) {
+      if (error)
+        *error = "net-width -1 on a " + std::to_string(frame_width) + "x" +
+                 std::to_string(frame_height) + " frame gives a network width of " +
+                 std::to_string(std::lround(w / 16.0) * 16) + " at net-height " +
+                 std::to_string(net_height) + ", over the limit of " +
+                 std::to_string(kMaxNetSide) + "; set net-width (a multiple of 16) or a "
+                 "smaller net-height";
+      return false;
+    }
     *out_width = std::max(16, static_cast<int>(std::lround(w / 16.0)) * 16);
   } else if (net_width <= 0 || net_width % 16 != 0) {
     if (error)

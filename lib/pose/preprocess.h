@@ -37,9 +37,15 @@ InputSpec tf_pose_input_spec();
 // OpenPose Caffe models: BGR x/256 - 0.5, top-left letterbox, padding 0 (-0.5).
 InputSpec openpose_input_spec();
 
+// The largest network input side accepted, set or derived: 4096 is ten times
+// the usual 368-432 and already needs about 4 GB per forward; a derived width
+// has no other bound (a 1280x1 frame at net-height 368 would ask for 471,040).
+inline constexpr int kMaxNetSide = 4096;
+
 // The network input size for a frame: net_width == -1 keeps the frame's aspect
 // ratio with the width rounded to a multiple of 16 (OpenPose's -1x368).
-// Returns false (and sets *error) for sizes that are not multiples of 16.
+// Returns false (and sets *error) for sizes that are not multiples of 16 and
+// for sides over kMaxNetSide.
 bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_height,
                       int *out_width, int *out_height, std::string *error);
 

@@ -5,17 +5,26 @@
 #include <json-glib/json-glib.h>
 
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "pose/json_scan.h"
+
 G_DEFINE_QUARK(gst-pose-json-error-quark, gst_pose_json_error)
 
 namespace {
 
 constexpr const char *kDefaultLayout = "coco-18";
+// Every coordinate, confidence and score read must be finite and at most this
+// in magnitude: 2^24 is far beyond any frame, every integer up to it is exact
+// in a float, and a cast to int (drawing, COCO output) stays defined.
+constexpr double kMaxAbsValue = 16777216.0;
+// Frame sizes read: 1 .. 2^24 (0 would make every keypoint lie outside).
+constexpr gint64 kMaxFrameSide = 16777216;
 // OpenPose writes the version as the number 1.3.
 constexpr const char *kOpenPoseVersion = "1.3";
 constexpr const char *kOpenPoseEmptyArrays[] = {
@@ -156,7 +165,15 @@ struct Reader {
 
   bool number(JsonNode *node, const std::string &name, double *out) const {
     if (!is_number(node)) return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" must be a number");
-    *out = json_node_get_double(node);
+    const double v = json_node_get_double(node);
+    if (!std::isfinite(v) || std::fabs(v) > kMaxAbsValue) {
+      char shown[G_ASCII_DTOSTR_BUF_SIZE];
+      g_ascii_formatd(shown, sizeof shown, "%.9g", v);
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" is " + shown +
+                                                  ", outside the range of a pixel coordinate or "
+                                                  "score (finite, at most 16777216 in magnitude)");
+    }
+    *out = v;
     return true;
   }
 
@@ -167,7 +184,10 @@ struct Reader {
       return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" must be an integer");
     const gint64 v = json_node_get_int(node);
     if (v < min || v > max)
-      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" out of range");
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" is " +
+                                                  std::to_string(v) + ", out of range [" +
+                                                  std::to_string(min) + ", " +
+                                                  std::to_string(max) + "]");
     *out = v;
     return true;
   }
@@ -182,6 +202,16 @@ struct Reader {
   // Parses text into a root object.
   bool parse(const gchar *json, GObjectPtr<JsonParser> &parser, JsonObject **root) const {
     if (!json) return fail(GST_POSE_JSON_ERROR_SYNTAX, "no JSON text");
+    // Depth, trailing content and NUL bytes are checked before json-glib sees
+    // the text: its parser recurses per nesting level (deep input overflows
+    // the stack) and keeps the first of two values without a word.
+    const pose::JsonScanResult scan = pose::scan_json_structure(json);
+    if (!scan.ok) {
+      std::string detail = scan.error;
+      // Within one JSON line the line is the file's, given by the caller.
+      if (line > 0 && detail.rfind("line 1, ", 0) == 0) detail = detail.substr(std::strlen("line 1, "));
+      return fail(GST_POSE_JSON_ERROR_SYNTAX, "invalid JSON: " + detail);
+    }
     parser.reset(json_parser_new());
     GError *err = nullptr;
     if (!json_parser_load_from_data(parser.get(), json, -1, &err)) {
@@ -286,10 +316,12 @@ bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
       return rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + kw + "\" must be [x, y, c]");
     double v[3];
     for (guint j = 0; j < 3; ++j)
-      if (!rd.number(json_array_get_element(kp, j), kw, &v[j])) return false;
+      if (!rd.number(json_array_get_element(kp, j), kw + "[" + std::to_string(j) + "]", &v[j]))
+        return false;
     GstPoseKeypoint &dst = (*out)[k];
-    // Confidence 0 means missing, as in OpenPose's files.
-    if (v[2] > 0.0) {
+    // Confidence 0 means missing, as in OpenPose's files (and one that is 0
+    // as a float, such as 1e-50, too: it would write back as missing).
+    if (static_cast<gfloat>(v[2]) > 0.f) {
       dst.x = static_cast<gfloat>(v[0]);
       dst.y = static_cast<gfloat>(v[1]);
       dst.confidence = static_cast<gfloat>(v[2]);
@@ -363,8 +395,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
 
   gint64 frame_v = 0, width = 0, height = 0;
   if (!rd.integer(root, "frame", 0, G_MAXINT64, &frame_v)) return nullptr;
-  if (!rd.integer(root, "width", 0, G_MAXINT, &width)) return nullptr;
-  if (!rd.integer(root, "height", 0, G_MAXINT, &height)) return nullptr;
+  if (!rd.integer(root, "width", 1, kMaxFrameSide, &width)) return nullptr;
+  if (!rd.integer(root, "height", 1, kMaxFrameSide, &height)) return nullptr;
   GstClockTime pts_v = GST_CLOCK_TIME_NONE;
   JsonNode *pts_node = json_object_get_member(root, "pts");
   if (pts_node && !JSON_NODE_HOLDS_NULL(pts_node)) {
@@ -409,8 +441,13 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
         return nullptr;
       }
       for (guint j = 0; j < 4; ++j)
-        if (!rd.number(json_array_get_element(ba, j), where + ".bbox", &in[p].box[j]))
+        if (!rd.number(json_array_get_element(ba, j), where + ".bbox[" + std::to_string(j) + "]",
+                       &in[p].box[j]))
           return nullptr;
+      if (in[p].box[2] < 0 || in[p].box[3] < 0) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".bbox\" has a negative width or height");
+        return nullptr;
+      }
       in[p].has_box = true;
     }
     if (!read_keypoints(rd, json_object_get_member(po, "keypoints"), p, n_kp, &in[p].kps))
@@ -496,7 +533,17 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
         rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".person_id\" must be [integer]");
         return nullptr;
       }
-      if (v) in[p].id = static_cast<gint>(json_node_get_int(v));
+      if (v) {
+        const gint64 id = json_node_get_int(v);
+        // -1 is OpenPose's "no id"; anything outside a gint would wrap.
+        if (id < -1 || id > G_MAXINT) {
+          rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".person_id\" is " +
+                                                  std::to_string(id) + ", out of range [-1, " +
+                                                  std::to_string(G_MAXINT) + "]");
+          return nullptr;
+        }
+        in[p].id = static_cast<gint>(id);
+      }
     }
     JsonArray *kp = nullptr;
     if (!rd.array(json_object_get_member(po, "pose_keypoints_2d"), where + ".pose_keypoints_2d",
@@ -511,7 +558,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
     }
     in[p].flat.resize(len);
     for (guint j = 0; j < len; ++j)
-      if (!rd.number(json_array_get_element(kp, j), where + ".pose_keypoints_2d", &in[p].flat[j]))
+      if (!rd.number(json_array_get_element(kp, j),
+                     where + ".pose_keypoints_2d[" + std::to_string(j) + "]", &in[p].flat[j]))
         return nullptr;
   }
 
@@ -556,7 +604,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
     int visible = 0;
     for (guint k = 0; k < n_kp; ++k) {
       const double c = pi.flat[3 * k + 2];
-      if (c <= 0.0) continue;
+      if (!(static_cast<gfloat>(c) > 0.f)) continue;
       kps[k] = GstPoseKeypoint{static_cast<gfloat>(pi.flat[3 * k]),
                                static_cast<gfloat>(pi.flat[3 * k + 1]), static_cast<gfloat>(c),
                                TRUE};
