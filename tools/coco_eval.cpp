@@ -14,7 +14,10 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <set>
 #include <sstream>
+
+#include "pose/json_scan.h"
 
 namespace pose::eval {
 
@@ -104,7 +107,15 @@ bool read_number_array(JsonObject *obj, const char *field, const std::string &ct
   return true;
 }
 
+// JPEG's limit; any image side in an annotation file beyond it is an error.
+constexpr int64_t kMaxImageSide = 65535;
+
 Expected<ParserPtr> parse_json(std::string_view text) {
+  // Depth, trailing content and NUL bytes first: json-glib recurses per
+  // nesting level (a deep file overflows the stack) and keeps the first of
+  // two values without a word.
+  const pose::JsonScanResult scan = pose::scan_json_structure(text);
+  if (!scan.ok) return Expected<ParserPtr>::failure("malformed JSON: " + scan.error);
   ParserPtr parser(json_parser_new());
   GError *err = nullptr;
   if (!json_parser_load_from_data(parser.get(), text.data(), static_cast<gssize>(text.size()),
@@ -197,6 +208,7 @@ Expected<Dataset> parse_dataset_json(std::string_view text) {
   }
 
   JsonArray *images = json_object_get_array_member(top, "images");
+  std::set<int64_t> image_ids;
   for (guint i = 0; i < json_array_get_length(images); ++i) {
     JsonNode *n = json_array_get_element(images, i);
     std::string ctx = where("images", i);
@@ -209,11 +221,20 @@ Expected<Dataset> parse_dataset_json(std::string_view text) {
       if (s == nullptr) return R::failure(ctx + ": \"file_name\" is not a string");
       im.file_name = s;
     }
-    double v = 0;
-    if (json_object_has_member(o, "width") && read_number(o, "width", ctx, &v, &error))
-      im.width = static_cast<int>(v);
-    if (json_object_has_member(o, "height") && read_number(o, "height", ctx, &v, &error))
-      im.height = static_cast<int>(v);
+    // Optional, but when given an image size must be one (it is compared
+    // with the decoded image).
+    for (const char *side : {"width", "height"}) {
+      if (!json_object_has_member(o, side)) continue;
+      int64_t v = 0;
+      if (!read_id(o, side, ctx, &v, &error)) return R::failure(error);
+      if (v < 1 || v > kMaxImageSide)
+        return R::failure(ctx + ": \"" + side + "\" is " + std::to_string(v) +
+                          ", not an image size (1.." + std::to_string(kMaxImageSide) + ")");
+      (side[0] == 'w' ? im.width : im.height) = static_cast<int>(v);
+    }
+    if (!image_ids.insert(im.id).second)
+      return R::failure(ctx + ": image id " + std::to_string(im.id) +
+                        " is used twice (ids must be unique)");
     ds.images.push_back(std::move(im));
   }
 
@@ -255,6 +276,8 @@ Expected<Dataset> parse_dataset_json(std::string_view text) {
     }
     double nk = 0;
     if (!read_number(o, "num_keypoints", ctx, &nk, &error)) return R::failure(error);
+    if (nk < 0 || nk > 1e6)
+      return R::failure(ctx + ": \"num_keypoints\" is out of range (0..1000000)");
     a.num_keypoints = static_cast<int>(nk);
     std::vector<double> bbox;
     if (!read_number_array(o, "bbox", ctx, &bbox, &error)) return R::failure(error);
@@ -265,6 +288,12 @@ Expected<Dataset> parse_dataset_json(std::string_view text) {
       return R::failure(ctx + ": \"keypoints\" length is not a multiple of 3");
     ds.annotations.push_back(std::move(a));
   }
+  // Ground truth of an image that is not listed would be evaluated against
+  // nothing (and silently skipped by the evaluation).
+  for (size_t i = 0; i < ds.annotations.size(); ++i)
+    if (!image_ids.count(ds.annotations[i].image_id))
+      return R::failure(where("annotations", static_cast<guint>(i)) + ": \"image_id\" " +
+                        std::to_string(ds.annotations[i].image_id) + " is not in \"images\"");
   return R::success(std::move(ds));
 }
 

@@ -181,6 +181,33 @@ bool decoder_for(const std::string &path, const char **decoder, const char **cap
   return ok;
 }
 
+// A cheap check that an image file is whole before it is decoded: jpegdec
+// decodes a truncated JPEG into a grey-filled frame with only a warning, and
+// drops a text file named .jpg with a warning (no frame at all). A JPEG starts
+// with SOI (FF D8 FF) and ends with EOI (FF D9, possibly followed by padding
+// bytes some writers add); a PNG starts with its 8-byte signature and ends
+// with the IEND chunk. Returns an empty string if whole, else why not.
+std::string check_image_bytes(const std::string &decoder, const guint8 *data, gsize size) {
+  if (decoder == "jpegdec") {
+    if (size < 4 || data[0] != 0xFF || data[1] != 0xD8 || data[2] != 0xFF)
+      return "not a JPEG file (no JPEG start-of-image marker)";
+    gsize end = size;
+    // Tolerate a little padding (zeros or line ends) after the EOI marker.
+    while (end > 2 && size - end < 64 && (data[end - 1] == 0 || data[end - 1] == '\n' || data[end - 1] == '\r'))
+      --end;
+    if (data[end - 2] != 0xFF || data[end - 1] != 0xD9)
+      return "truncated JPEG (no end-of-image marker at the end of the file)";
+    return {};
+  }
+  static const guint8 kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  static const guint8 kPngIend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  if (size < 8 + 12 || std::memcmp(data, kPngSignature, 8) != 0)
+    return "not a PNG file (no PNG signature)";
+  if (std::memcmp(data + size - 8, kPngIend, 8) != 0)
+    return "truncated PNG (no IEND chunk at the end of the file)";
+  return {};
+}
+
 // Converts the meta of one image into COCO results.
 std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id,
                                      PersonScore score_kind) {
@@ -244,7 +271,7 @@ class EvalPipeline {
     pipeline_ = gst_pipeline_new("eval");
     bus_ = gst_element_get_bus(pipeline_);
     GstElement *dec = nullptr, *conv = nullptr, *tee = nullptr;
-    if (!(src_ = add("appsrc", error)) || !(dec = add(decoder, error)) ||
+    if (!(src_ = add("appsrc", error)) || !(dec = dec_ = add(decoder, error)) ||
         !(conv = add("videoconvert", error)) || !(paf_ = add("posepaf", error)) ||
         !(tee = add("tee", error)))
       return false;
@@ -279,21 +306,27 @@ class EvalPipeline {
   }
 
   bool start(std::string *error) {
+    // bus_error() is true when it found the reason: the start still failed
+    // (this returned true with the error consumed, and the first image then
+    // waited for the 300 s timeout).
     if (gst_element_set_state(pipeline_, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE)
-      return bus_error(error) || fail(error, "the pipeline failed to start");
+      return failed_with_bus_error(error, "the pipeline failed to start");
     return true;
   }
 
   // Pushes one encoded image and collects one sample per branch; out[i] gets
   // the detections of branch i.
-  bool run(GBytes *encoded, int64_t image_id, PersonScore score_kind,
-           std::vector<std::vector<Detection>> *out, std::string *error) {
+  // expected_width/height: the annotation's image size (0: not given), which
+  // the decoded frame must have.
+  bool run(GBytes *encoded, int64_t image_id, int expected_width, int expected_height,
+           PersonScore score_kind, std::vector<std::vector<Detection>> *out,
+           std::string *error) {
     GstBuffer *buf = gst_buffer_new_wrapped_bytes(encoded);
     GST_BUFFER_PTS(buf) = frame_ * GST_SECOND;
     GST_BUFFER_DURATION(buf) = GST_SECOND;
     ++frame_;
     if (gst_app_src_push_buffer(GST_APP_SRC(src_), buf) != GST_FLOW_OK)
-      return bus_error(error) || fail(error, "the pipeline refused the image");
+      return failed_with_bus_error(error, "the pipeline refused the image");
     out->assign(sinks_.size(), {});
     const gint64 deadline = g_get_monotonic_time() + kImageTimeoutUs;
     for (size_t i = 0; i < sinks_.size(); ++i) {
@@ -314,6 +347,16 @@ class EvalPipeline {
         gst_sample_unref(sample);
         return fail(error, "the frame carries no GstPoseMeta");
       }
+      const int w = static_cast<int>(gst_pose_meta_get_width(meta));
+      const int h = static_cast<int>(gst_pose_meta_get_height(meta));
+      if ((expected_width > 0 && w != expected_width) ||
+          (expected_height > 0 && h != expected_height)) {
+        gst_sample_unref(sample);
+        return fail(error, "the image decodes to " + std::to_string(w) + "x" + std::to_string(h) +
+                               " but the annotations give " + std::to_string(expected_width) +
+                               "x" + std::to_string(expected_height) +
+                               " (keypoints would be scored in the wrong frame)");
+      }
       (*out)[i] = to_detections(meta, image_id, score_kind);
       gst_sample_unref(sample);
     }
@@ -330,13 +373,30 @@ class EvalPipeline {
     *error = msg;
     return false;
   }
-  // True (and *error set) if an ERROR message is waiting on the bus.
+  // False, with the pipeline's own error if one is on the bus, else fallback.
+  bool failed_with_bus_error(std::string *error, const std::string &fallback) {
+    if (!bus_error(error)) *error = fallback;
+    return false;
+  }
+  // True (and *error set) if an ERROR message is waiting on the bus, or a
+  // WARNING from the decoder: it warns and drops the frame (or decodes it
+  // half grey) where an image is corrupt, so no result should come from it.
   bool bus_error(std::string *error) {
-    GstMessage *msg = gst_bus_pop_filtered(bus_, GST_MESSAGE_ERROR);
+    GstMessage *msg = nullptr;
+    while ((msg = gst_bus_pop_filtered(
+                bus_, static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_WARNING)))) {
+      if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR ||
+          GST_MESSAGE_SRC(msg) == GST_OBJECT_CAST(dec_))
+        break;
+      gst_message_unref(msg);  // other warnings are not about this image
+    }
     if (msg == nullptr) return false;
     GError *err = nullptr;
     gchar *dbg = nullptr;
-    gst_message_parse_error(msg, &err, &dbg);
+    if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR)
+      gst_message_parse_error(msg, &err, &dbg);
+    else
+      gst_message_parse_warning(msg, &err, &dbg);
     *error = std::string(GST_OBJECT_NAME(GST_MESSAGE_SRC(msg))) + ": " +
              (err ? err->message : "error") + (dbg ? std::string(" (") + dbg + ")" : "");
     g_clear_error(&err);
@@ -348,6 +408,7 @@ class EvalPipeline {
   GstElement *pipeline_ = nullptr;
   GstBus *bus_ = nullptr;
   GstElement *src_ = nullptr;
+  GstElement *dec_ = nullptr;
   GstElement *paf_ = nullptr;
   std::vector<GstElement *> sinks_;
   guint64 frame_ = 0;
@@ -593,6 +654,14 @@ int main(int argc, char **argv) {
       g_clear_error(&err);
       return kExitBadInput;
     }
+    const std::string damage =
+        check_image_bytes(decoder, reinterpret_cast<const guint8 *>(contents), length);
+    if (!damage.empty()) {
+      g_free(contents);
+      g_printerr("gst-pose-eval: image '%s' (id %" G_GINT64_FORMAT ") cannot be used: %s\n",
+                 path.c_str(), static_cast<gint64>(images[i]->id), damage.c_str());
+      return kExitBadInput;
+    }
     if (o.per_image && i > 0) {
       pipeline = std::make_unique<EvalPipeline>();
       if (!pipeline->build(decoder, caps, settings, variants, &error) || !pipeline->start(&error)) {
@@ -602,8 +671,8 @@ int main(int argc, char **argv) {
       }
     }
     std::vector<std::vector<Detection>> found;
-    if (!pipeline->run(g_bytes_new_take(contents, length), images[i]->id, score_kind, &found,
-                       &error)) {
+    if (!pipeline->run(g_bytes_new_take(contents, length), images[i]->id, images[i]->width,
+                       images[i]->height, score_kind, &found, &error)) {
       g_printerr("gst-pose-eval: image '%s' failed: %s\n", path.c_str(), error.c_str());
       return kExitRunFailed;
     }

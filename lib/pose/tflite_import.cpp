@@ -445,7 +445,9 @@ void Importer::conv(const tflite::Operator &op, bool depthwise, const std::strin
     // OHWI -> OIHW. Fewer filter than input channels means a grouped conv.
     cout = ws[0];
     const int ci = ws[3];
-    if (ci <= 0 || cin % ci != 0 || cout % (cin / ci) != 0)
+    // cin > 0 first: an input of 0 channels made cin / ci zero, a division
+    // by zero below (found by fuzz_tflite_import).
+    if (ci <= 0 || cin <= 0 || cin % ci != 0 || cout % (cin / ci) != 0)
       fail(op_name + ": filter " + tensor_label(w) + " has " + std::to_string(ci) +
            " input channels, the input has " + std::to_string(cin));
     group = cin / ci;
@@ -635,7 +637,13 @@ void Importer::dequantize(const tflite::Operator &op, const std::string &op_name
     fail(op_name + ": expected one input and one output");
   const int x = op.inputs()->Get(0), out = op.outputs()->Get(0);
   if (is_constant(x) && !produced_.count(x)) {
-    // Weight dequantisation (8-bit or float16 weights): fold it at load.
+    // Weight dequantisation (8-bit or float16 weights): fold it at load. The
+    // folded values then stand for `out`, whose declared shape every reader
+    // of `out` trusts, so the two shapes must agree (a fuzzed file had a
+    // 19-value input behind a larger output: a read past the values).
+    if (shape_of(x) != shape_of(out))
+      fail(op_name + ": input " + tensor_label(x) + " and output " + tensor_label(out) +
+           " have different shapes");
     constants_[out] = constant(x);
     return;
   }

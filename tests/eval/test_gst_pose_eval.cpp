@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -181,6 +182,111 @@ TEST(GstPoseEval, UnknownPropertyIsAClearError) {
                 "--results", path_in_tmp("x.json"), "--set", "net-height=tall"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("invalid value 'tall' for property 'net-height'"), std::string::npos)
+      << r.err;
+}
+
+// ---- Hostile input (issue 17) ----------------------------------------------
+
+namespace {
+
+// One image of the val set (785, 640x425) under `dir` as `name`, holding `bytes`
+// (the real file when empty), and annotations naming it with the given size.
+std::string one_image_set(const std::string &dir, const std::string &bytes, int width = 640,
+                          int height = 425, const std::string &extra_images = "") {
+  g_mkdir_with_parents(dir.c_str(), 0755);
+  std::string real;
+  {
+    std::ifstream in(g_data + "/images/000000000785.jpg", std::ios::binary);
+    real.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  write_file(dir + "/000000000785.jpg", bytes.empty() ? real : bytes);
+  const std::string ann = dir + "/annotations.json";
+  write_file(ann, "{\"images\": [{\"id\": 785, \"file_name\": \"000000000785.jpg\", \"width\": " +
+                      std::to_string(width) + ", \"height\": " + std::to_string(height) + "}" +
+                      extra_images + "], \"categories\": [{\"id\": 1, \"name\": \"person\"}], " +
+                      "\"annotations\": []}");
+  return ann;
+}
+
+std::string real_785() {
+  std::ifstream in(g_data + "/images/000000000785.jpg", std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST(GstPoseEval, PipelineErrorIsReportedAtOnce) {
+  // The pipeline's own error, not "no frame after 300 s".
+  const gint64 t0 = g_get_monotonic_time();
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
+                          g_data + "/images", "--results", path_in_tmp("x.json"), "--limit", "1",
+                          "--net-width=430"});
+  const double seconds = (g_get_monotonic_time() - t0) / 1e6;
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 16"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 60) << "the error took " << seconds << " s to come";
+}
+
+TEST(GstPoseEval, ImagesThatDoNotDecodeAreRejected) {
+  const std::string dir = path_in_tmp("bad-images");
+  // A text file named .jpg (jpegdec dropped it with a warning: a 300 s wait).
+  std::string ann = one_image_set(dir, "this is not a picture\n");
+  RunResult r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("000000000785.jpg' (id 785) cannot be used: not a JPEG file"),
+            std::string::npos)
+      << r.err;
+  // A truncated JPEG (decoded half grey, evaluated without a word).
+  const std::string real = real_785();
+  ann = one_image_set(dir, real.substr(0, real.size() / 2));
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot be used: truncated JPEG"), std::string::npos) << r.err;
+}
+
+TEST(GstPoseEval, InvalidImageIdsAndSizesAreRejected) {
+  const std::string dir = path_in_tmp("bad-ann");
+  // Two images with one id.
+  std::string ann = one_image_set(dir, "", 640, 425,
+                                  ", {\"id\": 785, \"file_name\": \"x.jpg\", \"width\": 1, \"height\": 1}");
+  RunResult r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("images[1]: image id 785 is used twice"), std::string::npos) << r.err;
+  // A size that is no size.
+  ann = one_image_set(dir, "", 0, 425);
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("images[0]: \"width\" is 0, not an image size"), std::string::npos) << r.err;
+  // Ground truth for an image that is not listed.
+  write_file(ann, "{\"images\": [], \"categories\": [], \"annotations\": [{\"id\": 1, "
+                  "\"image_id\": 9, \"category_id\": 1, \"area\": 1, \"iscrowd\": 0, "
+                  "\"num_keypoints\": 0, \"bbox\": [0, 0, 1, 1], \"keypoints\": []}]}");
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("annotations[0]: \"image_id\" 9 is not in \"images\""), std::string::npos)
+      << r.err;
+  // A size that differs from the decoded image (the keypoints would be scored
+  // in another frame).
+  ann = one_image_set(dir, "", 641, 425);
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("the image decodes to 640x425 but the annotations give 641x425"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(GstPoseEval, DeeplyNestedFilesAreAClearError) {
+  // 80,000 levels crashed the tool inside json-glib (annotations and results).
+  const std::string deep = path_in_tmp("deep.json");
+  write_file(deep, "{\"images\": " + std::string(80000, '[') + std::string(80000, ']') + "}");
+  RunResult r = run_tool({"--annotations", deep, "--results", path_in_tmp("x.json"), "--evaluate-only"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("malformed JSON: line 1, column 75: nesting deeper than 64 levels"),
+            std::string::npos)
+      << r.err;
+  r = run_tool({"--annotations", g_data + "/annotations.json", "--results", deep, "--evaluate-only"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot read the results: " + deep + ": malformed JSON"), std::string::npos)
       << r.err;
 }
 

@@ -496,6 +496,34 @@ TEST(TfliteErrors, WrongBufferSizeAndBadIndices) {
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
 }
 
+// Found by fuzz_tflite_import: a DEQUANTIZE folded at load whose output
+// declares a larger shape than its input holds; the conv read past the values.
+TEST(TfliteErrors, DequantizeShapeMismatchIsAnError) {
+  TfliteBuilder b;
+  const int in = b.tensor({1, 4, 4, 2}, tflite::TensorType_FLOAT32, "image");
+  pose_test::Quant q{{0.5f}, {0}, 0};
+  const int wq = b.uint8s({1, 1, 1, 2}, {1, 2}, q);
+  const int w = b.tensor({2, 3, 3, 2}, tflite::TensorType_FLOAT32, "filter");
+  b.op(kDequantize, {wq}, {w});
+  const int out = b.tensor({1, 4, 4, 2}, tflite::TensorType_FLOAT32, "out");
+  auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
+  b.op(kConv2d, {in, w, -1}, {out}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
+  const std::string e = read_error(b.finish({in}, {out}));
+  EXPECT_NE(e.find("have different shapes"), std::string::npos) << e;
+}
+
+// Found by fuzz_tflite_import: an input with 0 channels divided by zero.
+TEST(TfliteErrors, ConvOnZeroChannelsIsAnError) {
+  TfliteBuilder b;
+  const int in = b.tensor({1, 2, 2, 0}, tflite::TensorType_FLOAT32, "image");
+  const int f = b.floats({1, 1, 1, 1}, {1});
+  const int out = b.tensor({1, 2, 2, 1}, tflite::TensorType_FLOAT32, "out");
+  auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
+  b.op(kConv2d, {in, f, -1}, {out}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
+  const std::string e = read_error(b.finish({in}, {out}));
+  EXPECT_NE(e.find("input channels, the input has 0"), std::string::npos) << e;
+}
+
 TEST(TfliteErrors, ErrorNamesTheFile) {
   const std::string path = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
                            "/gst-pose-test-corrupt.tflite";
