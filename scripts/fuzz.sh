@@ -106,7 +106,9 @@ for t in "${targets[@]}"; do
     "$corpus" "$seeds/$t" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
-  found=$(find "$crashes" -type f | wc -l)
+  # slow-unit-* files are libFuzzer's notes of slow inputs (on a loaded
+  # machine, mostly starvation), not findings; -timeout decides what hangs.
+  found=$(find "$crashes" -type f ! -name 'slow-unit-*' | wc -l)
   line=$(printf '%-22s %12s execs  %-22s corpus %5s  crashes %s' "$t" "${execs:-?}" "${cov:-cov: ? ft: ?}" \
          "$(find "$corpus" -type f | wc -l)" "$found")
   summary+=("$line")
