@@ -48,7 +48,8 @@ JsonScanResult scan_json_structure(std::string_view text, int max_depth) {
       ++i;
       continue;
     }
-    if (done) return failure(text, i, "unexpected content after the JSON value (one value per text)");
+    if (done)
+      return failure(text, i, "unexpected content after the JSON value (one value per text)");
     seen_value = true;
     if (c == '"') {
       // A string: skip to its closing quote, honouring backslash escapes.
@@ -64,8 +65,7 @@ JsonScanResult scan_json_structure(std::string_view text, int max_depth) {
     }
     if (c == '{' || c == '[') {
       if (static_cast<int>(open.size()) >= max_depth)
-        return failure(text, i,
-                       "nesting deeper than " + std::to_string(max_depth) + " levels");
+        return failure(text, i, "nesting deeper than " + std::to_string(max_depth) + " levels");
       open.push_back(c);
       ++i;
       continue;
@@ -81,7 +81,8 @@ JsonScanResult scan_json_structure(std::string_view text, int max_depth) {
       continue;
     }
     if (c == ',' || c == ':') {
-      if (open.empty()) return failure(text, i, std::string("'") + c + "' outside any object or array");
+      if (open.empty())
+        return failure(text, i, std::string("'") + c + "' outside any object or array");
       ++i;
       continue;
     }

@@ -89,7 +89,8 @@ std::string json_error(const std::string &json) {
 std::string openpose_error(const std::string &json) {
   GstBuffer *b = gst_buffer_new();
   GError *err = nullptr;
-  GstPoseMeta *m = gst_buffer_add_pose_meta_from_openpose_json(b, json.c_str(), nullptr, 64, 48, &err);
+  GstPoseMeta *m =
+      gst_buffer_add_pose_meta_from_openpose_json(b, json.c_str(), nullptr, 64, 48, &err);
   std::string msg = m ? "" : (err ? err->message : "(no message)");
   g_clear_error(&err);
   gst_buffer_unref(b);
@@ -229,7 +230,8 @@ ImportRun run_import(const std::string &props, int n) {
       continue;
     }
     GstMessage *msg = gst_bus_pop_filtered(
-        bus, static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_WARNING | GST_MESSAGE_EOS));
+        bus,
+        static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_WARNING | GST_MESSAGE_EOS));
     if (!msg) continue;
     const GstMessageType type = GST_MESSAGE_TYPE(msg);
     if (type != GST_MESSAGE_EOS) {
@@ -260,7 +262,8 @@ ImportRun run_import(const std::string &props, int n) {
 }
 
 void write_file(const std::string &path, const std::string &bytes) {
-  fail_unless(g_file_set_contents(path.c_str(), bytes.data(), static_cast<gssize>(bytes.size()), nullptr));
+  fail_unless(
+      g_file_set_contents(path.c_str(), bytes.data(), static_cast<gssize>(bytes.size()), nullptr));
 }
 
 }  // namespace
@@ -291,7 +294,10 @@ GST_START_TEST(test_import_of_files_that_are_not_json) {
   // A binary file (an MP4 begins with a size word holding NUL bytes): it was
   // "read" as no frames, with no error.
   const std::string bin = dir.file("video.mp4");
-  write_file(bin, std::string("\0\0\0\x20" "ftypisom\0\0\x02\0", 16) + "\n\x01\x02");
+  write_file(bin, std::string("\0\0\0\x20"
+                              "ftypisom\0\0\x02\0",
+                              16) +
+                      "\n\x01\x02");
   ImportRun r = run_import("location=" + bin, 1);
   fail_unless(r.error, "a binary file was imported");
   expect_contains(r.error_text, "\"" + bin + "\" is not a JSON-lines file");

@@ -111,9 +111,10 @@ GST_START_TEST(test_null_playing_null_cycles) {
   const int cycles = cycles_wanted();
   // A synthetic source: the cycle, not the decoder, is under test (and the
   // network at 64x48 costs little per cycle).
-  Pipe p("videotestsrc is-live=false ! video/x-raw,format=BGR,width=128,height=96 ! "
-         "posepaf net-height=64 ! poseparse drop-tensor=false ! poseoverlay ! posemeta ! "
-         "appsink name=sink sync=false max-buffers=2");
+  Pipe p(
+      "videotestsrc is-live=false ! video/x-raw,format=BGR,width=128,height=96 ! "
+      "posepaf net-height=64 ! poseparse drop-tensor=false ! poseoverlay ! posemeta ! "
+      "appsink name=sink sync=false max-buffers=2");
   for (int i = 0; i < cycles; ++i) {
     fail_if(gst_element_set_state(p.pipeline, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE,
             "cycle %d: PLAYING failed", i);
@@ -163,10 +164,11 @@ static void seeks_in(GstState state) {
   const double targets_s[] = {2.0, 0.5, 3.5, 1.0, 3.0};
   for (double t : targets_s) {
     const GstClockTime target = static_cast<GstClockTime>(t * GST_SECOND);
-    fail_unless(gst_element_seek_simple(
-                    p.pipeline, GST_FORMAT_TIME,
-                    static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_ACCURATE), target),
-                "seek to %.1f s", t);
+    fail_unless(
+        gst_element_seek_simple(
+            p.pipeline, GST_FORMAT_TIME,
+            static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_ACCURATE), target),
+        "seek to %.1f s", t);
     p.fail_on_error();
     Frame f;
     if (state == GST_STATE_PAUSED) {

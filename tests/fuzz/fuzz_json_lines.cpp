@@ -19,7 +19,9 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   GError *err = nullptr;
   gst_buffer_add_pose_meta_from_json(warm, "{", 1, nullptr, nullptr, &err);
   g_clear_error(&err);
-  gst_buffer_add_pose_meta_from_json(warm, "{\"frame\":0,\"width\":1,\"height\":1,\"layout\":\"coco-18\",\"people\":[]}", 1, nullptr, nullptr, &err);
+  gst_buffer_add_pose_meta_from_json(
+      warm, "{\"frame\":0,\"width\":1,\"height\":1,\"layout\":\"coco-18\",\"people\":[]}", 1,
+      nullptr, nullptr, &err);
   g_clear_error(&err);
   gst_buffer_unref(warm);
   return 0;

@@ -17,8 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const std::vector<std::uint8_t> bin(nul ? data + xml_len + 1 : data + size, data + size);
   pose::net::Graph graph;
   std::string error;
-  const bool ok = pose::net::read_openvino_ir_from_memory(xml, bin, "fuzz.xml", "fuzz.bin", &graph,
-                                                          &error);
+  const bool ok =
+      pose::net::read_openvino_ir_from_memory(xml, bin, "fuzz.xml", "fuzz.bin", &graph, &error);
   if (!ok && error.empty()) abort();  // a failure must say why
   return 0;
 }

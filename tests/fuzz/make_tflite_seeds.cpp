@@ -32,14 +32,16 @@ int main(int argc, char **argv) {
     auto oc = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1,
                                           tflite::ActivationFunctionType_RELU6);
     b.op(kConv2d, {in, f, bi}, {c}, tflite::BuiltinOptions_Conv2DOptions, oc.Union());
-    const int df = b.floats({1, 3, 3, 2}, std::vector<float>(18, 0.25f)), db = b.floats({2}, {0, 0});
+    const int df = b.floats({1, 3, 3, 2}, std::vector<float>(18, 0.25f)),
+              db = b.floats({2}, {0, 0});
     const int d = b.tensor({1, 2, 2, 2});
     auto od = tflite::CreateDepthwiseConv2DOptions(b.fbb(), tflite::Padding_SAME, 2, 2, 1);
     b.op(kDepthwise, {c, df, db}, {d}, tflite::BuiltinOptions_DepthwiseConv2DOptions, od.Union());
     const int size = b.int32s({2}, {4, 4});
     const int up = b.tensor({1, 4, 4, 2});
     auto orz = tflite::CreateResizeBilinearOptions(b.fbb(), false, true);
-    b.op(kResizeBilinear, {d, size}, {up}, tflite::BuiltinOptions_ResizeBilinearOptions, orz.Union());
+    b.op(kResizeBilinear, {d, size}, {up}, tflite::BuiltinOptions_ResizeBilinearOptions,
+         orz.Union());
     const int cat = b.tensor({1, 4, 4, 4});
     auto ocat = tflite::CreateConcatenationOptions(b.fbb(), 3);
     b.op(kConcat, {up, c}, {cat}, tflite::BuiltinOptions_ConcatenationOptions, ocat.Union());
