@@ -19,7 +19,9 @@
  * change with an error) and flushed after every frame and at EOS.
  *
  * #GstPoseMetaElement:mode=import reads such a JSON-lines file (the whole file
- * in start(), so a malformed line fails at once, with its line number), or a
+ * in start(), so a malformed line fails at once, with its line number; a
+ * binary or empty file is an error too, and a last line cut off without a
+ * newline is a warning, the frames before it still attach), or a
  * directory of OpenPose files (any `*_keypoints.json` whose name ends in a
  * 12-digit frame number), and attaches a #GstPoseMeta to the frame with the
  * same index, counted from 0 at the first buffer after start. A meta already on
