@@ -34,12 +34,29 @@ bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_
                " (the network's stride needs it; try 368)";
     return false;
   }
+  if (net_height > kMaxNetSide || net_width > kMaxNetSide) {
+    if (error)
+      *error = "net-" + std::string(net_height > kMaxNetSide ? "height " : "width ") +
+               std::to_string(std::max(net_height, net_width)) + " is over the limit of " +
+               std::to_string(kMaxNetSide);
+    return false;
+  }
   if (net_width == -1) {
     if (frame_width <= 0 || frame_height <= 0) {
       if (error) *error = "net-width -1 needs a frame size";
       return false;
     }
     const double w = static_cast<double>(net_height) * frame_width / frame_height;
+    if (std::lround(w / multiple) > kMaxNetSide / multiple) {
+      if (error)
+        *error = "net-width -1 on a " + std::to_string(frame_width) + "x" +
+                 std::to_string(frame_height) + " frame gives a network width of " +
+                 std::to_string(std::lround(w / multiple) * multiple) + " at net-height " +
+                 std::to_string(net_height) + ", over the limit of " +
+                 std::to_string(kMaxNetSide) + "; set net-width (a multiple of " + m +
+                 ") or a smaller net-height";
+      return false;
+    }
     *out_width =
         std::max(multiple, static_cast<int>(std::lround(w / multiple)) * multiple);
   } else if (net_width <= 0 || net_width % multiple != 0) {

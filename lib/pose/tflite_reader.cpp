@@ -179,6 +179,12 @@ bool TfliteFile::is_constant(int index) const {
 }
 
 void TfliteFile::alias_constant(int out, int in) {
+  // The folded values then stand for `out`, whose declared shape every reader
+  // of `out` trusts, so the two shapes must agree (a fuzzed file had a
+  // 19-value input behind a larger output: a read past the values).
+  if (shape_of(in) != shape_of(out))
+    fail("DEQUANTIZE: input " + tensor_label(in) + " and output " + tensor_label(out) +
+         " have different shapes");
   const cv::Mat &m = constant(in);
   if (constant_was_quantized(in)) quantized_constants_.insert(out);
   constants_[out] = m;
@@ -405,7 +411,9 @@ ConvParams TfliteFile::conv_params(const tflite::Operator &op, bool depthwise,
   } else {
     // OHWI -> OIHW. Fewer filter than input channels means a grouped conv.
     const int cout = ws[0], ci = ws[3];
-    if (ci <= 0 || cin % ci != 0 || cout % (cin / ci) != 0)
+    // cin > 0 first: an input of 0 channels made cin / ci zero, a division
+    // by zero below (found by fuzz_tflite_import).
+    if (ci <= 0 || cin <= 0 || cin % ci != 0 || cout % (cin / ci) != 0)
       fail(label + ": filter " + tensor_label(w) + " has " + std::to_string(ci) +
            " input channels, the input has " + std::to_string(cin));
     p.out_channels = cout;
