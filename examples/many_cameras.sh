@@ -14,7 +14,7 @@
 #
 # Example: two local files and an RTSP camera:
 #   examples/many_cameras.sh -b broker.lan ../shared/data/video/video.avi \
-#       ../shared/data/images/tfpose-p3.jpg rtsp://10.0.0.7:8554/stream
+#       ../shared/data/images/tfpose-p3.jpg rtsp://127.0.0.1:8554/pose
 set -euo pipefail
 
 broker=127.0.0.1:1883

@@ -247,12 +247,13 @@ void run_live_latency(int fps) {
   // A live camera: the file decoded, scaled, paced to the clock (identity
   // sync=true) at `fps`, stamped, encoded for low latency.
   const std::string f = std::to_string(fps);
-  // The clip at half speed (videorate rate=0.5; single-segment so that the
-  // file's segment does not cut the longer stream): 8.2 s, time for a steady
-  // state after the network's slow first run.
+  // The clip at its own speed (4.1 s). Played at half speed (videorate
+  // rate=0.5 with a single segment) the client stalled after the file's own
+  // 4.1 s every time and rendered the last frame 3.5 s late: the stretched
+  // stream, not the recipe, was what fell behind.
   const std::string launch =
       "( filesrc location=\"" + g_video + "\" ! qtdemux ! h264parse ! avdec_h264 ! videoscale ! "
-      "videorate rate=0.5 ! identity single-segment=true ! "
+      "videorate ! "
       "video/x-raw,format=I420,width=640,height=360,framerate=" + f + "/1 ! "
       "identity name=camera sync=true ! x264enc tune=zerolatency speed-preset=ultrafast "
       "key-int-max=" + f + " bitrate=3000 ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
@@ -299,7 +300,7 @@ void run_live_latency(int fps) {
   gst_object_unref(sink);
   fail_unless(gst_element_set_state(pipeline, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE);
 
-  // The whole stream (8.2 s) plays; then EOS or an error.
+  // The whole stream (4.1 s) plays; then EOS or an error.
   GstBus *bus = gst_element_get_bus(pipeline);
   GstMessage *msg = gst_bus_timed_pop_filtered(
       bus, 60 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
