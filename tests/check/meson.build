@@ -10,7 +10,11 @@ foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_posep
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : check_deps + (t in ['test_rtsp', 'test_launch_lines'] ? [dependency('gstreamer-rtsp-server-1.0')] : []))
-  test(t, exe, env : test_env, timeout : 600, is_parallel : false)
+  # test_launch_lines runs every documented line (41): under the sanitizers it
+  # would repeat what the element tests already cover there at many times their
+  # cost, so .ci/run's sanitized pass leaves its suite out (README, "Run all tests").
+  test(t, exe, env : test_env, timeout : 600, is_parallel : false,
+       suite : t == 'test_launch_lines' ? ['launch-lines'] : [])
 endforeach
 
 # MQTT against a real mosquitto (started by the test; skipped without the
