@@ -19,7 +19,7 @@ command -v "$CXX" >/dev/null || { echo "build-fuzz: $CXX not found (apt-get inst
 
 flatc --cpp -o "$out/gen" lib/pose/tflite_schema.fbs
 
-pkgs="gstreamer-1.0 gstreamer-video-1.0 json-glib-1.0 opencv4"
+pkgs="gstreamer-1.0 gstreamer-video-1.0 json-glib-1.0 opencv4 libxml-2.0"
 # shellcheck disable=SC2086
 cflags=$(pkg-config --cflags $pkgs)
 # shellcheck disable=SC2086
@@ -45,7 +45,7 @@ declare -A target_srcs=(
   [fuzz_openpose_json]="${json_srcs[*]}"
   [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/json_scan.cpp"
   [fuzz_tf_graph_patch]="lib/pose/tf_graph_patch.cpp"
-  [fuzz_tflite_import]="lib/pose/tflite_import.cpp lib/pose/net/graph.cpp"
+  [fuzz_tflite_import]="lib/pose/tflite_import.cpp lib/pose/tflite_reader.cpp lib/pose/net/graph.cpp"
 )
 if [[ -f lib/pose/net/openvino_ir.h && -f tests/fuzz/fuzz_openvino_ir.cpp ]]; then
   target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp"
