@@ -99,6 +99,7 @@ void BM_FmaPeak(benchmark::State &state) {
 struct Model {
   std::string preset, path;
   bool real_input = false;
+  bool emulate = false;  // the INT8 IR: OpenCV DNN emulates its FakeQuantize, oneDNN runs int8
   pose::net::Graph graph;
 };
 
@@ -113,8 +114,8 @@ cv::Mat frame_blob(int w, int h) {
   return cv::dnn::blobFromImage(img, 1.0, cv::Size(w, h), cv::Scalar(), false, false);
 }
 
-enum EngineId { kOpenCv = 0, kOneDnnFp32 = 1, kOneDnnBf16 = 2 };
-const char *const kEngineNames[] = {"opencv_fp32", "onednn_fp32", "onednn_bf16"};
+enum EngineId { kOpenCv = 0, kOneDnnFp32 = 1, kOneDnnBf16 = 2, kOneDnnInt8 = 3 };
+const char *const kEngineNames[] = {"opencv_fp32", "onednn_fp32", "onednn_bf16", "onednn_int8"};
 
 int height_of(int) { return 368; }
 
@@ -129,6 +130,7 @@ void BM_Forward(benchmark::State &state, const Model *model, int engine, int w, 
     cv::setNumThreads(threads);
     pose::LoadOptions load;
     load.tflite_real_input = model->real_input;
+    load.emulate_quantization = model->emulate;
     net = pose::load_network(model->path, "", &error, load);
     if (net.empty()) {
       state.SkipWithError(error.c_str());
@@ -139,7 +141,9 @@ void BM_Forward(benchmark::State &state, const Model *model, int engine, int w, 
   } else {
     pose::net::OneDnnEngine::Options opt;
     opt.threads = threads;
-    opt.precision = engine == kOneDnnBf16 ? Precision::kBf16 : Precision::kFp32;
+    opt.precision = engine == kOneDnnBf16   ? Precision::kBf16
+                    : engine == kOneDnnInt8 ? Precision::kInt8
+                                            : Precision::kFp32;
     onednn = pose::net::OneDnnEngine::create(model->graph, w, h, opt, &error);
     if (!onednn) {
       state.SkipWithError(error.c_str());
@@ -175,6 +179,7 @@ void BM_Layers(benchmark::State &state, const Model *model, int w) {
   std::string error;
   pose::net::OneDnnEngine::Options opt;
   opt.threads = 1;
+  opt.precision = model->emulate ? Precision::kInt8 : Precision::kFp32;
   auto engine = pose::net::OneDnnEngine::create(model->graph, w, h, opt, &error);
   if (!engine) {
     state.SkipWithError(error.c_str());
@@ -210,16 +215,18 @@ int main(int argc, char **argv) {
   }
   for (const char *preset : {"mobilenet-v2-small", "mobilenet-v2-0.5", "mobilenet-v2-0.75",
                              "mobilenet-v2-1.0", "mobilenet-v2-1.4", "mobilenet-v2-1.4-uint8",
-                             "lightweight-openpose-float"}) {
+                             "lightweight-openpose-float", "lightweight-openpose"}) {
     const auto p = pose::find_model_preset(preset);
     if (!p) continue;
     Model m;
     m.preset = preset;
     m.path = pose::find_model_file(p->relative_path);
     m.real_input = p->tflite_real_input;
+    m.emulate = p->emulate_quantization;
     if (m.path.empty()) continue;
     pose::net::ImportOptions io;
     io.tflite_real_input = m.real_input;
+    io.emulate_quantization = m.emulate;
     std::string error;
     if (!pose::net::import_graph(m.path, "", io, &m.graph, &error)) {
       std::fprintf(stderr, "%s: %s (left out)\n", preset, error.c_str());
@@ -230,12 +237,17 @@ int main(int argc, char **argv) {
   benchmark::RegisterBenchmark("BM_FmaPeak", BM_FmaPeak)->Arg(1)->Arg(2)->UseRealTime();
   std::string why;
   const bool bf16 = pose::net::onednn_supports(Precision::kBf16, &why);
+  const bool int8 = pose::net::onednn_supports(Precision::kInt8, &why);
   for (const Model &m : models())
     for (int w : {432, 656})
       for (int t : {1, 2})
-        for (int e : {kOpenCv, kOneDnnFp32, kOneDnnBf16}) {
+        for (int e : {kOpenCv, kOneDnnFp32, kOneDnnBf16, kOneDnnInt8}) {
           if (e != kOpenCv && !pose::net::onednn_built()) continue;
           if (e == kOneDnnBf16 && !bf16) continue;
+          // The INT8 IR runs int8 on oneDNN (its float arithmetic would not be
+          // the model's), the others fp32/bf16.
+          if ((e == kOneDnnInt8) != (m.emulate && e != kOpenCv)) continue;
+          if (e == kOneDnnInt8 && !int8) continue;
           const std::string name = "BM_Forward/" + m.preset + "/" + kEngineNames[e] + "/" +
                                    std::to_string(w) + "x368/threads:" + std::to_string(t);
           benchmark::RegisterBenchmark(name.c_str(), BM_Forward, &m, e, w, t)

@@ -21,6 +21,11 @@ test_onednn_models = executable('test_onednn_models', 'test_onednn_models.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [gtest_nomain_dep, pose_core_dep])
 test('test_onednn_models', test_onednn_models, env : test_env, suite : 'net', timeout : 300)
+# ... and INT8 on the INT8 Lightweight OpenPose IR against the emulated quantisation.
+test_onednn_int8_model = executable('test_onednn_int8_model', 'test_onednn_int8_model.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_nomain_dep, pose_core_dep])
+test('test_onednn_int8_model', test_onednn_int8_model, env : test_env, suite : 'net', timeout : 300)
 
 if benchmark_dep.found()
   bench_net = executable('bench_net', 'bench_net.cpp',

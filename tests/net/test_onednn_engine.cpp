@@ -10,6 +10,7 @@
 #include "graph_reference.h"
 #include "pose/net/graph.h"
 #include "pose/net/onednn_engine.h"
+#include "pose/net/opencv_graph.h"
 #include "pose/net_runner.h"
 
 namespace {
@@ -443,4 +444,117 @@ int main(int argc, char **argv) {
     return 77;
   }
   return RUN_ALL_TESTS();
+}
+
+// --- INT8 -------------------------------------------------------------------
+
+// Gives every convolution the input range its input has on `in` (as a
+// calibration would): zero-based where the value is non-negative, per channel
+// on depthwise convolutions (as OpenVINO's INT8 IRs have them).
+void calibrate(Graph &g, const RefTensor &in) {
+  for (size_t id = 1; id < g.nodes.size(); ++id) {
+    Node &n = g.nodes[id];
+    if (n.op != OpKind::kConvolution) continue;
+    Graph probe = g;
+    probe.output = n.inputs[0];
+    RefTensor v;
+    std::string e;
+    ASSERT_TRUE(pose_test::run_reference(probe, in, &v, &e)) << e;
+    const size_t plane = static_cast<size_t>(v.h) * v.w;
+    QuantRange r;
+    r.valid = true;
+    r.lo = 1e30f;
+    r.hi = -1e30f;
+    const bool dw = n.groups > 1 && n.groups == v.c;
+    for (int c = 0; c < v.c; ++c) {
+      const auto [mn, mx] = std::minmax_element(v.data.begin() + c * plane, v.data.begin() + (c + 1) * plane);
+      const float lo = *mn >= 0.f ? 0.f : *mn, hi = std::max(*mx, lo + 1e-3f);
+      if (dw) {
+        r.channel_lo.push_back(lo);
+        r.channel_hi.push_back(hi);
+      }
+      r.lo = std::min(r.lo, lo);
+      r.hi = std::max(r.hi, hi);
+    }
+    n.input_range = r;
+    // Weights on a symmetric 8-bit grid per output channel (an INT8 file's
+    // weights are on a grid; these the engine requantises losslessly).
+    const size_t per = n.weights.size() / n.channels;
+    for (int o = 0; o < n.channels; ++o) {
+      float amax = 0.f;
+      for (size_t k = 0; k < per; ++k) amax = std::max(amax, std::fabs(n.weights[o * per + k]));
+      const float s = amax / 127.f;
+      for (size_t k = 0; k < per; ++k) n.weights[o * per + k] = std::nearbyint(n.weights[o * per + k] / s) * s;
+    }
+    n.weights_were_quantized = true;
+  }
+  g.emulate_quantization = true;
+}
+
+// mobilenet_like with an ELU branch: convolutions whose input range is not
+// zero-based, padded (f32 on the rounded input) and 1x1 (u8 with the range's
+// low end in the bias).
+Graph quantized_net(RefTensor *input, int w, int h) {
+  Graph g = mobilenet_like();
+  const int heads = g.output;
+  const int elu = conv(g, heads, {24, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::elu(1.f)});
+  const int e2 = conv(g, elu, {24, 3, 1, 1, 1, -1, PadMode::kExplicit, Activation::relu()});
+  const int e3 = conv(g, elu, {16, 1, 1, 1, 1, 0});
+  g.output = op(g, OpKind::kConcat, {heads, e2, e3});
+  std::string e;
+  EXPECT_TRUE(validate_graph(g, &e)) << e;
+  input->c = 3;
+  input->h = h;
+  input->w = w;
+  input->data = uniform(static_cast<size_t>(3) * h * w, 0.f, 255.f);
+  calibrate(g, *input);
+  return g;
+}
+
+TEST(OneDnnEngine, Int8WithinTheQuantisationStepOfTheEmulation) {
+  std::string e;
+  if (!onednn_supports(Precision::kInt8, &e)) GTEST_SKIP() << e;
+  const int w = 64, h = 48;
+  RefTensor in;
+  Graph g = quantized_net(&in, w, h);
+  EXPECT_EQ(auto_precision(g), Precision::kInt8);
+  cv::dnn::Net net = build_opencv_net(g, &e);
+  ASSERT_FALSE(net.empty()) << e;
+  const int dims[] = {1, 3, h, w};
+  cv::Mat blob(4, dims, CV_32F, in.data.data());
+  net.setInput(blob);
+  const cv::Mat want = net.forward().clone();
+  OneDnnEngine::Options opt;
+  opt.precision = Precision::kInt8;
+  opt.threads = 1;
+  auto eng = OneDnnEngine::create(g, w, h, opt, &e);
+  ASSERT_TRUE(eng) << e;
+  ASSERT_EQ(static_cast<size_t>(eng->output_channels()) * eng->output_height() * eng->output_width(),
+            want.total());
+  std::vector<float> got(want.total());
+  for (int pass = 0; pass < 2; ++pass) ASSERT_TRUE(eng->forward(in.data.data(), got.data(), &e)) << e;
+  // Per output channel, in steps of a 256-level range over that channel.
+  const int c = want.size[1];
+  const size_t plane = want.total() / c;
+  double worst = 0, mean = 0;
+  for (int ch = 0; ch < c; ++ch) {
+    const float *wp = want.ptr<float>() + ch * plane;
+    const auto [mn, mx] = std::minmax_element(wp, wp + plane);
+    const double step = std::max(double(*mx - *mn), 1e-3) / 255.0;
+    for (size_t i = 0; i < plane; ++i) {
+      const double d = std::abs(double(got[ch * plane + i]) - wp[i]) / step;
+      worst = std::max(worst, d);
+      mean += d;
+    }
+  }
+  mean /= want.total();
+  std::printf("int8 vs emulated float: max %.4f, mean %.5f output steps\n", worst, mean);
+  EXPECT_LT(worst, 1.0);
+  EXPECT_LT(mean, 0.1);
+  // The float engine refuses the emulation; int8 on a graph without ranges is an error.
+  opt.precision = Precision::kFp32;
+  EXPECT_FALSE(OneDnnEngine::create(g, w, h, opt, &e));
+  opt.precision = Precision::kInt8;
+  EXPECT_FALSE(OneDnnEngine::create(mobilenet_like(), w, h, opt, &e));
+  EXPECT_NE(e.find("needs a quantized model"), std::string::npos) << e;
 }

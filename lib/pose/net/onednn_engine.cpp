@@ -263,6 +263,7 @@ struct OneDnnEngine::Impl {
   dnnl::stream strm{eng};
   Options options;
   dt act = dt::f32;
+  bool int8 = false;  // quantized convolutions (activations between them f32)
   std::vector<Tensor> tensors;
   std::vector<Step> steps;
   std::vector<std::tuple<int, memory::desc, int>> converted;  // (tensor, md) -> tensor
@@ -437,6 +438,74 @@ struct OneDnnEngine::Impl {
     return true;
   }
 
+  // `t` (f32) rounded to the grid of `range` as FakeQuantize does:
+  // q = round((clamp(x, lo_c, hi_c) - lo_c) / step_c), written as u8 q (to_u8)
+  // or as the float lo_c + step_c * q, channels-last. Made once per (tensor,
+  // range, kind) and shared by the convolutions that read it.
+  struct Quantized {
+    int from;
+    QuantRange range;
+    bool to_u8;
+    int to;
+  };
+  std::vector<Quantized> quantized_cache;
+
+  static bool same_range(const QuantRange &a, const QuantRange &b) {
+    return a.lo == b.lo && a.hi == b.hi && a.levels == b.levels && a.channel_lo == b.channel_lo &&
+           a.channel_hi == b.channel_hi;
+  }
+
+  int quantized(int t, const QuantRange &range, int c, int h, int w, bool to_u8) {
+    for (const Quantized &q : quantized_cache)
+      if (q.from == t && q.to_u8 == to_u8 && same_range(q.range, range)) return q.to;
+    const memory::dims dims{1, c, h, w};
+    const int src = as(t, memory::desc(dims, dt::f32, tag::nhwc));
+    const int dst = add_tensor(memory::desc(dims, to_u8 ? dt::u8 : dt::f32, tag::nhwc));
+    Step st;
+    st.kind = to_u8 ? "quantize u8" : "quantize f32";
+    steps.push_back(std::move(st));
+    Step &s = steps.back();
+    use(s, 0, src, false);
+    use(s, 0, dst, true);
+    auto lo = std::make_shared<std::vector<float>>(c), inv = std::make_shared<std::vector<float>>(c),
+         step = std::make_shared<std::vector<float>>(c);
+    const float top = static_cast<float>(range.levels - 1);
+    for (int k = 0; k < c; ++k) {
+      const float l = range.channel_lo.empty() ? range.lo : range.channel_lo[k];
+      const float hi = range.channel_hi.empty() ? range.hi : range.channel_hi[k];
+      (*lo)[k] = l;
+      (*step)[k] = (hi - l) / top;
+      (*inv)[k] = hi > l ? top / (hi - l) : 0.f;
+    }
+    const size_t pixels = static_cast<size_t>(h) * w;
+    memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
+    s.custom = [=]() {
+      const float *x = static_cast<const float *>(src_mem.get_data_handle());
+      const float *l = lo->data(), *iv = inv->data(), *sp = step->data();
+#pragma omp parallel for schedule(static)
+      for (size_t i = 0; i < pixels; ++i) {
+        const float *row = x + i * c;
+        if (to_u8) {
+          std::uint8_t *out = static_cast<std::uint8_t *>(dst_mem.get_data_handle()) + i * c;
+#pragma omp simd
+          for (int k = 0; k < c; ++k) {
+            const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
+            out[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
+          }
+        } else {
+          float *out = static_cast<float *>(dst_mem.get_data_handle()) + i * c;
+#pragma omp simd
+          for (int k = 0; k < c; ++k) {
+            const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
+            out[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
+          }
+        }
+      }
+    };
+    quantized_cache.push_back({t, range, to_u8, dst});
+    return dst;
+  }
+
   bool build(const Graph &graph, int in_w, int in_h, std::string *error);
 };
 
@@ -575,16 +644,81 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           const int ih = hs[in], iw = ws[in];
           int t, l, b, r;
           resolve_padding(n, ih, iw, &t, &l, &b, &r);
-          const memory::desc src_md(dims4(ic, ih, iw), act, tag::any);
-          const memory::desc dst_md(dims4(oc, oh, ow), act, tag::any);
           const bool grouped = n.groups > 1;
           const memory::dims wdims =
               grouped ? memory::dims{n.groups, oc / n.groups, ic / n.groups, n.kernel_h, n.kernel_w}
                       : memory::dims{oc, ic, n.kernel_h, n.kernel_w};
-          const memory::desc w_any(wdims, act, tag::any);
-          const memory::desc w_user(wdims, dt::f32, grouped ? tag::goihw : tag::oihw);
           const memory::desc bias_md({oc}, dt::f32, tag::a);
+          // INT8: the input quantised with the graph's range (per tensor or per
+          // channel), u8 x s8 with per-output-channel output scales. A range
+          // that is not zero-based cannot go through a padded u8 convolution
+          // (the padding would read as `lo`, not 0): such a convolution (the
+          // first one, those after ELU) runs in f32 on the input rounded to
+          // the same grid, which is what the quantized model computes.
+          const QuantRange &range = n.input_range;
+          const bool quantize = int8 && range.valid;
+          bool zero_based = true;
+          if (quantize) {
+            if (range.channel_lo.empty()) {
+              zero_based = range.lo == 0.f;
+            } else {
+              for (float v : range.channel_lo) zero_based = zero_based && v == 0.f;
+            }
+          }
+          const bool padded = t > 0 || l > 0 || b > 0 || r > 0;
+          const bool u8_conv = quantize && (zero_based || !padded);
+          int src_value = value(in);
+          if (quantize && !u8_conv) src_value = quantized(src_value, range, ic, ih, iw, false);
+          const dt cdt = u8_conv ? dt::u8 : act;
+          const memory::desc src_md(dims4(ic, ih, iw), cdt, u8_conv ? tag::nhwc : tag::any);
+          const memory::desc dst_md(dims4(oc, oh, ow), u8_conv ? dt::f32 : act, tag::any);
+          const memory::desc w_any(wdims, u8_conv ? dt::s8 : act, tag::any);
+          const memory::desc w_user(wdims, u8_conv ? dt::s8 : dt::f32,
+                                    grouped ? tag::goihw : tag::oihw);
+          std::vector<float> bias = op.bias.empty() ? std::vector<float>(oc, 0.f) : op.bias;
+          std::vector<std::int8_t> wq;
+          std::vector<float> out_scales;
+          if (u8_conv) {
+            // x = lo_c + step_c * q: step_c goes into the weights (then
+            // quantised symmetrically per output channel), lo_c into the bias
+            // (only unpadded convolutions have lo_c != 0 here).
+            const int per_group_in = ic / n.groups, per_group_out = oc / n.groups;
+            const size_t k_hw = static_cast<size_t>(n.kernel_h) * n.kernel_w;
+            const size_t per_out = static_cast<size_t>(per_group_in) * k_hw;
+            auto chan_lo = [&](int c) {
+              return range.channel_lo.empty() ? range.lo : range.channel_lo[c];
+            };
+            auto chan_step = [&](int c) {
+              const float lo = chan_lo(c);
+              const float hi = range.channel_hi.empty() ? range.hi : range.channel_hi[c];
+              return (hi - lo) / static_cast<float>(range.levels - 1);
+            };
+            std::vector<float> w_eff(op.weights.size());
+            wq.resize(op.weights.size());
+            out_scales.resize(oc);
+            for (int o = 0; o < oc; ++o) {
+              const int c0 = (o / per_group_out) * per_group_in;
+              double lo_term = 0.0;
+              float amax = 0.f;
+              for (int i = 0; i < per_group_in; ++i)
+                for (size_t k = 0; k < k_hw; ++k) {
+                  const size_t at = o * per_out + i * k_hw + k;
+                  lo_term += static_cast<double>(op.weights[at]) * chan_lo(c0 + i);
+                  w_eff[at] = op.weights[at] * chan_step(c0 + i);
+                  amax = std::max(amax, std::fabs(w_eff[at]));
+                }
+              const float ws_o = amax > 0.f ? amax / 127.f : 1.f;
+              for (size_t k = 0; k < per_out; ++k) {
+                const float v = std::nearbyint(w_eff[o * per_out + k] / ws_o);
+                wq[o * per_out + k] = static_cast<std::int8_t>(std::min(std::max(v, -127.f), 127.f));
+              }
+              out_scales[o] = ws_o;
+              // oneDNN 2.x adds the bias before the output scale.
+              bias[o] = static_cast<float>((bias[o] + lo_term) / ws_o);
+            }
+          }
           dnnl::primitive_attr attr = fresh_attr();
+          if (u8_conv) attr.set_output_scales(1 << 1, out_scales);
           dnnl::post_ops po;
           for (const PostOp &p : op.post) {
             if (p.sum)
@@ -600,13 +734,15 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           dnnl::convolution_forward::primitive_desc pd(d, attr, eng);
           note_scratch(pd.scratchpad_desc());
           // Weights: reordered once into the layout the kernel wants.
-          memory w_src(w_user, eng, op.weights.data());
+          memory w_src(w_user, eng, u8_conv ? static_cast<void *>(wq.data()) : op.weights.data());
           memory w(pd.weights_desc(), eng);
           dnnl::reorder(w_src, w).execute(strm, w_src, w);
-          std::vector<float> bias = op.bias.empty() ? std::vector<float>(oc, 0.f) : op.bias;
           memory bm = const_memory(bias_md, bias.data());
           strm.wait();
-          const int src = as(value(in), pd.src_desc());
+          const int src = u8_conv ? quantized(src_value, range, ic, ih, iw, true)
+                                  : as(src_value, pd.src_desc());
+          if (!(tensors[src].md == pd.src_desc()))
+            throw std::runtime_error("the u8 convolution wants " + md_string(pd.src_desc()));
           const int dst = add_tensor(pd.dst_desc());
           if (op.sum_value >= 0) add_reorder(value(op.sum_value), dst, "residual copy");
           const bool dw = n.groups == ic && n.groups == oc && n.groups > 1;
@@ -616,6 +752,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           if (n.stride_h > 1 || n.stride_w > 1) kind += " s" + std::to_string(n.stride_h);
           if (n.dilation_h > 1 || n.dilation_w > 1) kind += " dil";
           if (id == 1 || ic <= 4) kind = "conv first";
+          if (u8_conv) kind += " u8";
           Step &s = add_step(dnnl::convolution_forward(pd), kind);
           s.macs = static_cast<std::int64_t>(oh) * ow * static_cast<std::int64_t>(op.weights.size());
           use(s, DNNL_ARG_SRC, src, false);
@@ -966,16 +1103,18 @@ std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_wi
   Options opt = options;
   if (opt.precision == Precision::kAuto) opt.precision = auto_precision(g);
   if (!onednn_supports(opt.precision, error)) return nullptr;
-  if (opt.precision == Precision::kInt8) {
-    *error = "precision=int8 is not implemented in the oneDNN engine yet";
+  if (opt.precision == Precision::kInt8 && auto_precision(g) != Precision::kInt8) {
+    *error = "precision=int8 needs a quantized model (activation ranges on its convolutions, "
+             "as an INT8 OpenVINO IR has); " + g.source + " has none: use fp32 or bf16";
     return nullptr;
   }
-  if (g.emulate_quantization) {
+  if (g.emulate_quantization && opt.precision != Precision::kInt8) {
     // What OpenCV DNN computes for such a graph (clamps and rounding at every
     // range) would differ from a plain float forward: refuse rather than
-    // silently compute something else (engine=auto then stays on OpenCV DNN).
+    // silently compute something else.
     *error = "the graph asks for its quantisation to be emulated (" + g.source +
-             "), which the oneDNN engine does not do; use the float variant of the model";
+             "), which the oneDNN engine does in precision=int8 only (or use the float variant "
+             "of the model)";
     return nullptr;
   }
   if (opt.threads < 0) {
@@ -986,6 +1125,7 @@ std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_wi
   auto impl = std::make_unique<Impl>();
   impl->options = opt;
   impl->act = opt.precision == Precision::kBf16 ? dt::bf16 : dt::f32;
+  impl->int8 = opt.precision == Precision::kInt8;
   try {
     if (!impl->build(g, in_width, in_height, error)) return nullptr;
   } catch (const dnnl::error &e) {

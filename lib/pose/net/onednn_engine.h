@@ -5,7 +5,16 @@
 // Compiled once per input size (create()): oneDNN picks the memory layouts
 // (format_tag::any, blocked on AVX-512), weights are reordered into them once,
 // intermediate tensors share a few buffers planned from their lifetimes, and
-// forward() allocates nothing. This header has no oneDNN types: it is built
+// forward() allocates nothing.
+//
+// INT8 (a graph whose convolutions carry activation ranges, Node::input_range:
+// the INT8 OpenVINO IR): each such convolution's input is rounded to its
+// range's grid as FakeQuantize does (one pass per value and range, shared by
+// its readers) into u8, and the convolution runs u8 x s8 (weights requantised
+// symmetrically per output channel, the input steps folded into them) with
+// per-output-channel output scales, the activation and residual sum fused, f32
+// out. Convolutions whose range is not zero-based and that are padded (the
+// first one, those after ELU) run in f32 on the rounded input. Other ops f32. This header has no oneDNN types: it is built
 // (and reports "built without oneDNN") when libdnnl-dev is absent.
 //
 // Threads: Debian's oneDNN runs on OpenMP. The engine sets the OpenMP thread
