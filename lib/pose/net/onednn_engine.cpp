@@ -32,7 +32,7 @@ const char *precision_name(Precision p) {
   return "?";
 }
 
-Precision auto_precision(const Graph &graph) {
+bool has_activation_ranges(const Graph &graph) {
   int convs = 0, quantized = 0;
   for (const Node &n : graph.nodes) {
     if (n.op != OpKind::kConvolution) continue;
@@ -41,7 +41,15 @@ Precision auto_precision(const Graph &graph) {
   }
   // A quantized model quantises (nearly) every convolution's input; a model
   // with weight-only quantisation has no activation ranges at all.
-  return convs > 0 && quantized * 2 > convs ? Precision::kInt8 : Precision::kFp32;
+  return convs > 0 && quantized * 2 > convs;
+}
+
+Precision auto_precision(const Graph &graph) {
+  // Only where the quantisation is the model's arithmetic (the INT8 IR, whose
+  // preset emulates it on OpenCV DNN and whose AP was measured that way); a
+  // TFLite uint8 model's ranges are kept but its float run stays the default.
+  return has_activation_ranges(graph) && graph.emulate_quantization ? Precision::kInt8
+                                                                     : Precision::kFp32;
 }
 
 #ifndef POSE_HAVE_ONEDNN
@@ -1103,7 +1111,7 @@ std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_wi
   Options opt = options;
   if (opt.precision == Precision::kAuto) opt.precision = auto_precision(g);
   if (!onednn_supports(opt.precision, error)) return nullptr;
-  if (opt.precision == Precision::kInt8 && auto_precision(g) != Precision::kInt8) {
+  if (opt.precision == Precision::kInt8 && !has_activation_ranges(g)) {
     *error = "precision=int8 needs a quantized model (activation ranges on its convolutions, "
              "as an INT8 OpenVINO IR has); " + g.source + " has none: use fp32 or bf16";
     return nullptr;

@@ -40,8 +40,14 @@ const char *precision_name(Precision p);
 // True when gst-pose was built with oneDNN.
 bool onednn_built();
 
-// What `auto` means for a graph: kInt8 when the model was quantized (its
-// convolutions carry input ranges), kFp32 otherwise. Never kAuto.
+// True when the model was quantized: (most of) its convolutions carry input
+// ranges. precision=int8 needs it.
+bool has_activation_ranges(const Graph &graph);
+
+// What `auto` means for a graph: kInt8 when it has activation ranges and asks
+// for its quantisation to be computed (Graph::emulate_quantization: the preset
+// lightweight-openpose), kFp32 otherwise (the TFLite uint8 model too; its
+// precision=int8 is explicit). Never kAuto.
 Precision auto_precision(const Graph &graph);
 
 // Whether this build and CPU can run `p` (kBf16 needs AVX512-BF16 or AMX,
