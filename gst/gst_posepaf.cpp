@@ -129,8 +129,8 @@ static GType gst_pose_paf_engine_get_type(void) {
 
 /**
  * GstPosePafPrecision:
- * @GST_POSE_PAF_PRECISION_AUTO: what the model was quantized for (int8 for a
- *   quantized model on oneDNN), fp32 otherwise
+ * @GST_POSE_PAF_PRECISION_AUTO: int8 on oneDNN for a model whose quantisation is its
+ *   arithmetic (model=lightweight-openpose, CPUs with AVX512-VNNI), fp32 otherwise
  * @GST_POSE_PAF_PRECISION_FP32: 32-bit float
  * @GST_POSE_PAF_PRECISION_BF16: bfloat16 (oneDNN, CPUs with AVX512-BF16)
  * @GST_POSE_PAF_PRECISION_INT8: 8-bit integer with the model's quantisation ranges (oneDNN, VNNI)
@@ -491,6 +491,12 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     if (!runner && cfg.engine == pose::EngineChoice::kOneDnn) {
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("The oneDNN engine cannot run this model"),
                         ("engine=onednn: %s (engine=auto falls back to OpenCV DNN)", error.c_str()));
+      return FALSE;
+    }
+    if (!runner && cfg.precision == pose::net::Precision::kInt8) {
+      // An explicit int8 is not quietly turned into float arithmetic.
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("INT8 is not available for this model"),
+                        ("precision=int8: %s", error.c_str()));
       return FALSE;
     }
     if (!runner) engine_note = "oneDNN not used: " + error;
@@ -881,7 +887,7 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, ready));
   g_object_class_install_property(gobject_class, PROP_PRECISION,
       g_param_spec_enum("precision", "Precision",
-          "Arithmetic of the oneDNN engine (auto: int8 for a quantized model, fp32 otherwise; "
+          "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
           "OpenCV DNN runs fp32)",
           gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, ready));
   g_object_class_install_property(gobject_class, PROP_INFERENCE_INTERVAL,
