@@ -488,24 +488,32 @@ struct OneDnnEngine::Impl {
     const size_t pixels = static_cast<size_t>(h) * w;
     memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
     s.custom = [=]() {
-      const float *x = static_cast<const float *>(src_mem.get_data_handle());
-      const float *l = lo->data(), *iv = inv->data(), *sp = step->data();
+      const float *__restrict x = static_cast<const float *>(src_mem.get_data_handle());
+      const float *__restrict l = lo->data(), *__restrict iv = inv->data(),
+                              *__restrict sp = step->data();
+      // Two loops, so that each inner loop vectorises (clamp, +0.5, truncate).
+      if (to_u8) {
+        std::uint8_t *__restrict out = static_cast<std::uint8_t *>(dst_mem.get_data_handle());
 #pragma omp parallel for schedule(static)
-      for (size_t i = 0; i < pixels; ++i) {
-        const float *row = x + i * c;
-        if (to_u8) {
-          std::uint8_t *out = static_cast<std::uint8_t *>(dst_mem.get_data_handle()) + i * c;
+        for (size_t i = 0; i < pixels; ++i) {
+          const float *__restrict row = x + i * c;
+          std::uint8_t *__restrict o = out + i * c;
 #pragma omp simd
           for (int k = 0; k < c; ++k) {
             const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
-            out[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
+            o[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
           }
-        } else {
-          float *out = static_cast<float *>(dst_mem.get_data_handle()) + i * c;
+        }
+      } else {
+        float *__restrict out = static_cast<float *>(dst_mem.get_data_handle());
+#pragma omp parallel for schedule(static)
+        for (size_t i = 0; i < pixels; ++i) {
+          const float *__restrict row = x + i * c;
+          float *__restrict o = out + i * c;
 #pragma omp simd
           for (int k = 0; k < c; ++k) {
             const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
-            out[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
+            o[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
           }
         }
       }
