@@ -638,6 +638,25 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
   auto value = [&](int node) { return tensor_of_op[op_of[node]]; };
   auto dims4 = [&](int c, int h, int w) { return memory::dims{1, c, h, w}; };
   auto f32_plain = [&](int c, int h, int w) { return memory::desc(dims4(c, h, w), dt::f32, tag::nchw); };
+  // The one zero-based per-tensor range every reader of op `oi`'s value
+  // quantises it with, when all its readers are such convolutions (else null).
+  auto consumers_range = [&](size_t oi) -> const QuantRange * {
+    if (op_of[g.output] == static_cast<int>(oi)) return nullptr;
+    const QuantRange *r = nullptr;
+    for (int m = 0; m < n_nodes; ++m) {
+      if (op_of[m] == static_cast<int>(oi)) continue;  // fused into the op itself
+      const Node &mn = g.nodes[m];
+      for (int in : mn.inputs) {
+        if (op_of[in] != static_cast<int>(oi)) continue;
+        if (mn.op != OpKind::kConvolution || in != mn.inputs[0] || !mn.input_range.valid ||
+            !mn.input_range.channel_lo.empty() || mn.input_range.lo != 0.f)
+          return nullptr;
+        if (r && !same_range(*r, mn.input_range)) return nullptr;
+        r = &mn.input_range;
+      }
+    }
+    return r;
+  };
 
   int current = g.output;
   try {
@@ -733,19 +752,45 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
               bias[o] = static_cast<float>((bias[o] + lo_term) / ws_o);
             }
           }
+          // u8 straight out when every reader is a convolution quantising
+          // this value with one zero-based per-tensor range: the output scale
+          // takes 1/step, u8 saturation is FakeQuantize's clamp, and oneDNN's
+          // conversion its rounding. Only ReLU/clip chains (scaled with it).
+          const QuantRange *out_range = u8_conv ? consumers_range(oi) : nullptr;
+          if (out_range) {
+            for (const PostOp &p : op.post)
+              if (p.sum || (p.act.kind != ActivationKind::kRelu &&
+                            p.act.kind != ActivationKind::kClip &&
+                            p.act.kind != ActivationKind::kNone))
+                out_range = nullptr;
+          }
+          const float out_step =
+              out_range ? (out_range->hi - out_range->lo) / static_cast<float>(out_range->levels - 1)
+                        : 1.f;
+          if (out_range && !(out_step > 0.f && out_range->levels == 256)) out_range = nullptr;
           dnnl::primitive_attr attr = fresh_attr();
-          if (u8_conv) attr.set_output_scales(1 << 1, out_scales);
+          if (u8_conv) {
+            std::vector<float> sc = out_scales;
+            if (out_range)
+              for (float &v : sc) v /= out_step;
+            attr.set_output_scales(1 << 1, sc);
+          }
           dnnl::post_ops po;
           for (const PostOp &p : op.post) {
-            if (p.sum)
+            if (p.sum) {
               po.append_sum(1.f);
-            else
+            } else if (out_range && p.act.kind == ActivationKind::kClip) {
+              append_eltwise(po, Activation::clip(p.act.lo / out_step, p.act.hi / out_step));
+            } else {
               append_eltwise(po, p.act);
+            }
           }
           attr.set_post_ops(po);
+          const memory::desc dst_final =
+              out_range ? memory::desc(dims4(oc, oh, ow), dt::u8, tag::nhwc) : dst_md;
           dnnl::convolution_forward::desc d(
               dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src_md,
-              w_any, bias_md, dst_md, {n.stride_h, n.stride_w},
+              w_any, bias_md, dst_final, {n.stride_h, n.stride_w},
               {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
           dnnl::convolution_forward::primitive_desc pd(d, attr, eng);
           note_scratch(pd.scratchpad_desc());
@@ -769,6 +814,11 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           if (n.dilation_h > 1 || n.dilation_w > 1) kind += " dil";
           if (id == 1 || ic <= 4) kind = "conv first";
           if (u8_conv) kind += " u8";
+          if (out_range) {
+            kind += " to u8";
+            // Its readers find it already quantised with their range.
+            quantized_cache.push_back({dst, *out_range, true, dst});
+          }
           Step &s = add_step(dnnl::convolution_forward(pd), kind);
           s.macs = static_cast<std::int64_t>(oh) * ow * static_cast<std::int64_t>(op.weights.size());
           use(s, DNNL_ARG_SRC, src, false);
