@@ -648,9 +648,13 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
       const Node &mn = g.nodes[m];
       for (int in : mn.inputs) {
         if (op_of[in] != static_cast<int>(oi)) continue;
-        if (mn.op != OpKind::kConvolution || in != mn.inputs[0] || !mn.input_range.valid ||
-            !mn.input_range.channel_lo.empty() || mn.input_range.lo != 0.f)
+        if (mn.op != OpKind::kConvolution || in != mn.inputs[0] || !mn.input_range.valid)
           return nullptr;
+        if (mn.input_range.channel_lo.empty() ? mn.input_range.lo != 0.f
+                                              : mn.input_range.lo != 0.f ||
+                                                    mn.input_range.channel_lo.size() !=
+                                                        static_cast<size_t>(g.nodes[in].channels))
+          return nullptr;  // (per channel, lo is the smallest channel_lo)
         if (r && !same_range(*r, mn.input_range)) return nullptr;
         r = &mn.input_range;
       }
@@ -753,7 +757,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             }
           }
           // u8 straight out when every reader is a convolution quantising
-          // this value with one zero-based per-tensor range: the output scale
+          // this value with one zero-based range: the output scale
           // takes 1/step, u8 saturation is FakeQuantize's clamp, and oneDNN's
           // conversion its rounding. Only ReLU/clip chains (scaled with it).
           const QuantRange *out_range = u8_conv ? consumers_range(oi) : nullptr;
@@ -764,15 +768,30 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
                             p.act.kind != ActivationKind::kNone))
                 out_range = nullptr;
           }
-          const float out_step =
-              out_range ? (out_range->hi - out_range->lo) / static_cast<float>(out_range->levels - 1)
-                        : 1.f;
-          if (out_range && !(out_step > 0.f && out_range->levels == 256)) out_range = nullptr;
+          // Per-channel steps (a depthwise reader's range): one per output
+          // channel in the output scales; a clip then has no single scaled
+          // bound, but one that contains every channel's [0, hi_c] changes
+          // nothing after the saturation and is left out.
+          std::vector<float> out_steps;
+          if (out_range) {
+            const float top = static_cast<float>(out_range->levels - 1);
+            const bool per_channel = !out_range->channel_lo.empty();
+            for (int o = 0; o < oc; ++o)
+              out_steps.push_back(per_channel ? (out_range->channel_hi[o] - out_range->channel_lo[o]) / top
+                                              : (out_range->hi - out_range->lo) / top);
+            for (float st_o : out_steps)
+              if (!(st_o > 0.f) || out_range->levels != 256) out_range = nullptr;
+            if (out_range && per_channel)
+              for (const PostOp &p : op.post)
+                if (p.act.kind == ActivationKind::kClip && !(p.act.lo <= 0.f && p.act.hi >= out_range->hi))
+                  out_range = nullptr;
+          }
+          const bool per_channel_out = out_range && !out_range->channel_lo.empty();
           dnnl::primitive_attr attr = fresh_attr();
           if (u8_conv) {
             std::vector<float> sc = out_scales;
             if (out_range)
-              for (float &v : sc) v /= out_step;
+              for (int o = 0; o < oc; ++o) sc[o] /= out_steps[o];
             attr.set_output_scales(1 << 1, sc);
           }
           dnnl::post_ops po;
@@ -780,7 +799,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             if (p.sum) {
               po.append_sum(1.f);
             } else if (out_range && p.act.kind == ActivationKind::kClip) {
-              append_eltwise(po, Activation::clip(p.act.lo / out_step, p.act.hi / out_step));
+              if (!per_channel_out)
+                append_eltwise(po, Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
             } else {
               append_eltwise(po, p.act);
             }
