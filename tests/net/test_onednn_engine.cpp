@@ -526,7 +526,7 @@ TEST(OneDnnEngine, Int8WithinTheQuantisationStepOfTheEmulation) {
   // boundary (the producers differ by 1e-7) lands one input step apart in the
   // two, and that travels through the layers after it (measured per node: a
   // depthwise convolution 0.0016 off on a 0.19 output from one such input).
-  // Measured over draws: up to 1.2 output steps, mean up to 0.13.
+  // Measured over draws: up to 1.3 output steps, mean up to 0.14.
   for (int draw = 0; draw < 3; ++draw) {
     RefTensor in;
     g = quantized_net(&in, w, h);

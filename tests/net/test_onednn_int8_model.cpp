@@ -101,8 +101,9 @@ TEST(OneDnnInt8Model, MatchesTheEmulatedQuantisation) {
               "(channel ranges)\n", int8_dev.max, int8_dev.mean, int8_dev.over);
   std::printf("fp32 (no emulation) vs emulated: max %.4f, mean %.6f, over 0.02: %.5f\n",
               float_dev.max, float_dev.mean, float_dev.over);
-  // Measured at 432x368: int8 mean 5.8e-4, 0.58 % of the values over 0.02,
-  // max 0.32; float 7.5e-4, 0.85 %, max 0.36. Two float implementations of
+  // Measured at 432x368: int8 mean 5.7e-4, 0.58 % of the values over 0.02,
+  // max 0.19 (0.32 before u8 destinations, which round the accumulator times
+  // one combined scale instead of the f32 value); float 7.5e-4, 0.85 %, max 0.36. Two float implementations of
   // the emulation (the engine's f32 path on the rounded inputs) differ as much
   // (mean 5.2e-4, max 0.38): a value near a rounding boundary flips one step
   // and the flip travels. So the bound is that level, and INT8 must be closer

@@ -12,9 +12,11 @@
 // range's grid as FakeQuantize does (one pass per value and range, shared by
 // its readers) into u8, and the convolution runs u8 x s8 (weights requantised
 // symmetrically per output channel, the input steps folded into them) with
-// per-output-channel output scales, the activation and residual sum fused, f32
-// out. Convolutions whose range is not zero-based and that are padded (the
-// first one, those after ELU) run in f32 on the rounded input. Other ops f32. This header has no oneDNN types: it is built
+// per-output-channel output scales, the activation and residual sum fused. Its
+// output is u8 (the readers' step in the output scales, u8 saturation as the
+// clamp) when every reader quantises it with one zero-based range, else f32.
+// Convolutions whose range is not zero-based and that are padded (the first
+// one, those after ELU) run in f32 on the rounded input. Other ops f32. This header has no oneDNN types: it is built
 // (and reports "built without oneDNN") when libdnnl-dev is absent.
 //
 // Threads: Debian's oneDNN runs on OpenMP. The engine sets the OpenMP thread
