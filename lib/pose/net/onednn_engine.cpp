@@ -271,7 +271,7 @@ struct OneDnnEngine::Impl {
   dnnl::stream strm{eng};
   Options options;
   dt act = dt::f32;
-  bool int8 = false;  // quantized convolutions (activations between them f32)
+  bool int8 = false;  // quantized convolutions (u8 between them where possible, else f32)
   std::vector<Tensor> tensors;
   std::vector<Step> steps;
   std::vector<std::tuple<int, memory::desc, int>> converted;  // (tensor, md) -> tensor
@@ -695,7 +695,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           // first one, those after ELU) runs in f32 on the input rounded to
           // the same grid, which is what the quantized model computes.
           const QuantRange &range = n.input_range;
-          const bool quantize = int8 && range.valid;
+          const bool quantize = int8 && range.valid && range.levels >= 2;
           bool zero_based = true;
           if (quantize) {
             if (range.channel_lo.empty()) {
@@ -705,7 +705,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             }
           }
           const bool padded = t > 0 || l > 0 || b > 0 || r > 0;
-          const bool u8_conv = quantize && (zero_based || !padded);
+          // (More than 256 levels do not fit u8: those stay f32 on the rounded input.)
+          const bool u8_conv = quantize && (zero_based || !padded) && range.levels <= 256;
           int src_value = value(in);
           if (quantize && !u8_conv) src_value = quantized(src_value, range, ic, ih, iw, false);
           const dt cdt = u8_conv ? dt::u8 : act;
