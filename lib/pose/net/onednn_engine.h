@@ -5,7 +5,18 @@
 // Compiled once per input size (create()): oneDNN picks the memory layouts
 // (format_tag::any, blocked on AVX-512), weights are reordered into them once,
 // intermediate tensors share a few buffers planned from their lifetimes, and
-// forward() allocates nothing. This header has no oneDNN types: it is built
+// forward() allocates nothing.
+//
+// INT8 (a graph whose convolutions carry activation ranges, Node::input_range:
+// the INT8 OpenVINO IR): each such convolution's input is rounded to its
+// range's grid as FakeQuantize does (one pass per value and range, shared by
+// its readers) into u8, and the convolution runs u8 x s8 (weights requantised
+// symmetrically per output channel, the input steps folded into them) with
+// per-output-channel output scales, the activation and residual sum fused. Its
+// output is u8 (the readers' step in the output scales, u8 saturation as the
+// clamp) when every reader quantises it with one zero-based range, else f32.
+// Convolutions whose range is not zero-based and that are padded (the first
+// one, those after ELU) run in f32 on the rounded input. Other ops f32. This header has no oneDNN types: it is built
 // (and reports "built without oneDNN") when libdnnl-dev is absent.
 //
 // Threads: Debian's oneDNN runs on OpenMP. The engine sets the OpenMP thread
@@ -31,8 +42,14 @@ const char *precision_name(Precision p);
 // True when gst-pose was built with oneDNN.
 bool onednn_built();
 
-// What `auto` means for a graph: kInt8 when the model was quantized (its
-// convolutions carry input ranges), kFp32 otherwise. Never kAuto.
+// True when the model was quantized: (most of) its convolutions carry input
+// ranges. precision=int8 needs it.
+bool has_activation_ranges(const Graph &graph);
+
+// What `auto` means for a graph: kInt8 when it has activation ranges and asks
+// for its quantisation to be computed (Graph::emulate_quantization: the preset
+// lightweight-openpose), kFp32 otherwise (the TFLite uint8 model too; its
+// precision=int8 is explicit). Never kAuto.
 Precision auto_precision(const Graph &graph);
 
 // Whether this build and CPU can run `p` (kBf16 needs AVX512-BF16 or AMX,
