@@ -20,17 +20,18 @@ struct Alias {
 // Chosen by measurement (docs/ACCURACY.md, "Choosing the default model" and
 // "Lightweight OpenPose"): default = the most accurate model that keeps the
 // full pipeline at two thirds or more of the default's frame rate on a 2-core
-// machine (Lightweight OpenPose does not: 0.40 of it at -1x368 on the oneDNN
-// engine); accurate = the most accurate configuration at 2 fps or more
-// (lightweight-openpose-float on oneDNN: 0.358 pooled AP at 2.2 fps; the
-// emulated lightweight-openpose has +0.012 but runs on OpenCV DNN only, far
-// under 2 fps). fast is the default too: the only quicker file (0.5) has half
-// the AP and is no faster than the default model at net-width=432, which is
-// more accurate than it.
+// machine; accurate = the most accurate configuration at 2 fps or more:
+// lightweight-openpose (0.368 pooled AP on the oneDNN engine's INT8 path,
+// where precision=auto runs it; 16.4 fps full pipeline on the shared 1280x720
+// video at -1x368, against 18.0 for mobilenet-v2-small in the same run, docs/
+// PERFORMANCE.md). Lightweight OpenPose now also meets the default's rule (0.91
+// of the default's frame rate); making it the default is the next step
+// (docs/ACCURACY.md). fast is the default too: the only quicker file (0.5) has
+// half the AP.
 constexpr Alias kAliases[] = {
     {"default", "mobilenet-v2-small"},
     {"fast", "mobilenet-v2-small"},
-    {"accurate", "lightweight-openpose-float"},
+    {"accurate", "lightweight-openpose"},
 };
 
 constexpr std::string_view kLightweightOpenPose =
