@@ -17,8 +17,14 @@ test_env.set('OPENCV_LOG_LEVEL', 'ERROR')
 # started deadlocks children (seen under ASan and with PoCL).
 test_env.set('CK_FORK', 'no')
 
+# OMP_NUM_THREADS=1: posepaf's default thread count for the oneDNN engine
+# (threads=0) follows it. With libgomp worker threads left by a pipeline's
+# streaming thread, LeakSanitizer's exit-time tracer crashed every time
+# ("Tracer caught signal 11"; gst-pose-eval, poseparse tests); one thread
+# makes no workers. The plain pass runs the engine on two threads.
 add_test_setup('sanitized',
   env : ['ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0',
+         'OMP_NUM_THREADS=1',
          'LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp' + ':print_suppressions=0',
          'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1'])
 

@@ -56,7 +56,8 @@ inline Proto tf_shape(const std::vector<std::int64_t> &dims) {
 // TensorProto with float tensor_content (dtype DT_FLOAT = 1).
 inline Proto tf_float_tensor(const std::vector<std::int64_t> &dims, const std::vector<float> &v) {
   std::string content(v.size() * 4, '\0');
-  std::memcpy(content.data(), v.data(), content.size());
+  // An empty tensor has no data pointer, and memcpy from null is undefined.
+  if (!v.empty()) std::memcpy(content.data(), v.data(), content.size());
   return Proto().varint_field(1, 1).message(2, tf_shape(dims)).bytes_field(4, content);
 }
 
