@@ -145,7 +145,11 @@ GST_END_TEST;
 
 GST_START_TEST(test_trailing_content_is_an_error) {
   const std::string one = frame_with_x("5");
-  fail_unless_equals_string(json_error(one).c_str(), "");
+  {
+    // Held in a named string: the check macro keeps the pointer past the statement.
+    const std::string e = json_error(one);
+    fail_unless(e.empty(), "expected no error, got: %s", e.c_str());
+  }
   // Two objects on one line: json-glib kept the first and dropped the second.
   expect_contains(json_error(one + one), "line 7: invalid JSON: column");
   expect_contains(json_error(one + one), "unexpected content after the JSON value");
@@ -161,8 +165,16 @@ GST_START_TEST(test_numbers_out_of_range_are_errors) {
     expect_contains(msg, "line 7: \"people[0].keypoints[0][0]\" is ");
     expect_contains(msg, "outside the range");
   }
-  fail_unless_equals_string(json_error(frame_with_x("16777216")).c_str(), "");
-  fail_unless_equals_string(json_error(frame_with_x("-3.5")).c_str(), "");
+  {
+    // Held in a named string: the check macro keeps the pointer past the statement.
+    const std::string e = json_error(frame_with_x("16777216"));
+    fail_unless(e.empty(), "expected no error, got: %s", e.c_str());
+  }
+  {
+    // Held in a named string: the check macro keeps the pointer past the statement.
+    const std::string e = json_error(frame_with_x("-3.5"));
+    fail_unless(e.empty(), "expected no error, got: %s", e.c_str());
+  }
   // "width": 0 and negative or huge sizes.
   std::string zero = frame_with_x("5");
   zero.replace(zero.find("\"width\":64"), 10, "\"width\":0");
@@ -184,8 +196,16 @@ GST_START_TEST(test_numbers_out_of_range_are_errors) {
 GST_END_TEST;
 
 GST_START_TEST(test_openpose_values_checked) {
-  fail_unless_equals_string(openpose_error(openpose_person("3")).c_str(), "");
-  fail_unless_equals_string(openpose_error(openpose_person("-1")).c_str(), "");
+  {
+    // Held in a named string: the check macro keeps the pointer past the statement.
+    const std::string e = openpose_error(openpose_person("3"));
+    fail_unless(e.empty(), "expected no error, got: %s", e.c_str());
+  }
+  {
+    // Held in a named string: the check macro keeps the pointer past the statement.
+    const std::string e = openpose_error(openpose_person("-1"));
+    fail_unless(e.empty(), "expected no error, got: %s", e.c_str());
+  }
   // 2^40 became id 0.
   expect_contains(openpose_error(openpose_person("1099511627776")),
                   "\"people[0].person_id\" is 1099511627776, out of range [-1, 2147483647]");
