@@ -14,6 +14,11 @@
 # (../shared/data/eval annotations, the models in models/, a real posemeta
 # export of ../shared/data/images through the gcc build in build/).
 # FUZZ_NICE=1 runs the fuzzers under nice (for a long run on a shared machine).
+# FUZZ_RUNS=N stops each target after N inputs instead of after the time, and
+# FUZZ_SEED=S fixes libFuzzer's random seed: with both, a run from a fresh
+# build-fuzz/ is the same sequence of inputs on any machine (what .ci/run does,
+# so that CI's verdict does not depend on the fuzzer's luck or the machine's
+# speed; long runs with fresh seeds find the new bugs).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-30}
@@ -95,13 +100,16 @@ for t in "${targets[@]}"; do
   # -timeout: one input may take at most 60 s (a hang is a finding; on this
   # shared 2-core machine a nice'd fuzzer can be starved for 10 s at a time);
   # -rss_limit_mb: 2 GB (unbounded allocation is a finding); -max_len 64 KB.
+  limit=(-max_total_time="$seconds")
+  [[ -n ${FUZZ_RUNS:-} ]] && limit=(-runs="$FUZZ_RUNS")
+  [[ -n ${FUZZ_SEED:-} ]] && limit+=(-seed="$FUZZ_SEED")
   rc=0
   # tests/lsan.supp: GLib's, GStreamer's and OpenCV's one-time allocations (as in
   # the sanitized meson tests); our code is never suppressed.
   OPENCV_LOG_LEVEL=ERROR ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
     LSAN_OPTIONS=suppressions=$(pwd)/tests/lsan.supp:print_suppressions=0 \
     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    "${nice_cmd[@]}" "$bin" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
+    "${nice_cmd[@]}" "$bin" "${limit[@]}" -timeout=60 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" "${dict[@]}" \
     "$corpus" "$seeds/$t" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)

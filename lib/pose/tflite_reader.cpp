@@ -396,7 +396,9 @@ ConvParams TfliteFile::conv_params(const tflite::Operator &op, bool depthwise,
     if (ws[0] != 1) fail(label + ": depthwise filter " + tensor_label(w) + " must be 1xHxWxC");
     const int cout = ws[3];
     if (multiplier <= 0 && cin > 0) multiplier = cout / cin;  // old files leave it 0
-    if (cin <= 0 || cout != cin * multiplier)
+    // 64-bit product: a hostile multiplier overflowed int (found by fuzz_tflite_import).
+    if (cin <= 0 || multiplier <= 0 ||
+        static_cast<std::int64_t>(cout) != static_cast<std::int64_t>(cin) * multiplier)
       fail(label + ": depthwise filter has " + std::to_string(cout) + " channels for " +
            std::to_string(cin) + " input channels and depth multiplier " +
            std::to_string(multiplier));

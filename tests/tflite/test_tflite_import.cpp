@@ -524,6 +524,19 @@ TEST(TfliteErrors, ConvOnZeroChannelsIsAnError) {
   EXPECT_NE(e.find("input channels, the input has 0"), std::string::npos) << e;
 }
 
+// Found by fuzz_tflite_import (CI): channels times a huge depth multiplier
+// overflowed int in the filter check (UBSan: signed integer overflow).
+TEST(TfliteErrors, HugeDepthMultiplierIsAnError) {
+  TfliteBuilder b;
+  const int in = b.tensor({1, 2, 2, 2}, tflite::TensorType_FLOAT32, "image");
+  const int f = b.floats({1, 1, 1, 2}, {1, 1});
+  const int out = b.tensor({1, 2, 2, 2}, tflite::TensorType_FLOAT32, "out");
+  auto o = tflite::CreateDepthwiseConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1, 1375731713);
+  b.op(kDepthwise, {in, f, -1}, {out}, tflite::BuiltinOptions_DepthwiseConv2DOptions, o.Union());
+  const std::string e = read_error(b.finish({in}, {out}));
+  EXPECT_NE(e.find("depth multiplier 1375731713"), std::string::npos) << e;
+}
+
 TEST(TfliteErrors, ErrorNamesTheFile) {
   const std::string path = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
                            "/gst-pose-test-corrupt.tflite";
