@@ -48,12 +48,14 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst/pose/pose_types.h"
@@ -325,6 +327,8 @@ enum {
 
 namespace {
 
+// The properties, read by the streaming thread as one snapshot (see
+// GstPosePafPrivate::lock).
 struct Settings {
   int model = DEFAULT_MODEL;  // a GstPosePafModel value
   std::string model_file;     // the preset's file when model is not custom
@@ -344,12 +348,66 @@ struct Settings {
   GstPosePafPixelScaling pixel_scaling = DEFAULT_PIXEL_SCALING;
 };
 
-struct State {
-  std::mutex lock;  // guards settings and the read-only info below
+// The per-frame inference time reported as latency: the median of the last
+// kFrames inferred frames (robust to the odd slow frame while other work
+// shares the cores), or the start-up probe's time before the first frame.
+class LatencyEstimate {
+ public:
+  static constexpr size_t kFrames = 15;
+  void reset(GstClockTime probe) {
+    probe_ = probe;
+    recent_.clear();
+    next_ = 0;
+  }
+  void add(GstClockTime t) {
+    if (recent_.size() < kFrames)
+      recent_.push_back(t);
+    else
+      recent_[next_] = t;
+    next_ = (next_ + 1) % kFrames;
+  }
+  GstClockTime value() const {
+    if (recent_.empty()) return probe_;
+    std::vector<GstClockTime> sorted = recent_;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    return sorted[sorted.size() / 2];
+  }
+
+ private:
+  GstClockTime probe_ = 0;
+  std::vector<GstClockTime> recent_;
+  size_t next_ = 0;
+};
+
+GstClockTime elapsed_since(std::chrono::steady_clock::time_point t0) {
+  return static_cast<GstClockTime>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+          .count());
+}
+
+}  // namespace
+
+// The element's C++ state (docs/ARCHITECTURE.md, "Element private state"):
+// created in _init, deleted in finalize, so constructors and destructors run.
+struct GstPosePafPrivate {
+  ~GstPosePafPrivate() { clear_last(); }
+
+  Settings snapshot() {
+    std::lock_guard<std::mutex> g(lock);
+    return settings;
+  }
+  void clear_last() {
+    if (last_bytes) g_bytes_unref(last_bytes);
+    last_bytes = nullptr;
+  }
+
+  std::mutex lock;  // guards settings, the read-only info and the latency below
   Settings settings;
   guint output_channels = 0;
   GstPoseModelType active_model_type = GST_POSE_MODEL_TYPE_COCO_18;
   double inference_ms = 0.0;
+  LatencyEstimate latency;
+  GstClockTime reported_latency = 0;  // last answered to a LATENCY query, or announced
   // Between a successful start() and stop(): READY-only settings are refused.
   bool running = false;
 
@@ -364,19 +422,11 @@ struct State {
   // The network's parser thresholds (its preset's), sent downstream once per start.
   pose::PresetParseThresholds parse_defaults;
   bool parse_defaults_sent = false;
-
-  void clear_last() {
-    if (last_bytes) g_bytes_unref(last_bytes);
-    last_bytes = nullptr;
-  }
-  ~State() { clear_last(); }
 };
-
-}  // namespace
 
 struct _GstPosePaf {
   GstBaseTransform parent;
-  State *state;
+  GstPosePafPrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPosePaf, gst_pose_paf, GST_TYPE_BASE_TRANSFORM);
@@ -403,67 +453,33 @@ static bool pixel_format_of(GstVideoFormat f, pose::PixelFormat *out) {
   }
 }
 
-/* --- vfuncs, in pipeline order ------------------------------------------ */
+/* --- start(): the steps ------------------------------------------------- */
 
-static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
-  GstPosePaf *self = GST_POSE_PAF(trans);
-  State &st = *self->state;
-  Settings s;
-  {
-    std::lock_guard<std::mutex> g(st.lock);
-    s = st.settings;
+// A model file is set, or the error says which preset file is missing.
+static bool check_model_file_set(GstPosePaf *self, const Settings &s,
+                                 const std::optional<pose::ModelPreset> &preset) {
+  if (!s.model_file.empty()) return true;
+  if (!preset) {
+    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No pose model set"),
+                      ("model-file is empty; set it to a network file or use the model "
+                       "property (for example model=default)"));
+    return false;
   }
-  st.runner.reset();
-  st.clear_last();
-  st.frame_index = 0;
+  const std::string name(preset->name), rel(preset->relative_path);
+  GEnumValue *v =
+      g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(gst_pose_paf_model_get_type())), s.model);
+  std::string searched;
+  for (const std::string &d : pose::model_search_dirs()) searched += (searched.empty() ? "" : ", ") + d;
+  GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Pose model not installed"),
+                    ("model '%s' (%s) needs %s, which is not under %s (GST_POSE_MODEL_DIR "
+                     "adds folders); run gst-pose-fetch-model (installed) or "
+                     "scripts/fetch-model.sh (source tree), or set model-file",
+                     v ? v->value_nick : name.c_str(), name.c_str(), rel.c_str(), searched.c_str()));
+  return false;
+}
 
-  const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
-  if (s.model_file.empty()) {
-    if (preset) {
-      const std::string name(preset->name), rel(preset->relative_path);
-      GEnumValue *v = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(gst_pose_paf_model_get_type())), s.model);
-      std::string searched;
-      for (const std::string &d : pose::model_search_dirs()) searched += (searched.empty() ? "" : ", ") + d;
-      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Pose model not installed"),
-                        ("model '%s' (%s) needs %s, which is not under %s (GST_POSE_MODEL_DIR "
-                         "adds folders); run gst-pose-fetch-model (installed) or "
-                         "scripts/fetch-model.sh (source tree), or set model-file",
-                         v ? v->value_nick : name.c_str(), name.c_str(), rel.c_str(),
-                         searched.c_str()));
-    } else {
-      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No pose model set"),
-                        ("model-file is empty; set it to a network file or use the model "
-                         "property (for example model=default)"));
-    }
-    return FALSE;
-  }
-  // Net size problems are the user's settings, reported as such before loading.
-  std::string error;
-  int probe_w = 0, probe_h = 0;
-  const pose::ModelFormat format = pose::model_format_from_path(s.model_file, s.model_config);
-  if (!pose::resolve_net_size(s.net_width, s.net_height, 4 * s.net_height / 3, s.net_height,
-                              &probe_w, &probe_h, &error, pose::net_size_multiple(format))) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
-    return FALSE;
-  }
-  if (!g_file_test(s.model_file.c_str(), G_FILE_TEST_EXISTS)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not load pose model"),
-                      ("model-file '%s' does not exist", s.model_file.c_str()));
-    return FALSE;
-  }
-  if (s.threads > 0) cv::setNumThreads(s.threads);  // process-global (documented)
-
-  pose::LoadOptions load;
-  load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
-                           (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
-                            preset->tflite_real_input);
-  // The network's own thresholds: its preset's, or those of the preset whose
-  // file model-file is.
-  const std::optional<pose::ModelPreset> network =
-      preset ? preset : pose::find_model_preset_for_file(s.model_file);
-  st.parse_defaults = network ? network->parse : pose::PresetParseThresholds();
-  load.emulate_quantization = network && network->emulate_quantization;
-  st.parse_defaults_sent = false;
+// The properties as the core's runner configuration.
+static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat format) {
   pose::RunnerConfig cfg;
   cfg.net_width = s.net_width;
   cfg.net_height = s.net_height;
@@ -495,100 +511,165 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     case GST_POSE_PAF_PRECISION_INT8: cfg.precision = pose::net::Precision::kInt8; break;
     default: cfg.precision = pose::net::Precision::kAuto; break;
   }
-  std::unique_ptr<pose::NetRunner> runner;
-  std::string engine_note;
-  if (cfg.engine != pose::EngineChoice::kOpenCv) {
-    runner = pose::NetRunner::create_onednn(s.model_file, s.model_config, cfg, load, &error);
-    if (!runner && cfg.engine == pose::EngineChoice::kOneDnn) {
+  return cfg;
+}
+
+// How the file is read: the preset's choices (`network` is the preset of the
+// model, or the one whose file model-file is).
+static pose::LoadOptions load_options_of(const Settings &s,
+                                         const std::optional<pose::ModelPreset> &preset,
+                                         const std::optional<pose::ModelPreset> &network) {
+  pose::LoadOptions load;
+  load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
+                           (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
+                            preset->tflite_real_input);
+  load.emulate_quantization = network && network->emulate_quantization;
+  return load;
+}
+
+// Settings problems are the user's, reported as such before anything loads;
+// then the file must exist.
+static bool check_settings_and_file(GstPosePaf *self, const Settings &s,
+                                    const pose::RunnerConfig &cfg) {
+  std::string error;
+  if (!pose::check_runner_config(cfg, &error)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
+    return false;
+  }
+  if (!g_file_test(s.model_file.c_str(), G_FILE_TEST_EXISTS)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not load pose model"),
+                      ("model-file '%s' does not exist", s.model_file.c_str()));
+    return false;
+  }
+  return true;
+}
+
+// What OpenCV reads from the process rather than from the runner: its thread
+// count (process-global, documented on the property) and, for device=opencl,
+// the variables a CPU-only OpenCL device needs (never overriding the user's).
+static void apply_process_settings(const pose::RunnerConfig &cfg) {
+  if (cfg.threads > 0) cv::setNumThreads(cfg.threads);
+  if (cfg.device == pose::DnnDevice::kOpenCL)
+    for (const pose::EnvironmentDefault &e : pose::opencl_environment_defaults())
+      g_setenv(e.name, e.value, FALSE);
+}
+
+// The runner (engine picked by the core), or an element error by failure kind.
+static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self, const Settings &s,
+                                                      const pose::RunnerConfig &cfg,
+                                                      const pose::LoadOptions &load) {
+  std::string error;
+  pose::CreateFailure failure = pose::CreateFailure::kNone;
+  auto runner = pose::NetRunner::create(s.model_file, s.model_config, cfg, &error, load, &failure);
+  if (runner) return runner;
+  switch (failure) {
+    case pose::CreateFailure::kInvalidSettings:
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
+      break;
+    case pose::CreateFailure::kOneDnnUnavailable:
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("The oneDNN engine cannot run this model"),
-                        ("engine=onednn: %s (engine=auto falls back to OpenCV DNN)", error.c_str()));
-      return FALSE;
-    }
-    if (!runner && cfg.precision == pose::net::Precision::kInt8) {
-      // An explicit int8 is not quietly turned into float arithmetic.
+                        ("%s (engine=auto falls back to OpenCV DNN)", error.c_str()));
+      break;
+    case pose::CreateFailure::kInt8Unavailable:
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("INT8 is not available for this model"),
-                        ("precision=int8: %s", error.c_str()));
-      return FALSE;
-    }
-    if (!runner) engine_note = "oneDNN not used: " + error;
-  }
-  if (!runner) {
-    if (cfg.precision == pose::net::Precision::kBf16 || cfg.precision == pose::net::Precision::kInt8) {
-      if (cfg.engine == pose::EngineChoice::kOpenCv) {
-        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Precision not available on OpenCV DNN"),
-                          ("precision=%s needs engine=onednn (OpenCV DNN runs fp32)",
-                           pose::net::precision_name(cfg.precision)));
-        return FALSE;
-      }
-      engine_note += std::string("; precision=") + pose::net::precision_name(cfg.precision) +
-                     " needs oneDNN, running fp32";
-    }
-    cv::dnn::Net net = pose::load_network(s.model_file, s.model_config, &error, load);
-    if (net.empty()) {
+                        ("%s", error.c_str()));
+      break;
+    case pose::CreateFailure::kPrecisionNeedsOneDnn:
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Precision not available on OpenCV DNN"),
+                        ("%s", error.c_str()));
+      break;
+    case pose::CreateFailure::kLoadFailed:
       GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
-      return FALSE;
-    }
-    // Further instances (one per input size, see net_runner.h) load the same files.
-    runner = pose::NetRunner::create(
-        std::move(net), cfg, &error,
-        [file = s.model_file, config = s.model_config, load](std::string *e) {
-          return pose::load_network(file, config, e, load);
-        });
+      break;
+    default:
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"),
+                        ("%s", error.c_str()));
+      break;
   }
-  if (!runner) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"), ("%s", error.c_str()));
-    return FALSE;
+  return nullptr;
+}
+
+// The skeleton of the output: model-type, or inferred from the channel count.
+static std::optional<pose::ModelType> skeleton_of(GstPosePaf *self, const Settings &s, int channels) {
+  if (s.model_type == GST_POSE_PAF_MODEL_TYPE_AUTO) {
+    const auto t = pose::model_type_from_channels(channels);
+    if (!t)
+      GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output fits no known skeleton"),
+                        ("model '%s' outputs %d channels; expected 57 (COCO-18), 78 (BODY_25) or "
+                         "44 (MPI-15)",
+                         s.model_file.c_str(), channels));
+    return t;
   }
+  const auto type = static_cast<pose::ModelType>(s.model_type);
+  const int expected = pose::model_def(type).layout.num_channels;
+  if (expected == channels) return type;
+  GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output does not match model-type"),
+                    ("model '%s' outputs %d channels but model-type %s needs %d; use "
+                     "model-type=auto",
+                     s.model_file.c_str(), channels, std::string(pose::model_def(type).name).c_str(),
+                     expected));
+  return std::nullopt;
+}
+
+/* --- vfuncs, in pipeline order ------------------------------------------ */
+
+static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  GstPosePafPrivate *priv = self->priv;
+  const Settings s = priv->snapshot();
+  priv->runner.reset();
+  priv->clear_last();
+  priv->frame_index = 0;
+
+  const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
+  if (!check_model_file_set(self, s, preset)) return FALSE;
+  const pose::RunnerConfig cfg =
+      runner_config_of(s, pose::model_format_from_path(s.model_file, s.model_config));
+  if (!check_settings_and_file(self, s, cfg)) return FALSE;
+  // The network's own thresholds: its preset's, or those of the preset whose
+  // file model-file is.
+  const std::optional<pose::ModelPreset> network =
+      preset ? preset : pose::find_model_preset_for_file(s.model_file);
+  priv->parse_defaults = network ? network->parse : pose::PresetParseThresholds();
+  priv->parse_defaults_sent = false;
+  apply_process_settings(cfg);
+  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, cfg, load_options_of(s, preset, network));
+  if (!runner) return FALSE;
   // One forward now: a config that does not fit the model, or an output no
-  // skeleton matches, fails the state change instead of the first frame.
-  auto channels = runner->probe(probe_w, probe_h, &error);
+  // skeleton matches, fails the state change instead of the first frame. Its
+  // time is the latency reported until frames are measured.
+  std::string error;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::optional<int> channels = runner->probe(&error);
+  const GstClockTime probe_time = elapsed_since(t0);
   if (!channels) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not run the pose model"),
                       ("model '%s': %s", s.model_file.c_str(), error.c_str()));
     return FALSE;
   }
-  pose::ModelType type;
-  if (s.model_type == GST_POSE_PAF_MODEL_TYPE_AUTO) {
-    auto t = pose::model_type_from_channels(*channels);
-    if (!t) {
-      GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output fits no known skeleton"),
-                        ("model '%s' outputs %d channels; expected 57 (COCO-18), 78 (BODY_25) or "
-                         "44 (MPI-15)",
-                         s.model_file.c_str(), *channels));
-      return FALSE;
-    }
-    type = *t;
-  } else {
-    type = static_cast<pose::ModelType>(s.model_type);
-    const int expected = pose::model_def(type).layout.num_channels;
-    if (expected != *channels) {
-      GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output does not match model-type"),
-                        ("model '%s' outputs %d channels but model-type %s needs %d; use "
-                         "model-type=auto",
-                         s.model_file.c_str(), *channels,
-                         std::string(pose::model_def(type).name).c_str(), expected));
-      return FALSE;
-    }
-  }
+  const std::optional<pose::ModelType> type = skeleton_of(self, s, *channels);
+  if (!type) return FALSE;
   GST_INFO_OBJECT(self, "loaded '%s': %d output channels, %s", s.model_file.c_str(), *channels,
-                  std::string(pose::model_def(type).name).c_str());
+                  std::string(pose::model_def(*type).name).c_str());
+  const std::string &note = runner->engine_note();
   GST_INFO_OBJECT(self, "engine %s (engine=%s precision=%s): %s%s%s", runner->engine_name(),
                   pose::engine_choice_name(cfg.engine), pose::net::precision_name(cfg.precision),
-                  runner->engine_description().c_str(), engine_note.empty() ? "" : "; ",
-                  engine_note.c_str());
+                  runner->engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
   {
-    std::lock_guard<std::mutex> g(st.lock);
-    st.output_channels = static_cast<guint>(*channels);
-    st.active_model_type = static_cast<GstPoseModelType>(type);
-    st.running = true;
+    std::lock_guard<std::mutex> g(priv->lock);
+    priv->output_channels = static_cast<guint>(*channels);
+    priv->active_model_type = static_cast<GstPoseModelType>(*type);
+    priv->latency.reset(probe_time);
+    priv->reported_latency = probe_time;
+    priv->running = true;
   }
-  st.runner = std::move(runner);
+  priv->runner = std::move(runner);
   return TRUE;
 }
 
 static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, GstCaps * /*outcaps*/) {
   GstPosePaf *self = GST_POSE_PAF(trans);
-  State &st = *self->state;
+  GstPosePafPrivate *priv = self->priv;
   GstVideoInfo info;
   if (!gst_video_info_from_caps(&info, incaps)) {
     GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported video caps"),
@@ -603,31 +684,24 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, 
   // The network size follows from the frame size with net-width=-1: a size
   // the runner would refuse (or could not allocate) fails negotiation, with the
   // reason, rather than the first frame.
-  int net_width = 0, net_height = 0;
-  {
-    std::lock_guard<std::mutex> g(st.lock);
-    net_width = st.settings.net_width;
-    net_height = st.settings.net_height;
-  }
   std::string size_error;
-  int resolved_w = 0, resolved_h = 0;
-  if (!pose::resolve_net_size(net_width, net_height, GST_VIDEO_INFO_WIDTH(&info),
-                              GST_VIDEO_INFO_HEIGHT(&info), &resolved_w, &resolved_h,
-                              &size_error)) {
+  if (priv->runner &&
+      !pose::net_input_size(priv->runner->config(),
+                            {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)}, &size_error)) {
     GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The frame size does not fit the network settings"),
                       ("%s", size_error.c_str()));
     return FALSE;
   }
-  st.info = info;
-  st.have_info = true;
+  priv->info = info;
+  priv->have_info = true;
   // A tensor of the old geometry must not be carried onto new frames.
-  st.clear_last();
+  priv->clear_last();
   GST_DEBUG_OBJECT(self, "caps %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
 static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event) {
-  State &st = *GST_POSE_PAF(trans)->state;
+  GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
   switch (GST_EVENT_TYPE(event)) {
     case GST_EVENT_FLUSH_STOP:
     case GST_EVENT_SEGMENT:
@@ -636,11 +710,53 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
       // carry the people of a frame before the seek, so the next one runs the
       // network. (Serialized events: the streaming thread is not in
       // transform_ip meanwhile.)
-      st.clear_last();
+      priv->clear_last();
       break;
     default: break;
   }
   return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->sink_event(trans, event);
+}
+
+// LATENCY: every frame that runs the network leaves posepaf that much later,
+// so its per-frame inference time (LatencyEstimate: the median of recent
+// frames, measured, since it depends on the model, net size, engine, threads
+// and whatever else shares the cores) is added to upstream's min and max.
+static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection direction, GstQuery *query) {
+  GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  if (direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY)
+    return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query);
+  if (!GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query))
+    return FALSE;
+  gboolean live = FALSE;
+  GstClockTime min = 0, max = GST_CLOCK_TIME_NONE;
+  gst_query_parse_latency(query, &live, &min, &max);
+  GstClockTime own = 0;
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    own = priv->reported_latency = priv->latency.value();
+  }
+  GST_DEBUG_OBJECT(trans, "latency: upstream min %" GST_TIME_FORMAT " + inference %" GST_TIME_FORMAT,
+                   GST_TIME_ARGS(min), GST_TIME_ARGS(own));
+  gst_query_set_latency(query, live, min + own, GST_CLOCK_TIME_IS_VALID(max) ? max + own : max);
+  return TRUE;
+}
+
+// After an inference: the estimate takes the frame; when it has moved a
+// quarter away from the value last reported (or announced), a LATENCY message
+// asks the pipeline to query again (not on every frame: each query
+// redistributes the latency, and an application may not answer at all).
+static void update_latency(GstPosePaf *self, GstClockTime frame_time) {
+  GstPosePafPrivate *priv = self->priv;
+  bool changed = false;
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    priv->latency.add(frame_time);
+    const GstClockTime now = priv->latency.value();
+    const double told = static_cast<double>(priv->reported_latency);
+    changed = now > 1.25 * told || now < 0.75 * told;
+    if (changed) priv->reported_latency = now;
+  }
+  if (changed) gst_element_post_message(GST_ELEMENT(self), gst_message_new_latency(GST_OBJECT(self)));
 }
 
 // Unmaps on scope exit.
@@ -652,117 +768,130 @@ struct FrameMap {
   }
 };
 
-static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
-  GstPosePaf *self = GST_POSE_PAF(trans);
-  State &st = *self->state;
-  if (!st.runner || !st.have_info) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"), ("no caps or model before data"));
+// The frame as the core's view of it (plane pointers and strides).
+static bool frame_view_of(const GstVideoFrame &frame, pose::FrameView *view) {
+  if (!pixel_format_of(GST_VIDEO_FRAME_FORMAT(&frame), &view->format)) return false;
+  view->width = GST_VIDEO_FRAME_WIDTH(&frame);
+  view->height = GST_VIDEO_FRAME_HEIGHT(&frame);
+  for (guint p = 0; p < GST_VIDEO_FRAME_N_PLANES(&frame) && p < 3; ++p) {
+    view->planes[p] = static_cast<const unsigned char *>(GST_VIDEO_FRAME_PLANE_DATA(&frame, p));
+    view->strides[p] = static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&frame, p));
+  }
+  return true;
+}
+
+// Runs the network on the frame and keeps its tensor as the last one.
+static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
+  GstPosePafPrivate *priv = self->priv;
+  FrameMap map;
+  if (!gst_video_frame_map(&map.frame, &priv->info, buf,
+                           static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
+                      ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
+                       gst_buffer_get_size(buf)));
+    return GST_FLOW_ERROR;
+  }
+  map.mapped = true;
+  pose::FrameView view;
+  if (!frame_view_of(map.frame, &view)) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
     return GST_FLOW_NOT_NEGOTIATED;
   }
-  guint interval;
+  std::string error;
+  pose::RunResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool ok = false;
+  try {
+    ok = priv->runner->run(view, &result, &error);
+  } catch (const std::exception &e) {
+    error = e.what();
+  }
+  if (!ok) {
+    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"), ("%s", error.c_str()));
+    return GST_FLOW_ERROR;
+  }
+  const GstClockTime took = elapsed_since(t0);
+  // The GBytes owns a header of the result matrix, so the tensor is shared
+  // by every meta that refers to it without another copy.
+  auto *keep = new cv::Mat(result.tensor);
+  GBytes *bytes = g_bytes_new_with_free_func(
+      keep->data, keep->total() * keep->elemSize(),
+      [](gpointer p) { delete static_cast<cv::Mat *>(p); }, keep);
+  priv->clear_last();
+  priv->last_bytes = bytes;
+  priv->last = result;  // shares the matrix data with *keep
+  priv->last_source_frame = index;
   {
-    std::lock_guard<std::mutex> g(st.lock);
-    interval = st.settings.inference_interval;
+    std::lock_guard<std::mutex> g(priv->lock);
+    priv->inference_ms = static_cast<double>(took) / GST_MSECOND;
   }
-  if (!st.parse_defaults_sent) {
-    st.parse_defaults_sent = true;
-    GstPoseModelType type;
-    {
-      std::lock_guard<std::mutex> g(st.lock);
-      type = st.active_model_type;
-    }
-    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans),
-                       gst_pose_parse_defaults_event_new(st.parse_defaults, type));
-  }
-  const guint64 index = st.frame_index++;
-  const bool infer = st.last_bytes == nullptr || interval <= 1 ||
-                     index - st.last_source_frame >= interval;
-  if (infer) {
-    FrameMap map;
-    if (!gst_video_frame_map(&map.frame, &st.info, buf,
-                             static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
-      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
-                        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
-                         gst_buffer_get_size(buf)));
-      return GST_FLOW_ERROR;
-    }
-    map.mapped = true;
-    pose::FrameView view;
-    if (!pixel_format_of(GST_VIDEO_FRAME_FORMAT(&map.frame), &view.format)) {
-      GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
-      return GST_FLOW_NOT_NEGOTIATED;
-    }
-    view.width = GST_VIDEO_FRAME_WIDTH(&map.frame);
-    view.height = GST_VIDEO_FRAME_HEIGHT(&map.frame);
-    for (guint p = 0; p < GST_VIDEO_FRAME_N_PLANES(&map.frame) && p < 3; ++p) {
-      view.planes[p] = static_cast<const unsigned char *>(GST_VIDEO_FRAME_PLANE_DATA(&map.frame, p));
-      view.strides[p] = static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&map.frame, p));
-    }
-    std::string error;
-    pose::RunResult result;
-    const auto t0 = std::chrono::steady_clock::now();
-    bool ok = false;
-    try {
-      ok = st.runner->run(view, &result, &error);
-    } catch (const std::exception &e) {
-      error = e.what();
-    }
-    if (!ok) {
-      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"), ("%s", error.c_str()));
-      return GST_FLOW_ERROR;
-    }
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    // The GBytes owns a header of the result matrix, so the tensor is shared
-    // by every meta that refers to it without another copy.
-    auto *keep = new cv::Mat(result.tensor);
-    GBytes *bytes = g_bytes_new_with_free_func(
-        keep->data, keep->total() * keep->elemSize(),
-        [](gpointer p) { delete static_cast<cv::Mat *>(p); }, keep);
-    st.clear_last();
-    st.last_bytes = bytes;
-    st.last = result;  // shares the matrix data with *keep
-    st.last_source_frame = index;
-    std::lock_guard<std::mutex> g(st.lock);
-    st.inference_ms = ms;
-  }
+  update_latency(self, took);
+  return GST_FLOW_OK;
+}
 
-  GstPoseModelType type;
-  {
-    std::lock_guard<std::mutex> g(st.lock);
-    type = st.active_model_type;
-  }
-  const cv::Mat &t = st.last.tensor;
-  GstPoseTensorMeta *meta = gst_buffer_add_pose_tensor_meta(buf, st.last_bytes, type, t.size[0],
-                                                            t.size[1], t.size[2]);
+// The last tensor as this buffer's meta (stale when this frame did not run).
+static GstFlowReturn attach_meta(GstPosePaf *self, GstBuffer *buf, GstPoseModelType type, bool stale) {
+  GstPosePafPrivate *priv = self->priv;
+  const cv::Mat &t = priv->last.tensor;
+  GstPoseTensorMeta *meta =
+      gst_buffer_add_pose_tensor_meta(buf, priv->last_bytes, type, t.size[0], t.size[1], t.size[2]);
   if (!meta) {
     GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not attach the pose tensor"), (nullptr));
     return GST_FLOW_ERROR;
   }
-  const pose::CellTransform &tr = st.last.transform;
+  const pose::CellTransform &tr = priv->last.transform;
+  const pose::NetGeometry &g = priv->last.geometry;
   meta->scale_x = tr.scale_x;
   meta->offset_x = tr.offset_x;
   meta->scale_y = tr.scale_y;
   meta->offset_y = tr.offset_y;
-  meta->frame_width = static_cast<guint>(st.last.geometry.frame_width);
-  meta->frame_height = static_cast<guint>(st.last.geometry.frame_height);
-  meta->net_width = static_cast<guint>(st.last.geometry.net_width);
-  meta->net_height = static_cast<guint>(st.last.geometry.net_height);
-  meta->stride = st.last.stride;
-  meta->stale = !infer;
-  meta->source_frame = st.last_source_frame;
+  meta->frame_width = static_cast<guint>(g.frame_width);
+  meta->frame_height = static_cast<guint>(g.frame_height);
+  meta->net_width = static_cast<guint>(g.net_width);
+  meta->net_height = static_cast<guint>(g.net_height);
+  meta->stride = priv->last.stride;
+  meta->stale = stale;
+  meta->source_frame = priv->last_source_frame;
   return GST_FLOW_OK;
 }
 
-static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
+static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   GstPosePaf *self = GST_POSE_PAF(trans);
-  State &st = *self->state;
-  st.runner.reset();
-  st.clear_last();
-  st.last = pose::RunResult();
-  st.have_info = false;
-  std::lock_guard<std::mutex> g(st.lock);
-  st.running = false;
+  GstPosePafPrivate *priv = self->priv;
+  if (!priv->runner || !priv->have_info) {
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"), ("no caps or model before data"));
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
+  guint interval;
+  GstPoseModelType type;
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    interval = priv->settings.inference_interval;
+    type = priv->active_model_type;
+  }
+  if (!priv->parse_defaults_sent) {
+    priv->parse_defaults_sent = true;
+    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans),
+                       gst_pose_parse_defaults_event_new(priv->parse_defaults, type));
+  }
+  const guint64 index = priv->frame_index++;
+  const bool run = priv->last_bytes == nullptr || interval <= 1 ||
+                   index - priv->last_source_frame >= interval;
+  if (run) {
+    const GstFlowReturn ret = infer(self, buf, index);
+    if (ret != GST_FLOW_OK) return ret;
+  }
+  return attach_meta(self, buf, type, !run);
+}
+
+static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
+  GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  priv->runner.reset();
+  priv->clear_last();
+  priv->last = pose::RunResult();
+  priv->have_info = false;
+  std::lock_guard<std::mutex> g(priv->lock);
+  priv->running = false;
   return TRUE;
 }
 
@@ -771,25 +900,20 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
 static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GValue *value,
                                       GParamSpec *pspec) {
   GstPosePaf *self = GST_POSE_PAF(object);
+  GstPosePafPrivate *priv = self->priv;
+  std::unique_lock<std::mutex> lock(priv->lock);
   // READY-only settings are read in start(); one changed while streaming would
   // read back a value the network does not use, so it is refused instead.
-  if (pspec->flags & GST_PARAM_MUTABLE_READY) {
-    bool running = false;
-    {
-      std::lock_guard<std::mutex> g(self->state->lock);
-      running = self->state->running;
-    }
-    if (running) {
-      GST_ELEMENT_WARNING(self, LIBRARY, SETTINGS,
-                          ("Property \"%s\" cannot change while the element is running", pspec->name),
-                          ("%s is applied when the element starts; set it in the NULL or READY "
-                           "state (the change is ignored)",
-                           pspec->name));
-      return;
-    }
+  if ((pspec->flags & GST_PARAM_MUTABLE_READY) && priv->running) {
+    lock.unlock();
+    GST_ELEMENT_WARNING(self, LIBRARY, SETTINGS,
+                        ("Property \"%s\" cannot change while the element is running", pspec->name),
+                        ("%s is applied when the element starts; set it in the NULL or READY "
+                         "state (the change is ignored)",
+                         pspec->name));
+    return;
   }
-  std::lock_guard<std::mutex> g(self->state->lock);
-  Settings &s = self->state->settings;
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODEL: {
       s.model = g_value_get_enum(value);
@@ -834,10 +958,9 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
 }
 
 static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *value, GParamSpec *pspec) {
-  GstPosePaf *self = GST_POSE_PAF(object);
-  State &st = *self->state;
-  std::lock_guard<std::mutex> g(st.lock);
-  const Settings &s = st.settings;
+  GstPosePafPrivate *priv = GST_POSE_PAF(object)->priv;
+  std::lock_guard<std::mutex> g(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODEL: g_value_set_enum(value, s.model); break;
     case PROP_MODEL_FILE: g_value_set_string(value, s.model_file.c_str()); break;
@@ -855,17 +978,17 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
     case PROP_INFERENCE_INTERVAL: g_value_set_uint(value, s.inference_interval); break;
     case PROP_RESIZE_MODE: g_value_set_enum(value, s.resize_mode); break;
     case PROP_PIXEL_SCALING: g_value_set_enum(value, s.pixel_scaling); break;
-    case PROP_OUTPUT_CHANNELS: g_value_set_uint(value, st.output_channels); break;
-    case PROP_ACTIVE_MODEL_TYPE: g_value_set_enum(value, st.active_model_type); break;
-    case PROP_INFERENCE_TIME: g_value_set_double(value, st.inference_ms); break;
+    case PROP_OUTPUT_CHANNELS: g_value_set_uint(value, priv->output_channels); break;
+    case PROP_ACTIVE_MODEL_TYPE: g_value_set_enum(value, priv->active_model_type); break;
+    case PROP_INFERENCE_TIME: g_value_set_double(value, priv->inference_ms); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec); break;
   }
 }
 
 static void gst_pose_paf_init(GstPosePaf *self) {
-  self->state = new State();
-  self->state->settings.model_file = pose::default_model_path();
-  gst_video_info_init(&self->state->info);
+  self->priv = new GstPosePafPrivate();
+  self->priv->settings.model_file = pose::default_model_path();
+  gst_video_info_init(&self->priv->info);
   // In place and never passthrough: the buffer must be writable to carry the
   // meta; the frame data itself is only read.
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
@@ -879,8 +1002,8 @@ static void gst_pose_paf_init(GstPosePaf *self) {
 
 static void gst_pose_paf_finalize(GObject *object) {
   GstPosePaf *self = GST_POSE_PAF(object);
-  delete self->state;
-  self->state = nullptr;
+  delete self->priv;
+  self->priv = nullptr;
   G_OBJECT_CLASS(gst_pose_paf_parent_class)->finalize(object);
 }
 
@@ -996,6 +1119,7 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_paf_start);
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_paf_set_caps);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_paf_sink_event);
+  trans_class->query = GST_DEBUG_FUNCPTR(gst_pose_paf_query);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_paf_transform_ip);
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_paf_stop);
   trans_class->passthrough_on_same_caps = FALSE;

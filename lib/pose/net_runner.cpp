@@ -12,9 +12,6 @@
 #include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/tf_graph_patch.h"
-
-#include "pose/net/import.h"
-#include "pose/net/opencv_graph.h"
 #include "pose/tflite_import.h"
 
 namespace pose {
@@ -239,6 +236,40 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
   return {};
 }
 
+std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size frame,
+                                       std::string *error) {
+  int w = 0, h = 0;
+  if (!resolve_net_size(config.net_width, config.net_height, frame.width, frame.height, &w, &h,
+                        error, config.size_multiple))
+    return std::nullopt;
+  return cv::Size(w, h);
+}
+
+bool check_runner_config(const RunnerConfig &config, std::string *error) {
+  const auto size = net_input_size(config, kStandInFrame, error);
+  return size && !scale_levels(size->width, size->height, config.scale_number, config.scale_gap,
+                               error)
+                      .empty();
+}
+
+const std::vector<EnvironmentDefault> &opencl_environment_defaults() {
+  static const std::vector<EnvironmentDefault> defaults = {
+      {"OPENCV_OPENCL_DEVICE", ":CPU:0"},
+      {"OPENCV_DNN_OPENCL_ALLOW_ALL_DEVICES", "1"},
+  };
+  return defaults;
+}
+
+namespace {
+
+// Sets *failure (when asked for) and returns nullptr, for create()'s exits.
+std::nullptr_t fail(CreateFailure *failure, CreateFailure kind) {
+  if (failure) *failure = kind;
+  return nullptr;
+}
+
+}  // namespace
+
 std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfig &config,
                                              std::string *error, NetFactory factory) {
   std::string local_error;
@@ -248,21 +279,11 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
     return nullptr;
   }
   // Sizes are validated up front so bad properties fail at start, not per frame.
-  int w = 0, h = 0;
-  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error,
-                        config.size_multiple))
-    return nullptr;
-  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
+  if (!check_runner_config(config, error)) return nullptr;
   std::unique_ptr<NetRunner> r(new NetRunner());
   r->config_ = config;
   r->factory_ = std::move(factory);
   if (config.device == DnnDevice::kOpenCL) {
-    // OpenCV does not pick PoCL's CPU device by itself; the variable must be
-    // set before OpenCV initialises OpenCL.
-    setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
-    // OpenCV DNN silently falls back to its CPU target on non-GPU OpenCL
-    // devices unless this is set.
-    setenv("OPENCV_DNN_OPENCL_ALLOW_ALL_DEVICES", "1", 0);
     try {
       cv::ocl::setUseOpenCL(true);
       if (!cv::ocl::haveOpenCL() || !cv::ocl::useOpenCL()) {
@@ -281,24 +302,6 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
   return r;
 }
 
-namespace {
-
-// OpenCV DNN runs fp32 only: an explicit bf16/int8 is an error with
-// engine=opencv, and a note when auto fell back to it.
-bool opencv_precision_ok(const RunnerConfig &config, std::string *note, std::string *error) {
-  if (config.precision == net::Precision::kAuto || config.precision == net::Precision::kFp32)
-    return true;
-  const std::string p = net::precision_name(config.precision);
-  if (config.engine == EngineChoice::kOpenCv) {
-    *error = "precision=" + p + " needs engine=onednn (OpenCV DNN runs fp32)";
-    return false;
-  }
-  *note += (note->empty() ? "" : "; ") + ("precision=" + p + " unavailable, running fp32");
-  return true;
-}
-
-}  // namespace
-
 std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
                                                     const RunnerConfig &config,
                                                     std::string *error) {
@@ -310,10 +313,10 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
     *error = "device=opencl is an OpenCV DNN target; the oneDNN engine runs on the CPU";
     return nullptr;
   }
-  int w = 0, h = 0;
-  if (!resolve_net_size(config.net_width, config.net_height, 640, 480, &w, &h, error))
-    return nullptr;
-  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return nullptr;
+  if (!check_runner_config(config, error)) return nullptr;
+  // The first instance is compiled now, so anything the engine cannot take
+  // fails here; frames of another size get their own (instance_for()).
+  const cv::Size size = *net_input_size(config, kStandInFrame, error);
   auto g = std::make_shared<net::Graph>(graph);
   if (!net::validate_graph(*g, error)) return nullptr;
   net::OneDnnEngine::Options opt;
@@ -321,12 +324,12 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
   opt.precision = config.precision == net::Precision::kAuto ? net::auto_precision(*g)
                                                             : config.precision;
   std::string note;
-  auto engine = net::OneDnnEngine::create(*g, w, h, opt, error);
+  auto engine = net::OneDnnEngine::create(*g, size.width, size.height, opt, error);
   if (!engine && config.precision == net::Precision::kAuto && opt.precision != net::Precision::kFp32) {
     // auto asked for what the model was quantized for; fp32 is still oneDNN.
     note = "precision auto: " + *error + "; running fp32";
     opt.precision = net::Precision::kFp32;
-    engine = net::OneDnnEngine::create(*g, w, h, opt, error);
+    engine = net::OneDnnEngine::create(*g, size.width, size.height, opt, error);
   }
   if (!engine) return nullptr;
   std::unique_ptr<NetRunner> r(new NetRunner());
@@ -336,8 +339,8 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
   r->precision_ = opt.precision;
   r->engine_note_ = note;
   Instance inst;
-  inst.width = w;
-  inst.height = h;
+  inst.width = size.width;
+  inst.height = size.height;
   inst.onednn = std::move(engine);
   r->instances_.push_back(std::move(inst));
   return r;
@@ -361,56 +364,67 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const std::string &model_fil
   return nullptr;
 }
 
-std::unique_ptr<NetRunner> NetRunner::create(const net::Graph &graph, const RunnerConfig &config,
-                                             std::string *error) {
+std::unique_ptr<NetRunner> NetRunner::create_with_fallback(
+    const RunnerConfig &config,
+    const std::function<std::unique_ptr<NetRunner>(std::string *)> &try_onednn,
+    NetFactory make_net, std::string *error, CreateFailure *failure) {
   std::string local_error;
   if (!error) error = &local_error;
+  if (failure) *failure = CreateFailure::kNone;
+  if (!check_runner_config(config, error)) return fail(failure, CreateFailure::kInvalidSettings);
+  const bool low_precision =
+      config.precision == net::Precision::kBf16 || config.precision == net::Precision::kInt8;
+  const std::string precision = net::precision_name(config.precision);
   std::string note;
   if (config.engine != EngineChoice::kOpenCv) {
     std::string why;
-    auto r = create_onednn(graph, config, &why);
-    if (r) return r;
+    if (auto r = try_onednn(&why)) return r;
     if (config.engine == EngineChoice::kOneDnn) {
       *error = "engine=onednn: " + why;
-      return nullptr;
+      return fail(failure, CreateFailure::kOneDnnUnavailable);
     }
-    note = "oneDNN cannot run this model (" + why + "); using OpenCV DNN";
+    if (config.precision == net::Precision::kInt8) {
+      // An explicit int8 is not quietly turned into float arithmetic.
+      *error = "precision=int8: " + why;
+      return fail(failure, CreateFailure::kInt8Unavailable);
+    }
+    note = "oneDNN not used: " + why;
+    if (low_precision) note += "; precision=" + precision + " needs oneDNN, running fp32";
+  } else if (low_precision) {
+    *error = "precision=" + precision + " needs engine=onednn (OpenCV DNN runs fp32)";
+    return fail(failure, CreateFailure::kPrecisionNeedsOneDnn);
   }
-  if (!opencv_precision_ok(config, &note, error)) return nullptr;
-  auto g = std::make_shared<net::Graph>(graph);
-  cv::dnn::Net net = net::build_opencv_net(*g, error);
-  if (net.empty()) return nullptr;
-  auto r = create(std::move(net), config, error,
-                  [g](std::string *e) { return net::build_opencv_net(*g, e); });
-  if (r) r->engine_note_ = note;
+  cv::dnn::Net net = make_net(error);
+  if (net.empty()) return fail(failure, CreateFailure::kLoadFailed);
+  // Further instances (one per input size, see the class comment) come from
+  // the same source.
+  auto r = create(std::move(net), config, error, std::move(make_net));
+  if (!r) return fail(failure, CreateFailure::kSetupFailed);
+  r->engine_note_ = note;
   return r;
+}
+
+std::unique_ptr<NetRunner> NetRunner::create(const net::Graph &graph, const RunnerConfig &config,
+                                             std::string *error, CreateFailure *failure) {
+  auto g = std::make_shared<const net::Graph>(graph);
+  return create_with_fallback(
+      config, [&](std::string *why) { return create_onednn(*g, config, why); },
+      [g](std::string *e) { return net::build_opencv_net(*g, e); }, error, failure);
 }
 
 std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
                                              const std::string &model_config,
                                              const RunnerConfig &config, std::string *error,
-                                             const LoadOptions &options) {
-  std::string local_error;
-  if (!error) error = &local_error;
-  std::string note;
-  if (config.engine != EngineChoice::kOpenCv) {
-    std::string why;
-    auto r = create_onednn(model_file, model_config, config, options, &why);
-    if (r) return r;
-    if (config.engine == EngineChoice::kOneDnn) {
-      *error = "engine=onednn: " + why;
-      return nullptr;
-    }
-    note = "oneDNN engine not used (" + why + "); using OpenCV DNN";
-  }
-  if (!opencv_precision_ok(config, &note, error)) return nullptr;
-  cv::dnn::Net net = load_network(model_file, model_config, error, options);
-  if (net.empty()) return nullptr;
-  auto r = create(std::move(net), config, error, [model_file, model_config, options](std::string *e) {
-    return load_network(model_file, model_config, e, options);
-  });
-  if (r) r->engine_note_ = note;
-  return r;
+                                             const LoadOptions &options, CreateFailure *failure) {
+  return create_with_fallback(
+      config,
+      [&](std::string *why) {
+        return create_onednn(model_file, model_config, config, options, why);
+      },
+      [model_file, model_config, options](std::string *e) {
+        return load_network(model_file, model_config, e, options);
+      },
+      error, failure);
 }
 
 std::string NetRunner::engine_description() const {
@@ -565,12 +579,10 @@ std::optional<int> NetRunner::probe(int frame_width, int frame_height, std::stri
 bool NetRunner::run(const FrameView &frame, RunResult *result, std::string *error) {
   std::string local_error;
   if (!error) error = &local_error;
-  int base_w = 0, base_h = 0;
-  if (!resolve_net_size(config_.net_width, config_.net_height, frame.width, frame.height, &base_w,
-                        &base_h, error, config_.size_multiple))
-    return false;
+  const auto base = net_input_size(config_, {frame.width, frame.height}, error);
+  if (!base) return false;
   std::vector<ScaleLevel> levels =
-      scale_levels(base_w, base_h, config_.scale_number, config_.scale_gap, error);
+      scale_levels(base->width, base->height, config_.scale_number, config_.scale_gap, error);
   if (levels.empty()) return false;
   if (blobs_.size() < levels.size()) blobs_.resize(levels.size());
 

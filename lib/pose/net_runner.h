@@ -94,6 +94,61 @@ struct RunnerConfig {
   int threads = 0;
 };
 
+// --- The network input size ------------------------------------------------
+//
+// The one place `net-width=-1` is resolved. Every caller asks net_input_size()
+// with the frame it has: the real frame once it is known (run(), posepaf's
+// caps negotiation), else kStandInFrame.
+
+// The frame assumed where the net size is needed before any frame is known:
+// validating the settings at start, the start-up probe forward, and the first
+// oneDNN compilation. 4:3, the shape of VGA cameras and of most COCO images;
+// with net_width == -1 the real frame replaces it as soon as it is known (a
+// different size gets its own network instance), so it only decides which
+// instance is built first, never what a frame's tensor is.
+inline const cv::Size kStandInFrame{640, 480};
+
+// config.net_width x config.net_height, or with net_width == -1 the frame's
+// aspect ratio at net_height, the width rounded to config.size_multiple
+// (resolve_net_size()). Returns nullopt and sets *error for sizes that are not
+// multiples of it or over kMaxNetSide.
+std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size frame,
+                                       std::string *error);
+
+// The settings checks create() makes before loading anything: the net size
+// (at kStandInFrame) and the scale levels it gives. For callers that want to
+// report bad settings before they look at the model file.
+bool check_runner_config(const RunnerConfig &config, std::string *error);
+
+// --- OpenCL and the environment ----------------------------------------------
+
+// Environment variables OpenCV reads once, when it first initialises OpenCL,
+// that DnnDevice::kOpenCL needs where the only OpenCL device is a CPU (PoCL):
+// OPENCV_OPENCL_DEVICE=:CPU:0 (OpenCV does not pick a CPU device by itself)
+// and OPENCV_DNN_OPENCL_ALLOW_ALL_DEVICES=1 (without it OpenCV DNN silently
+// falls back to its CPU target on a non-GPU device). The core never sets
+// them: the environment belongs to the program, which sets them (without
+// overriding values the user gave) before its first kOpenCL runner, as
+// posepaf does for device=opencl.
+struct EnvironmentDefault {
+  const char *name;
+  const char *value;
+};
+const std::vector<EnvironmentDefault> &opencl_environment_defaults();
+
+// Why create() failed, for callers that report failures by kind (posepaf
+// turns them into GStreamer error codes and user messages); the sentence is in
+// *error.
+enum class CreateFailure {
+  kNone,
+  kInvalidSettings,     // net size or scale levels (check_runner_config)
+  kOneDnnUnavailable,   // engine kOneDnn, and the oneDNN engine cannot run the model
+  kInt8Unavailable,     // precision kInt8 asked for, and oneDNN cannot run it in int8
+  kPrecisionNeedsOneDnn,  // bf16/int8 with engine kOpenCv (OpenCV DNN runs fp32)
+  kLoadFailed,          // the model file(s) could not be read or imported
+  kSetupFailed,         // backend/target/device (e.g. no OpenCL device)
+};
+
 struct RunResult {
   cv::Mat tensor;         // C x H x W CV_32F, continuous, owned (not aliased by the runner)
   NetGeometry geometry;   // of the first (base) scale
@@ -112,22 +167,27 @@ using NetFactory = std::function<cv::dnn::Net(std::string *error)>;
 class NetRunner {
  public:
   // Configures backend/target and validates the config. For DnnDevice::kOpenCL
-  // it sets OPENCV_OPENCL_DEVICE=:CPU:0 if unset (PoCL) and fails when OpenCV
-  // finds no OpenCL device. `net` serves the first input size; `factory` (may
-  // be empty: then other sizes are an error) makes instances for the others.
+  // it fails when OpenCV finds no OpenCL device (see
+  // opencl_environment_defaults() for a CPU-only OpenCL device). `net` serves
+  // the first input size; `factory` (may be empty: then other sizes are an
+  // error) makes instances for the others.
   static std::unique_ptr<NetRunner> create(cv::dnn::Net net, const RunnerConfig &config,
                                            std::string *error, NetFactory factory = nullptr);
   // Picks the engine (config.engine): oneDNN from the model's Graph when it
   // has an importer and the engine takes it, else OpenCV DNN with
-  // load_network() for every instance.
+  // load_network() for every instance. engine kAuto falls back to OpenCV DNN
+  // (why: engine_note()), except for an explicit precision kInt8, which is
+  // never quietly run as float. *failure (optional) says which check failed.
   static std::unique_ptr<NetRunner> create(const std::string &model_file,
                                            const std::string &model_config,
                                            const RunnerConfig &config, std::string *error,
-                                           const LoadOptions &options = {});
+                                           const LoadOptions &options = {},
+                                           CreateFailure *failure = nullptr);
   // From a Graph: oneDNN (config.engine auto/onednn) or OpenCV DNN through
-  // build_opencv_net() (opencv, or auto when oneDNN cannot take it).
+  // build_opencv_net() (opencv, or auto when oneDNN cannot take it), with the
+  // same rules.
   static std::unique_ptr<NetRunner> create(const net::Graph &graph, const RunnerConfig &config,
-                                           std::string *error);
+                                           std::string *error, CreateFailure *failure = nullptr);
 
   // The oneDNN engine alone (no fallback): from a Graph, or from a model file
   // through its Graph importer. Compiled for the first input size now, so
@@ -149,9 +209,13 @@ class NetRunner {
   std::string engine_description() const;
   const std::string &engine_note() const { return engine_note_; }
 
-  // Runs one forward on a mid-grey frame of the given size and returns the
-  // output channel count (checks that the model and its config fit together).
+  // Runs one forward on a mid-grey frame of the given size (kStandInFrame
+  // when none is given) and returns the output channel count (checks that the
+  // model and its config fit together).
   std::optional<int> probe(int frame_width, int frame_height, std::string *error);
+  std::optional<int> probe(std::string *error) {
+    return probe(kStandInFrame.width, kStandInFrame.height, error);
+  }
 
   // Preprocess + forward (+ merge over scales). Buffers are reused.
   bool run(const FrameView &frame, RunResult *result, std::string *error);
@@ -172,6 +236,13 @@ class NetRunner {
   static constexpr size_t kMaxInstances = 8;
 
   NetRunner() = default;
+  // create()'s engine rule, shared by the file and Graph variants: oneDNN
+  // through try_onednn unless config.engine is kOpenCv, else OpenCV DNN with
+  // instances from make_net.
+  static std::unique_ptr<NetRunner> create_with_fallback(
+      const RunnerConfig &config,
+      const std::function<std::unique_ptr<NetRunner>(std::string *)> &try_onednn,
+      NetFactory make_net, std::string *error, CreateFailure *failure);
   bool configure(cv::dnn::Net &net, std::vector<std::string> *out_names, std::string *error);
   Instance *instance_for(int width, int height, std::string *error);
   bool forward(Instance &inst, const cv::Mat &blob, cv::Mat *out_chw, std::string *error);

@@ -186,7 +186,8 @@ BENCHMARK(BM_Element)->Apply(opencl_args);
 
 int main(int argc, char **argv) {
   gst_init(&argc, &argv);
-  setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
+  // What posepaf device=opencl sets: PoCL's CPU device is the only one here.
+  for (const auto &e : pose::opencl_environment_defaults()) setenv(e.name, e.value, 0);
   if (pose::default_model_path().empty() || !load_frames(8)) {
     fprintf(stderr, "SKIP: needs the default model (scripts/fetch-model.sh) and ../shared/data/video\n");
     return 77;

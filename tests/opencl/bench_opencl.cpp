@@ -11,7 +11,7 @@
 //                            run once with POCL_KERNEL_CACHE=0 for a cold build)
 //   Net/{cpu,opencl}         cv::dnn forward of the default model with
 //                            DNN_TARGET_CPU vs DNN_TARGET_OPENCL (PoCL, with
-//                            OPENCV_OPENCL_DEVICE=:CPU:0), when the model exists
+//                            opencl_environment_defaults()), when the model exists
 // Run: build/tests/opencl/bench_opencl [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -215,6 +215,9 @@ std::unique_ptr<NetRunner> make_runner(DnnDevice device, std::string *error) {
   if (net.empty()) return nullptr;
   RunnerConfig config;
   config.device = device;
+  // What posepaf device=opencl sets: PoCL's CPU device is the only one here.
+  if (device == DnnDevice::kOpenCL)
+    for (const auto &e : opencl_environment_defaults()) setenv(e.name, e.value, 0);
   return NetRunner::create(net, config, error);
 }
 
