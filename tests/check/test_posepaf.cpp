@@ -1,7 +1,11 @@
 // posepaf through GstHarness: every property, every input format, the tensor
-// meta it writes (and how it survives queue/tee/videoconvert/videoscale), and
-// every failure the issue lists (a clear ERROR on the bus, never a crash).
-// Needs the default model and ../shared/data; exits 77 (skipped) without them.
+// meta it writes (and how it survives queue/tee/videoconvert/videoscale), the
+// latency it reports, and every failure the issue lists (a clear ERROR on the
+// bus, never a crash).
+// Two groups: "tiny" (generated Caffe/ONNX networks and the error paths) needs
+// nothing and always runs; "model" needs the default model and ../shared/data.
+// Without those the tiny cases still run, and the program then exits 77
+// (skipped) if they passed, 1 if not.
 // C++ and OpenCV headers first: gstcheck.h defines macros that clash with them.
 // First: gstcheck.h defines fail(), which breaks standard headers after it.
 #include "pose_test_paths.h"
@@ -170,6 +174,40 @@ GstElement *paf_with(const char *prop, const char *value) {
 
 void expect_contains(const std::string &text, const char *needle) {
   fail_unless(text.find(needle) != std::string::npos, "'%s' not in '%s'", needle, text.c_str());
+}
+
+// The generated BODY_25 Caffe network (78 channels), written once.
+std::string tiny_caffe() {
+  const std::string dir = g_tmp + "/caffe";
+  const std::string file = dir + "/pose_iter.caffemodel";
+  if (!g_file_test(file.c_str(), G_FILE_TEST_EXISTS)) {
+    mkdir(dir.c_str(), 0700);
+    fail_unless(tiny::write_caffe(dir, "pose_iter", 78));
+  }
+  return file;
+}
+
+// posepaf on the tiny Caffe network, with one more property set.
+GstElement *tiny_paf_with(const char *prop, const char *value) {
+  GstElement *paf = paf_with("model-file", tiny_caffe().c_str());
+  if (prop) gst_util_set_object_arg(G_OBJECT(paf), prop, value);
+  return paf;
+}
+
+struct Latency {
+  gboolean live = FALSE;
+  GstClockTime min = 0, max = 0;
+};
+
+// A LATENCY query from the harness's sink, through the element(s), to the
+// harness's source (which answers live, with its upstream latency).
+Latency query_latency(GstHarness *h) {
+  Latency l;
+  GstQuery *q = gst_query_new_latency();
+  fail_unless(gst_pad_peer_query(h->sinkpad, q), "LATENCY query failed");
+  gst_query_parse_latency(q, &l.live, &l.min, &l.max);
+  gst_query_unref(q);
+  return l;
 }
 
 }  // namespace
@@ -395,8 +433,7 @@ GST_END_TEST;
 
 GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
   const std::string caffe_dir = g_tmp + "/caffe";
-  mkdir(caffe_dir.c_str(), 0700);
-  fail_unless(tiny::write_caffe(caffe_dir, "pose_iter", 78));
+  tiny_caffe();
   const std::string onnx = g_tmp + "/mpi.onnx";
   fail_unless(tiny::write_onnx(onnx, 44));
   struct Case {
@@ -441,10 +478,24 @@ GST_START_TEST(test_errors_fail_the_state_change) {
   if (access(unreadable.c_str(), R_OK) != 0)  // root can read anything
     expect_contains(expect_start_error(paf_with("model-file", unreadable.c_str())), "cannot be read");
 
-  expect_contains(expect_start_error(paf_with("net-width", "100")), "multiple of 16");
-  expect_contains(expect_start_error(paf_with("net-height", "360")), "multiple of 16");
-  expect_contains(expect_start_error(paf_with("scale-number", "5")), "scale");
-  expect_contains(expect_start_error(paf_with("model-type", "body-25")), "57 channels");
+  expect_contains(expect_start_error(tiny_paf_with("net-width", "100")), "multiple of 16");
+  expect_contains(expect_start_error(tiny_paf_with("net-height", "360")), "multiple of 16");
+  expect_contains(expect_start_error(tiny_paf_with("scale-number", "5")), "scale");
+  expect_contains(expect_start_error(tiny_paf_with("model-type", "mpi-15")), "78 channels");
+  // The engine and precision rules (NetRunner::create's failure kinds), with
+  // the user sentence each kind gets.
+  std::string text = expect_start_error(tiny_paf_with("engine", "onednn"));
+  expect_contains(text, "The oneDNN engine cannot run this model");
+  expect_contains(text, "Caffe and ONNX models run on OpenCV DNN only");
+  text = expect_start_error(tiny_paf_with("precision", "int8"));
+  expect_contains(text, "INT8 is not available for this model");
+  GstElement *opencv_int8 = tiny_paf_with("engine", "opencv");
+  gst_util_set_object_arg(G_OBJECT(opencv_int8), "precision", "int8");
+  text = expect_start_error(opencv_int8);
+  expect_contains(text, "Precision not available on OpenCV DNN");
+  expect_contains(text, "needs engine=onednn");
+  // A custom model-file that is empty is the user's setting, said as such.
+  expect_contains(expect_start_error(paf_with("model-file", "")), "model-file is empty");
 
   // An output no skeleton fits (12 channels), and a config that does not fit the weights.
   const std::string dir = g_tmp + "/odd";
@@ -490,9 +541,6 @@ GST_START_TEST(test_model_presets) {
   const std::string nick_custom = model_nick(paf);
   fail_unless_equals_string(nick_custom.c_str(), "custom");
   gst_object_unref(paf);
-
-  // A custom model-file that is empty is the user's setting, said as such.
-  expect_contains(expect_start_error(paf_with("model-file", "")), "model-file is empty");
 
   if (!have_pinto) {
     g_print("test_model_presets: models/pinto-mobilenetv2-pose not installed; skipping the runs\n");
@@ -553,6 +601,45 @@ GST_START_TEST(test_opencl_device) {
 }
 GST_END_TEST;
 
+// LATENCY: posepaf adds its per-frame inference time to upstream's latency:
+// the start-up probe's time once the model is loaded, then the median of the
+// frames it ran (one frame: exactly its inference-time).
+GST_START_TEST(test_latency_query_adds_inference_time) {
+  const std::string launch = "posepaf net-width=432 model-file=" + tiny_caffe();
+  GstHarness *h = harness(launch.c_str(), GST_VIDEO_FORMAT_BGR, 320, 240);
+  const GstClockTime upstream = 20 * GST_MSECOND;
+  gst_harness_set_upstream_latency(h, upstream);
+  Latency l = query_latency(h);
+  fail_unless(l.live, "the live flag of upstream is kept");
+  fail_unless(l.min > upstream, "min latency %" GST_TIME_FORMAT " has no inference time",
+              GST_TIME_ARGS(l.min));
+  fail_unless(l.min < upstream + 10 * GST_SECOND);
+  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
+  GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(frame, GST_VIDEO_FORMAT_BGR));
+  fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+  gst_buffer_unref(out);
+  GstElement *paf = gst_harness_find_element(h, "posepaf");
+  gdouble ms = 0;
+  g_object_get(paf, "inference-time", &ms, nullptr);
+  gst_object_unref(paf);
+  l = query_latency(h);
+  const double own_ms = static_cast<double>(l.min - upstream) / GST_MSECOND;
+  fail_unless(ms > 0.0);
+  fail_unless(std::fabs(own_ms - ms) < 1e-3, "latency %.6f ms, inference-time %.6f ms", own_ms, ms);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
+// The same with the real model: a latency in milliseconds before the first frame.
+GST_START_TEST(test_latency_query_default_model) {
+  GstHarness *h = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  gst_harness_set_upstream_latency(h, 0);
+  const Latency l = query_latency(h);
+  fail_unless(l.min > GST_MSECOND, "min latency %" GST_TIME_FORMAT, GST_TIME_ARGS(l.min));
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 // Live sources (QoS): once a sink reports the stream late, frames whose
 // running time is before the reported earliest time are dropped before the
 // network runs; with qos=false they are processed; later frames always are.
@@ -585,10 +672,20 @@ GST_START_TEST(test_qos_drops_late_frames) {
 }
 GST_END_TEST;
 
-static Suite *posepaf_suite(void) {
-  Suite *s = suite_create("posepaf");
-  TCase *tc = tcase_create("general");
+// The cases that need neither the model nor ../shared/data.
+static void add_tiny_cases(Suite *s) {
+  TCase *tc = tcase_create("tiny");
   tcase_set_timeout(tc, 1200);  // sanitizer builds on a shared 2-core machine
+  suite_add_tcase(s, tc);
+  tcase_add_test(tc, test_tiny_caffe_body25_and_onnx_mpi);
+  tcase_add_test(tc, test_errors_fail_the_state_change);
+  tcase_add_test(tc, test_latency_query_adds_inference_time);
+}
+
+// The cases on the default model and the shared images.
+static void add_model_cases(Suite *s) {
+  TCase *tc = tcase_create("model");
+  tcase_set_timeout(tc, 1200);
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_default_model_tensor_meta);
   tcase_add_test(tc, test_all_formats);
@@ -600,36 +697,41 @@ static Suite *posepaf_suite(void) {
   tcase_add_test(tc, test_threads_property);
   tcase_add_test(tc, test_caps_change_midstream);
   tcase_add_test(tc, test_meta_survives_queue_tee_videoconvert_and_scales);
-  tcase_add_test(tc, test_tiny_caffe_body25_and_onnx_mpi);
-  tcase_add_test(tc, test_errors_fail_the_state_change);
   tcase_add_test(tc, test_model_presets);
   tcase_add_test(tc, test_opencl_device);
-  return s;
+  tcase_add_test(tc, test_latency_query_default_model);
+}
+
+// Why the model cases cannot run, or empty when they can (loads g_p3).
+static std::string model_cases_missing() {
+  g_data_dir = pose_test_shared_data_dir();
+  g_model = find_model();
+  if (g_data_dir.empty()) return "shared data (../shared/data/images) not found";
+  if (g_model.empty()) return "default model not found; run scripts/fetch-model.sh";
+  g_p3 = cv::imread(g_data_dir + "/images/tfpose-p3.jpg", cv::IMREAD_COLOR);
+  if (g_p3.empty()) return "cannot read tfpose-p3.jpg";
+  return {};
 }
 
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
-  g_data_dir = pose_test_shared_data_dir();
-  g_model = find_model();
-  if (g_data_dir.empty() || g_model.empty()) {
-    g_print("SKIP: %s\n", g_data_dir.empty() ? "shared data (../shared/data/images) not found"
-                                             : "default model not found; run scripts/fetch-model.sh");
-    return 77;
-  }
-  g_p3 = cv::imread(g_data_dir + "/images/tfpose-p3.jpg", cv::IMREAD_COLOR);
-  if (g_p3.empty()) {
-    g_print("SKIP: cannot read tfpose-p3.jpg\n");
-    return 77;
-  }
+  const std::string missing = model_cases_missing();
   char templ[] = "/tmp/gst-pose-test-posepaf-XXXXXX";
   const char *d = mkdtemp(templ);
   g_tmp = d ? d : "/tmp";
-  Suite *s = posepaf_suite();
+  Suite *s = suite_create("posepaf");
+  add_tiny_cases(s);
+  if (missing.empty()) add_model_cases(s);
   SRunner *sr = srunner_create(s);
   srunner_run_all(sr, CK_NORMAL);
   const int failed = srunner_ntests_failed(sr);
   srunner_free(sr);
   std::error_code ec;
   if (d) std::filesystem::remove_all(g_tmp, ec);
-  return failed == 0 ? 0 : 1;
+  if (failed != 0) return 1;
+  if (!missing.empty()) {
+    g_print("SKIP: the model cases (%s); the tiny cases passed\n", missing.c_str());
+    return 77;
+  }
+  return 0;
 }
