@@ -29,6 +29,10 @@
  * syncing sink reports late through QoS events are dropped before the network
  * runs (a QoS message is posted for each), so the pipeline keeps up with a
  * live camera however slow the network is; `qos=false` processes every frame.
+ * LATENCY queries get upstream's latency plus the measured inference time
+ * (the median of the last 15 frames that ran the network, nothing before the
+ * first), and a LATENCY message is posted when it moves by more than a
+ * quarter, so that the application recalculates the pipeline latency.
  * docs/USAGE.md has the RTSP recipe (leaky queue, rtspsrc latency).
  *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
@@ -349,17 +353,27 @@ struct Settings {
 };
 
 // The per-frame inference time reported as latency: the median of the last
-// kFrames inferred frames (robust to the odd slow frame while other work
-// shares the cores), or the start-up probe's time before the first frame.
+// kFrames inferred frames (robust to the odd slow frame), 0 before the first.
+// The first frame after start() or a caps change is left out: it may build a
+// network instance for its size (measured 0.78 s against 50 ms).
+// Not the start-up probe's time: in start() on a machine whose cores are
+// shared it measured 0.25-3.8 s against 48-72 ms per frame on the streaming
+// thread, and an overestimate is costly (a live pipeline with a leaky queue
+// renders about one frame per reported latency).
 class LatencyEstimate {
  public:
   static constexpr size_t kFrames = 15;
-  void reset(GstClockTime probe) {
-    probe_ = probe;
+  void reset() {
     recent_.clear();
     next_ = 0;
+    skip_next();
   }
+  void skip_next() { skip_ = true; }
   void add(GstClockTime t) {
+    if (skip_) {
+      skip_ = false;
+      return;
+    }
     if (recent_.size() < kFrames)
       recent_.push_back(t);
     else
@@ -367,16 +381,17 @@ class LatencyEstimate {
     next_ = (next_ + 1) % kFrames;
   }
   GstClockTime value() const {
-    if (recent_.empty()) return probe_;
+    if (recent_.empty()) return 0;
     std::vector<GstClockTime> sorted = recent_;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    return sorted[sorted.size() / 2];
+    const size_t mid = (sorted.size() - 1) / 2;  // the lower of two middles
+    std::nth_element(sorted.begin(), sorted.begin() + mid, sorted.end());
+    return sorted[mid];
   }
 
  private:
-  GstClockTime probe_ = 0;
   std::vector<GstClockTime> recent_;
   size_t next_ = 0;
+  bool skip_ = true;
 };
 
 GstClockTime elapsed_since(std::chrono::steady_clock::time_point t0) {
@@ -636,12 +651,9 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, cfg, load_options_of(s, preset, network));
   if (!runner) return FALSE;
   // One forward now: a config that does not fit the model, or an output no
-  // skeleton matches, fails the state change instead of the first frame. Its
-  // time is the latency reported until frames are measured.
+  // skeleton matches, fails the state change instead of the first frame.
   std::string error;
-  const auto t0 = std::chrono::steady_clock::now();
   const std::optional<int> channels = runner->probe(&error);
-  const GstClockTime probe_time = elapsed_since(t0);
   if (!channels) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not run the pose model"),
                       ("model '%s': %s", s.model_file.c_str(), error.c_str()));
@@ -659,8 +671,8 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->output_channels = static_cast<guint>(*channels);
     priv->active_model_type = static_cast<GstPoseModelType>(*type);
-    priv->latency.reset(probe_time);
-    priv->reported_latency = probe_time;
+    priv->latency.reset();
+    priv->reported_latency = 0;
     priv->running = true;
   }
   priv->runner = std::move(runner);
@@ -696,6 +708,10 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, 
   priv->have_info = true;
   // A tensor of the old geometry must not be carried onto new frames.
   priv->clear_last();
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    priv->latency.skip_next();
+  }
   GST_DEBUG_OBJECT(self, "caps %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }

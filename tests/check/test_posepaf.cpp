@@ -601,39 +601,56 @@ GST_START_TEST(test_opencl_device) {
 }
 GST_END_TEST;
 
-// LATENCY: posepaf adds its per-frame inference time to upstream's latency:
-// the start-up probe's time once the model is loaded, then the median of the
-// frames it ran (one frame: exactly its inference-time).
+// LATENCY: posepaf adds its per-frame inference time to upstream's latency,
+// measured on the frames it ran after the first (one such frame: exactly its
+// inference-time), and posts a LATENCY message when that changes, so the
+// pipeline asks again.
 GST_START_TEST(test_latency_query_adds_inference_time) {
   const std::string launch = "posepaf net-width=432 model-file=" + tiny_caffe();
   GstHarness *h = harness(launch.c_str(), GST_VIDEO_FORMAT_BGR, 320, 240);
+  GstElement *paf = gst_harness_find_element(h, "posepaf");
+  GstBus *bus = gst_bus_new();
+  gst_element_set_bus(paf, bus);
   const GstClockTime upstream = 20 * GST_MSECOND;
   gst_harness_set_upstream_latency(h, upstream);
+  // Loaded, no frame yet: nothing measured, nothing added.
   Latency l = query_latency(h);
   fail_unless(l.live, "the live flag of upstream is kept");
-  fail_unless(l.min > upstream, "min latency %" GST_TIME_FORMAT " has no inference time",
-              GST_TIME_ARGS(l.min));
-  fail_unless(l.min < upstream + 10 * GST_SECOND);
+  fail_unless_equals_uint64(l.min, upstream);
   cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
+  // The first frame may build the network instance for its size: left out.
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(frame, GST_VIDEO_FORMAT_BGR));
+  gst_buffer_unref(out);
+  fail_unless_equals_uint64(query_latency(h).min, upstream);
+  fail_unless(gst_bus_pop_filtered(bus, GST_MESSAGE_LATENCY) == nullptr);
+  out = gst_harness_push_and_pull(h, frame_buffer(frame, GST_VIDEO_FORMAT_BGR));
   fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
   gst_buffer_unref(out);
-  GstElement *paf = gst_harness_find_element(h, "posepaf");
+  GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_LATENCY);
+  fail_unless(msg != nullptr, "no LATENCY message after the first measured frame");
+  gst_message_unref(msg);
   gdouble ms = 0;
   g_object_get(paf, "inference-time", &ms, nullptr);
-  gst_object_unref(paf);
   l = query_latency(h);
+  fail_unless(l.live);
+  fail_unless(l.min > upstream, "min latency %" GST_TIME_FORMAT " has no inference time",
+              GST_TIME_ARGS(l.min));
   const double own_ms = static_cast<double>(l.min - upstream) / GST_MSECOND;
   fail_unless(ms > 0.0);
   fail_unless(std::fabs(own_ms - ms) < 1e-3, "latency %.6f ms, inference-time %.6f ms", own_ms, ms);
+  gst_element_set_bus(paf, nullptr);
+  gst_object_unref(bus);
+  gst_object_unref(paf);
   gst_harness_teardown(h);
 }
 GST_END_TEST;
 
-// The same with the real model: a latency in milliseconds before the first frame.
+// The same with the real model: milliseconds once it has run on frames.
 GST_START_TEST(test_latency_query_default_model) {
   GstHarness *h = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   gst_harness_set_upstream_latency(h, 0);
+  for (int i = 0; i < 2; ++i)
+    gst_buffer_unref(gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR)));
   const Latency l = query_latency(h);
   fail_unless(l.min > GST_MSECOND, "min latency %" GST_TIME_FORMAT, GST_TIME_ARGS(l.min));
   gst_harness_teardown(h);
