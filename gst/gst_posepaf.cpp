@@ -626,6 +626,33 @@ static std::optional<pose::ModelType> skeleton_of(GstPosePaf *self, const Settin
   return std::nullopt;
 }
 
+// One forward now, so that a config that does not fit the model, or an output
+// no skeleton matches, fails the state change instead of the first frame.
+static std::optional<pose::ModelType> probe_skeleton(GstPosePaf *self, const Settings &s,
+                                                     pose::NetRunner &runner, int *channels) {
+  std::string error;
+  const std::optional<int> probed = runner.probe(&error);
+  if (!probed) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not run the pose model"),
+                      ("model '%s': %s", s.model_file.c_str(), error.c_str()));
+    return std::nullopt;
+  }
+  *channels = *probed;
+  return skeleton_of(self, s, *probed);
+}
+
+// What was loaded and which engine, precision and thread count run it (and
+// why auto did not pick oneDNN), at INFO (GST_DEBUG=posepaf:4).
+static void log_network(GstPosePaf *self, const Settings &s, const pose::RunnerConfig &cfg,
+                        const pose::NetRunner &runner, int channels, pose::ModelType type) {
+  GST_INFO_OBJECT(self, "loaded '%s': %d output channels, %s", s.model_file.c_str(), channels,
+                  std::string(pose::model_def(type).name).c_str());
+  const std::string &note = runner.engine_note();
+  GST_INFO_OBJECT(self, "engine %s (engine=%s precision=%s): %s%s%s", runner.engine_name(),
+                  pose::engine_choice_name(cfg.engine), pose::net::precision_name(cfg.precision),
+                  runner.engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
+}
+
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
 static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
@@ -650,26 +677,13 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   apply_process_settings(cfg);
   std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, cfg, load_options_of(s, preset, network));
   if (!runner) return FALSE;
-  // One forward now: a config that does not fit the model, or an output no
-  // skeleton matches, fails the state change instead of the first frame.
-  std::string error;
-  const std::optional<int> channels = runner->probe(&error);
-  if (!channels) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not run the pose model"),
-                      ("model '%s': %s", s.model_file.c_str(), error.c_str()));
-    return FALSE;
-  }
-  const std::optional<pose::ModelType> type = skeleton_of(self, s, *channels);
+  int channels = 0;
+  const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
   if (!type) return FALSE;
-  GST_INFO_OBJECT(self, "loaded '%s': %d output channels, %s", s.model_file.c_str(), *channels,
-                  std::string(pose::model_def(*type).name).c_str());
-  const std::string &note = runner->engine_note();
-  GST_INFO_OBJECT(self, "engine %s (engine=%s precision=%s): %s%s%s", runner->engine_name(),
-                  pose::engine_choice_name(cfg.engine), pose::net::precision_name(cfg.precision),
-                  runner->engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
+  log_network(self, s, cfg, *runner, channels, *type);
   {
     std::lock_guard<std::mutex> g(priv->lock);
-    priv->output_channels = static_cast<guint>(*channels);
+    priv->output_channels = static_cast<guint>(channels);
     priv->active_model_type = static_cast<GstPoseModelType>(*type);
     priv->latency.reset();
     priv->reported_latency = 0;
