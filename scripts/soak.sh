@@ -37,6 +37,8 @@ done
 [[ $i -gt 0 ]] || { echo "soak: no pictures in $images" >&2; exit 2; }
 
 export GST_PLUGIN_PATH_1_0=$(pwd)/build/gst GST_REGISTRY_1_0=$out/registry.bin OPENCV_LOG_LEVEL=ERROR
+# The source tree's models/ (scripts/fetch-model.sh) first, as meson test does.
+export GST_POSE_MODEL_DIR=$(pwd)/models${GST_POSE_MODEL_DIR:+:$GST_POSE_MODEL_DIR}
 gst-launch-1.0 -q multifilesrc location="$out/frames/%05d.jpg" index=0 stop-index=$((i - 1)) loop=true \
   num-buffers="$frames" caps=image/jpeg,framerate=25/1 ! jpegdec ! videoscale ! videoconvert \
   ! video/x-raw,width=640,height=360 ! posepaf ${PAF_PROPS:-} ! poseparse ! poseoverlay \
