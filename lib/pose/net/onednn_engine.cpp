@@ -485,21 +485,33 @@ struct OneDnnEngine::Impl {
       (*step)[k] = (hi - l) / top;
       (*inv)[k] = hi > l ? top / (hi - l) : 0.f;
     }
-    const size_t pixels = static_cast<size_t>(h) * w;
+    // Few channels (the 3 of the first convolution's input): the per-channel
+    // factors repeated over 16 pixels, so that the inner loop runs over 16 x c
+    // contiguous values and vectorises (a 3-value inner loop does not: 2.2 ms
+    // of CPU per forward at 656x368, measured with BM_Layers).
+    const int group = c < 16 ? 16 : 1, run = c * group;
+    for (auto *v : {lo.get(), inv.get(), step.get()}) {
+      v->resize(run);
+      for (int k = c; k < run; ++k) (*v)[k] = (*v)[k - c];
+    }
+    const size_t pixels = static_cast<size_t>(h) * w, runs = pixels / group,
+                 tail = (pixels % group) * c;
     memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
     s.custom = [=]() {
       const float *__restrict x = static_cast<const float *>(src_mem.get_data_handle());
       const float *__restrict l = lo->data(), *__restrict iv = inv->data(),
                               *__restrict sp = step->data();
       // Two loops, so that each inner loop vectorises (clamp, +0.5, truncate).
+      // Runs of `run` values (c channels x group pixels), then the tail.
       if (to_u8) {
         std::uint8_t *__restrict out = static_cast<std::uint8_t *>(dst_mem.get_data_handle());
 #pragma omp parallel for schedule(static)
-        for (size_t i = 0; i < pixels; ++i) {
-          const float *__restrict row = x + i * c;
-          std::uint8_t *__restrict o = out + i * c;
+        for (size_t i = 0; i <= runs; ++i) {
+          const float *__restrict row = x + i * run;
+          std::uint8_t *__restrict o = out + i * run;
+          const int n = i < runs ? run : static_cast<int>(tail);
 #pragma omp simd
-          for (int k = 0; k < c; ++k) {
+          for (int k = 0; k < n; ++k) {
             const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
             o[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
           }
@@ -507,11 +519,12 @@ struct OneDnnEngine::Impl {
       } else {
         float *__restrict out = static_cast<float *>(dst_mem.get_data_handle());
 #pragma omp parallel for schedule(static)
-        for (size_t i = 0; i < pixels; ++i) {
-          const float *__restrict row = x + i * c;
-          float *__restrict o = out + i * c;
+        for (size_t i = 0; i <= runs; ++i) {
+          const float *__restrict row = x + i * run;
+          float *__restrict o = out + i * run;
+          const int n = i < runs ? run : static_cast<int>(tail);
 #pragma omp simd
-          for (int k = 0; k < c; ++k) {
+          for (int k = 0; k < n; ++k) {
             const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
             o[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
           }
@@ -705,8 +718,26 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             }
           }
           const bool padded = t > 0 || l > 0 || b > 0 || r > 0;
+          // A padded convolution on a per-tensor range that is not zero-based
+          // (the first one, the 3x3 after ELU) runs u8 with a source zero
+          // point zp = round(-lo / step), so that oneDNN pads with real 0:
+          // x = lo + step * q = step * (q - zp) + delta, delta = lo + step * zp
+          // (|delta| <= step / 2; the IR's ranges put 0 within 0.05 step of
+          // the grid), delta * sum(w) in the bias. Exact inside the image; at
+          // the border the padded taps add delta * w (about 1e-4 of the range).
+          // Not the first convolution (3 input channels, 1 % of the MACs): its
+          // weights requantised to s8 moved the output (mean deviation from
+          // the emulated IR 6.6e-4 against 5.7e-4 in f32; test_onednn_int8_model).
+          int src_zero_point = 0;
+          if (ic > 4 && quantize && !zero_based && padded && range.channel_lo.empty() && range.hi > range.lo &&
+              range.levels <= 256) {
+            const float zp = std::nearbyint(-range.lo * (range.levels - 1) / (range.hi - range.lo));
+            if (zp >= 0.f && zp <= static_cast<float>(range.levels - 1))
+              src_zero_point = static_cast<int>(zp);
+          }
           // (More than 256 levels do not fit u8: those stay f32 on the rounded input.)
-          const bool u8_conv = quantize && (zero_based || !padded) && range.levels <= 256;
+          const bool u8_conv = quantize && (zero_based || !padded || src_zero_point > 0) &&
+                               range.levels <= 256;
           int src_value = value(in);
           if (quantize && !u8_conv) src_value = quantized(src_value, range, ic, ih, iw, false);
           const dt cdt = u8_conv ? dt::u8 : act;
@@ -721,17 +752,19 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           if (u8_conv) {
             // x = lo_c + step_c * q: step_c goes into the weights (then
             // quantised symmetrically per output channel), lo_c into the bias
-            // (only unpadded convolutions have lo_c != 0 here).
+            // (lo_c != 0 only unpadded; padded ones with a zero point take delta).
             const int per_group_in = ic / n.groups, per_group_out = oc / n.groups;
             const size_t k_hw = static_cast<size_t>(n.kernel_h) * n.kernel_w;
             const size_t per_out = static_cast<size_t>(per_group_in) * k_hw;
-            auto chan_lo = [&](int c) {
-              return range.channel_lo.empty() ? range.lo : range.channel_lo[c];
-            };
             auto chan_step = [&](int c) {
-              const float lo = chan_lo(c);
+              const float lo = range.channel_lo.empty() ? range.lo : range.channel_lo[c];
               const float hi = range.channel_hi.empty() ? range.hi : range.channel_hi[c];
               return (hi - lo) / static_cast<float>(range.levels - 1);
+            };
+            // What oneDNN's q (minus the zero point) leaves out of x: lo_c, or delta.
+            auto chan_lo = [&](int c) {
+              const float lo = range.channel_lo.empty() ? range.lo : range.channel_lo[c];
+              return lo + chan_step(c) * static_cast<float>(src_zero_point);
             };
             std::vector<float> w_eff(op.weights.size());
             wq.resize(op.weights.size());
@@ -794,6 +827,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             if (out_range)
               for (int o = 0; o < oc; ++o) sc[o] /= out_steps[o];
             attr.set_output_scales(1 << 1, sc);
+            if (src_zero_point > 0) attr.set_zero_points(DNNL_ARG_SRC, 0, {src_zero_point});
           }
           dnnl::post_ops po;
           for (const PostOp &p : op.post) {
@@ -834,7 +868,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           if (n.stride_h > 1 || n.stride_w > 1) kind += " s" + std::to_string(n.stride_h);
           if (n.dilation_h > 1 || n.dilation_w > 1) kind += " dil";
           if (id == 1 || ic <= 4) kind = "conv first";
-          if (u8_conv) kind += " u8";
+          if (u8_conv) kind += src_zero_point > 0 ? " u8 zp" : " u8";
           if (out_range) {
             kind += " to u8";
             // Its readers find it already quantised with their range.
