@@ -20,6 +20,7 @@
 #include <immintrin.h>
 #include <time.h>
 
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -260,6 +261,10 @@ int main(int argc, char **argv) {
       benchmark::RegisterBenchmark(("BM_Layers/" + m.preset + "/656x368").c_str(), BM_Layers, &m, 656)
           ->Unit(benchmark::kMillisecond)
           ->MinTime(0.5);
+  // The threads:2 cases depend on it (libgomp's default spins at barriers:
+  // 6-9x the CPU time of threads:1 on a loaded machine; docs/PERFORMANCE.md).
+  const char *policy = std::getenv("OMP_WAIT_POLICY");
+  benchmark::AddCustomContext("OMP_WAIT_POLICY", policy ? policy : "(unset: libgomp spins)");
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <functional>
@@ -1278,6 +1279,16 @@ std::string OneDnnEngine::describe() const {
   s += impl_->options.threads > 0 ? std::to_string(impl_->options.threads) + " threads"
                                   : std::to_string(omp_get_max_threads()) + " threads (default)";
   s += ", " + std::to_string(impl_->steps.size()) + " steps, " + isa_name();
+  // libgomp reads its wait policy once, when it is loaded: too late for us to
+  // set. Its default spins at every barrier, and with 2 threads on 2 cores
+  // shared with a decoder and an encoder (or other processes) the spinning
+  // thread takes the core its partner needs (docs/PERFORMANCE.md: 351-559 ms
+  // CPU per forward instead of 61 on a loaded machine). Say so where it matters.
+  const int threads = impl_->options.threads > 0 ? impl_->options.threads : omp_get_max_threads();
+  const char *policy = std::getenv("OMP_WAIT_POLICY");
+  if (threads > 1 && (!policy || std::string(policy) != "passive"))
+    s += " (OpenMP spins while waiting: OMP_WAIT_POLICY=passive in the environment is much "
+         "faster when other threads compete for the cores)";
   return s;
 }
 
