@@ -730,15 +730,15 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           // weights requantised to s8 moved the output (mean deviation from
           // the emulated IR 6.6e-4 against 5.7e-4 in f32; test_onednn_int8_model).
           int src_zero_point = 0;
-          if (ic > 4 && quantize && !zero_based && padded && range.channel_lo.empty() && range.hi > range.lo &&
-              range.levels <= 256) {
+          if (ic > 4 && quantize && !zero_based && padded && range.channel_lo.empty() &&
+              range.hi > range.lo && range.levels <= 256) {
             const float zp = std::nearbyint(-range.lo * (range.levels - 1) / (range.hi - range.lo));
             if (zp >= 0.f && zp <= static_cast<float>(range.levels - 1))
               src_zero_point = static_cast<int>(zp);
           }
           // (More than 256 levels do not fit u8: those stay f32 on the rounded input.)
-          const bool u8_conv = quantize && (zero_based || !padded || src_zero_point > 0) &&
-                               range.levels <= 256;
+          const bool u8_conv =
+              quantize && (zero_based || !padded || src_zero_point > 0) && range.levels <= 256;
           int src_value = value(in);
           if (quantize && !u8_conv) src_value = quantized(src_value, range, ic, ih, iw, false);
           const dt cdt = u8_conv ? dt::u8 : act;
