@@ -5,17 +5,12 @@
 #include <cmath>
 
 #include "pose/parse.h"
+#include "pose/parse_steps.h"
 
 namespace pose {
 namespace {
 
-// OpenPose's score for two peaks that nearly coincide (a limb too short for
-// the PAF to be sampled meaningfully): just above its default thresholds.
-constexpr float kClosePeakScore = 0.05f + 1e-6f;
-// The close-peak distance is sqrt(W*H)/kClosePeakDivisor net-input pixels.
-constexpr double kClosePeakDivisor = 150.0;
-constexpr int kMinSamples = 5;
-constexpr int kMaxSamples = 25;
+using steps::kClosePeakScore;
 
 inline float bilinear(const float *ch, std::ptrdiff_t rs, std::ptrdiff_t cs, int h, int w, float x,
                       float y) {
@@ -40,7 +35,7 @@ LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, 
   if (!(len > 1e-6f)) return s;  // coincident peaks: no direction, no limb
   // OpenPose's sample count, from the length in net-input pixels.
   const float max_px = std::max(std::fabs(dx), std::fabs(dy)) * stride;
-  const int n = std::clamp(static_cast<int>(std::sqrt(5.f * max_px) + 0.5f), kMinSamples, kMaxSamples);
+  const int n = std::clamp(static_cast<int>(std::sqrt(5.f * max_px) + 0.5f), steps::kMinLimbSamples, steps::kMaxLimbSamples);
   s.samples = n;
   // Samples needed to pass; once more have failed the limb cannot pass, so
   // the loop stops early (most wrong candidates fail within a few samples).
@@ -72,9 +67,7 @@ LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, 
     s.valid = s.score > 0.f;
   }
   if (!s.valid) {
-    const double net_w = static_cast<double>(t.width) * stride;
-    const double net_h = static_cast<double>(t.height) * stride;
-    if (len * stride < std::sqrt(net_w * net_h) / kClosePeakDivisor) {
+    if (len * stride < steps::close_peak_distance(t.height, t.width, stride)) {
       s.score = kClosePeakScore;
       s.valid = true;
     }
@@ -82,4 +75,25 @@ LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, 
   return s;
 }
 
+namespace steps {
+
+double close_peak_distance(int height, int width, float stride) {
+  const double net_w = static_cast<double>(width) * stride;
+  const double net_h = static_cast<double>(height) * stride;
+  return std::sqrt(net_w * net_h) / kClosePeakDivisor;
+}
+
+std::vector<Connection> score_all_candidates(const ModelDef &model, const TensorView &t,
+                                             const std::vector<std::vector<Peak>> &peaks,
+                                             const ParseParams &params, float stride) {
+  return collect_candidates(model, peaks, [&](int limb, const Peak &a, const Peak &b, float *score) {
+    const LimbDef &l = model.limbs[static_cast<size_t>(limb)];
+    const LimbScore s = score_limb(t, model.layout.paf_offset + l.paf_x, model.layout.paf_offset + l.paf_y,
+                                   a, b, stride, params);
+    *score = s.score;
+    return s.valid;
+  });
+}
+
+}  // namespace steps
 }  // namespace pose

@@ -1,8 +1,9 @@
 // OpenCL backend of the post-processing (see opencl_postprocess.h). Two
 // kernels (kernels/peaks.cl, kernels/limbs.cl, embedded at build time by
-// embed_cl.py) do the data-parallel steps; everything sequential (peak caps,
-// candidate order, association, frame transform) is the CPU code itself, so
-// the two backends can only differ inside the kernels.
+// embed_cl.py) do the data-parallel steps; everything sequential (the plateau
+// rule, peak caps, candidate order, the chain itself, association, frame
+// transform) is the CPU code, called through parse_steps.h, so the two
+// backends can only differ inside the kernels.
 #include "pose/opencl_postprocess.h"
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <cstdlib>
 #include <mutex>
 #include <utility>
+
+#include "pose/parse_steps.h"
 
 #ifdef POSE_HAVE_OPENCL
 #define CL_TARGET_OPENCL_VERSION 120
@@ -296,68 +299,6 @@ constexpr int kPeekSlots = 64;
 
 size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
 
-// Mirrors of the CPU step's constants (limbs.cpp, parse.cpp); tests/opencl
-// compares both backends on inputs that exercise each of them.
-constexpr float kClosePeakScore = 0.05f + 1e-6f;
-constexpr double kClosePeakDivisor = 150.0;
-
-// The plateau rule of find_peaks: a cell >= all neighbours that equals one of
-// them is a peak only if the 8-connected region of exactly its value has no
-// higher neighbour, and then only the region's first cell in raster order.
-// Resolved once per region (a flood fill), for one heatmap at a time.
-class Plateaus {
- public:
-  void reset(const float *map, int h, int w, std::ptrdiff_t rs, std::ptrdiff_t xs) {
-    map_ = map, h_ = h, w_ = w, rs_ = rs, xs_ = xs;
-    state_.clear();
-  }
-  bool is_peak(int y, int x) {
-    if (state_.empty()) state_.assign(static_cast<size_t>(h_) * w_, kUnknown);
-    const size_t idx = static_cast<size_t>(y) * w_ + x;
-    if (state_[idx] == kUnknown) resolve(y * w_ + x);
-    return state_[idx] == kPeak;
-  }
-
- private:
-  enum : unsigned char { kUnknown = 0, kPeak, kNotPeak, kQueued };
-  float at(int c) const { return map_[(c / w_) * rs_ + (c % w_) * xs_]; }
-
-  void resolve(int start) {
-    const float v = at(start);
-    region_.assign(1, start);
-    state_[static_cast<size_t>(start)] = kQueued;
-    bool maximum = true;
-    int first = start;
-    for (size_t i = 0; i < region_.size(); ++i) {
-      const int c = region_[i];
-      const int cy = c / w_, cx = c % w_;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int ny = cy + dy, nx = cx + dx;
-          if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= h_ || nx >= w_) continue;
-          const int n = ny * w_ + nx;
-          const float nv = at(n);
-          if (nv > v) maximum = false;
-          if (nv == v && state_[static_cast<size_t>(n)] == kUnknown) {
-            state_[static_cast<size_t>(n)] = kQueued;
-            region_.push_back(n);
-            first = std::min(first, n);
-          }
-        }
-      }
-    }
-    for (int c : region_) state_[static_cast<size_t>(c)] = kNotPeak;
-    if (maximum) state_[static_cast<size_t>(first)] = kPeak;
-  }
-
-  const float *map_ = nullptr;
-  int h_ = 0, w_ = 0;
-  std::ptrdiff_t rs_ = 0, xs_ = 0;
-  std::vector<unsigned char> state_;
-  std::vector<int> region_;
-};
-
-
 }  // namespace
 
 bool opencl_available(std::string *why) {
@@ -391,7 +332,6 @@ struct OpenClPostprocessor::Impl {
   std::vector<cl_int> host_counts, host_cells, host_limbs;
   std::vector<cl_float> host_found, host_peaks, host_scores;
   std::vector<cl_uchar> host_valid;
-  Plateaus plateaus;
 
   void upload_tensor(const TensorView &t);
   // After a failure: wait for whatever is queued, so no command reads the
@@ -509,40 +449,27 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
     check(clFinish(queue.get()), "clFinish(peaks)");
   }
 
-  std::vector<std::pair<int, int>> order;  // (cell index, slot)
+  // The slots come in arbitrary order (atomics): back to raster order, then
+  // the CPU step's plateau rule and cap.
+  std::vector<steps::PeakCandidate> candidates;
   for (int p = 0; p < parts; ++p) {
-    const int n = host_counts[p];
-    order.clear();
-    for (int s = 0; s < n; ++s) order.emplace_back(host_cells[p * most + s], s);
-    std::sort(order.begin(), order.end());
-    std::vector<Peak> &list = (*out)[p];
-    list.reserve(n);
-    plateaus.reset(t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
-                   t.col_stride);
-    for (const auto &[cell, s] : order) {
+    candidates.clear();
+    for (int s = 0; s < host_counts[p]; ++s) {
+      const int cell = host_cells[p * most + s];
       const float *f = &host_found[(static_cast<size_t>(p) * most + s) * 4];
-      if (f[3] != 0.f && !plateaus.is_peak(cell / t.width, cell % t.width)) continue;
-      Peak pk;
-      pk.x = f[0];
-      pk.y = f[1];
-      pk.score = f[2];
-      list.push_back(pk);
+      steps::PeakCandidate c;
+      c.y = cell / t.width, c.x = cell % t.width;
+      c.refined_x = f[0], c.refined_y = f[1], c.value = f[2];
+      c.on_plateau = f[3] != 0.f;
+      candidates.push_back(c);
     }
-    // The cap keeps the best peaks (ties: earlier in raster order), then the
-    // survivors go back to raster order, exactly as find_peaks does.
-    if (static_cast<int>(list.size()) > params.max_peaks_per_part) {
-      std::vector<int> idx(list.size());
-      for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
-      std::stable_sort(idx.begin(), idx.end(),
-                       [&list](int a, int b) { return list[a].score > list[b].score; });
-      idx.resize(params.max_peaks_per_part);
-      std::sort(idx.begin(), idx.end());
-      std::vector<Peak> kept;
-      kept.reserve(idx.size());
-      for (int i : idx) kept.push_back(list[i]);
-      list.swap(kept);
-    }
-    for (size_t i = 0; i < list.size(); ++i) list[i].id = static_cast<int>(i);
+    std::sort(candidates.begin(), candidates.end(), [](const steps::PeakCandidate &a, const steps::PeakCandidate &b) {
+      return a.y != b.y ? a.y < b.y : a.x < b.x;
+    });
+    const steps::MapView map{t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
+                             t.col_stride};
+    steps::select_peaks(map, params.max_peaks_per_part, &candidates);
+    (*out)[p] = steps::to_peaks(candidates);
   }
 }
 
@@ -609,12 +536,10 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   const cl_float st = stride, thr = params.paf_threshold, frac = params.min_above_fraction;
   // The CPU compares len * stride (float) with this double; the next float at
   // or above it gives the same answer for every float length.
-  const double close = std::sqrt(static_cast<double>(t.width) * stride *
-                                 (static_cast<double>(t.height) * stride)) /
-                       kClosePeakDivisor;
+  const double close = steps::close_peak_distance(t.height, t.width, stride);
   cl_float close_f = static_cast<cl_float>(close);
   if (static_cast<double>(close_f) < close) close_f = std::nextafter(close_f, HUGE_VALF);
-  const cl_float close_score = kClosePeakScore;
+  const cl_float close_score = steps::kClosePeakScore;
   cl_mem m_limbs = limbs.mem.get(), m_peaks = peak_buf.mem.get(), m_scores = scores.mem.get(),
          m_valid = valid.mem.get();
   check(clSetKernelArg(k, 5, sizeof(cl_int), &h), "clSetKernelArg");
@@ -645,23 +570,13 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
                             host_valid.data(), 0, nullptr, nullptr),
         "clEnqueueReadBuffer(valid)");
 
-  // Candidates in the CPU step's order: limb by limb, a-major, b-minor, valid
-  // ones only.
-  for (int l = 0; l < num_limbs; ++l) {
-    const cl_int *f = &host_limbs[l * kLimbFields];
-    for (int i = 0; i < f[3]; ++i) {
-      for (int j = 0; j < f[5]; ++j) {
-        const int g = f[6] + i * f[5] + j;
-        if (!host_valid[g]) continue;
-        Connection c;
-        c.limb = l;
-        c.peak_a = i;
-        c.peak_b = j;
-        c.score = host_scores[g];
-        out->push_back(c);
-      }
-    }
-  }
+  // The kernel's pairs are numbered in the order collect_candidates visits
+  // them (limb by limb, a-major, b-minor).
+  int g = 0;
+  *out = steps::collect_candidates(model, peaks, [&](int, const Peak &, const Peak &, float *score) {
+    *score = host_scores[g];
+    return host_valid[g++] != 0;
+  });
 }
 
 OpenClPostprocessor::OpenClPostprocessor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -689,8 +604,11 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
     check(err, "clCreateProgramWithSource");
     // No fast-math options: the kernels must round exactly like the CPU.
     const auto t0 = std::chrono::steady_clock::now();
-    err = clBuildProgram(impl->program.get(), 1, &impl->device.device,
-                         "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt", nullptr, nullptr);
+    // The sample-count bounds come from the CPU step's constants.
+    const std::string options = "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DMIN_LIMB_SAMPLES=" +
+                                std::to_string(steps::kMinLimbSamples) +
+                                " -DMAX_LIMB_SAMPLES=" + std::to_string(steps::kMaxLimbSamples);
+    err = clBuildProgram(impl->program.get(), 1, &impl->device.device, options.c_str(), nullptr, nullptr);
     impl->build_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (err != CL_SUCCESS) {
@@ -779,25 +697,29 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
 ParseResult OpenClPostprocessor::parse(const ModelDef &model, const TensorView &tensor,
                                        const CellTransform &transform, const ParseParams &params,
                                        float stride) {
-  ParseResult result = validate_parse_input(model, tensor, transform, params, stride);
-  if (!result.ok()) return result;
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  std::vector<std::vector<Peak>> peaks;
-  std::vector<Connection> candidates;
   try {
-    impl_->upload_tensor(tensor);
-    impl_->run_peaks(model, tensor, params, &peaks);
-    impl_->run_limbs(model, tensor, peaks, params, stride, &candidates);
+    ParseResult result = steps::run_chain(
+        model, tensor, transform, params, stride,
+        [&] {
+          std::vector<std::vector<Peak>> peaks;
+          impl_->upload_tensor(tensor);
+          impl_->run_peaks(model, tensor, params, &peaks);
+          return peaks;
+        },
+        [&](const std::vector<std::vector<Peak>> &peaks) {
+          std::vector<Connection> candidates;
+          impl_->run_limbs(model, tensor, peaks, params, stride, &candidates);
+          return candidates;
+        });
+    if (result.ok()) impl_->device_error.clear();
+    return result;
   } catch (const ClFailure &f) {
     impl_->drain();
     // The frame must still come out right: the CPU path is the reference.
     impl_->device_error = impl_->device.name + ": " + f.what;
     return pose::parse(model, tensor, transform, params, stride);
   }
-  impl_->device_error.clear();
-  result.people = associate(model, peaks, std::move(candidates), params);
-  map_people_to_frame(transform, &result.people);
-  return result;
 }
 
 const std::string &OpenClPostprocessor::device_name() const { return impl_->device.name; }

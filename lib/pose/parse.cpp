@@ -1,11 +1,14 @@
 // parse(): validation, then peaks -> limb candidates -> association -> frame
-// pixels. The steps live in peaks.cpp, limbs.cpp and association.cpp; this
-// file only checks the input and chains them on the network's own grid.
+// pixels. The steps live in peaks.cpp, limbs.cpp and association.cpp, the
+// chain in parse_steps.h (shared with the OpenCL backend); this file checks
+// the input and runs the chain with the CPU steps.
 #include "pose/parse.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "pose/parse_steps.h"
 
 namespace pose {
 namespace {
@@ -138,35 +141,11 @@ void map_people_to_frame(const CellTransform &transform, std::vector<Person> *pe
 
 ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
                   const ParseParams &params, float stride) {
-  if (ParseResult invalid = validate_parse_input(model, tensor, transform, params, stride); !invalid.ok())
-    return invalid;
-
-  const int num_parts = model.num_parts();
-  std::vector<std::vector<Peak>> peaks(static_cast<size_t>(num_parts));
-  for (int p = 0; p < num_parts; ++p) {
-    peaks[static_cast<size_t>(p)] =
-        find_peaks(tensor.channel(model.layout.heatmap_offset + p), tensor.height, tensor.width, tensor.row_stride,
-                   tensor.col_stride, params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
-  }
-
-  std::vector<Connection> candidates;
-  for (size_t k = 0; k < model.limbs.size(); ++k) {
-    const LimbDef &l = model.limbs[k];
-    const auto &pa = peaks[static_cast<size_t>(l.part_a)];
-    const auto &pb = peaks[static_cast<size_t>(l.part_b)];
-    const int cx = model.layout.paf_offset + l.paf_x, cy = model.layout.paf_offset + l.paf_y;
-    for (const Peak &a : pa) {
-      for (const Peak &b : pb) {
-        const LimbScore s = score_limb(tensor, cx, cy, a, b, stride, params);
-        if (s.valid) candidates.push_back({static_cast<int>(k), a.id, b.id, s.score});
-      }
-    }
-  }
-
-  ParseResult result;
-  result.people = associate(model, peaks, std::move(candidates), params);
-  map_people_to_frame(transform, &result.people);
-  return result;
+  return steps::run_chain(
+      model, tensor, transform, params, stride, [&] { return steps::find_all_peaks(model, tensor, params); },
+      [&](const std::vector<std::vector<Peak>> &peaks) {
+        return steps::score_all_candidates(model, tensor, peaks, params, stride);
+      });
 }
 
 }  // namespace pose

@@ -3,19 +3,15 @@
 // by a weighted mean, cap per part. See docs/ALGORITHM.md "Peaks".
 #include <algorithm>
 #include <cstddef>
+#include <numeric>
 #include <vector>
 
 #include "pose/parse.h"
+#include "pose/parse_steps.h"
 
 namespace pose {
+namespace steps {
 namespace {
-
-struct MapView {
-  const float *data;
-  int h, w;
-  std::ptrdiff_t rs, cs;
-  float at(int y, int x) const { return data[y * rs + x * cs]; }
-};
 
 // A cell that is >= all its neighbours but equals at least one of them lies on
 // a plateau. The plateau (8-connected cells of exactly that value) is a
@@ -27,56 +23,54 @@ class PlateauResolver {
   explicit PlateauResolver(const MapView &m) : m_(m) {}
 
   bool is_plateau_peak(int y, int x) {
-    if (state_.empty()) state_.assign(static_cast<size_t>(m_.h) * m_.w, kUnknown);
-    const size_t idx = static_cast<size_t>(y) * m_.w + x;
-    if (state_[idx] == kUnknown) resolve(y, x);
+    if (state_.empty()) state_.assign(static_cast<size_t>(m_.height) * m_.width, kUnknown);
+    const size_t idx = static_cast<size_t>(y) * m_.width + x;
+    if (state_[idx] == kUnknown) resolve(y * m_.width + x);
     return state_[idx] == kPeak;
   }
 
  private:
-  enum : unsigned char { kUnknown = 0, kPeak, kNotPeak };
+  enum : unsigned char { kUnknown = 0, kPeak, kNotPeak, kQueued };
 
-  void resolve(int y0, int x0) {
-    const float v = m_.at(y0, x0);
-    std::vector<int> region{y0 * m_.w + x0};
-    std::vector<int> stack{y0 * m_.w + x0};
-    std::vector<unsigned char> seen(static_cast<size_t>(m_.h) * m_.w, 0);
-    seen[static_cast<size_t>(region[0])] = 1;
+  // Flood fill of the region from `start`; every cell of it gets its verdict.
+  void resolve(int start) {
+    const int w = m_.width;
+    const float v = m_.at(start / w, start % w);
+    region_.assign(1, start);
+    state_[static_cast<size_t>(start)] = kQueued;
     bool maximum = true;
-    int first = region[0];
-    while (!stack.empty()) {
-      const int c = stack.back();
-      stack.pop_back();
-      const int cy = c / m_.w, cx = c % m_.w;
+    int first = start;
+    for (size_t i = 0; i < region_.size(); ++i) {
+      const int cy = region_[i] / w, cx = region_[i] % w;
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int ny = cy + dy, nx = cx + dx;
-          if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= m_.h || nx >= m_.w) continue;
+          if ((dy == 0 && dx == 0) || ny < 0 || nx < 0 || ny >= m_.height || nx >= w) continue;
           const float nv = m_.at(ny, nx);
           if (nv > v) maximum = false;
-          const int n = ny * m_.w + nx;
-          if (nv == v && !seen[static_cast<size_t>(n)]) {
-            seen[static_cast<size_t>(n)] = 1;
-            region.push_back(n);
-            stack.push_back(n);
+          const int n = ny * w + nx;
+          if (nv == v && state_[static_cast<size_t>(n)] == kUnknown) {
+            state_[static_cast<size_t>(n)] = kQueued;
+            region_.push_back(n);
             first = std::min(first, n);
           }
         }
       }
     }
-    for (int c : region) state_[static_cast<size_t>(c)] = kNotPeak;
+    for (int c : region_) state_[static_cast<size_t>(c)] = kNotPeak;
     if (maximum) state_[static_cast<size_t>(first)] = kPeak;
   }
 
   const MapView &m_;
   std::vector<unsigned char> state_;
+  std::vector<int> region_;
 };
 
 // Weighted mean of the positive values in the (2r+1)^2 window, clipped at the
 // map borders (OpenPose's refinement, applied on the net grid).
 void refine(const MapView &m, int y, int x, int r, float *out_x, float *out_y) {
-  const int y0 = std::max(0, y - r), y1 = std::min(m.h - 1, y + r);
-  const int x0 = std::max(0, x - r), x1 = std::min(m.w - 1, x + r);
+  const int y0 = std::max(0, y - r), y1 = std::min(m.height - 1, y + r);
+  const int x0 = std::max(0, x - r), x1 = std::min(m.width - 1, x + r);
   double sw = 0, sx = 0, sy = 0;
   for (int yy = y0; yy <= y1; ++yy) {
     for (int xx = x0; xx <= x1; ++xx) {
@@ -98,19 +92,58 @@ void refine(const MapView &m, int y, int x, int r, float *out_x, float *out_y) {
 
 }  // namespace
 
+void select_peaks(const MapView &map, int max_peaks, std::vector<PeakCandidate> *candidates) {
+  PlateauResolver plateaus(map);
+  std::vector<PeakCandidate> &c = *candidates;
+  c.erase(std::remove_if(c.begin(), c.end(),
+                         [&](const PeakCandidate &p) {
+                           return p.on_plateau && !plateaus.is_plateau_peak(p.y, p.x);
+                         }),
+          c.end());
+  if (static_cast<int>(c.size()) <= max_peaks) return;
+  // Keep the best; ties go to the earlier cell so the result is deterministic.
+  std::vector<size_t> order(c.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&c](size_t a, size_t b) { return c[a].value > c[b].value; });
+  order.resize(static_cast<size_t>(std::max(0, max_peaks)));
+  std::sort(order.begin(), order.end());
+  std::vector<PeakCandidate> kept;
+  kept.reserve(order.size());
+  for (size_t i : order) kept.push_back(c[i]);
+  c.swap(kept);
+}
+
+std::vector<Peak> to_peaks(const std::vector<PeakCandidate> &candidates) {
+  std::vector<Peak> peaks(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    peaks[i].x = candidates[i].refined_x;
+    peaks[i].y = candidates[i].refined_y;
+    peaks[i].score = candidates[i].value;
+    peaks[i].id = static_cast<int>(i);
+  }
+  return peaks;
+}
+
+std::vector<std::vector<Peak>> find_all_peaks(const ModelDef &model, const TensorView &t,
+                                              const ParseParams &params) {
+  std::vector<std::vector<Peak>> peaks(static_cast<size_t>(model.num_parts()));
+  for (int p = 0; p < model.num_parts(); ++p) {
+    peaks[static_cast<size_t>(p)] =
+        find_peaks(t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
+                   t.col_stride, params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+  }
+  return peaks;
+}
+
+}  // namespace steps
+
 std::vector<Peak> find_peaks(const float *map, int height, int width, std::ptrdiff_t row_stride,
                              std::ptrdiff_t col_stride, float threshold, int max_peaks,
                              int refine_radius) {
-  std::vector<Peak> peaks;
-  if (map == nullptr || height <= 0 || width <= 0 || max_peaks <= 0) return peaks;
-  const MapView m{map, height, width, row_stride, col_stride};
-  PlateauResolver plateaus(m);
+  if (map == nullptr || height <= 0 || width <= 0 || max_peaks <= 0) return {};
+  const steps::MapView m{map, height, width, row_stride, col_stride};
   // Integer positions first; refinement only for the kept ones.
-  struct Cell {
-    int y, x;
-    float v;
-  };
-  std::vector<Cell> cells;
+  std::vector<steps::PeakCandidate> cells;
   for (int y = 0; y < height; ++y) {
     const float *row = map + y * row_stride;
     for (int x = 0; x < width; ++x) {
@@ -133,29 +166,15 @@ std::vector<Peak> find_peaks(const float *map, int height, int width, std::ptrdi
         }
       }
       if (!greater_or_equal) continue;
-      if (has_equal && !plateaus.is_plateau_peak(y, x)) continue;
-      cells.push_back({y, x, v});
+      steps::PeakCandidate c;
+      c.y = y, c.x = x, c.value = v, c.on_plateau = has_equal;
+      cells.push_back(c);
     }
   }
-  if (static_cast<int>(cells.size()) > max_peaks) {
-    // Keep the best; ties go to the earlier cell so the result is deterministic.
-    std::stable_sort(cells.begin(), cells.end(),
-                     [](const Cell &a, const Cell &b) { return a.v > b.v; });
-    cells.resize(static_cast<size_t>(max_peaks));
-    std::sort(cells.begin(), cells.end(), [](const Cell &a, const Cell &b) {
-      return a.y != b.y ? a.y < b.y : a.x < b.x;
-    });
-  }
-  peaks.reserve(cells.size());
+  steps::select_peaks(m, max_peaks, &cells);
   const int r = std::max(0, refine_radius);
-  for (const Cell &c : cells) {
-    Peak p;
-    refine(m, c.y, c.x, r, &p.x, &p.y);
-    p.score = c.v;
-    p.id = static_cast<int>(peaks.size());
-    peaks.push_back(p);
-  }
-  return peaks;
+  for (steps::PeakCandidate &c : cells) steps::refine(m, c.y, c.x, r, &c.refined_x, &c.refined_y);
+  return steps::to_peaks(cells);
 }
 
 }  // namespace pose

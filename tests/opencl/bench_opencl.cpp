@@ -24,7 +24,6 @@
 #include <string>
 #include <vector>
 
-#include "cpu_steps.h"
 #include "crowd.h"
 #include "field_renderer.h"
 #include "gst_pose_config.h"
@@ -33,6 +32,7 @@
 #include "pose/net_runner.h"
 #include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
+#include "pose/parse_steps.h"
 
 namespace pose {
 namespace {
@@ -86,10 +86,10 @@ void BM_ParseCpu(benchmark::State &state) {
     r = parse(model, t, tr, params);
     benchmark::DoNotOptimize(r.people.data());
   }
-  const auto peaks = testing::cpu_peaks(model, t, params);
+  const auto peaks = steps::find_all_peaks(model, t, params);
   size_t np = 0;
   for (const auto &p : peaks) np += p.size();
-  report(state, r, np, testing::cpu_candidates(model, t, peaks, params, 8.f).size());
+  report(state, r, np, steps::score_all_candidates(model, t, peaks, params, 8.f).size());
 }
 
 void BM_ParseOpenCl(benchmark::State &state) {
@@ -115,7 +115,7 @@ void BM_PeaksCpu(benchmark::State &state) {
   const ModelDef &model = model_def(ModelType::kCoco18);
   const TensorView t = crowd(static_cast<int>(state.range(0))).view();
   const ParseParams params = ParseParams::defaults_for(model.type);
-  for (auto _ : state) benchmark::DoNotOptimize(testing::cpu_peaks(model, t, params));
+  for (auto _ : state) benchmark::DoNotOptimize(steps::find_all_peaks(model, t, params));
 }
 
 void BM_PeaksOpenCl(benchmark::State &state) {
@@ -138,9 +138,9 @@ void BM_PairsCpu(benchmark::State &state) {
   const ModelDef &model = model_def(ModelType::kCoco18);
   const TensorView t = crowd(static_cast<int>(state.range(0))).view();
   const ParseParams params = ParseParams::defaults_for(model.type);
-  const auto peaks = testing::cpu_peaks(model, t, params);
+  const auto peaks = steps::find_all_peaks(model, t, params);
   for (auto _ : state)
-    benchmark::DoNotOptimize(testing::cpu_candidates(model, t, peaks, params, 8.f));
+    benchmark::DoNotOptimize(steps::score_all_candidates(model, t, peaks, params, 8.f));
   size_t pairs = 0;
   for (const LimbDef &l : model.limbs)
     pairs += peaks[static_cast<size_t>(l.part_a)].size() * peaks[static_cast<size_t>(l.part_b)].size();
@@ -156,7 +156,7 @@ void BM_PairsOpenCl(benchmark::State &state) {
   const ModelDef &model = model_def(ModelType::kCoco18);
   const TensorView t = crowd(static_cast<int>(state.range(0))).view();
   const ParseParams params = ParseParams::defaults_for(model.type);
-  const auto peaks = testing::cpu_peaks(model, t, params);
+  const auto peaks = steps::find_all_peaks(model, t, params);
   std::vector<Connection> candidates;
   std::string error;
   for (auto _ : state) {

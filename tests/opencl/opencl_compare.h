@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "cpu_steps.h"
 #include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
+#include "pose/parse_steps.h"
 
 namespace pose::testing {
 

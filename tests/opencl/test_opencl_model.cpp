@@ -85,7 +85,7 @@ TEST_P(OnImage, OpenClMatchesCpu) {
   ASSERT_EQ(t.channels, model.layout.num_channels);
   const ParseParams params = ParseParams::defaults_for(model.type);
 
-  const auto peaks = testing::cpu_peaks(model, t, params);
+  const auto peaks = steps::find_all_peaks(model, t, params);
   std::vector<std::vector<Peak>> cl_peaks;
   std::string error;
   ASSERT_TRUE(processor().find_peaks(model, t, params, &cl_peaks, &error)) << error;
@@ -98,7 +98,7 @@ TEST_P(OnImage, OpenClMatchesCpu) {
                                            &cl_candidates, &error))
       << error;
   const auto same_candidates = testing::same_candidates(
-      testing::cpu_candidates(model, t, peaks, params, out.run.stride), cl_candidates);
+      steps::score_all_candidates(model, t, peaks, params, out.run.stride), cl_candidates);
   EXPECT_TRUE(same_candidates);
   std::printf("%s: %s\n", name.c_str(), same_candidates.message());
 

@@ -50,13 +50,13 @@ CellTransform frame_transform(int grid_w, int grid_h) {
 // Compares the steps and the whole parse on one tensor.
 void expect_same(const ModelDef &model, const TensorView &t, const ParseParams &params,
                  float stride = 8.f) {
-  const auto peaks = testing::cpu_peaks(model, t, params);
+  const auto peaks = steps::find_all_peaks(model, t, params);
   std::vector<std::vector<Peak>> cl_peaks;
   std::string error;
   ASSERT_TRUE(processor().find_peaks(model, t, params, &cl_peaks, &error)) << error;
   EXPECT_TRUE(testing::same_peaks(peaks, cl_peaks));
 
-  const auto candidates = testing::cpu_candidates(model, t, peaks, params, stride);
+  const auto candidates = steps::score_all_candidates(model, t, peaks, params, stride);
   std::vector<Connection> cl_candidates;
   ASSERT_TRUE(processor().score_candidates(model, t, peaks, params, stride, &cl_candidates, &error))
       << error;
@@ -186,7 +186,7 @@ TEST(OpenClPostprocess, ClosePeakRuleMatchesCpu) {
   peaks[static_cast<size_t>(l.part_b)] = {{10.3f, 10.2f, 0.8f, 0}, {30.35f, 20.25f, 0.8f, 1},
                                           {10.f, 10.4094f, 0.8f, 2}, {10.f, 10.4095f, 0.8f, 3}};
   const ParseParams params;
-  const auto cpu = testing::cpu_candidates(model, t, peaks, params, 8.f);
+  const auto cpu = steps::score_all_candidates(model, t, peaks, params, 8.f);
   std::vector<Connection> cl;
   std::string error;
   ASSERT_TRUE(processor().score_candidates(model, t, peaks, params, 8.f, &cl, &error)) << error;

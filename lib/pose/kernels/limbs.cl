@@ -1,7 +1,8 @@
 // PAF line integral (Cao et al., Eq. 10-11, by sampling) of every candidate
 // pair of every limb: one work item per (limb, peak a, peak b). The arithmetic
 // follows pose::score_limb (limbs.cpp) operation by operation, so device and
-// CPU agree bit for bit on IEEE single precision. Needs common.cl.
+// CPU agree bit for bit on IEEE single precision. Needs common.cl and the
+// host's -DMIN_LIMB_SAMPLES/-DMAX_LIMB_SAMPLES (pose::steps' constants).
 
 // Bilinear PAF value at a continuous cell position, clamped to the map.
 inline float bilinear(__global const float *t, long base, long cs, long rs, long xs, int c,
@@ -53,7 +54,7 @@ __kernel void score_pairs(__global const float *tensor, long base, long cs, long
   if (!(len > 1e-6f)) return;  // coincident peaks: no direction, no limb
   // OpenPose's sample count, from the length in net-input pixels.
   const float max_px = fmax(fabs(dx), fabs(dy)) * stride;
-  const int n = clamp((int)(sqrt(5.f * max_px) + 0.5f), 5, 25);
+  const int n = clamp((int)(sqrt(5.f * max_px) + 0.5f), MIN_LIMB_SAMPLES, MAX_LIMB_SAMPLES);
   // Once more samples have failed than the fraction allows, stop.
   const int needed = (int)ceil(min_above_fraction * (float)n - 1e-4f);
   const int allowed_failures = n - needed;
