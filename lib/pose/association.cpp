@@ -142,26 +142,15 @@ std::vector<Person> associate(const ModelDef &model, const std::vector<std::vect
     if (as.score / as.count < params.min_score) continue;
     Person person;
     person.keypoints.resize(static_cast<size_t>(num_parts));
-    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    bool first = true;
     for (int p = 0; p < num_parts; ++p) {
       const int id = as.peak[static_cast<size_t>(p)];
       if (id < 0) continue;
       const Peak &pk = peaks[static_cast<size_t>(p)][static_cast<size_t>(id)];
-      Keypoint &kp = person.keypoints[static_cast<size_t>(p)];
-      kp = {pk.x, pk.y, pk.score, true};
-      if (first) {
-        x0 = x1 = pk.x;
-        y0 = y1 = pk.y;
-        first = false;
-      } else {
-        x0 = std::min(x0, pk.x), x1 = std::max(x1, pk.x);
-        y0 = std::min(y0, pk.y), y1 = std::max(y1, pk.y);
-      }
+      person.keypoints[static_cast<size_t>(p)] = {pk.x, pk.y, pk.score, true};
     }
     person.num_parts = as.count;
     person.score = as.score;
-    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
+    update_bbox(&person);  // in cells: max_people's rank uses it
     out.push_back(std::move(person));
   }
 

@@ -7,7 +7,29 @@
 // (c + 0.5) * s - 0.5 in net-input pixels.
 #pragma once
 
+#include <algorithm>
+
 namespace pose {
+
+// The smallest axis-aligned box around the points added to it: the one
+// definition of a person's bounding box (Person::bbox_*, poseoverlay's boxes and
+// line widths, gst_pose_meta_update_person_bbox()). Empty (all zero) until a
+// point is added.
+struct PointBounds {
+  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+  int count = 0;
+  void add(float x, float y) {
+    if (count++ == 0) {
+      min_x = max_x = x;
+      min_y = max_y = y;
+    } else {
+      min_x = std::min(min_x, x), max_x = std::max(max_x, x);
+      min_y = std::min(min_y, y), max_y = std::max(max_y, y);
+    }
+  }
+  float width() const { return max_x - min_x; }
+  float height() const { return max_y - min_y; }
+};
 
 // How the frame was fitted into the network input.
 enum class ResizeMode {

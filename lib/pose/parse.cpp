@@ -119,23 +119,23 @@ ParseResult validate_parse_input(const ModelDef &model, const TensorView &tensor
   return {};
 }
 
+void update_bbox(Person *person) {
+  PointBounds box;
+  for (const Keypoint &kp : person->keypoints) {
+    if (kp.valid) box.add(kp.x, kp.y);
+  }
+  person->bbox_x = box.min_x, person->bbox_y = box.min_y;
+  person->bbox_w = box.width(), person->bbox_h = box.height();
+}
+
 void map_people_to_frame(const CellTransform &transform, std::vector<Person> *people) {
   for (Person &person : *people) {
-    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    bool first = true;
     for (Keypoint &kp : person.keypoints) {
       if (!kp.valid) continue;
       kp.x = static_cast<float>(transform.to_frame_x(kp.x));
       kp.y = static_cast<float>(transform.to_frame_y(kp.y));
-      if (first) {
-        x0 = x1 = kp.x, y0 = y1 = kp.y;
-        first = false;
-      } else {
-        x0 = std::min(x0, kp.x), x1 = std::max(x1, kp.x);
-        y0 = std::min(y0, kp.y), y1 = std::max(y1, kp.y);
-      }
     }
-    person.bbox_x = x0, person.bbox_y = y0, person.bbox_w = x1 - x0, person.bbox_h = y1 - y0;
+    update_bbox(&person);
   }
 }
 

@@ -115,6 +115,9 @@ ParseResult validate_parse_input(const ModelDef &model, const TensorView &tensor
                                  const CellTransform &transform, const ParseParams &params,
                                  float stride);
 
+// Sets the person's box from its valid keypoints (zero if none).
+void update_bbox(Person *person);
+
 // Cells -> frame pixels for every valid keypoint, and each person's box.
 void map_people_to_frame(const CellTransform &transform, std::vector<Person> *people);
 

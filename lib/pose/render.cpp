@@ -25,24 +25,13 @@ struct PersonSize {
 bool drawable(const Keypoint &k, float threshold) { return k.valid && k.confidence > threshold; }
 
 PersonSize person_size(const RenderPerson &person, int width, int height) {
-  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
-  int n = 0;
+  PointBounds box;
   for (const Keypoint &k : person.keypoints) {
-    if (!drawable(k, kSizeRectThreshold)) continue;
-    if (n == 0) {
-      min_x = max_x = k.x;
-      min_y = max_y = k.y;
-    } else {
-      min_x = std::min(min_x, k.x);
-      max_x = std::max(max_x, k.x);
-      min_y = std::min(min_y, k.y);
-      max_y = std::max(max_y, k.y);
-    }
-    ++n;
+    if (drawable(k, kSizeRectThreshold)) box.add(k.x, k.y);
   }
   PersonSize s;
-  if (n == 0 || width <= 0 || height <= 0) return s;
-  s.ratio = std::min(1.0, std::max(double(max_x - min_x) / width, double(max_y - min_y) / height));
+  if (box.count == 0 || width <= 0 || height <= 0) return s;
+  s.ratio = std::min(1.0, std::max(double(box.width()) / width, double(box.height()) / height));
   s.base = std::max(
       static_cast<int>(std::lround(std::sqrt(double(width) * height) * s.ratio / kBaseSizeDivisor)),
       kMinBaseSize);
@@ -208,18 +197,11 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
       lines.push_back(p);
     }
 
-    float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
-    int n = 0;
+    PointBounds box;
     for (int part = 0; part < static_cast<int>(kps.size()); ++part) {
       if (!ok(part)) continue;
       const Keypoint &k = kps[static_cast<size_t>(part)];
-      if (n++ == 0) {
-        min_x = max_x = k.x;
-        min_y = max_y = k.y;
-      } else {
-        min_x = std::min(min_x, k.x), max_x = std::max(max_x, k.x);
-        min_y = std::min(min_y, k.y), max_y = std::max(max_y, k.y);
-      }
+      box.add(k.x, k.y);
       Primitive p;
       p.kind = Primitive::Kind::kCircle;
       p.a = p.b = {k.x, k.y};
@@ -238,15 +220,15 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
                      : Rgb{255, 255, 255};
       joints.push_back(p);
     }
-    if (n == 0) continue;
+    if (box.count == 0) continue;
 
     const int id = person.id >= 0 ? person.id : static_cast<int>(index);
     const Rgb colour = by_id ? own : person_colour(model, id);
     if (params.draw_boxes) {
       Primitive p;
       p.kind = Primitive::Kind::kRect;
-      p.a = {min_x, min_y};
-      p.b = {max_x, max_y};
+      p.a = {box.min_x, box.min_y};
+      p.b = {box.max_x, box.max_y};
       p.thickness = std::max(1, line_w / 2);
       p.colour = colour;
       extras.push_back(p);
@@ -258,7 +240,7 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
       // Hershey simplex at scale 1 is ~22 px tall; keep the label near 4 t.
       p.font_scale = std::max(0.4, 0.15 * size.base);
       p.thickness = std::max(1, size.base / 3);
-      p.a = p.b = {min_x, std::max(0.f, min_y - 4.f)};
+      p.a = p.b = {box.min_x, std::max(0.f, box.min_y - 4.f)};
       p.colour = colour;
       extras.push_back(p);
     }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pose/geometry.h"
 #include "pose/models.h"
 
 // ---- GstPoseKeypoint -------------------------------------------------------
@@ -501,25 +502,14 @@ gboolean gst_pose_meta_update_person_bbox(GstPoseMeta *meta, guint person) {
   g_return_val_if_fail(meta != nullptr, FALSE);
   PersonRecord *r = person_of(meta, person);
   if (!r) return FALSE;
-  bool any = false;
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  pose::PointBounds box;
   for (const GstPoseKeypoint &kp : r->keypoints) {
-    if (!kp.visible) continue;
-    if (!any) {
-      x0 = x1 = kp.x;
-      y0 = y1 = kp.y;
-      any = true;
-      continue;
-    }
-    x0 = std::min(x0, kp.x);
-    y0 = std::min(y0, kp.y);
-    x1 = std::max(x1, kp.x);
-    y1 = std::max(y1, kp.y);
+    if (kp.visible) box.add(kp.x, kp.y);
   }
-  r->bbox_x = x0;
-  r->bbox_y = y0;
-  r->bbox_w = x1 - x0;
-  r->bbox_h = y1 - y0;
+  r->bbox_x = box.min_x;
+  r->bbox_y = box.min_y;
+  r->bbox_w = box.width();
+  r->bbox_h = box.height();
   return TRUE;
 }
 

@@ -13,26 +13,15 @@ constexpr float kMinArea = 16.f;  // pixels^2: keeps OKS finite for a point-size
 
 // Tight box of the valid keypoints; false if there are none.
 bool keypoint_box(const std::vector<Keypoint> &kps, float box[4]) {
-  bool any = false;
-  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  PointBounds bounds;
   for (const Keypoint &k : kps) {
-    if (!k.valid) continue;
-    if (!any) {
-      x0 = x1 = k.x;
-      y0 = y1 = k.y;
-      any = true;
-      continue;
-    }
-    x0 = std::min(x0, k.x);
-    y0 = std::min(y0, k.y);
-    x1 = std::max(x1, k.x);
-    y1 = std::max(y1, k.y);
+    if (k.valid) bounds.add(k.x, k.y);
   }
-  box[0] = x0;
-  box[1] = y0;
-  box[2] = x1 - x0;
-  box[3] = y1 - y0;
-  return any;
+  box[0] = bounds.min_x;
+  box[1] = bounds.min_y;
+  box[2] = bounds.width();
+  box[3] = bounds.height();
+  return bounds.count > 0;
 }
 
 float box_iou(const float a[4], const float b[4]) {
