@@ -8,7 +8,9 @@
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -444,7 +446,12 @@ class Importer {
   const Value &tensor_in(int i, std::size_t k) const;
   const Constant &const_in(int i, std::size_t k) const;
   const AttrValue *attr(int i, const char *key) const;
-  std::string string_attr(int i, const char *key, const char *fallback) const;
+  // The attribute's value of type T (std::string, float, bool, std::int64_t),
+  // or `fallback` (TensorFlow's default) when the node does not set it.
+  template <typename T>
+  T attr_or(int i, const char *key, T fallback) const;
+  // data_format must be absent or NHWC (the only layout the importer reads).
+  void require_nhwc(int i) const;
   void expect_inputs(int i, std::size_t lo, std::size_t hi) const;
   // May node `i` change the Graph node of its input k in place?
   bool can_fuse(int i, std::size_t k) const;
@@ -478,9 +485,20 @@ const AttrValue *Importer::attr(int i, const char *key) const {
   return it == defs_[i].attrs.end() ? nullptr : &it->second;
 }
 
-std::string Importer::string_attr(int i, const char *key, const char *fallback) const {
+template <typename T>
+T Importer::attr_or(int i, const char *key, T fallback) const {
   const AttrValue *a = attr(i, key);
-  return a ? a->s : fallback;
+  if (!a) return fallback;
+  if constexpr (std::is_same_v<T, std::string>) return a->s;
+  else if constexpr (std::is_same_v<T, float>) return a->f;
+  else if constexpr (std::is_same_v<T, bool>) return a->b;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return a->i;
+  else static_assert(sizeof(T) == 0, "no AttrValue field of this type");
+}
+
+void Importer::require_nhwc(int i) const {
+  if (attr_or<std::string>(i, "data_format", "NHWC") != "NHWC")
+    fail(label(i) + ": only data_format NHWC is supported");
 }
 
 int Importer::input_node(int i, std::size_t k) const {
@@ -593,14 +611,13 @@ void Importer::conv(int i, bool depthwise) {
   expect_inputs(i, 2, 2);
   const Value &x = tensor_in(i, 0);
   const Constant &w = const_in(i, 1);
-  if (string_attr(i, "data_format", "NHWC") != "NHWC")
-    fail(label(i) + ": only data_format NHWC is supported");
+  require_nhwc(i);
   Node n;
   n.op = OpKind::kConvolution;
   n.inputs = {x.node};
   spatial_pair(attr(i, "strides"), label(i) + ": strides", &n.stride_h, &n.stride_w);
   spatial_pair(attr(i, "dilations"), label(i) + ": dilations", &n.dilation_h, &n.dilation_w);
-  n.pad_mode = padding_of(string_attr(i, "padding", ""), label(i));
+  n.pad_mode = padding_of(attr_or<std::string>(i, "padding", ""), label(i));
   if (w.shape.size() != 4 || std::any_of(w.shape.begin(), w.shape.end(), [](auto d) { return d <= 0; }))
     fail(label(i) + ": the filter must be 4-D with positive sizes");
   const int kh = static_cast<int>(w.shape[0]), kw = static_cast<int>(w.shape[1]);
@@ -680,10 +697,8 @@ void Importer::channel_affine(int i, std::vector<float> scale, std::vector<float
 
 void Importer::batch_norm(int i) {
   expect_inputs(i, 5, 6);
-  if (string_attr(i, "data_format", "NHWC") != "NHWC")
-    fail(label(i) + ": only data_format NHWC is supported");
-  const AttrValue *eps_attr = attr(i, "epsilon");
-  const float eps = eps_attr ? eps_attr->f : 1e-4f;  // TensorFlow's default
+  require_nhwc(i);
+  const float eps = attr_or(i, "epsilon", 1e-4f);  // TensorFlow's default
   if (!(eps >= 0)) fail(label(i) + ": negative epsilon");
   const Value &x = tensor_in(i, 0);
   const int c = channels(x.node);
@@ -695,8 +710,7 @@ void Importer::batch_norm(int i) {
   };
   sized(gamma, "the scale");
   sized(beta, "the offset");
-  const AttrValue *training = attr(i, "is_training");
-  if (training && training->b) {
+  if (attr_or(i, "is_training", false)) {
     // Normalised by the frame's own statistics. By default written as OpenCV
     // DNN 4.6 imports it (load_network's output is the reference): a
     // mean-variance normalisation with epsilon 1e-9, then the scale as a batch
@@ -803,8 +817,7 @@ void Importer::concat(int i) {
 
 void Importer::pool(int i, bool max) {
   expect_inputs(i, 1, 1);
-  if (string_attr(i, "data_format", "NHWC") != "NHWC")
-    fail(label(i) + ": only data_format NHWC is supported");
+  require_nhwc(i);
   const Value &x = tensor_in(i, 0);
   Node n;
   n.op = max ? OpKind::kMaxPool : OpKind::kAvgPool;
@@ -812,7 +825,7 @@ void Importer::pool(int i, bool max) {
   if (!attr(i, "ksize")) fail(label(i) + ": no ksize");
   spatial_pair(attr(i, "ksize"), label(i) + ": ksize", &n.kernel_h, &n.kernel_w);
   spatial_pair(attr(i, "strides"), label(i) + ": strides", &n.stride_h, &n.stride_w);
-  n.pad_mode = padding_of(string_attr(i, "padding", ""), label(i));
+  n.pad_mode = padding_of(attr_or<std::string>(i, "padding", ""), label(i));
   const double sh = n.stride_h, sw = n.stride_w;
   values_[i] = tensor_value(i, std::move(n), sh, sw, &x);
 }
@@ -827,8 +840,7 @@ void Importer::strided_slice(int i) {
   const Constant &begin = const_in(i, 1), &end = const_in(i, 2), &strides = const_in(i, 3);
   for (const char *mask : {"begin_mask", "end_mask", "ellipsis_mask", "new_axis_mask",
                            "shrink_axis_mask"}) {
-    const AttrValue *m = attr(i, mask);
-    if (m && m->i != 0) fail(label(i) + ": " + mask + " is not supported");
+    if (attr_or<std::int64_t>(i, mask, 0) != 0) fail(label(i) + ": " + mask + " is not supported");
   }
   if (begin.values != std::vector<float>{1} || end.values != std::vector<float>{3} ||
       strides.values != std::vector<float>{1})
@@ -841,8 +853,8 @@ void Importer::resize(int i, bool bilinear) {
   expect_inputs(i, 2, 2);
   const Value &x = tensor_in(i, 0);
   const Value &size = in(i, 1);
-  const AttrValue *align = attr(i, "align_corners"), *half = attr(i, "half_pixel_centers");
-  const bool align_corners = align && align->b, half_pixel = half && half->b;
+  const bool align_corners = attr_or(i, "align_corners", false);
+  const bool half_pixel = attr_or(i, "half_pixel_centers", false);
   if (align_corners && half_pixel)
     fail(label(i) + ": align_corners and half_pixel_centers cannot both be set");
   if (size.kind != Value::kSize)
@@ -887,8 +899,7 @@ void Importer::import_node(int i) {
     conv(i, true);
   } else if (op == "BiasAdd") {
     expect_inputs(i, 2, 2);
-    if (string_attr(i, "data_format", "NHWC") != "NHWC")
-      fail(label(i) + ": only data_format NHWC is supported");
+    require_nhwc(i);
     channel_affine(i, {}, const_in(i, 1).values);
   } else if (op == "Add" || op == "AddV2") {
     add(i);
