@@ -1,10 +1,8 @@
-// Reading a TensorFlow Lite flatbuffer: what the two TFLite importers share.
-//
-// read_tflite_net() (tflite_import.cpp) builds a cv::dnn::Net and
-// tflite_to_graph() (net/tflite_graph.cpp) builds a pose::net::Graph from the
-// same file; both go through this reader, so the verification, the tensor and
-// buffer checks, the weight dequantisation, the NHWC -> NCHW weight layouts and
-// the operator options are written once. Internal header (not installed).
+// Reading a TensorFlow Lite flatbuffer, for tflite_to_graph()
+// (net/tflite_graph.cpp), which read_tflite_net() (tflite_import.cpp) builds on:
+// the verification, the tensor and buffer checks, the weight dequantisation,
+// the NHWC -> NCHW weight layouts and the operator options. Internal header
+// (not installed).
 #pragma once
 
 #include <cstddef>

@@ -198,9 +198,16 @@ TEST(TfliteGraph, ResizeCoordinatesFollowTheFile) {
     for (int x = 0; x < 4; ++x) EXPECT_NEAR(out.at(0, 0, x), c.row0[x], 1e-5) << x;
     if (!c.align) expect_graph_equals_net(tflite_resize(2, 2, 4, 4, c.align, c.half), in);
   }
-  // A size that is not a whole zoom: the Graph has no fixed sizes.
-  const std::string e = tflite_error(tflite_resize(2, 2, 3, 3, false, false));
-  EXPECT_NE(e.find("not a whole zoom"), std::string::npos) << e;
+  // A size that is not a whole zoom stays the file's fixed size; TensorFlow's
+  // legacy source x = dst * 2/3 = 0, 2/3, 4/3 gives 0, 8/3, 4 on the row [0, 4].
+  const Graph fixed = tflite_graph(tflite_resize(2, 2, 3, 3, false, false));
+  ASSERT_EQ(fixed.nodes.size(), 2u);
+  EXPECT_EQ(fixed.nodes[1].out_h, 3);
+  EXPECT_EQ(fixed.nodes[1].out_w, 3);
+  const RefTensor out = run_graph(fixed, in);
+  const float row0[] = {0, 8.0f / 3, 4};
+  for (int x = 0; x < 3; ++x) EXPECT_NEAR(out.at(0, 0, x), row0[x], 1e-5) << x;
+  expect_graph_equals_net(tflite_resize(2, 2, 3, 3, false, false), in);
 }
 
 TEST(TfliteGraph, ConcatAddPoolAndTwoOutputs) {

@@ -521,7 +521,8 @@ TEST(TfliteErrors, ConvOnZeroChannelsIsAnError) {
   auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
   b.op(kConv2d, {in, f, -1}, {out}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
   const std::string e = read_error(b.finish({in}, {out}));
-  EXPECT_NE(e.find("input channels, the input has 0"), std::string::npos) << e;
+  // Rejected at the input, before any operator reads it.
+  EXPECT_NE(e.find("the input 'image' (#0) has no channels"), std::string::npos) << e;
 }
 
 // Found by fuzz_tflite_import (CI): channels times a huge depth multiplier

@@ -137,7 +137,11 @@ bool validate_graph(Graph &graph, std::string *error) {
         break;
       case OpKind::kResize:
         if (!need_inputs(1, 1)) return fail(error, id, n, "needs one input");
-        if (n.zoom_h <= 0 || n.zoom_w <= 0) return fail(error, id, n, "non-positive zoom");
+        if (n.out_h > 0 || n.out_w > 0) {
+          if (n.out_h <= 0 || n.out_w <= 0) return fail(error, id, n, "non-positive output size");
+        } else if (n.zoom_h <= 0 || n.zoom_w <= 0) {
+          return fail(error, id, n, "non-positive zoom");
+        }
         n.channels = in_ch(0);
         break;
       case OpKind::kMaxPool:
@@ -183,8 +187,8 @@ bool infer_sizes(const Graph &graph, int in_h, int in_w, std::vector<int> *heigh
       h = oh;
       w = ow;
     } else if (n.op == OpKind::kResize) {
-      h *= n.zoom_h;
-      w *= n.zoom_w;
+      h = n.out_h > 0 ? n.out_h : h * n.zoom_h;
+      w = n.out_w > 0 ? n.out_w : w * n.zoom_w;
     }
     for (size_t i = 1; i < n.inputs.size(); ++i) {
       if ((*heights)[n.inputs[i]] != h || (*widths)[n.inputs[i]] != w)

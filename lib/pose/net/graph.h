@@ -89,7 +89,7 @@ enum class OpKind {
                    // a batch norm, a TFLite input dequantisation)
   kAdd,            // inputs[0] + inputs[1], same shape, then the activation
   kConcat,         // inputs along channels, in order
-  kResize,         // inputs[0] to (H * zoom_h, W * zoom_w) output cells
+  kResize,         // inputs[0] to (H * zoom_h, W * zoom_w) output cells, or out_h x out_w
   kMaxPool,        // window kernel_h x kernel_w, strides, padding
   kAvgPool,        // same; padded cells are not counted in the mean
   kActivation,     // inputs[0] through `activation` alone (when nothing to fuse into)
@@ -128,6 +128,9 @@ struct Node {
   // kResize.
   bool bilinear = true;  // false: nearest
   int zoom_h = 1, zoom_w = 1;
+  // > 0: this fixed output size instead of the zoom (a TensorFlow Lite resize
+  // that is not a whole zoom; the graph then runs at its file's input size only).
+  int out_h = 0, out_w = 0;
   ResizeCoordinates coordinates = ResizeCoordinates::kHalfPixel;
 
   // Fused into kConvolution, kChannelAffine, kAdd, kMeanVarianceNorm; the whole

@@ -257,8 +257,13 @@ int Builder::resize(int id) {
   const Node &n = graph_.nodes[id];
   cv::dnn::LayerParams p;
   p.set("interpolation", n.bilinear ? "bilinear" : "nearest");
-  p.set("zoom_factor_y", n.zoom_h);
-  p.set("zoom_factor_x", n.zoom_w);
+  if (n.out_h > 0) {
+    p.set("height", n.out_h);
+    p.set("width", n.out_w);
+  } else {
+    p.set("zoom_factor_y", n.zoom_h);
+    p.set("zoom_factor_x", n.zoom_w);
+  }
   p.set("align_corners", n.coordinates == ResizeCoordinates::kAlignCorners);
   p.set("half_pixel_centers", n.coordinates == ResizeCoordinates::kHalfPixel);
   return add_layer(n.name, "Resize", p, {layer_of_[n.inputs[0]]});

@@ -9,7 +9,8 @@
 //   kChannelAffine  Scale with bias (per channel; a single value is broadcast)
 //   kAdd            Eltwise sum
 //   kConcat         Concat along channels
-//   kResize         Resize with zoom factors; kHalfPixel = half_pixel_centers,
+//   kResize         Resize with zoom factors (or the fixed size out_h x out_w);
+//                   kHalfPixel = half_pixel_centers,
 //                   kAlignCorners = align_corners, kAsymmetric = neither
 //   kMaxPool        Pooling max (floor rounding, pads as given)
 //   kAvgPool        Pooling ave, padded cells not counted

@@ -169,18 +169,19 @@ void GraphBuilder::pool(const tflite::Operator &op, bool max, const std::string 
 void GraphBuilder::resize(const tflite::Operator &op, bool bilinear, const std::string &label) {
   const ResizeParams r = file_.resize_params(op, bilinear, label);
   const int x = op.inputs()->Get(0);
-  if (r.zoom_h <= 0)
-    fail(label + ": resizes " + file_.tensor_label(x) + " to " + std::to_string(r.out_w) + "x" +
-         std::to_string(r.out_h) +
-         ", which is not a whole zoom of its input; the graph representation only has "
-         "zoom factors");
   const Value &in = value(x, label);
   Node n;
   n.op = OpKind::kResize;
   n.inputs = {in.node};
   n.bilinear = bilinear;
-  n.zoom_h = r.zoom_h;
-  n.zoom_w = r.zoom_w;
+  if (r.zoom_h > 0) {
+    // A whole zoom keeps the graph usable at other input sizes.
+    n.zoom_h = r.zoom_h;
+    n.zoom_w = r.zoom_w;
+  } else {
+    n.out_h = r.out_h;
+    n.out_w = r.out_w;
+  }
   n.coordinates = r.align_corners        ? ResizeCoordinates::kAlignCorners
                   : r.half_pixel_centers ? ResizeCoordinates::kHalfPixel
                                          : ResizeCoordinates::kAsymmetric;

@@ -1,8 +1,7 @@
 // TensorFlow Lite flatbuffer -> pose::net::Graph.
 //
-// The same file reading as read_tflite_net() (pose/tflite_reader.h), giving the
-// engine-neutral Graph instead of a cv::dnn::Net. A float engine running the
-// Graph computes what read_tflite_net()'s net computes with the same options:
+// The file reading (pose/tflite_reader.h) into the engine-neutral Graph;
+// read_tflite_net() is this Graph built by build_opencv_net(). The Graph holds:
 // - weights OHWI / 1HWC(depthwise) -> OIHW, 8-bit and float16 weights folded to
 //   float (weights_were_quantized set for 8-bit filters);
 // - SAME -> PadMode::kSameUpper, VALID -> PadMode::kValid (resolved per input size);
@@ -15,7 +14,8 @@
 //   dequantising it (scale, -scale * zero_point) right after the input; with
 //   kReal nothing (real values go straight to the float graph);
 // - RESIZE_* with the file's align_corners / half_pixel_centers, as a whole zoom
-//   of its input (a size that is not one is an error: the Graph has no fixed sizes);
+//   of its input, or else the file's fixed output size (Node::out_h/out_w: the
+//   graph then runs at the file's input size only);
 // - several outputs joined along channels, fewer channels first (heatmaps, then PAFs).
 #pragma once
 
