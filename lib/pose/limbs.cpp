@@ -35,7 +35,8 @@ LimbScore score_limb(const TensorView &t, int paf_x_channel, int paf_y_channel, 
   if (!(len > 1e-6f)) return s;  // coincident peaks: no direction, no limb
   // OpenPose's sample count, from the length in net-input pixels.
   const float max_px = std::max(std::fabs(dx), std::fabs(dy)) * stride;
-  const int n = std::clamp(static_cast<int>(std::sqrt(5.f * max_px) + 0.5f), steps::kMinLimbSamples, steps::kMaxLimbSamples);
+  const int n = std::clamp(static_cast<int>(std::sqrt(5.f * max_px) + 0.5f), steps::kMinLimbSamples,
+                           steps::kMaxLimbSamples);
   s.samples = n;
   // Samples needed to pass; once more have failed the limb cannot pass, so
   // the loop stops early (most wrong candidates fail within a few samples).
@@ -86,13 +87,14 @@ double close_peak_distance(int height, int width, float stride) {
 std::vector<Connection> score_all_candidates(const ModelDef &model, const TensorView &t,
                                              const std::vector<std::vector<Peak>> &peaks,
                                              const ParseParams &params, float stride) {
-  return collect_candidates(model, peaks, [&](int limb, const Peak &a, const Peak &b, float *score) {
-    const LimbDef &l = model.limbs[static_cast<size_t>(limb)];
-    const LimbScore s = score_limb(t, model.layout.paf_offset + l.paf_x, model.layout.paf_offset + l.paf_y,
-                                   a, b, stride, params);
-    *score = s.score;
-    return s.valid;
-  });
+  return collect_candidates(
+      model, peaks, [&](int limb, const Peak &a, const Peak &b, float *score) {
+        const LimbDef &l = model.limbs[static_cast<size_t>(limb)];
+        const LimbScore s = score_limb(t, model.layout.paf_offset + l.paf_x,
+                                       model.layout.paf_offset + l.paf_y, a, b, stride, params);
+        *score = s.score;
+        return s.valid;
+      });
 }
 
 }  // namespace steps

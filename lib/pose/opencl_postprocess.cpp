@@ -463,11 +463,12 @@ void OpenClPostprocessor::Impl::run_peaks(const ModelDef &model, const TensorVie
       c.on_plateau = f[3] != 0.f;
       candidates.push_back(c);
     }
-    std::sort(candidates.begin(), candidates.end(), [](const steps::PeakCandidate &a, const steps::PeakCandidate &b) {
-      return a.y != b.y ? a.y < b.y : a.x < b.x;
-    });
-    const steps::MapView map{t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
-                             t.col_stride};
+    std::sort(candidates.begin(), candidates.end(),
+              [](const steps::PeakCandidate &a, const steps::PeakCandidate &b) {
+                return a.y != b.y ? a.y < b.y : a.x < b.x;
+              });
+    const steps::MapView map{t.channel(model.layout.heatmap_offset + p), t.height, t.width,
+                             t.row_stride, t.col_stride};
     steps::select_peaks(map, params.max_peaks_per_part, &candidates);
     (*out)[p] = steps::to_peaks(candidates);
   }
@@ -573,10 +574,11 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   // The kernel's pairs are numbered in the order collect_candidates visits
   // them (limb by limb, a-major, b-minor).
   int g = 0;
-  *out = steps::collect_candidates(model, peaks, [&](int, const Peak &, const Peak &, float *score) {
-    *score = host_scores[g];
-    return host_valid[g++] != 0;
-  });
+  *out =
+      steps::collect_candidates(model, peaks, [&](int, const Peak &, const Peak &, float *score) {
+        *score = host_scores[g];
+        return host_valid[g++] != 0;
+      });
 }
 
 OpenClPostprocessor::OpenClPostprocessor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -605,10 +607,12 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
     // No fast-math options: the kernels must round exactly like the CPU.
     const auto t0 = std::chrono::steady_clock::now();
     // The sample-count bounds come from the CPU step's constants.
-    const std::string options = "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DMIN_LIMB_SAMPLES=" +
-                                std::to_string(steps::kMinLimbSamples) +
-                                " -DMAX_LIMB_SAMPLES=" + std::to_string(steps::kMaxLimbSamples);
-    err = clBuildProgram(impl->program.get(), 1, &impl->device.device, options.c_str(), nullptr, nullptr);
+    const std::string options =
+        "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DMIN_LIMB_SAMPLES=" +
+        std::to_string(steps::kMinLimbSamples) +
+        " -DMAX_LIMB_SAMPLES=" + std::to_string(steps::kMaxLimbSamples);
+    err = clBuildProgram(impl->program.get(), 1, &impl->device.device, options.c_str(), nullptr,
+                         nullptr);
     impl->build_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (err != CL_SUCCESS) {

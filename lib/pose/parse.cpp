@@ -142,7 +142,8 @@ void map_people_to_frame(const CellTransform &transform, std::vector<Person> *pe
 ParseResult parse(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
                   const ParseParams &params, float stride) {
   return steps::run_chain(
-      model, tensor, transform, params, stride, [&] { return steps::find_all_peaks(model, tensor, params); },
+      model, tensor, transform, params, stride,
+      [&] { return steps::find_all_peaks(model, tensor, params); },
       [&](const std::vector<std::vector<Peak>> &peaks) {
         return steps::score_all_candidates(model, tensor, peaks, params, stride);
       });

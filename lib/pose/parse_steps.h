@@ -71,7 +71,8 @@ std::vector<Connection> collect_candidates(const ModelDef &model,
     for (const Peak &a : peaks[static_cast<size_t>(l.part_a)]) {
       for (const Peak &b : peaks[static_cast<size_t>(l.part_b)]) {
         float s = 0.f;
-        if (score(static_cast<int>(k), a, b, &s)) out.push_back({static_cast<int>(k), a.id, b.id, s});
+        if (score(static_cast<int>(k), a, b, &s))
+          out.push_back({static_cast<int>(k), a.id, b.id, s});
       }
     }
   }
@@ -93,9 +94,9 @@ std::vector<Connection> score_all_candidates(const ModelDef &model, const Tensor
 // validation, peaks = find_peaks_step(), candidates = score_step(peaks),
 // association, frame pixels. Exceptions of the steps propagate.
 template <typename FindPeaksStep, typename ScoreStep>
-ParseResult run_chain(const ModelDef &model, const TensorView &tensor, const CellTransform &transform,
-                      const ParseParams &params, float stride, FindPeaksStep &&find_peaks_step,
-                      ScoreStep &&score_step) {
+ParseResult run_chain(const ModelDef &model, const TensorView &tensor,
+                      const CellTransform &transform, const ParseParams &params, float stride,
+                      FindPeaksStep &&find_peaks_step, ScoreStep &&score_step) {
   ParseResult result = validate_parse_input(model, tensor, transform, params, stride);
   if (!result.ok()) return result;
   const std::vector<std::vector<Peak>> peaks = find_peaks_step();

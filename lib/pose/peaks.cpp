@@ -104,7 +104,8 @@ void select_peaks(const MapView &map, int max_peaks, std::vector<PeakCandidate> 
   // Keep the best; ties go to the earlier cell so the result is deterministic.
   std::vector<size_t> order(c.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&c](size_t a, size_t b) { return c[a].value > c[b].value; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&c](size_t a, size_t b) { return c[a].value > c[b].value; });
   order.resize(static_cast<size_t>(std::max(0, max_peaks)));
   std::sort(order.begin(), order.end());
   std::vector<PeakCandidate> kept;
@@ -128,9 +129,9 @@ std::vector<std::vector<Peak>> find_all_peaks(const ModelDef &model, const Tenso
                                               const ParseParams &params) {
   std::vector<std::vector<Peak>> peaks(static_cast<size_t>(model.num_parts()));
   for (int p = 0; p < model.num_parts(); ++p) {
-    peaks[static_cast<size_t>(p)] =
-        find_peaks(t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride,
-                   t.col_stride, params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+    peaks[static_cast<size_t>(p)] = find_peaks(
+        t.channel(model.layout.heatmap_offset + p), t.height, t.width, t.row_stride, t.col_stride,
+        params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
   }
   return peaks;
 }

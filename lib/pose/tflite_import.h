@@ -4,9 +4,9 @@
 // TensorFlow Lite runtime, so this reads the flatbuffer (schema subset in
 // tflite_schema.fbs) into a pose::net::Graph (net/tflite_graph.h) and builds
 // that with pose::net::build_opencv_net() (net/opencv_graph.h), in NCHW, so a
-// .tflite model runs through the same Net as the Caffe/TensorFlow/ONNX formats. Quantized tensors are dequantised at load and
-// the net runs in float; the 8-bit value ranges of a fully quantized model are
-// kept as clamps, so the float net saturates where the uint8 one would.
+// .tflite model runs through the same Net as the Caffe/TensorFlow/ONNX formats. Quantized tensors
+// are dequantised at load and the net runs in float; the 8-bit value ranges of a fully quantized
+// model are kept as clamps, so the float net saturates where the uint8 one would.
 //
 // The net's single input is NCHW float holding the values of the TFLite input
 // tensor in its own domain: for a float input the float values, for a uint8

@@ -83,16 +83,16 @@ enum class PadMode { kExplicit, kSameUpper, kSameLower, kValid };
 enum class ResizeCoordinates { kAsymmetric, kHalfPixel, kAlignCorners };
 
 enum class OpKind {
-  kInput,          // the graph input: `channels` channels, any H x W
-  kConvolution,    // inputs[0]; weights/bias; groups (== channels for depthwise)
-  kChannelAffine,  // inputs[0] * scale[c] + shift[c] (a preprocessing Multiply/Add,
-                   // a batch norm, a TFLite input dequantisation)
-  kAdd,            // inputs[0] + inputs[1], same shape, then the activation
-  kConcat,         // inputs along channels, in order
-  kResize,         // inputs[0] to (H * zoom_h, W * zoom_w) output cells, or out_h x out_w
-  kMaxPool,        // window kernel_h x kernel_w, strides, padding
-  kAvgPool,        // same; padded cells are not counted in the mean
-  kActivation,     // inputs[0] through `activation` alone (when nothing to fuse into)
+  kInput,             // the graph input: `channels` channels, any H x W
+  kConvolution,       // inputs[0]; weights/bias; groups (== channels for depthwise)
+  kChannelAffine,     // inputs[0] * scale[c] + shift[c] (a preprocessing Multiply/Add,
+                      // a batch norm, a TFLite input dequantisation)
+  kAdd,               // inputs[0] + inputs[1], same shape, then the activation
+  kConcat,            // inputs along channels, in order
+  kResize,            // inputs[0] to (H * zoom_h, W * zoom_w) output cells, or out_h x out_w
+  kMaxPool,           // window kernel_h x kernel_w, strides, padding
+  kAvgPool,           // same; padded cells are not counted in the mean
+  kActivation,        // inputs[0] through `activation` alone (when nothing to fuse into)
   kMeanVarianceNorm,  // per channel over this frame's H x W: (x - mean) / sqrt(var + epsilon)
                       // (population variance), then * scale[c] + shift[c] and the
                       // activation. TensorFlow's FusedBatchNorm with is_training = true

@@ -489,11 +489,16 @@ template <typename T>
 T Importer::attr_or(int i, const char *key, T fallback) const {
   const AttrValue *a = attr(i, key);
   if (!a) return fallback;
-  if constexpr (std::is_same_v<T, std::string>) return a->s;
-  else if constexpr (std::is_same_v<T, float>) return a->f;
-  else if constexpr (std::is_same_v<T, bool>) return a->b;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return a->i;
-  else static_assert(sizeof(T) == 0, "no AttrValue field of this type");
+  if constexpr (std::is_same_v<T, std::string>)
+    return a->s;
+  else if constexpr (std::is_same_v<T, float>)
+    return a->f;
+  else if constexpr (std::is_same_v<T, bool>)
+    return a->b;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return a->i;
+  else
+    static_assert(sizeof(T) == 0, "no AttrValue field of this type");
 }
 
 void Importer::require_nhwc(int i) const {
