@@ -83,16 +83,16 @@ enum class PadMode { kExplicit, kSameUpper, kSameLower, kValid };
 enum class ResizeCoordinates { kAsymmetric, kHalfPixel, kAlignCorners };
 
 enum class OpKind {
-  kInput,          // the graph input: `channels` channels, any H x W
-  kConvolution,    // inputs[0]; weights/bias; groups (== channels for depthwise)
-  kChannelAffine,  // inputs[0] * scale[c] + shift[c] (a preprocessing Multiply/Add,
-                   // a batch norm, a TFLite input dequantisation)
-  kAdd,            // inputs[0] + inputs[1], same shape, then the activation
-  kConcat,         // inputs along channels, in order
-  kResize,         // inputs[0] to (H * zoom_h, W * zoom_w) output cells
-  kMaxPool,        // window kernel_h x kernel_w, strides, padding
-  kAvgPool,        // same; padded cells are not counted in the mean
-  kActivation,     // inputs[0] through `activation` alone (when nothing to fuse into)
+  kInput,             // the graph input: `channels` channels, any H x W
+  kConvolution,       // inputs[0]; weights/bias; groups (== channels for depthwise)
+  kChannelAffine,     // inputs[0] * scale[c] + shift[c] (a preprocessing Multiply/Add,
+                      // a batch norm, a TFLite input dequantisation)
+  kAdd,               // inputs[0] + inputs[1], same shape, then the activation
+  kConcat,            // inputs along channels, in order
+  kResize,            // inputs[0] to (H * zoom_h, W * zoom_w) output cells, or out_h x out_w
+  kMaxPool,           // window kernel_h x kernel_w, strides, padding
+  kAvgPool,           // same; padded cells are not counted in the mean
+  kActivation,        // inputs[0] through `activation` alone (when nothing to fuse into)
   kMeanVarianceNorm,  // per channel over this frame's H x W: (x - mean) / sqrt(var + epsilon)
                       // (population variance), then * scale[c] + shift[c] and the
                       // activation. TensorFlow's FusedBatchNorm with is_training = true
@@ -128,6 +128,9 @@ struct Node {
   // kResize.
   bool bilinear = true;  // false: nearest
   int zoom_h = 1, zoom_w = 1;
+  // > 0: this fixed output size instead of the zoom (a TensorFlow Lite resize
+  // that is not a whole zoom; the graph then runs at its file's input size only).
+  int out_h = 0, out_w = 0;
   ResizeCoordinates coordinates = ResizeCoordinates::kHalfPixel;
 
   // Fused into kConvolution, kChannelAffine, kAdd, kMeanVarianceNorm; the whole
