@@ -47,6 +47,19 @@ void check_positive(const std::string &op, const char *what, int v) {
   if (v <= 0) fail(op + ": " + what + " must be positive, the file says " + std::to_string(v));
 }
 
+// The zero points of `q`, copied byte-wise: the flatbuffers verifier checks a
+// vector's 4-byte length prefix but not that its int64 elements are 8-byte
+// aligned, so a hostile file can place them where Vector<int64_t>::Get would
+// be a misaligned load (UBSan; found by fuzz_tflite_import).
+std::vector<std::int64_t> zero_points_of(const tflite::QuantizationParameters *q) {
+  std::vector<std::int64_t> zeros;
+  if (!q || !q->zero_point()) return zeros;
+  zeros.resize(q->zero_point()->size());
+  if (!zeros.empty())
+    std::memcpy(zeros.data(), q->zero_point()->Data(), zeros.size() * sizeof(std::int64_t));
+  return zeros;
+}
+
 TfliteTensorInfo describe_tensor(const tflite::Tensor &t) {
   TfliteTensorInfo info;
   info.name = t.name() ? t.name()->str() : std::string();
@@ -56,8 +69,8 @@ TfliteTensorInfo describe_tensor(const tflite::Tensor &t) {
   if (q && q->scale() && q->scale()->size() >= 1 && t.type() != tflite::TensorType_FLOAT32) {
     info.quantized = true;
     info.scale = q->scale()->Get(0);
-    info.zero_point =
-        (q->zero_point() && q->zero_point()->size() >= 1) ? q->zero_point()->Get(0) : 0;
+    const std::vector<std::int64_t> zeros = zero_points_of(q);
+    info.zero_point = zeros.empty() ? 0 : zeros[0];
   }
   return info;
 }
@@ -226,7 +239,7 @@ const cv::Mat &TfliteFile::constant(int index) {
   int qdim = 0;
   if (const auto *q = t.quantization(); q && q->scale() && q->scale()->size() > 0) {
     scales.assign(q->scale()->begin(), q->scale()->end());
-    if (q->zero_point()) zeros.assign(q->zero_point()->begin(), q->zero_point()->end());
+    zeros = zero_points_of(q);
     qdim = q->quantized_dimension();
   }
   const bool integer =
@@ -298,9 +311,8 @@ bool TfliteFile::quantized_range(int index, float *lo, float *hi) const {
   if (!q || !q->scale() || q->scale()->size() != 1 || !integer_range(t.type(), &qlo, &qhi))
     return false;
   const float s = q->scale()->Get(0);
-  const float zp = (q->zero_point() && q->zero_point()->size() == 1)
-                       ? static_cast<float>(q->zero_point()->Get(0))
-                       : 0.0f;
+  const std::vector<std::int64_t> zeros = zero_points_of(q);
+  const float zp = zeros.size() == 1 ? static_cast<float>(zeros[0]) : 0.0f;
   *lo = s * (qlo - zp);
   *hi = s * (qhi - zp);
   return true;
