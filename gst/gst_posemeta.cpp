@@ -99,6 +99,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/parse.h"
+#include "pose_tensor_glue.h"
 #ifdef GST_POSE_HAVE_MQTT
 #include "pose/mqtt_publisher.h"
 #endif
@@ -666,18 +667,18 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
   const auto model = static_cast<pose::ModelType>(model_index);
   const pose::ModelDef &def = pose::model_def(model);
   const pose::ParseParams params = pose::ParseParams::defaults_for(model);
-  const auto stride = [](gsize v) { return static_cast<std::ptrdiff_t>(v); };
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  const pose::CellTransform to_frame = gst_pose_tensor_cell_transform(tm);
   for (int part = 0; part < def.num_parts(); ++part) {
     const int channel = def.layout.heatmap_offset + part;
     std::vector<pose::Peak> peaks;
-    if (channel < static_cast<int>(tm->channels))
-      peaks = pose::find_peaks(
-          tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
-          static_cast<int>(tm->width), stride(tm->row_stride), stride(tm->col_stride),
-          params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+    if (channel < view.channels)
+      peaks = pose::find_peaks(view.channel(channel), view.height, view.width, view.row_stride,
+                               view.col_stride, params.peak_threshold, params.max_peaks_per_part,
+                               params.refine_radius);
     for (const pose::Peak &pk : peaks) {
-      candidates->push_back(static_cast<gfloat>(tm->scale_x * pk.x + tm->offset_x));
-      candidates->push_back(static_cast<gfloat>(tm->scale_y * pk.y + tm->offset_y));
+      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_x(pk.x)));
+      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_y(pk.y)));
       candidates->push_back(pk.score);
     }
     counts->push_back(static_cast<guint>(peaks.size()));

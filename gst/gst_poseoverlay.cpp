@@ -55,6 +55,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/render.h"
+#include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);
 #define GST_CAT_DEFAULT gst_pose_overlay_debug
@@ -252,18 +253,8 @@ static GstFlowReturn show_tensor_channel(GstPoseOverlay *self, GstBuffer *buffer
                        s.show_channel, tm->channels, tm->channels - 1));
     return GST_FLOW_ERROR;
   }
-  pose::TensorView view{tm->data,
-                        static_cast<int>(tm->channels),
-                        static_cast<int>(tm->height),
-                        static_cast<int>(tm->width),
-                        static_cast<std::ptrdiff_t>(tm->channel_stride),
-                        static_cast<std::ptrdiff_t>(tm->row_stride),
-                        static_cast<std::ptrdiff_t>(tm->col_stride)};
-  pose::CellTransform t;
-  t.scale_x = tm->scale_x;
-  t.offset_x = tm->offset_x;
-  t.scale_y = tm->scale_y;
-  t.offset_y = tm->offset_y;
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  pose::CellTransform t = gst_pose_tensor_cell_transform(tm);
   // The transform maps to a frame of frame_width x frame_height; rescale if
   // this frame differs (the same size-ratio convention as the pose meta).
   if (tm->frame_width > 0 && tm->frame_height > 0) {
@@ -493,6 +484,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
+
+  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(), static_cast<GstPluginAPIFlags>(0));
 
   GST_DEBUG_CATEGORY_INIT(gst_pose_overlay_debug, "poseoverlay", 0, "pose skeleton overlay");
 }

@@ -60,6 +60,7 @@
 #include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
 #include "pose_parse_defaults.h"
+#include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
 #define GST_CAT_DEFAULT gst_pose_parse_debug
@@ -284,19 +285,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   }
   const pose::ParseParams params = s.resolve(model);
 
-  pose::TensorView view;
-  view.data = tm->data;
-  view.channels = static_cast<int>(tm->channels);
-  view.height = static_cast<int>(tm->height);
-  view.width = static_cast<int>(tm->width);
-  view.channel_stride = static_cast<std::ptrdiff_t>(tm->channel_stride);
-  view.row_stride = static_cast<std::ptrdiff_t>(tm->row_stride);
-  view.col_stride = static_cast<std::ptrdiff_t>(tm->col_stride);
-  pose::CellTransform transform;
-  transform.scale_x = tm->scale_x;
-  transform.offset_x = tm->offset_x;
-  transform.scale_y = tm->scale_y;
-  transform.offset_y = tm->offset_y;
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  const pose::CellTransform transform = gst_pose_tensor_cell_transform(tm);
   const float stride = tm->stride > 0 ? tm->stride : kDefaultStride;
 
   pose::ParseResult result;
@@ -518,4 +508,6 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_parse_set_caps);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_parse_sink_event);
+
+  gst_type_mark_as_plugin_api(gst_pose_parse_device_get_type(), static_cast<GstPluginAPIFlags>(0));
 }

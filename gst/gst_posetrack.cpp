@@ -610,4 +610,6 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_track_set_caps);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_track_sink_event);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_track_transform_ip);
+
+  gst_type_mark_as_plugin_api(gst_pose_track_predict_with_get_type(), static_cast<GstPluginAPIFlags>(0));
 }
