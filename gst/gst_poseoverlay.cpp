@@ -76,12 +76,14 @@ enum {
   PROP_COLOR_BY,
 };
 
-#define DEFAULT_RENDER_THRESHOLD 0.05f
-#define DEFAULT_LINE_THICKNESS 0
-#define DEFAULT_POINT_RADIUS 0
-#define DEFAULT_ALPHA 1.0
-#define DEFAULT_DRAW_IDS FALSE
-#define DEFAULT_DRAW_BOXES FALSE
+// The renderer's own defaults (pose::RenderParams), so the properties cannot
+// drift from the core.
+#define DEFAULT_RENDER_THRESHOLD (pose::RenderParams().render_threshold)
+#define DEFAULT_LINE_THICKNESS (pose::RenderParams().line_thickness)
+#define DEFAULT_POINT_RADIUS (pose::RenderParams().point_radius)
+#define DEFAULT_ALPHA (pose::RenderParams().alpha)
+#define DEFAULT_DRAW_IDS (pose::RenderParams().draw_ids)
+#define DEFAULT_DRAW_BOXES (pose::RenderParams().draw_boxes)
 #define DEFAULT_SHOW_CHANNEL -1
 #define DEFAULT_CHANNEL_ALPHA 0.7  // OpenPose's --alpha_heatmap
 #define DEFAULT_COLOR_BY GST_POSE_OVERLAY_COLOR_BY_PART

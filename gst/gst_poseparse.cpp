@@ -13,12 +13,11 @@
  *
  * Thresholds mean what they mean in the paper and in OpenPose, and every one
  * defaults to -1, "the model's default" for the model of the tensor
- * (`pose::ParseParams::defaults_for()`); they can change while PLAYING. For
- * COCO-18 the defaults were chosen by measured COCO AP on the shipped models
- * (peak-threshold 0.02, paf-threshold 0.01, min-above-fraction 0.75,
- * refine-radius 2; docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's.
- * OpenPose's own COCO values are peak-threshold=0.05 paf-threshold=0.05
- * min-above-fraction=0.95 refine-radius=1. Each person's `score` is
+ * (`pose::ParseParams::defaults_for()`, the core's table that the property
+ * descriptions quote); they can change while PLAYING. For COCO-18 the
+ * defaults were chosen by measured COCO AP on the shipped models
+ * (docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's. The values, and
+ * OpenPose's own for COCO, are in docs/ALGORITHM.md, section 2. Each person's `score` is
  * OpenPose's person score divided by its number of parts (the value
  * #GstPoseParse:min-score is compared with); ids are -1 ("not tracked"):
  * put `posetrack` after it for ids that follow each person.
@@ -51,8 +50,12 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
@@ -80,13 +83,13 @@ enum {
 };
 
 // -1 everywhere: "the model's default", resolved per buffer because the model
-// comes with the tensor.
+// comes with the tensor. max-people's 0 (no limit) is the core's default.
 #define DEFAULT_PEAK_THRESHOLD -1.0f
 #define DEFAULT_PAF_THRESHOLD -1.0f
 #define DEFAULT_MIN_ABOVE_FRACTION -1.0f
 #define DEFAULT_MIN_PARTS -1
 #define DEFAULT_MIN_SCORE -1.0f
-#define DEFAULT_MAX_PEOPLE 0
+#define DEFAULT_MAX_PEOPLE (pose::ParseParams().max_people)
 #define DEFAULT_MAX_PEAKS -1
 #define DEFAULT_REFINE_RADIUS -1
 #define DEFAULT_DROP_TENSOR FALSE
@@ -359,6 +362,32 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
 /* --- GObject ----------------------------------------------------------------- */
 
+// A property description that ends with the model defaults of `field`, read
+// from the core's table so that it cannot drift from it: "<text>; -1 = the
+// model's default: 0.02 for coco-18, 0.05 for body-25, 0.6 for mpi-15)"
+// (models with the same value share it; one value for all: "..., 3)").
+// Interned: property strings live as long as the class.
+template <typename T>
+static const gchar *blurb_with_model_defaults(const char *text, T pose::ParseDefaults::*field) {
+  std::vector<std::pair<std::string, std::string>> groups;  // value, "coco-18 and mpi-15"
+  for (const pose::ModelDef *m : pose::all_models()) {
+    gchar *value = g_strdup_printf("%g", static_cast<double>(m->defaults.*field));
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto &g) { return g.first == value; });
+    if (it == groups.end()) groups.emplace_back(value, std::string(m->name));
+    else it->second += " and " + std::string(m->name);
+    g_free(value);
+  }
+  std::string blurb = std::string(text) + "; -1 = the model's default";
+  if (groups.size() == 1) {
+    blurb += ", " + groups[0].first;
+  } else {
+    for (size_t i = 0; i < groups.size(); ++i)
+      blurb += (i == 0 ? ": " : ", ") + groups[i].first + " for " + groups[i].second;
+  }
+  return g_intern_string((blurb + ")").c_str());
+}
+
 static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GValue *value,
                                         GParamSpec *pspec) {
   auto *self = GST_POSE_PARSE(object);
@@ -430,35 +459,39 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_PEAK_THRESHOLD,
       g_param_spec_float("peak-threshold", "Peak threshold",
-                         "Heatmap value a part peak must exceed (OpenPose's NMS threshold; "
-                         "-1 = the model's default: 0.02 for COCO-18, 0.05 for BODY_25, 0.6 for "
-                         "MPI-15)",
+                         blurb_with_model_defaults("Heatmap value a part peak must exceed "
+                                                   "(OpenPose's NMS threshold",
+                                                   &pose::ParseDefaults::peak_threshold),
                          -1.f, G_MAXFLOAT, DEFAULT_PEAK_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_PAF_THRESHOLD,
       g_param_spec_float("paf-threshold", "PAF threshold",
-                         "Per-sample PAF . limb-direction value counted as support (OpenPose's "
-                         "inter threshold; -1 = the model's default: 0.01 for COCO-18 and MPI-15, "
-                         "0.05 for BODY_25)",
+                         blurb_with_model_defaults("Per-sample PAF . limb-direction value "
+                                                   "counted as support (OpenPose's inter threshold",
+                                                   &pose::ParseDefaults::paf_threshold),
                          -1.f, G_MAXFLOAT, DEFAULT_PAF_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_ABOVE_FRACTION,
       g_param_spec_float("min-above-fraction", "Minimum above fraction",
-                         "Fraction of line-integral samples that must exceed paf-threshold for a "
-                         "limb candidate (OpenPose's inter min above threshold; -1 = the model's "
-                         "default: 0.75 for COCO-18, 0.95 for BODY_25 and MPI-15)",
+                         blurb_with_model_defaults("Fraction of line-integral samples that must "
+                                                   "exceed paf-threshold for a limb candidate "
+                                                   "(OpenPose's inter min above threshold",
+                                                   &pose::ParseDefaults::min_above_fraction),
                          -1.f, 1.f, DEFAULT_MIN_ABOVE_FRACTION, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_PARTS,
       g_param_spec_int("min-parts", "Minimum parts",
-                       "People with fewer parts are dropped (OpenPose's min subset count; "
-                       "-1 = the model's default, 3)",
+                       blurb_with_model_defaults("People with fewer parts are dropped "
+                                                 "(OpenPose's min subset count",
+                                                 &pose::ParseDefaults::min_parts),
                        -1, G_MAXINT, DEFAULT_MIN_PARTS, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_SCORE,
       g_param_spec_float("min-score", "Minimum score",
-                         "People whose score divided by their part count is lower are dropped "
-                         "(OpenPose's min subset score; -1 = the model's default, 0.4)",
+                         blurb_with_model_defaults("People whose score divided by their part "
+                                                   "count is lower are dropped (OpenPose's min "
+                                                   "subset score",
+                                                   &pose::ParseDefaults::min_score),
                          -1.f, G_MAXFLOAT, DEFAULT_MIN_SCORE, playing));
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEOPLE,
@@ -469,15 +502,19 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEAKS,
       g_param_spec_int("max-peaks", "Maximum peaks",
-                       "Peaks kept per part heatmap, the strongest (-1 = the default, 127 as in "
-                       "OpenPose; 0 = no limit)",
+                       g_intern_string(
+                           ("Peaks kept per part heatmap, the strongest (-1 = the default, " +
+                            std::to_string(pose::ParseParams().max_peaks_per_part) +
+                            " as in OpenPose; 0 = no limit)")
+                               .c_str()),
                        -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
   g_object_class_install_property(
       gobject_class, PROP_REFINE_RADIUS,
       g_param_spec_int("refine-radius", "Refine radius",
-                       "Half-size in cells of the window whose weighted mean gives the sub-cell "
-                       "peak position (0 = integer cells; -1 = the model's default: 2 for "
-                       "COCO-18, 1 for BODY_25 and MPI-15)",
+                       blurb_with_model_defaults("Half-size in cells of the window whose "
+                                                 "weighted mean gives the sub-cell peak position "
+                                                 "(0 = integer cells",
+                                                 &pose::ParseDefaults::refine_radius),
                        -1, pose::kMaxRefineRadius, DEFAULT_REFINE_RADIUS, playing));
   g_object_class_install_property(
       gobject_class, PROP_DROP_TENSOR,

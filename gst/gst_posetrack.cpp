@@ -80,12 +80,14 @@ enum {
   PROP_PREDICT_WITH,
 };
 
-#define DEFAULT_MAX_LOST_FRAMES 30
-#define DEFAULT_MIN_SIMILARITY 0.2f
-#define DEFAULT_MIN_HITS 1
-#define DEFAULT_SMOOTH FALSE
-#define DEFAULT_SMOOTH_MIN_CUTOFF 1.0f
-#define DEFAULT_SMOOTH_BETA 3.0f
+// The tracker's own defaults (pose::track::TrackerParams, measured:
+// docs/TRACKING.md), so the properties cannot drift from the core.
+#define DEFAULT_MAX_LOST_FRAMES (pose::track::TrackerParams().max_lost_frames)
+#define DEFAULT_MIN_SIMILARITY (pose::track::TrackerParams().min_similarity)
+#define DEFAULT_MIN_HITS (pose::track::TrackerParams().min_hits)
+#define DEFAULT_SMOOTH (pose::track::TrackerParams().smooth)
+#define DEFAULT_SMOOTH_MIN_CUTOFF (pose::track::TrackerParams().smoothing.min_cutoff)
+#define DEFAULT_SMOOTH_BETA (pose::track::TrackerParams().smoothing.beta)
 #define DEFAULT_KEEP_RAW FALSE
 #define DEFAULT_PREDICT TRUE
 #define DEFAULT_PREDICT_WITH GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW

@@ -4,6 +4,7 @@
 // real model on tfpose-p3.jpg (3 people) and tfpose-cat.jpg (0).
 // First: gstcheck.h defines fail(), which breaks standard headers after it.
 #include "pose_test_paths.h"
+#include "pose_test_properties.h"
 
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstcheck.h>
@@ -18,6 +19,7 @@
 
 #include "gst_pose_config.h"
 #include "pose/models.h"
+#include "pose/parse.h"
 
 namespace {
 
@@ -297,6 +299,86 @@ GST_START_TEST(test_bad_tensor_errors) {
 }
 GST_END_TEST;
 
+// Every value a property accepts is one the core accepts: with each numeric
+// property at either end of its range the synthetic frame parses without a
+// stream error (refine-radius once accepted 16, the core only 0..8). The
+// descriptions quote the core's table, so they cannot drift from it.
+GST_START_TEST(test_property_ranges_are_the_cores) {
+  SyntheticTensor t;
+  t.add_person(20, 14);
+  const bool ok = pose_test_each_range_end(
+      "poseparse",
+      {"peak-threshold", "paf-threshold", "min-above-fraction", "min-parts", "min-score",
+       "max-people", "max-peaks", "refine-radius"},
+      [&](const std::string &setting) {
+        GstHarness *h = gst_harness_new_parse(("poseparse " + setting).c_str());
+        gst_harness_set_src_caps_str(h, kCaps);
+        const GstFlowReturn ret = gst_harness_push(h, t.make_buffer());
+        if (ret == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h));
+        gst_harness_teardown(h);
+        if (ret != GST_FLOW_OK) g_printerr("poseparse %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
+        return ret == GST_FLOW_OK;
+      });
+  fail_unless(ok, "a property value in range is refused by the core (see above)");
+  GstElement *e = gst_element_factory_make("poseparse", nullptr);
+  GParamSpec *radius = pose_test_property_spec(e, "refine-radius");
+  fail_unless_equals_int(G_PARAM_SPEC_INT(radius)->maximum, pose::kMaxRefineRadius);
+  fail_unless_equals_float(pose_test_property_default("poseparse", "max-people"),
+                           pose::ParseParams().max_people);
+  const std::string blurb = g_param_spec_get_blurb(pose_test_property_spec(e, "peak-threshold"));
+  for (const pose::ModelDef *m : pose::all_models()) {
+    gchar *expect = g_strdup_printf("%g for %s", m->defaults.peak_threshold, std::string(m->name).c_str());
+    fail_unless(blurb.find(expect) != std::string::npos, "\"%s\" not in \"%s\"", expect, blurb.c_str());
+    g_free(expect);
+  }
+  gst_object_unref(e);
+}
+GST_END_TEST;
+
+// docs/ALGORITHM.md, section 2, is where the docs give the defaults
+// ("| `peak_threshold` | 0.02 | 0.05 / 0.6 | ..."): its COCO-18 and
+// BODY_25 / MPI-15 cells are the core's table.
+GST_START_TEST(test_documented_defaults) {
+  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
+  fail_unless(root != nullptr, "GST_POSE_SOURCE_ROOT not set");
+  gchar *path = g_build_filename(root, "docs", "ALGORITHM.md", nullptr);
+  gchar *doc = nullptr;
+  fail_unless(g_file_get_contents(path, &doc, nullptr, nullptr), "cannot read %s", path);
+  const std::string text = doc;
+  g_free(doc);
+  g_free(path);
+  using pose::ModelType;
+  const pose::ParseParams coco = pose::ParseParams::defaults_for(ModelType::kCoco18),
+                          body = pose::ParseParams::defaults_for(ModelType::kBody25),
+                          mpi = pose::ParseParams::defaults_for(ModelType::kMpi15);
+  auto check = [&](const char *name, double c, double b, double m) {
+    const std::string key = std::string("| `") + name + "` | ";
+    const size_t at = text.find(key);
+    fail_unless(at != std::string::npos, "ALGORITHM.md has no row %s", key.c_str());
+    gchar *expect = b == m ? g_strdup_printf("%s%g | %g", key.c_str(), c, b)
+                           : g_strdup_printf("%s%g | %g / %g", key.c_str(), c, b, m);
+    const size_t line_end = text.find('\n', at);
+    const std::string row = text.substr(at, line_end - at);
+    // The COCO-18 cell may go on with a note ("2 (5x5 cells)").
+    const std::string coco_cell = row.substr(key.size(), row.find(" |", key.size()) - key.size());
+    gchar *coco_text = g_strdup_printf("%g", c);
+    const std::string plain = key + coco_text + row.substr(key.size() + coco_cell.size());
+    fail_unless(g_str_has_prefix(coco_cell.c_str(), coco_text) &&
+                    g_str_has_prefix(plain.c_str(), expect),
+                "ALGORITHM.md row\n%s\ndoes not start with the core's\n%s", row.c_str(), expect);
+    g_free(coco_text);
+    g_free(expect);
+  };
+  check("peak_threshold", coco.peak_threshold, body.peak_threshold, mpi.peak_threshold);
+  check("paf_threshold", coco.paf_threshold, body.paf_threshold, mpi.paf_threshold);
+  check("min_above_fraction", coco.min_above_fraction, body.min_above_fraction, mpi.min_above_fraction);
+  check("min_parts", coco.min_parts, body.min_parts, mpi.min_parts);
+  check("min_score", coco.min_score, body.min_score, mpi.min_score);
+  check("max_peaks_per_part", coco.max_peaks_per_part, body.max_peaks_per_part, mpi.max_peaks_per_part);
+  check("refine_radius", coco.refine_radius, body.refine_radius, mpi.refine_radius);
+}
+GST_END_TEST;
+
 // ---- The real model on real images ---------------------------------------------
 
 
@@ -346,6 +428,8 @@ static Suite *poseparse_suite() {
   tcase_add_test(tc, test_drop_tensor);
   tcase_add_test(tc, test_no_tensor_warns_once);
   tcase_add_test(tc, test_bad_tensor_errors);
+  tcase_add_test(tc, test_property_ranges_are_the_cores);
+  tcase_add_test(tc, test_documented_defaults);
   if (g_real_data) {
     TCase *real = tcase_create("real");
     tcase_set_timeout(real, 300);

@@ -19,6 +19,8 @@
 #include <gst/pose/pose_tensor_meta.h>
 
 #include "pose_test_paths.h"
+#include "pose_test_properties.h"
+#include "pose/track/tracker.h"
 
 namespace {
 
@@ -359,6 +361,36 @@ GST_START_TEST(test_bad_properties) {
 }
 GST_END_TEST;
 
+// The defaults are the tracker's (pose::track::TrackerParams), and with each
+// numeric property at either end of its range the element starts (the core's
+// TrackerParams::validate() accepts it) and tracks a person.
+GST_START_TEST(test_property_defaults_and_ranges_are_the_trackers) {
+  const pose::track::TrackerParams core;
+  fail_unless_equals_float(pose_test_property_default("posetrack", "min-similarity"), core.min_similarity);
+  fail_unless_equals_int(pose_test_property_default("posetrack", "max-lost-frames"), core.max_lost_frames);
+  fail_unless_equals_int(pose_test_property_default("posetrack", "min-hits"), core.min_hits);
+  fail_unless_equals_int(pose_test_property_default("posetrack", "smooth"), core.smooth);
+  fail_unless_equals_float(pose_test_property_default("posetrack", "smooth-min-cutoff"),
+                           core.smoothing.min_cutoff);
+  fail_unless_equals_float(pose_test_property_default("posetrack", "smooth-beta"), core.smoothing.beta);
+  const bool ok = pose_test_each_range_end(
+      "posetrack",
+      {"max-lost-frames", "min-similarity", "min-hits", "smooth-min-cutoff", "smooth-beta"},
+      [](const std::string &setting) {
+        GstHarness *h = new_harness(("smooth=true " + setting).c_str());
+        GstFlowReturn ret = GST_FLOW_OK;
+        for (int f = 0; f < 2 && ret == GST_FLOW_OK; ++f) {
+          ret = gst_harness_push(h, make_buffer(f, {{100, 100}}));
+          if (ret == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h));
+        }
+        gst_harness_teardown(h);
+        if (ret != GST_FLOW_OK) g_printerr("posetrack %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
+        return ret == GST_FLOW_OK;
+      });
+  fail_unless(ok, "a property value in range is refused by the tracker (see above)");
+}
+GST_END_TEST;
+
 // The shared video, 60 frames, the network on every second frame: every
 // frame has poses, the skipped ones predicted, with ids that stay few.
 GST_START_TEST(test_real_video_interval_2) {
@@ -442,6 +474,7 @@ static Suite *posetrack_suite(bool real) {
   tcase_add_test(tc, test_caps_change_and_flush_reset);
   tcase_add_test(tc, test_buffer_without_meta_passes);
   tcase_add_test(tc, test_bad_properties);
+  tcase_add_test(tc, test_property_defaults_and_ranges_are_the_trackers);
   if (real) {
     TCase *r = tcase_create("real");
     tcase_set_timeout(r, 300);
