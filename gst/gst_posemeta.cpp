@@ -100,11 +100,10 @@
 #include "pose/models.h"
 #include "pose/parse.h"
 #include "pose_tensor_glue.h"
-#ifdef GST_POSE_HAVE_MQTT
-#include "pose/mqtt_publisher.h"
-#endif
+#include "posemeta_mqtt.h"
 
-GST_DEBUG_CATEGORY_STATIC(gst_pose_meta_element_debug);
+// Shared with posemeta_mqtt.cpp.
+GST_DEBUG_CATEGORY(gst_pose_meta_element_debug);
 #define GST_CAT_DEFAULT gst_pose_meta_element_debug
 
 /* --- enums --------------------------------------------------------------- */
@@ -128,48 +127,6 @@ typedef enum {
   GST_POSE_META_FORMAT_JSON = 0,
   GST_POSE_META_FORMAT_OPENPOSE = 1,
 } GstPoseMetaFormat;
-
-/**
- * GstPoseMetaQueueFull:
- * @GST_POSE_META_QUEUE_FULL_DROP_OLDEST: drop the oldest waiting message
- * @GST_POSE_META_QUEUE_FULL_BLOCK: wait for room (the pipeline waits for the broker)
- */
-typedef enum {
-  GST_POSE_META_QUEUE_FULL_DROP_OLDEST = 0,
-  GST_POSE_META_QUEUE_FULL_BLOCK = 1,
-} GstPoseMetaQueueFull;
-
-/**
- * GstPoseMetaAuthFailure:
- * @GST_POSE_META_AUTH_FAILURE_ERROR: post an error (the pipeline stops)
- * @GST_POSE_META_AUTH_FAILURE_WARNING: post a warning and keep retrying
- */
-typedef enum {
-  GST_POSE_META_AUTH_FAILURE_ERROR = 0,
-  GST_POSE_META_AUTH_FAILURE_WARNING = 1,
-} GstPoseMetaAuthFailure;
-
-static GType gst_pose_meta_queue_full_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_QUEUE_FULL_DROP_OLDEST, "Drop the oldest waiting message", "drop-oldest"},
-      {GST_POSE_META_QUEUE_FULL_BLOCK, "Wait for room (stalls the pipeline)", "block"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaQueueFull", values));
-  return static_cast<GType>(id);
-}
-
-static GType gst_pose_meta_auth_failure_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_AUTH_FAILURE_ERROR, "Post an error: the pipeline stops", "error"},
-      {GST_POSE_META_AUTH_FAILURE_WARNING, "Post a warning and keep retrying", "warning"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaAuthFailure", values));
-  return static_cast<GType>(id);
-}
 
 static GType gst_pose_meta_keypoint_scale_get_type(void) {
   static gsize id = 0;
@@ -217,18 +174,8 @@ enum {
   PROP_POST_MESSAGES,
   PROP_LAYOUT,
   PROP_SOURCE,
-  PROP_QOS,
-  PROP_RETAIN,
-  PROP_CLIENT_ID,
-  PROP_KEEP_ALIVE,
-  PROP_TLS_CA_FILE,
-  PROP_TLS_CERT_FILE,
-  PROP_TLS_KEY_FILE,
-  PROP_MAX_QUEUED,
-  PROP_QUEUE_FULL,
-  PROP_FLUSH_TIMEOUT,
-  PROP_AUTH_FAILURE,
-  PROP_KEYPOINT_SCALE,
+  PROP_MQTT_FIRST,  // qos ... auth-failure (posemeta_mqtt.h)
+  PROP_KEYPOINT_SCALE = PROP_MQTT_FIRST + kPoseMetaMqttPropertyCount,
   PROP_PART_CANDIDATES,
 };
 
@@ -238,13 +185,6 @@ enum {
 #define DEFAULT_POST_MESSAGES FALSE
 #define DEFAULT_LAYOUT "coco-18"
 #define DEFAULT_SOURCE nullptr
-#define DEFAULT_QOS 1
-#define DEFAULT_RETAIN FALSE
-#define DEFAULT_KEEP_ALIVE 60
-#define DEFAULT_MAX_QUEUED 1000
-#define DEFAULT_QUEUE_FULL GST_POSE_META_QUEUE_FULL_DROP_OLDEST
-#define DEFAULT_FLUSH_TIMEOUT 5000
-#define DEFAULT_AUTH_FAILURE GST_POSE_META_AUTH_FAILURE_ERROR
 #define DEFAULT_KEYPOINT_SCALE GST_POSE_KEYPOINT_SCALE_PIXELS
 #define DEFAULT_PART_CANDIDATES FALSE
 
@@ -260,24 +200,11 @@ struct Settings {
   bool post_messages = DEFAULT_POST_MESSAGES;
   std::string layout = DEFAULT_LAYOUT;
   std::string source;  // empty: "<pipeline>.<element>"
-  // MQTT (location mqtt://...)
-  int qos = DEFAULT_QOS;
-  bool retain = DEFAULT_RETAIN;
-  std::string client_id, tls_ca_file, tls_cert_file, tls_key_file;
-  int keep_alive = DEFAULT_KEEP_ALIVE;
-  guint max_queued = DEFAULT_MAX_QUEUED;
-  GstPoseMetaQueueFull queue_full = DEFAULT_QUEUE_FULL;
-  guint flush_timeout_ms = DEFAULT_FLUSH_TIMEOUT;
-  GstPoseMetaAuthFailure auth_failure = DEFAULT_AUTH_FAILURE;
+  PoseMetaMqttSettings mqtt;  // location mqtt://...
   // format=openpose export
   GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
   bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
-
-bool is_mqtt_location(const std::string &location) {
-  return g_str_has_prefix(location.c_str(), "mqtt://") ||
-         g_str_has_prefix(location.c_str(), "mqtts://");
-}
 
 struct PoseMetaElementPriv {
   std::mutex lock;  // guards settings
@@ -298,13 +225,11 @@ struct PoseMetaElementPriv {
   std::string input_path;  // empty: a stream
   bool input_is_image = false;
   bool warned_no_tensor = false;
-#ifdef GST_POSE_HAVE_MQTT
-  std::unique_ptr<pose::mqtt::Publisher> publisher;  // location mqtt://...
-  std::string topic;
-  std::string broker;  // host:port, for messages
-#endif
+  std::unique_ptr<PoseMetaMqtt> mqtt;  // location mqtt://...
 
-  PoseMetaElementPriv() { gst_video_info_init(&info); }
+  explicit PoseMetaElementPriv(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
+    gst_video_info_init(&info);
+  }
   ~PoseMetaElementPriv() { clear_imported(); }
   void clear_imported() {
     for (auto &kv : imported) gst_buffer_unref(kv.second);
@@ -488,109 +413,16 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
 
 /* --- export --------------------------------------------------------------- */
 
-#ifdef GST_POSE_HAVE_MQTT
-// Runs on the publisher's network thread: warnings and errors go to the bus.
-static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event,
-                          const std::string &detail) {
-  PoseMetaElementPriv *p = self->priv;
-  const Settings &s = p->active;
-  switch (event) {
-    case pose::mqtt::Event::Connected:
-      GST_INFO_OBJECT(self, "connected to the MQTT broker at %s", detail.c_str());
-      break;
-    case pose::mqtt::Event::ConnectionFailed:
-      GST_ELEMENT_WARNING(
-          self, RESOURCE, OPEN_WRITE,
-          ("MQTT broker at %s unreachable, retrying with backoff", p->broker.c_str()),
-          ("%s; meanwhile up to max-queued=%u messages wait (queue-full decides "
-           "what happens beyond)",
-           detail.c_str(), s.max_queued));
-      break;
-    case pose::mqtt::Event::AuthFailed:
-      if (s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR)
-        GST_ELEMENT_ERROR(self, RESOURCE, NOT_AUTHORIZED,
-                          ("The MQTT broker at %s refused the credentials: %s", p->broker.c_str(),
-                           detail.c_str()),
-                          ("check user and password in location "
-                           "(mqtt://user:password@host:port/topic) against the broker's password "
-                           "file; auth-failure=warning keeps the pipeline running"));
-      else
-        GST_ELEMENT_WARNING(self, RESOURCE, NOT_AUTHORIZED,
-                            ("The MQTT broker at %s refused the credentials: %s; retrying",
-                             p->broker.c_str(), detail.c_str()),
-                            ("check user and password in location "
-                             "(mqtt://user:password@host:port/topic)"));
-      break;
-    case pose::mqtt::Event::Dropped:
-      GST_ELEMENT_WARNING(
-          self, RESOURCE, WRITE,
-          ("MQTT messages dropped: broker at %s too slow or unreachable", p->broker.c_str()),
-          ("%s", detail.c_str()));
-      break;
-  }
-}
-#endif
-
-static bool open_mqtt(GstPoseMetaElement *self, const Settings &s) {
-#ifdef GST_POSE_HAVE_MQTT
-  PoseMetaElementPriv *p = self->priv;
-  pose::mqtt::Config config;
-  std::string error;
-  if (!pose::mqtt::parse_url(s.location, &config.url, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT location: %s", error.c_str()),
-                      ("expected mqtt://[user[:password]@]host[:port]/topic"));
-    return false;
-  }
-  p->topic = pose::mqtt::expand_topic(config.url.topic, p->source);
-  if (!pose::mqtt::Publisher::check_topic(p->topic, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT topic: %s", error.c_str()), (nullptr));
-    return false;
-  }
-  p->broker = config.url.host + ":" + std::to_string(config.url.port);
-  config.client_id = s.client_id;
-  config.keep_alive_s = s.keep_alive;
-  config.qos = s.qos;
-  config.retain = s.retain;
-  config.ca_file = s.tls_ca_file;
-  config.cert_file = s.tls_cert_file;
-  config.key_file = s.tls_key_file;
-  config.max_queued = s.max_queued;
-  config.full_policy = s.queue_full == GST_POSE_META_QUEUE_FULL_BLOCK
-                           ? pose::mqtt::FullPolicy::Block
-                           : pose::mqtt::FullPolicy::DropOldest;
-  config.auth_failure = s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR
-                            ? pose::mqtt::AuthFailure::Fatal
-                            : pose::mqtt::AuthFailure::Retry;
-  p->publisher = std::make_unique<pose::mqtt::Publisher>(
-      config, [self](pose::mqtt::Event e, const std::string &d) { on_mqtt_event(self, e, d); });
-  if (!p->publisher->start(&error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
-                      ("Cannot publish to %s: %s", s.location.c_str(), error.c_str()), (nullptr));
-    p->publisher.reset();
-    return false;
-  }
-  GST_INFO_OBJECT(self, "publishing to %s topic \"%s\" (QoS %d)", p->broker.c_str(),
-                  p->topic.c_str(), s.qos);
-  return true;
-#else
-  GST_ELEMENT_ERROR(
-      self, RESOURCE, SETTINGS,
-      ("Cannot publish to \"%s\": gst-pose was built without MQTT support", s.location.c_str()),
-      ("install libmosquitto-dev and rebuild (meson finds it automatically)"));
-  return false;
-#endif
-}
-
 static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   PoseMetaElementPriv *p = self->priv;
   if (s.location.empty()) return true;
-  if (is_mqtt_location(s.location)) {
+  if (posemeta_is_mqtt_location(s.location)) {
     if (s.format != GST_POSE_META_FORMAT_JSON) {
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
                         ("An MQTT location takes format=json (gst-pose/1 messages)"), (nullptr));
       return false;
     }
-    return open_mqtt(self, s);
+    return p->mqtt->open(s.location, p->source, s.mqtt);
   }
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
     if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
@@ -617,22 +449,6 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
     return false;
   }
   return true;
-}
-
-// Waits (up to flush-timeout) until the broker has every queued message.
-static void flush_mqtt(GstPoseMetaElement *self) {
-#ifdef GST_POSE_HAVE_MQTT
-  PoseMetaElementPriv *p = self->priv;
-  if (!p->publisher) return;
-  const auto timeout = std::chrono::milliseconds(p->active.flush_timeout_ms);
-  if (!p->publisher->flush(timeout) && !p->publisher->failed())
-    GST_ELEMENT_WARNING(self, RESOURCE, WRITE,
-                        ("%zu MQTT messages not delivered to %s within flush-timeout=%u ms",
-                         p->publisher->pending(), p->broker.c_str(), p->active.flush_timeout_ms),
-                        ("the broker is slow or unreachable; raise flush-timeout to wait longer"));
-#else
-  (void)self;
-#endif
 }
 
 static bool flush_export(GstPoseMetaElement *self) {
@@ -714,16 +530,7 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
   PoseMetaElementPriv *p = self->priv;
   const Settings &s = p->active;
   if (s.location.empty()) return true;
-#ifdef GST_POSE_HAVE_MQTT
-  if (p->publisher) {
-    // Off the streaming thread: this only queues (or waits with queue-full=block).
-    if (!p->publisher->publish(p->topic, json_line)) {
-      if (p->publisher->failed()) return false;  // the error is on the bus already
-      GST_DEBUG_OBJECT(self, "publish refused (flushing or stopping)");
-    }
-    return true;
-  }
-#endif
+  if (p->mqtt->is_open()) return p->mqtt->publish(json_line);
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
     const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
     const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
@@ -880,15 +687,11 @@ static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEve
   // (and reaches the application).
   if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
     flush_export(self);
-    flush_mqtt(self);
+    self->priv->mqtt->flush();
   }
-#ifdef GST_POSE_HAVE_MQTT
   // A publish() waiting for room (queue-full=block) lets go on a flushing seek.
-  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START)
-    self->priv->publisher->set_cancelled(true);
-  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP)
-    self->priv->publisher->set_cancelled(false);
-#endif
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) self->priv->mqtt->set_cancelled(true);
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) self->priv->mqtt->set_cancelled(false);
   return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
 }
 
@@ -957,29 +760,16 @@ static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   p->file = nullptr;
   p->file_is_stdout = false;
   p->clear_imported();
-#ifdef GST_POSE_HAVE_MQTT
-  if (p->publisher) {
-    p->publisher->stop();
-    const pose::mqtt::Stats st = p->publisher->stats();
-    GST_INFO_OBJECT(self,
-                    "MQTT: %" G_GUINT64_FORMAT " queued, %" G_GUINT64_FORMAT
-                    " delivered, %" G_GUINT64_FORMAT " dropped, %" G_GUINT64_FORMAT " reconnects",
-                    st.queued, st.delivered, st.dropped, st.reconnects);
-    p->publisher.reset();
-  }
-#endif
+  p->mqtt->stop();
   return ok;
 }
 
 static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *element,
                                                                GstStateChange transition) {
-#ifdef GST_POSE_HAVE_MQTT
   // Going down: release a streaming thread waiting for queue room, or the
   // pads could not be deactivated.
-  auto *self = GST_POSE_META_ELEMENT(element);
-  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY && self->priv->publisher)
-    self->priv->publisher->set_cancelled(true);
-#endif
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY)
+    GST_POSE_META_ELEMENT(element)->priv->mqtt->set_cancelled(true);
   return GST_ELEMENT_CLASS(gst_pose_meta_element_parent_class)->change_state(element, transition);
 }
 
@@ -1013,39 +803,6 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
     case PROP_SOURCE:
       s.source = g_value_get_string(value) ? g_value_get_string(value) : "";
       break;
-    case PROP_QOS:
-      s.qos = g_value_get_int(value);
-      break;
-    case PROP_RETAIN:
-      s.retain = g_value_get_boolean(value);
-      break;
-    case PROP_CLIENT_ID:
-      s.client_id = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_KEEP_ALIVE:
-      s.keep_alive = g_value_get_int(value);
-      break;
-    case PROP_TLS_CA_FILE:
-      s.tls_ca_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_TLS_CERT_FILE:
-      s.tls_cert_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_TLS_KEY_FILE:
-      s.tls_key_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_MAX_QUEUED:
-      s.max_queued = g_value_get_uint(value);
-      break;
-    case PROP_QUEUE_FULL:
-      s.queue_full = static_cast<GstPoseMetaQueueFull>(g_value_get_enum(value));
-      break;
-    case PROP_FLUSH_TIMEOUT:
-      s.flush_timeout_ms = g_value_get_uint(value);
-      break;
-    case PROP_AUTH_FAILURE:
-      s.auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
-      break;
     case PROP_KEYPOINT_SCALE:
       s.keypoint_scale = static_cast<GstPoseKeypointScale>(g_value_get_enum(value));
       break;
@@ -1053,7 +810,9 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
       s.part_candidates = g_value_get_boolean(value);
       break;
     default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      if (prop_id < PROP_MQTT_FIRST ||
+          !posemeta_mqtt_set_property(&s.mqtt, prop_id - PROP_MQTT_FIRST, value))
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
@@ -1081,39 +840,6 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
     case PROP_SOURCE:
       g_value_set_string(value, s.source.empty() ? nullptr : s.source.c_str());
       break;
-    case PROP_QOS:
-      g_value_set_int(value, s.qos);
-      break;
-    case PROP_RETAIN:
-      g_value_set_boolean(value, s.retain);
-      break;
-    case PROP_CLIENT_ID:
-      g_value_set_string(value, s.client_id.empty() ? nullptr : s.client_id.c_str());
-      break;
-    case PROP_KEEP_ALIVE:
-      g_value_set_int(value, s.keep_alive);
-      break;
-    case PROP_TLS_CA_FILE:
-      g_value_set_string(value, s.tls_ca_file.empty() ? nullptr : s.tls_ca_file.c_str());
-      break;
-    case PROP_TLS_CERT_FILE:
-      g_value_set_string(value, s.tls_cert_file.empty() ? nullptr : s.tls_cert_file.c_str());
-      break;
-    case PROP_TLS_KEY_FILE:
-      g_value_set_string(value, s.tls_key_file.empty() ? nullptr : s.tls_key_file.c_str());
-      break;
-    case PROP_MAX_QUEUED:
-      g_value_set_uint(value, s.max_queued);
-      break;
-    case PROP_QUEUE_FULL:
-      g_value_set_enum(value, s.queue_full);
-      break;
-    case PROP_FLUSH_TIMEOUT:
-      g_value_set_uint(value, s.flush_timeout_ms);
-      break;
-    case PROP_AUTH_FAILURE:
-      g_value_set_enum(value, s.auth_failure);
-      break;
     case PROP_KEYPOINT_SCALE:
       g_value_set_enum(value, s.keypoint_scale);
       break;
@@ -1121,12 +847,14 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
       g_value_set_boolean(value, s.part_candidates);
       break;
     default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      if (prop_id < PROP_MQTT_FIRST ||
+          !posemeta_mqtt_get_property(s.mqtt, prop_id - PROP_MQTT_FIRST, value))
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
 static void gst_pose_meta_element_init(GstPoseMetaElement *self) {
-  self->priv = new PoseMetaElementPriv;
+  self->priv = new PoseMetaElementPriv(GST_ELEMENT(self));
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
   gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), TRUE);
 }
@@ -1195,68 +923,7 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                           "Stream name written as \"source\" in every message and put in the "
                           "topic's {source}; none: \"<pipeline name>.<element name>\"",
                           DEFAULT_SOURCE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_QOS,
-      g_param_spec_int("qos", "QoS",
-                       "MQTT quality of service: 0 at most once, 1 at least once, 2 "
-                       "exactly once",
-                       0, 2, DEFAULT_QOS, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_RETAIN,
-      g_param_spec_boolean(
-          "retain", "Retain",
-          "MQTT retain flag: the broker keeps the last message for new subscribers", DEFAULT_RETAIN,
-          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_CLIENT_ID,
-      g_param_spec_string("client-id", "Client id",
-                          "MQTT client id (unique per broker); none: a random one", nullptr,
-                          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_KEEP_ALIVE,
-      g_param_spec_int("keep-alive", "Keep-alive",
-                       "MQTT keep-alive in seconds: a silent connection is pinged, a dead one "
-                       "detected and reconnected",
-                       5, 65535, DEFAULT_KEEP_ALIVE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_CA_FILE,
-      g_param_spec_string("tls-ca-file", "TLS CA file",
-                          "PEM CA certificate(s) that verify the broker; setting it turns TLS on "
-                          "(mqtts:// uses the system's CAs without it)",
-                          nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_CERT_FILE,
-      g_param_spec_string(
-          "tls-cert-file", "TLS certificate file",
-          "PEM client certificate, for brokers that require one (with tls-key-file)", nullptr,
-          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_KEY_FILE,
-      g_param_spec_string("tls-key-file", "TLS key file",
-                          "PEM private key of tls-cert-file (unencrypted)", nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MAX_QUEUED,
-      g_param_spec_uint("max-queued", "Max queued",
-                        "MQTT messages waiting for the broker (not counting up to 20 sent and "
-                        "awaiting acknowledgement); beyond it queue-full applies",
-                        1, G_MAXINT, DEFAULT_MAX_QUEUED, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_QUEUE_FULL,
-      g_param_spec_enum("queue-full", "Queue full",
-                        "When max-queued messages wait: drop the oldest, or block the pipeline",
-                        gst_pose_meta_queue_full_get_type(), DEFAULT_QUEUE_FULL, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_FLUSH_TIMEOUT,
-      g_param_spec_uint("flush-timeout", "Flush timeout",
-                        "At EOS, how long (ms) to wait for the broker to acknowledge every queued "
-                        "message before EOS goes on",
-                        0, G_MAXUINT, DEFAULT_FLUSH_TIMEOUT, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_AUTH_FAILURE,
-      g_param_spec_enum("auth-failure", "Auth failure",
-                        "When the broker refuses user/password: error stops the pipeline, warning "
-                        "keeps it running and retries",
-                        gst_pose_meta_auth_failure_get_type(), DEFAULT_AUTH_FAILURE, ready));
+  posemeta_mqtt_install_properties(gobject_class, PROP_MQTT_FIRST, ready);
 
   g_object_class_install_property(
       gobject_class, PROP_KEYPOINT_SCALE,
@@ -1289,10 +956,6 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
 
   gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(),
                               static_cast<GstPluginAPIFlags>(0));
 }
