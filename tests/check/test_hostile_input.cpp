@@ -14,6 +14,7 @@
 #include "pose/parse.h"
 #include "pose/preprocess.h"
 #include "pose_test_paths.h"
+#include "pose_test_tempdir.h"
 
 #include <glib/gstdio.h>
 #include <gst/app/gstappsink.h>
@@ -28,38 +29,6 @@ namespace {
 
 std::string g_data_dir;
 std::string g_model;  // empty: the element tests that need it are skipped
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("hostile-XXXXXX", nullptr);
-  ~TempDir() {
-    GDir *d = g_dir_open(path, 0, nullptr);
-    while (const gchar *name = d ? g_dir_read_name(d) : nullptr) {
-      gchar *f = g_build_filename(path, name, nullptr);
-      if (g_file_test(f, G_FILE_TEST_IS_DIR)) {
-        GDir *sub = g_dir_open(f, 0, nullptr);
-        while (const gchar *n2 = sub ? g_dir_read_name(sub) : nullptr) {
-          gchar *f2 = g_build_filename(f, n2, nullptr);
-          g_remove(f2);
-          g_free(f2);
-        }
-        if (sub) g_dir_close(sub);
-        g_rmdir(f);
-      } else {
-        g_remove(f);
-      }
-      g_free(f);
-    }
-    if (d) g_dir_close(d);
-    g_rmdir(path);
-    g_free(path);
-  }
-  std::string file(const char *name) const {
-    gchar *f = g_build_filename(path, name, nullptr);
-    std::string s(f);
-    g_free(f);
-    return s;
-  }
-};
 
 std::string nested(int levels) {
   return "{\"frame\":0,\"x\":" + std::string(levels, '[') + std::string(levels, ']') + "}";
@@ -289,7 +258,7 @@ void write_file(const std::string &path, const std::string &bytes) {
 }  // namespace
 
 GST_START_TEST(test_import_deep_nesting) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("deep.jsonl");
   write_file(path, frame_with_x("5") + "\n" + nested(80000) + "\n");
   ImportRun r = run_import("location=" + path, 2);
@@ -310,7 +279,7 @@ GST_START_TEST(test_import_deep_nesting) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_of_files_that_are_not_json) {
-  TempDir dir;
+  PoseTestTempDir dir;
   // A binary file (an MP4 begins with a size word holding NUL bytes): it was
   // "read" as no frames, with no error.
   const std::string bin = dir.file("video.mp4");
@@ -340,7 +309,7 @@ GST_START_TEST(test_import_of_files_that_are_not_json) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_truncated_last_line) {
-  TempDir dir;
+  PoseTestTempDir dir;
   // Two whole frames and a third cut mid-line (the writer was killed): the
   // cut is reported, frames 0 and 1 still attach.
   const std::string path = dir.file("cut.jsonl");

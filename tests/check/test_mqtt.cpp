@@ -6,6 +6,7 @@
 // warning, as auth-failure says), an unreachable broker never blocks the
 // pipeline, 10,000 frames at full speed lose nothing. Exits 77 without the
 // mosquitto or openssl programs.
+#include "pose_test_tempdir.h"
 #include <gst/app/gstappsrc.h>
 #include <gst/check/gstcheck.h>
 #include <gst/pose/pose_json.h>
@@ -44,23 +45,6 @@ std::string find_program(const char *name) {
   }
   return s;
 }
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("mqtt-XXXXXX", nullptr);
-  ~TempDir() {
-    if (GDir *d = g_dir_open(path, 0, nullptr)) {
-      while (const gchar *n = g_dir_read_name(d)) {
-        gchar *f = g_build_filename(path, n, nullptr);
-        g_unlink(f);
-        g_free(f);
-      }
-      g_dir_close(d);
-    }
-    g_rmdir(path);
-    g_free(path);
-  }
-  std::string file(const char *name) const { return std::string(path) + "/" + name; }
-};
 
 void write_file(const std::string &path, const std::string &text) {
   fail_unless(g_file_set_contents(path.c_str(), text.c_str(), -1, nullptr), "cannot write %s",
@@ -116,7 +100,7 @@ std::set<GPid> &running_brokers() {
 // persistence in its directory (so a restart keeps subscriber sessions).
 class Broker {
  public:
-  explicit Broker(const TempDir &dir, const std::string &extra = "", int port = 0)
+  explicit Broker(const PoseTestTempDir &dir, const std::string &extra = "", int port = 0)
       : dir_(dir), port_(port ? port : free_port()) {
     conf_ = dir.file("mosquitto.conf");
     // Running as root, mosquitto would switch to user "mosquitto", who cannot
@@ -169,7 +153,7 @@ class Broker {
   }
 
  private:
-  const TempDir &dir_;
+  const PoseTestTempDir &dir_;
   int port_;
   std::string conf_;
   GPid pid_ = 0;
@@ -341,7 +325,7 @@ bool have_tools() {
 // arrives, in order, on the {source}-expanded topic, and is the very text of
 // the bus message (the file export writes the same one).
 GST_START_TEST(test_in_order_with_content) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   Subscriber sub(broker.port(), "gst-pose/+/poses");
   constexpr int kFrames = 30, kW = 64, kH = 48;
@@ -400,7 +384,7 @@ GST_END_TEST;
 // 200 frames at 100 fps; the broker is stopped after ~0.6 s and restarted
 // 0.4 s later. The subscriber (persistent session) gets every frame number.
 GST_START_TEST(test_qos1_survives_broker_restart) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   constexpr int kFrames = 200;
   std::thread restarter;
@@ -441,7 +425,7 @@ GST_END_TEST;
 // up. The subscriber's persistent session was made before, so the broker
 // keeps what arrives before the subscriber is back.
 GST_START_TEST(test_broker_down_at_start) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   constexpr int kFrames = 150;
   Subscriber sub(broker.port(), "late/poses");
@@ -475,7 +459,7 @@ GST_END_TEST;
 // TLS with a CA made here: a broker certificate for 127.0.0.1 signed by it is
 // verified; with another CA the connection is refused (a warning, nothing sent).
 GST_START_TEST(test_tls_ca_verified) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string ossl = find_program("openssl");
   auto ca = [&](const std::string &name) {
     run_or_fail({ossl, "req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
@@ -537,7 +521,7 @@ GST_END_TEST;
 // an error on the bus naming the cause (auth-failure=error), or a warning with
 // the pipeline running to EOS (auth-failure=warning).
 GST_START_TEST(test_wrong_password) {
-  TempDir dir;
+  PoseTestTempDir dir;
   run_or_fail(
       {find_program("mosquitto_passwd"), "-b", "-c", dir.file("passwd"), "camera", "s3cret"});
   Broker broker(dir, "allow_anonymous false\npassword_file " + dir.file("passwd") + "\n");
@@ -606,7 +590,7 @@ GST_END_TEST;
 // is acknowledged) is a slow broker at its worst: 3000 frames still pass at
 // full speed, the queue drops the oldest, EOS waits flush-timeout only.
 GST_START_TEST(test_stalled_broker_never_blocks) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   broker.signal(SIGSTOP);
   const BusLog log = run_pipeline("videotestsrc num-buffers=3000 ! video/x-raw,width=16,height=16 ! "
@@ -628,7 +612,7 @@ GST_END_TEST;
 // 10,000 frames as fast as videotestsrc makes them, QoS 1, a queue big
 // enough: every frame arrives, in order.
 GST_START_TEST(test_ten_thousand_frames) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   Subscriber sub(broker.port(), "bulk/poses");
   constexpr int kFrames = 10000;
@@ -652,7 +636,7 @@ GST_END_TEST;
 // flight; mosquitto 2.0 acknowledges but drops incoming QoS 2 beyond them):
 // every frame reaches the subscriber.
 GST_START_TEST(test_qos2_default_broker) {
-  TempDir dir;
+  PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   Subscriber sub(broker.port(), "qos2/poses");
   constexpr int kFrames = 2000;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pose_test_paths.h"
+#include "pose_test_tempdir.h"
 
 #include <glib/gstdio.h>
 #include <gst/check/gstcheck.h>
@@ -19,29 +20,6 @@ namespace {
 constexpr double kW = 600, kH = 471;
 
 std::string image() { return pose_test_shared_data_dir() + "/images/tfpose-p3.jpg"; }
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("openpose-XXXXXX", nullptr);
-  ~TempDir() {
-    remove(path);
-    g_free(path);
-  }
-  static void remove(const gchar *dir) {
-    if (GDir *d = g_dir_open(dir, 0, nullptr)) {
-      while (const gchar *n = g_dir_read_name(d)) {
-        gchar *f = g_build_filename(dir, n, nullptr);
-        if (g_file_test(f, G_FILE_TEST_IS_DIR))
-          remove(f);
-        else
-          g_unlink(f);
-        g_free(f);
-      }
-      g_dir_close(d);
-    }
-    g_rmdir(dir);
-  }
-  std::string file(const std::string &name) const { return std::string(path) + "/" + name; }
-};
 
 void run(const std::string &launch) {
   GError *error = nullptr;
@@ -107,7 +85,7 @@ OpenPoseFile read_openpose(const std::string &path) {
 }
 
 // One inference, three exports (a tee): pixels with part candidates, 0..1, -1..1.
-void export_all(const TempDir &tmp) {
+void export_all(const PoseTestTempDir &tmp) {
   const std::string out = " ! queue ! posemeta format=openpose location=";
   run("filesrc location=" + image() + " ! jpegdec ! videoconvert ! posepaf ! poseparse ! tee name=t " +
       "t." + out + tmp.file("px") + " part-candidates=true ! fakesink " +
@@ -119,7 +97,7 @@ void export_all(const TempDir &tmp) {
 
 // (Each test runs the model once; under ASan that is the cost that counts.)
 GST_START_TEST(test_image_name_and_candidates) {
-  TempDir tmp;
+  PoseTestTempDir tmp;
   export_all(tmp);
   const std::string dir = tmp.file("px");
   const std::vector<std::string> names = names_in(dir);
@@ -165,7 +143,7 @@ GST_START_TEST(test_image_name_and_candidates) {
 GST_END_TEST;
 
 GST_START_TEST(test_keypoint_scale) {
-  TempDir tmp;
+  PoseTestTempDir tmp;
   export_all(tmp);
   const std::string name = "/tfpose-p3_keypoints.json";
   const OpenPoseFile px = read_openpose(tmp.file("px") + name),

@@ -1,5 +1,7 @@
 // JSON forms of GstPoseMeta: round trips of the gst-pose form and OpenPose's
 // --write_json form, the exact schema, and errors with line numbers.
+#include "pose_test_paths.h"
+
 #include <gst/check/gstcheck.h>
 #include <gst/pose/pose_json.h>
 #include <json-glib/json-glib.h>
@@ -146,11 +148,8 @@ GST_END_TEST;
 // gst-pose/1 schema ("| `coco-18` | 0 Nose, 1 Neck, ..."): they are the
 // layouts' own.
 GST_START_TEST(test_documented_layouts) {
-  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
-  fail_unless(root != nullptr, "GST_POSE_SOURCE_ROOT not set");
-  gchar *path = g_build_filename(root, "docs", "METADATA.md", nullptr);
-  gchar *doc = nullptr;
-  fail_unless(g_file_get_contents(path, &doc, nullptr, nullptr), "cannot read %s", path);
+  const std::string doc = pose_test_source_text("docs/METADATA.md");
+  fail_unless(!doc.empty(), "cannot read docs/METADATA.md of the source tree");
   for (const char *name : {"coco-18", "body-25", "mpi-15"}) {
     GstPoseLayout *layout = gst_pose_layout_new_from_name(name);
     std::string row = std::string("| `") + name + "` | ";
@@ -158,11 +157,9 @@ GST_START_TEST(test_documented_layouts) {
       row +=
           (k ? ", " : "") + std::to_string(k) + " " + gst_pose_layout_get_keypoint_name(layout, k);
     row += " |\n";
-    fail_unless(strstr(doc, row.c_str()) != nullptr, "METADATA.md lacks the row\n%s", row.c_str());
+    fail_unless(doc.find(row) != std::string::npos, "METADATA.md lacks the row\n%s", row.c_str());
     gst_pose_layout_unref(layout);
   }
-  g_free(doc);
-  g_free(path);
 }
 GST_END_TEST;
 

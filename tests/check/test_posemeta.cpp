@@ -1,6 +1,7 @@
 // posemeta: export of N frames gives N JSON lines, import -> export round
 // trip, OpenPose directory round trip, bus messages, and clear errors for an
 // unwritable location and malformed JSON (with the line number).
+#include "pose_test_tempdir.h"
 #include <gst/app/gstappsink.h>
 #include <gst/app/gstappsrc.h>
 #include <gst/check/gstcheck.h>
@@ -16,35 +17,6 @@
 namespace {
 
 constexpr int kWidth = 64, kHeight = 48;
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("posemeta-XXXXXX", nullptr);
-  ~TempDir() {
-    // Remove the files the tests wrote (one level deep is all they write).
-    remove_tree(path);
-    g_free(path);
-  }
-  std::string file(const char *name) const {
-    gchar *f = g_build_filename(path, name, nullptr);
-    std::string s(f);
-    g_free(f);
-    return s;
-  }
-  static void remove_tree(const gchar *dir) {
-    if (GDir *d = g_dir_open(dir, 0, nullptr)) {
-      while (const gchar *n = g_dir_read_name(d)) {
-        gchar *f = g_build_filename(dir, n, nullptr);
-        if (g_file_test(f, G_FILE_TEST_IS_DIR))
-          remove_tree(f);
-        else
-          g_unlink(f);
-        g_free(f);
-      }
-      g_dir_close(d);
-    }
-    g_rmdir(dir);
-  }
-};
 
 std::vector<std::string> read_lines(const std::string &path) {
   gchar *contents = nullptr;
@@ -156,7 +128,7 @@ void run(const std::string &props, int n, bool with_meta, RunResult *r) {
 }  // namespace
 
 GST_START_TEST(test_export_n_frames_n_lines) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("out.jsonl");
   RunResult r;
   run("location=" + path, 10, true, &r);
@@ -185,7 +157,7 @@ GST_START_TEST(test_export_n_frames_n_lines) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_export_round_trip) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string first = dir.file("first.jsonl"), second = dir.file("second.jsonl");
   {
     RunResult r;
@@ -226,7 +198,7 @@ GST_START_TEST(test_import_export_round_trip) {
 GST_END_TEST;
 
 GST_START_TEST(test_openpose_directory_round_trip) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string out = dir.file("openpose");  // created by posemeta
   {
     RunResult r;
@@ -261,7 +233,7 @@ GST_END_TEST;
 // Every line is a gst-pose/1 message: "source" is the property, or by default
 // "<pipeline name>.<element name>"; "timestamp" is the wall clock, ISO 8601 UTC.
 GST_START_TEST(test_message_envelope) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("out.jsonl");
   GRegex *stamp = g_regex_new("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z$",
                               G_REGEX_DEFAULT, G_REGEX_MATCH_DEFAULT, nullptr);
@@ -350,7 +322,7 @@ GST_START_TEST(test_unwritable_location) {
 GST_END_TEST;
 
 GST_START_TEST(test_malformed_import) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("bad.jsonl");
   gchar *good0 = gst_pose_meta_to_json(nullptr, 0, 0, "coco-18", kWidth, kHeight);
   gchar *good1 = gst_pose_meta_to_json(nullptr, 1, 100, "coco-18", kWidth, kHeight);

@@ -4,6 +4,7 @@
 // real model on tfpose-p3.jpg (3 people) and tfpose-cat.jpg (0).
 // First: gstcheck.h defines fail(), which breaks standard headers after it.
 #include "pose_test_paths.h"
+#include "pose_test_pipeline.h"
 #include "pose_test_properties.h"
 
 #include <gst/app/gstappsink.h>
@@ -339,14 +340,8 @@ GST_END_TEST;
 // ("| `peak_threshold` | 0.02 | 0.05 / 0.6 | ..."): its COCO-18 and
 // BODY_25 / MPI-15 cells are the core's table.
 GST_START_TEST(test_documented_defaults) {
-  const gchar *root = g_getenv("GST_POSE_SOURCE_ROOT");
-  fail_unless(root != nullptr, "GST_POSE_SOURCE_ROOT not set");
-  gchar *path = g_build_filename(root, "docs", "ALGORITHM.md", nullptr);
-  gchar *doc = nullptr;
-  fail_unless(g_file_get_contents(path, &doc, nullptr, nullptr), "cannot read %s", path);
-  const std::string text = doc;
-  g_free(doc);
-  g_free(path);
+  const std::string text = pose_test_source_text("docs/ALGORITHM.md");
+  fail_unless(!text.empty(), "cannot read docs/ALGORITHM.md of the source tree");
   using pose::ModelType;
   const pose::ParseParams coco = pose::ParseParams::defaults_for(ModelType::kCoco18),
                           body = pose::ParseParams::defaults_for(ModelType::kBody25),
@@ -381,20 +376,11 @@ GST_END_TEST;
 
 // ---- The real model on real images ---------------------------------------------
 
-
-
 static int people_in_image(const char *name) {
-  gchar *path = g_build_filename(pose_test_shared_data_dir().c_str(), "images", name, nullptr);
-  std::string desc = std::string("filesrc location=\"") + path +
-                     "\" ! jpegdec ! videoconvert ! posepaf ! poseparse ! appsink name=sink";
-  g_free(path);
-  GError *err = nullptr;
-  GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
-  fail_unless(pipe && !err, "%s", err ? err->message : "");
-  GstElement *sink = gst_bin_get_by_name(GST_BIN(pipe), "sink");
-  gst_element_set_state(pipe, GST_STATE_PLAYING);
-  GstSample *sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 120 * GST_SECOND);
-  fail_unless(sample != nullptr, "no frame out of %s", desc.c_str());
+  std::string error;
+  GstSample *sample = pose_test_first_sample(
+      pose_test_image_launch(pose_test_shared_data_dir() + "/images/" + name), 120 * GST_SECOND, &error);
+  fail_unless(sample != nullptr, "%s", error.c_str());
   GstPoseMeta *meta = gst_buffer_get_pose_meta(gst_sample_get_buffer(sample));
   fail_unless(meta != nullptr, "no GstPoseMeta");
   const int n = static_cast<int>(gst_pose_meta_get_n_people(meta));
@@ -404,9 +390,6 @@ static int people_in_image(const char *name) {
   gst_structure_get_int(s, "width", &w);
   fail_unless_equals_int(gst_pose_meta_get_width(meta), w);
   gst_sample_unref(sample);
-  gst_element_set_state(pipe, GST_STATE_NULL);
-  gst_object_unref(sink);
-  gst_object_unref(pipe);
   return n;
 }
 
@@ -441,10 +424,9 @@ static Suite *poseparse_suite() {
 
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
-  g_real_data = !pose_test_shared_data_dir().empty() && !pose_test_default_model().empty();
-  if (!g_real_data)
-    g_print("poseparse: shared data (../shared/data) or the default model is absent; "
-            "the real-image test is skipped (run scripts/fetch-model.sh)\n");
+  const char *missing = pose_test_missing_data_or_model();
+  g_real_data = missing == nullptr;
+  if (missing) g_print("poseparse: %s; the real-image test is skipped\n", missing);
   const int failures = gst_check_run_suite(poseparse_suite(), "poseparse", __FILE__);
   if (failures) return 1;
   // The synthetic tests passed; report "skipped" if the real one could not run.

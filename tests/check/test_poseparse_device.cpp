@@ -5,6 +5,7 @@
 // ../shared/data.
 // First: gstcheck.h defines fail(), which breaks standard headers after it.
 #include "pose_test_paths.h"
+#include "pose_test_pipeline.h"
 
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstcheck.h>
@@ -35,16 +36,11 @@ struct Frame {
 // Runs the image through posepaf ! poseparse device=<device> and returns the
 // people of its one frame.
 static Frame run(const char *device) {
-  std::string desc = "filesrc location=\"" + g_image +
-                     "\" ! jpegdec ! videoconvert ! posepaf ! poseparse name=parse device=" +
-                     device + " ! appsink name=sink";
-  GError *err = nullptr;
-  GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
-  fail_unless(pipe && !err, "%s", err ? err->message : "");
-  GstElement *sink = gst_bin_get_by_name(GST_BIN(pipe), "sink");
-  fail_unless(gst_element_set_state(pipe, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE);
-  GstSample *sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 300 * GST_SECOND);
-  fail_unless(sample != nullptr, "no frame out of %s", desc.c_str());
+  std::string error;
+  GstSample *sample = pose_test_first_sample(
+      pose_test_image_launch(g_image, std::string("name=parse device=") + device), 300 * GST_SECOND,
+      &error);
+  fail_unless(sample != nullptr, "%s", error.c_str());
   GstPoseMeta *meta = gst_buffer_get_pose_meta(gst_sample_get_buffer(sample));
   fail_unless(meta != nullptr);
   Frame f;
@@ -57,9 +53,6 @@ static Frame run(const char *device) {
     f.scores.push_back(gst_pose_meta_get_person_score(meta, i));
   }
   gst_sample_unref(sample);
-  gst_element_set_state(pipe, GST_STATE_NULL);
-  gst_object_unref(sink);
-  gst_object_unref(pipe);
   return f;
 }
 

@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "gst_pose_config.h"
@@ -54,4 +56,16 @@ inline const char *pose_test_missing_data_or_model() {
 inline std::string pose_test_model_file(const char *preset) {
   const auto p = pose::find_model_preset(preset);
   return p ? pose::find_model_file(p->relative_path) : std::string();
+}
+
+// The text of a file of the source tree ("docs/METADATA.md"), for the tests
+// that check a doc against the code: under $GST_POSE_SOURCE_ROOT (meson test
+// sets it), else the configured source root; empty if unreadable.
+inline std::string pose_test_source_text(const std::string &relative) {
+  const char *env = std::getenv("GST_POSE_SOURCE_ROOT");
+  const std::string root = env && *env ? env : GST_POSE_SOURCE_ROOT;
+  std::ifstream in(root + "/" + relative, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return in ? text.str() : std::string();
 }
