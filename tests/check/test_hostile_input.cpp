@@ -379,6 +379,17 @@ GstBuffer *bgr_buffer(const cv::Mat &bgr) {
   return buf;
 }
 
+// A harness around `launch` (one element: that element itself) fed BGR
+// frames of tfpose-p3.jpg's size.
+GstHarness *p3_harness(const char *launch) {
+  GstHarness *h = std::strchr(launch, '!') ? gst_harness_new_parse(launch) : gst_harness_new(launch);
+  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
+                                g_p3.cols, g_p3.rows);
+  gst_harness_set_src_caps_str(h, caps);
+  g_free(caps);
+  return h;
+}
+
 }  // namespace
 
 GST_START_TEST(test_derived_net_size_is_bounded) {
@@ -406,11 +417,7 @@ GST_START_TEST(test_flush_resets_inference_interval) {
   fail_unless(!g_model.empty());
   // Frames skipped by inference-interval carried the people of the frame
   // before a flushing seek; after FLUSH_STOP the next frame is inferred.
-  GstHarness *h = gst_harness_new_parse("posepaf inference-interval=100 ! poseparse");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf inference-interval=100 ! poseparse");
   const cv::Mat empty_scene(g_p3.rows, g_p3.cols, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int i = 0; i < 2; ++i) {
     GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
@@ -442,11 +449,7 @@ GST_END_TEST;
 
 GST_START_TEST(test_ready_only_property_in_playing) {
   fail_unless(!g_model.empty());
-  GstHarness *h = gst_harness_new("posepaf");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf");
   GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
   const guint net_h = gst_buffer_get_pose_tensor_meta(out)->net_height;
   gst_buffer_unref(out);
@@ -497,11 +500,7 @@ GST_START_TEST(test_poseparse_ranges_match_the_core) {
   if (g_model.empty()) return;
   // max-peaks=0 (no limit) and refine-radius at the top of its range run on a
   // frame (9..16 passed the property system and failed the first frame).
-  GstHarness *h = gst_harness_new_parse("posepaf ! poseparse max-peaks=0 refine-radius=8");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf ! poseparse max-peaks=0 refine-radius=8");
   GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
   fail_unless(out != nullptr);
   GstPoseMeta *m = gst_buffer_get_pose_meta(out);
