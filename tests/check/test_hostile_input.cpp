@@ -5,6 +5,7 @@
 // size, flushing seeks with inference-interval and READY-only properties in
 // PLAYING, and poseparse's property ranges.
 // C++ and OpenCV headers first: gstcheck.h defines fail(), which std::ios has.
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
