@@ -91,6 +91,38 @@ row_pair() {
   emit "| $name |$cells $ma ($mb) |"
 }
 
+# pooled_row RUN VARIANT LABEL: the row of a run on the pooled set, "a (b)"
+# cells: per set, the pooled results of that set's images (ids offset by set
+# number * 1e8, as written above) re-scored with --evaluate-only, a for the
+# main results and b for those of --variant VARIANT; the last column is the
+# pooled AP of each.
+pooled_row() {
+  local run="$1" variant="$2" label="$3"
+  local aps=() ops=() i s kind src
+  for i in "${!sets[@]}"; do
+    s="${sets[$i]}"
+    [ "$s" = pooled ] && continue
+    for kind in main "$variant"; do
+      src="$out/$run/pooled.json"; [ "$kind" = "$variant" ] && src="$out/$run/pooled.$variant.json"
+      python3 - "$src" "$out/$run/$s.$kind.json" "$((i + 1))" <<'PY'
+import json, sys
+src, dest, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+off = n * 100000000
+res = [dict(r, image_id=r["image_id"] - off) for r in json.load(open(src))
+       if off <= r["image_id"] < off + 100000000]
+json.dump(res, open(dest, "w"))
+PY
+      "$tool" --annotations "$data/$s/annotations.json" --results "$out/$run/$s.$kind.json" \
+        --evaluate-only > "$out/$run/$s.$kind.txt" 2> "$out/$run/$s.$kind.log"
+    done
+    aps+=("$(ap_of "$out/$run/$s.main.txt")")
+    ops+=("$(ap_of "$out/$run/$s.$variant.txt")")
+  done
+  aps+=("$(ap_of "$out/$run/pooled.txt")")
+  ops+=("$(variant_ap_of "$out/$run/pooled.txt" "$variant")")
+  row_pair "$label" aps ops
+}
+
 # evaluate RUN SET ARGS...: one tool run; its stdout in out/eval/RUN/SET.txt.
 evaluate() {
   local run="$1" s="$2"; shift 2
@@ -197,31 +229,7 @@ for section in "${sections[@]}"; do
           run="model-$m-$size"
           evaluate "$run" pooled "${model_args[@]}" --net-width "${size%x*}" --net-height "${size#*x}" \
             --variant "$openpose_variant"
-          # Per set: the pooled results of that set's images (ids offset by
-          # set number * 1e8, as written above), re-scored with --evaluate-only.
-          aps=() ops=()
-          for i in "${!sets[@]}"; do
-            s="${sets[$i]}"
-            [ "$s" = pooled ] && continue
-            for kind in main openpose; do
-              src="$out/$run/pooled.json"; [ "$kind" = openpose ] && src="$out/$run/pooled.openpose.json"
-              python3 - "$src" "$out/$run/$s.$kind.json" "$((i + 1))" <<'PY'
-import json, sys
-src, dest, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
-off = n * 100000000
-res = [dict(r, image_id=r["image_id"] - off) for r in json.load(open(src))
-       if off <= r["image_id"] < off + 100000000]
-json.dump(res, open(dest, "w"))
-PY
-              "$tool" --annotations "$data/$s/annotations.json" --results "$out/$run/$s.$kind.json" \
-                --evaluate-only > "$out/$run/$s.$kind.txt" 2> "$out/$run/$s.$kind.log"
-            done
-            aps+=("$(ap_of "$out/$run/$s.main.txt")")
-            ops+=("$(ap_of "$out/$run/$s.openpose.txt")")
-          done
-          aps+=("$(ap_of "$out/$run/pooled.txt")")
-          ops+=("$(variant_ap_of "$out/$run/pooled.txt" openpose)")
-          row_pair "$m, $size" aps ops
+          pooled_row "$run" openpose "$m, $size"
         done
       done
       ;;
@@ -235,31 +243,9 @@ PY
         run="lightweight-$m-$size-s$n"
         evaluate "$run" pooled --model "$m" --net-width "${size%x*}" --net-height "${size#*x}" \
           --scale-number "$n" --variant "$coco18_variant"
-        aps=() ops=()
-        for i in "${!sets[@]}"; do
-          s="${sets[$i]}"
-          [ "$s" = pooled ] && continue
-          for kind in main coco18; do
-            src="$out/$run/pooled.json"; [ "$kind" = coco18 ] && src="$out/$run/pooled.coco18.json"
-            python3 - "$src" "$out/$run/$s.$kind.json" "$((i + 1))" <<'PY'
-import json, sys
-src, dest, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
-off = n * 100000000
-res = [dict(r, image_id=r["image_id"] - off) for r in json.load(open(src))
-       if off <= r["image_id"] < off + 100000000]
-json.dump(res, open(dest, "w"))
-PY
-            "$tool" --annotations "$data/$s/annotations.json" --results "$out/$run/$s.$kind.json" \
-              --evaluate-only > "$out/$run/$s.$kind.txt" 2> "$out/$run/$s.$kind.log"
-          done
-          aps+=("$(ap_of "$out/$run/$s.main.txt")")
-          ops+=("$(ap_of "$out/$run/$s.coco18.txt")")
-        done
-        aps+=("$(ap_of "$out/$run/pooled.txt")")
-        ops+=("$(variant_ap_of "$out/$run/pooled.txt" coco18)")
         label="$m, $size"
         [ "$n" != 1 ] && label="$label, scale-number $n"
-        row_pair "$label" aps ops
+        pooled_row "$run" coco18 "$label"
       done
       ;;
     *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models, lightweight)" >&2; exit 2 ;;
