@@ -206,7 +206,10 @@ struct Settings {
   bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
 
-struct PoseMetaElementPriv {
+
+}  // namespace
+
+struct GstPoseMetaElementPrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -227,24 +230,22 @@ struct PoseMetaElementPriv {
   bool warned_no_tensor = false;
   std::unique_ptr<PoseMetaMqtt> mqtt;  // location mqtt://...
 
-  explicit PoseMetaElementPriv(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
+  explicit GstPoseMetaElementPrivate(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
     gst_video_info_init(&info);
   }
-  ~PoseMetaElementPriv() { clear_imported(); }
+  ~GstPoseMetaElementPrivate() { clear_imported(); }
   void clear_imported() {
     for (auto &kv : imported) gst_buffer_unref(kv.second);
     imported.clear();
   }
 };
 
-}  // namespace
-
 G_DECLARE_FINAL_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST, POSE_META_ELEMENT,
                      GstBaseTransform)
 
 struct _GstPoseMetaElement {
   GstBaseTransform parent;
-  PoseMetaElementPriv *priv;
+  GstPoseMetaElementPrivate *priv;
 };
 // The GType is named "GstPosemeta" (not "GstPoseMetaElement", nor
 // "GstPoseMeta", which gst_meta_register() already took for the meta) so that
@@ -263,7 +264,7 @@ static GstStaticPadTemplate src_template =
 /* --- import --------------------------------------------------------------- */
 
 static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   gchar *contents = nullptr;
   gsize length = 0;
   GError *err = nullptr;
@@ -310,7 +311,7 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
                              s.location.c_str()),
                             ("%s (the file ends without a newline); the %zu frames before it "
                              "are attached",
-                             err->message, p->imported.size()));
+                             err->message, priv->imported.size()));
         g_clear_error(&err);
         cut_off = true;
         break;
@@ -322,15 +323,15 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
       ok = false;
       break;
     }
-    auto it = p->imported.find(frame);
-    if (it != p->imported.end()) {
+    auto it = priv->imported.find(frame);
+    if (it != priv->imported.end()) {
       GST_WARNING_OBJECT(self, "line %u: frame %" G_GUINT64_FORMAT " repeated, keeping the last",
                          i + 1, frame);
       gst_buffer_unref(it->second);
     }
-    p->imported[frame] = holder;
+    priv->imported[frame] = holder;
   }
-  if (ok && p->imported.empty()) {
+  if (ok && priv->imported.empty()) {
     GST_ELEMENT_ERROR(self, STREAM, DECODE,
                       ("\"%s\" holds no pose frames", s.location.c_str()),
                       ("the file is %s; posemeta mode=import reads the JSON lines (one frame per "
@@ -339,7 +340,7 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     ok = false;
   }
   g_strfreev(lines);
-  GST_INFO_OBJECT(self, "read %zu frames from %s", p->imported.size(), s.location.c_str());
+  GST_INFO_OBJECT(self, "read %zu frames from %s", priv->imported.size(), s.location.c_str());
   return ok;
 }
 
@@ -356,7 +357,7 @@ static bool openpose_frame_of(const char *name, guint64 *frame) {
 }
 
 static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   GError *err = nullptr;
   GDir *dir = g_dir_open(s.location.c_str(), 0, &err);
   if (!dir) {
@@ -399,22 +400,22 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
       gst_buffer_unref(holder);
       ok = false;
     } else {
-      auto it = p->imported.find(frame);
-      if (it != p->imported.end()) gst_buffer_unref(it->second);
-      p->imported[frame] = holder;
+      auto it = priv->imported.find(frame);
+      if (it != priv->imported.end()) gst_buffer_unref(it->second);
+      priv->imported[frame] = holder;
     }
     g_free(contents);
     g_free(path);
     if (!ok) break;
   }
-  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", p->imported.size(), s.location.c_str());
+  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", priv->imported.size(), s.location.c_str());
   return ok;
 }
 
 /* --- export --------------------------------------------------------------- */
 
 static bool open_export(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   if (s.location.empty()) return true;
   if (posemeta_is_mqtt_location(s.location)) {
     if (s.format != GST_POSE_META_FORMAT_JSON) {
@@ -422,7 +423,7 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
                         ("An MQTT location takes format=json (gst-pose/1 messages)"), (nullptr));
       return false;
     }
-    return p->mqtt->open(s.location, p->source, s.mqtt);
+    return priv->mqtt->open(s.location, priv->source, s.mqtt);
   }
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
     if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
@@ -436,12 +437,12 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
     return true;
   }
   if (s.location == "-") {
-    p->file = stdout;
-    p->file_is_stdout = true;
+    priv->file = stdout;
+    priv->file_is_stdout = true;
     return true;
   }
-  p->file = g_fopen(s.location.c_str(), "wb");
-  if (!p->file) {
+  priv->file = g_fopen(s.location.c_str(), "wb");
+  if (!priv->file) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
                       ("Could not open file \"%s\" for writing: %s", s.location.c_str(),
                        g_strerror(errno)),
@@ -452,10 +453,10 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
 }
 
 static bool flush_export(GstPoseMetaElement *self) {
-  PoseMetaElementPriv *p = self->priv;
-  if (p->file && fflush(p->file) != 0) {
+  GstPoseMetaElementPrivate *priv = self->priv;
+  if (priv->file && fflush(priv->file) != 0) {
     GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
-                      ("Could not write to \"%s\": %s", p->active.location.c_str(),
+                      ("Could not write to \"%s\": %s", priv->active.location.c_str(),
                        g_strerror(errno)),
                       (nullptr));
     return false;
@@ -468,11 +469,12 @@ static bool flush_export(GstPoseMetaElement *self) {
 // found as poseparse finds them with the model's default threshold.
 static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
                                std::vector<gfloat> *candidates, std::vector<guint> *counts) {
+  GstPoseMetaElementPrivate *priv = self->priv;
   GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
   if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
-    if (!self->priv->warned_no_tensor) {
-      self->priv->warned_no_tensor = true;
+    if (!priv->warned_no_tensor) {
+      priv->warned_no_tensor = true;
       GST_ELEMENT_WARNING(self, STREAM, FORMAT,
                           ("part-candidates needs the pose tensor of posepaf on the buffers"),
                           ("no GstPoseTensorMeta: keep posepaf upstream and poseparse "
@@ -503,37 +505,37 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
 
 // The input file of the stream, as OpenPose names its output after it.
 static void find_input(GstPoseMetaElement *self) {
-  PoseMetaElementPriv *p = self->priv;
-  if (p->input_known) return;
-  p->input_known = true;
+  GstPoseMetaElementPrivate *priv = self->priv;
+  if (priv->input_known) return;
+  priv->input_known = true;
   GstQuery *query = gst_query_new_uri();
   if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query)) {
     gchar *uri = nullptr;
     gst_query_parse_uri(query, &uri);
     if (uri && g_str_has_prefix(uri, "file:")) {
       gchar *path = g_filename_from_uri(uri, nullptr, nullptr);
-      if (path) p->input_path = path;
+      if (path) priv->input_path = path;
       g_free(path);
     }
     g_free(uri);
   }
   gst_query_unref(query);
   // A decoded still image has frame rate 0/1.
-  p->input_is_image = !p->input_path.empty() && p->have_info && GST_VIDEO_INFO_FPS_N(&p->info) == 0;
+  priv->input_is_image = !priv->input_path.empty() && priv->have_info && GST_VIDEO_INFO_FPS_N(&priv->info) == 0;
   GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
-                  p->input_path.empty() ? "a stream" : p->input_path.c_str(),
-                  p->input_is_image ? "image" : "video");
+                  priv->input_path.empty() ? "a stream" : priv->input_path.c_str(),
+                  priv->input_is_image ? "image" : "video");
 }
 
 static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
                         const gchar *json_line) {
-  PoseMetaElementPriv *p = self->priv;
-  const Settings &s = p->active;
+  GstPoseMetaElementPrivate *priv = self->priv;
+  const Settings &s = priv->active;
   if (s.location.empty()) return true;
-  if (p->mqtt->is_open()) return p->mqtt->publish(json_line);
+  if (priv->mqtt->is_open()) return priv->mqtt->publish(json_line);
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
-    const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+    const guint width = priv->have_info ? GST_VIDEO_INFO_WIDTH(&priv->info) : 0;
+    const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
     std::vector<gfloat> candidates;
     std::vector<guint> counts;
     if (s.part_candidates) part_candidates_of(self, buf, &candidates, &counts);
@@ -543,8 +545,8 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
     // with a still-image frame rate get the video form).
     gchar *name = gst_pose_openpose_json_filename_for_input(
-        p->input_path.empty() ? nullptr : p->input_path.c_str(), p->input_is_image && p->frame == 0,
-        p->frame);
+        priv->input_path.empty() ? nullptr : priv->input_path.c_str(), priv->input_is_image && priv->frame == 0,
+        priv->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -558,7 +560,7 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     g_free(text);
     return ok;
   }
-  if (fputs(json_line, p->file) < 0 || fputc('\n', p->file) == EOF) {
+  if (fputs(json_line, priv->file) < 0 || fputc('\n', priv->file) == EOF) {
     GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
                       ("Could not write to \"%s\": %s", s.location.c_str(), g_strerror(errno)),
                       (nullptr));
@@ -600,7 +602,7 @@ static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
 static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
                               const gchar *json_line, const gchar *layout, guint width,
                               guint height) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   GstBaseTransform *bt = GST_BASE_TRANSFORM(self);
   const GstClockTime pts = GST_BUFFER_PTS(buf);
   const GstClockTime rt = GST_CLOCK_TIME_IS_VALID(pts)
@@ -608,7 +610,7 @@ static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const Gs
                               : GST_CLOCK_TIME_NONE;
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
   GstStructure *s = gst_structure_new(
-      "pose", "frame", G_TYPE_UINT64, p->frame, "pts", G_TYPE_UINT64, pts, "running-time",
+      "pose", "frame", G_TYPE_UINT64, priv->frame, "pts", G_TYPE_UINT64, pts, "running-time",
       G_TYPE_UINT64, rt, "layout", G_TYPE_STRING, meta ? gst_pose_meta_get_layout_name(meta) : layout,
       "width", G_TYPE_UINT, meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
       meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT, n_people, "json",
@@ -629,20 +631,20 @@ static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const Gs
 
 static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    p->active = p->settings;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    priv->active = priv->settings;
   }
-  p->frame = 0;
-  p->have_info = false;
-  p->input_known = false;
-  p->input_path.clear();
-  p->warned_no_tensor = false;
-  p->clear_imported();
-  const Settings &s = p->active;
-  p->source = s.source;
-  if (p->source.empty()) {
+  priv->frame = 0;
+  priv->have_info = false;
+  priv->input_known = false;
+  priv->input_path.clear();
+  priv->warned_no_tensor = false;
+  priv->clear_imported();
+  const Settings &s = priv->active;
+  priv->source = s.source;
+  if (priv->source.empty()) {
     // Stable across runs of the same launch line: "<pipeline>.<element>".
     auto *top = static_cast<GstObject *>(gst_object_ref(self));
     while (GstObject *parent = gst_object_get_parent(top)) {
@@ -651,7 +653,7 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
     }
     gchar *top_name = gst_object_get_name(top);
     gchar *own = gst_object_get_name(GST_OBJECT(self));
-    p->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
+    priv->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
     g_free(own);
     g_free(top_name);
     gst_object_unref(top);
@@ -675,41 +677,42 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
 static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps *incaps,
                                                GstCaps * /*outcaps*/) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
-  p->have_info = gst_video_info_from_caps(&p->info, incaps);
-  if (!p->have_info) GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
+  GstPoseMetaElementPrivate *priv = self->priv;
+  priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
+  if (!priv->have_info) GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
 static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEvent *event) {
   auto *self = GST_POSE_META_ELEMENT(trans);
+  GstPoseMetaElementPrivate *priv = self->priv;
   // Everything written is on disk (or at the broker) before EOS travels on
   // (and reaches the application).
   if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
     flush_export(self);
-    self->priv->mqtt->flush();
+    priv->mqtt->flush();
   }
   // A publish() waiting for room (queue-full=block) lets go on a flushing seek.
-  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) self->priv->mqtt->set_cancelled(true);
-  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) self->priv->mqtt->set_cancelled(false);
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) priv->mqtt->set_cancelled(true);
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) priv->mqtt->set_cancelled(false);
   return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   bool post;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    post = p->settings.post_messages;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    post = priv->settings.post_messages;
   }
-  const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
-  const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+  const guint width = priv->have_info ? GST_VIDEO_INFO_WIDTH(&priv->info) : 0;
+  const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
   GstPoseMeta *meta = nullptr;
 
-  if (p->active.mode == GST_POSE_META_MODE_IMPORT) {
-    auto it = p->imported.find(p->frame);
-    if (it != p->imported.end()) {
+  if (priv->active.mode == GST_POSE_META_MODE_IMPORT) {
+    auto it = priv->imported.find(priv->frame);
+    if (it != priv->imported.end()) {
       // One meta per buffer: the imported one replaces what was there.
       while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
         gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
@@ -726,50 +729,50 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
     meta = gst_buffer_get_pose_meta(buf);
   }
 
-  const bool need_json = post || (p->active.mode == GST_POSE_META_MODE_EXPORT &&
-                                  !p->active.location.empty() &&
-                                  p->active.format == GST_POSE_META_FORMAT_JSON);
+  const bool need_json = post || (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
+                                  !priv->active.location.empty() &&
+                                  priv->active.format == GST_POSE_META_FORMAT_JSON);
   // The same gst-pose/1 message for files, MQTT and the bus.
   gchar *json_line = need_json ? gst_pose_meta_to_json_message(
-                                     meta, p->frame, GST_BUFFER_PTS(buf), p->active.layout.c_str(),
-                                     width, height, p->source.c_str(), g_get_real_time())
+                                     meta, priv->frame, GST_BUFFER_PTS(buf), priv->active.layout.c_str(),
+                                     width, height, priv->source.c_str(), g_get_real_time())
                                : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT &&
-      p->active.format == GST_POSE_META_FORMAT_OPENPOSE && !p->active.location.empty())
+  if (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
+      priv->active.format == GST_POSE_META_FORMAT_OPENPOSE && !priv->active.location.empty())
     find_input(self);
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
+  if (priv->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
   if (ret == GST_FLOW_OK && post)
-    post_pose_message(self, buf, meta, json_line, p->active.layout.c_str(), width, height);
+    post_pose_message(self, buf, meta, json_line, priv->active.layout.c_str(), width, height);
   g_free(json_line);
-  ++p->frame;
+  ++priv->frame;
   return ret;
 }
 
 static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   bool ok = flush_export(self);
-  if (p->file && !p->file_is_stdout && fclose(p->file) != 0 && ok) {
+  if (priv->file && !priv->file_is_stdout && fclose(priv->file) != 0 && ok) {
     GST_ELEMENT_ERROR(self, RESOURCE, CLOSE,
-                      ("Could not close \"%s\": %s", p->active.location.c_str(), g_strerror(errno)),
+                      ("Could not close \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
                       (nullptr));
     ok = false;
   }
-  p->file = nullptr;
-  p->file_is_stdout = false;
-  p->clear_imported();
-  p->mqtt->stop();
+  priv->file = nullptr;
+  priv->file_is_stdout = false;
+  priv->clear_imported();
+  priv->mqtt->stop();
   return ok;
 }
 
 static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *element,
                                                                GstStateChange transition) {
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(element)->priv;
   // Going down: release a streaming thread waiting for queue room, or the
   // pads could not be deactivated.
-  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY)
-    GST_POSE_META_ELEMENT(element)->priv->mqtt->set_cancelled(true);
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) priv->mqtt->set_cancelled(true);
   return GST_ELEMENT_CLASS(gst_pose_meta_element_parent_class)->change_state(element, transition);
 }
 
@@ -777,9 +780,9 @@ static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *eleme
 
 static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, const GValue *value,
                                                GParamSpec *pspec) {
-  auto *self = GST_POSE_META_ELEMENT(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  Settings &s = self->priv->settings;
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODE:
       s.mode = static_cast<GstPoseMetaMode>(g_value_get_enum(value));
@@ -818,9 +821,9 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
 
 static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, GValue *value,
                                                GParamSpec *pspec) {
-  auto *self = GST_POSE_META_ELEMENT(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  const Settings &s = self->priv->settings;
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODE:
       g_value_set_enum(value, s.mode);
@@ -854,7 +857,7 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
 }
 
 static void gst_pose_meta_element_init(GstPoseMetaElement *self) {
-  self->priv = new PoseMetaElementPriv(GST_ELEMENT(self));
+  self->priv = new GstPoseMetaElementPrivate(GST_ELEMENT(self));
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
   gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), TRUE);
 }

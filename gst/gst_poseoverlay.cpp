@@ -131,19 +131,19 @@ struct Settings {
   double channel_alpha = DEFAULT_CHANNEL_ALPHA;
 };
 
-struct OverlayState {
-  std::mutex lock_;  // guards settings_
-  Settings settings_;
+}  // namespace
+
+struct GstPoseOverlayPrivate {
+  std::mutex lock;  // guards settings
+  Settings settings;
   // Model tables for layouts that are not built in (custom GstPoseLayouts),
   // built once per layout name; streaming thread only.
-  std::map<std::string, std::unique_ptr<pose::ModelDef>> custom_models_;
+  std::map<std::string, std::unique_ptr<pose::ModelDef>> custom_models;
 };
-
-}  // namespace
 
 struct _GstPoseOverlay {
   GstVideoFilter parent;
-  OverlayState *state;
+  GstPoseOverlayPrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPoseOverlay, gst_pose_overlay, GST_TYPE_VIDEO_FILTER);
@@ -151,12 +151,13 @@ GST_ELEMENT_REGISTER_DEFINE(poseoverlay, "poseoverlay", GST_RANK_NONE, GST_TYPE_
 
 // A custom layout has no colour table: its pairs and parts cycle through the
 // COCO colours so neighbouring limbs still differ.
-static const pose::ModelDef &model_for_layout(OverlayState *state, const GstPoseLayout *layout) {
+static const pose::ModelDef &model_for_layout(GstPoseOverlayPrivate *priv,
+                                              const GstPoseLayout *layout) {
   GstPoseModelType type;
   if (gst_pose_layout_get_model_type(layout, &type))
     return pose::model_def(static_cast<pose::ModelType>(type));
   const std::string name = gst_pose_layout_get_name(layout);
-  auto &slot = state->custom_models_[name];
+  auto &slot = priv->custom_models[name];
   if (slot) return *slot;
   const pose::ModelDef &coco = pose::model_def(pose::ModelType::kCoco18);
   auto m = std::make_unique<pose::ModelDef>();
@@ -286,10 +287,11 @@ static GstFlowReturn show_tensor_channel(GstPoseOverlay *self, GstBuffer *buffer
 static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
                                                          GstVideoFrame *frame) {
   GstPoseOverlay *self = GST_POSE_OVERLAY(filter);
+  GstPoseOverlayPrivate *priv = self->priv;
   Settings s;
   {
-    std::lock_guard<std::mutex> lk(self->state->lock_);
-    s = self->state->settings_;
+    std::lock_guard<std::mutex> lk(priv->lock);
+    s = priv->settings;
   }
   const GstPoseMeta *meta = gst_buffer_get_pose_meta(frame->buffer);
   if (!meta && s.show_channel < 0) return GST_FLOW_OK;
@@ -307,7 +309,7 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
     }
     if (!meta) return GST_FLOW_OK;
     const pose::ModelDef &model =
-        model_for_layout(self->state, gst_pose_meta_get_layout(meta));
+        model_for_layout(priv, gst_pose_meta_get_layout(meta));
     const auto people = people_from_meta(meta, canvas.width(), canvas.height());
     const auto prims =
         pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
@@ -327,9 +329,9 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
 
 static void gst_pose_overlay_set_property(GObject *object, guint prop_id, const GValue *value,
                                           GParamSpec *pspec) {
-  GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  std::lock_guard<std::mutex> lk(self->state->lock_);
-  Settings &s = self->state->settings_;
+  GstPoseOverlayPrivate *priv = GST_POSE_OVERLAY(object)->priv;
+  std::lock_guard<std::mutex> lk(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_RENDER_THRESHOLD:
       s.render.render_threshold = g_value_get_float(value);
@@ -368,9 +370,9 @@ static void gst_pose_overlay_set_property(GObject *object, guint prop_id, const 
 
 static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue *value,
                                           GParamSpec *pspec) {
-  GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  std::lock_guard<std::mutex> lk(self->state->lock_);
-  const Settings &s = self->state->settings_;
+  GstPoseOverlayPrivate *priv = GST_POSE_OVERLAY(object)->priv;
+  std::lock_guard<std::mutex> lk(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_RENDER_THRESHOLD:
       g_value_set_float(value, s.render.render_threshold);
@@ -407,12 +409,12 @@ static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue
   }
 }
 
-static void gst_pose_overlay_init(GstPoseOverlay *self) { self->state = new OverlayState(); }
+static void gst_pose_overlay_init(GstPoseOverlay *self) { self->priv = new GstPoseOverlayPrivate(); }
 
 static void gst_pose_overlay_finalize(GObject *object) {
   GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  delete self->state;
-  self->state = nullptr;
+  delete self->priv;
+  self->priv = nullptr;
   G_OBJECT_CLASS(gst_pose_overlay_parent_class)->finalize(object);
 }
 

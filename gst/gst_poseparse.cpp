@@ -162,7 +162,10 @@ struct Settings {
   }
 };
 
-struct PoseParsePriv {
+
+}  // namespace
+
+struct GstPoseParsePrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -175,16 +178,14 @@ struct PoseParsePriv {
   // Created in start() when the OpenCL path is chosen; null = CPU path.
   std::unique_ptr<pose::OpenClPostprocessor> opencl;
 
-  PoseParsePriv() { gst_video_info_init(&info); }
+  GstPoseParsePrivate() { gst_video_info_init(&info); }
 };
-
-}  // namespace
 
 G_DECLARE_FINAL_TYPE(GstPoseParse, gst_pose_parse, GST, POSE_PARSE, GstBaseTransform)
 
 struct _GstPoseParse {
   GstBaseTransform parent;
-  PoseParsePriv *priv;
+  GstPoseParsePrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPoseParse, gst_pose_parse, GST_TYPE_BASE_TRANSFORM)
@@ -198,23 +199,23 @@ static GstStaticPadTemplate src_template =
 /* --- GstBaseTransform vfuncs, in pipeline order ---------------------------------- */
 
 static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
-  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
-  p->have_info = false;
-  p->warned_no_tensor = false;
-  p->warned_device_error = false;
-  p->frames = 0;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
+  priv->have_info = false;
+  priv->warned_no_tensor = false;
+  priv->warned_device_error = false;
+  priv->frames = 0;
   GstPoseParseDevice device;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    device = p->settings.device;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    device = priv->settings.device;
   }
-  p->opencl.reset();
+  priv->opencl.reset();
   const bool want_opencl = device == GST_POSE_PARSE_DEVICE_OPENCL ||
                            (device == GST_POSE_PARSE_DEVICE_AUTO && pose::opencl_device_is_gpu());
   if (want_opencl) {
     std::string error;
-    p->opencl = pose::OpenClPostprocessor::create(&error);
-    if (!p->opencl) {
+    priv->opencl = pose::OpenClPostprocessor::create(&error);
+    if (!priv->opencl) {
       if (device == GST_POSE_PARSE_DEVICE_OPENCL) {
         GST_ELEMENT_ERROR(trans, RESOURCE, SETTINGS,
                           ("OpenCL post-processing is not available; use device=cpu or device=auto"),
@@ -224,51 +225,52 @@ static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
       GST_INFO_OBJECT(trans, "OpenCL unusable (%s), using the CPU path", error.c_str());
     } else {
       GST_INFO_OBJECT(trans, "OpenCL post-processing on %s (kernels built in %.1f ms)",
-                      p->opencl->device_name().c_str(), p->opencl->build_ms());
+                      priv->opencl->device_name().c_str(), priv->opencl->build_ms());
     }
   }
   return TRUE;
 }
 
 static gboolean gst_pose_parse_stop(GstBaseTransform *trans) {
-  GST_POSE_PARSE(trans)->priv->opencl.reset();
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
+  priv->opencl.reset();
   return TRUE;
 }
 
 static gboolean gst_pose_parse_set_caps(GstBaseTransform *trans, GstCaps *incaps,
                                         GstCaps * /*outcaps*/) {
   auto *self = GST_POSE_PARSE(trans);
-  PoseParsePriv *p = self->priv;
-  p->have_info = gst_video_info_from_caps(&p->info, incaps);
-  if (!p->have_info)
+  GstPoseParsePrivate *priv = self->priv;
+  priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
+  if (!priv->have_info)
     GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
 static gboolean gst_pose_parse_sink_event(GstBaseTransform *trans, GstEvent *event) {
-  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
   pose::PresetParseThresholds t;
   int model_type = -1;
   if (gst_pose_parse_defaults_event_parse(event, &t, &model_type)) {
-    std::lock_guard<std::mutex> guard(p->lock);
-    p->settings.network = t;
-    p->settings.network_model = model_type;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    priv->settings.network = t;
+    priv->settings.network_model = model_type;
   }
   return GST_BASE_TRANSFORM_CLASS(gst_pose_parse_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   auto *self = GST_POSE_PARSE(trans);
-  PoseParsePriv *p = self->priv;
-  ++p->frames;
+  GstPoseParsePrivate *priv = self->priv;
+  ++priv->frames;
   GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   if (!tm) {
-    if (!p->warned_no_tensor) {
-      p->warned_no_tensor = true;
+    if (!priv->warned_no_tensor) {
+      priv->warned_no_tensor = true;
       GST_ELEMENT_WARNING(self, STREAM, FORMAT,
                           ("poseparse got a buffer without pose tensor metadata; put posepaf "
                            "before it (buffers without it pass through unchanged)"),
-                          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", p->frames - 1));
+                          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", priv->frames - 1));
     }
     return GST_FLOW_OK;
   }
@@ -283,8 +285,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
   Settings s;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    s = p->settings;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    s = priv->settings;
   }
   const pose::ParseParams params = s.resolve(model);
 
@@ -294,12 +296,12 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
   pose::ParseResult result;
   try {
-    if (p->opencl) {
-      result = p->opencl->parse(def, view, transform, params, stride);
-      const std::string device_error = p->opencl->device_error();
-      if (!device_error.empty() && !p->warned_device_error) {
+    if (priv->opencl) {
+      result = priv->opencl->parse(def, view, transform, params, stride);
+      const std::string device_error = priv->opencl->device_error();
+      if (!device_error.empty() && !priv->warned_device_error) {
         // The frame was computed on the CPU instead: nothing is lost.
-        p->warned_device_error = true;
+        priv->warned_device_error = true;
         GST_ELEMENT_WARNING(self, RESOURCE, FAILED,
                             ("OpenCL post-processing failed; this frame used the CPU path"),
                             ("%s", device_error.c_str()));
@@ -324,9 +326,9 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   // the meta should refer to (they agree unless something resized in between
   // without transforming the tensor meta).
   guint width = tm->frame_width, height = tm->frame_height;
-  if (p->have_info && (width == 0 || height == 0)) {
-    width = GST_VIDEO_INFO_WIDTH(&p->info);
-    height = GST_VIDEO_INFO_HEIGHT(&p->info);
+  if (priv->have_info && (width == 0 || height == 0)) {
+    width = GST_VIDEO_INFO_WIDTH(&priv->info);
+    height = GST_VIDEO_INFO_HEIGHT(&priv->info);
   }
   while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
     gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
@@ -351,10 +353,10 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
     gst_pose_meta_set_person_bbox(meta, idx, person.bbox_x, person.bbox_y, person.bbox_w,
                                   person.bbox_h);
   }
-  if (p->have_info && (GST_VIDEO_INFO_WIDTH(&p->info) != static_cast<gint>(width) ||
-                       GST_VIDEO_INFO_HEIGHT(&p->info) != static_cast<gint>(height)))
-    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&p->info), GST_VIDEO_INFO_HEIGHT(&p->info));
-  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", p->frames - 1, result.people.size());
+  if (priv->have_info && (GST_VIDEO_INFO_WIDTH(&priv->info) != static_cast<gint>(width) ||
+                       GST_VIDEO_INFO_HEIGHT(&priv->info) != static_cast<gint>(height)))
+    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&priv->info), GST_VIDEO_INFO_HEIGHT(&priv->info));
+  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", priv->frames - 1, result.people.size());
 
   if (s.drop_tensor) gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(tm));
   return GST_FLOW_OK;
@@ -390,9 +392,9 @@ static const gchar *blurb_with_model_defaults(const char *text, T pose::ParseDef
 
 static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_PARSE(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  Settings &s = self->priv->settings;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_PEAK_THRESHOLD: s.peak_threshold = g_value_get_float(value); break;
     case PROP_PAF_THRESHOLD: s.paf_threshold = g_value_get_float(value); break;
@@ -410,9 +412,9 @@ static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GV
 
 static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_PARSE(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  const Settings &s = self->priv->settings;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_PEAK_THRESHOLD: g_value_set_float(value, s.peak_threshold); break;
     case PROP_PAF_THRESHOLD: g_value_set_float(value, s.paf_threshold); break;
@@ -429,7 +431,7 @@ static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *
 }
 
 static void gst_pose_parse_init(GstPoseParse *self) {
-  self->priv = new PoseParsePriv;
+  self->priv = new GstPoseParsePrivate();
   // In place, never passthrough: the meta is added to the buffer, so the base
   // class must hand us a writable one.
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);

@@ -147,7 +147,10 @@ struct Settings {
   }
 };
 
-struct PoseTrackPriv {
+
+}  // namespace
+
+struct GstPoseTrackPrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -169,7 +172,7 @@ struct PoseTrackPriv {
   // with the network on every frame pays nothing for the flow.
   bool seen_skipped = false;
 
-  PoseTrackPriv() { gst_video_info_init(&info); }
+  GstPoseTrackPrivate() { gst_video_info_init(&info); }
 
   void reset_tracks() {
     if (tracker) tracker->reset();
@@ -180,13 +183,11 @@ struct PoseTrackPriv {
   }
 };
 
-}  // namespace
-
 G_DECLARE_FINAL_TYPE(GstPoseTrack, gst_pose_track, GST, POSE_TRACK, GstBaseTransform)
 
 struct _GstPoseTrack {
   GstBaseTransform parent;
-  PoseTrackPriv *priv;
+  GstPoseTrackPrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPoseTrack, gst_pose_track, GST_TYPE_BASE_TRANSFORM)
@@ -287,20 +288,20 @@ static std::vector<GstPoseKeypoint> to_meta_keypoints(const std::vector<pose::Ke
 /* --- GstBaseTransform vfuncs, in pipeline order ---------------------------------- */
 
 static gboolean gst_pose_track_start(GstBaseTransform *trans) {
-  PoseTrackPriv *p = GST_POSE_TRACK(trans)->priv;
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(trans)->priv;
   // A new session: ids start again at 0.
-  p->tracker.reset();
-  p->layout_name.clear();
-  p->next_id = 0;
-  p->have_size = false;
-  p->seen_skipped = false;
-  p->warned_no_grey = false;
-  p->fps = kFallbackFps;
-  p->reset_tracks();
+  priv->tracker.reset();
+  priv->layout_name.clear();
+  priv->next_id = 0;
+  priv->have_size = false;
+  priv->seen_skipped = false;
+  priv->warned_no_grey = false;
+  priv->fps = kFallbackFps;
+  priv->reset_tracks();
   std::string error;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    error = p->settings.tracker_params().validate();
+    std::lock_guard<std::mutex> guard(priv->lock);
+    error = priv->settings.tracker_params().validate();
   }
   if (!error.empty()) {
     GST_ELEMENT_ERROR(trans, LIBRARY, SETTINGS, ("Invalid posetrack settings: %s", error.c_str()),
@@ -311,77 +312,79 @@ static gboolean gst_pose_track_start(GstBaseTransform *trans) {
 }
 
 static gboolean gst_pose_track_stop(GstBaseTransform *trans) {
-  GST_POSE_TRACK(trans)->priv->tracker.reset();
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(trans)->priv;
+  priv->tracker.reset();
   return TRUE;
 }
 
 static gboolean gst_pose_track_set_caps(GstBaseTransform *trans, GstCaps *incaps,
                                         GstCaps * /*outcaps*/) {
-  PoseTrackPriv *p = GST_POSE_TRACK(trans)->priv;
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(trans)->priv;
   GstVideoInfo info;
   const bool have_info = gst_video_info_from_caps(&info, incaps);
   const gint w = have_info ? GST_VIDEO_INFO_WIDTH(&info) : 0;
   const gint h = have_info ? GST_VIDEO_INFO_HEIGHT(&info) : 0;
   // Coordinates of another frame size are not comparable with the tracks'.
-  if (p->have_size && (w != p->width || h != p->height)) {
+  if (priv->have_size && (w != priv->width || h != priv->height)) {
     GST_INFO_OBJECT(trans, "frame size changed to %dx%d: forgetting the tracks", w, h);
-    p->reset_tracks();
+    priv->reset_tracks();
   }
-  p->have_size = have_info;
-  p->width = w;
-  p->height = h;
-  p->have_info = have_info;
-  if (have_info) p->info = info;
-  p->fps = have_info && GST_VIDEO_INFO_FPS_N(&info) > 0 && GST_VIDEO_INFO_FPS_D(&info) > 0
+  priv->have_size = have_info;
+  priv->width = w;
+  priv->height = h;
+  priv->have_info = have_info;
+  if (have_info) priv->info = info;
+  priv->fps = have_info && GST_VIDEO_INFO_FPS_N(&info) > 0 && GST_VIDEO_INFO_FPS_D(&info) > 0
                ? static_cast<double>(GST_VIDEO_INFO_FPS_N(&info)) / GST_VIDEO_INFO_FPS_D(&info)
                : kFallbackFps;
   return TRUE;
 }
 
 static gboolean gst_pose_track_sink_event(GstBaseTransform *trans, GstEvent *event) {
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(trans)->priv;
   if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) {
     GST_DEBUG_OBJECT(trans, "flush: forgetting the tracks");
-    GST_POSE_TRACK(trans)->priv->reset_tracks();
+    priv->reset_tracks();
   }
   return GST_BASE_TRANSFORM_CLASS(gst_pose_track_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   auto *self = GST_POSE_TRACK(trans);
-  PoseTrackPriv *p = self->priv;
+  GstPoseTrackPrivate *priv = self->priv;
   GstPoseMeta *meta = gst_buffer_get_pose_meta(buf);
   if (!meta) return GST_FLOW_OK;
 
   Settings s;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    s = p->settings;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    s = priv->settings;
   }
   // A new layout needs new OKS constants; the ids go on counting.
   const std::string layout = gst_pose_meta_get_layout_name(meta);
-  if (!p->tracker || layout != p->layout_name) {
-    if (p->tracker) p->next_id = p->tracker->next_id();
-    p->tracker = std::make_unique<pose::track::Tracker>(sigmas_for(meta), s.tracker_params(),
-                                                        p->next_id);
-    p->layout_name = layout;
-    p->reset_tracks();
+  if (!priv->tracker || layout != priv->layout_name) {
+    if (priv->tracker) priv->next_id = priv->tracker->next_id();
+    priv->tracker = std::make_unique<pose::track::Tracker>(sigmas_for(meta), s.tracker_params(),
+                                                        priv->next_id);
+    priv->layout_name = layout;
+    priv->reset_tracks();
   } else {
-    p->tracker->set_params(s.tracker_params());
+    priv->tracker->set_params(s.tracker_params());
   }
 
   double t = GST_BUFFER_PTS_IS_VALID(buf)
                  ? static_cast<double>(GST_BUFFER_PTS(buf)) / GST_SECOND
-                 : static_cast<double>(p->frames) / p->fps;
+                 : static_cast<double>(priv->frames) / priv->fps;
   // Backwards only: a repeated timestamp is a zero time step, which the
   // tracker takes.
-  if (p->last_time >= 0 && t < p->last_time) {
+  if (priv->last_time >= 0 && t < priv->last_time) {
     GST_INFO_OBJECT(self, "time went back from %.3f s to %.3f s: forgetting the tracks",
-                    p->last_time, t);
-    p->reset_tracks();
+                    priv->last_time, t);
+    priv->reset_tracks();
     if (!GST_BUFFER_PTS_IS_VALID(buf)) t = 0;
   }
-  p->last_time = t;
-  ++p->frames;
+  priv->last_time = t;
+  ++priv->frames;
 
   const GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   const bool skipped = tm && tm->stale;
@@ -392,48 +395,48 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
     // in the same order, so they get the same ids.
     const guint n = gst_pose_meta_get_n_people(meta);
     for (guint i = 0; i < n; ++i)
-      gst_pose_meta_set_person_id(meta, i, n == p->last_ids.size() ? p->last_ids[i] : -1);
-    p->tracker->skip();  // counts the frame for max-lost-frames
+      gst_pose_meta_set_person_id(meta, i, n == priv->last_ids.size() ? priv->last_ids[i] : -1);
+    priv->tracker->skip();  // counts the frame for max-lost-frames
     return GST_FLOW_OK;
   }
   // Optical flow needs the frame's pixels; the meta's coordinates are scaled
   // to them if the two sizes differ.
   const bool use_flow = s.predict && s.predict_with == GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW &&
-                        p->have_info;
+                        priv->have_info;
   const double to_video_x = use_flow && gst_pose_meta_get_width(meta) > 0
-                                ? double(GST_VIDEO_INFO_WIDTH(&p->info)) / gst_pose_meta_get_width(meta)
+                                ? double(GST_VIDEO_INFO_WIDTH(&priv->info)) / gst_pose_meta_get_width(meta)
                                 : 1.0;
   const double to_video_y = use_flow && gst_pose_meta_get_height(meta) > 0
-                                ? double(GST_VIDEO_INFO_HEIGHT(&p->info)) / gst_pose_meta_get_height(meta)
+                                ? double(GST_VIDEO_INFO_HEIGHT(&priv->info)) / gst_pose_meta_get_height(meta)
                                 : 1.0;
-  if (skipped) p->seen_skipped = true;
+  if (skipped) priv->seen_skipped = true;
   cv::Mat grey;
-  if (use_flow && p->seen_skipped && !grey_of_buffer(&p->info, buf, &grey)) {
+  if (use_flow && priv->seen_skipped && !grey_of_buffer(&priv->info, buf, &grey)) {
     grey.release();
-    if (!p->warned_no_grey) {
-      p->warned_no_grey = true;
+    if (!priv->warned_no_grey) {
+      priv->warned_no_grey = true;
       GST_WARNING_OBJECT(self, "no grey image from %s frames: predicting with the motion model",
-                         gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&p->info)));
+                         gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&priv->info)));
     }
   }
 
   if (skipped) {
     std::vector<std::vector<pose::Keypoint>> observed;
-    if (!grey.empty() && !p->last_grey.empty()) {
-      std::vector<std::vector<pose::Keypoint>> from = p->tracker->last_detected_poses();
+    if (!grey.empty() && !priv->last_grey.empty()) {
+      std::vector<std::vector<pose::Keypoint>> from = priv->tracker->last_detected_poses();
       for (auto &pose_kps : from)
         for (pose::Keypoint &k : pose_kps) {
           k.x = static_cast<float>(k.x * to_video_x);
           k.y = static_cast<float>(k.y * to_video_y);
         }
-      observed = pose::track::follow_keypoints(p->last_grey, grey, from);
+      observed = pose::track::follow_keypoints(priv->last_grey, grey, from);
       for (auto &pose_kps : observed)
         for (pose::Keypoint &k : pose_kps) {
           k.x = static_cast<float>(k.x / to_video_x);
           k.y = static_cast<float>(k.y / to_video_y);
         }
     }
-    const std::vector<pose::track::TrackedPerson> predicted = p->tracker->predict(t, observed);
+    const std::vector<pose::track::TrackedPerson> predicted = priv->tracker->predict(t, observed);
     gst_pose_meta_clear_people(meta);
     for (const pose::track::TrackedPerson &tp : predicted) {
       const guint idx = gst_pose_meta_add_person(meta, tp.id, tp.score);
@@ -446,15 +449,15 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
     return GST_FLOW_OK;
   }
 
-  const std::vector<pose::track::TrackedPerson> tracked = p->tracker->update(people_of(meta), t);
+  const std::vector<pose::track::TrackedPerson> tracked = priv->tracker->update(people_of(meta), t);
   // The grey image of an inferred frame is where the next skipped frames'
   // flow starts (only kept when posepaf marks frames, i.e. a tensor meta).
-  p->last_grey = grey;
-  p->last_ids.clear();
+  priv->last_grey = grey;
+  priv->last_ids.clear();
   for (guint i = 0; i < tracked.size(); ++i) {
     const pose::track::TrackedPerson &tp = tracked[i];
     gst_pose_meta_set_person_id(meta, i, tp.id);
-    p->last_ids.push_back(tp.id);
+    priv->last_ids.push_back(tp.id);
     if (s.keep_raw) {
       const std::vector<GstPoseKeypoint> raw = to_meta_keypoints(tp.raw);
       gst_pose_meta_set_raw_keypoints(meta, i, raw.data(), n_kp);
@@ -466,7 +469,7 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
     }
   }
   GST_LOG_OBJECT(self, "t %.3f s: %zu people, %zu tracks", t, tracked.size(),
-                 p->tracker->n_tracks());
+                 priv->tracker->n_tracks());
   return GST_FLOW_OK;
 }
 
@@ -474,9 +477,9 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
 
 static void gst_pose_track_set_property(GObject *object, guint prop_id, const GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_TRACK(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  Settings &s = self->priv->settings;
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MAX_LOST_FRAMES: s.max_lost_frames = g_value_get_int(value); break;
     case PROP_MIN_SIMILARITY: s.min_similarity = g_value_get_float(value); break;
@@ -495,9 +498,9 @@ static void gst_pose_track_set_property(GObject *object, guint prop_id, const GV
 
 static void gst_pose_track_get_property(GObject *object, guint prop_id, GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_TRACK(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  const Settings &s = self->priv->settings;
+  GstPoseTrackPrivate *priv = GST_POSE_TRACK(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MAX_LOST_FRAMES: g_value_set_int(value, s.max_lost_frames); break;
     case PROP_MIN_SIMILARITY: g_value_set_float(value, s.min_similarity); break;
@@ -513,7 +516,7 @@ static void gst_pose_track_get_property(GObject *object, guint prop_id, GValue *
 }
 
 static void gst_pose_track_init(GstPoseTrack *self) {
-  self->priv = new PoseTrackPriv;
+  self->priv = new GstPoseTrackPrivate();
   // In place, never passthrough: the meta is changed, so the base class must
   // hand us a writable buffer.
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
