@@ -206,7 +206,6 @@ struct Settings {
   bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
 
-
 }  // namespace
 
 struct GstPoseMetaElementPrivate {
@@ -306,12 +305,12 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     if (!gst_buffer_add_pose_meta_from_json(holder, line, i + 1, &frame, nullptr, &err)) {
       gst_buffer_unref(holder);
       if (ends_mid_line && i + 1 == n_lines && err->code == GST_POSE_JSON_ERROR_SYNTAX) {
-        GST_ELEMENT_WARNING(self, STREAM, DECODE,
-                            ("The last line of \"%s\" is cut off; it is skipped",
-                             s.location.c_str()),
-                            ("%s (the file ends without a newline); the %zu frames before it "
-                             "are attached",
-                             err->message, priv->imported.size()));
+        GST_ELEMENT_WARNING(
+            self, STREAM, DECODE,
+            ("The last line of \"%s\" is cut off; it is skipped", s.location.c_str()),
+            ("%s (the file ends without a newline); the %zu frames before it "
+             "are attached",
+             err->message, priv->imported.size()));
         g_clear_error(&err);
         cut_off = true;
         break;
@@ -408,7 +407,8 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     g_free(path);
     if (!ok) break;
   }
-  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", priv->imported.size(), s.location.c_str());
+  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", priv->imported.size(),
+                  s.location.c_str());
   return ok;
 }
 
@@ -455,10 +455,10 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
 static bool flush_export(GstPoseMetaElement *self) {
   GstPoseMetaElementPrivate *priv = self->priv;
   if (priv->file && fflush(priv->file) != 0) {
-    GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
-                      ("Could not write to \"%s\": %s", priv->active.location.c_str(),
-                       g_strerror(errno)),
-                      (nullptr));
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, WRITE,
+        ("Could not write to \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
+        (nullptr));
     return false;
   }
   return true;
@@ -521,7 +521,8 @@ static void find_input(GstPoseMetaElement *self) {
   }
   gst_query_unref(query);
   // A decoded still image has frame rate 0/1.
-  priv->input_is_image = !priv->input_path.empty() && priv->have_info && GST_VIDEO_INFO_FPS_N(&priv->info) == 0;
+  priv->input_is_image =
+      !priv->input_path.empty() && priv->have_info && GST_VIDEO_INFO_FPS_N(&priv->info) == 0;
   GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
                   priv->input_path.empty() ? "a stream" : priv->input_path.c_str(),
                   priv->input_is_image ? "image" : "video");
@@ -545,8 +546,8 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
     // with a still-image frame rate get the video form).
     gchar *name = gst_pose_openpose_json_filename_for_input(
-        priv->input_path.empty() ? nullptr : priv->input_path.c_str(), priv->input_is_image && priv->frame == 0,
-        priv->frame);
+        priv->input_path.empty() ? nullptr : priv->input_path.c_str(),
+        priv->input_is_image && priv->frame == 0, priv->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -609,12 +610,13 @@ static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const Gs
                               ? gst_segment_to_running_time(&bt->segment, GST_FORMAT_TIME, pts)
                               : GST_CLOCK_TIME_NONE;
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
-  GstStructure *s = gst_structure_new(
-      "pose", "frame", G_TYPE_UINT64, priv->frame, "pts", G_TYPE_UINT64, pts, "running-time",
-      G_TYPE_UINT64, rt, "layout", G_TYPE_STRING, meta ? gst_pose_meta_get_layout_name(meta) : layout,
-      "width", G_TYPE_UINT, meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
-      meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT, n_people, "json",
-      G_TYPE_STRING, json_line, nullptr);
+  GstStructure *s =
+      gst_structure_new("pose", "frame", G_TYPE_UINT64, priv->frame, "pts", G_TYPE_UINT64, pts,
+                        "running-time", G_TYPE_UINT64, rt, "layout", G_TYPE_STRING,
+                        meta ? gst_pose_meta_get_layout_name(meta) : layout, "width", G_TYPE_UINT,
+                        meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
+                        meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT,
+                        n_people, "json", G_TYPE_STRING, json_line, nullptr);
   GValue list = G_VALUE_INIT;
   gst_value_list_init(&list, n_people);
   for (guint i = 0; i < n_people; ++i) {
@@ -679,7 +681,8 @@ static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps 
   auto *self = GST_POSE_META_ELEMENT(trans);
   GstPoseMetaElementPrivate *priv = self->priv;
   priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
-  if (!priv->have_info) GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
+  if (!priv->have_info)
+    GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
@@ -729,14 +732,15 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
     meta = gst_buffer_get_pose_meta(buf);
   }
 
-  const bool need_json = post || (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
-                                  !priv->active.location.empty() &&
-                                  priv->active.format == GST_POSE_META_FORMAT_JSON);
+  const bool need_json =
+      post || (priv->active.mode == GST_POSE_META_MODE_EXPORT && !priv->active.location.empty() &&
+               priv->active.format == GST_POSE_META_FORMAT_JSON);
   // The same gst-pose/1 message for files, MQTT and the bus.
-  gchar *json_line = need_json ? gst_pose_meta_to_json_message(
-                                     meta, priv->frame, GST_BUFFER_PTS(buf), priv->active.layout.c_str(),
-                                     width, height, priv->source.c_str(), g_get_real_time())
-                               : nullptr;
+  gchar *json_line = need_json
+                         ? gst_pose_meta_to_json_message(meta, priv->frame, GST_BUFFER_PTS(buf),
+                                                         priv->active.layout.c_str(), width, height,
+                                                         priv->source.c_str(), g_get_real_time())
+                         : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
   if (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
       priv->active.format == GST_POSE_META_FORMAT_OPENPOSE && !priv->active.location.empty())
@@ -755,9 +759,10 @@ static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   GstPoseMetaElementPrivate *priv = self->priv;
   bool ok = flush_export(self);
   if (priv->file && !priv->file_is_stdout && fclose(priv->file) != 0 && ok) {
-    GST_ELEMENT_ERROR(self, RESOURCE, CLOSE,
-                      ("Could not close \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
-                      (nullptr));
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, CLOSE,
+        ("Could not close \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
+        (nullptr));
     ok = false;
   }
   priv->file = nullptr;

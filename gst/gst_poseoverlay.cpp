@@ -308,8 +308,7 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
       if (ret != GST_FLOW_OK) return ret;
     }
     if (!meta) return GST_FLOW_OK;
-    const pose::ModelDef &model =
-        model_for_layout(priv, gst_pose_meta_get_layout(meta));
+    const pose::ModelDef &model = model_for_layout(priv, gst_pose_meta_get_layout(meta));
     const auto people = people_from_meta(meta, canvas.width(), canvas.height());
     const auto prims =
         pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
@@ -409,7 +408,9 @@ static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue
   }
 }
 
-static void gst_pose_overlay_init(GstPoseOverlay *self) { self->priv = new GstPoseOverlayPrivate(); }
+static void gst_pose_overlay_init(GstPoseOverlay *self) {
+  self->priv = new GstPoseOverlayPrivate();
+}
 
 static void gst_pose_overlay_finalize(GObject *object) {
   GstPoseOverlay *self = GST_POSE_OVERLAY(object);
@@ -489,7 +490,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
 
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
 
-  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 
   GST_DEBUG_CATEGORY_INIT(gst_pose_overlay_debug, "poseoverlay", 0, "pose skeleton overlay");
 }

@@ -32,13 +32,16 @@
  *
  * ## Example launch lines
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse !
+ * posemeta location=- ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf !
+ * poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse device=opencl ! posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse
+ * device=opencl ! posemeta location=- ! fakesink
  * ]|
  * The `device` property picks the CPU path or the OpenCL kernels (same people,
  * keypoints within 1e-3 px; docs/OPENCL.md). `auto` uses OpenCL only on a GPU.
@@ -162,7 +165,6 @@ struct Settings {
   }
 };
 
-
 }  // namespace
 
 struct GstPoseParsePrivate {
@@ -267,10 +269,11 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   if (!tm) {
     if (!priv->warned_no_tensor) {
       priv->warned_no_tensor = true;
-      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
-                          ("poseparse got a buffer without pose tensor metadata; put posepaf "
-                           "before it (buffers without it pass through unchanged)"),
-                          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", priv->frames - 1));
+      GST_ELEMENT_WARNING(
+          self, STREAM, FORMAT,
+          ("poseparse got a buffer without pose tensor metadata; put posepaf "
+           "before it (buffers without it pass through unchanged)"),
+          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", priv->frames - 1));
     }
     return GST_FLOW_OK;
   }
@@ -354,9 +357,11 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
                                   person.bbox_h);
   }
   if (priv->have_info && (GST_VIDEO_INFO_WIDTH(&priv->info) != static_cast<gint>(width) ||
-                       GST_VIDEO_INFO_HEIGHT(&priv->info) != static_cast<gint>(height)))
-    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&priv->info), GST_VIDEO_INFO_HEIGHT(&priv->info));
-  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", priv->frames - 1, result.people.size());
+                          GST_VIDEO_INFO_HEIGHT(&priv->info) != static_cast<gint>(height)))
+    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&priv->info),
+                        GST_VIDEO_INFO_HEIGHT(&priv->info));
+  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", priv->frames - 1,
+                 result.people.size());
 
   if (s.drop_tensor) gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(tm));
   return GST_FLOW_OK;
@@ -374,10 +379,12 @@ static const gchar *blurb_with_model_defaults(const char *text, T pose::ParseDef
   std::vector<std::pair<std::string, std::string>> groups;  // value, "coco-18 and mpi-15"
   for (const pose::ModelDef *m : pose::all_models()) {
     gchar *value = g_strdup_printf("%g", static_cast<double>(m->defaults.*field));
-    auto it = std::find_if(groups.begin(), groups.end(),
-                           [&](const auto &g) { return g.first == value; });
-    if (it == groups.end()) groups.emplace_back(value, std::string(m->name));
-    else it->second += " and " + std::string(m->name);
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto &g) { return g.first == value; });
+    if (it == groups.end())
+      groups.emplace_back(value, std::string(m->name));
+    else
+      it->second += " and " + std::string(m->name);
     g_free(value);
   }
   std::string blurb = std::string(text) + "; -1 = the model's default";
@@ -503,13 +510,13 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                        0, G_MAXINT, DEFAULT_MAX_PEOPLE, playing));
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEAKS,
-      g_param_spec_int("max-peaks", "Maximum peaks",
-                       g_intern_string(
-                           ("Peaks kept per part heatmap, the strongest (-1 = the default, " +
-                            std::to_string(pose::ParseParams().max_peaks_per_part) +
-                            " as in OpenPose; 0 = no limit)")
-                               .c_str()),
-                       -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
+      g_param_spec_int(
+          "max-peaks", "Maximum peaks",
+          g_intern_string(("Peaks kept per part heatmap, the strongest (-1 = the default, " +
+                           std::to_string(pose::ParseParams().max_peaks_per_part) +
+                           " as in OpenPose; 0 = no limit)")
+                              .c_str()),
+          -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
   g_object_class_install_property(
       gobject_class, PROP_REFINE_RADIUS,
       g_param_spec_int("refine-radius", "Refine radius",

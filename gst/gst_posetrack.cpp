@@ -147,7 +147,6 @@ struct Settings {
   }
 };
 
-
 }  // namespace
 
 struct GstPoseTrackPrivate {
@@ -335,8 +334,8 @@ static gboolean gst_pose_track_set_caps(GstBaseTransform *trans, GstCaps *incaps
   priv->have_info = have_info;
   if (have_info) priv->info = info;
   priv->fps = have_info && GST_VIDEO_INFO_FPS_N(&info) > 0 && GST_VIDEO_INFO_FPS_D(&info) > 0
-               ? static_cast<double>(GST_VIDEO_INFO_FPS_N(&info)) / GST_VIDEO_INFO_FPS_D(&info)
-               : kFallbackFps;
+                  ? static_cast<double>(GST_VIDEO_INFO_FPS_N(&info)) / GST_VIDEO_INFO_FPS_D(&info)
+                  : kFallbackFps;
   return TRUE;
 }
 
@@ -364,17 +363,16 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
   const std::string layout = gst_pose_meta_get_layout_name(meta);
   if (!priv->tracker || layout != priv->layout_name) {
     if (priv->tracker) priv->next_id = priv->tracker->next_id();
-    priv->tracker = std::make_unique<pose::track::Tracker>(sigmas_for(meta), s.tracker_params(),
-                                                        priv->next_id);
+    priv->tracker =
+        std::make_unique<pose::track::Tracker>(sigmas_for(meta), s.tracker_params(), priv->next_id);
     priv->layout_name = layout;
     priv->reset_tracks();
   } else {
     priv->tracker->set_params(s.tracker_params());
   }
 
-  double t = GST_BUFFER_PTS_IS_VALID(buf)
-                 ? static_cast<double>(GST_BUFFER_PTS(buf)) / GST_SECOND
-                 : static_cast<double>(priv->frames) / priv->fps;
+  double t = GST_BUFFER_PTS_IS_VALID(buf) ? static_cast<double>(GST_BUFFER_PTS(buf)) / GST_SECOND
+                                          : static_cast<double>(priv->frames) / priv->fps;
   // Backwards only: a repeated timestamp is a zero time step, which the
   // tracker takes.
   if (priv->last_time >= 0 && t < priv->last_time) {
@@ -401,14 +399,16 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
   }
   // Optical flow needs the frame's pixels; the meta's coordinates are scaled
   // to them if the two sizes differ.
-  const bool use_flow = s.predict && s.predict_with == GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW &&
-                        priv->have_info;
-  const double to_video_x = use_flow && gst_pose_meta_get_width(meta) > 0
-                                ? double(GST_VIDEO_INFO_WIDTH(&priv->info)) / gst_pose_meta_get_width(meta)
-                                : 1.0;
-  const double to_video_y = use_flow && gst_pose_meta_get_height(meta) > 0
-                                ? double(GST_VIDEO_INFO_HEIGHT(&priv->info)) / gst_pose_meta_get_height(meta)
-                                : 1.0;
+  const bool use_flow =
+      s.predict && s.predict_with == GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW && priv->have_info;
+  const double to_video_x =
+      use_flow && gst_pose_meta_get_width(meta) > 0
+          ? double(GST_VIDEO_INFO_WIDTH(&priv->info)) / gst_pose_meta_get_width(meta)
+          : 1.0;
+  const double to_video_y =
+      use_flow && gst_pose_meta_get_height(meta) > 0
+          ? double(GST_VIDEO_INFO_HEIGHT(&priv->info)) / gst_pose_meta_get_height(meta)
+          : 1.0;
   if (skipped) priv->seen_skipped = true;
   cv::Mat grey;
   if (use_flow && priv->seen_skipped && !grey_of_buffer(&priv->info, buf, &grey)) {
@@ -616,5 +616,6 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_track_sink_event);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_track_transform_ip);
 
-  gst_type_mark_as_plugin_api(gst_pose_track_predict_with_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_track_predict_with_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 }

@@ -155,40 +155,82 @@ void posemeta_mqtt_install_properties(GObjectClass *klass, guint first_id, GPara
 
 bool posemeta_mqtt_set_property(PoseMetaMqttSettings *s, guint index, const GValue *value) {
   switch (index) {
-    case MQTT_PROP_QOS: s->qos = g_value_get_int(value); break;
-    case MQTT_PROP_RETAIN: s->retain = g_value_get_boolean(value); break;
-    case MQTT_PROP_CLIENT_ID: set_string(&s->client_id, value); break;
-    case MQTT_PROP_KEEP_ALIVE: s->keep_alive = g_value_get_int(value); break;
-    case MQTT_PROP_TLS_CA_FILE: set_string(&s->tls_ca_file, value); break;
-    case MQTT_PROP_TLS_CERT_FILE: set_string(&s->tls_cert_file, value); break;
-    case MQTT_PROP_TLS_KEY_FILE: set_string(&s->tls_key_file, value); break;
-    case MQTT_PROP_MAX_QUEUED: s->max_queued = g_value_get_uint(value); break;
+    case MQTT_PROP_QOS:
+      s->qos = g_value_get_int(value);
+      break;
+    case MQTT_PROP_RETAIN:
+      s->retain = g_value_get_boolean(value);
+      break;
+    case MQTT_PROP_CLIENT_ID:
+      set_string(&s->client_id, value);
+      break;
+    case MQTT_PROP_KEEP_ALIVE:
+      s->keep_alive = g_value_get_int(value);
+      break;
+    case MQTT_PROP_TLS_CA_FILE:
+      set_string(&s->tls_ca_file, value);
+      break;
+    case MQTT_PROP_TLS_CERT_FILE:
+      set_string(&s->tls_cert_file, value);
+      break;
+    case MQTT_PROP_TLS_KEY_FILE:
+      set_string(&s->tls_key_file, value);
+      break;
+    case MQTT_PROP_MAX_QUEUED:
+      s->max_queued = g_value_get_uint(value);
+      break;
     case MQTT_PROP_QUEUE_FULL:
       s->queue_full = static_cast<GstPoseMetaQueueFull>(g_value_get_enum(value));
       break;
-    case MQTT_PROP_FLUSH_TIMEOUT: s->flush_timeout_ms = g_value_get_uint(value); break;
+    case MQTT_PROP_FLUSH_TIMEOUT:
+      s->flush_timeout_ms = g_value_get_uint(value);
+      break;
     case MQTT_PROP_AUTH_FAILURE:
       s->auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
       break;
-    default: return false;
+    default:
+      return false;
   }
   return true;
 }
 
 bool posemeta_mqtt_get_property(const PoseMetaMqttSettings &s, guint index, GValue *value) {
   switch (index) {
-    case MQTT_PROP_QOS: g_value_set_int(value, s.qos); break;
-    case MQTT_PROP_RETAIN: g_value_set_boolean(value, s.retain); break;
-    case MQTT_PROP_CLIENT_ID: g_value_set_string(value, or_null(s.client_id)); break;
-    case MQTT_PROP_KEEP_ALIVE: g_value_set_int(value, s.keep_alive); break;
-    case MQTT_PROP_TLS_CA_FILE: g_value_set_string(value, or_null(s.tls_ca_file)); break;
-    case MQTT_PROP_TLS_CERT_FILE: g_value_set_string(value, or_null(s.tls_cert_file)); break;
-    case MQTT_PROP_TLS_KEY_FILE: g_value_set_string(value, or_null(s.tls_key_file)); break;
-    case MQTT_PROP_MAX_QUEUED: g_value_set_uint(value, s.max_queued); break;
-    case MQTT_PROP_QUEUE_FULL: g_value_set_enum(value, s.queue_full); break;
-    case MQTT_PROP_FLUSH_TIMEOUT: g_value_set_uint(value, s.flush_timeout_ms); break;
-    case MQTT_PROP_AUTH_FAILURE: g_value_set_enum(value, s.auth_failure); break;
-    default: return false;
+    case MQTT_PROP_QOS:
+      g_value_set_int(value, s.qos);
+      break;
+    case MQTT_PROP_RETAIN:
+      g_value_set_boolean(value, s.retain);
+      break;
+    case MQTT_PROP_CLIENT_ID:
+      g_value_set_string(value, or_null(s.client_id));
+      break;
+    case MQTT_PROP_KEEP_ALIVE:
+      g_value_set_int(value, s.keep_alive);
+      break;
+    case MQTT_PROP_TLS_CA_FILE:
+      g_value_set_string(value, or_null(s.tls_ca_file));
+      break;
+    case MQTT_PROP_TLS_CERT_FILE:
+      g_value_set_string(value, or_null(s.tls_cert_file));
+      break;
+    case MQTT_PROP_TLS_KEY_FILE:
+      g_value_set_string(value, or_null(s.tls_key_file));
+      break;
+    case MQTT_PROP_MAX_QUEUED:
+      g_value_set_uint(value, s.max_queued);
+      break;
+    case MQTT_PROP_QUEUE_FULL:
+      g_value_set_enum(value, s.queue_full);
+      break;
+    case MQTT_PROP_FLUSH_TIMEOUT:
+      g_value_set_uint(value, s.flush_timeout_ms);
+      break;
+    case MQTT_PROP_AUTH_FAILURE:
+      g_value_set_enum(value, s.auth_failure);
+      break;
+    default:
+      return false;
   }
   return true;
 }

@@ -383,7 +383,8 @@ GstBuffer *bgr_buffer(const cv::Mat &bgr) {
 // A harness around `launch` (one element: that element itself) fed BGR
 // frames of tfpose-p3.jpg's size.
 GstHarness *p3_harness(const char *launch) {
-  GstHarness *h = std::strchr(launch, '!') ? gst_harness_new_parse(launch) : gst_harness_new(launch);
+  GstHarness *h =
+      std::strchr(launch, '!') ? gst_harness_new_parse(launch) : gst_harness_new(launch);
   gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
                                 g_p3.cols, g_p3.rows);
   gst_harness_set_src_caps_str(h, caps);

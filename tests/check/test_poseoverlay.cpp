@@ -389,16 +389,21 @@ GST_START_TEST(test_element_property_defaults_and_ranges_are_the_cores) {
   const pose::RenderParams core;
   fail_unless_equals_float(pose_test_property_default("poseoverlay", "render-threshold"),
                            core.render_threshold);
-  fail_unless_equals_int(pose_test_property_default("poseoverlay", "line-thickness"), core.line_thickness);
-  fail_unless_equals_int(pose_test_property_default("poseoverlay", "point-radius"), core.point_radius);
+  fail_unless_equals_int(pose_test_property_default("poseoverlay", "line-thickness"),
+                         core.line_thickness);
+  fail_unless_equals_int(pose_test_property_default("poseoverlay", "point-radius"),
+                         core.point_radius);
   fail_unless_equals_float(pose_test_property_default("poseoverlay", "alpha"), core.alpha);
   fail_unless_equals_int(pose_test_property_default("poseoverlay", "draw-ids"), core.draw_ids);
   fail_unless_equals_int(pose_test_property_default("poseoverlay", "draw-boxes"), core.draw_boxes);
   const bool ok = pose_test_each_range_end(
-      "poseoverlay", {"render-threshold", "line-thickness", "point-radius", "alpha", "channel-alpha"},
+      "poseoverlay",
+      {"render-threshold", "line-thickness", "point-radius", "alpha", "channel-alpha"},
       [](const std::string &setting) {
-        GstHarness *h = gst_harness_new_parse(("poseoverlay draw-ids=true draw-boxes=true " + setting).c_str());
-        gst_harness_set_src_caps_str(h, "video/x-raw,format=BGRx,width=160,height=120,framerate=30/1");
+        GstHarness *h =
+            gst_harness_new_parse(("poseoverlay draw-ids=true draw-boxes=true " + setting).c_str());
+        gst_harness_set_src_caps_str(h,
+                                     "video/x-raw,format=BGRx,width=160,height=120,framerate=30/1");
         GstVideoInfo info;
         gst_video_info_set_format(&info, GST_VIDEO_FORMAT_BGRx, kW, kH);
         GstBuffer *in = black_frame(&info);
@@ -406,7 +411,8 @@ GST_START_TEST(test_element_property_defaults_and_ranges_are_the_cores) {
         const GstFlowReturn ret = gst_harness_push(h, in);
         if (ret == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h));
         gst_harness_teardown(h);
-        if (ret != GST_FLOW_OK) g_printerr("poseoverlay %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
+        if (ret != GST_FLOW_OK)
+          g_printerr("poseoverlay %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
         return ret == GST_FLOW_OK;
       });
   fail_unless(ok, "a property value in range is refused by the renderer (see above)");

@@ -317,7 +317,8 @@ GST_START_TEST(test_property_ranges_are_the_cores) {
         const GstFlowReturn ret = gst_harness_push(h, t.make_buffer());
         if (ret == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h));
         gst_harness_teardown(h);
-        if (ret != GST_FLOW_OK) g_printerr("poseparse %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
+        if (ret != GST_FLOW_OK)
+          g_printerr("poseparse %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
         return ret == GST_FLOW_OK;
       });
   fail_unless(ok, "a property value in range is refused by the core (see above)");
@@ -328,8 +329,10 @@ GST_START_TEST(test_property_ranges_are_the_cores) {
                            pose::ParseParams().max_people);
   const std::string blurb = g_param_spec_get_blurb(pose_test_property_spec(e, "peak-threshold"));
   for (const pose::ModelDef *m : pose::all_models()) {
-    gchar *expect = g_strdup_printf("%g for %s", m->defaults.peak_threshold, std::string(m->name).c_str());
-    fail_unless(blurb.find(expect) != std::string::npos, "\"%s\" not in \"%s\"", expect, blurb.c_str());
+    gchar *expect =
+        g_strdup_printf("%g for %s", m->defaults.peak_threshold, std::string(m->name).c_str());
+    fail_unless(blurb.find(expect) != std::string::npos, "\"%s\" not in \"%s\"", expect,
+                blurb.c_str());
     g_free(expect);
   }
   gst_object_unref(e);
@@ -358,18 +361,20 @@ GST_START_TEST(test_documented_defaults) {
     const std::string coco_cell = row.substr(key.size(), row.find(" |", key.size()) - key.size());
     gchar *coco_text = g_strdup_printf("%g", c);
     const std::string plain = key + coco_text + row.substr(key.size() + coco_cell.size());
-    fail_unless(g_str_has_prefix(coco_cell.c_str(), coco_text) &&
-                    g_str_has_prefix(plain.c_str(), expect),
-                "ALGORITHM.md row\n%s\ndoes not start with the core's\n%s", row.c_str(), expect);
+    fail_unless(
+        g_str_has_prefix(coco_cell.c_str(), coco_text) && g_str_has_prefix(plain.c_str(), expect),
+        "ALGORITHM.md row\n%s\ndoes not start with the core's\n%s", row.c_str(), expect);
     g_free(coco_text);
     g_free(expect);
   };
   check("peak_threshold", coco.peak_threshold, body.peak_threshold, mpi.peak_threshold);
   check("paf_threshold", coco.paf_threshold, body.paf_threshold, mpi.paf_threshold);
-  check("min_above_fraction", coco.min_above_fraction, body.min_above_fraction, mpi.min_above_fraction);
+  check("min_above_fraction", coco.min_above_fraction, body.min_above_fraction,
+        mpi.min_above_fraction);
   check("min_parts", coco.min_parts, body.min_parts, mpi.min_parts);
   check("min_score", coco.min_score, body.min_score, mpi.min_score);
-  check("max_peaks_per_part", coco.max_peaks_per_part, body.max_peaks_per_part, mpi.max_peaks_per_part);
+  check("max_peaks_per_part", coco.max_peaks_per_part, body.max_peaks_per_part,
+        mpi.max_peaks_per_part);
   check("refine_radius", coco.refine_radius, body.refine_radius, mpi.refine_radius);
 }
 GST_END_TEST;
@@ -379,7 +384,8 @@ GST_END_TEST;
 static int people_in_image(const char *name) {
   std::string error;
   GstSample *sample = pose_test_first_sample(
-      pose_test_image_launch(pose_test_shared_data_dir() + "/images/" + name), 120 * GST_SECOND, &error);
+      pose_test_image_launch(pose_test_shared_data_dir() + "/images/" + name), 120 * GST_SECOND,
+      &error);
   fail_unless(sample != nullptr, "%s", error.c_str());
   GstPoseMeta *meta = gst_buffer_get_pose_meta(gst_sample_get_buffer(sample));
   fail_unless(meta != nullptr, "no GstPoseMeta");

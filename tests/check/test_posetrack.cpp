@@ -366,13 +366,16 @@ GST_END_TEST;
 // TrackerParams::validate() accepts it) and tracks a person.
 GST_START_TEST(test_property_defaults_and_ranges_are_the_trackers) {
   const pose::track::TrackerParams core;
-  fail_unless_equals_float(pose_test_property_default("posetrack", "min-similarity"), core.min_similarity);
-  fail_unless_equals_int(pose_test_property_default("posetrack", "max-lost-frames"), core.max_lost_frames);
+  fail_unless_equals_float(pose_test_property_default("posetrack", "min-similarity"),
+                           core.min_similarity);
+  fail_unless_equals_int(pose_test_property_default("posetrack", "max-lost-frames"),
+                         core.max_lost_frames);
   fail_unless_equals_int(pose_test_property_default("posetrack", "min-hits"), core.min_hits);
   fail_unless_equals_int(pose_test_property_default("posetrack", "smooth"), core.smooth);
   fail_unless_equals_float(pose_test_property_default("posetrack", "smooth-min-cutoff"),
                            core.smoothing.min_cutoff);
-  fail_unless_equals_float(pose_test_property_default("posetrack", "smooth-beta"), core.smoothing.beta);
+  fail_unless_equals_float(pose_test_property_default("posetrack", "smooth-beta"),
+                           core.smoothing.beta);
   const bool ok = pose_test_each_range_end(
       "posetrack",
       {"max-lost-frames", "min-similarity", "min-hits", "smooth-min-cutoff", "smooth-beta"},
@@ -384,7 +387,8 @@ GST_START_TEST(test_property_defaults_and_ranges_are_the_trackers) {
           if (ret == GST_FLOW_OK) gst_buffer_unref(gst_harness_pull(h));
         }
         gst_harness_teardown(h);
-        if (ret != GST_FLOW_OK) g_printerr("posetrack %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
+        if (ret != GST_FLOW_OK)
+          g_printerr("posetrack %s: flow %s\n", setting.c_str(), gst_flow_get_name(ret));
         return ret == GST_FLOW_OK;
       });
   fail_unless(ok, "a property value in range is refused by the tracker (see above)");

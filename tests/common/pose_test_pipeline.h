@@ -9,8 +9,10 @@
 
 #include <string>
 
-// "filesrc location=<image> ! jpegdec ! videoconvert ! posepaf ! poseparse<parse_props> ! appsink name=sink"
-inline std::string pose_test_image_launch(const std::string &image, const std::string &parse_props = "") {
+// "filesrc location=<image> ! jpegdec ! videoconvert ! posepaf ! poseparse<parse_props> ! appsink
+// name=sink"
+inline std::string pose_test_image_launch(const std::string &image,
+                                          const std::string &parse_props = "") {
   return "filesrc location=\"" + image + "\" ! jpegdec ! videoconvert ! posepaf ! poseparse" +
          (parse_props.empty() ? "" : " " + parse_props) + " ! appsink name=sink";
 }

@@ -70,8 +70,8 @@ inline bool pose_test_each_range_end(const char *factory, std::initializer_list<
     }
     const bool integral = !G_IS_PARAM_SPEC_FLOAT(spec) && !G_IS_PARAM_SPEC_DOUBLE(spec);
     for (double end : {min, max}) {
-      gchar *text = integral ? g_strdup_printf("%s=%.0f", name, end)
-                             : g_strdup_printf("%s=%.17g", name, end);
+      gchar *text =
+          integral ? g_strdup_printf("%s=%.0f", name, end) : g_strdup_printf("%s=%.17g", name, end);
       if (!run(text)) ok = false;
       g_free(text);
     }
