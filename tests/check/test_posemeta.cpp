@@ -1,6 +1,8 @@
 // posemeta: export of N frames gives N JSON lines, import -> export round
 // trip, OpenPose directory round trip, bus messages, and clear errors for an
 // unwritable location and malformed JSON (with the line number).
+#include "pose/mqtt_publisher.h"
+#include "pose_test_properties.h"
 #include "pose_test_tempdir.h"
 #include <gst/app/gstappsink.h>
 #include <gst/app/gstappsrc.h>
@@ -346,6 +348,22 @@ GST_START_TEST(test_malformed_import) {
 }
 GST_END_TEST;
 
+// The MQTT properties' defaults are the publisher core's (pose::mqtt::Config),
+// and qos's range is the one Publisher::start() accepts.
+GST_START_TEST(test_mqtt_defaults_are_the_publishers) {
+  const pose::mqtt::Config core;
+  fail_unless_equals_int(pose_test_property_default("posemeta", "qos"), core.qos);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "retain"), core.retain);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "keep-alive"), core.keep_alive_s);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "max-queued"), core.max_queued);
+  GstElement *e = gst_element_factory_make("posemeta", nullptr);
+  GParamSpec *qos = pose_test_property_spec(e, "qos");
+  fail_unless_equals_int(G_PARAM_SPEC_INT(qos)->minimum, 0);
+  fail_unless_equals_int(G_PARAM_SPEC_INT(qos)->maximum, 2);
+  gst_object_unref(e);
+}
+GST_END_TEST;
+
 // Default instance names follow the factory name (the GType is GstPosemeta),
 // so gst_bin_get_by_name(bin, "posemeta0") finds the first one.
 GST_START_TEST(test_default_instance_name) {
@@ -365,6 +383,7 @@ static Suite *posemeta_suite() {
   tcase_set_timeout(tc, 120);
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_default_instance_name);
+  tcase_add_test(tc, test_mqtt_defaults_are_the_publishers);
   tcase_add_test(tc, test_export_n_frames_n_lines);
   tcase_add_test(tc, test_import_export_round_trip);
   tcase_add_test(tc, test_openpose_directory_round_trip);
