@@ -99,11 +99,11 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/parse.h"
-#ifdef GST_POSE_HAVE_MQTT
-#include "pose/mqtt_publisher.h"
-#endif
+#include "pose_tensor_glue.h"
+#include "posemeta_mqtt.h"
 
-GST_DEBUG_CATEGORY_STATIC(gst_pose_meta_element_debug);
+// Shared with posemeta_mqtt.cpp.
+GST_DEBUG_CATEGORY(gst_pose_meta_element_debug);
 #define GST_CAT_DEFAULT gst_pose_meta_element_debug
 
 /* --- enums --------------------------------------------------------------- */
@@ -127,48 +127,6 @@ typedef enum {
   GST_POSE_META_FORMAT_JSON = 0,
   GST_POSE_META_FORMAT_OPENPOSE = 1,
 } GstPoseMetaFormat;
-
-/**
- * GstPoseMetaQueueFull:
- * @GST_POSE_META_QUEUE_FULL_DROP_OLDEST: drop the oldest waiting message
- * @GST_POSE_META_QUEUE_FULL_BLOCK: wait for room (the pipeline waits for the broker)
- */
-typedef enum {
-  GST_POSE_META_QUEUE_FULL_DROP_OLDEST = 0,
-  GST_POSE_META_QUEUE_FULL_BLOCK = 1,
-} GstPoseMetaQueueFull;
-
-/**
- * GstPoseMetaAuthFailure:
- * @GST_POSE_META_AUTH_FAILURE_ERROR: post an error (the pipeline stops)
- * @GST_POSE_META_AUTH_FAILURE_WARNING: post a warning and keep retrying
- */
-typedef enum {
-  GST_POSE_META_AUTH_FAILURE_ERROR = 0,
-  GST_POSE_META_AUTH_FAILURE_WARNING = 1,
-} GstPoseMetaAuthFailure;
-
-static GType gst_pose_meta_queue_full_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_QUEUE_FULL_DROP_OLDEST, "Drop the oldest waiting message", "drop-oldest"},
-      {GST_POSE_META_QUEUE_FULL_BLOCK, "Wait for room (stalls the pipeline)", "block"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaQueueFull", values));
-  return static_cast<GType>(id);
-}
-
-static GType gst_pose_meta_auth_failure_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_AUTH_FAILURE_ERROR, "Post an error: the pipeline stops", "error"},
-      {GST_POSE_META_AUTH_FAILURE_WARNING, "Post a warning and keep retrying", "warning"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaAuthFailure", values));
-  return static_cast<GType>(id);
-}
 
 static GType gst_pose_meta_keypoint_scale_get_type(void) {
   static gsize id = 0;
@@ -216,18 +174,8 @@ enum {
   PROP_POST_MESSAGES,
   PROP_LAYOUT,
   PROP_SOURCE,
-  PROP_QOS,
-  PROP_RETAIN,
-  PROP_CLIENT_ID,
-  PROP_KEEP_ALIVE,
-  PROP_TLS_CA_FILE,
-  PROP_TLS_CERT_FILE,
-  PROP_TLS_KEY_FILE,
-  PROP_MAX_QUEUED,
-  PROP_QUEUE_FULL,
-  PROP_FLUSH_TIMEOUT,
-  PROP_AUTH_FAILURE,
-  PROP_KEYPOINT_SCALE,
+  PROP_MQTT_FIRST,  // qos ... auth-failure (posemeta_mqtt.h)
+  PROP_KEYPOINT_SCALE = PROP_MQTT_FIRST + kPoseMetaMqttPropertyCount,
   PROP_PART_CANDIDATES,
 };
 
@@ -237,13 +185,6 @@ enum {
 #define DEFAULT_POST_MESSAGES FALSE
 #define DEFAULT_LAYOUT "coco-18"
 #define DEFAULT_SOURCE nullptr
-#define DEFAULT_QOS 1
-#define DEFAULT_RETAIN FALSE
-#define DEFAULT_KEEP_ALIVE 60
-#define DEFAULT_MAX_QUEUED 1000
-#define DEFAULT_QUEUE_FULL GST_POSE_META_QUEUE_FULL_DROP_OLDEST
-#define DEFAULT_FLUSH_TIMEOUT 5000
-#define DEFAULT_AUTH_FAILURE GST_POSE_META_AUTH_FAILURE_ERROR
 #define DEFAULT_KEYPOINT_SCALE GST_POSE_KEYPOINT_SCALE_PIXELS
 #define DEFAULT_PART_CANDIDATES FALSE
 
@@ -259,26 +200,15 @@ struct Settings {
   bool post_messages = DEFAULT_POST_MESSAGES;
   std::string layout = DEFAULT_LAYOUT;
   std::string source;  // empty: "<pipeline>.<element>"
-  // MQTT (location mqtt://...)
-  int qos = DEFAULT_QOS;
-  bool retain = DEFAULT_RETAIN;
-  std::string client_id, tls_ca_file, tls_cert_file, tls_key_file;
-  int keep_alive = DEFAULT_KEEP_ALIVE;
-  guint max_queued = DEFAULT_MAX_QUEUED;
-  GstPoseMetaQueueFull queue_full = DEFAULT_QUEUE_FULL;
-  guint flush_timeout_ms = DEFAULT_FLUSH_TIMEOUT;
-  GstPoseMetaAuthFailure auth_failure = DEFAULT_AUTH_FAILURE;
+  PoseMetaMqttSettings mqtt;  // location mqtt://...
   // format=openpose export
   GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
   bool part_candidates = DEFAULT_PART_CANDIDATES;
 };
 
-bool is_mqtt_location(const std::string &location) {
-  return g_str_has_prefix(location.c_str(), "mqtt://") ||
-         g_str_has_prefix(location.c_str(), "mqtts://");
-}
+}  // namespace
 
-struct PoseMetaElementPriv {
+struct GstPoseMetaElementPrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -297,28 +227,24 @@ struct PoseMetaElementPriv {
   std::string input_path;  // empty: a stream
   bool input_is_image = false;
   bool warned_no_tensor = false;
-#ifdef GST_POSE_HAVE_MQTT
-  std::unique_ptr<pose::mqtt::Publisher> publisher;  // location mqtt://...
-  std::string topic;
-  std::string broker;  // host:port, for messages
-#endif
+  std::unique_ptr<PoseMetaMqtt> mqtt;  // location mqtt://...
 
-  PoseMetaElementPriv() { gst_video_info_init(&info); }
-  ~PoseMetaElementPriv() { clear_imported(); }
+  explicit GstPoseMetaElementPrivate(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
+    gst_video_info_init(&info);
+  }
+  ~GstPoseMetaElementPrivate() { clear_imported(); }
   void clear_imported() {
     for (auto &kv : imported) gst_buffer_unref(kv.second);
     imported.clear();
   }
 };
 
-}  // namespace
-
 G_DECLARE_FINAL_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST, POSE_META_ELEMENT,
                      GstBaseTransform)
 
 struct _GstPoseMetaElement {
   GstBaseTransform parent;
-  PoseMetaElementPriv *priv;
+  GstPoseMetaElementPrivate *priv;
 };
 // The GType is named "GstPosemeta" (not "GstPoseMetaElement", nor
 // "GstPoseMeta", which gst_meta_register() already took for the meta) so that
@@ -337,7 +263,7 @@ static GstStaticPadTemplate src_template =
 /* --- import --------------------------------------------------------------- */
 
 static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   gchar *contents = nullptr;
   gsize length = 0;
   GError *err = nullptr;
@@ -379,12 +305,12 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     if (!gst_buffer_add_pose_meta_from_json(holder, line, i + 1, &frame, nullptr, &err)) {
       gst_buffer_unref(holder);
       if (ends_mid_line && i + 1 == n_lines && err->code == GST_POSE_JSON_ERROR_SYNTAX) {
-        GST_ELEMENT_WARNING(self, STREAM, DECODE,
-                            ("The last line of \"%s\" is cut off; it is skipped",
-                             s.location.c_str()),
-                            ("%s (the file ends without a newline); the %zu frames before it "
-                             "are attached",
-                             err->message, p->imported.size()));
+        GST_ELEMENT_WARNING(
+            self, STREAM, DECODE,
+            ("The last line of \"%s\" is cut off; it is skipped", s.location.c_str()),
+            ("%s (the file ends without a newline); the %zu frames before it "
+             "are attached",
+             err->message, priv->imported.size()));
         g_clear_error(&err);
         cut_off = true;
         break;
@@ -396,15 +322,15 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
       ok = false;
       break;
     }
-    auto it = p->imported.find(frame);
-    if (it != p->imported.end()) {
+    auto it = priv->imported.find(frame);
+    if (it != priv->imported.end()) {
       GST_WARNING_OBJECT(self, "line %u: frame %" G_GUINT64_FORMAT " repeated, keeping the last",
                          i + 1, frame);
       gst_buffer_unref(it->second);
     }
-    p->imported[frame] = holder;
+    priv->imported[frame] = holder;
   }
-  if (ok && p->imported.empty()) {
+  if (ok && priv->imported.empty()) {
     GST_ELEMENT_ERROR(self, STREAM, DECODE,
                       ("\"%s\" holds no pose frames", s.location.c_str()),
                       ("the file is %s; posemeta mode=import reads the JSON lines (one frame per "
@@ -413,7 +339,7 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     ok = false;
   }
   g_strfreev(lines);
-  GST_INFO_OBJECT(self, "read %zu frames from %s", p->imported.size(), s.location.c_str());
+  GST_INFO_OBJECT(self, "read %zu frames from %s", priv->imported.size(), s.location.c_str());
   return ok;
 }
 
@@ -430,7 +356,7 @@ static bool openpose_frame_of(const char *name, guint64 *frame) {
 }
 
 static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   GError *err = nullptr;
   GDir *dir = g_dir_open(s.location.c_str(), 0, &err);
   if (!dir) {
@@ -473,123 +399,31 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
       gst_buffer_unref(holder);
       ok = false;
     } else {
-      auto it = p->imported.find(frame);
-      if (it != p->imported.end()) gst_buffer_unref(it->second);
-      p->imported[frame] = holder;
+      auto it = priv->imported.find(frame);
+      if (it != priv->imported.end()) gst_buffer_unref(it->second);
+      priv->imported[frame] = holder;
     }
     g_free(contents);
     g_free(path);
     if (!ok) break;
   }
-  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", p->imported.size(), s.location.c_str());
+  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", priv->imported.size(),
+                  s.location.c_str());
   return ok;
 }
 
 /* --- export --------------------------------------------------------------- */
 
-#ifdef GST_POSE_HAVE_MQTT
-// Runs on the publisher's network thread: warnings and errors go to the bus.
-static void on_mqtt_event(GstPoseMetaElement *self, pose::mqtt::Event event,
-                          const std::string &detail) {
-  PoseMetaElementPriv *p = self->priv;
-  const Settings &s = p->active;
-  switch (event) {
-    case pose::mqtt::Event::Connected:
-      GST_INFO_OBJECT(self, "connected to the MQTT broker at %s", detail.c_str());
-      break;
-    case pose::mqtt::Event::ConnectionFailed:
-      GST_ELEMENT_WARNING(
-          self, RESOURCE, OPEN_WRITE,
-          ("MQTT broker at %s unreachable, retrying with backoff", p->broker.c_str()),
-          ("%s; meanwhile up to max-queued=%u messages wait (queue-full decides "
-           "what happens beyond)",
-           detail.c_str(), s.max_queued));
-      break;
-    case pose::mqtt::Event::AuthFailed:
-      if (s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR)
-        GST_ELEMENT_ERROR(self, RESOURCE, NOT_AUTHORIZED,
-                          ("The MQTT broker at %s refused the credentials: %s", p->broker.c_str(),
-                           detail.c_str()),
-                          ("check user and password in location "
-                           "(mqtt://user:password@host:port/topic) against the broker's password "
-                           "file; auth-failure=warning keeps the pipeline running"));
-      else
-        GST_ELEMENT_WARNING(self, RESOURCE, NOT_AUTHORIZED,
-                            ("The MQTT broker at %s refused the credentials: %s; retrying",
-                             p->broker.c_str(), detail.c_str()),
-                            ("check user and password in location "
-                             "(mqtt://user:password@host:port/topic)"));
-      break;
-    case pose::mqtt::Event::Dropped:
-      GST_ELEMENT_WARNING(
-          self, RESOURCE, WRITE,
-          ("MQTT messages dropped: broker at %s too slow or unreachable", p->broker.c_str()),
-          ("%s", detail.c_str()));
-      break;
-  }
-}
-#endif
-
-static bool open_mqtt(GstPoseMetaElement *self, const Settings &s) {
-#ifdef GST_POSE_HAVE_MQTT
-  PoseMetaElementPriv *p = self->priv;
-  pose::mqtt::Config config;
-  std::string error;
-  if (!pose::mqtt::parse_url(s.location, &config.url, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT location: %s", error.c_str()),
-                      ("expected mqtt://[user[:password]@]host[:port]/topic"));
-    return false;
-  }
-  p->topic = pose::mqtt::expand_topic(config.url.topic, p->source);
-  if (!pose::mqtt::Publisher::check_topic(p->topic, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Bad MQTT topic: %s", error.c_str()), (nullptr));
-    return false;
-  }
-  p->broker = config.url.host + ":" + std::to_string(config.url.port);
-  config.client_id = s.client_id;
-  config.keep_alive_s = s.keep_alive;
-  config.qos = s.qos;
-  config.retain = s.retain;
-  config.ca_file = s.tls_ca_file;
-  config.cert_file = s.tls_cert_file;
-  config.key_file = s.tls_key_file;
-  config.max_queued = s.max_queued;
-  config.full_policy = s.queue_full == GST_POSE_META_QUEUE_FULL_BLOCK
-                           ? pose::mqtt::FullPolicy::Block
-                           : pose::mqtt::FullPolicy::DropOldest;
-  config.auth_failure = s.auth_failure == GST_POSE_META_AUTH_FAILURE_ERROR
-                            ? pose::mqtt::AuthFailure::Fatal
-                            : pose::mqtt::AuthFailure::Retry;
-  p->publisher = std::make_unique<pose::mqtt::Publisher>(
-      config, [self](pose::mqtt::Event e, const std::string &d) { on_mqtt_event(self, e, d); });
-  if (!p->publisher->start(&error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
-                      ("Cannot publish to %s: %s", s.location.c_str(), error.c_str()), (nullptr));
-    p->publisher.reset();
-    return false;
-  }
-  GST_INFO_OBJECT(self, "publishing to %s topic \"%s\" (QoS %d)", p->broker.c_str(),
-                  p->topic.c_str(), s.qos);
-  return true;
-#else
-  GST_ELEMENT_ERROR(
-      self, RESOURCE, SETTINGS,
-      ("Cannot publish to \"%s\": gst-pose was built without MQTT support", s.location.c_str()),
-      ("install libmosquitto-dev and rebuild (meson finds it automatically)"));
-  return false;
-#endif
-}
-
 static bool open_export(GstPoseMetaElement *self, const Settings &s) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   if (s.location.empty()) return true;
-  if (is_mqtt_location(s.location)) {
+  if (posemeta_is_mqtt_location(s.location)) {
     if (s.format != GST_POSE_META_FORMAT_JSON) {
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS,
                         ("An MQTT location takes format=json (gst-pose/1 messages)"), (nullptr));
       return false;
     }
-    return open_mqtt(self, s);
+    return priv->mqtt->open(s.location, priv->source, s.mqtt);
   }
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
     if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
@@ -603,12 +437,12 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
     return true;
   }
   if (s.location == "-") {
-    p->file = stdout;
-    p->file_is_stdout = true;
+    priv->file = stdout;
+    priv->file_is_stdout = true;
     return true;
   }
-  p->file = g_fopen(s.location.c_str(), "wb");
-  if (!p->file) {
+  priv->file = g_fopen(s.location.c_str(), "wb");
+  if (!priv->file) {
     GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
                       ("Could not open file \"%s\" for writing: %s", s.location.c_str(),
                        g_strerror(errno)),
@@ -618,29 +452,13 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   return true;
 }
 
-// Waits (up to flush-timeout) until the broker has every queued message.
-static void flush_mqtt(GstPoseMetaElement *self) {
-#ifdef GST_POSE_HAVE_MQTT
-  PoseMetaElementPriv *p = self->priv;
-  if (!p->publisher) return;
-  const auto timeout = std::chrono::milliseconds(p->active.flush_timeout_ms);
-  if (!p->publisher->flush(timeout) && !p->publisher->failed())
-    GST_ELEMENT_WARNING(self, RESOURCE, WRITE,
-                        ("%zu MQTT messages not delivered to %s within flush-timeout=%u ms",
-                         p->publisher->pending(), p->broker.c_str(), p->active.flush_timeout_ms),
-                        ("the broker is slow or unreachable; raise flush-timeout to wait longer"));
-#else
-  (void)self;
-#endif
-}
-
 static bool flush_export(GstPoseMetaElement *self) {
-  PoseMetaElementPriv *p = self->priv;
-  if (p->file && fflush(p->file) != 0) {
-    GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
-                      ("Could not write to \"%s\": %s", p->active.location.c_str(),
-                       g_strerror(errno)),
-                      (nullptr));
+  GstPoseMetaElementPrivate *priv = self->priv;
+  if (priv->file && fflush(priv->file) != 0) {
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, WRITE,
+        ("Could not write to \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
+        (nullptr));
     return false;
   }
   return true;
@@ -651,11 +469,12 @@ static bool flush_export(GstPoseMetaElement *self) {
 // found as poseparse finds them with the model's default threshold.
 static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
                                std::vector<gfloat> *candidates, std::vector<guint> *counts) {
+  GstPoseMetaElementPrivate *priv = self->priv;
   GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
   if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
-    if (!self->priv->warned_no_tensor) {
-      self->priv->warned_no_tensor = true;
+    if (!priv->warned_no_tensor) {
+      priv->warned_no_tensor = true;
       GST_ELEMENT_WARNING(self, STREAM, FORMAT,
                           ("part-candidates needs the pose tensor of posepaf on the buffers"),
                           ("no GstPoseTensorMeta: keep posepaf upstream and poseparse "
@@ -666,18 +485,18 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
   const auto model = static_cast<pose::ModelType>(model_index);
   const pose::ModelDef &def = pose::model_def(model);
   const pose::ParseParams params = pose::ParseParams::defaults_for(model);
-  const auto stride = [](gsize v) { return static_cast<std::ptrdiff_t>(v); };
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  const pose::CellTransform to_frame = gst_pose_tensor_cell_transform(tm);
   for (int part = 0; part < def.num_parts(); ++part) {
     const int channel = def.layout.heatmap_offset + part;
     std::vector<pose::Peak> peaks;
-    if (channel < static_cast<int>(tm->channels))
-      peaks = pose::find_peaks(
-          tm->data + channel * stride(tm->channel_stride), static_cast<int>(tm->height),
-          static_cast<int>(tm->width), stride(tm->row_stride), stride(tm->col_stride),
-          params.peak_threshold, params.max_peaks_per_part, params.refine_radius);
+    if (channel < view.channels)
+      peaks = pose::find_peaks(view.channel(channel), view.height, view.width, view.row_stride,
+                               view.col_stride, params.peak_threshold, params.max_peaks_per_part,
+                               params.refine_radius);
     for (const pose::Peak &pk : peaks) {
-      candidates->push_back(static_cast<gfloat>(tm->scale_x * pk.x + tm->offset_x));
-      candidates->push_back(static_cast<gfloat>(tm->scale_y * pk.y + tm->offset_y));
+      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_x(pk.x)));
+      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_y(pk.y)));
       candidates->push_back(pk.score);
     }
     counts->push_back(static_cast<guint>(peaks.size()));
@@ -686,46 +505,38 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
 
 // The input file of the stream, as OpenPose names its output after it.
 static void find_input(GstPoseMetaElement *self) {
-  PoseMetaElementPriv *p = self->priv;
-  if (p->input_known) return;
-  p->input_known = true;
+  GstPoseMetaElementPrivate *priv = self->priv;
+  if (priv->input_known) return;
+  priv->input_known = true;
   GstQuery *query = gst_query_new_uri();
   if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query)) {
     gchar *uri = nullptr;
     gst_query_parse_uri(query, &uri);
     if (uri && g_str_has_prefix(uri, "file:")) {
       gchar *path = g_filename_from_uri(uri, nullptr, nullptr);
-      if (path) p->input_path = path;
+      if (path) priv->input_path = path;
       g_free(path);
     }
     g_free(uri);
   }
   gst_query_unref(query);
   // A decoded still image has frame rate 0/1.
-  p->input_is_image = !p->input_path.empty() && p->have_info && GST_VIDEO_INFO_FPS_N(&p->info) == 0;
+  priv->input_is_image =
+      !priv->input_path.empty() && priv->have_info && GST_VIDEO_INFO_FPS_N(&priv->info) == 0;
   GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
-                  p->input_path.empty() ? "a stream" : p->input_path.c_str(),
-                  p->input_is_image ? "image" : "video");
+                  priv->input_path.empty() ? "a stream" : priv->input_path.c_str(),
+                  priv->input_is_image ? "image" : "video");
 }
 
 static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
                         const gchar *json_line) {
-  PoseMetaElementPriv *p = self->priv;
-  const Settings &s = p->active;
+  GstPoseMetaElementPrivate *priv = self->priv;
+  const Settings &s = priv->active;
   if (s.location.empty()) return true;
-#ifdef GST_POSE_HAVE_MQTT
-  if (p->publisher) {
-    // Off the streaming thread: this only queues (or waits with queue-full=block).
-    if (!p->publisher->publish(p->topic, json_line)) {
-      if (p->publisher->failed()) return false;  // the error is on the bus already
-      GST_DEBUG_OBJECT(self, "publish refused (flushing or stopping)");
-    }
-    return true;
-  }
-#endif
+  if (priv->mqtt->is_open()) return priv->mqtt->publish(json_line);
   if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
-    const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+    const guint width = priv->have_info ? GST_VIDEO_INFO_WIDTH(&priv->info) : 0;
+    const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
     std::vector<gfloat> candidates;
     std::vector<guint> counts;
     if (s.part_candidates) part_candidates_of(self, buf, &candidates, &counts);
@@ -735,8 +546,8 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
     // with a still-image frame rate get the video form).
     gchar *name = gst_pose_openpose_json_filename_for_input(
-        p->input_path.empty() ? nullptr : p->input_path.c_str(), p->input_is_image && p->frame == 0,
-        p->frame);
+        priv->input_path.empty() ? nullptr : priv->input_path.c_str(),
+        priv->input_is_image && priv->frame == 0, priv->frame);
     gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
     GError *err = nullptr;
     const bool ok = g_file_set_contents(path, text, -1, &err);
@@ -750,7 +561,7 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
     g_free(text);
     return ok;
   }
-  if (fputs(json_line, p->file) < 0 || fputc('\n', p->file) == EOF) {
+  if (fputs(json_line, priv->file) < 0 || fputc('\n', priv->file) == EOF) {
     GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
                       ("Could not write to \"%s\": %s", s.location.c_str(), g_strerror(errno)),
                       (nullptr));
@@ -792,19 +603,20 @@ static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
 static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
                               const gchar *json_line, const gchar *layout, guint width,
                               guint height) {
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   GstBaseTransform *bt = GST_BASE_TRANSFORM(self);
   const GstClockTime pts = GST_BUFFER_PTS(buf);
   const GstClockTime rt = GST_CLOCK_TIME_IS_VALID(pts)
                               ? gst_segment_to_running_time(&bt->segment, GST_FORMAT_TIME, pts)
                               : GST_CLOCK_TIME_NONE;
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
-  GstStructure *s = gst_structure_new(
-      "pose", "frame", G_TYPE_UINT64, p->frame, "pts", G_TYPE_UINT64, pts, "running-time",
-      G_TYPE_UINT64, rt, "layout", G_TYPE_STRING, meta ? gst_pose_meta_get_layout_name(meta) : layout,
-      "width", G_TYPE_UINT, meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
-      meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT, n_people, "json",
-      G_TYPE_STRING, json_line, nullptr);
+  GstStructure *s =
+      gst_structure_new("pose", "frame", G_TYPE_UINT64, priv->frame, "pts", G_TYPE_UINT64, pts,
+                        "running-time", G_TYPE_UINT64, rt, "layout", G_TYPE_STRING,
+                        meta ? gst_pose_meta_get_layout_name(meta) : layout, "width", G_TYPE_UINT,
+                        meta ? gst_pose_meta_get_width(meta) : width, "height", G_TYPE_UINT,
+                        meta ? gst_pose_meta_get_height(meta) : height, "n-people", G_TYPE_UINT,
+                        n_people, "json", G_TYPE_STRING, json_line, nullptr);
   GValue list = G_VALUE_INIT;
   gst_value_list_init(&list, n_people);
   for (guint i = 0; i < n_people; ++i) {
@@ -821,20 +633,20 @@ static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const Gs
 
 static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    p->active = p->settings;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    priv->active = priv->settings;
   }
-  p->frame = 0;
-  p->have_info = false;
-  p->input_known = false;
-  p->input_path.clear();
-  p->warned_no_tensor = false;
-  p->clear_imported();
-  const Settings &s = p->active;
-  p->source = s.source;
-  if (p->source.empty()) {
+  priv->frame = 0;
+  priv->have_info = false;
+  priv->input_known = false;
+  priv->input_path.clear();
+  priv->warned_no_tensor = false;
+  priv->clear_imported();
+  const Settings &s = priv->active;
+  priv->source = s.source;
+  if (priv->source.empty()) {
     // Stable across runs of the same launch line: "<pipeline>.<element>".
     auto *top = static_cast<GstObject *>(gst_object_ref(self));
     while (GstObject *parent = gst_object_get_parent(top)) {
@@ -843,7 +655,7 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
     }
     gchar *top_name = gst_object_get_name(top);
     gchar *own = gst_object_get_name(GST_OBJECT(self));
-    p->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
+    priv->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
     g_free(own);
     g_free(top_name);
     gst_object_unref(top);
@@ -867,45 +679,43 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
 static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps *incaps,
                                                GstCaps * /*outcaps*/) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
-  p->have_info = gst_video_info_from_caps(&p->info, incaps);
-  if (!p->have_info) GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
+  GstPoseMetaElementPrivate *priv = self->priv;
+  priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
+  if (!priv->have_info)
+    GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
 static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEvent *event) {
   auto *self = GST_POSE_META_ELEMENT(trans);
+  GstPoseMetaElementPrivate *priv = self->priv;
   // Everything written is on disk (or at the broker) before EOS travels on
   // (and reaches the application).
   if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
     flush_export(self);
-    flush_mqtt(self);
+    priv->mqtt->flush();
   }
-#ifdef GST_POSE_HAVE_MQTT
   // A publish() waiting for room (queue-full=block) lets go on a flushing seek.
-  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START)
-    self->priv->publisher->set_cancelled(true);
-  if (self->priv->publisher && GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP)
-    self->priv->publisher->set_cancelled(false);
-#endif
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) priv->mqtt->set_cancelled(true);
+  if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) priv->mqtt->set_cancelled(false);
   return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   bool post;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    post = p->settings.post_messages;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    post = priv->settings.post_messages;
   }
-  const guint width = p->have_info ? GST_VIDEO_INFO_WIDTH(&p->info) : 0;
-  const guint height = p->have_info ? GST_VIDEO_INFO_HEIGHT(&p->info) : 0;
+  const guint width = priv->have_info ? GST_VIDEO_INFO_WIDTH(&priv->info) : 0;
+  const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
   GstPoseMeta *meta = nullptr;
 
-  if (p->active.mode == GST_POSE_META_MODE_IMPORT) {
-    auto it = p->imported.find(p->frame);
-    if (it != p->imported.end()) {
+  if (priv->active.mode == GST_POSE_META_MODE_IMPORT) {
+    auto it = priv->imported.find(priv->frame);
+    if (it != priv->imported.end()) {
       // One meta per buffer: the imported one replaces what was there.
       while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
         gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
@@ -922,63 +732,52 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
     meta = gst_buffer_get_pose_meta(buf);
   }
 
-  const bool need_json = post || (p->active.mode == GST_POSE_META_MODE_EXPORT &&
-                                  !p->active.location.empty() &&
-                                  p->active.format == GST_POSE_META_FORMAT_JSON);
+  const bool need_json =
+      post || (priv->active.mode == GST_POSE_META_MODE_EXPORT && !priv->active.location.empty() &&
+               priv->active.format == GST_POSE_META_FORMAT_JSON);
   // The same gst-pose/1 message for files, MQTT and the bus.
-  gchar *json_line = need_json ? gst_pose_meta_to_json_message(
-                                     meta, p->frame, GST_BUFFER_PTS(buf), p->active.layout.c_str(),
-                                     width, height, p->source.c_str(), g_get_real_time())
-                               : nullptr;
+  gchar *json_line = need_json
+                         ? gst_pose_meta_to_json_message(meta, priv->frame, GST_BUFFER_PTS(buf),
+                                                         priv->active.layout.c_str(), width, height,
+                                                         priv->source.c_str(), g_get_real_time())
+                         : nullptr;
   GstFlowReturn ret = GST_FLOW_OK;
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT &&
-      p->active.format == GST_POSE_META_FORMAT_OPENPOSE && !p->active.location.empty())
+  if (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
+      priv->active.format == GST_POSE_META_FORMAT_OPENPOSE && !priv->active.location.empty())
     find_input(self);
-  if (p->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
+  if (priv->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
   if (ret == GST_FLOW_OK && post)
-    post_pose_message(self, buf, meta, json_line, p->active.layout.c_str(), width, height);
+    post_pose_message(self, buf, meta, json_line, priv->active.layout.c_str(), width, height);
   g_free(json_line);
-  ++p->frame;
+  ++priv->frame;
   return ret;
 }
 
 static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   auto *self = GST_POSE_META_ELEMENT(trans);
-  PoseMetaElementPriv *p = self->priv;
+  GstPoseMetaElementPrivate *priv = self->priv;
   bool ok = flush_export(self);
-  if (p->file && !p->file_is_stdout && fclose(p->file) != 0 && ok) {
-    GST_ELEMENT_ERROR(self, RESOURCE, CLOSE,
-                      ("Could not close \"%s\": %s", p->active.location.c_str(), g_strerror(errno)),
-                      (nullptr));
+  if (priv->file && !priv->file_is_stdout && fclose(priv->file) != 0 && ok) {
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, CLOSE,
+        ("Could not close \"%s\": %s", priv->active.location.c_str(), g_strerror(errno)),
+        (nullptr));
     ok = false;
   }
-  p->file = nullptr;
-  p->file_is_stdout = false;
-  p->clear_imported();
-#ifdef GST_POSE_HAVE_MQTT
-  if (p->publisher) {
-    p->publisher->stop();
-    const pose::mqtt::Stats st = p->publisher->stats();
-    GST_INFO_OBJECT(self,
-                    "MQTT: %" G_GUINT64_FORMAT " queued, %" G_GUINT64_FORMAT
-                    " delivered, %" G_GUINT64_FORMAT " dropped, %" G_GUINT64_FORMAT " reconnects",
-                    st.queued, st.delivered, st.dropped, st.reconnects);
-    p->publisher.reset();
-  }
-#endif
+  priv->file = nullptr;
+  priv->file_is_stdout = false;
+  priv->clear_imported();
+  priv->mqtt->stop();
   return ok;
 }
 
 static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *element,
                                                                GstStateChange transition) {
-#ifdef GST_POSE_HAVE_MQTT
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(element)->priv;
   // Going down: release a streaming thread waiting for queue room, or the
   // pads could not be deactivated.
-  auto *self = GST_POSE_META_ELEMENT(element);
-  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY && self->priv->publisher)
-    self->priv->publisher->set_cancelled(true);
-#endif
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) priv->mqtt->set_cancelled(true);
   return GST_ELEMENT_CLASS(gst_pose_meta_element_parent_class)->change_state(element, transition);
 }
 
@@ -986,9 +785,9 @@ static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *eleme
 
 static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, const GValue *value,
                                                GParamSpec *pspec) {
-  auto *self = GST_POSE_META_ELEMENT(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  Settings &s = self->priv->settings;
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODE:
       s.mode = static_cast<GstPoseMetaMode>(g_value_get_enum(value));
@@ -1012,39 +811,6 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
     case PROP_SOURCE:
       s.source = g_value_get_string(value) ? g_value_get_string(value) : "";
       break;
-    case PROP_QOS:
-      s.qos = g_value_get_int(value);
-      break;
-    case PROP_RETAIN:
-      s.retain = g_value_get_boolean(value);
-      break;
-    case PROP_CLIENT_ID:
-      s.client_id = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_KEEP_ALIVE:
-      s.keep_alive = g_value_get_int(value);
-      break;
-    case PROP_TLS_CA_FILE:
-      s.tls_ca_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_TLS_CERT_FILE:
-      s.tls_cert_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_TLS_KEY_FILE:
-      s.tls_key_file = g_value_get_string(value) ? g_value_get_string(value) : "";
-      break;
-    case PROP_MAX_QUEUED:
-      s.max_queued = g_value_get_uint(value);
-      break;
-    case PROP_QUEUE_FULL:
-      s.queue_full = static_cast<GstPoseMetaQueueFull>(g_value_get_enum(value));
-      break;
-    case PROP_FLUSH_TIMEOUT:
-      s.flush_timeout_ms = g_value_get_uint(value);
-      break;
-    case PROP_AUTH_FAILURE:
-      s.auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
-      break;
     case PROP_KEYPOINT_SCALE:
       s.keypoint_scale = static_cast<GstPoseKeypointScale>(g_value_get_enum(value));
       break;
@@ -1052,15 +818,17 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
       s.part_candidates = g_value_get_boolean(value);
       break;
     default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      if (prop_id < PROP_MQTT_FIRST ||
+          !posemeta_mqtt_set_property(&s.mqtt, prop_id - PROP_MQTT_FIRST, value))
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
 static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, GValue *value,
                                                GParamSpec *pspec) {
-  auto *self = GST_POSE_META_ELEMENT(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  const Settings &s = self->priv->settings;
+  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODE:
       g_value_set_enum(value, s.mode);
@@ -1080,39 +848,6 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
     case PROP_SOURCE:
       g_value_set_string(value, s.source.empty() ? nullptr : s.source.c_str());
       break;
-    case PROP_QOS:
-      g_value_set_int(value, s.qos);
-      break;
-    case PROP_RETAIN:
-      g_value_set_boolean(value, s.retain);
-      break;
-    case PROP_CLIENT_ID:
-      g_value_set_string(value, s.client_id.empty() ? nullptr : s.client_id.c_str());
-      break;
-    case PROP_KEEP_ALIVE:
-      g_value_set_int(value, s.keep_alive);
-      break;
-    case PROP_TLS_CA_FILE:
-      g_value_set_string(value, s.tls_ca_file.empty() ? nullptr : s.tls_ca_file.c_str());
-      break;
-    case PROP_TLS_CERT_FILE:
-      g_value_set_string(value, s.tls_cert_file.empty() ? nullptr : s.tls_cert_file.c_str());
-      break;
-    case PROP_TLS_KEY_FILE:
-      g_value_set_string(value, s.tls_key_file.empty() ? nullptr : s.tls_key_file.c_str());
-      break;
-    case PROP_MAX_QUEUED:
-      g_value_set_uint(value, s.max_queued);
-      break;
-    case PROP_QUEUE_FULL:
-      g_value_set_enum(value, s.queue_full);
-      break;
-    case PROP_FLUSH_TIMEOUT:
-      g_value_set_uint(value, s.flush_timeout_ms);
-      break;
-    case PROP_AUTH_FAILURE:
-      g_value_set_enum(value, s.auth_failure);
-      break;
     case PROP_KEYPOINT_SCALE:
       g_value_set_enum(value, s.keypoint_scale);
       break;
@@ -1120,12 +855,14 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
       g_value_set_boolean(value, s.part_candidates);
       break;
     default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      if (prop_id < PROP_MQTT_FIRST ||
+          !posemeta_mqtt_get_property(s.mqtt, prop_id - PROP_MQTT_FIRST, value))
+        G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
 static void gst_pose_meta_element_init(GstPoseMetaElement *self) {
-  self->priv = new PoseMetaElementPriv;
+  self->priv = new GstPoseMetaElementPrivate(GST_ELEMENT(self));
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
   gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), TRUE);
 }
@@ -1194,68 +931,7 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                           "Stream name written as \"source\" in every message and put in the "
                           "topic's {source}; none: \"<pipeline name>.<element name>\"",
                           DEFAULT_SOURCE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_QOS,
-      g_param_spec_int("qos", "QoS",
-                       "MQTT quality of service: 0 at most once, 1 at least once, 2 "
-                       "exactly once",
-                       0, 2, DEFAULT_QOS, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_RETAIN,
-      g_param_spec_boolean(
-          "retain", "Retain",
-          "MQTT retain flag: the broker keeps the last message for new subscribers", DEFAULT_RETAIN,
-          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_CLIENT_ID,
-      g_param_spec_string("client-id", "Client id",
-                          "MQTT client id (unique per broker); none: a random one", nullptr,
-                          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_KEEP_ALIVE,
-      g_param_spec_int("keep-alive", "Keep-alive",
-                       "MQTT keep-alive in seconds: a silent connection is pinged, a dead one "
-                       "detected and reconnected",
-                       5, 65535, DEFAULT_KEEP_ALIVE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_CA_FILE,
-      g_param_spec_string("tls-ca-file", "TLS CA file",
-                          "PEM CA certificate(s) that verify the broker; setting it turns TLS on "
-                          "(mqtts:// uses the system's CAs without it)",
-                          nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_CERT_FILE,
-      g_param_spec_string(
-          "tls-cert-file", "TLS certificate file",
-          "PEM client certificate, for brokers that require one (with tls-key-file)", nullptr,
-          ready));
-  g_object_class_install_property(
-      gobject_class, PROP_TLS_KEY_FILE,
-      g_param_spec_string("tls-key-file", "TLS key file",
-                          "PEM private key of tls-cert-file (unencrypted)", nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MAX_QUEUED,
-      g_param_spec_uint("max-queued", "Max queued",
-                        "MQTT messages waiting for the broker (not counting up to 20 sent and "
-                        "awaiting acknowledgement); beyond it queue-full applies",
-                        1, G_MAXINT, DEFAULT_MAX_QUEUED, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_QUEUE_FULL,
-      g_param_spec_enum("queue-full", "Queue full",
-                        "When max-queued messages wait: drop the oldest, or block the pipeline",
-                        gst_pose_meta_queue_full_get_type(), DEFAULT_QUEUE_FULL, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_FLUSH_TIMEOUT,
-      g_param_spec_uint("flush-timeout", "Flush timeout",
-                        "At EOS, how long (ms) to wait for the broker to acknowledge every queued "
-                        "message before EOS goes on",
-                        0, G_MAXUINT, DEFAULT_FLUSH_TIMEOUT, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_AUTH_FAILURE,
-      g_param_spec_enum("auth-failure", "Auth failure",
-                        "When the broker refuses user/password: error stops the pipeline, warning "
-                        "keeps it running and retries",
-                        gst_pose_meta_auth_failure_get_type(), DEFAULT_AUTH_FAILURE, ready));
+  posemeta_mqtt_install_properties(gobject_class, PROP_MQTT_FIRST, ready);
 
   g_object_class_install_property(
       gobject_class, PROP_KEYPOINT_SCALE,
@@ -1288,10 +964,6 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
 
   gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_format_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_keypoint_scale_get_type(),
                               static_cast<GstPluginAPIFlags>(0));
 }

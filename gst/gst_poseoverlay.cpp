@@ -55,6 +55,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/render.h"
+#include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);
 #define GST_CAT_DEFAULT gst_pose_overlay_debug
@@ -75,12 +76,14 @@ enum {
   PROP_COLOR_BY,
 };
 
-#define DEFAULT_RENDER_THRESHOLD 0.05f
-#define DEFAULT_LINE_THICKNESS 0
-#define DEFAULT_POINT_RADIUS 0
-#define DEFAULT_ALPHA 1.0
-#define DEFAULT_DRAW_IDS FALSE
-#define DEFAULT_DRAW_BOXES FALSE
+// The renderer's own defaults (pose::RenderParams), so the properties cannot
+// drift from the core.
+#define DEFAULT_RENDER_THRESHOLD (pose::RenderParams().render_threshold)
+#define DEFAULT_LINE_THICKNESS (pose::RenderParams().line_thickness)
+#define DEFAULT_POINT_RADIUS (pose::RenderParams().point_radius)
+#define DEFAULT_ALPHA (pose::RenderParams().alpha)
+#define DEFAULT_DRAW_IDS (pose::RenderParams().draw_ids)
+#define DEFAULT_DRAW_BOXES (pose::RenderParams().draw_boxes)
 #define DEFAULT_SHOW_CHANNEL -1
 #define DEFAULT_CHANNEL_ALPHA 0.7  // OpenPose's --alpha_heatmap
 #define DEFAULT_COLOR_BY GST_POSE_OVERLAY_COLOR_BY_PART
@@ -128,19 +131,19 @@ struct Settings {
   double channel_alpha = DEFAULT_CHANNEL_ALPHA;
 };
 
-struct OverlayState {
-  std::mutex lock_;  // guards settings_
-  Settings settings_;
+}  // namespace
+
+struct GstPoseOverlayPrivate {
+  std::mutex lock;  // guards settings
+  Settings settings;
   // Model tables for layouts that are not built in (custom GstPoseLayouts),
   // built once per layout name; streaming thread only.
-  std::map<std::string, std::unique_ptr<pose::ModelDef>> custom_models_;
+  std::map<std::string, std::unique_ptr<pose::ModelDef>> custom_models;
 };
-
-}  // namespace
 
 struct _GstPoseOverlay {
   GstVideoFilter parent;
-  OverlayState *state;
+  GstPoseOverlayPrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPoseOverlay, gst_pose_overlay, GST_TYPE_VIDEO_FILTER);
@@ -148,12 +151,13 @@ GST_ELEMENT_REGISTER_DEFINE(poseoverlay, "poseoverlay", GST_RANK_NONE, GST_TYPE_
 
 // A custom layout has no colour table: its pairs and parts cycle through the
 // COCO colours so neighbouring limbs still differ.
-static const pose::ModelDef &model_for_layout(OverlayState *state, const GstPoseLayout *layout) {
+static const pose::ModelDef &model_for_layout(GstPoseOverlayPrivate *priv,
+                                              const GstPoseLayout *layout) {
   GstPoseModelType type;
   if (gst_pose_layout_get_model_type(layout, &type))
     return pose::model_def(static_cast<pose::ModelType>(type));
   const std::string name = gst_pose_layout_get_name(layout);
-  auto &slot = state->custom_models_[name];
+  auto &slot = priv->custom_models[name];
   if (slot) return *slot;
   const pose::ModelDef &coco = pose::model_def(pose::ModelType::kCoco18);
   auto m = std::make_unique<pose::ModelDef>();
@@ -252,18 +256,8 @@ static GstFlowReturn show_tensor_channel(GstPoseOverlay *self, GstBuffer *buffer
                        s.show_channel, tm->channels, tm->channels - 1));
     return GST_FLOW_ERROR;
   }
-  pose::TensorView view{tm->data,
-                        static_cast<int>(tm->channels),
-                        static_cast<int>(tm->height),
-                        static_cast<int>(tm->width),
-                        static_cast<std::ptrdiff_t>(tm->channel_stride),
-                        static_cast<std::ptrdiff_t>(tm->row_stride),
-                        static_cast<std::ptrdiff_t>(tm->col_stride)};
-  pose::CellTransform t;
-  t.scale_x = tm->scale_x;
-  t.offset_x = tm->offset_x;
-  t.scale_y = tm->scale_y;
-  t.offset_y = tm->offset_y;
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  pose::CellTransform t = gst_pose_tensor_cell_transform(tm);
   // The transform maps to a frame of frame_width x frame_height; rescale if
   // this frame differs (the same size-ratio convention as the pose meta).
   if (tm->frame_width > 0 && tm->frame_height > 0) {
@@ -293,10 +287,11 @@ static GstFlowReturn show_tensor_channel(GstPoseOverlay *self, GstBuffer *buffer
 static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
                                                          GstVideoFrame *frame) {
   GstPoseOverlay *self = GST_POSE_OVERLAY(filter);
+  GstPoseOverlayPrivate *priv = self->priv;
   Settings s;
   {
-    std::lock_guard<std::mutex> lk(self->state->lock_);
-    s = self->state->settings_;
+    std::lock_guard<std::mutex> lk(priv->lock);
+    s = priv->settings;
   }
   const GstPoseMeta *meta = gst_buffer_get_pose_meta(frame->buffer);
   if (!meta && s.show_channel < 0) return GST_FLOW_OK;
@@ -313,8 +308,7 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
       if (ret != GST_FLOW_OK) return ret;
     }
     if (!meta) return GST_FLOW_OK;
-    const pose::ModelDef &model =
-        model_for_layout(self->state, gst_pose_meta_get_layout(meta));
+    const pose::ModelDef &model = model_for_layout(priv, gst_pose_meta_get_layout(meta));
     const auto people = people_from_meta(meta, canvas.width(), canvas.height());
     const auto prims =
         pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
@@ -334,9 +328,9 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
 
 static void gst_pose_overlay_set_property(GObject *object, guint prop_id, const GValue *value,
                                           GParamSpec *pspec) {
-  GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  std::lock_guard<std::mutex> lk(self->state->lock_);
-  Settings &s = self->state->settings_;
+  GstPoseOverlayPrivate *priv = GST_POSE_OVERLAY(object)->priv;
+  std::lock_guard<std::mutex> lk(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_RENDER_THRESHOLD:
       s.render.render_threshold = g_value_get_float(value);
@@ -375,9 +369,9 @@ static void gst_pose_overlay_set_property(GObject *object, guint prop_id, const 
 
 static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue *value,
                                           GParamSpec *pspec) {
-  GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  std::lock_guard<std::mutex> lk(self->state->lock_);
-  const Settings &s = self->state->settings_;
+  GstPoseOverlayPrivate *priv = GST_POSE_OVERLAY(object)->priv;
+  std::lock_guard<std::mutex> lk(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_RENDER_THRESHOLD:
       g_value_set_float(value, s.render.render_threshold);
@@ -414,12 +408,14 @@ static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue
   }
 }
 
-static void gst_pose_overlay_init(GstPoseOverlay *self) { self->state = new OverlayState(); }
+static void gst_pose_overlay_init(GstPoseOverlay *self) {
+  self->priv = new GstPoseOverlayPrivate();
+}
 
 static void gst_pose_overlay_finalize(GObject *object) {
   GstPoseOverlay *self = GST_POSE_OVERLAY(object);
-  delete self->state;
-  self->state = nullptr;
+  delete self->priv;
+  self->priv = nullptr;
   G_OBJECT_CLASS(gst_pose_overlay_parent_class)->finalize(object);
 }
 
@@ -493,6 +489,9 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
+
+  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 
   GST_DEBUG_CATEGORY_INIT(gst_pose_overlay_debug, "poseoverlay", 0, "pose skeleton overlay");
 }

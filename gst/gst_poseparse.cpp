@@ -13,12 +13,11 @@
  *
  * Thresholds mean what they mean in the paper and in OpenPose, and every one
  * defaults to -1, "the model's default" for the model of the tensor
- * (`pose::ParseParams::defaults_for()`); they can change while PLAYING. For
- * COCO-18 the defaults were chosen by measured COCO AP on the shipped models
- * (peak-threshold 0.02, paf-threshold 0.01, min-above-fraction 0.75,
- * refine-radius 2; docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's.
- * OpenPose's own COCO values are peak-threshold=0.05 paf-threshold=0.05
- * min-above-fraction=0.95 refine-radius=1. Each person's `score` is
+ * (`pose::ParseParams::defaults_for()`, the core's table that the property
+ * descriptions quote); they can change while PLAYING. For COCO-18 the
+ * defaults were chosen by measured COCO AP on the shipped models
+ * (docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's. The values, and
+ * OpenPose's own for COCO, are in docs/ALGORITHM.md, section 2. Each person's `score` is
  * OpenPose's person score divided by its number of parts (the value
  * #GstPoseParse:min-score is compared with); ids are -1 ("not tracked"):
  * put `posetrack` after it for ids that follow each person.
@@ -33,13 +32,16 @@
  *
  * ## Example launch lines
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse !
+ * posemeta location=- ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf !
+ * poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse device=opencl ! posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse
+ * device=opencl ! posemeta location=- ! fakesink
  * ]|
  * The `device` property picks the CPU path or the OpenCL kernels (same people,
  * keypoints within 1e-3 px; docs/OPENCL.md). `auto` uses OpenCL only on a GPU.
@@ -51,8 +53,12 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
@@ -60,6 +66,7 @@
 #include "pose/opencl_postprocess.h"
 #include "pose/parse.h"
 #include "pose_parse_defaults.h"
+#include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
 #define GST_CAT_DEFAULT gst_pose_parse_debug
@@ -79,13 +86,13 @@ enum {
 };
 
 // -1 everywhere: "the model's default", resolved per buffer because the model
-// comes with the tensor.
+// comes with the tensor. max-people's 0 (no limit) is the core's default.
 #define DEFAULT_PEAK_THRESHOLD -1.0f
 #define DEFAULT_PAF_THRESHOLD -1.0f
 #define DEFAULT_MIN_ABOVE_FRACTION -1.0f
 #define DEFAULT_MIN_PARTS -1
 #define DEFAULT_MIN_SCORE -1.0f
-#define DEFAULT_MAX_PEOPLE 0
+#define DEFAULT_MAX_PEOPLE (pose::ParseParams().max_people)
 #define DEFAULT_MAX_PEAKS -1
 #define DEFAULT_REFINE_RADIUS -1
 #define DEFAULT_DROP_TENSOR FALSE
@@ -158,7 +165,9 @@ struct Settings {
   }
 };
 
-struct PoseParsePriv {
+}  // namespace
+
+struct GstPoseParsePrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -171,16 +180,14 @@ struct PoseParsePriv {
   // Created in start() when the OpenCL path is chosen; null = CPU path.
   std::unique_ptr<pose::OpenClPostprocessor> opencl;
 
-  PoseParsePriv() { gst_video_info_init(&info); }
+  GstPoseParsePrivate() { gst_video_info_init(&info); }
 };
-
-}  // namespace
 
 G_DECLARE_FINAL_TYPE(GstPoseParse, gst_pose_parse, GST, POSE_PARSE, GstBaseTransform)
 
 struct _GstPoseParse {
   GstBaseTransform parent;
-  PoseParsePriv *priv;
+  GstPoseParsePrivate *priv;
 };
 
 G_DEFINE_TYPE(GstPoseParse, gst_pose_parse, GST_TYPE_BASE_TRANSFORM)
@@ -194,23 +201,23 @@ static GstStaticPadTemplate src_template =
 /* --- GstBaseTransform vfuncs, in pipeline order ---------------------------------- */
 
 static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
-  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
-  p->have_info = false;
-  p->warned_no_tensor = false;
-  p->warned_device_error = false;
-  p->frames = 0;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
+  priv->have_info = false;
+  priv->warned_no_tensor = false;
+  priv->warned_device_error = false;
+  priv->frames = 0;
   GstPoseParseDevice device;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    device = p->settings.device;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    device = priv->settings.device;
   }
-  p->opencl.reset();
+  priv->opencl.reset();
   const bool want_opencl = device == GST_POSE_PARSE_DEVICE_OPENCL ||
                            (device == GST_POSE_PARSE_DEVICE_AUTO && pose::opencl_device_is_gpu());
   if (want_opencl) {
     std::string error;
-    p->opencl = pose::OpenClPostprocessor::create(&error);
-    if (!p->opencl) {
+    priv->opencl = pose::OpenClPostprocessor::create(&error);
+    if (!priv->opencl) {
       if (device == GST_POSE_PARSE_DEVICE_OPENCL) {
         GST_ELEMENT_ERROR(trans, RESOURCE, SETTINGS,
                           ("OpenCL post-processing is not available; use device=cpu or device=auto"),
@@ -220,51 +227,53 @@ static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
       GST_INFO_OBJECT(trans, "OpenCL unusable (%s), using the CPU path", error.c_str());
     } else {
       GST_INFO_OBJECT(trans, "OpenCL post-processing on %s (kernels built in %.1f ms)",
-                      p->opencl->device_name().c_str(), p->opencl->build_ms());
+                      priv->opencl->device_name().c_str(), priv->opencl->build_ms());
     }
   }
   return TRUE;
 }
 
 static gboolean gst_pose_parse_stop(GstBaseTransform *trans) {
-  GST_POSE_PARSE(trans)->priv->opencl.reset();
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
+  priv->opencl.reset();
   return TRUE;
 }
 
 static gboolean gst_pose_parse_set_caps(GstBaseTransform *trans, GstCaps *incaps,
                                         GstCaps * /*outcaps*/) {
   auto *self = GST_POSE_PARSE(trans);
-  PoseParsePriv *p = self->priv;
-  p->have_info = gst_video_info_from_caps(&p->info, incaps);
-  if (!p->have_info)
+  GstPoseParsePrivate *priv = self->priv;
+  priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
+  if (!priv->have_info)
     GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
 static gboolean gst_pose_parse_sink_event(GstBaseTransform *trans, GstEvent *event) {
-  PoseParsePriv *p = GST_POSE_PARSE(trans)->priv;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(trans)->priv;
   pose::PresetParseThresholds t;
   int model_type = -1;
   if (gst_pose_parse_defaults_event_parse(event, &t, &model_type)) {
-    std::lock_guard<std::mutex> guard(p->lock);
-    p->settings.network = t;
-    p->settings.network_model = model_type;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    priv->settings.network = t;
+    priv->settings.network_model = model_type;
   }
   return GST_BASE_TRANSFORM_CLASS(gst_pose_parse_parent_class)->sink_event(trans, event);
 }
 
 static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   auto *self = GST_POSE_PARSE(trans);
-  PoseParsePriv *p = self->priv;
-  ++p->frames;
+  GstPoseParsePrivate *priv = self->priv;
+  ++priv->frames;
   GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   if (!tm) {
-    if (!p->warned_no_tensor) {
-      p->warned_no_tensor = true;
-      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
-                          ("poseparse got a buffer without pose tensor metadata; put posepaf "
-                           "before it (buffers without it pass through unchanged)"),
-                          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", p->frames - 1));
+    if (!priv->warned_no_tensor) {
+      priv->warned_no_tensor = true;
+      GST_ELEMENT_WARNING(
+          self, STREAM, FORMAT,
+          ("poseparse got a buffer without pose tensor metadata; put posepaf "
+           "before it (buffers without it pass through unchanged)"),
+          ("frame %" G_GUINT64_FORMAT " has no GstPoseTensorMeta", priv->frames - 1));
     }
     return GST_FLOW_OK;
   }
@@ -279,34 +288,23 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
   Settings s;
   {
-    std::lock_guard<std::mutex> guard(p->lock);
-    s = p->settings;
+    std::lock_guard<std::mutex> guard(priv->lock);
+    s = priv->settings;
   }
   const pose::ParseParams params = s.resolve(model);
 
-  pose::TensorView view;
-  view.data = tm->data;
-  view.channels = static_cast<int>(tm->channels);
-  view.height = static_cast<int>(tm->height);
-  view.width = static_cast<int>(tm->width);
-  view.channel_stride = static_cast<std::ptrdiff_t>(tm->channel_stride);
-  view.row_stride = static_cast<std::ptrdiff_t>(tm->row_stride);
-  view.col_stride = static_cast<std::ptrdiff_t>(tm->col_stride);
-  pose::CellTransform transform;
-  transform.scale_x = tm->scale_x;
-  transform.offset_x = tm->offset_x;
-  transform.scale_y = tm->scale_y;
-  transform.offset_y = tm->offset_y;
+  const pose::TensorView view = gst_pose_tensor_view(tm);
+  const pose::CellTransform transform = gst_pose_tensor_cell_transform(tm);
   const float stride = tm->stride > 0 ? tm->stride : kDefaultStride;
 
   pose::ParseResult result;
   try {
-    if (p->opencl) {
-      result = p->opencl->parse(def, view, transform, params, stride);
-      const std::string device_error = p->opencl->device_error();
-      if (!device_error.empty() && !p->warned_device_error) {
+    if (priv->opencl) {
+      result = priv->opencl->parse(def, view, transform, params, stride);
+      const std::string device_error = priv->opencl->device_error();
+      if (!device_error.empty() && !priv->warned_device_error) {
         // The frame was computed on the CPU instead: nothing is lost.
-        p->warned_device_error = true;
+        priv->warned_device_error = true;
         GST_ELEMENT_WARNING(self, RESOURCE, FAILED,
                             ("OpenCL post-processing failed; this frame used the CPU path"),
                             ("%s", device_error.c_str()));
@@ -331,9 +329,9 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   // the meta should refer to (they agree unless something resized in between
   // without transforming the tensor meta).
   guint width = tm->frame_width, height = tm->frame_height;
-  if (p->have_info && (width == 0 || height == 0)) {
-    width = GST_VIDEO_INFO_WIDTH(&p->info);
-    height = GST_VIDEO_INFO_HEIGHT(&p->info);
+  if (priv->have_info && (width == 0 || height == 0)) {
+    width = GST_VIDEO_INFO_WIDTH(&priv->info);
+    height = GST_VIDEO_INFO_HEIGHT(&priv->info);
   }
   while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
     gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
@@ -358,10 +356,12 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
     gst_pose_meta_set_person_bbox(meta, idx, person.bbox_x, person.bbox_y, person.bbox_w,
                                   person.bbox_h);
   }
-  if (p->have_info && (GST_VIDEO_INFO_WIDTH(&p->info) != static_cast<gint>(width) ||
-                       GST_VIDEO_INFO_HEIGHT(&p->info) != static_cast<gint>(height)))
-    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&p->info), GST_VIDEO_INFO_HEIGHT(&p->info));
-  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", p->frames - 1, result.people.size());
+  if (priv->have_info && (GST_VIDEO_INFO_WIDTH(&priv->info) != static_cast<gint>(width) ||
+                          GST_VIDEO_INFO_HEIGHT(&priv->info) != static_cast<gint>(height)))
+    gst_pose_meta_scale(meta, GST_VIDEO_INFO_WIDTH(&priv->info),
+                        GST_VIDEO_INFO_HEIGHT(&priv->info));
+  GST_LOG_OBJECT(self, "frame %" G_GUINT64_FORMAT ": %zu people", priv->frames - 1,
+                 result.people.size());
 
   if (s.drop_tensor) gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(tm));
   return GST_FLOW_OK;
@@ -369,11 +369,39 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
 
 /* --- GObject ----------------------------------------------------------------- */
 
+// A property description that ends with the model defaults of `field`, read
+// from the core's table so that it cannot drift from it: "<text>; -1 = the
+// model's default: 0.02 for coco-18, 0.05 for body-25, 0.6 for mpi-15)"
+// (models with the same value share it; one value for all: "..., 3)").
+// Interned: property strings live as long as the class.
+template <typename T>
+static const gchar *blurb_with_model_defaults(const char *text, T pose::ParseDefaults::*field) {
+  std::vector<std::pair<std::string, std::string>> groups;  // value, "coco-18 and mpi-15"
+  for (const pose::ModelDef *m : pose::all_models()) {
+    gchar *value = g_strdup_printf("%g", static_cast<double>(m->defaults.*field));
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto &g) { return g.first == value; });
+    if (it == groups.end())
+      groups.emplace_back(value, std::string(m->name));
+    else
+      it->second += " and " + std::string(m->name);
+    g_free(value);
+  }
+  std::string blurb = std::string(text) + "; -1 = the model's default";
+  if (groups.size() == 1) {
+    blurb += ", " + groups[0].first;
+  } else {
+    for (size_t i = 0; i < groups.size(); ++i)
+      blurb += (i == 0 ? ": " : ", ") + groups[i].first + " for " + groups[i].second;
+  }
+  return g_intern_string((blurb + ")").c_str());
+}
+
 static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_PARSE(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  Settings &s = self->priv->settings;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_PEAK_THRESHOLD: s.peak_threshold = g_value_get_float(value); break;
     case PROP_PAF_THRESHOLD: s.paf_threshold = g_value_get_float(value); break;
@@ -391,9 +419,9 @@ static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GV
 
 static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *value,
                                         GParamSpec *pspec) {
-  auto *self = GST_POSE_PARSE(object);
-  std::lock_guard<std::mutex> guard(self->priv->lock);
-  const Settings &s = self->priv->settings;
+  GstPoseParsePrivate *priv = GST_POSE_PARSE(object)->priv;
+  std::lock_guard<std::mutex> guard(priv->lock);
+  const Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_PEAK_THRESHOLD: g_value_set_float(value, s.peak_threshold); break;
     case PROP_PAF_THRESHOLD: g_value_set_float(value, s.paf_threshold); break;
@@ -410,7 +438,7 @@ static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *
 }
 
 static void gst_pose_parse_init(GstPoseParse *self) {
-  self->priv = new PoseParsePriv;
+  self->priv = new GstPoseParsePrivate();
   // In place, never passthrough: the meta is added to the buffer, so the base
   // class must hand us a writable one.
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
@@ -440,35 +468,39 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_PEAK_THRESHOLD,
       g_param_spec_float("peak-threshold", "Peak threshold",
-                         "Heatmap value a part peak must exceed (OpenPose's NMS threshold; "
-                         "-1 = the model's default: 0.02 for COCO-18, 0.05 for BODY_25, 0.6 for "
-                         "MPI-15)",
+                         blurb_with_model_defaults("Heatmap value a part peak must exceed "
+                                                   "(OpenPose's NMS threshold",
+                                                   &pose::ParseDefaults::peak_threshold),
                          -1.f, G_MAXFLOAT, DEFAULT_PEAK_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_PAF_THRESHOLD,
       g_param_spec_float("paf-threshold", "PAF threshold",
-                         "Per-sample PAF . limb-direction value counted as support (OpenPose's "
-                         "inter threshold; -1 = the model's default: 0.01 for COCO-18 and MPI-15, "
-                         "0.05 for BODY_25)",
+                         blurb_with_model_defaults("Per-sample PAF . limb-direction value "
+                                                   "counted as support (OpenPose's inter threshold",
+                                                   &pose::ParseDefaults::paf_threshold),
                          -1.f, G_MAXFLOAT, DEFAULT_PAF_THRESHOLD, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_ABOVE_FRACTION,
       g_param_spec_float("min-above-fraction", "Minimum above fraction",
-                         "Fraction of line-integral samples that must exceed paf-threshold for a "
-                         "limb candidate (OpenPose's inter min above threshold; -1 = the model's "
-                         "default: 0.75 for COCO-18, 0.95 for BODY_25 and MPI-15)",
+                         blurb_with_model_defaults("Fraction of line-integral samples that must "
+                                                   "exceed paf-threshold for a limb candidate "
+                                                   "(OpenPose's inter min above threshold",
+                                                   &pose::ParseDefaults::min_above_fraction),
                          -1.f, 1.f, DEFAULT_MIN_ABOVE_FRACTION, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_PARTS,
       g_param_spec_int("min-parts", "Minimum parts",
-                       "People with fewer parts are dropped (OpenPose's min subset count; "
-                       "-1 = the model's default, 3)",
+                       blurb_with_model_defaults("People with fewer parts are dropped "
+                                                 "(OpenPose's min subset count",
+                                                 &pose::ParseDefaults::min_parts),
                        -1, G_MAXINT, DEFAULT_MIN_PARTS, playing));
   g_object_class_install_property(
       gobject_class, PROP_MIN_SCORE,
       g_param_spec_float("min-score", "Minimum score",
-                         "People whose score divided by their part count is lower are dropped "
-                         "(OpenPose's min subset score; -1 = the model's default, 0.4)",
+                         blurb_with_model_defaults("People whose score divided by their part "
+                                                   "count is lower are dropped (OpenPose's min "
+                                                   "subset score",
+                                                   &pose::ParseDefaults::min_score),
                          -1.f, G_MAXFLOAT, DEFAULT_MIN_SCORE, playing));
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEOPLE,
@@ -478,16 +510,20 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                        0, G_MAXINT, DEFAULT_MAX_PEOPLE, playing));
   g_object_class_install_property(
       gobject_class, PROP_MAX_PEAKS,
-      g_param_spec_int("max-peaks", "Maximum peaks",
-                       "Peaks kept per part heatmap, the strongest (-1 = the default, 127 as in "
-                       "OpenPose; 0 = no limit)",
-                       -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
+      g_param_spec_int(
+          "max-peaks", "Maximum peaks",
+          g_intern_string(("Peaks kept per part heatmap, the strongest (-1 = the default, " +
+                           std::to_string(pose::ParseParams().max_peaks_per_part) +
+                           " as in OpenPose; 0 = no limit)")
+                              .c_str()),
+          -1, G_MAXINT, DEFAULT_MAX_PEAKS, playing));
   g_object_class_install_property(
       gobject_class, PROP_REFINE_RADIUS,
       g_param_spec_int("refine-radius", "Refine radius",
-                       "Half-size in cells of the window whose weighted mean gives the sub-cell "
-                       "peak position (0 = integer cells; -1 = the model's default: 2 for "
-                       "COCO-18, 1 for BODY_25 and MPI-15)",
+                       blurb_with_model_defaults("Half-size in cells of the window whose "
+                                                 "weighted mean gives the sub-cell peak position "
+                                                 "(0 = integer cells",
+                                                 &pose::ParseDefaults::refine_radius),
                        -1, pose::kMaxRefineRadius, DEFAULT_REFINE_RADIUS, playing));
   g_object_class_install_property(
       gobject_class, PROP_DROP_TENSOR,
@@ -518,4 +554,6 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_parse_set_caps);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_parse_sink_event);
+
+  gst_type_mark_as_plugin_api(gst_pose_parse_device_get_type(), static_cast<GstPluginAPIFlags>(0));
 }

@@ -5,6 +5,7 @@
 // size, flushing seeks with inference-interval and READY-only properties in
 // PLAYING, and poseparse's property ranges.
 // C++ and OpenCV headers first: gstcheck.h defines fail(), which std::ios has.
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -14,6 +15,7 @@
 #include "pose/parse.h"
 #include "pose/preprocess.h"
 #include "pose_test_paths.h"
+#include "pose_test_tempdir.h"
 
 #include <glib/gstdio.h>
 #include <gst/app/gstappsink.h>
@@ -28,38 +30,6 @@ namespace {
 
 std::string g_data_dir;
 std::string g_model;  // empty: the element tests that need it are skipped
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("hostile-XXXXXX", nullptr);
-  ~TempDir() {
-    GDir *d = g_dir_open(path, 0, nullptr);
-    while (const gchar *name = d ? g_dir_read_name(d) : nullptr) {
-      gchar *f = g_build_filename(path, name, nullptr);
-      if (g_file_test(f, G_FILE_TEST_IS_DIR)) {
-        GDir *sub = g_dir_open(f, 0, nullptr);
-        while (const gchar *n2 = sub ? g_dir_read_name(sub) : nullptr) {
-          gchar *f2 = g_build_filename(f, n2, nullptr);
-          g_remove(f2);
-          g_free(f2);
-        }
-        if (sub) g_dir_close(sub);
-        g_rmdir(f);
-      } else {
-        g_remove(f);
-      }
-      g_free(f);
-    }
-    if (d) g_dir_close(d);
-    g_rmdir(path);
-    g_free(path);
-  }
-  std::string file(const char *name) const {
-    gchar *f = g_build_filename(path, name, nullptr);
-    std::string s(f);
-    g_free(f);
-    return s;
-  }
-};
 
 std::string nested(int levels) {
   return "{\"frame\":0,\"x\":" + std::string(levels, '[') + std::string(levels, ']') + "}";
@@ -289,7 +259,7 @@ void write_file(const std::string &path, const std::string &bytes) {
 }  // namespace
 
 GST_START_TEST(test_import_deep_nesting) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("deep.jsonl");
   write_file(path, frame_with_x("5") + "\n" + nested(80000) + "\n");
   ImportRun r = run_import("location=" + path, 2);
@@ -310,7 +280,7 @@ GST_START_TEST(test_import_deep_nesting) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_of_files_that_are_not_json) {
-  TempDir dir;
+  PoseTestTempDir dir;
   // A binary file (an MP4 begins with a size word holding NUL bytes): it was
   // "read" as no frames, with no error.
   const std::string bin = dir.file("video.mp4");
@@ -340,7 +310,7 @@ GST_START_TEST(test_import_of_files_that_are_not_json) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_truncated_last_line) {
-  TempDir dir;
+  PoseTestTempDir dir;
   // Two whole frames and a third cut mid-line (the writer was killed): the
   // cut is reported, frames 0 and 1 still attach.
   const std::string path = dir.file("cut.jsonl");
@@ -410,6 +380,18 @@ GstBuffer *bgr_buffer(const cv::Mat &bgr) {
   return buf;
 }
 
+// A harness around `launch` (one element: that element itself) fed BGR
+// frames of tfpose-p3.jpg's size.
+GstHarness *p3_harness(const char *launch) {
+  GstHarness *h =
+      std::strchr(launch, '!') ? gst_harness_new_parse(launch) : gst_harness_new(launch);
+  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
+                                g_p3.cols, g_p3.rows);
+  gst_harness_set_src_caps_str(h, caps);
+  g_free(caps);
+  return h;
+}
+
 }  // namespace
 
 GST_START_TEST(test_derived_net_size_is_bounded) {
@@ -437,11 +419,7 @@ GST_START_TEST(test_flush_resets_inference_interval) {
   fail_unless(!g_model.empty());
   // Frames skipped by inference-interval carried the people of the frame
   // before a flushing seek; after FLUSH_STOP the next frame is inferred.
-  GstHarness *h = gst_harness_new_parse("posepaf inference-interval=100 ! poseparse");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf inference-interval=100 ! poseparse");
   const cv::Mat empty_scene(g_p3.rows, g_p3.cols, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int i = 0; i < 2; ++i) {
     GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
@@ -473,11 +451,7 @@ GST_END_TEST;
 
 GST_START_TEST(test_ready_only_property_in_playing) {
   fail_unless(!g_model.empty());
-  GstHarness *h = gst_harness_new("posepaf");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf");
   GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
   const guint net_h = gst_buffer_get_pose_tensor_meta(out)->net_height;
   gst_buffer_unref(out);
@@ -528,11 +502,7 @@ GST_START_TEST(test_poseparse_ranges_match_the_core) {
   if (g_model.empty()) return;
   // max-peaks=0 (no limit) and refine-radius at the top of its range run on a
   // frame (9..16 passed the property system and failed the first frame).
-  GstHarness *h = gst_harness_new_parse("posepaf ! poseparse max-peaks=0 refine-radius=8");
-  gchar *caps = g_strdup_printf("video/x-raw,format=BGR,width=%d,height=%d,framerate=25/1",
-                                g_p3.cols, g_p3.rows);
-  gst_harness_set_src_caps_str(h, caps);
-  g_free(caps);
+  GstHarness *h = p3_harness("posepaf ! poseparse max-peaks=0 refine-radius=8");
   GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
   fail_unless(out != nullptr);
   GstPoseMeta *m = gst_buffer_get_pose_meta(out);

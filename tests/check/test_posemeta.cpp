@@ -1,6 +1,9 @@
 // posemeta: export of N frames gives N JSON lines, import -> export round
 // trip, OpenPose directory round trip, bus messages, and clear errors for an
 // unwritable location and malformed JSON (with the line number).
+#include "pose/mqtt_publisher.h"
+#include "pose_test_properties.h"
+#include "pose_test_tempdir.h"
 #include <gst/app/gstappsink.h>
 #include <gst/app/gstappsrc.h>
 #include <gst/check/gstcheck.h>
@@ -16,35 +19,6 @@
 namespace {
 
 constexpr int kWidth = 64, kHeight = 48;
-
-struct TempDir {
-  gchar *path = g_dir_make_tmp("posemeta-XXXXXX", nullptr);
-  ~TempDir() {
-    // Remove the files the tests wrote (one level deep is all they write).
-    remove_tree(path);
-    g_free(path);
-  }
-  std::string file(const char *name) const {
-    gchar *f = g_build_filename(path, name, nullptr);
-    std::string s(f);
-    g_free(f);
-    return s;
-  }
-  static void remove_tree(const gchar *dir) {
-    if (GDir *d = g_dir_open(dir, 0, nullptr)) {
-      while (const gchar *n = g_dir_read_name(d)) {
-        gchar *f = g_build_filename(dir, n, nullptr);
-        if (g_file_test(f, G_FILE_TEST_IS_DIR))
-          remove_tree(f);
-        else
-          g_unlink(f);
-        g_free(f);
-      }
-      g_dir_close(d);
-    }
-    g_rmdir(dir);
-  }
-};
 
 std::vector<std::string> read_lines(const std::string &path) {
   gchar *contents = nullptr;
@@ -156,7 +130,7 @@ void run(const std::string &props, int n, bool with_meta, RunResult *r) {
 }  // namespace
 
 GST_START_TEST(test_export_n_frames_n_lines) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("out.jsonl");
   RunResult r;
   run("location=" + path, 10, true, &r);
@@ -185,7 +159,7 @@ GST_START_TEST(test_export_n_frames_n_lines) {
 GST_END_TEST;
 
 GST_START_TEST(test_import_export_round_trip) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string first = dir.file("first.jsonl"), second = dir.file("second.jsonl");
   {
     RunResult r;
@@ -226,7 +200,7 @@ GST_START_TEST(test_import_export_round_trip) {
 GST_END_TEST;
 
 GST_START_TEST(test_openpose_directory_round_trip) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string out = dir.file("openpose");  // created by posemeta
   {
     RunResult r;
@@ -261,7 +235,7 @@ GST_END_TEST;
 // Every line is a gst-pose/1 message: "source" is the property, or by default
 // "<pipeline name>.<element name>"; "timestamp" is the wall clock, ISO 8601 UTC.
 GST_START_TEST(test_message_envelope) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("out.jsonl");
   GRegex *stamp = g_regex_new("^\\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d\\.\\d{3}Z$",
                               G_REGEX_DEFAULT, G_REGEX_MATCH_DEFAULT, nullptr);
@@ -350,7 +324,7 @@ GST_START_TEST(test_unwritable_location) {
 GST_END_TEST;
 
 GST_START_TEST(test_malformed_import) {
-  TempDir dir;
+  PoseTestTempDir dir;
   const std::string path = dir.file("bad.jsonl");
   gchar *good0 = gst_pose_meta_to_json(nullptr, 0, 0, "coco-18", kWidth, kHeight);
   gchar *good1 = gst_pose_meta_to_json(nullptr, 1, 100, "coco-18", kWidth, kHeight);
@@ -374,6 +348,22 @@ GST_START_TEST(test_malformed_import) {
 }
 GST_END_TEST;
 
+// The MQTT properties' defaults are the publisher core's (pose::mqtt::Config),
+// and qos's range is the one Publisher::start() accepts.
+GST_START_TEST(test_mqtt_defaults_are_the_publishers) {
+  const pose::mqtt::Config core;
+  fail_unless_equals_int(pose_test_property_default("posemeta", "qos"), core.qos);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "retain"), core.retain);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "keep-alive"), core.keep_alive_s);
+  fail_unless_equals_int(pose_test_property_default("posemeta", "max-queued"), core.max_queued);
+  GstElement *e = gst_element_factory_make("posemeta", nullptr);
+  GParamSpec *qos = pose_test_property_spec(e, "qos");
+  fail_unless_equals_int(G_PARAM_SPEC_INT(qos)->minimum, 0);
+  fail_unless_equals_int(G_PARAM_SPEC_INT(qos)->maximum, 2);
+  gst_object_unref(e);
+}
+GST_END_TEST;
+
 // Default instance names follow the factory name (the GType is GstPosemeta),
 // so gst_bin_get_by_name(bin, "posemeta0") finds the first one.
 GST_START_TEST(test_default_instance_name) {
@@ -393,6 +383,7 @@ static Suite *posemeta_suite() {
   tcase_set_timeout(tc, 120);
   suite_add_tcase(s, tc);
   tcase_add_test(tc, test_default_instance_name);
+  tcase_add_test(tc, test_mqtt_defaults_are_the_publishers);
   tcase_add_test(tc, test_export_n_frames_n_lines);
   tcase_add_test(tc, test_import_export_round_trip);
   tcase_add_test(tc, test_openpose_directory_round_trip);
