@@ -32,12 +32,10 @@
  *
  * ## Example launch lines
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse !
- * posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! posemeta location=- ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf !
- * poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
+ * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
  * ]|
  * |[
  * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse
