@@ -7,8 +7,8 @@
 #
 # For each file, in order: an existing good copy in the models folder, the
 # local copy (--from, default ../shared/models next to the source tree; '' for
-# none: linked, or copied with --copy), the upstream URL. The `required` file (posepaf
-# model=default) must be had; the others are optional and only warned about.
+# none: linked, or copied with --copy), the upstream URL. The `required` files (posepaf
+# model=default and model=fast) must be had; the others are optional and only warned about.
 #
 # From the source tree (no options) it fills models/, which the build tree's
 # tests and `meson devenv` find through GST_POSE_MODEL_DIR. Installed, it is
@@ -75,13 +75,17 @@ while read -r rel sha url flag; do
   if [ "${flag:-}" = required ]; then
     missing_required=1
     cat >&2 <<MSG
-model: could not get the default model.
+model: could not get $rel, a file of the default or fast model.
   Put $(basename "$rel") (sha256 $sha) at
     $dest
   It is $url,
   or give a folder holding $rel with --from DIR,
   or set GST_POSE_MODEL_DIR to a folder holding $rel.
 MSG
+    case "$rel" in omz-human-pose-estimation-0001/*)
+      echo "  OpenVINO's omz_downloader --name human-pose-estimation-0001 --precisions FP16-INT8" \
+           "writes it under intel/human-pose-estimation-0001/FP16-INT8/: copy it from there." >&2 ;;
+    esac
   else
     echo "model: warning: $dest not installed (optional; posepaf's model presets that" \
          "need it fail with a message naming it). Get it from $url (sha256 $sha)." >&2

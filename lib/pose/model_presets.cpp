@@ -17,19 +17,13 @@ constexpr std::string_view kPinto = "pinto-mobilenetv2-pose/";
 struct Alias {
   std::string_view alias, target;
 };
-// Chosen by measurement (docs/ACCURACY.md, "Choosing the default model" and
-// "Lightweight OpenPose"): default = the most accurate model that keeps the
-// full pipeline at two thirds or more of the default's frame rate on a 2-core
-// machine; accurate = the most accurate configuration at 2 fps or more:
-// lightweight-openpose (0.368 pooled AP on the oneDNN engine's INT8 path,
-// where precision=auto runs it; 16.4 fps full pipeline on the shared 1280x720
-// video at -1x368, against 18.0 for mobilenet-v2-small in the same run, docs/
-// PERFORMANCE.md). Lightweight OpenPose now also meets the default's rule (0.91
-// of the default's frame rate); making it the default is the next step
-// (docs/ACCURACY.md). fast is the default too: the only quicker file (0.5) has
-// half the AP.
+// Chosen by measurement by the rule of docs/ACCURACY.md, "Presets" (figures
+// there and in docs/PERFORMANCE.md, "Models"): default = the most accurate
+// configuration whose full pipeline keeps two thirds of the previous
+// default's frame rate; accurate = the most accurate one at 2 fps or more;
+// fast = the fastest whose pooled AP is at least the previous default's.
 constexpr Alias kAliases[] = {
-    {"default", "mobilenet-v2-small"},
+    {"default", "lightweight-openpose"},
     {"fast", "mobilenet-v2-small"},
     {"accurate", "lightweight-openpose"},
 };
@@ -64,15 +58,16 @@ const std::vector<ModelPreset> &model_presets() {
       {"mobilenet-v2-1.4-uint8", u14,
        "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true, false, {}},
       // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR, its
-      // activation FakeQuantize ranges run as clamps and rounding (what an
-      // 8-bit runtime computes): +0.012 pooled AP over leaving them out
-      // (docs/ACCURACY.md). First of the two, so model-file=<its .xml> gets it.
+      // activation FakeQuantize ranges kept (the oneDNN engine runs them as
+      // INT8; OpenCV DNN emulates them as clamps and rounding): more pooled
+      // AP than leaving them out (docs/ACCURACY.md, "Lightweight OpenPose").
+      // First of the two, so model-file=<its .xml> gets it.
       {"lightweight-openpose", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
        "(Apache-2.0)", false, true, kLightweightOpenPoseParse},
       // The same file with the FakeQuantize ranges left out (float inference):
-      // less AP, but several times faster on OpenCV DNN, which runs the
-      // emulation as extra layers.
+      // less AP, but much faster on OpenCV DNN, which runs the emulation as
+      // extra layers (docs/ACCURACY.md).
       {"lightweight-openpose-float", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
        "weights, float activations (Apache-2.0)", false, false, kLightweightOpenPoseParse},

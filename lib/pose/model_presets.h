@@ -58,7 +58,7 @@ std::optional<ModelPreset> find_model_preset(std::string_view name);
 // relative path), so that a model given by file gets its network's settings;
 // the first such preset, nullopt when none.
 std::optional<ModelPreset> find_model_preset_for_file(std::string_view model_file);
-// What an alias stands for ("accurate" -> "lightweight-openpose-float"); a plain name
+// What an alias stands for ("fast" -> "mobilenet-v2-small"); a plain name
 // gives itself, an unknown one an empty view.
 std::string_view resolve_model_alias(std::string_view name);
 

@@ -51,10 +51,11 @@ ModelDef make_coco18() {
                     {255, 0, 255},  {85, 0, 255}};
   m.layout = {57, 0, 18, 19, 38};
   // Measured, not OpenPose's 0.05 / 0.05 / 0.95 / radius 1: on the shipped
-  // MobileNetV2 PAF models these give pooled COCO AP 0.159 -> 0.185 at -1x368
-  // and lose on no evaluation set (docs/ACCURACY.md, "The defaults, and why").
-  // Likely reason: the small network's PAFs are weak, so OpenPose's 95 % rule
-  // splits real limbs; and sub-cell precision counts at the AP75 end.
+  // MobileNetV2 PAF models these give more pooled COCO AP and lose on no
+  // evaluation set (docs/ACCURACY.md, "The defaults, and why"). Likely reason:
+  // the small network's PAFs are weak, so OpenPose's 95 % rule splits real
+  // limbs; and sub-cell precision counts at the AP75 end. Networks that differ
+  // carry their own thresholds in their preset (pose/model_presets.cpp).
   m.defaults = {0.02f, 0.01f, 0.75f, 3, 0.4f, 2};
   fill_render_tables(m);
   return m;

@@ -182,21 +182,22 @@ GST_START_TEST(test_default_model_tensor_meta) {
   fail_unless(m != nullptr);
   fail_unless_equals_int(m->channels, 57);
   // The default size is -1x368 (measured more accurate than 432x368,
-  // docs/ACCURACY.md): 16 * round(368 * 600 / 471 / 16) = 464 wide.
+  // docs/ACCURACY.md). The default model (Lightweight OpenPose) takes any
+  // multiple of 8: 8 * round(368 * 600 / 471 / 8) = 472 wide.
   fail_unless_equals_int(m->height, 46);
-  fail_unless_equals_int(m->width, 58);
+  fail_unless_equals_int(m->width, 59);
   fail_unless_equals_int(m->model_type, GST_POSE_MODEL_TYPE_COCO_18);
   fail_unless_equals_int(m->frame_width, 600);
   fail_unless_equals_int(m->frame_height, 471);
-  fail_unless_equals_int(m->net_width, 464);
+  fail_unless_equals_int(m->net_width, 472);
   fail_unless_equals_int(m->net_height, 368);
   fail_unless_equals_float(m->stride, 8.0f);
   fail_unless(!m->stale);
-  fail_unless_equals_int(m->channel_stride, 46 * 58);
-  fail_unless(g_bytes_get_size(m->bytes) == 57u * 46 * 58 * sizeof(float));
-  // Stretch (to the nearest multiple of 16): cell 0 -> net 3.5 -> frame
-  // 4 * 600 / 464 - 0.5.
-  fail_unless(std::fabs(m->scale_x * 0 + m->offset_x - (4.0 * 600 / 464 - 0.5)) < 1e-9);
+  fail_unless_equals_int(m->channel_stride, 46 * 59);
+  fail_unless(g_bytes_get_size(m->bytes) == 57u * 46 * 59 * sizeof(float));
+  // Stretch (to the nearest multiple of 8): cell 0 -> net 3.5 -> frame
+  // 4 * 600 / 472 - 0.5.
+  fail_unless(std::fabs(m->scale_x * 0 + m->offset_x - (4.0 * 600 / 472 - 0.5)) < 1e-9);
   check_necks(m, 16.0);
   // The frame is untouched.
   GstMapInfo map;
@@ -441,8 +442,12 @@ GST_START_TEST(test_errors_fail_the_state_change) {
   if (access(unreadable.c_str(), R_OK) != 0)  // root can read anything
     expect_contains(expect_start_error(paf_with("model-file", unreadable.c_str())), "cannot be read");
 
-  expect_contains(expect_start_error(paf_with("net-width", "100")), "multiple of 16");
-  expect_contains(expect_start_error(paf_with("net-height", "360")), "multiple of 16");
+  // The default model (stride 8) takes multiples of 8, the mobilenet of 16.
+  expect_contains(expect_start_error(paf_with("net-width", "100")), "multiple of 8");
+  expect_contains(expect_start_error(paf_with("net-height", "364")), "multiple of 8");
+  GstElement *fast = paf_with("model", "mobilenet-v2-small");
+  g_object_set(fast, "net-height", 360, nullptr);
+  expect_contains(expect_start_error(fast), "multiple of 16");
   expect_contains(expect_start_error(paf_with("scale-number", "5")), "scale");
   expect_contains(expect_start_error(paf_with("model-type", "body-25")), "57 channels");
 
@@ -535,8 +540,12 @@ GST_START_TEST(test_opencl_device) {
     expect_contains(expect_start_error(paf_with("device", "opencl")), "OpenCL");
     return;
   }
-  GstHarness *h = harness("posepaf device=opencl", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
-  GstHarness *ref = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  // On the mobilenet (float on both): the default model runs INT8 on the CPU
+  // (oneDNN) but its FakeQuantize emulated in float on OpenCL, which differ by
+  // design, and the emulation is slow on a CPU OpenCL device.
+  GstHarness *h = harness("posepaf model=mobilenet-v2-small device=opencl", GST_VIDEO_FORMAT_BGR,
+                          g_p3.cols, g_p3.rows);
+  GstHarness *ref = harness("posepaf model=mobilenet-v2-small", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstBuffer *rout = gst_harness_push_and_pull(ref, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   if (out) {

@@ -27,12 +27,13 @@
 
 namespace {
 
-// What the default pipeline measured on coco_val2017_mmpose (docs/ACCURACY.md):
-// posepaf model=default (mobilenet-v2-small) at -1x368, poseparse's COCO-18
-// defaults (peak 0.02, PAF 0.01, min-above 0.75, refine-radius 2). It was
-// 0.252 with 432x368 and OpenPose's thresholds, the defaults before they were
-// chosen by measurement.
-constexpr double kExpectedAp = 0.423;
+// What the default pipeline measured on coco_val2017_mmpose (docs/ACCURACY.md,
+// "Regression guard"): posepaf model=default (Lightweight OpenPose, INT8 on
+// the oneDNN engine where the CPU has VNNI) at -1x368 with its preset's
+// parser thresholds. And the same for model=mobilenet-v2-small (`fast`, the
+// default before) at -1x368 with poseparse's COCO-18 defaults.
+constexpr double kExpectedAp = 0.757;
+constexpr double kExpectedMobilenetAp = 0.423;
 constexpr double kApTolerance = 0.01;
 
 std::string g_tool;
@@ -122,6 +123,16 @@ TEST(GstPoseEval, DefaultModelOnCocoVal2017) {
                               "--evaluate-only"});
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(ap_line(again.out), ap);
+}
+
+TEST(GstPoseEval, MobilenetModelOnCocoVal2017) {
+  if (pose_test_model_file("mobilenet-v2-small").empty()) GTEST_SKIP() << "mobilenet-v2-small not installed";
+  const std::string results = path_in_tmp("mobilenet.json");
+  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
+                          g_data + "/images", "--results", results, "--model", "mobilenet-v2-small",
+                          "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(ap_line(r.out), kExpectedMobilenetAp, kApTolerance) << r.out;
 }
 
 TEST(GstPoseEval, EvaluateOnlyOnGroundTruthGivesOne) {
@@ -223,7 +234,7 @@ TEST(GstPoseEval, PipelineErrorIsReportedAtOnce) {
                           "--net-width=430"});
   const double seconds = (g_get_monotonic_time() - t0) / 1e6;
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 16"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 8"), std::string::npos) << r.err;
   EXPECT_LT(seconds, 60) << "the error took " << seconds << " s to come";
 }
 
@@ -307,7 +318,7 @@ int main(int argc, char **argv) {
   }
   if (!model_present()) {
     std::fprintf(stderr,
-                 "SKIP: default model tf-pose-mobilenet-v2-small/graph_opt.pb not found "
+                 "SKIP: default model (posepaf model=default) not found "
                  "(run scripts/fetch-model.sh or set GST_POSE_MODEL_DIR)\n");
     return 77;
   }
@@ -316,7 +327,7 @@ int main(int argc, char **argv) {
   g_free(tmp);
   int rc = RUN_ALL_TESTS();
   // Leave nothing behind.
-  for (const char *f : {"results.json", "perfect.json", "bad.json", "x.json"})
+  for (const char *f : {"results.json", "mobilenet.json", "perfect.json", "bad.json", "x.json"})
     g_remove(path_in_tmp(f).c_str());
   g_rmdir(path_in_tmp("no-images").c_str());
   g_rmdir(g_tmp.c_str());

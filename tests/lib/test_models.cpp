@@ -152,6 +152,16 @@ TEST(ModelPresets, NamesAndAliasesResolve) {
     EXPECT_TRUE(names.count(p->name)) << alias;
   }
   EXPECT_EQ(default_model_preset().name, find_model_preset("default")->name);
+  // The presets as chosen by measurement (docs/ACCURACY.md, "Presets"): the
+  // default is Lightweight OpenPose (INT8), fast the mobilenet (its AP was
+  // the bar), accurate Lightweight OpenPose as well.
+  EXPECT_EQ(resolve_model_alias("default"), "lightweight-openpose");
+  EXPECT_EQ(resolve_model_alias("fast"), "mobilenet-v2-small");
+  EXPECT_EQ(resolve_model_alias("accurate"), "lightweight-openpose");
+  EXPECT_EQ(default_model_preset().relative_path,
+            "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml");
+  EXPECT_TRUE(default_model_preset().emulate_quantization);
+  EXPECT_TRUE(default_model_preset().parse.any());
   EXPECT_FALSE(find_model_preset("mobilenet-v3"));
   EXPECT_TRUE(resolve_model_alias("").empty());
   // Only the 1.4 uint8 file needs its input quantisation ignored.
