@@ -11,7 +11,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 input="${1:-$root/../shared/data/video/video.avi}"
 runs="${2:-3}"
-models="${BENCH_MODELS:-mobilenet-v2-small mobilenet-v2-0.5 mobilenet-v2-0.75 mobilenet-v2-1.0 mobilenet-v2-1.4 mobilenet-v2-1.4-uint8 $root/../shared/models/pinto-mobilenetv2-pose/mobilenet_v2_1.0_224_uint8.tflite}"
+models="${BENCH_MODELS:-lightweight-openpose mobilenet-v2-small lightweight-openpose-float mobilenet-v2-0.5 mobilenet-v2-0.75 mobilenet-v2-1.0 mobilenet-v2-1.4 mobilenet-v2-1.4-uint8 $root/../shared/models/pinto-mobilenetv2-pose/mobilenet_v2_1.0_224_uint8.tflite}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 

@@ -76,8 +76,11 @@ check '! grep -q "Requires.private" "$lib/pkgconfig/gstreamer-pose-1.0.pc"' "pkg
 # Models into the installed models folder, with the installed tool.
 "$bin/gst-pose-fetch-model" --from "$shared/models" >"$tmp/fetch.log" 2>&1 || {
   cat "$tmp/fetch.log"; echo "FAIL: gst-pose-fetch-model"; exit 1; }
+ir="$root/share/gst-pose/models/omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001"
+check '[ -f "$ir.xml" ] && [ ! -L "$ir.xml" ] && [ -f "$ir.bin" ] && [ ! -L "$ir.bin" ]' \
+  "gst-pose-fetch-model copied the default model (Lightweight OpenPose IR) into share/gst-pose/models"
 check '[ -f "$root/share/gst-pose/models/tf-pose-mobilenet-v2-small/graph_opt.pb" ] && [ ! -L "$root/share/gst-pose/models/tf-pose-mobilenet-v2-small/graph_opt.pb" ]' \
-  "gst-pose-fetch-model copied the default model into share/gst-pose/models"
+  "gst-pose-fetch-model copied the fast model into share/gst-pose/models"
 
 # pkg-config: the .pc is relocatable (prefix=${pcfiledir}/..., meson's
 # pkgconfig.relocatable, set by default_options on a fresh setup); a build dir
