@@ -334,6 +334,8 @@ struct Settings {
   int net_width = DEFAULT_NET_WIDTH;
   int net_height = DEFAULT_NET_HEIGHT;
   guint scale_number = DEFAULT_SCALE_NUMBER;
+  // Set by the user: then a preset's own net size / scale count is not used.
+  bool net_height_set = false, scale_number_set = false;
   double scale_gap = DEFAULT_SCALE_GAP;
   GstPosePafDevice device = DEFAULT_DEVICE;
   int threads = DEFAULT_THREADS;
@@ -343,6 +345,16 @@ struct Settings {
   GstPosePafResizeMode resize_mode = DEFAULT_RESIZE_MODE;
   GstPosePafPixelScaling pixel_scaling = DEFAULT_PIXEL_SCALING;
 };
+
+// A preset measured at its own size (model=accurate) runs at it unless the
+// user set net-height / scale-number.
+void apply_preset_size(Settings *s) {
+  const std::optional<pose::ModelPreset> preset = preset_of_model_value(s->model);
+  if (!preset) return;
+  if (preset->net_height > 0 && !s->net_height_set) s->net_height = preset->net_height;
+  if (preset->scale_number > 0 && !s->scale_number_set)
+    s->scale_number = static_cast<guint>(preset->scale_number);
+}
 
 struct State {
   std::mutex lock;  // guards settings and the read-only info below
@@ -418,6 +430,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   st.frame_index = 0;
 
   const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
+  apply_preset_size(&s);
   if (s.model_file.empty()) {
     if (preset) {
       const std::string name(preset->name), rel(preset->relative_path);
@@ -606,8 +619,10 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, 
   int net_width = 0, net_height = 0;
   {
     std::lock_guard<std::mutex> g(st.lock);
-    net_width = st.settings.net_width;
-    net_height = st.settings.net_height;
+    Settings effective = st.settings;
+    apply_preset_size(&effective);
+    net_width = effective.net_width;
+    net_height = effective.net_height;
   }
   std::string size_error;
   int resolved_w = 0, resolved_h = 0;
@@ -817,8 +832,14 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
       break;
     case PROP_MODEL_TYPE: s.model_type = static_cast<GstPosePafModelType>(g_value_get_enum(value)); break;
     case PROP_NET_WIDTH: s.net_width = g_value_get_int(value); break;
-    case PROP_NET_HEIGHT: s.net_height = g_value_get_int(value); break;
-    case PROP_SCALE_NUMBER: s.scale_number = g_value_get_uint(value); break;
+    case PROP_NET_HEIGHT:
+      s.net_height = g_value_get_int(value);
+      s.net_height_set = true;
+      break;
+    case PROP_SCALE_NUMBER:
+      s.scale_number = g_value_get_uint(value);
+      s.scale_number_set = true;
+      break;
     case PROP_SCALE_GAP: s.scale_gap = g_value_get_double(value); break;
     case PROP_DEVICE: s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value)); break;
     case PROP_THREADS: s.threads = g_value_get_int(value); break;
@@ -931,11 +952,14 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio",
           -1, pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
   g_object_class_install_property(gobject_class, PROP_NET_HEIGHT,
-      g_param_spec_int("net-height", "Network height", "Network input height, a multiple of 16",
+      g_param_spec_int("net-height", "Network height",
+          "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
+          "its own 544 unless this is set",
           16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, ready));
   g_object_class_install_property(gobject_class, PROP_SCALE_NUMBER,
       g_param_spec_uint("scale-number", "Scale number",
-          "Number of scales averaged (OpenPose --scale_number); each costs a forward",
+          "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
+          "model=accurate runs 2 unless this is set",
           1, 8, DEFAULT_SCALE_NUMBER, ready));
   g_object_class_install_property(gobject_class, PROP_SCALE_GAP,
       g_param_spec_double("scale-gap", "Scale gap",

@@ -25,7 +25,7 @@ struct Alias {
 constexpr Alias kAliases[] = {
     {"default", "lightweight-openpose"},
     {"fast", "mobilenet-v2-small"},
-    {"accurate", "lightweight-openpose"},
+    {"accurate", "lightweight-openpose-multiscale"},
 };
 
 constexpr std::string_view kLightweightOpenPose =
@@ -34,6 +34,10 @@ constexpr std::string_view kLightweightOpenPose =
 // (docs/ACCURACY.md, "Lightweight OpenPose"): its heatmaps are sharper than the
 // mobilenets', so a higher peak threshold and four parts per person.
 constexpr PresetParseThresholds kLightweightOpenPoseParse = {0.1f, 0.05f, 0.75f, 4, -1.0f, -1};
+// With two scales (the merged heatmaps are flatter) lower peak and PAF
+// thresholds did better (docs/ACCURACY.md, "Presets").
+constexpr PresetParseThresholds kLightweightOpenPoseMultiscaleParse = {0.05f, 0.01f, 0.75f, 4, -1.0f,
+                                                                      -1};
 
 std::string pinto(std::string_view file) { return std::string(kPinto) + std::string(file); }
 
@@ -71,6 +75,12 @@ const std::vector<ModelPreset> &model_presets() {
       {"lightweight-openpose-float", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
        "weights, float activations (Apache-2.0)", false, false, kLightweightOpenPoseParse},
+      // The INT8 preset taller and at two scales (544 and 408 high): more AP
+      // at a third of the frame rate (docs/ACCURACY.md, "Presets").
+      {"lightweight-openpose-multiscale", kLightweightOpenPose,
+       "Lightweight OpenPose as lightweight-openpose, 544 high at two scales (unless net-height "
+       "or scale-number are set)",
+       false, true, kLightweightOpenPoseMultiscaleParse, 544, 2},
       // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
       // calibration clips every activation to [0, 6] and its heatmaps are
       // empty on any input (docs/TFLITE.md).

@@ -44,6 +44,10 @@ struct ModelPreset {
   bool emulate_quantization = false;
   // Thresholds that differ from the skeleton's defaults for this network.
   PresetParseThresholds parse;
+  // The network size and scale count this preset was measured at, used where
+  // posepaf's net-height / scale-number are not set; 0: posepaf's defaults.
+  int net_height = 0;
+  int scale_number = 0;
 };
 
 // Every preset, in a fixed order (posepaf's model enum values follow it).

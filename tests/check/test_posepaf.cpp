@@ -519,16 +519,31 @@ GST_START_TEST(test_model_presets) {
   fail_unless(neck_max < 0.1f, "input-quantization=apply: neck max %.3f", neck_max);
   gst_buffer_unref(out);
   gst_harness_teardown(h);
-  // The accurate alias (Lightweight OpenPose, OpenVINO IR) on the same frame.
+  // The accurate alias (Lightweight OpenPose, OpenVINO IR) on the same frame:
+  // at its preset's own 544 high (8 * round(544 * 600 / 471 / 8) = 696 wide)
+  // and two scales, unless net-height / scale-number are set.
   if (pose_test_model_file("accurate").empty()) {
     g_print("test_model_presets: the accurate model is not installed; skipping its run\n");
     return;
   }
   h = harness("posepaf model=accurate", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
-  check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
+  GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+  fail_unless_equals_int(m->net_height, 544);
+  fail_unless_equals_int(m->net_width, 696);
+  check_necks(m, 16.0);
   gst_buffer_unref(out);
   gst_harness_teardown(h);
+  // The user's size wins, in either order of the properties.
+  for (const char *line : {"posepaf model=accurate net-height=368", "posepaf net-height=368 model=accurate"}) {
+    h = harness(line, GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+    out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
+    m = gst_buffer_get_pose_tensor_meta(out);
+    fail_unless_equals_int(m->net_height, 368);
+    fail_unless_equals_int(m->net_width, 472);
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+  }
 }
 GST_END_TEST;
 

@@ -154,10 +154,22 @@ TEST(ModelPresets, NamesAndAliasesResolve) {
   EXPECT_EQ(default_model_preset().name, find_model_preset("default")->name);
   // The presets as chosen by measurement (docs/ACCURACY.md, "Presets"): the
   // default is Lightweight OpenPose (INT8), fast the mobilenet (its AP was
-  // the bar), accurate Lightweight OpenPose as well.
+  // the bar), accurate Lightweight OpenPose at 544 high and two scales.
   EXPECT_EQ(resolve_model_alias("default"), "lightweight-openpose");
   EXPECT_EQ(resolve_model_alias("fast"), "mobilenet-v2-small");
-  EXPECT_EQ(resolve_model_alias("accurate"), "lightweight-openpose");
+  EXPECT_EQ(resolve_model_alias("accurate"), "lightweight-openpose-multiscale");
+  const auto accurate = find_model_preset("accurate");
+  EXPECT_EQ(accurate->relative_path, default_model_preset().relative_path);
+  EXPECT_EQ(accurate->net_height, 544);
+  EXPECT_EQ(accurate->scale_number, 2);
+  EXPECT_TRUE(accurate->emulate_quantization);
+  EXPECT_FLOAT_EQ(accurate->parse.peak_threshold, 0.05f);
+  // The others run at posepaf's own size.
+  EXPECT_EQ(default_model_preset().net_height, 0);
+  EXPECT_EQ(find_model_preset("fast")->scale_number, 0);
+  // A model-file of the IR gets the single-scale preset (the first of its file).
+  EXPECT_EQ(find_model_preset_for_file("/x/" + std::string(default_model_preset().relative_path))->name,
+            "lightweight-openpose");
   EXPECT_EQ(default_model_preset().relative_path,
             "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml");
   EXPECT_TRUE(default_model_preset().emulate_quantization);
