@@ -362,7 +362,7 @@ GST_END_TEST;
 // The shared video, 60 frames, the network on every second frame: every
 // frame has poses, the skipped ones predicted, with ids that stay few. On
 // mobilenet-v2-small, the model the id bound was set with (docs/TRACKING.md);
-// the default model (Lightweight OpenPose) finds more, smaller people here and
+// the default model (Lightweight OpenPose) finds more people here and
 // gave 23 ids for at most 8 people a frame (not yet analysed).
 GST_START_TEST(test_real_video_interval_2) {
   const std::string data = pose_test_shared_data_dir();
