@@ -36,8 +36,7 @@ constexpr std::string_view kLightweightOpenPose =
 constexpr PresetParseThresholds kLightweightOpenPoseParse = {0.1f, 0.05f, 0.75f, 4, -1.0f, -1};
 // With two scales (the merged heatmaps are flatter) lower peak and PAF
 // thresholds did better (docs/ACCURACY.md, "Presets").
-constexpr PresetParseThresholds kLightweightOpenPoseMultiscaleParse = {0.05f, 0.01f, 0.75f, 4, -1.0f,
-                                                                      -1};
+constexpr PresetParseThresholds kMultiscaleParse = {0.05f, 0.01f, 0.75f, 4, -1.0f, -1};
 
 std::string pinto(std::string_view file) { return std::string(kPinto) + std::string(file); }
 
@@ -80,7 +79,7 @@ const std::vector<ModelPreset> &model_presets() {
       {"lightweight-openpose-multiscale", kLightweightOpenPose,
        "Lightweight OpenPose as lightweight-openpose, 544 high at two scales (unless net-height "
        "or scale-number are set)",
-       false, true, kLightweightOpenPoseMultiscaleParse, 544, 2},
+       false, true, kMultiscaleParse, 544, 2},
       // PINTO's mobilenet_v2_1.0_224_uint8.tflite is not offered: its
       // calibration clips every activation to [0, 6] and its heatmaps are
       // empty on any input (docs/TFLITE.md).

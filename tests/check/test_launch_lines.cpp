@@ -308,9 +308,10 @@ int main(int argc, char **argv) {
   }
   // The files set-up requires (scripts/model-catalogue.txt): the default
   // model (Lightweight OpenPose's IR) and the fast one.
-  for (const char *required : {"omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
-                               "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.bin",
-                               "tf-pose-mobilenet-v2-small/graph_opt.pb"}) {
+  for (const char *required :
+       {"omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml",
+        "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.bin",
+        "tf-pose-mobilenet-v2-small/graph_opt.pb"}) {
     if (!g_file_test((model_dir + "/" + required).c_str(), G_FILE_TEST_EXISTS)) {
       std::printf("SKIP: model %s not found under %s (run scripts/fetch-model.sh)\n", required,
                   model_dir.c_str());

@@ -535,7 +535,8 @@ GST_START_TEST(test_model_presets) {
   gst_buffer_unref(out);
   gst_harness_teardown(h);
   // The user's size wins, in either order of the properties.
-  for (const char *line : {"posepaf model=accurate net-height=368", "posepaf net-height=368 model=accurate"}) {
+  for (const char *line :
+       {"posepaf model=accurate net-height=368", "posepaf net-height=368 model=accurate"}) {
     h = harness(line, GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
     out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
     m = gst_buffer_get_pose_tensor_meta(out);
@@ -560,7 +561,8 @@ GST_START_TEST(test_opencl_device) {
   // design, and the emulation is slow on a CPU OpenCL device.
   GstHarness *h = harness("posepaf model=mobilenet-v2-small device=opencl", GST_VIDEO_FORMAT_BGR,
                           g_p3.cols, g_p3.rows);
-  GstHarness *ref = harness("posepaf model=mobilenet-v2-small", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *ref =
+      harness("posepaf model=mobilenet-v2-small", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstBuffer *rout = gst_harness_push_and_pull(ref, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   if (out) {

@@ -367,13 +367,14 @@ GST_END_TEST;
 GST_START_TEST(test_real_video_interval_2) {
   const std::string data = pose_test_shared_data_dir();
   const std::string jsonl = std::string(g_get_tmp_dir()) + "/posetrack-video.jsonl";
-  const std::string desc = "filesrc location=\"" + data +
-                           "/video/video.avi\" ! qtdemux ! "
-                           "h264parse ! avdec_h264 ! videoconvert ! videoscale ! "
-                           "video/x-raw,width=640,height=360 ! identity eos-after=60 ! "
-                           "posepaf model=mobilenet-v2-small inference-interval=2 ! poseparse ! posetrack ! "
-                           "posemeta location=\"" +
-                           jsonl + "\" ! fakesink";
+  const std::string desc =
+      "filesrc location=\"" + data +
+      "/video/video.avi\" ! qtdemux ! "
+      "h264parse ! avdec_h264 ! videoconvert ! videoscale ! "
+      "video/x-raw,width=640,height=360 ! identity eos-after=60 ! "
+      "posepaf model=mobilenet-v2-small inference-interval=2 ! poseparse ! posetrack ! "
+      "posemeta location=\"" +
+      jsonl + "\" ! fakesink";
   GError *error = nullptr;
   GstElement *pipeline = gst_parse_launch(desc.c_str(), &error);
   fail_unless(pipeline != nullptr, "%s", error ? error->message : "");

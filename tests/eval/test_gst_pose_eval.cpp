@@ -126,11 +126,12 @@ TEST(GstPoseEval, DefaultModelOnCocoVal2017) {
 }
 
 TEST(GstPoseEval, MobilenetModelOnCocoVal2017) {
-  if (pose_test_model_file("mobilenet-v2-small").empty()) GTEST_SKIP() << "mobilenet-v2-small not installed";
+  if (pose_test_model_file("mobilenet-v2-small").empty())
+    GTEST_SKIP() << "mobilenet-v2-small not installed";
   const std::string results = path_in_tmp("mobilenet.json");
-  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
-                          g_data + "/images", "--results", results, "--model", "mobilenet-v2-small",
-                          "--quiet"});
+  RunResult r =
+      run_tool({"--annotations", g_data + "/annotations.json", "--images", g_data + "/images",
+                "--results", results, "--model", "mobilenet-v2-small", "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NEAR(ap_line(r.out), kExpectedMobilenetAp, kApTolerance) << r.out;
 }
@@ -234,7 +235,8 @@ TEST(GstPoseEval, PipelineErrorIsReportedAtOnce) {
                           "--net-width=430"});
   const double seconds = (g_get_monotonic_time() - t0) / 1e6;
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 8"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 8"), std::string::npos)
+      << r.err;
   EXPECT_LT(seconds, 60) << "the error took " << seconds << " s to come";
 }
 

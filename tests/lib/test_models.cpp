@@ -168,8 +168,9 @@ TEST(ModelPresets, NamesAndAliasesResolve) {
   EXPECT_EQ(default_model_preset().net_height, 0);
   EXPECT_EQ(find_model_preset("fast")->scale_number, 0);
   // A model-file of the IR gets the single-scale preset (the first of its file).
-  EXPECT_EQ(find_model_preset_for_file("/x/" + std::string(default_model_preset().relative_path))->name,
-            "lightweight-openpose");
+  EXPECT_EQ(
+      find_model_preset_for_file("/x/" + std::string(default_model_preset().relative_path))->name,
+      "lightweight-openpose");
   EXPECT_EQ(default_model_preset().relative_path,
             "omz-human-pose-estimation-0001/FP16-INT8/human-pose-estimation-0001.xml");
   EXPECT_TRUE(default_model_preset().emulate_quantization);
