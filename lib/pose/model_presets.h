@@ -44,6 +44,10 @@ struct ModelPreset {
   bool emulate_quantization = false;
   // Thresholds that differ from the skeleton's defaults for this network.
   PresetParseThresholds parse;
+  // The network size and scale count this preset was measured at, used where
+  // posepaf's net-height / scale-number are not set; 0: posepaf's defaults.
+  int net_height = 0;
+  int scale_number = 0;
 };
 
 // Every preset, in a fixed order (posepaf's model enum values follow it).
@@ -58,7 +62,7 @@ std::optional<ModelPreset> find_model_preset(std::string_view name);
 // relative path), so that a model given by file gets its network's settings;
 // the first such preset, nullopt when none.
 std::optional<ModelPreset> find_model_preset_for_file(std::string_view model_file);
-// What an alias stands for ("accurate" -> "lightweight-openpose-float"); a plain name
+// What an alias stands for ("fast" -> "mobilenet-v2-small"); a plain name
 // gives itself, an unknown one an empty view.
 std::string_view resolve_model_alias(std::string_view name);
 
