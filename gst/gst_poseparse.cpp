@@ -38,8 +38,7 @@
  * gst-launch-1.0 videotestsrc num-buffers=5 ! video/x-raw,width=320,height=240 ! posepaf ! poseparse peak-threshold=0.1 max-people=2 drop-tensor=true ! fakesink
  * ]|
  * |[
- * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse
- * device=opencl ! posemeta location=- ! fakesink
+ * gst-launch-1.0 filesrc location=tfpose-p3.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse device=opencl ! posemeta location=- ! fakesink
  * ]|
  * The `device` property picks the CPU path or the OpenCL kernels (same people,
  * keypoints within 1e-3 px; docs/OPENCL.md). `auto` uses OpenCL only on a GPU.
