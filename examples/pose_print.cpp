@@ -83,8 +83,10 @@ int main(int argc, char **argv) {
   GError *error = nullptr;
   GstElement *pipeline = gst_parse_launch(desc.c_str(), &error);
   if (error) {  // also for a "recoverable" error, e.g. a missing element
-    std::fprintf(stderr, "could not build the pipeline: %s\n"
-                 "(is the pose plugin on GST_PLUGIN_PATH?)\n", error->message);
+    std::fprintf(stderr,
+                 "could not build the pipeline: %s\n"
+                 "(is the pose plugin on GST_PLUGIN_PATH?)\n",
+                 error->message);
     g_clear_error(&error);
     if (pipeline) gst_object_unref(pipeline);
     return 1;

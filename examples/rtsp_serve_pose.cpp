@@ -61,8 +61,9 @@ gboolean on_player_message(GstBus *, GstMessage *msg, gpointer data) {
   switch (GST_MESSAGE_TYPE(msg)) {
     case GST_MESSAGE_EOS:
       if (player->loop) {
-        gst_element_seek_simple(player->pipeline, GST_FORMAT_TIME,
-                                static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_KEY_UNIT), 0);
+        gst_element_seek_simple(
+            player->pipeline, GST_FORMAT_TIME,
+            static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_KEY_UNIT), 0);
       } else {
         gst_app_src_end_of_stream(GST_APP_SRC(player->appsrc));
       }
@@ -133,11 +134,14 @@ int main(int argc, char **argv) {
   gchar *port = nullptr;
   gboolean loop = FALSE;
   const GOptionEntry entries[] = {
-      {"address", 0, 0, G_OPTION_ARG_STRING, &address, "Address to bind (default 127.0.0.1; 0.0.0.0: all)", "ADDR"},
+      {"address", 0, 0, G_OPTION_ARG_STRING, &address,
+       "Address to bind (default 127.0.0.1; 0.0.0.0: all)", "ADDR"},
       {"port", 0, 0, G_OPTION_ARG_STRING, &port, "Port (default 8554)", "PORT"},
-      {"loop", 0, 0, G_OPTION_ARG_NONE, &loop, "Play the file again from the start at its end", nullptr},
+      {"loop", 0, 0, G_OPTION_ARG_NONE, &loop, "Play the file again from the start at its end",
+       nullptr},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
-  GOptionContext *context = g_option_context_new("[VIDEO] - serve a video annotated with poses over RTSP");
+  GOptionContext *context =
+      g_option_context_new("[VIDEO] - serve a video annotated with poses over RTSP");
   g_option_context_add_main_entries(context, entries, nullptr);
   g_option_context_add_group(context, gst_init_get_option_group());
   GError *err = nullptr;
@@ -189,7 +193,8 @@ int main(int argc, char **argv) {
   const std::string launch =
       "( appsrc name=camera is-live=true do-timestamp=true format=time max-buffers=1 "
       "leaky-type=downstream ! videoconvert ! posepaf ! poseparse ! poseoverlay ! videoconvert ! "
-      "x264enc tune=zerolatency speed-preset=veryfast ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
+      "x264enc tune=zerolatency speed-preset=veryfast ! rtph264pay name=pay0 pt=96 "
+      "config-interval=-1 )";
   GstRTSPMediaFactory *factory = gst_rtsp_media_factory_new();
   gst_rtsp_media_factory_set_launch(factory, launch.c_str());
   g_signal_connect(factory, "media-configure", G_CALLBACK(on_media_configure), &opts);
@@ -198,7 +203,8 @@ int main(int argc, char **argv) {
   g_object_unref(mounts);
 
   if (gst_rtsp_server_attach(server, nullptr) == 0) {
-    std::fprintf(stderr, "could not listen on %s:%s (port in use?)\n", bind.c_str(), service.c_str());
+    std::fprintf(stderr, "could not listen on %s:%s (port in use?)\n", bind.c_str(),
+                 service.c_str());
     return 1;
   }
   std::printf("serving %s annotated at rtsp://%s:%s/pose%s\n", opts.video.c_str(), bind.c_str(),

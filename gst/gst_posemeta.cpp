@@ -149,7 +149,8 @@ static GType gst_pose_meta_mode_get_type(void) {
       {GST_POSE_META_MODE_EXPORT, "Write each frame's pose metadata", "export"},
       {GST_POSE_META_MODE_IMPORT, "Attach pose metadata read from location", "import"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPoseMetaMode", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaMode", values));
   return static_cast<GType>(id);
 }
 
@@ -199,7 +200,7 @@ struct Settings {
   std::string location;  // empty: none
   bool post_messages = DEFAULT_POST_MESSAGES;
   std::string layout = DEFAULT_LAYOUT;
-  std::string source;  // empty: "<pipeline>.<element>"
+  std::string source;         // empty: "<pipeline>.<element>"
   PoseMetaMqttSettings mqtt;  // location mqtt://...
   // format=openpose export
   GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
@@ -255,10 +256,10 @@ typedef GstPoseMetaElementClass GstPosemetaClass;
 G_DEFINE_TYPE(GstPosemeta, gst_pose_meta_element, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(posemeta, "posemeta", GST_RANK_NONE, gst_pose_meta_element_get_type());
 
-static GstStaticPadTemplate sink_template =
-    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
-static GstStaticPadTemplate src_template =
-    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
+    "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
+    "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
 
 /* --- import --------------------------------------------------------------- */
 
@@ -268,10 +269,10 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
   gsize length = 0;
   GError *err = nullptr;
   if (!g_file_get_contents(s.location.c_str(), &contents, &length, &err)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
-                      ("Could not read pose metadata file \"%s\": %s", s.location.c_str(),
-                       err->message),
-                      (nullptr));
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, OPEN_READ,
+        ("Could not read pose metadata file \"%s\": %s", s.location.c_str(), err->message),
+        (nullptr));
     g_error_free(err);
     return false;
   }
@@ -331,11 +332,12 @@ static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
     priv->imported[frame] = holder;
   }
   if (ok && priv->imported.empty()) {
-    GST_ELEMENT_ERROR(self, STREAM, DECODE,
-                      ("\"%s\" holds no pose frames", s.location.c_str()),
+    GST_ELEMENT_ERROR(self, STREAM, DECODE, ("\"%s\" holds no pose frames", s.location.c_str()),
                       ("the file is %s; posemeta mode=import reads the JSON lines (one frame per "
                        "line) that mode=export writes",
-                       length == 0 ? "empty" : cut_off ? "one line, cut off" : "blank"));
+                       length == 0 ? "empty"
+                       : cut_off   ? "one line, cut off"
+                                   : "blank"));
     ok = false;
   }
   g_strfreev(lines);
@@ -360,10 +362,10 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
   GError *err = nullptr;
   GDir *dir = g_dir_open(s.location.c_str(), 0, &err);
   if (!dir) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
-                      ("Could not open OpenPose JSON directory \"%s\": %s", s.location.c_str(),
-                       err->message),
-                      (nullptr));
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, OPEN_READ,
+        ("Could not open OpenPose JSON directory \"%s\": %s", s.location.c_str(), err->message),
+        (nullptr));
     g_error_free(err);
     return false;
   }
@@ -443,10 +445,10 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   }
   priv->file = g_fopen(s.location.c_str(), "wb");
   if (!priv->file) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
-                      ("Could not open file \"%s\" for writing: %s", s.location.c_str(),
-                       g_strerror(errno)),
-                      (nullptr));
+    GST_ELEMENT_ERROR(
+        self, RESOURCE, OPEN_WRITE,
+        ("Could not open file \"%s\" for writing: %s", s.location.c_str(), g_strerror(errno)),
+        (nullptr));
     return false;
   }
   return true;
@@ -574,13 +576,11 @@ static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseM
 static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
   gfloat x, y, w, h;
   gst_pose_meta_get_person_bbox(meta, person, &x, &y, &w, &h);
-  GstStructure *s = gst_structure_new("person", "id", G_TYPE_INT,
-                                      gst_pose_meta_get_person_id(meta, person), "score",
-                                      G_TYPE_FLOAT, gst_pose_meta_get_person_score(meta, person),
-                                      "bbox-x", G_TYPE_FLOAT, x, "bbox-y", G_TYPE_FLOAT, y,
-                                      "bbox-width", G_TYPE_FLOAT, w, "bbox-height", G_TYPE_FLOAT, h,
-                                      "predicted", G_TYPE_BOOLEAN,
-                                      gst_pose_meta_get_person_predicted(meta, person), nullptr);
+  GstStructure *s = gst_structure_new(
+      "person", "id", G_TYPE_INT, gst_pose_meta_get_person_id(meta, person), "score", G_TYPE_FLOAT,
+      gst_pose_meta_get_person_score(meta, person), "bbox-x", G_TYPE_FLOAT, x, "bbox-y",
+      G_TYPE_FLOAT, y, "bbox-width", G_TYPE_FLOAT, w, "bbox-height", G_TYPE_FLOAT, h, "predicted",
+      G_TYPE_BOOLEAN, gst_pose_meta_get_person_predicted(meta, person), nullptr);
   GValue arr = G_VALUE_INIT;
   gst_value_array_init(&arr, 0);
   guint n = 0;
@@ -664,8 +664,7 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
     // Import writes metas, so buffers must be writable: no passthrough.
     gst_base_transform_set_passthrough(trans, FALSE);
     if (s.location.empty()) {
-      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND,
-                        ("No location set for posemeta mode=import"),
+      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No location set for posemeta mode=import"),
                         ("set location to a JSON-lines file or an OpenPose JSON directory"));
       return FALSE;
     }
@@ -888,18 +887,20 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
 
   g_object_class_install_property(
       gobject_class, PROP_MODE,
-      g_param_spec_enum("mode", "Mode", "Export the metadata of each frame, or import it from location",
+      g_param_spec_enum("mode", "Mode",
+                        "Export the metadata of each frame, or import it from location",
                         gst_pose_meta_mode_get_type(), DEFAULT_MODE,
                         static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                                  GST_PARAM_MUTABLE_READY)));
   g_object_class_install_property(
       gobject_class, PROP_FORMAT,
-      g_param_spec_enum("format", "Format",
-                        "json: gst-pose JSON lines in a file; openpose: OpenPose --write_json files "
-                        "in a directory",
-                        gst_pose_meta_format_get_type(), DEFAULT_FORMAT,
-                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                 GST_PARAM_MUTABLE_READY)));
+      g_param_spec_enum(
+          "format", "Format",
+          "json: gst-pose JSON lines in a file; openpose: OpenPose --write_json files "
+          "in a directory",
+          gst_pose_meta_format_get_type(), DEFAULT_FORMAT,
+          static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                   GST_PARAM_MUTABLE_READY)));
   g_object_class_install_property(
       gobject_class, PROP_LOCATION,
       g_param_spec_string("location", "Location",

@@ -90,8 +90,7 @@ enum {
 #define MAX_SIZE 1000
 #define MAX_CHANNEL 4095
 
-#define OVERLAY_FORMATS \
-  "{ BGRx, BGRA, RGBx, RGBA, xRGB, ARGB, xBGR, ABGR, BGR, RGB, I420, NV12 }"
+#define OVERLAY_FORMATS "{ BGRx, BGRA, RGBx, RGBA, xRGB, ARGB, xBGR, ABGR, BGR, RGB, I420, NV12 }"
 
 static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
     "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
@@ -164,7 +163,8 @@ static const pose::ModelDef &model_for_layout(GstPoseOverlayPrivate *priv,
   m->type = pose::ModelType::kCoco18;
   m->name = "custom";
   const guint n = gst_pose_layout_get_n_keypoints(layout);
-  for (guint i = 0; i < n; ++i) m->part_colours.push_back(coco.part_colours[i % coco.part_colours.size()]);
+  for (guint i = 0; i < n; ++i)
+    m->part_colours.push_back(coco.part_colours[i % coco.part_colours.size()]);
   const guint pairs = gst_pose_layout_get_n_pairs(layout);
   for (guint i = 0; i < pairs; ++i) {
     guint a = 0, b = 0;
@@ -237,8 +237,9 @@ static bool canvas_from_frame(GstVideoFrame *frame, pose::Canvas &canvas) {
   const int g = GST_VIDEO_FRAME_COMP_OFFSET(frame, 1);
   const int b = GST_VIDEO_FRAME_COMP_OFFSET(frame, 2);
   int a = -1;
-  if (pstride == 4) a = GST_VIDEO_INFO_HAS_ALPHA(info) ? GST_VIDEO_FRAME_COMP_OFFSET(frame, 3)
-                                                       : 6 - r - g - b;  // the padding byte
+  if (pstride == 4)
+    a = GST_VIDEO_INFO_HAS_ALPHA(info) ? GST_VIDEO_FRAME_COMP_OFFSET(frame, 3)
+                                       : 6 - r - g - b;  // the padding byte
   canvas = pose::Canvas::packed(plane(0, h, w, pstride == 4 ? CV_8UC4 : CV_8UC3), r, g, b, a);
   return true;
 }
@@ -270,8 +271,8 @@ static GstFlowReturn show_tensor_channel(GstPoseOverlay *self, GstBuffer *buffer
   }
   const pose::OutputLayout &layout =
       pose::model_def(static_cast<pose::ModelType>(tm->model_type)).layout;
-  const bool is_paf = s.show_channel >= layout.paf_offset &&
-                      s.show_channel < layout.paf_offset + layout.num_pafs;
+  const bool is_paf =
+      s.show_channel >= layout.paf_offset && s.show_channel < layout.paf_offset + layout.num_pafs;
   cv::Mat colour;
   pose::RenderResult r = pose::channel_to_colour(view, s.show_channel, is_paf, t, canvas.width(),
                                                  canvas.height(), colour);
@@ -314,8 +315,8 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
         pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
     const pose::RenderResult r = pose::draw_primitives(canvas, prims, s.render.alpha);
     if (!r.ok()) {
-      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not draw the skeletons"), ("%s",
-                        r.error.c_str()));
+      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not draw the skeletons"),
+                        ("%s", r.error.c_str()));
       return GST_FLOW_ERROR;
     }
     GST_LOG_OBJECT(self, "drew %zu people (%zu primitives)", people.size(), prims.size());
@@ -439,8 +440,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_LINE_THICKNESS,
       g_param_spec_int("line-thickness", "Line thickness",
-                       "Limb width in pixels; 0 = scale with the person's size as OpenPose does",
-                       0, MAX_SIZE, DEFAULT_LINE_THICKNESS, flags));
+                       "Limb width in pixels; 0 = scale with the person's size as OpenPose does", 0,
+                       MAX_SIZE, DEFAULT_LINE_THICKNESS, flags));
   g_object_class_install_property(
       gobject_class, PROP_POINT_RADIUS,
       g_param_spec_int("point-radius", "Point radius",
@@ -449,9 +450,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
                        0, MAX_SIZE, DEFAULT_POINT_RADIUS, flags));
   g_object_class_install_property(
       gobject_class, PROP_ALPHA,
-      g_param_spec_double("alpha", "Alpha",
-                          "Opacity of the skeletons (1 = opaque, 0 = invisible)", 0.0, 1.0,
-                          DEFAULT_ALPHA, flags));
+      g_param_spec_double("alpha", "Alpha", "Opacity of the skeletons (1 = opaque, 0 = invisible)",
+                          0.0, 1.0, DEFAULT_ALPHA, flags));
   g_object_class_install_property(
       gobject_class, PROP_DRAW_IDS,
       g_param_spec_boolean("draw-ids", "Draw ids",
@@ -460,8 +460,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_DRAW_BOXES,
       g_param_spec_boolean("draw-boxes", "Draw boxes",
-                           "Draw each person's box around its drawn keypoints",
-                           DEFAULT_DRAW_BOXES, flags));
+                           "Draw each person's box around its drawn keypoints", DEFAULT_DRAW_BOXES,
+                           flags));
   g_object_class_install_property(
       gobject_class, PROP_SHOW_CHANNEL,
       g_param_spec_int("show-channel", "Show channel",
@@ -471,8 +471,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_CHANNEL_ALPHA,
       g_param_spec_double("channel-alpha", "Channel alpha",
-                          "Opacity of the show-channel view (OpenPose's --alpha_heatmap)", 0.0,
-                          1.0, DEFAULT_CHANNEL_ALPHA, flags));
+                          "Opacity of the show-channel view (OpenPose's --alpha_heatmap)", 0.0, 1.0,
+                          DEFAULT_CHANNEL_ALPHA, flags));
   g_object_class_install_property(
       gobject_class, PROP_COLOR_BY,
       g_param_spec_enum("color-by", "Colour by",

@@ -96,7 +96,8 @@ static GType gst_pose_paf_model_type_get_type(void) {
       {GST_POSE_PAF_MODEL_TYPE_BODY_25, "OpenPose BODY_25", "body-25"},
       {GST_POSE_PAF_MODEL_TYPE_MPI_15, "MPI 15 keypoints", "mpi-15"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafModelType", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafModelType", values));
   return static_cast<GType>(id);
 }
 
@@ -112,7 +113,8 @@ static GType gst_pose_paf_device_get_type(void) {
       {GST_POSE_PAF_DEVICE_OPENCL, "OpenCV DNN OpenCL target (PoCL CPU device if nothing else)",
        "opencl"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
   return static_cast<GType>(id);
 }
 
@@ -136,7 +138,8 @@ static GType gst_pose_paf_engine_get_type(void) {
       {GST_POSE_PAF_ENGINE_ONEDNN, "oneDNN (CPU; TensorFlow, TFLite and OpenVINO IR models)",
        "onednn"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafEngine", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafEngine", values));
   return static_cast<GType>(id);
 }
 
@@ -163,7 +166,8 @@ static GType gst_pose_paf_precision_get_type(void) {
       {GST_POSE_PAF_PRECISION_BF16, "bfloat16 (oneDNN, AVX512-BF16)", "bf16"},
       {GST_POSE_PAF_PRECISION_INT8, "8-bit integer with the model's ranges (oneDNN, VNNI)", "int8"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafPrecision", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafPrecision", values));
   return static_cast<GType>(id);
 }
 
@@ -182,7 +186,8 @@ static GType gst_pose_paf_resize_mode_get_type(void) {
       {GST_POSE_PAF_RESIZE_LETTERBOX, "Keep aspect, pad right/bottom (OpenPose)", "letterbox"},
       {GST_POSE_PAF_RESIZE_LETTERBOX_CENTER, "Keep aspect, pad evenly", "letterbox-center"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafResizeMode", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafResizeMode", values));
   return static_cast<GType>(id);
 }
 
@@ -199,7 +204,8 @@ static GType gst_pose_paf_pixel_scaling_get_type(void) {
       {GST_POSE_PAF_SCALING_RAW, "BGR 0..255 (tf-pose)", "raw"},
       {GST_POSE_PAF_SCALING_OPENPOSE, "BGR x/256 - 0.5 (OpenPose Caffe)", "openpose"},
       {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id)) g_once_init_leave(&id, g_enum_register_static("GstPosePafPixelScaling", values));
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPosePafPixelScaling", values));
   return static_cast<GType>(id);
 }
 
@@ -236,7 +242,8 @@ static GType gst_pose_paf_model_get_type() {
     }
     for (size_t i = 0; i < presets.size(); ++i) {
       const auto &p = presets[i];
-      values[first + i] = {static_cast<gint>(first + i), g_strdup(std::string(p.description).c_str()),
+      values[first + i] = {static_cast<gint>(first + i),
+                           g_strdup(std::string(p.description).c_str()),
                            g_strdup(std::string(p.name).c_str())};
     }
     GType t = g_enum_register_static("GstPosePafModel", values);
@@ -274,9 +281,11 @@ typedef enum {
 static GType gst_pose_paf_input_quantization_get_type() {
   static gsize type = 0;
   static const GEnumValue values[] = {
-      {GST_POSE_PAF_INPUT_QUANTIZATION_AUTO, "The model preset's choice; apply for model-file", "auto"},
+      {GST_POSE_PAF_INPUT_QUANTIZATION_AUTO, "The model preset's choice; apply for model-file",
+       "auto"},
       {GST_POSE_PAF_INPUT_QUANTIZATION_APPLY, "The file's input scale and zero point", "apply"},
-      {GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE, "Real pixel values into the float network", "ignore"},
+      {GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE, "Real pixel values into the float network",
+       "ignore"},
       {0, nullptr, nullptr}};
   if (g_once_init_enter(&type)) {
     GType t = g_enum_register_static("GstPosePafInputQuantization", values);
@@ -468,15 +477,32 @@ static GstStaticPadTemplate src_template =
 
 static bool pixel_format_of(GstVideoFormat f, pose::PixelFormat *out) {
   switch (f) {
-    case GST_VIDEO_FORMAT_BGR: *out = pose::PixelFormat::kBgr; return true;
-    case GST_VIDEO_FORMAT_RGB: *out = pose::PixelFormat::kRgb; return true;
-    case GST_VIDEO_FORMAT_BGRx: *out = pose::PixelFormat::kBgrx; return true;
-    case GST_VIDEO_FORMAT_RGBx: *out = pose::PixelFormat::kRgbx; return true;
-    case GST_VIDEO_FORMAT_BGRA: *out = pose::PixelFormat::kBgra; return true;
-    case GST_VIDEO_FORMAT_RGBA: *out = pose::PixelFormat::kRgba; return true;
-    case GST_VIDEO_FORMAT_I420: *out = pose::PixelFormat::kI420; return true;
-    case GST_VIDEO_FORMAT_NV12: *out = pose::PixelFormat::kNv12; return true;
-    default: return false;
+    case GST_VIDEO_FORMAT_BGR:
+      *out = pose::PixelFormat::kBgr;
+      return true;
+    case GST_VIDEO_FORMAT_RGB:
+      *out = pose::PixelFormat::kRgb;
+      return true;
+    case GST_VIDEO_FORMAT_BGRx:
+      *out = pose::PixelFormat::kBgrx;
+      return true;
+    case GST_VIDEO_FORMAT_RGBx:
+      *out = pose::PixelFormat::kRgbx;
+      return true;
+    case GST_VIDEO_FORMAT_BGRA:
+      *out = pose::PixelFormat::kBgra;
+      return true;
+    case GST_VIDEO_FORMAT_RGBA:
+      *out = pose::PixelFormat::kRgba;
+      return true;
+    case GST_VIDEO_FORMAT_I420:
+      *out = pose::PixelFormat::kI420;
+      return true;
+    case GST_VIDEO_FORMAT_NV12:
+      *out = pose::PixelFormat::kNv12;
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -496,12 +522,14 @@ static bool check_model_file_set(GstPosePaf *self, const Settings &s,
   GEnumValue *v =
       g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(gst_pose_paf_model_get_type())), s.model);
   std::string searched;
-  for (const std::string &d : pose::model_search_dirs()) searched += (searched.empty() ? "" : ", ") + d;
-  GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Pose model not installed"),
-                    ("model '%s' (%s) needs %s, which is not under %s (GST_POSE_MODEL_DIR "
-                     "adds folders); run gst-pose-fetch-model (installed) or "
-                     "scripts/fetch-model.sh (source tree), or set model-file",
-                     v ? v->value_nick : name.c_str(), name.c_str(), rel.c_str(), searched.c_str()));
+  for (const std::string &d : pose::model_search_dirs())
+    searched += (searched.empty() ? "" : ", ") + d;
+  GST_ELEMENT_ERROR(
+      self, RESOURCE, NOT_FOUND, ("Pose model not installed"),
+      ("model '%s' (%s) needs %s, which is not under %s (GST_POSE_MODEL_DIR "
+       "adds folders); run gst-pose-fetch-model (installed) or "
+       "scripts/fetch-model.sh (source tree), or set model-file",
+       v ? v->value_nick : name.c_str(), name.c_str(), rel.c_str(), searched.c_str()));
   return false;
 }
 
@@ -512,7 +540,8 @@ static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat 
   cfg.net_height = s.net_height;
   cfg.scale_number = static_cast<int>(s.scale_number);
   cfg.scale_gap = s.scale_gap;
-  cfg.device = s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
+  cfg.device =
+      s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
   cfg.size_multiple = pose::net_size_multiple(format);
   cfg.input = pose::default_input_spec(format);
   if (s.pixel_scaling == GST_POSE_PAF_SCALING_RAW) {
@@ -523,20 +552,35 @@ static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat 
     cfg.input.offset = -0.5;
   }
   switch (s.resize_mode) {
-    case GST_POSE_PAF_RESIZE_STRETCH: cfg.input.mode = pose::ResizeMode::kStretch; break;
-    case GST_POSE_PAF_RESIZE_LETTERBOX: cfg.input.mode = pose::ResizeMode::kLetterboxTopLeft; break;
-    case GST_POSE_PAF_RESIZE_LETTERBOX_CENTER: cfg.input.mode = pose::ResizeMode::kLetterboxCenter; break;
-    default: break;
+    case GST_POSE_PAF_RESIZE_STRETCH:
+      cfg.input.mode = pose::ResizeMode::kStretch;
+      break;
+    case GST_POSE_PAF_RESIZE_LETTERBOX:
+      cfg.input.mode = pose::ResizeMode::kLetterboxTopLeft;
+      break;
+    case GST_POSE_PAF_RESIZE_LETTERBOX_CENTER:
+      cfg.input.mode = pose::ResizeMode::kLetterboxCenter;
+      break;
+    default:
+      break;
   }
   cfg.threads = s.threads;
   cfg.engine = s.engine == GST_POSE_PAF_ENGINE_OPENCV   ? pose::EngineChoice::kOpenCv
                : s.engine == GST_POSE_PAF_ENGINE_ONEDNN ? pose::EngineChoice::kOneDnn
                                                         : pose::EngineChoice::kAuto;
   switch (s.precision) {
-    case GST_POSE_PAF_PRECISION_FP32: cfg.precision = pose::net::Precision::kFp32; break;
-    case GST_POSE_PAF_PRECISION_BF16: cfg.precision = pose::net::Precision::kBf16; break;
-    case GST_POSE_PAF_PRECISION_INT8: cfg.precision = pose::net::Precision::kInt8; break;
-    default: cfg.precision = pose::net::Precision::kAuto; break;
+    case GST_POSE_PAF_PRECISION_FP32:
+      cfg.precision = pose::net::Precision::kFp32;
+      break;
+    case GST_POSE_PAF_PRECISION_BF16:
+      cfg.precision = pose::net::Precision::kBf16;
+      break;
+    case GST_POSE_PAF_PRECISION_INT8:
+      cfg.precision = pose::net::Precision::kInt8;
+      break;
+    default:
+      cfg.precision = pose::net::Precision::kAuto;
+      break;
   }
   return cfg;
 }
@@ -548,8 +592,8 @@ static pose::LoadOptions load_options_of(const Settings &s,
                                          const std::optional<pose::ModelPreset> &network) {
   pose::LoadOptions load;
   load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
-                           (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO && preset &&
-                            preset->tflite_real_input);
+                           (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO &&
+                            preset && preset->tflite_real_input);
   load.emulate_quantization = network && network->emulate_quantization;
   return load;
 }
@@ -560,7 +604,8 @@ static bool check_settings_and_file(GstPosePaf *self, const Settings &s,
                                     const pose::RunnerConfig &cfg) {
   std::string error;
   if (!pose::check_runner_config(cfg, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
+    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"),
+                      ("%s", error.c_str()));
     return false;
   }
   if (!g_file_test(s.model_file.c_str(), G_FILE_TEST_EXISTS)) {
@@ -591,7 +636,8 @@ static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self, const Se
   if (runner) return runner;
   switch (failure) {
     case pose::CreateFailure::kInvalidSettings:
-      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"), ("%s", error.c_str()));
+      GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"),
+                        ("%s", error.c_str()));
       break;
     case pose::CreateFailure::kOneDnnUnavailable:
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("The oneDNN engine cannot run this model"),
@@ -606,7 +652,8 @@ static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self, const Se
                         ("%s", error.c_str()));
       break;
     case pose::CreateFailure::kLoadFailed:
-      GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"), ("%s", error.c_str()));
+      GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not load pose model"),
+                        ("%s", error.c_str()));
       break;
     default:
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"),
@@ -617,7 +664,8 @@ static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self, const Se
 }
 
 // The skeleton of the output: model-type, or inferred from the channel count.
-static std::optional<pose::ModelType> skeleton_of(GstPosePaf *self, const Settings &s, int channels) {
+static std::optional<pose::ModelType> skeleton_of(GstPosePaf *self, const Settings &s,
+                                                  int channels) {
   if (s.model_type == GST_POSE_PAF_MODEL_TYPE_AUTO) {
     const auto t = pose::model_type_from_channels(channels);
     if (!t)
@@ -630,11 +678,11 @@ static std::optional<pose::ModelType> skeleton_of(GstPosePaf *self, const Settin
   const auto type = static_cast<pose::ModelType>(s.model_type);
   const int expected = pose::model_def(type).layout.num_channels;
   if (expected == channels) return type;
-  GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE, ("The model's output does not match model-type"),
-                    ("model '%s' outputs %d channels but model-type %s needs %d; use "
-                     "model-type=auto",
-                     s.model_file.c_str(), channels, std::string(pose::model_def(type).name).c_str(),
-                     expected));
+  GST_ELEMENT_ERROR(
+      self, STREAM, WRONG_TYPE, ("The model's output does not match model-type"),
+      ("model '%s' outputs %d channels but model-type %s needs %d; use "
+       "model-type=auto",
+       s.model_file.c_str(), channels, std::string(pose::model_def(type).name).c_str(), expected));
   return std::nullopt;
 }
 
@@ -688,7 +736,8 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->parse_defaults = network ? network->parse : pose::PresetParseThresholds();
   priv->parse_defaults_sent = false;
   apply_process_settings(cfg);
-  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, cfg, load_options_of(s, preset, network));
+  std::unique_ptr<pose::NetRunner> runner =
+      create_runner(self, s, cfg, load_options_of(s, preset, network));
   if (!runner) return FALSE;
   int channels = 0;
   const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
@@ -706,7 +755,8 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   return TRUE;
 }
 
-static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, GstCaps * /*outcaps*/) {
+static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps,
+                                      GstCaps * /*outcaps*/) {
   GstPosePaf *self = GST_POSE_PAF(trans);
   GstPosePafPrivate *priv = self->priv;
   GstVideoInfo info;
@@ -726,7 +776,8 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps, 
   std::string size_error;
   if (priv->runner &&
       !pose::net_input_size(priv->runner->config(),
-                            {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)}, &size_error)) {
+                            {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)},
+                            &size_error)) {
     GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The frame size does not fit the network settings"),
                       ("%s", size_error.c_str()));
     return FALSE;
@@ -755,7 +806,8 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
       // transform_ip meanwhile.)
       priv->clear_last();
       break;
-    default: break;
+    default:
+      break;
   }
   return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->sink_event(trans, event);
 }
@@ -764,7 +816,8 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
 // so its per-frame inference time (LatencyEstimate: the median of recent
 // frames, measured, since it depends on the model, net size, engine, threads
 // and whatever else shares the cores) is added to upstream's min and max.
-static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection direction, GstQuery *query) {
+static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection direction,
+                                   GstQuery *query) {
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
   if (direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY)
     return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query);
@@ -778,7 +831,8 @@ static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection dire
     std::lock_guard<std::mutex> g(priv->lock);
     own = priv->reported_latency = priv->latency.value();
   }
-  GST_DEBUG_OBJECT(trans, "latency: upstream min %" GST_TIME_FORMAT " + inference %" GST_TIME_FORMAT,
+  GST_DEBUG_OBJECT(trans,
+                   "latency: upstream min %" GST_TIME_FORMAT " + inference %" GST_TIME_FORMAT,
                    GST_TIME_ARGS(min), GST_TIME_ARGS(own));
   gst_query_set_latency(query, live, min + own, GST_CLOCK_TIME_IS_VALID(max) ? max + own : max);
   return TRUE;
@@ -799,7 +853,8 @@ static void update_latency(GstPosePaf *self, GstClockTime frame_time) {
     changed = now > 1.25 * told || now < 0.75 * told;
     if (changed) priv->reported_latency = now;
   }
-  if (changed) gst_element_post_message(GST_ELEMENT(self), gst_message_new_latency(GST_OBJECT(self)));
+  if (changed)
+    gst_element_post_message(GST_ELEMENT(self), gst_message_new_latency(GST_OBJECT(self)));
 }
 
 // Unmaps on scope exit.
@@ -827,11 +882,12 @@ static bool frame_view_of(const GstVideoFrame &frame, pose::FrameView *view) {
 static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
   GstPosePafPrivate *priv = self->priv;
   FrameMap map;
-  if (!gst_video_frame_map(&map.frame, &priv->info, buf,
-                           static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
-    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
-                      ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
-                       gst_buffer_get_size(buf)));
+  if (!gst_video_frame_map(
+          &map.frame, &priv->info, buf,
+          static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+    GST_ELEMENT_ERROR(
+        self, STREAM, FAILED, ("Could not map video frame"),
+        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps", gst_buffer_get_size(buf)));
     return GST_FLOW_ERROR;
   }
   map.mapped = true;
@@ -850,7 +906,8 @@ static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
     error = e.what();
   }
   if (!ok) {
-    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"), ("%s", error.c_str()));
+    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"),
+                      ("%s", error.c_str()));
     return GST_FLOW_ERROR;
   }
   const GstClockTime took = elapsed_since(t0);
@@ -873,7 +930,8 @@ static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
 }
 
 // The last tensor as this buffer's meta (stale when this frame did not run).
-static GstFlowReturn attach_meta(GstPosePaf *self, GstBuffer *buf, GstPoseModelType type, bool stale) {
+static GstFlowReturn attach_meta(GstPosePaf *self, GstBuffer *buf, GstPoseModelType type,
+                                 bool stale) {
   GstPosePafPrivate *priv = self->priv;
   const cv::Mat &t = priv->last.tensor;
   GstPoseTensorMeta *meta =
@@ -902,7 +960,8 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
   GstPosePaf *self = GST_POSE_PAF(trans);
   GstPosePafPrivate *priv = self->priv;
   if (!priv->runner || !priv->have_info) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"), ("no caps or model before data"));
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"),
+                      ("no caps or model before data"));
     return GST_FLOW_NOT_NEGOTIATED;
   }
   guint interval;
@@ -918,8 +977,8 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
                        gst_pose_parse_defaults_event_new(priv->parse_defaults, type));
   }
   const guint64 index = priv->frame_index++;
-  const bool run = priv->last_bytes == nullptr || interval <= 1 ||
-                   index - priv->last_source_frame >= interval;
+  const bool run =
+      priv->last_bytes == nullptr || interval <= 1 || index - priv->last_source_frame >= interval;
   if (run) {
     const GstFlowReturn ret = infer(self, buf, index);
     if (ret != GST_FLOW_OK) return ret;
@@ -982,8 +1041,12 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
     case PROP_INPUT_QUANTIZATION:
       s.input_quantization = static_cast<GstPosePafInputQuantization>(g_value_get_enum(value));
       break;
-    case PROP_MODEL_TYPE: s.model_type = static_cast<GstPosePafModelType>(g_value_get_enum(value)); break;
-    case PROP_NET_WIDTH: s.net_width = g_value_get_int(value); break;
+    case PROP_MODEL_TYPE:
+      s.model_type = static_cast<GstPosePafModelType>(g_value_get_enum(value));
+      break;
+    case PROP_NET_WIDTH:
+      s.net_width = g_value_get_int(value);
+      break;
     case PROP_NET_HEIGHT:
       s.net_height = g_value_get_int(value);
       s.net_height_set = true;
@@ -992,45 +1055,102 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
       s.scale_number = g_value_get_uint(value);
       s.scale_number_set = true;
       break;
-    case PROP_SCALE_GAP: s.scale_gap = g_value_get_double(value); break;
-    case PROP_DEVICE: s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value)); break;
-    case PROP_THREADS: s.threads = g_value_get_int(value); break;
-    case PROP_ENGINE: s.engine = static_cast<GstPosePafEngine>(g_value_get_enum(value)); break;
-    case PROP_PRECISION: s.precision = static_cast<GstPosePafPrecision>(g_value_get_enum(value)); break;
-    case PROP_INFERENCE_INTERVAL: s.inference_interval = g_value_get_uint(value); break;
-    case PROP_RESIZE_MODE: s.resize_mode = static_cast<GstPosePafResizeMode>(g_value_get_enum(value)); break;
+    case PROP_SCALE_GAP:
+      s.scale_gap = g_value_get_double(value);
+      break;
+    case PROP_DEVICE:
+      s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value));
+      break;
+    case PROP_THREADS:
+      s.threads = g_value_get_int(value);
+      break;
+    case PROP_ENGINE:
+      s.engine = static_cast<GstPosePafEngine>(g_value_get_enum(value));
+      break;
+    case PROP_PRECISION:
+      s.precision = static_cast<GstPosePafPrecision>(g_value_get_enum(value));
+      break;
+    case PROP_INFERENCE_INTERVAL:
+      s.inference_interval = g_value_get_uint(value);
+      break;
+    case PROP_RESIZE_MODE:
+      s.resize_mode = static_cast<GstPosePafResizeMode>(g_value_get_enum(value));
+      break;
     case PROP_PIXEL_SCALING:
       s.pixel_scaling = static_cast<GstPosePafPixelScaling>(g_value_get_enum(value));
       break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec); break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      break;
   }
 }
 
-static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *value, GParamSpec *pspec) {
+static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *value,
+                                      GParamSpec *pspec) {
   GstPosePafPrivate *priv = GST_POSE_PAF(object)->priv;
   std::lock_guard<std::mutex> g(priv->lock);
   const Settings &s = priv->settings;
   switch (prop_id) {
-    case PROP_MODEL: g_value_set_enum(value, s.model); break;
-    case PROP_MODEL_FILE: g_value_set_string(value, s.model_file.c_str()); break;
-    case PROP_MODEL_CONFIG: g_value_set_string(value, s.model_config.c_str()); break;
-    case PROP_INPUT_QUANTIZATION: g_value_set_enum(value, s.input_quantization); break;
-    case PROP_MODEL_TYPE: g_value_set_enum(value, s.model_type); break;
-    case PROP_NET_WIDTH: g_value_set_int(value, s.net_width); break;
-    case PROP_NET_HEIGHT: g_value_set_int(value, s.net_height); break;
-    case PROP_SCALE_NUMBER: g_value_set_uint(value, s.scale_number); break;
-    case PROP_SCALE_GAP: g_value_set_double(value, s.scale_gap); break;
-    case PROP_DEVICE: g_value_set_enum(value, s.device); break;
-    case PROP_THREADS: g_value_set_int(value, s.threads); break;
-    case PROP_ENGINE: g_value_set_enum(value, s.engine); break;
-    case PROP_PRECISION: g_value_set_enum(value, s.precision); break;
-    case PROP_INFERENCE_INTERVAL: g_value_set_uint(value, s.inference_interval); break;
-    case PROP_RESIZE_MODE: g_value_set_enum(value, s.resize_mode); break;
-    case PROP_PIXEL_SCALING: g_value_set_enum(value, s.pixel_scaling); break;
-    case PROP_OUTPUT_CHANNELS: g_value_set_uint(value, priv->output_channels); break;
-    case PROP_ACTIVE_MODEL_TYPE: g_value_set_enum(value, priv->active_model_type); break;
-    case PROP_INFERENCE_TIME: g_value_set_double(value, priv->inference_ms); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec); break;
+    case PROP_MODEL:
+      g_value_set_enum(value, s.model);
+      break;
+    case PROP_MODEL_FILE:
+      g_value_set_string(value, s.model_file.c_str());
+      break;
+    case PROP_MODEL_CONFIG:
+      g_value_set_string(value, s.model_config.c_str());
+      break;
+    case PROP_INPUT_QUANTIZATION:
+      g_value_set_enum(value, s.input_quantization);
+      break;
+    case PROP_MODEL_TYPE:
+      g_value_set_enum(value, s.model_type);
+      break;
+    case PROP_NET_WIDTH:
+      g_value_set_int(value, s.net_width);
+      break;
+    case PROP_NET_HEIGHT:
+      g_value_set_int(value, s.net_height);
+      break;
+    case PROP_SCALE_NUMBER:
+      g_value_set_uint(value, s.scale_number);
+      break;
+    case PROP_SCALE_GAP:
+      g_value_set_double(value, s.scale_gap);
+      break;
+    case PROP_DEVICE:
+      g_value_set_enum(value, s.device);
+      break;
+    case PROP_THREADS:
+      g_value_set_int(value, s.threads);
+      break;
+    case PROP_ENGINE:
+      g_value_set_enum(value, s.engine);
+      break;
+    case PROP_PRECISION:
+      g_value_set_enum(value, s.precision);
+      break;
+    case PROP_INFERENCE_INTERVAL:
+      g_value_set_uint(value, s.inference_interval);
+      break;
+    case PROP_RESIZE_MODE:
+      g_value_set_enum(value, s.resize_mode);
+      break;
+    case PROP_PIXEL_SCALING:
+      g_value_set_enum(value, s.pixel_scaling);
+      break;
+    case PROP_OUTPUT_CHANNELS:
+      g_value_set_uint(value, priv->output_channels);
+      break;
+    case PROP_ACTIVE_MODEL_TYPE:
+      g_value_set_enum(value, priv->active_model_type);
+      break;
+    case PROP_INFERENCE_TIME:
+      g_value_set_double(value, priv->inference_ms);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+      break;
   }
 }
 
@@ -1072,97 +1192,133 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   const auto playing = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_PLAYING);
   const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
 
-  g_object_class_install_property(gobject_class, PROP_MODEL,
-      g_param_spec_enum("model", "Model",
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL,
+      g_param_spec_enum(
+          "model", "Model",
           "A model by name, resolved to a file that set-up installs (see model-file); "
           "custom = model-file as set",
           gst_pose_paf_model_get_type(), DEFAULT_MODEL, ready));
-  g_object_class_install_property(gobject_class, PROP_INPUT_QUANTIZATION,
-      g_param_spec_enum("input-quantization", "Input quantization",
+  g_object_class_install_property(
+      gobject_class, PROP_INPUT_QUANTIZATION,
+      g_param_spec_enum(
+          "input-quantization", "Input quantization",
           "TensorFlow Lite models with a uint8/int8 input: apply the file's input quantization, "
           "or ignore it and feed real pixel values (auto: the model preset's choice, else apply)",
           gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION, ready));
-  g_object_class_install_property(gobject_class, PROP_MODEL_FILE,
-      g_param_spec_string("model-file", "Model file",
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_FILE,
+      g_param_spec_string(
+          "model-file", "Model file",
           "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
           "OpenVINO IR .xml "
           "(default: the file of model=default; setting it makes model custom)",
           nullptr, ready));
-  g_object_class_install_property(gobject_class, PROP_MODEL_CONFIG,
-      g_param_spec_string("model-config", "Model config",
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_CONFIG,
+      g_param_spec_string(
+          "model-config", "Model config",
           "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
           "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
           "if unset)",
           DEFAULT_MODEL_CONFIG, ready));
-  g_object_class_install_property(gobject_class, PROP_MODEL_TYPE,
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_TYPE,
       g_param_spec_enum("model-type", "Model type",
-          "Skeleton of the output channels; auto infers it from the channel count",
-          gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE, ready));
-  g_object_class_install_property(gobject_class, PROP_NET_WIDTH,
-      g_param_spec_int("net-width", "Network width",
-          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio",
-          -1, pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
-  g_object_class_install_property(gobject_class, PROP_NET_HEIGHT,
-      g_param_spec_int("net-height", "Network height",
+                        "Skeleton of the output channels; auto infers it from the channel count",
+                        gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_NET_WIDTH,
+      g_param_spec_int(
+          "net-width", "Network width",
+          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio", -1,
+          pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_NET_HEIGHT,
+      g_param_spec_int(
+          "net-height", "Network height",
           "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
           "its own 544 unless this is set",
           16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, ready));
-  g_object_class_install_property(gobject_class, PROP_SCALE_NUMBER,
-      g_param_spec_uint("scale-number", "Scale number",
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_NUMBER,
+      g_param_spec_uint(
+          "scale-number", "Scale number",
           "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
           "model=accurate runs 2 unless this is set",
           1, 8, DEFAULT_SCALE_NUMBER, ready));
-  g_object_class_install_property(gobject_class, PROP_SCALE_GAP,
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_GAP,
       g_param_spec_double("scale-gap", "Scale gap",
-          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99, DEFAULT_SCALE_GAP,
-          ready));
-  g_object_class_install_property(gobject_class, PROP_DEVICE,
-      g_param_spec_enum("device", "Device",
+                          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
+                          DEFAULT_SCALE_GAP, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_DEVICE,
+      g_param_spec_enum(
+          "device", "Device",
           "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
           "CPU OpenCL device such as PoCL it is several times slower than cpu)",
           gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
-  g_object_class_install_property(gobject_class, PROP_THREADS,
-      g_param_spec_int("threads", "Threads",
+  g_object_class_install_property(
+      gobject_class, PROP_THREADS,
+      g_param_spec_int(
+          "threads", "Threads",
           "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
           "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
           0, 256, DEFAULT_THREADS, ready));
-  g_object_class_install_property(gobject_class, PROP_ENGINE,
-      g_param_spec_enum("engine", "Engine",
+  g_object_class_install_property(
+      gobject_class, PROP_ENGINE,
+      g_param_spec_enum(
+          "engine", "Engine",
           "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
           "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
           "(GST_DEBUG=posepaf:4)",
           gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, ready));
-  g_object_class_install_property(gobject_class, PROP_PRECISION,
-      g_param_spec_enum("precision", "Precision",
+  g_object_class_install_property(
+      gobject_class, PROP_PRECISION,
+      g_param_spec_enum(
+          "precision", "Precision",
           "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
           "OpenCV DNN runs fp32)",
           gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, ready));
-  g_object_class_install_property(gobject_class, PROP_INFERENCE_INTERVAL,
-      g_param_spec_uint("inference-interval", "Inference interval",
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_INTERVAL,
+      g_param_spec_uint(
+          "inference-interval", "Inference interval",
           "Run the network on every N-th frame; frames in between carry the last tensor marked "
           "stale",
           1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, playing));
-  g_object_class_install_property(gobject_class, PROP_RESIZE_MODE,
-      g_param_spec_enum("resize-mode", "Resize mode",
+  g_object_class_install_property(
+      gobject_class, PROP_RESIZE_MODE,
+      g_param_spec_enum(
+          "resize-mode", "Resize mode",
           "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
           "top-left letterbox for Caffe/ONNX)",
           gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, ready));
-  g_object_class_install_property(gobject_class, PROP_PIXEL_SCALING,
-      g_param_spec_enum("pixel-scaling", "Pixel scaling",
+  g_object_class_install_property(
+      gobject_class, PROP_PIXEL_SCALING,
+      g_param_spec_enum(
+          "pixel-scaling", "Pixel scaling",
           "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
           gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING, ready));
-  g_object_class_install_property(gobject_class, PROP_OUTPUT_CHANNELS,
+  g_object_class_install_property(
+      gobject_class, PROP_OUTPUT_CHANNELS,
       g_param_spec_uint("output-channels", "Output channels",
-          "Channels of the loaded model's output (0 before it is loaded)", 0, G_MAXUINT, 0, ro));
-  g_object_class_install_property(gobject_class, PROP_ACTIVE_MODEL_TYPE,
+                        "Channels of the loaded model's output (0 before it is loaded)", 0,
+                        G_MAXUINT, 0, ro));
+  g_object_class_install_property(
+      gobject_class, PROP_ACTIVE_MODEL_TYPE,
       g_param_spec_enum("active-model-type", "Active model type",
-          "The skeleton in use (model-type, or what auto inferred)", GST_POSE_TYPE_MODEL_TYPE,
-          GST_POSE_MODEL_TYPE_COCO_18, ro));
-  g_object_class_install_property(gobject_class, PROP_INFERENCE_TIME,
+                        "The skeleton in use (model-type, or what auto inferred)",
+                        GST_POSE_TYPE_MODEL_TYPE, GST_POSE_MODEL_TYPE_COCO_18, ro));
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_TIME,
       g_param_spec_double("inference-time", "Inference time",
-          "Milliseconds of the last preprocess + forward (+ merge)", 0.0, G_MAXDOUBLE, 0.0, ro));
+                          "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
+                          G_MAXDOUBLE, 0.0, ro));
 
-  gst_element_class_set_static_metadata(element_class, "PAF pose network", "Filter/Analyzer/Video",
+  gst_element_class_set_static_metadata(
+      element_class, "PAF pose network", "Filter/Analyzer/Video",
       "Runs an OpenPose-style Part Affinity Field network and attaches its output tensor",
       "gst-pose developers");
   gst_element_class_add_static_pad_template(element_class, &sink_template);
@@ -1178,9 +1334,13 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->transform_ip_on_passthrough = FALSE;
 
   gst_type_mark_as_plugin_api(gst_pose_paf_model_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_input_quantization_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_model_type_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_input_quantization_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_model_type_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_paf_device_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_resize_mode_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_pixel_scaling_get_type(), static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_resize_mode_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
+  gst_type_mark_as_plugin_api(gst_pose_paf_pixel_scaling_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
 }

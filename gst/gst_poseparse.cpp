@@ -155,8 +155,10 @@ struct Settings {
     if (min_score >= 0) p.min_score = min_score;
     p.max_people = max_people;
     // 0 = no limit: every peak above peak-threshold is kept.
-    if (max_peaks == 0) p.max_peaks_per_part = G_MAXINT;
-    else if (max_peaks > 0) p.max_peaks_per_part = max_peaks;
+    if (max_peaks == 0)
+      p.max_peaks_per_part = G_MAXINT;
+    else if (max_peaks > 0)
+      p.max_peaks_per_part = max_peaks;
     if (refine_radius >= 0) p.refine_radius = refine_radius;
     return p;
   }
@@ -190,10 +192,10 @@ struct _GstPoseParse {
 G_DEFINE_TYPE(GstPoseParse, gst_pose_parse, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(poseparse, "poseparse", GST_RANK_NONE, gst_pose_parse_get_type());
 
-static GstStaticPadTemplate sink_template =
-    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
-static GstStaticPadTemplate src_template =
-    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
+    "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
+    "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
 
 /* --- GstBaseTransform vfuncs, in pipeline order ---------------------------------- */
 
@@ -216,9 +218,10 @@ static gboolean gst_pose_parse_start(GstBaseTransform *trans) {
     priv->opencl = pose::OpenClPostprocessor::create(&error);
     if (!priv->opencl) {
       if (device == GST_POSE_PARSE_DEVICE_OPENCL) {
-        GST_ELEMENT_ERROR(trans, RESOURCE, SETTINGS,
-                          ("OpenCL post-processing is not available; use device=cpu or device=auto"),
-                          ("device=opencl: %s", error.c_str()));
+        GST_ELEMENT_ERROR(
+            trans, RESOURCE, SETTINGS,
+            ("OpenCL post-processing is not available; use device=cpu or device=auto"),
+            ("device=opencl: %s", error.c_str()));
         return FALSE;
       }
       GST_INFO_OBJECT(trans, "OpenCL unusable (%s), using the CPU path", error.c_str());
@@ -242,7 +245,8 @@ static gboolean gst_pose_parse_set_caps(GstBaseTransform *trans, GstCaps *incaps
   GstPoseParsePrivate *priv = self->priv;
   priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
   if (!priv->have_info)
-    GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT, incaps);
+    GST_WARNING_OBJECT(self, "caps without a frame size, using the tensor's: %" GST_PTR_FORMAT,
+                       incaps);
   return TRUE;
 }
 
@@ -276,8 +280,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   }
   const int model_index = static_cast<int>(tm->model_type);
   if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
-    GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("Pose tensor of an unknown model type %d", model_index),
-                      (nullptr));
+    GST_ELEMENT_ERROR(self, STREAM, FORMAT,
+                      ("Pose tensor of an unknown model type %d", model_index), (nullptr));
     return GST_FLOW_ERROR;
   }
   const auto model = static_cast<pose::ModelType>(model_index);
@@ -315,7 +319,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
     result.error = std::string("internal error: ") + e.what();
   }
   if (!result.ok()) {
-    GST_ELEMENT_ERROR(self, STREAM, DECODE, ("Could not parse the pose tensor: %s", result.error.c_str()),
+    GST_ELEMENT_ERROR(self, STREAM, DECODE,
+                      ("Could not parse the pose tensor: %s", result.error.c_str()),
                       ("pose::parse status %s, model %s, tensor %u x %u x %u",
                        pose::parse_status_name(result.status), std::string(def.name).c_str(),
                        tm->channels, tm->height, tm->width));
@@ -332,7 +337,8 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
   }
   while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
     gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
-  GstPoseLayout *layout = gst_pose_layout_new_from_model(static_cast<GstPoseModelType>(model_index));
+  GstPoseLayout *layout =
+      gst_pose_layout_new_from_model(static_cast<GstPoseModelType>(model_index));
   GstPoseMeta *meta = gst_buffer_add_pose_meta(buf, layout, width, height);
   gst_pose_layout_unref(layout);
   if (!meta) {
@@ -400,17 +406,38 @@ static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GV
   std::lock_guard<std::mutex> guard(priv->lock);
   Settings &s = priv->settings;
   switch (prop_id) {
-    case PROP_PEAK_THRESHOLD: s.peak_threshold = g_value_get_float(value); break;
-    case PROP_PAF_THRESHOLD: s.paf_threshold = g_value_get_float(value); break;
-    case PROP_MIN_ABOVE_FRACTION: s.min_above_fraction = g_value_get_float(value); break;
-    case PROP_MIN_PARTS: s.min_parts = g_value_get_int(value); break;
-    case PROP_MIN_SCORE: s.min_score = g_value_get_float(value); break;
-    case PROP_MAX_PEOPLE: s.max_people = g_value_get_int(value); break;
-    case PROP_MAX_PEAKS: s.max_peaks = g_value_get_int(value); break;
-    case PROP_REFINE_RADIUS: s.refine_radius = g_value_get_int(value); break;
-    case PROP_DROP_TENSOR: s.drop_tensor = g_value_get_boolean(value); break;
-    case PROP_DEVICE: s.device = static_cast<GstPoseParseDevice>(g_value_get_enum(value)); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    case PROP_PEAK_THRESHOLD:
+      s.peak_threshold = g_value_get_float(value);
+      break;
+    case PROP_PAF_THRESHOLD:
+      s.paf_threshold = g_value_get_float(value);
+      break;
+    case PROP_MIN_ABOVE_FRACTION:
+      s.min_above_fraction = g_value_get_float(value);
+      break;
+    case PROP_MIN_PARTS:
+      s.min_parts = g_value_get_int(value);
+      break;
+    case PROP_MIN_SCORE:
+      s.min_score = g_value_get_float(value);
+      break;
+    case PROP_MAX_PEOPLE:
+      s.max_people = g_value_get_int(value);
+      break;
+    case PROP_MAX_PEAKS:
+      s.max_peaks = g_value_get_int(value);
+      break;
+    case PROP_REFINE_RADIUS:
+      s.refine_radius = g_value_get_int(value);
+      break;
+    case PROP_DROP_TENSOR:
+      s.drop_tensor = g_value_get_boolean(value);
+      break;
+    case PROP_DEVICE:
+      s.device = static_cast<GstPoseParseDevice>(g_value_get_enum(value));
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
@@ -420,17 +447,38 @@ static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *
   std::lock_guard<std::mutex> guard(priv->lock);
   const Settings &s = priv->settings;
   switch (prop_id) {
-    case PROP_PEAK_THRESHOLD: g_value_set_float(value, s.peak_threshold); break;
-    case PROP_PAF_THRESHOLD: g_value_set_float(value, s.paf_threshold); break;
-    case PROP_MIN_ABOVE_FRACTION: g_value_set_float(value, s.min_above_fraction); break;
-    case PROP_MIN_PARTS: g_value_set_int(value, s.min_parts); break;
-    case PROP_MIN_SCORE: g_value_set_float(value, s.min_score); break;
-    case PROP_MAX_PEOPLE: g_value_set_int(value, s.max_people); break;
-    case PROP_MAX_PEAKS: g_value_set_int(value, s.max_peaks); break;
-    case PROP_REFINE_RADIUS: g_value_set_int(value, s.refine_radius); break;
-    case PROP_DROP_TENSOR: g_value_set_boolean(value, s.drop_tensor); break;
-    case PROP_DEVICE: g_value_set_enum(value, s.device); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    case PROP_PEAK_THRESHOLD:
+      g_value_set_float(value, s.peak_threshold);
+      break;
+    case PROP_PAF_THRESHOLD:
+      g_value_set_float(value, s.paf_threshold);
+      break;
+    case PROP_MIN_ABOVE_FRACTION:
+      g_value_set_float(value, s.min_above_fraction);
+      break;
+    case PROP_MIN_PARTS:
+      g_value_set_int(value, s.min_parts);
+      break;
+    case PROP_MIN_SCORE:
+      g_value_set_float(value, s.min_score);
+      break;
+    case PROP_MAX_PEOPLE:
+      g_value_set_int(value, s.max_people);
+      break;
+    case PROP_MAX_PEAKS:
+      g_value_set_int(value, s.max_peaks);
+      break;
+    case PROP_REFINE_RADIUS:
+      g_value_set_int(value, s.refine_radius);
+      break;
+    case PROP_DROP_TENSOR:
+      g_value_set_boolean(value, s.drop_tensor);
+      break;
+    case PROP_DEVICE:
+      g_value_set_enum(value, s.device);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 

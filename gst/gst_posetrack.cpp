@@ -158,8 +158,8 @@ struct GstPoseTrackPrivate {
   std::string layout_name;  // the layout the tracker was made for
   int next_id = 0;          // carried over when the tracker is replaced
   double fps = kFallbackFps;
-  guint64 frames = 0;        // buffers seen since the last reset
-  double last_time = -1;     // seconds, of the last buffer
+  guint64 frames = 0;          // buffers seen since the last reset
+  double last_time = -1;       // seconds, of the last buffer
   std::vector<gint> last_ids;  // ids of the last inferred frame (predict=false)
   bool have_size = false;
   gint width = 0, height = 0;
@@ -192,10 +192,10 @@ struct _GstPoseTrack {
 G_DEFINE_TYPE(GstPoseTrack, gst_pose_track, GST_TYPE_BASE_TRANSFORM)
 GST_ELEMENT_REGISTER_DEFINE(posetrack, "posetrack", GST_RANK_NONE, gst_pose_track_get_type());
 
-static GstStaticPadTemplate sink_template =
-    GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
-static GstStaticPadTemplate src_template =
-    GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
+    "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
+    "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
 
 /* --- Helpers ------------------------------------------------------------------- */
 
@@ -232,8 +232,9 @@ static std::vector<pose::Person> people_of(const GstPoseMeta *meta) {
 // formats (or memory that cannot be mapped).
 static bool grey_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *grey) {
   GstVideoFrame frame;
-  if (!gst_video_frame_map(&frame, info, buf,
-                           static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF)))
+  if (!gst_video_frame_map(
+          &frame, info, buf,
+          static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF)))
     return false;
   const int w = GST_VIDEO_FRAME_WIDTH(&frame), h = GST_VIDEO_FRAME_HEIGHT(&frame);
   bool ok = true;
@@ -481,18 +482,35 @@ static void gst_pose_track_set_property(GObject *object, guint prop_id, const GV
   std::lock_guard<std::mutex> guard(priv->lock);
   Settings &s = priv->settings;
   switch (prop_id) {
-    case PROP_MAX_LOST_FRAMES: s.max_lost_frames = g_value_get_int(value); break;
-    case PROP_MIN_SIMILARITY: s.min_similarity = g_value_get_float(value); break;
-    case PROP_MIN_HITS: s.min_hits = g_value_get_int(value); break;
-    case PROP_SMOOTH: s.smooth = g_value_get_boolean(value); break;
-    case PROP_SMOOTH_MIN_CUTOFF: s.smooth_min_cutoff = g_value_get_float(value); break;
-    case PROP_SMOOTH_BETA: s.smooth_beta = g_value_get_float(value); break;
-    case PROP_KEEP_RAW: s.keep_raw = g_value_get_boolean(value); break;
-    case PROP_PREDICT: s.predict = g_value_get_boolean(value); break;
+    case PROP_MAX_LOST_FRAMES:
+      s.max_lost_frames = g_value_get_int(value);
+      break;
+    case PROP_MIN_SIMILARITY:
+      s.min_similarity = g_value_get_float(value);
+      break;
+    case PROP_MIN_HITS:
+      s.min_hits = g_value_get_int(value);
+      break;
+    case PROP_SMOOTH:
+      s.smooth = g_value_get_boolean(value);
+      break;
+    case PROP_SMOOTH_MIN_CUTOFF:
+      s.smooth_min_cutoff = g_value_get_float(value);
+      break;
+    case PROP_SMOOTH_BETA:
+      s.smooth_beta = g_value_get_float(value);
+      break;
+    case PROP_KEEP_RAW:
+      s.keep_raw = g_value_get_boolean(value);
+      break;
+    case PROP_PREDICT:
+      s.predict = g_value_get_boolean(value);
+      break;
     case PROP_PREDICT_WITH:
       s.predict_with = static_cast<GstPoseTrackPredictWith>(g_value_get_enum(value));
       break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 
@@ -502,16 +520,35 @@ static void gst_pose_track_get_property(GObject *object, guint prop_id, GValue *
   std::lock_guard<std::mutex> guard(priv->lock);
   const Settings &s = priv->settings;
   switch (prop_id) {
-    case PROP_MAX_LOST_FRAMES: g_value_set_int(value, s.max_lost_frames); break;
-    case PROP_MIN_SIMILARITY: g_value_set_float(value, s.min_similarity); break;
-    case PROP_MIN_HITS: g_value_set_int(value, s.min_hits); break;
-    case PROP_SMOOTH: g_value_set_boolean(value, s.smooth); break;
-    case PROP_SMOOTH_MIN_CUTOFF: g_value_set_float(value, s.smooth_min_cutoff); break;
-    case PROP_SMOOTH_BETA: g_value_set_float(value, s.smooth_beta); break;
-    case PROP_KEEP_RAW: g_value_set_boolean(value, s.keep_raw); break;
-    case PROP_PREDICT: g_value_set_boolean(value, s.predict); break;
-    case PROP_PREDICT_WITH: g_value_set_enum(value, s.predict_with); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
+    case PROP_MAX_LOST_FRAMES:
+      g_value_set_int(value, s.max_lost_frames);
+      break;
+    case PROP_MIN_SIMILARITY:
+      g_value_set_float(value, s.min_similarity);
+      break;
+    case PROP_MIN_HITS:
+      g_value_set_int(value, s.min_hits);
+      break;
+    case PROP_SMOOTH:
+      g_value_set_boolean(value, s.smooth);
+      break;
+    case PROP_SMOOTH_MIN_CUTOFF:
+      g_value_set_float(value, s.smooth_min_cutoff);
+      break;
+    case PROP_SMOOTH_BETA:
+      g_value_set_float(value, s.smooth_beta);
+      break;
+    case PROP_KEEP_RAW:
+      g_value_set_boolean(value, s.keep_raw);
+      break;
+    case PROP_PREDICT:
+      g_value_set_boolean(value, s.predict);
+      break;
+    case PROP_PREDICT_WITH:
+      g_value_set_enum(value, s.predict_with);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
 }
 

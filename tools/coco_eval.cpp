@@ -22,13 +22,13 @@
 namespace pose::eval {
 
 const std::array<const char *, kCocoKeypoints> kCocoKeypointNames = {
-    "nose",       "left_eye",       "right_eye",  "left_ear",   "right_ear",  "left_shoulder",
+    "nose",           "left_eye",   "right_eye",   "left_ear",   "right_ear",   "left_shoulder",
     "right_shoulder", "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",
-    "right_hip",  "left_knee",      "right_knee", "left_ankle", "right_ankle"};
+    "right_hip",      "left_knee",  "right_knee",  "left_ankle", "right_ankle"};
 
 const std::array<double, kCocoKeypoints> kCocoSigmas = {
-    .26 / 10.0, .25 / 10.0, .25 / 10.0, .35 / 10.0, .35 / 10.0, .79 / 10.0,
-    .79 / 10.0, .72 / 10.0, .72 / 10.0, .62 / 10.0, .62 / 10.0, 1.07 / 10.0,
+    .26 / 10.0,  .25 / 10.0, .25 / 10.0, .35 / 10.0, .35 / 10.0, .79 / 10.0,
+    .79 / 10.0,  .72 / 10.0, .72 / 10.0, .62 / 10.0, .62 / 10.0, 1.07 / 10.0,
     1.07 / 10.0, .87 / 10.0, .87 / 10.0, .89 / 10.0, .89 / 10.0};
 
 namespace {
@@ -158,15 +158,14 @@ void append_number(std::string *out, double v) {
 std::vector<int> order_by_score(const std::vector<double> &scores) {
   std::vector<int> idx(scores.size());
   std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(),
-                   [&](int a, int b) { return -scores[a] < -scores[b]; });
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return -scores[a] < -scores[b]; });
   return idx;
 }
 
 struct DetRecord {
   const Detection *det = nullptr;
-  int64_t id = 0;    // index in the results + 1, as COCO.loadRes numbers them
-  double area = 0;   // box of all keypoints, placeholders included
+  int64_t id = 0;   // index in the results + 1, as COCO.loadRes numbers them
+  double area = 0;  // box of all keypoints, placeholders included
 };
 
 // evaluateImg's output for one (image, category, area range).
@@ -260,7 +259,8 @@ Expected<Dataset> parse_dataset_json(std::string_view text) {
     if (!JSON_NODE_HOLDS_OBJECT(n)) return R::failure(ctx + ": not an object");
     JsonObject *o = json_node_get_object(n);
     GtAnnotation a;
-    if (!read_id(o, "id", ctx, &a.id, &error) || !read_id(o, "image_id", ctx, &a.image_id, &error) ||
+    if (!read_id(o, "id", ctx, &a.id, &error) ||
+        !read_id(o, "image_id", ctx, &a.image_id, &error) ||
         !read_id(o, "category_id", ctx, &a.category_id, &error) ||
         !read_number(o, "area", ctx, &a.area, &error))
       return R::failure(error);
@@ -386,8 +386,8 @@ EvalParams EvalParams::coco_keypoints() {
   p.iou_thresholds = linspace(.5, 0.95, static_cast<int>(std::round((0.95 - .5) / .05)) + 1);
   p.recall_thresholds = linspace(.0, 1.00, static_cast<int>(std::round((1.00 - .0) / .01)) + 1);
   p.max_dets = 20;
-  p.area_ranges = {{"all", 0, 1e5 * 1e5}, {"medium", 32.0 * 32, 96.0 * 96},
-                   {"large", 96.0 * 96, 1e5 * 1e5}};
+  p.area_ranges = {
+      {"all", 0, 1e5 * 1e5}, {"medium", 32.0 * 32, 96.0 * 96}, {"large", 96.0 * 96, 1e5 * 1e5}};
   return p;
 }
 
@@ -533,7 +533,8 @@ Expected<EvalResult> evaluate(const Dataset &dataset, const std::vector<Detectio
     ious[c].resize(D * G);
     for (size_t dI = 0; dI < D; ++dI)
       for (size_t g = 0; g < G; ++g)
-        ious[c][dI * G + g] = compute_oks(sorted_dts[c][dI].det->keypoints, *gts[c][g], params.sigmas);
+        ious[c][dI * G + g] =
+            compute_oks(sorted_dts[c][dI].det->keypoints, *gts[c][g], params.sigmas);
   }
 
   for (int k = 0; k < K; ++k) {
@@ -699,9 +700,9 @@ std::string format_summary(const EvalResult &result) {
     const char *area;
   };
   static const Line kLines[kNumStats] = {
-      {true, "0.50:0.95", "all"},  {true, "0.50", "all"},      {true, "0.75", "all"},
+      {true, "0.50:0.95", "all"},    {true, "0.50", "all"},        {true, "0.75", "all"},
       {true, "0.50:0.95", "medium"}, {true, "0.50:0.95", "large"}, {false, "0.50:0.95", "all"},
-      {false, "0.50", "all"},      {false, "0.75", "all"},     {false, "0.50:0.95", "medium"},
+      {false, "0.50", "all"},        {false, "0.75", "all"},       {false, "0.50:0.95", "medium"},
       {false, "0.50:0.95", "large"}};
   std::string out;
   for (int i = 0; i < kNumStats; ++i) {

@@ -77,8 +77,8 @@ struct GtAnnotation {
   bool iscrowd = false;
   int num_keypoints = 0;  // the file's field, as pycocotools reads it
   double area = 0;
-  std::array<double, 4> bbox{};  // x, y, w, h
-  std::vector<double> keypoints; // x, y, v per keypoint
+  std::array<double, 4> bbox{};   // x, y, w, h
+  std::vector<double> keypoints;  // x, y, v per keypoint
 };
 
 struct Dataset {
@@ -138,9 +138,9 @@ struct EvalResult {
   // recall[(t * K + k) * A + a], -1 where there is no GT.
   std::vector<double> recall;
   std::array<double, kNumStats> stats{};
-  int num_images = 0;          // evaluated images
-  int num_scored_gt = 0;       // non-ignored GT (all areas)
-  int num_detections = 0;      // detections that took part (<= max_dets per image)
+  int num_images = 0;      // evaluated images
+  int num_scored_gt = 0;   // non-ignored GT (all areas)
+  int num_detections = 0;  // detections that took part (<= max_dets per image)
 
   double precision_at(int t, int r, int k, int a) const;
   double recall_at(int t, int k, int a) const;

@@ -5,9 +5,8 @@ namespace {
 
 // The core tables' name for each COCO-17 keypoint, in COCO order.
 constexpr std::array<std::string_view, kCocoKeypoints> kModelNames = {
-    "Nose",      "LEye",      "REye",   "LEar",   "REar",   "LShoulder",
-    "RShoulder", "LElbow",    "RElbow", "LWrist", "RWrist", "LHip",
-    "RHip",      "LKnee",     "RKnee",  "LAnkle", "RAnkle"};
+    "Nose",   "LEye",   "REye", "LEar", "REar",  "LShoulder", "RShoulder", "LElbow", "RElbow",
+    "LWrist", "RWrist", "LHip", "RHip", "LKnee", "RKnee",     "LAnkle",    "RAnkle"};
 
 }  // namespace
 

@@ -105,8 +105,8 @@ bool set_from_string(GstElement *element, GParamSpec *pspec, const std::string &
   if (!gst_value_deserialize(&v, value.c_str())) {
     g_value_unset(&v);
     *error = "invalid value '" + value + "' for property '" + pspec->name + "' of " +
-             G_OBJECT_TYPE_NAME(element) + " (type " +
-             g_type_name(G_PARAM_SPEC_VALUE_TYPE(pspec)) + ")";
+             G_OBJECT_TYPE_NAME(element) + " (type " + g_type_name(G_PARAM_SPEC_VALUE_TYPE(pspec)) +
+             ")";
     return false;
   }
   g_object_set_property(G_OBJECT(element), pspec->name, &v);
@@ -193,7 +193,8 @@ std::string check_image_bytes(const std::string &decoder, const guint8 *data, gs
       return "not a JPEG file (no JPEG start-of-image marker)";
     gsize end = size;
     // Tolerate a little padding (zeros or line ends) after the EOI marker.
-    while (end > 2 && size - end < 64 && (data[end - 1] == 0 || data[end - 1] == '\n' || data[end - 1] == '\r'))
+    while (end > 2 && size - end < 64 &&
+           (data[end - 1] == 0 || data[end - 1] == '\n' || data[end - 1] == '\r'))
       --end;
     if (data[end - 2] != 0xFF || data[end - 1] != 0xD9)
       return "truncated JPEG (no end-of-image marker at the end of the file)";
@@ -209,8 +210,7 @@ std::string check_image_bytes(const std::string &decoder, const guint8 *data, gs
 }
 
 // Converts the meta of one image into COCO results.
-std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id,
-                                     PersonScore score_kind) {
+std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id, PersonScore score_kind) {
   std::vector<Detection> out;
   if (meta == nullptr) return out;
   const guint n_kp = gst_pose_meta_get_n_keypoints(meta);
@@ -276,7 +276,8 @@ class EvalPipeline {
         !(tee = add("tee", error)))
       return false;
     if (!gst_element_link_many(src_, dec, conv, paf_, tee, nullptr)) {
-      *error = std::string("could not link appsrc ! ") + decoder + " ! videoconvert ! posepaf ! tee";
+      *error =
+          std::string("could not link appsrc ! ") + decoder + " ! videoconvert ! posepaf ! tee";
       return false;
     }
     GstCaps *c = gst_caps_from_string(caps);
@@ -319,8 +320,7 @@ class EvalPipeline {
   // expected_width/height: the annotation's image size (0: not given), which
   // the decoded frame must have.
   bool run(GBytes *encoded, int64_t image_id, int expected_width, int expected_height,
-           PersonScore score_kind, std::vector<std::vector<Detection>> *out,
-           std::string *error) {
+           PersonScore score_kind, std::vector<std::vector<Detection>> *out, std::string *error) {
     GstBuffer *buf = gst_buffer_new_wrapped_bytes(encoded);
     GST_BUFFER_PTS(buf) = frame_ * GST_SECOND;
     GST_BUFFER_DURATION(buf) = GST_SECOND;
@@ -338,8 +338,8 @@ class EvalPipeline {
         if (gst_app_sink_is_eos(GST_APP_SINK(sinks_[i])))
           return fail(error, "the pipeline ended without producing a frame");
         if (g_get_monotonic_time() > deadline)
-          return fail(error, "no frame after " + std::to_string(kImageTimeoutUs / G_USEC_PER_SEC) +
-                                 " s");
+          return fail(error,
+                      "no frame after " + std::to_string(kImageTimeoutUs / G_USEC_PER_SEC) + " s");
       }
       GstBuffer *b = gst_sample_get_buffer(sample);
       GstPoseMeta *meta = b ? gst_buffer_get_pose_meta(b) : nullptr;
@@ -353,8 +353,8 @@ class EvalPipeline {
           (expected_height > 0 && h != expected_height)) {
         gst_sample_unref(sample);
         return fail(error, "the image decodes to " + std::to_string(w) + "x" + std::to_string(h) +
-                               " but the annotations give " + std::to_string(expected_width) +
-                               "x" + std::to_string(expected_height) +
+                               " but the annotations give " + std::to_string(expected_width) + "x" +
+                               std::to_string(expected_height) +
                                " (keypoints would be scored in the wrong frame)");
       }
       (*out)[i] = to_detections(meta, image_id, score_kind);
@@ -445,7 +445,8 @@ bool parse_variant(const char *text, Variant *v, std::string *error) {
   for (gchar **p = parts; *p; ++p) {
     const char *eq = std::strchr(*p, '=');
     if (eq == nullptr || eq == *p) {
-      *error = std::string("--variant '") + v->name + "': expected PROPERTY=VALUE, got '" + *p + "'";
+      *error =
+          std::string("--variant '") + v->name + "': expected PROPERTY=VALUE, got '" + *p + "'";
       g_strfreev(parts);
       return false;
     }
@@ -465,9 +466,8 @@ bool evaluate_and_print(const pose::eval::Dataset &ds, const std::vector<Detecti
   const auto &r = result.value();
   if (!variant.empty()) {
     using namespace pose::eval;
-    std::printf("variant %s: AP=%.6f AP50=%.6f AP75=%.6f AR=%.6f detections=%d\n",
-                variant.c_str(), r.stats[kAP], r.stats[kAP50], r.stats[kAP75], r.stats[kAR],
-                r.num_detections);
+    std::printf("variant %s: AP=%.6f AP50=%.6f AP75=%.6f AR=%.6f detections=%d\n", variant.c_str(),
+                r.stats[kAP], r.stats[kAP50], r.stats[kAP75], r.stats[kAR], r.num_detections);
     return true;
   }
   g_printerr("evaluated %d images, %d scored people, %d detections\n", r.num_images,
@@ -500,8 +500,7 @@ int main(int argc, char **argv) {
       {"scale-number", 0, 0, G_OPTION_ARG_INT, &o.scale_number, "posepaf scale-number", "N"},
       {"scale-gap", 0, 0, G_OPTION_ARG_DOUBLE, &o.scale_gap, "posepaf scale-gap", "G"},
       {"set", 's', 0, G_OPTION_ARG_STRING_ARRAY, &o.sets,
-       "Set a property of posepaf or poseparse (whichever has it); repeatable",
-       "PROPERTY=VALUE"},
+       "Set a property of posepaf or poseparse (whichever has it); repeatable", "PROPERTY=VALUE"},
       {"variant", 'V', 0, G_OPTION_ARG_STRING_ARRAY, &o.variants,
        "Also evaluate a poseparse with these settings on the same network output; results go "
        "to OUT.NAME.json; repeatable",
@@ -685,8 +684,7 @@ int main(int argc, char **argv) {
       all[v].insert(all[v].end(), found[v].begin(), found[v].end());
   }
   pipeline.reset();
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   g_printerr("ran %zu images in %.1f s, %zu people found\n", images.size(), secs, all[0].size());
 
   // With --limit the GT of the skipped images would count as misses: evaluate

@@ -31,7 +31,9 @@ std::vector<Person> associate(const ModelDef &model, const std::vector<std::vect
   std::vector<Person> out;
   if (static_cast<int>(peaks.size()) != num_parts) return out;
 
-  auto peak_count = [&](int part) { return static_cast<int>(peaks[static_cast<size_t>(part)].size()); };
+  auto peak_count = [&](int part) {
+    return static_cast<int>(peaks[static_cast<size_t>(part)].size());
+  };
   // Drop malformed candidates instead of indexing out of range.
   candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                   [&](const Connection &c) {
@@ -50,7 +52,8 @@ std::vector<Person> associate(const ModelDef &model, const std::vector<std::vect
   for (size_t i = 0; i < candidates.size(); ++i) {
     const Connection &c = candidates[i];
     const LimbDef &l = model.limbs[static_cast<size_t>(c.limb)];
-    keys[i] = c.score + kPeakScoreWeight * (peak_score(l.part_a, c.peak_a) + peak_score(l.part_b, c.peak_b));
+    keys[i] = c.score +
+              kPeakScoreWeight * (peak_score(l.part_a, c.peak_a) + peak_score(l.part_b, c.peak_b));
   }
   std::vector<size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), size_t{0});
@@ -67,9 +70,11 @@ std::vector<Person> associate(const ModelDef &model, const std::vector<std::vect
 
   // assigned[part][peak] = assembly index or -1.
   std::vector<std::vector<int>> assigned(static_cast<size_t>(num_parts));
-  for (int p = 0; p < num_parts; ++p) assigned[static_cast<size_t>(p)].assign(static_cast<size_t>(peak_count(p)), -1);
+  for (int p = 0; p < num_parts; ++p)
+    assigned[static_cast<size_t>(p)].assign(static_cast<size_t>(peak_count(p)), -1);
   // One connection per peak per limb type.
-  std::vector<std::vector<char>> used_a(static_cast<size_t>(num_limbs)), used_b(static_cast<size_t>(num_limbs));
+  std::vector<std::vector<char>> used_a(static_cast<size_t>(num_limbs)),
+      used_b(static_cast<size_t>(num_limbs));
   for (int k = 0; k < num_limbs; ++k) {
     const LimbDef &l = model.limbs[static_cast<size_t>(k)];
     used_a[static_cast<size_t>(k)].assign(static_cast<size_t>(peak_count(l.part_a)), 0);
@@ -163,7 +168,8 @@ std::vector<Person> associate(const ModelDef &model, const std::vector<std::vect
     out.resize(static_cast<size_t>(params.max_people));
   }
   // Best first: the order users see in the meta and the JSON.
-  std::stable_sort(out.begin(), out.end(), [](const Person &a, const Person &b) { return a.score > b.score; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Person &a, const Person &b) { return a.score > b.score; });
   return out;
 }
 

@@ -50,16 +50,44 @@ const std::vector<ModelPreset> &model_presets() {
   static const std::string dm14 = pinto("mobilenet_v2_pose_dm14_368_432_weight_quant.tflite");
   static const std::string u14 = pinto("mobilenet_v2_1.4_224_uint8.tflite");
   static const std::vector<ModelPreset> table = {
-      {"mobilenet-v2-small", "tf-pose-mobilenet-v2-small/graph_opt.pb",
-       "tf-pose-estimation MobileNetV2 width 0.5, TensorFlow graph (Apache-2.0)", false, false, {}},
-      {"mobilenet-v2-0.5", dm05, "PINTO MobileNetV2 width 0.5, TFLite, 8-bit weights (MIT)", false, false, {}},
-      {"mobilenet-v2-0.75", dm07, "PINTO MobileNetV2 width 0.75, TFLite, 8-bit weights (MIT)", false, false, {}},
-      {"mobilenet-v2-1.0", dm10, "PINTO MobileNetV2 width 1.0, TFLite, 8-bit weights (MIT)", false, false, {}},
-      {"mobilenet-v2-1.4", dm14, "PINTO MobileNetV2 width 1.4, TFLite, 8-bit weights (MIT)", false, false, {}},
+      {"mobilenet-v2-small",
+       "tf-pose-mobilenet-v2-small/graph_opt.pb",
+       "tf-pose-estimation MobileNetV2 width 0.5, TensorFlow graph (Apache-2.0)",
+       false,
+       false,
+       {}},
+      {"mobilenet-v2-0.5",
+       dm05,
+       "PINTO MobileNetV2 width 0.5, TFLite, 8-bit weights (MIT)",
+       false,
+       false,
+       {}},
+      {"mobilenet-v2-0.75",
+       dm07,
+       "PINTO MobileNetV2 width 0.75, TFLite, 8-bit weights (MIT)",
+       false,
+       false,
+       {}},
+      {"mobilenet-v2-1.0",
+       dm10,
+       "PINTO MobileNetV2 width 1.0, TFLite, 8-bit weights (MIT)",
+       false,
+       false,
+       {}},
+      {"mobilenet-v2-1.4",
+       dm14,
+       "PINTO MobileNetV2 width 1.4, TFLite, 8-bit weights (MIT)",
+       false,
+       false,
+       {}},
       // Its uint8 input claims -1..1 but the weights were trained on 0..255
       // (docs/TFLITE.md): read faithfully it finds nobody.
-      {"mobilenet-v2-1.4-uint8", u14,
-       "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)", true, false, {}},
+      {"mobilenet-v2-1.4-uint8",
+       u14,
+       "PINTO MobileNetV2 width 1.4, TFLite, fully quantized uint8 (MIT)",
+       true,
+       false,
+       {}},
       // Osokin's Lightweight OpenPose as the Open Model Zoo's INT8 IR, its
       // activation FakeQuantize ranges kept (the oneDNN engine runs them as
       // INT8; OpenCV DNN emulates them as clamps and rounding): more pooled
@@ -67,13 +95,15 @@ const std::vector<ModelPreset> &model_presets() {
       // First of the two, so model-file=<its .xml> gets it.
       {"lightweight-openpose", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
-       "(Apache-2.0)", false, true, kLightweightOpenPoseParse},
+       "(Apache-2.0)",
+       false, true, kLightweightOpenPoseParse},
       // The same file with the FakeQuantize ranges left out (float inference):
       // less AP, but much faster on OpenCV DNN, which runs the emulation as
       // extra layers (docs/ACCURACY.md).
       {"lightweight-openpose-float", kLightweightOpenPose,
        "Lightweight OpenPose (Open Model Zoo human-pose-estimation-0001), OpenVINO IR INT8 "
-       "weights, float activations (Apache-2.0)", false, false, kLightweightOpenPoseParse},
+       "weights, float activations (Apache-2.0)",
+       false, false, kLightweightOpenPoseParse},
       // The INT8 preset taller and at two scales (544 and 408 high): more AP
       // at a third of the frame rate (docs/ACCURACY.md, "Presets").
       {"lightweight-openpose-multiscale", kLightweightOpenPose,

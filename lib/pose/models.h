@@ -33,11 +33,11 @@ struct Rgb {
 
 // Where heatmaps, background and PAFs sit in the network's output channels.
 struct OutputLayout {
-  int num_channels;     // total channels of the output tensor
-  int heatmap_offset;   // first part heatmap channel
-  int background;       // background heatmap channel, -1 if none
-  int paf_offset;       // first PAF channel
-  int num_pafs;         // PAF channels (2 per limb)
+  int num_channels;    // total channels of the output tensor
+  int heatmap_offset;  // first part heatmap channel
+  int background;      // background heatmap channel, -1 if none
+  int paf_offset;      // first PAF channel
+  int num_pafs;        // PAF channels (2 per limb)
 };
 
 // The post-processing defaults for this layout. COCO-18's were chosen by

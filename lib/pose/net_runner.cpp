@@ -144,9 +144,12 @@ bool import_model_graph(const std::string &model_file, const std::string &model_
 
 const char *engine_choice_name(EngineChoice e) {
   switch (e) {
-    case EngineChoice::kAuto: return "auto";
-    case EngineChoice::kOpenCv: return "opencv";
-    case EngineChoice::kOneDnn: return "onednn";
+    case EngineChoice::kAuto:
+      return "auto";
+    case EngineChoice::kOpenCv:
+      return "opencv";
+    case EngineChoice::kOneDnn:
+      return "onednn";
   }
   return "?";
 }
@@ -165,8 +168,10 @@ ModelFormat model_format_from_path(const std::string &model_file, const std::str
 InputSpec default_input_spec(ModelFormat format) {
   switch (format) {
     case ModelFormat::kCaffe:
-    case ModelFormat::kOnnx: return openpose_input_spec();
-    default: return tf_pose_input_spec();
+    case ModelFormat::kOnnx:
+      return openpose_input_spec();
+    default:
+      return tf_pose_input_spec();
   }
 }
 
@@ -188,7 +193,9 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
   try {
     cv::dnn::Net net;
     switch (format) {
-      case ModelFormat::kTensorflow: net = load_tensorflow(model_file, model_config, error); break;
+      case ModelFormat::kTensorflow:
+        net = load_tensorflow(model_file, model_config, error);
+        break;
       case ModelFormat::kCaffe: {
         std::string weights = model_file, proto = model_config;
         if (lower_ext(model_file) == ".prototxt") std::swap(weights, proto);
@@ -204,7 +211,9 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
         net = cv::dnn::readNetFromCaffe(proto, weights);
         break;
       }
-      case ModelFormat::kOnnx: net = cv::dnn::readNetFromONNX(model_file); break;
+      case ModelFormat::kOnnx:
+        net = cv::dnn::readNetFromONNX(model_file);
+        break;
       case ModelFormat::kTflite: {
         TfliteImportOptions tflite;
         if (options.tflite_real_input) tflite.input_mode = TfliteInputMode::kReal;
@@ -222,7 +231,8 @@ cv::dnn::Net load_network(const std::string &model_file, const std::string &mode
         if (net.empty()) *error = "model file '" + model_file + "': " + *error;
         return net;
       }
-      default: break;
+      default:
+        break;
     }
     if (net.empty() && error->empty())
       *error = "OpenCV DNN could not read model file '" + model_file + "'";
@@ -247,9 +257,9 @@ std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size fram
 
 bool check_runner_config(const RunnerConfig &config, std::string *error) {
   const auto size = net_input_size(config, kStandInFrame, error);
-  return size && !scale_levels(size->width, size->height, config.scale_number, config.scale_gap,
-                               error)
-                      .empty();
+  return size &&
+         !scale_levels(size->width, size->height, config.scale_number, config.scale_gap, error)
+              .empty();
 }
 
 const std::vector<EnvironmentDefault> &opencl_environment_defaults() {
@@ -287,8 +297,9 @@ std::unique_ptr<NetRunner> NetRunner::create(cv::dnn::Net net, const RunnerConfi
     try {
       cv::ocl::setUseOpenCL(true);
       if (!cv::ocl::haveOpenCL() || !cv::ocl::useOpenCL()) {
-        *error = "device=opencl: OpenCV found no OpenCL device (install an OpenCL ICD such as "
-                 "pocl-opencl-icd, or check OPENCV_OPENCL_DEVICE)";
+        *error =
+            "device=opencl: OpenCV found no OpenCL device (install an OpenCL ICD such as "
+            "pocl-opencl-icd, or check OPENCV_OPENCL_DEVICE)";
         return nullptr;
       }
     } catch (const cv::Exception &e) {
@@ -321,11 +332,12 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const net::Graph &graph,
   if (!net::validate_graph(*g, error)) return nullptr;
   net::OneDnnEngine::Options opt;
   opt.threads = config.threads;
-  opt.precision = config.precision == net::Precision::kAuto ? net::auto_precision(*g)
-                                                            : config.precision;
+  opt.precision =
+      config.precision == net::Precision::kAuto ? net::auto_precision(*g) : config.precision;
   std::string note;
   auto engine = net::OneDnnEngine::create(*g, size.width, size.height, opt, error);
-  if (!engine && config.precision == net::Precision::kAuto && opt.precision != net::Precision::kFp32) {
+  if (!engine && config.precision == net::Precision::kAuto &&
+      opt.precision != net::Precision::kFp32) {
     // auto asked for what the model was quantized for; fp32 is still oneDNN.
     note = "precision auto: " + *error + "; running fp32";
     opt.precision = net::Precision::kFp32;
@@ -366,8 +378,8 @@ std::unique_ptr<NetRunner> NetRunner::create_onednn(const std::string &model_fil
 
 std::unique_ptr<NetRunner> NetRunner::create_with_fallback(
     const RunnerConfig &config,
-    const std::function<std::unique_ptr<NetRunner>(std::string *)> &try_onednn,
-    NetFactory make_net, std::string *error, CreateFailure *failure) {
+    const std::function<std::unique_ptr<NetRunner>(std::string *)> &try_onednn, NetFactory make_net,
+    std::string *error, CreateFailure *failure) {
   std::string local_error;
   if (!error) error = &local_error;
   if (failure) *failure = CreateFailure::kNone;
@@ -519,8 +531,9 @@ bool NetRunner::forward(Instance &inst, const cv::Mat &blob, cv::Mat *out_chw, s
     inst.net.setInput(blob);
     inst.net.forward(outs_, inst.out_names);
   } catch (const cv::Exception &e) {
-    *error = std::string("network forward failed (does model-config match the model, and the "
-                         "input size suit it?): ") +
+    *error = std::string(
+                 "network forward failed (does model-config match the model, and the "
+                 "input size suit it?): ") +
              e.err;
     return false;
   }

@@ -141,19 +141,19 @@ const std::vector<EnvironmentDefault> &opencl_environment_defaults();
 // *error.
 enum class CreateFailure {
   kNone,
-  kInvalidSettings,     // net size or scale levels (check_runner_config)
-  kOneDnnUnavailable,   // engine kOneDnn, and the oneDNN engine cannot run the model
-  kInt8Unavailable,     // precision kInt8 asked for, and oneDNN cannot run it in int8
+  kInvalidSettings,       // net size or scale levels (check_runner_config)
+  kOneDnnUnavailable,     // engine kOneDnn, and the oneDNN engine cannot run the model
+  kInt8Unavailable,       // precision kInt8 asked for, and oneDNN cannot run it in int8
   kPrecisionNeedsOneDnn,  // bf16/int8 with engine kOpenCv (OpenCV DNN runs fp32)
-  kLoadFailed,          // the model file(s) could not be read or imported
-  kSetupFailed,         // backend/target/device (e.g. no OpenCL device)
+  kLoadFailed,            // the model file(s) could not be read or imported
+  kSetupFailed,           // backend/target/device (e.g. no OpenCL device)
 };
 
 struct RunResult {
-  cv::Mat tensor;         // C x H x W CV_32F, continuous, owned (not aliased by the runner)
-  NetGeometry geometry;   // of the first (base) scale
+  cv::Mat tensor;           // C x H x W CV_32F, continuous, owned (not aliased by the runner)
+  NetGeometry geometry;     // of the first (base) scale
   CellTransform transform;  // cell of `tensor` -> frame pixel
-  float stride = 8.0f;    // net-input pixels per output cell
+  float stride = 8.0f;      // net-input pixels per output cell
 };
 
 // Makes another instance of the same network (see NetRunner).

@@ -121,32 +121,58 @@ using ClMem = ClHandle<cl_mem, clReleaseMemObject>;
 
 const char *cl_error_name(cl_int e) {
   switch (e) {
-    case CL_SUCCESS: return "CL_SUCCESS";
-    case CL_DEVICE_NOT_FOUND: return "CL_DEVICE_NOT_FOUND";
-    case CL_DEVICE_NOT_AVAILABLE: return "CL_DEVICE_NOT_AVAILABLE";
-    case CL_COMPILER_NOT_AVAILABLE: return "CL_COMPILER_NOT_AVAILABLE";
-    case CL_MEM_OBJECT_ALLOCATION_FAILURE: return "CL_MEM_OBJECT_ALLOCATION_FAILURE";
-    case CL_OUT_OF_RESOURCES: return "CL_OUT_OF_RESOURCES";
-    case CL_OUT_OF_HOST_MEMORY: return "CL_OUT_OF_HOST_MEMORY";
-    case CL_BUILD_PROGRAM_FAILURE: return "CL_BUILD_PROGRAM_FAILURE";
-    case CL_INVALID_VALUE: return "CL_INVALID_VALUE";
-    case CL_INVALID_PLATFORM: return "CL_INVALID_PLATFORM";
-    case CL_INVALID_DEVICE: return "CL_INVALID_DEVICE";
-    case CL_INVALID_CONTEXT: return "CL_INVALID_CONTEXT";
-    case CL_INVALID_COMMAND_QUEUE: return "CL_INVALID_COMMAND_QUEUE";
-    case CL_INVALID_MEM_OBJECT: return "CL_INVALID_MEM_OBJECT";
-    case CL_INVALID_PROGRAM: return "CL_INVALID_PROGRAM";
-    case CL_INVALID_KERNEL_NAME: return "CL_INVALID_KERNEL_NAME";
-    case CL_INVALID_KERNEL_ARGS: return "CL_INVALID_KERNEL_ARGS";
-    case CL_INVALID_ARG_INDEX: return "CL_INVALID_ARG_INDEX";
-    case CL_INVALID_ARG_VALUE: return "CL_INVALID_ARG_VALUE";
-    case CL_INVALID_ARG_SIZE: return "CL_INVALID_ARG_SIZE";
-    case CL_INVALID_WORK_DIMENSION: return "CL_INVALID_WORK_DIMENSION";
-    case CL_INVALID_WORK_GROUP_SIZE: return "CL_INVALID_WORK_GROUP_SIZE";
-    case CL_INVALID_GLOBAL_WORK_SIZE: return "CL_INVALID_GLOBAL_WORK_SIZE";
-    case CL_INVALID_BUFFER_SIZE: return "CL_INVALID_BUFFER_SIZE";
-    case -1001: return "CL_PLATFORM_NOT_FOUND_KHR (no OpenCL ICD installed)";
-    default: return "unknown OpenCL error";
+    case CL_SUCCESS:
+      return "CL_SUCCESS";
+    case CL_DEVICE_NOT_FOUND:
+      return "CL_DEVICE_NOT_FOUND";
+    case CL_DEVICE_NOT_AVAILABLE:
+      return "CL_DEVICE_NOT_AVAILABLE";
+    case CL_COMPILER_NOT_AVAILABLE:
+      return "CL_COMPILER_NOT_AVAILABLE";
+    case CL_MEM_OBJECT_ALLOCATION_FAILURE:
+      return "CL_MEM_OBJECT_ALLOCATION_FAILURE";
+    case CL_OUT_OF_RESOURCES:
+      return "CL_OUT_OF_RESOURCES";
+    case CL_OUT_OF_HOST_MEMORY:
+      return "CL_OUT_OF_HOST_MEMORY";
+    case CL_BUILD_PROGRAM_FAILURE:
+      return "CL_BUILD_PROGRAM_FAILURE";
+    case CL_INVALID_VALUE:
+      return "CL_INVALID_VALUE";
+    case CL_INVALID_PLATFORM:
+      return "CL_INVALID_PLATFORM";
+    case CL_INVALID_DEVICE:
+      return "CL_INVALID_DEVICE";
+    case CL_INVALID_CONTEXT:
+      return "CL_INVALID_CONTEXT";
+    case CL_INVALID_COMMAND_QUEUE:
+      return "CL_INVALID_COMMAND_QUEUE";
+    case CL_INVALID_MEM_OBJECT:
+      return "CL_INVALID_MEM_OBJECT";
+    case CL_INVALID_PROGRAM:
+      return "CL_INVALID_PROGRAM";
+    case CL_INVALID_KERNEL_NAME:
+      return "CL_INVALID_KERNEL_NAME";
+    case CL_INVALID_KERNEL_ARGS:
+      return "CL_INVALID_KERNEL_ARGS";
+    case CL_INVALID_ARG_INDEX:
+      return "CL_INVALID_ARG_INDEX";
+    case CL_INVALID_ARG_VALUE:
+      return "CL_INVALID_ARG_VALUE";
+    case CL_INVALID_ARG_SIZE:
+      return "CL_INVALID_ARG_SIZE";
+    case CL_INVALID_WORK_DIMENSION:
+      return "CL_INVALID_WORK_DIMENSION";
+    case CL_INVALID_WORK_GROUP_SIZE:
+      return "CL_INVALID_WORK_GROUP_SIZE";
+    case CL_INVALID_GLOBAL_WORK_SIZE:
+      return "CL_INVALID_GLOBAL_WORK_SIZE";
+    case CL_INVALID_BUFFER_SIZE:
+      return "CL_INVALID_BUFFER_SIZE";
+    case -1001:
+      return "CL_PLATFORM_NOT_FOUND_KHR (no OpenCL ICD installed)";
+    default:
+      return "unknown OpenCL error";
   }
 }
 
@@ -223,7 +249,8 @@ bool choose_device(DeviceChoice *out, std::string *why) {
       if (!available || !compiler) continue;
       cl_device_type type = 0;
       clGetDeviceInfo(d, CL_DEVICE_TYPE, sizeof(type), &type, nullptr);
-      all.push_back({p, d, platform_string(p, CL_PLATFORM_NAME) + ": " + device_string(d, CL_DEVICE_NAME),
+      all.push_back({p, d,
+                     platform_string(p, CL_PLATFORM_NAME) + ": " + device_string(d, CL_DEVICE_NAME),
                      (type & CL_DEVICE_TYPE_GPU) != 0});
     }
   }
@@ -282,7 +309,10 @@ Span tensor_span(const TensorView &t) {
   Span s;
   auto add = [&s](int n, std::ptrdiff_t stride) {
     const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(n - 1) * stride;
-    if (last < 0) s.min_offset += last; else s.max_offset += last;
+    if (last < 0)
+      s.min_offset += last;
+    else
+      s.max_offset += last;
   };
   add(t.channels, t.channel_stride);
   add(t.height, t.row_stride);
@@ -483,7 +513,8 @@ void OpenClPostprocessor::Impl::run_limbs(const ModelDef &model, const TensorVie
   // Flatten the peaks (x, y, score, 0) with one offset per part.
   std::vector<int> part_offset(parts + 1, 0);
   for (int p = 0; p < parts; ++p) {
-    part_offset[p + 1] = part_offset[p] + static_cast<int>(p < static_cast<int>(peaks.size()) ? peaks[p].size() : 0);
+    part_offset[p + 1] =
+        part_offset[p] + static_cast<int>(p < static_cast<int>(peaks.size()) ? peaks[p].size() : 0);
   }
   host_peaks.resize(static_cast<size_t>(std::max(1, part_offset[parts])) * 4);
   for (int p = 0; p < parts && p < static_cast<int>(peaks.size()); ++p) {
@@ -593,9 +624,8 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
   }
   try {
     cl_int err = CL_SUCCESS;
-    cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
-                                     reinterpret_cast<cl_context_properties>(impl->device.platform),
-                                     0};
+    cl_context_properties props[] = {
+        CL_CONTEXT_PLATFORM, reinterpret_cast<cl_context_properties>(impl->device.platform), 0};
     impl->context.reset(clCreateContext(props, 1, &impl->device.device, nullptr, nullptr, &err));
     check(err, "clCreateContext");
     impl->queue.reset(clCreateCommandQueue(impl->context.get(), impl->device.device, 0, &err));
@@ -631,14 +661,14 @@ std::unique_ptr<OpenClPostprocessor> OpenClPostprocessor::create(std::string *er
     impl->limbs_kernel.reset(clCreateKernel(impl->program.get(), "score_pairs", &err));
     check(err, "clCreateKernel(score_pairs)");
     size_t max_peaks_wg = 0, max_limbs_wg = 0;
-    check(clGetKernelWorkGroupInfo(impl->peaks_kernel.get(), impl->device.device,
-                                   CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_peaks_wg,
-                                   nullptr),
-          "clGetKernelWorkGroupInfo(find_peaks)");
-    check(clGetKernelWorkGroupInfo(impl->limbs_kernel.get(), impl->device.device,
-                                   CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_limbs_wg,
-                                   nullptr),
-          "clGetKernelWorkGroupInfo(score_pairs)");
+    check(
+        clGetKernelWorkGroupInfo(impl->peaks_kernel.get(), impl->device.device,
+                                 CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_peaks_wg, nullptr),
+        "clGetKernelWorkGroupInfo(find_peaks)");
+    check(
+        clGetKernelWorkGroupInfo(impl->limbs_kernel.get(), impl->device.device,
+                                 CL_KERNEL_WORK_GROUP_SIZE, sizeof(size_t), &max_limbs_wg, nullptr),
+        "clGetKernelWorkGroupInfo(score_pairs)");
     impl->limbs_local = std::max<size_t>(1, std::min(kWorkGroup, max_limbs_wg));
     // 16 x 4, or 16 x 1 and smaller on a device that allows less.
     const size_t wg = std::max<size_t>(1, std::min(kWorkGroup, max_peaks_wg));
@@ -675,14 +705,15 @@ bool OpenClPostprocessor::score_candidates(const ModelDef &model, const TensorVi
                                            const ParseParams &params, float stride,
                                            std::vector<Connection> *candidates,
                                            std::string *error) {
-  if (ParseResult r = validate_parse_input(model, tensor, CellTransform{}, params, stride); !r.ok()) {
+  if (ParseResult r = validate_parse_input(model, tensor, CellTransform{}, params, stride);
+      !r.ok()) {
     if (error) *error = r.error;
     return false;
   }
   if (static_cast<int>(peaks.size()) != model.num_parts()) {
     if (error) {
-      *error = "expected one peak list per part (" + std::to_string(model.num_parts()) +
-               "), got " + std::to_string(peaks.size());
+      *error = "expected one peak list per part (" + std::to_string(model.num_parts()) + "), got " +
+               std::to_string(peaks.size());
     }
     return false;
   }

@@ -21,9 +21,9 @@ ParseResult failure(ParseStatus status, std::string message) {
 }
 
 std::string layout_text(const ModelDef &m) {
-  return std::to_string(m.layout.num_channels) + " (" + std::to_string(m.num_parts()) + " heatmaps" +
-         (m.layout.background >= 0 ? " + background" : "") + " + " + std::to_string(m.layout.num_pafs) +
-         " PAFs)";
+  return std::to_string(m.layout.num_channels) + " (" + std::to_string(m.num_parts()) +
+         " heatmaps" + (m.layout.background >= 0 ? " + background" : "") + " + " +
+         std::to_string(m.layout.num_pafs) + " PAFs)";
 }
 
 std::string check_params(const ParseParams &p, float stride) {
@@ -34,13 +34,15 @@ std::string check_params(const ParseParams &p, float stride) {
     return "min-above-fraction must be in [0, 1], got " + std::to_string(p.min_above_fraction);
   if (p.min_parts < 0) return "min-parts must be >= 0, got " + std::to_string(p.min_parts);
   if (!finite(p.min_score)) return "min-score must be a finite number";
-  if (p.max_people < 0) return "max-people must be >= 0 (0 = no limit), got " + std::to_string(p.max_people);
+  if (p.max_people < 0)
+    return "max-people must be >= 0 (0 = no limit), got " + std::to_string(p.max_people);
   if (p.max_peaks_per_part < 1)
     return "max-peaks-per-part must be >= 1, got " + std::to_string(p.max_peaks_per_part);
   if (p.refine_radius < 0 || p.refine_radius > kMaxRefineRadius)
     return "refine-radius must be in [0, " + std::to_string(kMaxRefineRadius) + "], got " +
            std::to_string(p.refine_radius);
-  if (!(std::isfinite(stride) && stride > 0.f)) return "stride must be > 0, got " + std::to_string(stride);
+  if (!(std::isfinite(stride) && stride > 0.f))
+    return "stride must be > 0, got " + std::to_string(stride);
   return {};
 }
 
@@ -82,11 +84,16 @@ ParseParams ParseParams::defaults_for(ModelType type) {
 
 const char *parse_status_name(ParseStatus status) {
   switch (status) {
-    case ParseStatus::kOk: return "ok";
-    case ParseStatus::kEmptyTensor: return "empty-tensor";
-    case ParseStatus::kChannelMismatch: return "channel-mismatch";
-    case ParseStatus::kNonFinite: return "non-finite";
-    case ParseStatus::kBadParams: return "bad-params";
+    case ParseStatus::kOk:
+      return "ok";
+    case ParseStatus::kEmptyTensor:
+      return "empty-tensor";
+    case ParseStatus::kChannelMismatch:
+      return "channel-mismatch";
+    case ParseStatus::kNonFinite:
+      return "non-finite";
+    case ParseStatus::kBadParams:
+      return "bad-params";
   }
   return "unknown";
 }
@@ -97,24 +104,28 @@ ParseResult validate_parse_input(const ModelDef &model, const TensorView &tensor
   if (tensor.data == nullptr)
     return failure(ParseStatus::kEmptyTensor, "tensor has no data (null pointer)");
   if (tensor.channels <= 0 || tensor.height <= 0 || tensor.width <= 0)
-    return failure(ParseStatus::kEmptyTensor, "tensor has an empty dimension: " + std::to_string(tensor.channels) +
-                                                  " x " + std::to_string(tensor.height) + " x " +
-                                                  std::to_string(tensor.width) + " (channels x height x width)");
+    return failure(ParseStatus::kEmptyTensor,
+                   "tensor has an empty dimension: " + std::to_string(tensor.channels) + " x " +
+                       std::to_string(tensor.height) + " x " + std::to_string(tensor.width) +
+                       " (channels x height x width)");
   if (tensor.channels != model.layout.num_channels)
     return failure(ParseStatus::kChannelMismatch,
                    "model " + std::string(model.name) + " expects " + layout_text(model) +
                        " channels, the tensor has " + std::to_string(tensor.channels));
-  if (std::string e = check_params(params, stride); !e.empty()) return failure(ParseStatus::kBadParams, e);
-  if (!(std::isfinite(transform.scale_x) && std::isfinite(transform.scale_y) && std::isfinite(transform.offset_x) &&
-        std::isfinite(transform.offset_y) && transform.scale_x != 0 && transform.scale_y != 0))
+  if (std::string e = check_params(params, stride); !e.empty())
+    return failure(ParseStatus::kBadParams, e);
+  if (!(std::isfinite(transform.scale_x) && std::isfinite(transform.scale_y) &&
+        std::isfinite(transform.offset_x) && std::isfinite(transform.offset_y) &&
+        transform.scale_x != 0 && transform.scale_y != 0))
     return failure(ParseStatus::kBadParams, "cell transform must have finite, non-zero scales");
 
   int bc = 0, by = 0, bx = 0;
   if (find_non_finite(tensor, 0, tensor.channels, &bc, &by, &bx)) {
     const float v = tensor.at(bc, by, bx);
-    return failure(ParseStatus::kNonFinite, std::string("tensor value ") + (std::isnan(v) ? "NaN" : "infinity") +
-                                                " at channel " + std::to_string(bc) + ", y " + std::to_string(by) +
-                                                ", x " + std::to_string(bx) + ": the network output must be finite");
+    return failure(ParseStatus::kNonFinite,
+                   std::string("tensor value ") + (std::isnan(v) ? "NaN" : "infinity") +
+                       " at channel " + std::to_string(bc) + ", y " + std::to_string(by) + ", x " +
+                       std::to_string(bx) + ": the network output must be finite");
   }
   return {};
 }

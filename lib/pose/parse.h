@@ -20,13 +20,13 @@ inline constexpr int kMaxRefineRadius = 8;
 // A default-constructed ParseParams holds OpenPose's values; use
 // defaults_for() for the layout's defaults (COCO-18's differ, by measurement).
 struct ParseParams {
-  float peak_threshold = 0.05f;     // heatmap value a peak must exceed
-  float paf_threshold = 0.05f;      // per-sample PAF.direction threshold
-  float min_above_fraction = 0.95f; // fraction of samples above paf_threshold
-  int min_parts = 3;                // people with fewer parts are dropped
-  float min_score = 0.4f;           // ... or with a lower person score / part count
-  int max_people = 0;               // 0 = no limit; else keep the best (OpenPose)
-  int max_peaks_per_part = 127;     // cap per heatmap (OpenPose's default)
+  float peak_threshold = 0.05f;      // heatmap value a peak must exceed
+  float paf_threshold = 0.05f;       // per-sample PAF.direction threshold
+  float min_above_fraction = 0.95f;  // fraction of samples above paf_threshold
+  int min_parts = 3;                 // people with fewer parts are dropped
+  float min_score = 0.4f;            // ... or with a lower person score / part count
+  int max_people = 0;                // 0 = no limit; else keep the best (OpenPose)
+  int max_peaks_per_part = 127;      // cap per heatmap (OpenPose's default)
   // Refinement window half-size in cells for the sub-pixel peak position,
   // 0 .. kMaxRefineRadius.
   int refine_radius = 1;
@@ -42,14 +42,14 @@ struct Peak {
 };
 
 struct Keypoint {
-  float x = 0, y = 0;       // frame pixels (or cells before transform)
-  float confidence = 0;     // heatmap value of the peak, 0 if missing
+  float x = 0, y = 0;    // frame pixels (or cells before transform)
+  float confidence = 0;  // heatmap value of the peak, 0 if missing
   bool valid = false;
 };
 
 struct Person {
   std::vector<Keypoint> keypoints;  // one per part of the model
-  float score = 0;   // OpenPose's person score: sum of part and limb scores
+  float score = 0;                  // OpenPose's person score: sum of part and limb scores
   int num_parts = 0;
   // Bounding box of the valid keypoints (frame pixels).
   float bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;
@@ -58,10 +58,10 @@ struct Person {
 
 enum class ParseStatus {
   kOk = 0,
-  kEmptyTensor,       // null data or zero-sized dimension
-  kChannelMismatch,   // channel count does not fit the model's layout
-  kNonFinite,         // NaN or infinity in the maps
-  kBadParams,         // a threshold out of range
+  kEmptyTensor,      // null data or zero-sized dimension
+  kChannelMismatch,  // channel count does not fit the model's layout
+  kNonFinite,        // NaN or infinity in the maps
+  kBadParams,        // a threshold out of range
 };
 
 struct ParseResult {
@@ -89,19 +89,19 @@ std::vector<Peak> find_peaks(const float *map, int height, int width, std::ptrdi
 // once the limb can no longer pass, so `above` of a rejected limb may count
 // only the samples visited.
 struct LimbScore {
-  float score = 0;      // mean of the passing samples' dot products (OpenPose)
+  float score = 0;  // mean of the passing samples' dot products (OpenPose)
   int samples = 0;
-  int above = 0;        // samples with dot product > paf_threshold
-  bool valid = false;   // above / samples >= min_above_fraction and score > 0
+  int above = 0;       // samples with dot product > paf_threshold
+  bool valid = false;  // above / samples >= min_above_fraction and score > 0
 };
-LimbScore score_limb(const TensorView &tensor, int paf_x_channel, int paf_y_channel,
-                     const Peak &a, const Peak &b, float stride, const ParseParams &params);
+LimbScore score_limb(const TensorView &tensor, int paf_x_channel, int paf_y_channel, const Peak &a,
+                     const Peak &b, float stride, const ParseParams &params);
 
 // A scored connection candidate between peak ids of part_a and part_b.
 struct Connection {
-  int limb = 0;      // index into ModelDef::limbs
+  int limb = 0;  // index into ModelDef::limbs
   int peak_a = 0, peak_b = 0;
-  float score = 0;   // limb score (sorting key adds the peak scores, see .cpp)
+  float score = 0;  // limb score (sorting key adds the peak scores, see .cpp)
 };
 
 // Greedy association of all candidates into people (cell coordinates), then the

@@ -52,13 +52,11 @@ bool resolve_net_size(int net_width, int net_height, int frame_width, int frame_
         *error = "net-width -1 on a " + std::to_string(frame_width) + "x" +
                  std::to_string(frame_height) + " frame gives a network width of " +
                  std::to_string(std::lround(w / multiple) * multiple) + " at net-height " +
-                 std::to_string(net_height) + ", over the limit of " +
-                 std::to_string(kMaxNetSide) + "; set net-width (a multiple of " + m +
-                 ") or a smaller net-height";
+                 std::to_string(net_height) + ", over the limit of " + std::to_string(kMaxNetSide) +
+                 "; set net-width (a multiple of " + m + ") or a smaller net-height";
       return false;
     }
-    *out_width =
-        std::max(multiple, static_cast<int>(std::lround(w / multiple)) * multiple);
+    *out_width = std::max(multiple, static_cast<int>(std::lround(w / multiple)) * multiple);
   } else if (net_width <= 0 || net_width % multiple != 0) {
     if (error)
       *error = "net-width " + std::to_string(net_width) + " is not a positive multiple of " + m +
@@ -76,26 +74,35 @@ namespace {
 int channels_of(PixelFormat f) {
   switch (f) {
     case PixelFormat::kBgr:
-    case PixelFormat::kRgb: return 3;
+    case PixelFormat::kRgb:
+      return 3;
     case PixelFormat::kBgrx:
     case PixelFormat::kRgbx:
     case PixelFormat::kBgra:
-    case PixelFormat::kRgba: return 4;
-    default: return 1;
+    case PixelFormat::kRgba:
+      return 4;
+    default:
+      return 1;
   }
 }
 
 // cvtColor code from a packed format to BGR (-1: already BGR).
 int to_bgr_code(PixelFormat f) {
   switch (f) {
-    case PixelFormat::kBgr: return -1;
-    case PixelFormat::kRgb: return cv::COLOR_RGB2BGR;
+    case PixelFormat::kBgr:
+      return -1;
+    case PixelFormat::kRgb:
+      return cv::COLOR_RGB2BGR;
     case PixelFormat::kBgrx:
-    case PixelFormat::kBgra: return cv::COLOR_BGRA2BGR;
+    case PixelFormat::kBgra:
+      return cv::COLOR_BGRA2BGR;
     case PixelFormat::kRgbx:
-    case PixelFormat::kRgba: return cv::COLOR_RGBA2BGR;
-    case PixelFormat::kGray8: return cv::COLOR_GRAY2BGR;
-    default: return -1;
+    case PixelFormat::kRgba:
+      return cv::COLOR_RGBA2BGR;
+    case PixelFormat::kGray8:
+      return cv::COLOR_GRAY2BGR;
+    default:
+      return -1;
   }
 }
 
@@ -106,11 +113,12 @@ int interpolation_for(int src_w, int src_h, int dst_w, int dst_h) {
 
 }  // namespace
 
-bool Preprocessor::run(const FrameView &frame, const InputSpec &spec, NetGeometry &g,
-                       cv::Mat *blob, std::string *error) {
+bool Preprocessor::run(const FrameView &frame, const InputSpec &spec, NetGeometry &g, cv::Mat *blob,
+                       std::string *error) {
   if (frame.width <= 0 || frame.height <= 0 || !frame.planes[0]) {
-    if (error) *error = "empty frame (" + std::to_string(frame.width) + "x" +
-                        std::to_string(frame.height) + ")";
+    if (error)
+      *error =
+          "empty frame (" + std::to_string(frame.width) + "x" + std::to_string(frame.height) + ")";
     return false;
   }
   if (g.net_width <= 0 || g.net_height <= 0) {
@@ -182,8 +190,8 @@ bool Preprocessor::run(const FrameView &frame, const InputSpec &spec, NetGeometr
     }
   } else {
     const int n = channels_of(frame.format);
-    cv::Mat src(frame.height, frame.width, CV_8UC(n),
-                const_cast<unsigned char *>(frame.planes[0]), frame.strides[0]);
+    cv::Mat src(frame.height, frame.width, CV_8UC(n), const_cast<unsigned char *>(frame.planes[0]),
+                frame.strides[0]);
     // Resize first (fewer pixels to convert when shrinking), then convert.
     cv::Mat resized = src;
     if (cw != frame.width || ch != frame.height) {

@@ -29,7 +29,7 @@ struct InputSpec {
   double offset = 0.0;
   double pad_pixel = 0.0;  // raw 0..255 value of letterbox padding
   ResizeMode mode = ResizeMode::kStretch;
-  bool swap_rb = false;    // feed RGB instead of BGR
+  bool swap_rb = false;  // feed RGB instead of BGR
 };
 
 // tf-pose-estimation: BGR 0..255 as read by OpenCV, stretched to the net size.

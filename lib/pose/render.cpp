@@ -57,12 +57,18 @@ Rgb id_colour(int id) {
   const double f = h - std::floor(h);
   const auto c = [](double v) { return static_cast<uint8_t>(std::lround(255.0 * v)); };
   switch (sector) {
-    case 0: return {255, c(f), 0};
-    case 1: return {c(1 - f), 255, 0};
-    case 2: return {0, 255, c(f)};
-    case 3: return {0, c(1 - f), 255};
-    case 4: return {c(f), 0, 255};
-    default: return {255, 0, c(1 - f)};
+    case 0:
+      return {255, c(f), 0};
+    case 1:
+      return {c(1 - f), 255, 0};
+    case 2:
+      return {0, 255, c(f)};
+    case 3:
+      return {0, c(1 - f), 255};
+    case 4:
+      return {c(f), 0, 255};
+    default:
+      return {255, 0, c(1 - f)};
   }
 }
 
@@ -79,7 +85,7 @@ std::array<double, 12> yuv_matrix(YuvMatrix matrix, bool full_range) {
   // Pb = (B - Y) / (2 (1 - kb)), Pr = (R - Y) / (2 (1 - kr)).
   const double ub = 0.5, ur = -0.5 * kr / (1 - kb), ug = -0.5 * kg / (1 - kb);
   const double vr = 0.5, vg = -0.5 * kg / (1 - kr), vb = -0.5 * kb / (1 - kr);
-  return {kr * ys, kg * ys, kb * ys, yo,  //
+  return {kr * ys, kg * ys, kb * ys, yo,     //
           ur * cs, ug * cs, ub * cs, 128.0,  //
           vr * cs, vg * cs, vb * cs, 128.0};
 }
@@ -116,8 +122,8 @@ void draw_one(cv::Mat &m, const Primitive &p, double scale, const cv::Scalar &co
       cv::rectangle(m, a, b, colour, t, cv::LINE_8);
       break;
     case Primitive::Kind::kText:
-      cv::putText(m, p.text, a, cv::FONT_HERSHEY_SIMPLEX, p.font_scale * scale, colour, std::max(1, t),
-                  cv::LINE_8);
+      cv::putText(m, p.text, a, cv::FONT_HERSHEY_SIMPLEX, p.font_scale * scale, colour,
+                  std::max(1, t), cv::LINE_8);
       break;
   }
 }

@@ -44,9 +44,9 @@ struct RenderParams {
 struct Primitive {
   enum class Kind { kLine, kCircle, kRect, kText };
   Kind kind = Kind::kLine;
-  cv::Point2f a, b;    // line ends; circle centre = a; rect corners a, b; text origin = a
-  int thickness = 1;   // -1 = filled (circles, rects)
-  int radius = 0;      // circles
+  cv::Point2f a, b;       // line ends; circle centre = a; rect corners a, b; text origin = a
+  int thickness = 1;      // -1 = filled (circles, rects)
+  int radius = 0;         // circles
   double font_scale = 0;  // text
   Rgb colour{255, 255, 255};
   std::string text;

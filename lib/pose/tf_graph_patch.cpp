@@ -69,7 +69,8 @@ std::string zoom_const(const std::string &name, int value) {
   s << "node {\n  name: \"" << name << "\"\n  op: \"Const\"\n"
     << "  attr {\n    key: \"dtype\"\n    value {\n      type: DT_INT32\n    }\n  }\n"
     << "  attr {\n    key: \"value\"\n    value {\n      tensor {\n        dtype: DT_INT32\n"
-    << "        tensor_shape {\n        }\n        int_val: " << value << "\n      }\n    }\n  }\n}\n";
+    << "        tensor_shape {\n        }\n        int_val: " << value
+    << "\n      }\n    }\n  }\n}\n";
   return s.str();
 }
 
@@ -115,8 +116,10 @@ TfGraphPatchResult patch_tf_text_graph(std::string_view graph_text) {
           std::istringstream in(current);
           std::string l;
           while (std::getline(in, l)) {
-            if (auto v = quoted_value(l, "name")) n.name = *v;
-            else if (auto v2 = quoted_value(l, "op")) n.op = *v2;
+            if (auto v = quoted_value(l, "name"))
+              n.name = *v;
+            else if (auto v2 = quoted_value(l, "op"))
+              n.op = *v2;
             else if (auto v3 = quoted_value(l, "input")) {
               if (!v3->empty() && (*v3)[0] != '^') n.inputs.push_back(node_of(*v3));
             }
@@ -186,9 +189,9 @@ TfGraphPatchResult patch_tf_text_graph(std::string_view graph_text) {
     return s;
   };
 
-  std::set<std::string> drop;            // Shape/StridedSlice nodes to remove
-  std::map<int, std::string> new_text;   // patched resize node text
-  std::string added;                     // new zoom Const nodes
+  std::set<std::string> drop;           // Shape/StridedSlice nodes to remove
+  std::map<int, std::string> new_text;  // patched resize node text
+  std::string added;                    // new zoom Const nodes
   for (size_t i = 0; i < nodes.size(); ++i) {
     const Node &n = nodes[i];
     if (!is_resize(n.op) || n.inputs.size() != 2) continue;

@@ -21,10 +21,10 @@ namespace pose {
 
 struct TfGraphPatchResult {
   bool ok = false;
-  std::string text;                   // the patched graph text (valid when ok)
-  std::vector<std::string> patched;   // names of the resize nodes rewritten
-  std::vector<int> zoom_factors;      // the zoom given to each of them
-  std::string error;                  // why not ok
+  std::string text;                  // the patched graph text (valid when ok)
+  std::vector<std::string> patched;  // names of the resize nodes rewritten
+  std::vector<int> zoom_factors;     // the zoom given to each of them
+  std::string error;                 // why not ok
 };
 
 // Patches `graph_text` (as written by cv::dnn::writeTextGraph). A graph without

@@ -91,13 +91,12 @@ struct TfliteImportOptions {
 cv::dnn::Net read_tflite_net(const std::string &path, std::string *error);
 
 // Same, also filling *info (when non-null).
-cv::dnn::Net read_tflite_net(const std::string &path, TfliteModelInfo *info,
-                             std::string *error,
+cv::dnn::Net read_tflite_net(const std::string &path, TfliteModelInfo *info, std::string *error,
                              const TfliteImportOptions &options = {});
 
 // From a flatbuffer in memory (the bytes are only read during the call).
-cv::dnn::Net read_tflite_net_from_buffer(const void *data, std::size_t size,
-                                         TfliteModelInfo *info, std::string *error,
+cv::dnn::Net read_tflite_net_from_buffer(const void *data, std::size_t size, TfliteModelInfo *info,
+                                         std::string *error,
                                          const TfliteImportOptions &options = {});
 
 // TensorFlow Lite's name for a builtin operator code ("CONV_2D"), or

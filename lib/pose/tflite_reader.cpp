@@ -36,10 +36,20 @@ std::size_t element_size(tflite::TensorType t) {
 // The integer range an 8/16-bit quantized tensor can hold.
 bool integer_range(tflite::TensorType t, float *lo, float *hi) {
   switch (t) {
-    case tflite::TensorType_UINT8: *lo = 0; *hi = 255; return true;
-    case tflite::TensorType_INT8: *lo = -128; *hi = 127; return true;
-    case tflite::TensorType_INT16: *lo = -32768; *hi = 32767; return true;
-    default: return false;
+    case tflite::TensorType_UINT8:
+      *lo = 0;
+      *hi = 255;
+      return true;
+    case tflite::TensorType_INT8:
+      *lo = -128;
+      *hi = 127;
+      return true;
+    case tflite::TensorType_INT16:
+      *lo = -32768;
+      *hi = 32767;
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -266,7 +276,9 @@ const cv::Mat &TfliteFile::constant(int index) {
     float v = 0;
     const std::uint8_t *p = raw + i * esize;
     switch (t.type()) {
-      case tflite::TensorType_FLOAT32: std::memcpy(&v, p, 4); break;
+      case tflite::TensorType_FLOAT32:
+        std::memcpy(&v, p, 4);
+        break;
       case tflite::TensorType_FLOAT16: {
         std::uint16_t h;
         std::memcpy(&h, p, 2);
@@ -286,9 +298,14 @@ const cv::Mat &TfliteFile::constant(int index) {
         v = x;
         break;
       }
-      case tflite::TensorType_UINT8: v = *p; break;
-      case tflite::TensorType_INT8: v = static_cast<std::int8_t>(*p); break;
-      default: break;
+      case tflite::TensorType_UINT8:
+        v = *p;
+        break;
+      case tflite::TensorType_INT8:
+        v = static_cast<std::int8_t>(*p);
+        break;
+      default:
+        break;
     }
     if (integer && !scales.empty()) {
       const std::size_t c = channels > 1 ? (i / inner) % channels : 0;
@@ -521,11 +538,22 @@ OutputClamp TfliteFile::output_clamp(int out, tflite::ActivationFunctionType act
                                      bool emulate_saturation, const std::string &label) const {
   OutputClamp c;
   switch (act) {
-    case tflite::ActivationFunctionType_NONE: break;
-    case tflite::ActivationFunctionType_RELU: c.lo = 0; break;
-    case tflite::ActivationFunctionType_RELU_N1_TO_1: c.lo = -1; c.hi = 1; break;
-    case tflite::ActivationFunctionType_RELU6: c.lo = 0; c.hi = 6; break;
-    case tflite::ActivationFunctionType_TANH: c.tanh = true; break;
+    case tflite::ActivationFunctionType_NONE:
+      break;
+    case tflite::ActivationFunctionType_RELU:
+      c.lo = 0;
+      break;
+    case tflite::ActivationFunctionType_RELU_N1_TO_1:
+      c.lo = -1;
+      c.hi = 1;
+      break;
+    case tflite::ActivationFunctionType_RELU6:
+      c.lo = 0;
+      c.hi = 6;
+      break;
+    case tflite::ActivationFunctionType_TANH:
+      c.tanh = true;
+      break;
     default:
       fail(label + " producing " + tensor_label(out) + ": fused activation " +
            std::to_string(static_cast<int>(act)) + " is not supported");

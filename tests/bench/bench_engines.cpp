@@ -47,8 +47,8 @@ double process_cpu_seconds() {
 // 12 independent chains of 16-wide FMAs: enough to cover the FMA latency on
 // two pipes, all in zmm registers (no loads or stores in the loop).
 __attribute__((target("avx512f"), noinline)) float fma_loop(long iterations) {
-  __m512 a0 = _mm512_set1_ps(1.0f), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0,
-         a7 = a0, a8 = a0, a9 = a0, a10 = a0, a11 = a0;
+  __m512 a0 = _mm512_set1_ps(1.0f), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0,
+         a8 = a0, a9 = a0, a10 = a0, a11 = a0;
   const __m512 m = _mm512_set1_ps(0.999999f), c = _mm512_set1_ps(1e-7f);
   for (long i = 0; i < iterations; ++i) {
     a0 = _mm512_fmadd_ps(a0, m, c);
@@ -66,10 +66,10 @@ __attribute__((target("avx512f"), noinline)) float fma_loop(long iterations) {
     __asm__ volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5));
     __asm__ volatile("" : "+v"(a6), "+v"(a7), "+v"(a8), "+v"(a9), "+v"(a10), "+v"(a11));
   }
-  const __m512 s = _mm512_add_ps(
-      _mm512_add_ps(_mm512_add_ps(a0, a1), _mm512_add_ps(a2, a3)),
-      _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(a4, a5), _mm512_add_ps(a6, a7)),
-                    _mm512_add_ps(_mm512_add_ps(a8, a9), _mm512_add_ps(a10, a11))));
+  const __m512 s =
+      _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(a0, a1), _mm512_add_ps(a2, a3)),
+                    _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(a4, a5), _mm512_add_ps(a6, a7)),
+                                  _mm512_add_ps(_mm512_add_ps(a8, a9), _mm512_add_ps(a10, a11))));
   alignas(64) float lanes[16];
   _mm512_store_ps(lanes, s);
   float sum = 0;
@@ -186,8 +186,8 @@ void BM_Layers(benchmark::State &state, const Model *model, int w) {
     state.SkipWithError(error.c_str());
     return;
   }
-  std::vector<float> out(static_cast<size_t>(engine->output_channels()) *
-                         engine->output_height() * engine->output_width());
+  std::vector<float> out(static_cast<size_t>(engine->output_channels()) * engine->output_height() *
+                         engine->output_width());
   engine->forward(blob.ptr<float>(), out.data(), &error);
   std::vector<pose::net::StepProfile> profile;
   for (auto _ : state) engine->forward_profiled(blob.ptr<float>(), out.data(), &profile, &error);
@@ -258,7 +258,8 @@ int main(int argc, char **argv) {
         }
   if (pose::net::onednn_built())
     for (const Model &m : models())
-      benchmark::RegisterBenchmark(("BM_Layers/" + m.preset + "/656x368").c_str(), BM_Layers, &m, 656)
+      benchmark::RegisterBenchmark(("BM_Layers/" + m.preset + "/656x368").c_str(), BM_Layers, &m,
+                                   656)
           ->Unit(benchmark::kMillisecond)
           ->MinTime(0.5);
   // The threads:2 cases depend on it (libgomp's default spins at barriers:

@@ -31,8 +31,8 @@ pose::testing::Fields scene(const pose::ModelDef &m, int people) {
   for (int i = 0; i < people; ++i) {
     const int slot = (i * 40) / people;
     const int row = slot / 8, col = slot % 8;
-    truth.push_back(pose::testing::template_person(m, col * 6.75f + 1.0f + sub(rng), row * 9.2f + 0.2f + sub(rng),
-                                                   1.0f, 0.15f, rng));
+    truth.push_back(pose::testing::template_person(m, col * 6.75f + 1.0f + sub(rng),
+                                                   row * 9.2f + 0.2f + sub(rng), 1.0f, 0.15f, rng));
   }
   return pose::testing::render_fields(m, truth);
 }
@@ -43,8 +43,9 @@ void BM_Parse(benchmark::State &state) {
   const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
   const int n = static_cast<int>(state.range(0));
   const pose::testing::Fields f = scene(m, n);
-  const pose::ParseParams params =
-      state.range(1) == 0 ? pose::ParseParams::defaults_for(pose::ModelType::kCoco18) : pose::ParseParams();
+  const pose::ParseParams params = state.range(1) == 0
+                                       ? pose::ParseParams::defaults_for(pose::ModelType::kCoco18)
+                                       : pose::ParseParams();
   const pose::CellTransform t;
   size_t found = 0;
   for (auto _ : state) {
@@ -67,7 +68,8 @@ void BM_FindPeaks(benchmark::State &state) {
   const pose::TensorView v = f.view();
   for (auto _ : state) {
     for (int p = 0; p < m.num_parts(); ++p)
-      benchmark::DoNotOptimize(pose::find_peaks(v.channel(p), v.height, v.width, v.row_stride, v.col_stride, 0.05f, 127));
+      benchmark::DoNotOptimize(pose::find_peaks(v.channel(p), v.height, v.width, v.row_stride,
+                                                v.col_stride, 0.05f, 127));
   }
 }
 BENCHMARK(BM_FindPeaks)->Arg(1)->Arg(10)->Arg(40)->Unit(benchmark::kMicrosecond);
@@ -96,21 +98,21 @@ void register_real(const std::string &data_dir, const char *name) {
   auto tensor = std::make_shared<cv::Mat>();
   auto t = std::make_shared<pose::CellTransform>();
   if (!real_output(data_dir + "/images/" + name, tensor.get(), t.get())) return;
-  benchmark::RegisterBenchmark((std::string("BM_ParseReal/") + name).c_str(),
-                               [tensor, t](benchmark::State &state) {
-                                 const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
-                                 const pose::TensorView v = pose::TensorView::chw(
-                                     tensor->ptr<float>(), tensor->size[0], tensor->size[1], tensor->size[2]);
-                                 const pose::ParseParams params =
-                                     pose::ParseParams::defaults_for(pose::ModelType::kCoco18);
-                                 size_t found = 0;
-                                 for (auto _ : state) {
-                                   pose::ParseResult r = pose::parse(m, v, *t, params, 8.f);
-                                   found = r.people.size();
-                                   benchmark::DoNotOptimize(r);
-                                 }
-                                 state.counters["people_found"] = static_cast<double>(found);
-                               })
+  benchmark::RegisterBenchmark(
+      (std::string("BM_ParseReal/") + name).c_str(),
+      [tensor, t](benchmark::State &state) {
+        const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
+        const pose::TensorView v = pose::TensorView::chw(tensor->ptr<float>(), tensor->size[0],
+                                                         tensor->size[1], tensor->size[2]);
+        const pose::ParseParams params = pose::ParseParams::defaults_for(pose::ModelType::kCoco18);
+        size_t found = 0;
+        for (auto _ : state) {
+          pose::ParseResult r = pose::parse(m, v, *t, params, 8.f);
+          found = r.people.size();
+          benchmark::DoNotOptimize(r);
+        }
+        state.counters["people_found"] = static_cast<double>(found);
+      })
       ->Unit(benchmark::kMicrosecond);
 }
 

@@ -106,7 +106,8 @@ std::string read_file(const std::string &path) {
 }
 
 // The names in `dir` that end with one of `suffixes`, sorted.
-std::vector<std::string> files_in(const std::string &dir, std::initializer_list<const char *> suffixes) {
+std::vector<std::string> files_in(const std::string &dir,
+                                  std::initializer_list<const char *> suffixes) {
   std::vector<std::string> names;
   GDir *d = g_dir_open(dir.c_str(), 0, nullptr);
   if (!d) return names;
@@ -326,7 +327,8 @@ int main(int argc, char **argv) {
     if (n.rfind("gst_", 0) != 0) continue;
     const auto found = launch_lines_in(read_file(root + "/gst/" + n));
     if (found.empty()) {
-      std::printf("FAIL: gst/%s documents no gst-launch-1.0 line in its gtk-doc block\n", n.c_str());
+      std::printf("FAIL: gst/%s documents no gst-launch-1.0 line in its gtk-doc block\n",
+                  n.c_str());
       ++failures;
     }
     for (const auto &l : found) lines.push_back({"gst/" + n, l, true});
@@ -366,7 +368,8 @@ int main(int argc, char **argv) {
   const std::string cut = "filesrc location=\"" + video +
                           "\" ! qtdemux ! h264parse ! avdec_h264 ! identity eos-after=8 ! "
                           "videoconvert ! x264enc speed-preset=ultrafast ! mp4mux ! filesink "
-                          "location=\"" + s.short_video + "\"";
+                          "location=\"" +
+                          s.short_video + "\"";
   const std::string cut_err = run(cut);
   if (!cut_err.empty()) {
     std::printf("FAIL: could not cut the short clip: %s\n", cut_err.c_str());

@@ -107,8 +107,8 @@ class Broker {
     // read the temporary directory; "user" keeps the current one.
     write_file(conf_, "listener " + std::to_string(port_) + " 127.0.0.1\n" + extra +
                           "persistence true\npersistence_location " + std::string(dir.path) +
-                          "/\nmax_queued_messages 100000\nuser " +
-                          g_get_user_name() + "\nlog_dest file " + dir.file("broker.log") + "\n");
+                          "/\nmax_queued_messages 100000\nuser " + g_get_user_name() +
+                          "\nlog_dest file " + dir.file("broker.log") + "\n");
     start();
   }
   ~Broker() { stop(); }
@@ -593,10 +593,11 @@ GST_START_TEST(test_stalled_broker_never_blocks) {
   PoseTestTempDir dir;
   Broker broker(dir, "allow_anonymous true\n");
   broker.signal(SIGSTOP);
-  const BusLog log = run_pipeline("videotestsrc num-buffers=3000 ! video/x-raw,width=16,height=16 ! "
-                                  "posemeta max-queued=100 flush-timeout=300 location=" +
-                                      location(broker.port(), "stalled/poses") + " ! fakesink",
-                                  20);
+  const BusLog log = run_pipeline(
+      "videotestsrc num-buffers=3000 ! video/x-raw,width=16,height=16 ! "
+      "posemeta max-queued=100 flush-timeout=300 location=" +
+          location(broker.port(), "stalled/poses") + " ! fakesink",
+      20);
   broker.signal(SIGCONT);
   fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
   fail_unless(log.seconds < 3.0, "3000 frames took %.2f s", log.seconds);
@@ -640,10 +641,11 @@ GST_START_TEST(test_qos2_default_broker) {
   Broker broker(dir, "allow_anonymous true\n");
   Subscriber sub(broker.port(), "qos2/poses");
   constexpr int kFrames = 2000;
-  const BusLog log = run_pipeline("videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
-                                  "posemeta qos=2 max-queued=5000 flush-timeout=30000 location=" +
-                                      location(broker.port(), "qos2/poses") + " ! fakesink",
-                                  60);
+  const BusLog log = run_pipeline(
+      "videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
+      "posemeta qos=2 max-queued=5000 flush-timeout=30000 location=" +
+          location(broker.port(), "qos2/poses") + " ! fakesink",
+      60);
   fail_unless(log.eos && log.errors.empty() && log.warnings.empty(), "errors/warnings:\n%s%s",
               joined(log.errors).c_str(), joined(log.warnings).c_str());
   const auto msgs = sub.wait_for(kFrames, 20);

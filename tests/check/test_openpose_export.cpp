@@ -87,10 +87,11 @@ OpenPoseFile read_openpose(const std::string &path) {
 // One inference, three exports (a tee): pixels with part candidates, 0..1, -1..1.
 void export_all(const PoseTestTempDir &tmp) {
   const std::string out = " ! queue ! posemeta format=openpose location=";
-  run("filesrc location=" + image() + " ! jpegdec ! videoconvert ! posepaf ! poseparse ! tee name=t " +
-      "t." + out + tmp.file("px") + " part-candidates=true ! fakesink " +
-      "t." + out + tmp.file("unit") + " keypoint-scale=zero-to-one ! fakesink " +
-      "t." + out + tmp.file("pm1") + " keypoint-scale=plus-minus-one ! fakesink");
+  run("filesrc location=" + image() +
+      " ! jpegdec ! videoconvert ! posepaf ! poseparse ! tee name=t " + "t." + out +
+      tmp.file("px") + " part-candidates=true ! fakesink " + "t." + out + tmp.file("unit") +
+      " keypoint-scale=zero-to-one ! fakesink " + "t." + out + tmp.file("pm1") +
+      " keypoint-scale=plus-minus-one ! fakesink");
 }
 
 }  // namespace

@@ -82,7 +82,8 @@ void run_and_check(const std::string &caps, const std::string &tail, int frames)
   const std::string desc = "videotestsrc num-buffers=" + std::to_string(frames) + " ! " + caps +
                            " ! identity name=tag ! " + tail + " ! fakesink sync=false";
   GError *err = nullptr;
-  GstElement *pipe = gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
+  GstElement *pipe =
+      gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
   fail_unless(pipe && !err, "pipeline '%s': %s", desc.c_str(), err ? err->message : "?");
   GstElement *tag = gst_bin_get_by_name(GST_BIN(pipe), "tag");
   GstPad *tag_src = gst_element_get_static_pad(tag, "src");
@@ -118,8 +119,9 @@ void run_and_check(const std::string &caps, const std::string &tail, int frames)
   fail_unless_equals_int(g_frames_tagged, frames);
   // The metas are on the payloader's input (a whole-buffer copy keeps them),
   // so the payloader's region copies really met them.
-  fail_unless(g_frames_at_payloader == frames, "%d of %d frames reached the payloader with both metas",
-              g_frames_at_payloader, frames);
+  fail_unless(g_frames_at_payloader == frames,
+              "%d of %d frames reached the payloader with both metas", g_frames_at_payloader,
+              frames);
   std::string all;
   for (const std::string &c : g_complaints) all += "\n  " + c;
   fail_unless(g_complaints.empty(), "'%s' logged %zu ERROR/WARNING line(s) about our metas:%s",

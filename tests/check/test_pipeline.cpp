@@ -198,11 +198,14 @@ GST_START_TEST(test_video_full_pipeline) {
   const std::string video = g_data_dir + "/video/video.avi";
   const std::string mp4 = g_tmp_dir + "/video-pose.mp4";
   const std::string jsonl = g_tmp_dir + "/video-pose.jsonl";
-  GstElement *pipeline = parse(
-      "filesrc location=\"" + video + "\" ! qtdemux ! h264parse ! avdec_h264 ! videoconvert ! "
-      "posepaf ! poseparse ! posemeta location=\"" + jsonl + "\" ! poseoverlay name=overlay ! "
-      "videoconvert ! x264enc speed-preset=ultrafast ! mp4mux ! filesink location=\"" + mp4 +
-      "\"");
+  GstElement *pipeline =
+      parse("filesrc location=\"" + video +
+            "\" ! qtdemux ! h264parse ! avdec_h264 ! videoconvert ! "
+            "posepaf ! poseparse ! posemeta location=\"" +
+            jsonl +
+            "\" ! poseoverlay name=overlay ! "
+            "videoconvert ! x264enc speed-preset=ultrafast ! mp4mux ! filesink location=\"" +
+            mp4 + "\"");
   guint overlaid = 0;
   probe_counter(pipeline, "overlay", &overlaid);
   RunResult rr = run_to_eos(pipeline);
@@ -254,7 +257,8 @@ int main(int argc, char **argv) {
   g_setenv("CK_FORK", "no", FALSE);
   gst_check_init(&argc, &argv);
   g_data_dir = pose_test_shared_data_dir();
-  if (g_data_dir.empty() || !g_file_test((g_data_dir + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS)) {
+  if (g_data_dir.empty() ||
+      !g_file_test((g_data_dir + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS)) {
     g_print("SKIP: shared data (../shared/data/video/video.avi) not found\n");
     return 77;
   }

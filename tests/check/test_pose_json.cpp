@@ -49,8 +49,7 @@ void assert_same_people(const GstPoseMeta *a, const GstPoseMeta *b, bool compare
     fail_unless_equals_int(na, nb);
     for (guint k = 0; k < na; ++k) {
       fail_unless_equals_int(ka[k].visible, kb[k].visible);
-      fail_unless(ka[k].x == kb[k].x && ka[k].y == kb[k].y &&
-                      ka[k].confidence == kb[k].confidence,
+      fail_unless(ka[k].x == kb[k].x && ka[k].y == kb[k].y && ka[k].confidence == kb[k].confidence,
                   "keypoint %u of person %u: (%.9g, %.9g, %.9g) vs (%.9g, %.9g, %.9g)", k, p,
                   ka[k].x, ka[k].y, ka[k].confidence, kb[k].x, kb[k].y, kb[k].confidence);
     }
@@ -93,10 +92,11 @@ GST_START_TEST(test_schema_of_written_frame) {
   gchar *text = gst_pose_meta_to_json(meta, 42, 1500000000, nullptr, 0, 0);
   fail_if(strchr(text, '\n') != nullptr, "one frame must be one line");
   // The exact text users and tools see.
-  fail_unless(g_str_has_prefix(text, "{\"frame\":42,\"pts\":1500000000,\"width\":320,\"height\":240,"
-                                     "\"layout\":\"coco-18\",\"people\":[{\"id\":3,\"score\":1.5,"
-                                     "\"bbox\":[10.5,20.25,0,0],\"keypoints\":[[0,0,0],"
-                                     "[10.5,20.25,0.75],[0,0,0],"),
+  fail_unless(g_str_has_prefix(text,
+                               "{\"frame\":42,\"pts\":1500000000,\"width\":320,\"height\":240,"
+                               "\"layout\":\"coco-18\",\"people\":[{\"id\":3,\"score\":1.5,"
+                               "\"bbox\":[10.5,20.25,0,0],\"keypoints\":[[0,0,0],"
+                               "[10.5,20.25,0.75],[0,0,0],"),
               "unexpected text: %s", text);
   JsonParser *parser = json_parser_new();
   JsonObject *root = parse_object(parser, text);
@@ -110,7 +110,8 @@ GST_START_TEST(test_schema_of_written_frame) {
   // No pts: null. No meta: an empty people list with the given layout and size.
   text = gst_pose_meta_to_json(nullptr, 7, GST_CLOCK_TIME_NONE, "body-25", 64, 48);
   fail_unless_equals_string(
-      text, "{\"frame\":7,\"pts\":null,\"width\":64,\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
+      text,
+      "{\"frame\":7,\"pts\":null,\"width\":64,\"height\":48,\"layout\":\"body-25\",\"people\":[]}");
   g_free(text);
   gst_buffer_unref(buf);
 }
@@ -321,7 +322,8 @@ GST_START_TEST(test_openpose_round_trip) {
   // Read back: layout inferred from 18 keypoints, frame size from the caller.
   GstBuffer *back = gst_buffer_new();
   GError *err = nullptr;
-  GstPoseMeta *read = gst_buffer_add_pose_meta_from_openpose_json(back, text, nullptr, 640, 480, &err);
+  GstPoseMeta *read =
+      gst_buffer_add_pose_meta_from_openpose_json(back, text, nullptr, 640, 480, &err);
   fail_unless(read != nullptr, "%s", err ? err->message : "");
   fail_unless_equals_int(gst_pose_meta_get_width(read), 640);
   // OpenPose stores no score or box: keypoints and ids must match exactly.
@@ -346,7 +348,8 @@ GST_START_TEST(test_openpose_round_trip) {
   for (int k = 0; k < 25; ++k) body25 += std::string(k ? "," : "") + "1.5,2.5,0.5";
   body25 += "],\"face_keypoints_2d\":[]}]}";
   back = gst_buffer_new();
-  read = gst_buffer_add_pose_meta_from_openpose_json(back, body25.c_str(), nullptr, 10, 10, nullptr);
+  read =
+      gst_buffer_add_pose_meta_from_openpose_json(back, body25.c_str(), nullptr, 10, 10, nullptr);
   fail_unless(read != nullptr);
   fail_unless_equals_string(gst_pose_meta_get_layout_name(read), "body-25");
   fail_unless_equals_int(gst_pose_meta_get_person_id(read, 0), -1);
@@ -364,7 +367,8 @@ GST_START_TEST(test_tracking_fields) {
   GstPoseMeta *meta = add_people(buf);
   // Untracked, detected: no "predicted", no "raw_keypoints" (the old form).
   gchar *plain = gst_pose_meta_to_json(meta, 0, 0, nullptr, 0, 0);
-  fail_unless(strstr(plain, "predicted") == nullptr && strstr(plain, "raw_keypoints") == nullptr, "%s", plain);
+  fail_unless(strstr(plain, "predicted") == nullptr && strstr(plain, "raw_keypoints") == nullptr,
+              "%s", plain);
   g_free(plain);
   gst_pose_meta_set_person_predicted(meta, 1, TRUE);
   std::vector<GstPoseKeypoint> raw(18, GstPoseKeypoint{0, 0, 0, FALSE});
@@ -372,7 +376,8 @@ GST_START_TEST(test_tracking_fields) {
   gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), 18);
   gchar *json = gst_pose_meta_to_json(meta, 3, 0, nullptr, 0, 0);
   fail_unless(strstr(json, "\"predicted\":true") != nullptr, "%s", json);
-  fail_unless(strstr(json, "\"raw_keypoints\":[[0,0,0],[0,0,0],[1.5,2.25,0.5],") != nullptr, "%s", json);
+  fail_unless(strstr(json, "\"raw_keypoints\":[[0,0,0],[0,0,0],[1.5,2.25,0.5],") != nullptr, "%s",
+              json);
   GstBuffer *back = gst_buffer_new();
   GError *err = nullptr;
   GstPoseMeta *read = gst_buffer_add_pose_meta_from_json(back, json, 0, nullptr, nullptr, &err);
@@ -393,19 +398,24 @@ GST_START_TEST(test_tracking_fields) {
   gst_buffer_unref(back);
   gst_buffer_unref(buf);
   // A "predicted" that is not a boolean is named.
-  std::string bad = "{\"frame\":0,\"pts\":null,\"width\":4,\"height\":4,\"layout\":\"mpi-15\",\"people\":[{\"keypoints\":[";
+  std::string bad =
+      "{\"frame\":0,\"pts\":null,\"width\":4,\"height\":4,\"layout\":\"mpi-15\",\"people\":[{"
+      "\"keypoints\":[";
   for (int k = 0; k < 15; ++k) bad += k ? ",[0,0,0]" : "[0,0,0]";
   gchar *msg = expect_error((bad + "],\"predicted\":1}]}").c_str(), 2, GST_POSE_JSON_ERROR_SCHEMA);
-  fail_unless(strstr(msg, "line 2: \"people[0].predicted\" must be true or false") != nullptr, "%s", msg);
+  fail_unless(strstr(msg, "line 2: \"people[0].predicted\" must be true or false") != nullptr, "%s",
+              msg);
   g_free(msg);
-  msg = expect_error((bad + "],\"raw_keypoints\":[[0,0,0]]}]}").c_str(), 0, GST_POSE_JSON_ERROR_SCHEMA);
+  msg = expect_error((bad + "],\"raw_keypoints\":[[0,0,0]]}]}").c_str(), 0,
+                     GST_POSE_JSON_ERROR_SCHEMA);
   fail_unless(strstr(msg, "people[0].raw_keypoints") != nullptr, "%s", msg);
   g_free(msg);
 }
 GST_END_TEST;
 
 GST_START_TEST(test_errors) {
-  const char *good_head = "{\"frame\":0,\"pts\":null,\"width\":8,\"height\":8,\"layout\":\"coco-18\",";
+  const char *good_head =
+      "{\"frame\":0,\"pts\":null,\"width\":8,\"height\":8,\"layout\":\"coco-18\",";
   gchar *msg = expect_error("{\"frame\": 0, \"people\": [", 7, GST_POSE_JSON_ERROR_SYNTAX);
   fail_unless(g_str_has_prefix(msg, "line 7: invalid JSON"), "message: %s", msg);
   g_free(msg);
@@ -414,25 +424,27 @@ GST_START_TEST(test_errors) {
   fail_unless(g_str_has_prefix(msg, "line 3: "), "message: %s", msg);
   g_free(msg);
 
-  msg = expect_error("{\"pts\":null,\"width\":8,\"height\":8,\"layout\":\"coco-18\",\"people\":[]}", 2,
-                     GST_POSE_JSON_ERROR_SCHEMA);
+  msg = expect_error("{\"pts\":null,\"width\":8,\"height\":8,\"layout\":\"coco-18\",\"people\":[]}",
+                     2, GST_POSE_JSON_ERROR_SCHEMA);
   fail_unless(strstr(msg, "\"frame\"") != nullptr, "message: %s", msg);
   g_free(msg);
 
-  msg = expect_error("{\"frame\":0,\"width\":8,\"height\":8,\"layout\":\"horse-9\",\"people\":[]}", 4,
-                     GST_POSE_JSON_ERROR_LAYOUT);
+  msg = expect_error("{\"frame\":0,\"width\":8,\"height\":8,\"layout\":\"horse-9\",\"people\":[]}",
+                     4, GST_POSE_JSON_ERROR_LAYOUT);
   fail_unless(strstr(msg, "horse-9") != nullptr, "message: %s", msg);
   g_free(msg);
 
   // 2 keypoints where the layout has 18.
-  std::string few = std::string(good_head) + "\"people\":[{\"id\":0,\"keypoints\":[[1,2,3],[1,2,3]]}]}";
+  std::string few =
+      std::string(good_head) + "\"people\":[{\"id\":0,\"keypoints\":[[1,2,3],[1,2,3]]}]}";
   msg = expect_error(few.c_str(), 5, GST_POSE_JSON_ERROR_SCHEMA);
   fail_unless(strstr(msg, "people[0].keypoints") != nullptr && strstr(msg, "18") != nullptr,
               "message: %s", msg);
   g_free(msg);
 
   std::string bad_kp = std::string(good_head) + "\"people\":[{\"keypoints\":[";
-  for (int k = 0; k < 18; ++k) bad_kp += std::string(k ? "," : "") + (k == 3 ? "[1,\"x\",3]" : "[1,2,3]");
+  for (int k = 0; k < 18; ++k)
+    bad_kp += std::string(k ? "," : "") + (k == 3 ? "[1,\"x\",3]" : "[1,2,3]");
   bad_kp += "]}]}";
   msg = expect_error(bad_kp.c_str(), 0, GST_POSE_JSON_ERROR_SCHEMA);
   fail_unless(strstr(msg, "people[0].keypoints[3]") != nullptr, "message: %s", msg);

@@ -41,9 +41,10 @@ GstPoseMeta *add_sample_meta(GstBuffer *buf) {
 // Pushes one frame with the sample meta through `middle` (between an RGBA
 // w_in x h_in appsrc and an appsink) and returns the output buffer (ref).
 GstBuffer *run_through(const char *middle, int w_in, int h_in) {
-  std::string desc = "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=" +
-                     std::to_string(w_in) + ",height=" + std::to_string(h_in) +
-                     ",framerate=30/1 ! " + middle + " ! appsink name=sink sync=false";
+  std::string desc =
+      "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=" + std::to_string(w_in) +
+      ",height=" + std::to_string(h_in) + ",framerate=30/1 ! " + middle +
+      " ! appsink name=sink sync=false";
   GError *err = nullptr;
   GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
   fail_unless(pipe != nullptr && err == nullptr, "pipeline '%s': %s", desc.c_str(),
@@ -88,7 +89,8 @@ GST_START_TEST(test_builtin_layouts) {
     // Named locals: the check macros keep the pointer past the statement.
     const std::string name0(def.part_names[0]), name_last(def.part_names[e.n - 1]);
     fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, 0), name0.c_str());
-    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, e.n - 1), name_last.c_str());
+    fail_unless_equals_string(gst_pose_layout_get_keypoint_name(layout, e.n - 1),
+                              name_last.c_str());
     fail_unless(gst_pose_layout_get_keypoint_name(layout, e.n) == nullptr);
     // Pairs are the drawn (non-redundant) limbs of the core table.
     fail_unless_equals_int(gst_pose_layout_get_n_pairs(layout), def.render_pairs.size());
@@ -344,7 +346,8 @@ GST_START_TEST(test_predicted_and_raw_keypoints) {
   fail_if(gst_pose_meta_set_person_predicted(meta, 3, TRUE));
   fail_if(gst_pose_meta_get_person_predicted(meta, 3));
 
-  std::vector<GstPoseKeypoint> raw(gst_pose_meta_get_n_keypoints(meta), GstPoseKeypoint{0, 0, 0, FALSE});
+  std::vector<GstPoseKeypoint> raw(gst_pose_meta_get_n_keypoints(meta),
+                                   GstPoseKeypoint{0, 0, 0, FALSE});
   raw[0] = make_kp(11.f, 21.f, 0.5f);
   fail_if(gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), 3), "wrong count accepted");
   fail_unless(gst_pose_meta_set_raw_keypoints(meta, 0, raw.data(), raw.size()));

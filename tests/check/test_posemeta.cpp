@@ -67,10 +67,10 @@ struct RunResult {
 // appsrc (RGBA 64x48) ! <posemeta props> ! appsink; pushes n frames from
 // make_frame() (or bare frames if !with_meta), collects output and messages.
 void run(const std::string &props, int n, bool with_meta, RunResult *r) {
-  std::string desc = "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=" +
-                     std::to_string(kWidth) + ",height=" + std::to_string(kHeight) +
-                     ",framerate=10/1 ! posemeta name=pm " + props +
-                     " ! appsink name=sink sync=false";
+  std::string desc =
+      "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=" + std::to_string(kWidth) +
+      ",height=" + std::to_string(kHeight) + ",framerate=10/1 ! posemeta name=pm " + props +
+      " ! appsink name=sink sync=false";
   GError *err = nullptr;
   GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
   fail_unless(pipe != nullptr && !err, "%s: %s", desc.c_str(), err ? err->message : "");
@@ -367,7 +367,8 @@ GST_END_TEST;
 // Default instance names follow the factory name (the GType is GstPosemeta),
 // so gst_bin_get_by_name(bin, "posemeta0") finds the first one.
 GST_START_TEST(test_default_instance_name) {
-  GstElement *pipe = gst_parse_launch("videotestsrc num-buffers=1 ! posemeta location=- ! fakesink", nullptr);
+  GstElement *pipe =
+      gst_parse_launch("videotestsrc num-buffers=1 ! posemeta location=- ! fakesink", nullptr);
   fail_unless(pipe != nullptr);
   GstElement *e = gst_bin_get_by_name(GST_BIN(pipe), "posemeta0");
   fail_unless(e != nullptr, "no element named posemeta0");

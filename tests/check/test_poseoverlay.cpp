@@ -48,8 +48,8 @@ GST_START_TEST(test_render_limb_pixels_bgr) {
   params.line_thickness = 3;
   params.point_radius = 4;
   const auto &coco = pose::model_def(pose::ModelType::kCoco18);
-  const auto prims = pose::build_primitives(coco, {two_point_person(20, 60, 140, 60)}, kW, kH,
-                                            params);
+  const auto prims =
+      pose::build_primitives(coco, {two_point_person(20, 60, 140, 60)}, kW, kH, params);
   // One limb and two joints.
   fail_unless_equals_int(prims.size(), 3);
   fail_unless(pose::draw_primitives(canvas, prims, 1.0).ok());
@@ -237,7 +237,7 @@ GST_START_TEST(test_render_channel_view) {
   // 80x64 frame: x = 8 c + 3.5. The hot cell's frame centre is (27.5, 19.5).
   const int c = 2, h = 8, w = 10;
   std::vector<float> data(c * h * w, 0.f);
-  data[1 * h * w + 2 * w + 3] = 1.f;  // channel 1
+  data[1 * h * w + 2 * w + 3] = 1.f;   // channel 1
   data[0 * h * w + 2 * w + 3] = -1.f;  // channel 0, negative (a PAF component)
   const pose::TensorView view = pose::TensorView::chw(data.data(), c, h, w);
   pose::CellTransform t{8, 3.5, 8, 3.5};
@@ -326,8 +326,8 @@ GST_START_TEST(test_element_formats) {
   const char *format = kFormats[__i__];
   GstHarness *h = gst_harness_new("poseoverlay");
   g_object_set(h->element, "line-thickness", 4, "point-radius", 3, NULL);
-  gchar *caps = g_strdup_printf("video/x-raw,format=%s,width=%d,height=%d,framerate=30/1",
-                                format, kW, kH);
+  gchar *caps =
+      g_strdup_printf("video/x-raw,format=%s,width=%d,height=%d,framerate=30/1", format, kW, kH);
   gst_harness_set_src_caps_str(h, caps);
   GstVideoInfo info;
   GstCaps *c = gst_caps_from_string(caps);
@@ -345,13 +345,11 @@ GST_START_TEST(test_element_formats) {
   fail_unless(gst_video_frame_map(&f, &info, out, GST_MAP_READ));
 
   const bool yuv = GST_VIDEO_INFO_IS_YUV(&info);
-  const auto want = yuv ? std::vector<int>{pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601,
-                                                            false).y,
-                                           pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601,
-                                                            false).u,
-                                           pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601,
-                                                            false).v}
-                        : std::vector<int>{kLimbColour.r, kLimbColour.g, kLimbColour.b};
+  const auto want =
+      yuv ? std::vector<int>{pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601, false).y,
+                             pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601, false).u,
+                             pose::rgb_to_yuv(kLimbColour, pose::YuvMatrix::kBt601, false).v}
+          : std::vector<int>{kLimbColour.r, kLimbColour.g, kLimbColour.b};
   const auto black = yuv ? std::vector<int>{16, 128, 128} : std::vector<int>{0, 0, 0};
   for (int x = 32; x <= 128; x += 8) {
     const auto v = pixel(&f, x, 60);
@@ -373,8 +371,8 @@ GST_START_TEST(test_element_formats) {
     // Drawn pixels are opaque.
     const int ps = GST_VIDEO_FRAME_COMP_PSTRIDE(&f, 0);
     const auto *p0 = static_cast<const guint8 *>(GST_VIDEO_FRAME_PLANE_DATA(&f, 0));
-    const int a = p0[60 * GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0) + 80 * ps +
-                     GST_VIDEO_FRAME_COMP_OFFSET(&f, 3)];
+    const int a =
+        p0[60 * GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0) + 80 * ps + GST_VIDEO_FRAME_COMP_OFFSET(&f, 3)];
     fail_unless_equals_int(a, 255);
   }
   gst_video_frame_unmap(&f);
@@ -476,7 +474,8 @@ GST_START_TEST(test_element_color_by_id) {
   // The middle of the limb has the id's colour, not the limb's.
   const std::vector<int> px = pixel(&frame, 80, 60);
   const pose::Rgb want = pose::id_colour(5);
-  fail_unless(px[0] == want.r && px[1] == want.g && px[2] == want.b, "(%d, %d, %d)", px[0], px[1], px[2]);
+  fail_unless(px[0] == want.r && px[1] == want.g && px[2] == want.b, "(%d, %d, %d)", px[0], px[1],
+              px[2]);
   gst_video_frame_unmap(&frame);
   gst_buffer_unref(out);
   gst_harness_teardown(h);

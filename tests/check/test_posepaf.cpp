@@ -63,15 +63,30 @@ GstBuffer *frame_buffer(const cv::Mat &bgr, GstVideoFormat format) {
   fail_unless(gst_video_frame_map(&f, &info, buf, GST_MAP_WRITE));
   const int w = bgr.cols, h = bgr.rows;
   auto plane = [&](int p, int rows, int cols, int type) {
-    return cv::Mat(rows, cols, type, GST_VIDEO_FRAME_PLANE_DATA(&f, p), GST_VIDEO_FRAME_PLANE_STRIDE(&f, p));
+    return cv::Mat(rows, cols, type, GST_VIDEO_FRAME_PLANE_DATA(&f, p),
+                   GST_VIDEO_FRAME_PLANE_STRIDE(&f, p));
   };
   switch (format) {
-    case GST_VIDEO_FORMAT_BGR: bgr.copyTo(plane(0, h, w, CV_8UC3)); break;
-    case GST_VIDEO_FORMAT_RGB: { cv::Mat p = plane(0, h, w, CV_8UC3); cv::cvtColor(bgr, p, cv::COLOR_BGR2RGB); break; }
+    case GST_VIDEO_FORMAT_BGR:
+      bgr.copyTo(plane(0, h, w, CV_8UC3));
+      break;
+    case GST_VIDEO_FORMAT_RGB: {
+      cv::Mat p = plane(0, h, w, CV_8UC3);
+      cv::cvtColor(bgr, p, cv::COLOR_BGR2RGB);
+      break;
+    }
     case GST_VIDEO_FORMAT_BGRx:
-    case GST_VIDEO_FORMAT_BGRA: { cv::Mat p = plane(0, h, w, CV_8UC4); cv::cvtColor(bgr, p, cv::COLOR_BGR2BGRA); break; }
+    case GST_VIDEO_FORMAT_BGRA: {
+      cv::Mat p = plane(0, h, w, CV_8UC4);
+      cv::cvtColor(bgr, p, cv::COLOR_BGR2BGRA);
+      break;
+    }
     case GST_VIDEO_FORMAT_RGBx:
-    case GST_VIDEO_FORMAT_RGBA: { cv::Mat p = plane(0, h, w, CV_8UC4); cv::cvtColor(bgr, p, cv::COLOR_BGR2RGBA); break; }
+    case GST_VIDEO_FORMAT_RGBA: {
+      cv::Mat p = plane(0, h, w, CV_8UC4);
+      cv::cvtColor(bgr, p, cv::COLOR_BGR2RGBA);
+      break;
+    }
     case GST_VIDEO_FORMAT_I420:
     case GST_VIDEO_FORMAT_NV12: {
       const int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
@@ -92,7 +107,8 @@ GstBuffer *frame_buffer(const cv::Mat &bgr, GstVideoFormat format) {
       }
       break;
     }
-    default: fail("unexpected format");
+    default:
+      fail("unexpected format");
   }
   gst_video_frame_unmap(&f);
   return buf;
@@ -148,7 +164,8 @@ std::string expect_start_error(GstElement *paf) {
   gst_bin_add_many(GST_BIN(pipe), src, paf, sink, nullptr);
   fail_unless(gst_element_link_many(src, paf, sink, nullptr));
   GstStateChangeReturn r = gst_element_set_state(pipe, GST_STATE_PAUSED);
-  if (r == GST_STATE_CHANGE_ASYNC) r = gst_element_get_state(pipe, nullptr, nullptr, 30 * GST_SECOND);
+  if (r == GST_STATE_CHANGE_ASYNC)
+    r = gst_element_get_state(pipe, nullptr, nullptr, 30 * GST_SECOND);
   fail_unless_equals_int(r, GST_STATE_CHANGE_FAILURE);
   GstBus *bus = gst_element_get_bus(pipe);
   GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
@@ -246,7 +263,8 @@ GST_START_TEST(test_default_model_tensor_meta) {
   guint channels = 0;
   gint type = -1;
   gdouble ms = 0;
-  g_object_get(paf, "output-channels", &channels, "active-model-type", &type, "inference-time", &ms, nullptr);
+  g_object_get(paf, "output-channels", &channels, "active-model-type", &type, "inference-time", &ms,
+               nullptr);
   fail_unless_equals_int(channels, 57);
   fail_unless_equals_int(type, GST_POSE_MODEL_TYPE_COCO_18);
   fail_unless(ms > 0.0);
@@ -257,9 +275,9 @@ GST_START_TEST(test_default_model_tensor_meta) {
 GST_END_TEST;
 
 GST_START_TEST(test_all_formats) {
-  const GstVideoFormat formats[] = {GST_VIDEO_FORMAT_BGR,  GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_RGB,
-                                    GST_VIDEO_FORMAT_RGBx, GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA,
-                                    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
+  const GstVideoFormat formats[] = {
+      GST_VIDEO_FORMAT_BGR,  GST_VIDEO_FORMAT_BGRx, GST_VIDEO_FORMAT_RGB,  GST_VIDEO_FORMAT_RGBx,
+      GST_VIDEO_FORMAT_RGBA, GST_VIDEO_FORMAT_BGRA, GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12};
   for (GstVideoFormat f : formats) {
     GstHarness *h = harness("posepaf", f, g_p3.cols, g_p3.rows);
     GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, f));
@@ -275,7 +293,8 @@ GST_END_TEST;
 
 GST_START_TEST(test_net_width_fixed_and_sizes) {
   // The model's training size, stretched (the default is -1, above).
-  GstHarness *h = harness("posepaf net-width=432 net-height=368", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h =
+      harness("posepaf net-width=432 net-height=368", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr);
@@ -297,7 +316,8 @@ GST_START_TEST(test_net_width_fixed_and_sizes) {
 GST_END_TEST;
 
 GST_START_TEST(test_letterbox_and_scaling_properties) {
-  GstHarness *h = harness("posepaf net-width=432 resize-mode=letterbox", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h = harness("posepaf net-width=432 resize-mode=letterbox", GST_VIDEO_FORMAT_BGR,
+                          g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   // 600x471 into 432x368: content 432x339 (whole pixels), so nearly the same
@@ -310,14 +330,16 @@ GST_START_TEST(test_letterbox_and_scaling_properties) {
 
   // pixel-scaling changes the input values: x/256 - 0.5 instead of 0..255.
   h = harness("posepaf pixel-scaling=openpose", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
-  GstHarness *raw = harness("posepaf pixel-scaling=raw", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *raw =
+      harness("posepaf pixel-scaling=raw", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstBuffer *rout = gst_harness_push_and_pull(raw, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   m = gst_buffer_get_pose_tensor_meta(out);
   GstPoseTensorMeta *r = gst_buffer_get_pose_tensor_meta(rout);
   check_necks(r, 16.0);  // raw is this model's auto choice
   float diff = 0;
-  for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+  for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i)
+    diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
   fail_unless(diff > 0.1f, "pixel-scaling had no effect (%.4f)", diff);
   gst_buffer_unref(out);
   gst_buffer_unref(rout);
@@ -328,14 +350,17 @@ GST_END_TEST;
 
 GST_START_TEST(test_scale_number) {
   GstHarness *h1 = harness("posepaf", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
-  GstHarness *h2 = harness("posepaf scale-number=2 scale-gap=0.25", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h2 =
+      harness("posepaf scale-number=2 scale-gap=0.25", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *o1 = gst_harness_push_and_pull(h1, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstBuffer *o2 = gst_harness_push_and_pull(h2, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
-  GstPoseTensorMeta *m1 = gst_buffer_get_pose_tensor_meta(o1), *m2 = gst_buffer_get_pose_tensor_meta(o2);
+  GstPoseTensorMeta *m1 = gst_buffer_get_pose_tensor_meta(o1),
+                    *m2 = gst_buffer_get_pose_tensor_meta(o2);
   fail_unless_equals_int(m2->width, m1->width);
   fail_unless_equals_int(m2->height, m1->height);
   float diff = 0;
-  for (gsize i = 0; i < gsize(m1->channels) * m1->height * m1->width; ++i) diff = std::max(diff, std::fabs(m1->data[i] - m2->data[i]));
+  for (gsize i = 0; i < gsize(m1->channels) * m1->height * m1->width; ++i)
+    diff = std::max(diff, std::fabs(m1->data[i] - m2->data[i]));
   fail_unless(diff > 0.05f, "two scales identical to one (%.4f)", diff);
   check_necks(m2, 16.0);
   gst_buffer_unref(o1);
@@ -346,7 +371,8 @@ GST_START_TEST(test_scale_number) {
 GST_END_TEST;
 
 GST_START_TEST(test_inference_interval_stale) {
-  GstHarness *h = harness("posepaf inference-interval=3", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h =
+      harness("posepaf inference-interval=3", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   const gboolean stale[] = {FALSE, TRUE, TRUE, FALSE, TRUE, TRUE, FALSE};
   const guint64 source[] = {0, 0, 0, 3, 3, 3, 6};
   GBytes *prev = nullptr;
@@ -406,8 +432,9 @@ GST_START_TEST(test_caps_change_midstream) {
 GST_END_TEST;
 
 GST_START_TEST(test_meta_survives_queue_tee_videoconvert_and_scales) {
-  GstHarness *h = harness("posepaf ! queue ! tee ! videoconvert ! capsfilter caps=video/x-raw,format=RGBA",
-                          GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h =
+      harness("posepaf ! queue ! tee ! videoconvert ! capsfilter caps=video/x-raw,format=RGBA",
+              GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr, "meta lost through queue/tee/videoconvert");
@@ -416,7 +443,9 @@ GST_START_TEST(test_meta_survives_queue_tee_videoconvert_and_scales) {
   gst_buffer_unref(out);
   gst_harness_teardown(h);
 
-  h = harness("posepaf net-width=432 ! videoscale ! capsfilter caps=video/x-raw,width=300,height=157", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  h = harness(
+      "posepaf net-width=432 ! videoscale ! capsfilter caps=video/x-raw,width=300,height=157",
+      GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   m = gst_buffer_get_pose_tensor_meta(out);
   fail_unless(m != nullptr, "meta lost through videoscale");
@@ -443,8 +472,9 @@ GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
     GstPoseModelType type;
   } cases[] = {{"posepaf net-width=432 model-file=" + caffe_dir + "/pose_iter.caffemodel", 78,
                 GST_POSE_MODEL_TYPE_BODY_25},
-               {"posepaf net-width=432 model-file=" + caffe_dir + "/pose_iter.caffemodel model-config=" +
-                    caffe_dir + "/pose_iter.prototxt model-type=body-25",
+               {"posepaf net-width=432 model-file=" + caffe_dir +
+                    "/pose_iter.caffemodel model-config=" + caffe_dir +
+                    "/pose_iter.prototxt model-type=body-25",
                 78, GST_POSE_MODEL_TYPE_BODY_25},
                {"posepaf net-width=432 model-file=" + onnx, 44, GST_POSE_MODEL_TYPE_MPI_15}};
   cv::Mat grey(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
@@ -458,7 +488,8 @@ GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
     // OpenPose input: x/256 - 0.5, letterbox top-left (320x240 -> 432x324 in
     // 432x368: the same scale on both axes).
     const float x[3] = {200 / 256.f - .5f, 100 / 256.f - .5f, 50 / 256.f - .5f};
-    fail_unless(std::fabs(m->data[5 * m->channel_stride + 10 * m->row_stride + 10] - tiny::tiny_expected(5, x)) < 1e-5);
+    fail_unless(std::fabs(m->data[5 * m->channel_stride + 10 * m->row_stride + 10] -
+                          tiny::tiny_expected(5, x)) < 1e-5);
     fail_unless(std::fabs(m->scale_x - m->scale_y) < 1e-9);
     gst_buffer_unref(out);
     gst_harness_teardown(h);
@@ -467,7 +498,8 @@ GST_START_TEST(test_tiny_caffe_body25_and_onnx_mpi) {
 GST_END_TEST;
 
 GST_START_TEST(test_errors_fail_the_state_change) {
-  expect_contains(expect_start_error(paf_with("model-file", "/nonexistent/graph.pb")), "does not exist");
+  expect_contains(expect_start_error(paf_with("model-file", "/nonexistent/graph.pb")),
+                  "does not exist");
 
   const std::string garbage = g_tmp + "/corrupt.pb";
   fail_unless(tiny::write_file(garbage, std::string(4096, '\x13')));
@@ -477,7 +509,8 @@ GST_START_TEST(test_errors_fail_the_state_change) {
   fail_unless(tiny::write_file(unreadable, "x"));
   chmod(unreadable.c_str(), 0);
   if (access(unreadable.c_str(), R_OK) != 0)  // root can read anything
-    expect_contains(expect_start_error(paf_with("model-file", unreadable.c_str())), "cannot be read");
+    expect_contains(expect_start_error(paf_with("model-file", unreadable.c_str())),
+                    "cannot be read");
 
   expect_contains(expect_start_error(tiny_paf_with("net-width", "100")), "multiple of 16");
   expect_contains(expect_start_error(tiny_paf_with("net-height", "360")), "multiple of 16");
@@ -502,7 +535,8 @@ GST_START_TEST(test_errors_fail_the_state_change) {
   const std::string dir = g_tmp + "/odd";
   mkdir(dir.c_str(), 0700);
   fail_unless(tiny::write_caffe(dir, "twelve", 12));
-  expect_contains(expect_start_error(paf_with("model-file", (dir + "/twelve.caffemodel").c_str())), "12 channels");
+  expect_contains(expect_start_error(paf_with("model-file", (dir + "/twelve.caffemodel").c_str())),
+                  "12 channels");
   fail_unless(tiny::write_caffe(dir, "mismatch", 78, 44));
   GstElement *paf = paf_with("model-file", (dir + "/mismatch.caffemodel").c_str());
   g_object_set(paf, "model-config", (dir + "/mismatch.prototxt").c_str(), nullptr);
@@ -522,7 +556,8 @@ GST_START_TEST(test_model_presets) {
     GValue v = G_VALUE_INIT;
     g_value_init(&v, g_type_from_name("GstPosePafModel"));
     g_object_get_property(G_OBJECT(e), "model", &v);
-    GEnumValue *ev = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(G_VALUE_TYPE(&v))), g_value_get_enum(&v));
+    GEnumValue *ev =
+        g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(G_VALUE_TYPE(&v))), g_value_get_enum(&v));
     g_value_unset(&v);
     return std::string(ev ? ev->value_nick : "?");
   };
@@ -535,7 +570,10 @@ GST_START_TEST(test_model_presets) {
   g_free(file);
   gst_util_set_object_arg(G_OBJECT(paf), "model", "mobilenet-v2-1.4");
   g_object_get(paf, "model-file", &file, nullptr);
-  fail_unless(g_str_has_suffix(file, "/pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"), "%s", file);
+  fail_unless(
+      g_str_has_suffix(
+          file, "/pinto-mobilenetv2-pose/mobilenet_v2_pose_dm14_368_432_weight_quant.tflite"),
+      "%s", file);
   const bool have_pinto = g_file_test(file, G_FILE_TEST_EXISTS);
   g_free(file);
   g_object_set(paf, "model-file", g_model.c_str(), nullptr);
@@ -549,7 +587,8 @@ GST_START_TEST(test_model_presets) {
   }
   // Read faithfully, the 1.4 uint8 file finds nobody (its input claims -1..1);
   // its preset ignores the input quantisation and finds the three necks.
-  GstHarness *h = harness("posepaf model=mobilenet-v2-1.4-uint8", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  GstHarness *h =
+      harness("posepaf model=mobilenet-v2-1.4-uint8", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   check_necks(gst_buffer_get_pose_tensor_meta(out), 16.0);
   gst_buffer_unref(out);
@@ -610,10 +649,12 @@ GST_START_TEST(test_opencl_device) {
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   GstBuffer *rout = gst_harness_push_and_pull(ref, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
   if (out) {
-    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out), *r = gst_buffer_get_pose_tensor_meta(rout);
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out),
+                      *r = gst_buffer_get_pose_tensor_meta(rout);
     fail_unless(m && r);
     float diff = 0;
-    for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i) diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
+    for (gsize i = 0; i < gsize(m->channels) * m->height * m->width; ++i)
+      diff = std::max(diff, std::fabs(m->data[i] - r->data[i]));
     fail_unless(diff < 1e-3f, "OpenCL differs from CPU by %g", diff);
     gst_buffer_unref(out);
   }
@@ -684,8 +725,8 @@ GST_END_TEST;
 // network runs; with qos=false they are processed; later frames always are.
 GST_START_TEST(test_qos_drops_late_frames) {
   for (const bool qos : {true, false}) {
-    GstHarness *h = harness(qos ? "posepaf" : "posepaf qos=false", GST_VIDEO_FORMAT_BGR, g_p3.cols,
-                            g_p3.rows);
+    GstHarness *h =
+        harness(qos ? "posepaf" : "posepaf qos=false", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
     auto frame_at = [](GstClockTime pts) {
       GstBuffer *b = frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR);
       GST_BUFFER_PTS(b) = pts;

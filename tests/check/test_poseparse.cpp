@@ -55,8 +55,8 @@ class SyntheticTensor {
     gst_buffer_memset(buf, 0, 0, kFrameW * kFrameH * 3);
     GST_BUFFER_PTS(buf) = 0;
     GBytes *bytes = g_bytes_new(data_.data(), data_.size() * sizeof(float));
-    GstPoseTensorMeta *tm = gst_buffer_add_pose_tensor_meta(
-        buf, bytes, GST_POSE_MODEL_TYPE_COCO_18, channels, kGridH, kGridW);
+    GstPoseTensorMeta *tm = gst_buffer_add_pose_tensor_meta(buf, bytes, GST_POSE_MODEL_TYPE_COCO_18,
+                                                            channels, kGridH, kGridW);
     g_bytes_unref(bytes);
     fail_unless(tm != nullptr);
     tm->scale_x = tm->scale_y = kScale;
@@ -158,7 +158,8 @@ GST_START_TEST(test_synthetic_person) {
     guint k;
     double x, y;
   };
-  for (const Expect &e : {Expect{0, 20, 8}, Expect{1, 20, 14}, Expect{2, 14, 14}, Expect{5, 26, 14}}) {
+  for (const Expect &e :
+       {Expect{0, 20, 8}, Expect{1, 20, 14}, Expect{2, 14, 14}, Expect{5, 26, 14}}) {
     GstPoseKeypoint kp;
     fail_unless(gst_pose_meta_get_keypoint(meta, 0, e.k, &kp));
     fail_unless(kp.visible, "keypoint %u missing", e.k);
@@ -172,8 +173,8 @@ GST_START_TEST(test_synthetic_person) {
   fail_if(kp.visible);
   gfloat bx, by, bw, bh;
   gst_pose_meta_get_person_bbox(meta, 0, &bx, &by, &bw, &bh);
-  fail_unless(std::fabs(bx - (14 * kScale + kOffset)) < 0.01 && std::fabs(bw - 12 * kScale) < 0.01 &&
-                  std::fabs(bh - 6 * kScale) < 0.01,
+  fail_unless(std::fabs(bx - (14 * kScale + kOffset)) < 0.01 &&
+                  std::fabs(bw - 12 * kScale) < 0.01 && std::fabs(bh - 6 * kScale) < 0.01,
               "bbox %g %g %g %g", bx, by, bw, bh);
   fail_unless(gst_pose_meta_get_person_score(meta, 0) > 0.4f);
   // The tensor stays by default.
@@ -220,10 +221,11 @@ GST_START_TEST(test_network_defaults_event) {
   GstHarness *h = new_harness();
   fail_unless_equals_int(people_after_push(h, t), 2);
   auto push_defaults = [&](int model_type, int min_parts) {
-    GstStructure *st = gst_structure_new("GstPoseParseDefaults", "model-type", G_TYPE_INT,
-                                         model_type, "min-parts", G_TYPE_INT, min_parts,
-                                         "peak-threshold", G_TYPE_FLOAT, 0.5f, nullptr);
-    fail_unless(gst_harness_push_event(h, gst_event_new_custom(GST_EVENT_CUSTOM_DOWNSTREAM_STICKY, st)));
+    GstStructure *st =
+        gst_structure_new("GstPoseParseDefaults", "model-type", G_TYPE_INT, model_type, "min-parts",
+                          G_TYPE_INT, min_parts, "peak-threshold", G_TYPE_FLOAT, 0.5f, nullptr);
+    fail_unless(
+        gst_harness_push_event(h, gst_event_new_custom(GST_EVENT_CUSTOM_DOWNSTREAM_STICKY, st)));
   };
   push_defaults(GST_POSE_MODEL_TYPE_COCO_18, 5);
   fail_unless_equals_int(people_after_push(h, t), 0);

@@ -27,7 +27,6 @@ static std::string find_image(const char *name) {
   return !dir.empty() && g_file_test(p.c_str(), G_FILE_TEST_IS_REGULAR) ? p : "";
 }
 
-
 struct Frame {
   std::vector<std::vector<GstPoseKeypoint>> people;
   std::vector<float> scores;

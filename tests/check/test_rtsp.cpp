@@ -60,8 +60,8 @@ GST_START_TEST(test_rtsp_camera_keypoints) {
   gst_rtsp_server_set_address(server, "127.0.0.1");
   gst_rtsp_server_set_service(server, "0");  // any free port
   GstRTSPMediaFactory *factory = gst_rtsp_media_factory_new();
-  const std::string launch = "( filesrc location=\"" + g_video +
-                             "\" ! qtdemux ! h264parse ! rtph264pay name=pay0 pt=96 )";
+  const std::string launch =
+      "( filesrc location=\"" + g_video + "\" ! qtdemux ! h264parse ! rtph264pay name=pay0 pt=96 )";
   gst_rtsp_media_factory_set_launch(factory, launch.c_str());
   GstRTSPMountPoints *mounts = gst_rtsp_server_get_mount_points(server);
   gst_rtsp_mount_points_add_factory(mounts, "/camera", factory);
@@ -128,8 +128,8 @@ GST_START_TEST(test_rtsp_camera_keypoints) {
           counts.with_meta.load(), counts.with_people.load(), eos);
   fail_unless(counts.frames > 0, "no frame arrived over RTSP");
   fail_unless_equals_int(counts.with_meta.load(), counts.frames.load());
-  fail_unless(counts.with_people >= kWantFramesWithPeople,
-              "only %d frames with people over RTSP", counts.with_people.load());
+  fail_unless(counts.with_people >= kWantFramesWithPeople, "only %d frames with people over RTSP",
+              counts.with_people.load());
 }
 GST_END_TEST;
 
@@ -141,7 +141,8 @@ namespace {
 // posepaf (QoS on: its default), poseparse, and a sink that syncs to the
 // clock and sends QoS events, as a video sink does.
 constexpr const char *kLiveClient =
-    "rtspsrc location=URL latency=200 drop-on-latency=true ! rtph264depay ! h264parse ! avdec_h264 ! videoconvert ! "
+    "rtspsrc location=URL latency=200 drop-on-latency=true ! rtph264depay ! h264parse ! avdec_h264 "
+    "! videoconvert ! "
     "queue leaky=downstream max-size-buffers=1 max-size-bytes=0 max-size-time=0 ! "
     "posepaf ! poseparse ! "
     "fakesink name=sink sync=true qos=true signal-handoffs=true";
@@ -155,7 +156,7 @@ constexpr int kCodeBits = 16, kCodeBlock = 16;  // frame number: 16 blocks of 16
 
 struct LiveRun {
   std::mutex lock;
-  std::vector<gint64> sent_us;  // by frame number: when the server sent it (monotonic)
+  std::vector<gint64> sent_us;     // by frame number: when the server sent it (monotonic)
   std::vector<double> latency_ms;  // per frame rendered by the client, in order
   std::vector<int> numbers;        // the frame numbers read back
   int with_people = 0;
@@ -185,8 +186,7 @@ GstPadProbeReturn stamp_frame(GstPad *pad, GstPadProbeInfo *info, gpointer data)
   const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
   for (int bit = 0; bit < kCodeBits; ++bit) {
     const guint8 v = (number >> bit) & 1 ? 235 : 16;
-    for (int r = 0; r < kCodeBlock; ++r)
-      memset(y + r * stride + bit * kCodeBlock, v, kCodeBlock);
+    for (int r = 0; r < kCodeBlock; ++r) memset(y + r * stride + bit * kCodeBlock, v, kCodeBlock);
   }
   gst_video_frame_unmap(&frame);
   return GST_PAD_PROBE_OK;
@@ -252,11 +252,15 @@ void run_live_latency(int fps) {
   // 4.1 s every time and rendered the last frame 3.5 s late: the stretched
   // stream, not the recipe, was what fell behind.
   const std::string launch =
-      "( filesrc location=\"" + g_video + "\" ! qtdemux ! h264parse ! avdec_h264 ! videoscale ! "
+      "( filesrc location=\"" + g_video +
+      "\" ! qtdemux ! h264parse ! avdec_h264 ! videoscale ! "
       "videorate ! "
-      "video/x-raw,format=I420,width=640,height=360,framerate=" + f + "/1 ! "
+      "video/x-raw,format=I420,width=640,height=360,framerate=" +
+      f +
+      "/1 ! "
       "identity name=camera sync=true ! x264enc tune=zerolatency speed-preset=ultrafast "
-      "key-int-max=" + f + " bitrate=3000 ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
+      "key-int-max=" +
+      f + " bitrate=3000 ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
   gst_rtsp_media_factory_set_launch(factory, launch.c_str());
   g_signal_connect(factory, "media-configure",
                    G_CALLBACK(+[](GstRTSPMediaFactory *, GstRTSPMedia *media, gpointer data) {
@@ -283,7 +287,8 @@ void run_live_latency(int fps) {
   std::string desc = other && *other ? other : kLiveClient;
   desc.replace(desc.find("URL"), 3, "rtsp://127.0.0.1:" + std::to_string(port) + "/camera");
   GError *err = nullptr;
-  GstElement *pipeline = gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
+  GstElement *pipeline =
+      gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
   fail_unless(pipeline && !err, "client pipeline: %s", err ? err->message : "?");
   GstIterator *it = gst_bin_iterate_elements(GST_BIN(pipeline));
   GValue item = G_VALUE_INIT;
@@ -328,10 +333,12 @@ void run_live_latency(int fps) {
   const size_t n = run.latency_ms.size();
   std::string each;
   for (size_t i = 0; i < n; ++i)
-    each += " " + std::to_string(run.numbers[i]) + ":" + std::to_string(static_cast<int>(run.latency_ms[i]));
-  g_print("rtsp live %d fps: %zu of %zu frames rendered (%d with people, %d unreadable); "
-          "frame:latency_ms%s\n",
-          fps, n, run.sent_us.size(), run.with_people, run.unreadable, each.c_str());
+    each += " " + std::to_string(run.numbers[i]) + ":" +
+            std::to_string(static_cast<int>(run.latency_ms[i]));
+  g_print(
+      "rtsp live %d fps: %zu of %zu frames rendered (%d with people, %d unreadable); "
+      "frame:latency_ms%s\n",
+      fps, n, run.sent_us.size(), run.with_people, run.unreadable, each.c_str());
   // The network's first run is slower (allocation); steady state from frame 2.
   // How many frames get through depends on the machine (a loaded 2-core
   // machine or a sanitizer build renders a handful): two at least, and the
@@ -343,11 +350,12 @@ void run_live_latency(int fps) {
   const std::vector<double> first(steady.begin(), steady.begin() + third);
   const std::vector<double> last(steady.end() - third, steady.end());
   const double bound = kRtspLatencyMs + 3.0 * run.max_inference_ms + kSlackMs;
-  g_print("rtsp live %d fps: end-to-end latency median %.0f ms, max %.0f ms (first frame %.0f ms); "
-          "median of the first third %.0f ms, of the last third %.0f ms; posepaf inference-time "
-          "max %.0f ms, bound %.0f ms\n",
-          fps, median_of(steady), max, run.latency_ms[0], median_of(first), median_of(last),
-          run.max_inference_ms, bound);
+  g_print(
+      "rtsp live %d fps: end-to-end latency median %.0f ms, max %.0f ms (first frame %.0f ms); "
+      "median of the first third %.0f ms, of the last third %.0f ms; posepaf inference-time "
+      "max %.0f ms, bound %.0f ms\n",
+      fps, median_of(steady), max, run.latency_ms[0], median_of(first), median_of(last),
+      run.max_inference_ms, bound);
   fail_unless(max < bound, "a frame was %.0f ms old when rendered (bound %.0f ms)", max, bound);
   // Bounded, not growing: the last third is not much later than the first
   // (judged on 3 frames a third at least).

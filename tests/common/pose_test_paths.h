@@ -32,7 +32,8 @@ inline const bool pose_test_source_models_searched = [] {
 inline std::string pose_test_shared_data_dir() {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec)) return GST_POSE_SHARED_DATA_DIR;
+  if (fs::is_directory(fs::path(GST_POSE_SHARED_DATA_DIR) / "images", ec))
+    return GST_POSE_SHARED_DATA_DIR;
   if (const char *root = std::getenv("GST_POSE_SOURCE_ROOT"); root && *root) {
     const fs::path p = fs::path(root) / ".." / "shared" / "data";
     if (fs::is_directory(p / "images", ec)) return p.string();
@@ -48,7 +49,8 @@ inline std::string pose_test_default_model() { return pose::default_model_path()
 // "default model not found ..."), or nullptr when both are there.
 inline const char *pose_test_missing_data_or_model() {
   if (pose_test_shared_data_dir().empty()) return "shared data (../shared/data/images) not found";
-  if (pose_test_default_model().empty()) return "default model not found; run scripts/fetch-model.sh";
+  if (pose_test_default_model().empty())
+    return "default model not found; run scripts/fetch-model.sh";
   return nullptr;
 }
 

@@ -466,25 +466,31 @@ TEST(CocoSummary, PycocotoolsFormat) {
   std::string s = format_summary(run(b.ds, dets));
   EXPECT_EQ(s.substr(0, s.find('\n')),
             " Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets= 20 ] = 0.752");
-  EXPECT_NE(s.find(" Average Precision  (AP) @[ IoU=0.50      | area=   all | maxDets= 20 ] = 0.752\n"),
-            std::string::npos)
+  EXPECT_NE(
+      s.find(" Average Precision  (AP) @[ IoU=0.50      | area=   all | maxDets= 20 ] = 0.752\n"),
+      std::string::npos)
       << s;
-  EXPECT_NE(s.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area= large | maxDets= 20 ] = 1.000\n"),
-            std::string::npos)
+  EXPECT_NE(
+      s.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area= large | maxDets= 20 ] = 1.000\n"),
+      std::string::npos)
       << s;
-  EXPECT_NE(s.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium | maxDets= 20 ] = 0.500\n"),
-            std::string::npos)
+  EXPECT_NE(
+      s.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area=medium | maxDets= 20 ] = 0.500\n"),
+      std::string::npos)
       << s;
 }
 
 TEST(CocoMapping, Coco18ToCoco17) {
   auto map = coco17_from_model(pose::model_def(pose::ModelType::kCoco18));
-  std::array<int, kCocoKeypoints> expect = {0, 15, 14, 17, 16, 5, 2, 6, 3, 7, 4, 11, 8, 12, 9, 13, 10};
+  std::array<int, kCocoKeypoints> expect = {0, 15, 14, 17, 16, 5, 2,  6, 3,
+                                            7, 4,  11, 8,  12, 9, 13, 10};
   EXPECT_EQ(map, expect);
   auto body25 = coco17_from_model(pose::model_def(pose::ModelType::kBody25));
-  std::array<int, kCocoKeypoints> expect25 = {0, 16, 15, 18, 17, 5, 2, 6, 3, 7, 4, 12, 9, 13, 10, 14, 11};
+  std::array<int, kCocoKeypoints> expect25 = {0, 16, 15, 18, 17, 5,  2,  6, 3,
+                                              7, 4,  12, 9,  13, 10, 14, 11};
   EXPECT_EQ(body25, expect25);
   auto mpi = coco17_from_model(pose::model_def(pose::ModelType::kMpi15));
-  std::array<int, kCocoKeypoints> expect_mpi = {-1, -1, -1, -1, -1, 5, 2, 6, 3, 7, 4, 11, 8, 12, 9, 13, 10};
+  std::array<int, kCocoKeypoints> expect_mpi = {-1, -1, -1, -1, -1, 5, 2,  6, 3,
+                                                7,  4,  11, 8,  12, 9, 13, 10};
   EXPECT_EQ(mpi, expect_mpi);
 }

@@ -37,7 +37,7 @@ constexpr double kExpectedMobilenetAp = 0.423;
 constexpr double kApTolerance = 0.01;
 
 std::string g_tool;
-std::string g_data;   // .../eval/coco_val2017_mmpose
+std::string g_data;  // .../eval/coco_val2017_mmpose
 std::string g_tmp;
 
 struct RunResult {
@@ -94,7 +94,8 @@ TEST(GstPoseEval, DefaultModelOnCocoVal2017) {
   EXPECT_NE(r.err.find("[1/4] "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("[4/4] "), std::string::npos) << r.err;
   // The ten pycocotools lines, then AP=.
-  EXPECT_EQ(r.out.find(" Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets= 20 ]"), 0u)
+  EXPECT_EQ(r.out.find(" Average Precision  (AP) @[ IoU=0.50:0.95 | area=   all | maxDets= 20 ]"),
+            0u)
       << r.out;
   EXPECT_NE(r.out.find(" Average Recall     (AR) @[ IoU=0.50:0.95 | area= large | maxDets= 20 ]"),
             std::string::npos);
@@ -119,8 +120,8 @@ TEST(GstPoseEval, DefaultModelOnCocoVal2017) {
         EXPECT_EQ(d.keypoints[3 * k + 1], 0);
       }
   }
-  RunResult again = run_tool({"--annotations", g_data + "/annotations.json", "--results", results,
-                              "--evaluate-only"});
+  RunResult again = run_tool(
+      {"--annotations", g_data + "/annotations.json", "--results", results, "--evaluate-only"});
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(ap_line(again.out), ap);
 }
@@ -151,8 +152,8 @@ TEST(GstPoseEval, EvaluateOnlyOnGroundTruthGivesOne) {
   }
   const std::string results = path_in_tmp("perfect.json");
   ASSERT_FALSE(pose::eval::save_results(results, dets).has_value());
-  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--results", results,
-                          "--evaluate-only"});
+  RunResult r = run_tool(
+      {"--annotations", g_data + "/annotations.json", "--results", results, "--evaluate-only"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(ap_line(r.out), 1.0) << r.out;
 }
@@ -169,23 +170,23 @@ TEST(GstPoseEval, MissingImageIsAClearError) {
 TEST(GstPoseEval, MalformedAnnotationsAreAClearError) {
   const std::string bad = path_in_tmp("bad.json");
   write_file(bad, "{\"images\": [{\"id\": 1, \"file_name\": \"a.jpg\"}], \"annotations\": [");
-  RunResult r = run_tool({"--annotations", bad, "--images", g_data + "/images", "--results",
-                          path_in_tmp("x.json")});
+  RunResult r = run_tool(
+      {"--annotations", bad, "--images", g_data + "/images", "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("cannot read the annotations: " + bad + ": malformed JSON"),
             std::string::npos)
       << r.err;
   write_file(bad, "{\"images\": [], \"categories\": [], \"annotations\": [{\"id\": 1}]}");
-  r = run_tool({"--annotations", bad, "--images", g_data + "/images", "--results",
-                path_in_tmp("x.json")});
+  r = run_tool(
+      {"--annotations", bad, "--images", g_data + "/images", "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("annotations[0]: \"image_id\" is missing"), std::string::npos) << r.err;
 }
 
 TEST(GstPoseEval, UnknownPropertyIsAClearError) {
-  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
-                          g_data + "/images", "--results", path_in_tmp("x.json"), "--set",
-                          "no-such-property=1"});
+  RunResult r =
+      run_tool({"--annotations", g_data + "/annotations.json", "--images", g_data + "/images",
+                "--results", path_in_tmp("x.json"), "--set", "no-such-property=1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("neither posepaf nor poseparse has a writable property 'no-such-property'"),
             std::string::npos)
@@ -230,9 +231,9 @@ std::string real_785() {
 TEST(GstPoseEval, PipelineErrorIsReportedAtOnce) {
   // The pipeline's own error, not "no frame after 300 s".
   const gint64 t0 = g_get_monotonic_time();
-  RunResult r = run_tool({"--annotations", g_data + "/annotations.json", "--images",
-                          g_data + "/images", "--results", path_in_tmp("x.json"), "--limit", "1",
-                          "--net-width=430"});
+  RunResult r =
+      run_tool({"--annotations", g_data + "/annotations.json", "--images", g_data + "/images",
+                "--results", path_in_tmp("x.json"), "--limit", "1", "--net-width=430"});
   const double seconds = (g_get_monotonic_time() - t0) / 1e6;
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("net-width 430 is not a positive multiple of 8"), std::string::npos)
@@ -244,7 +245,8 @@ TEST(GstPoseEval, ImagesThatDoNotDecodeAreRejected) {
   const std::string dir = path_in_tmp("bad-images");
   // A text file named .jpg (jpegdec dropped it with a warning: a 300 s wait).
   std::string ann = one_image_set(dir, "this is not a picture\n");
-  RunResult r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  RunResult r =
+      run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("000000000785.jpg' (id 785) cannot be used: not a JPEG file"),
             std::string::npos)
@@ -260,9 +262,10 @@ TEST(GstPoseEval, ImagesThatDoNotDecodeAreRejected) {
 TEST(GstPoseEval, InvalidImageIdsAndSizesAreRejected) {
   const std::string dir = path_in_tmp("bad-ann");
   // Two images with one id.
-  std::string ann = one_image_set(dir, "", 640, 425,
-                                  ", {\"id\": 785, \"file_name\": \"x.jpg\", \"width\": 1, \"height\": 1}");
-  RunResult r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  std::string ann = one_image_set(
+      dir, "", 640, 425, ", {\"id\": 785, \"file_name\": \"x.jpg\", \"width\": 1, \"height\": 1}");
+  RunResult r =
+      run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("images[1]: image id 785 is used twice"), std::string::npos) << r.err;
   // A size that is no size.
@@ -271,9 +274,10 @@ TEST(GstPoseEval, InvalidImageIdsAndSizesAreRejected) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("images[0]: \"width\" is 0, not an image size"), std::string::npos) << r.err;
   // Ground truth for an image that is not listed.
-  write_file(ann, "{\"images\": [], \"categories\": [], \"annotations\": [{\"id\": 1, "
-                  "\"image_id\": 9, \"category_id\": 1, \"area\": 1, \"iscrowd\": 0, "
-                  "\"num_keypoints\": 0, \"bbox\": [0, 0, 1, 1], \"keypoints\": []}]}");
+  write_file(ann,
+             "{\"images\": [], \"categories\": [], \"annotations\": [{\"id\": 1, "
+             "\"image_id\": 9, \"category_id\": 1, \"area\": 1, \"iscrowd\": 0, "
+             "\"num_keypoints\": 0, \"bbox\": [0, 0, 1, 1], \"keypoints\": []}]}");
   r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("annotations[0]: \"image_id\" 9 is not in \"images\""), std::string::npos)
@@ -292,12 +296,14 @@ TEST(GstPoseEval, DeeplyNestedFilesAreAClearError) {
   // 80,000 levels crashed the tool inside json-glib (annotations and results).
   const std::string deep = path_in_tmp("deep.json");
   write_file(deep, "{\"images\": " + std::string(80000, '[') + std::string(80000, ']') + "}");
-  RunResult r = run_tool({"--annotations", deep, "--results", path_in_tmp("x.json"), "--evaluate-only"});
+  RunResult r =
+      run_tool({"--annotations", deep, "--results", path_in_tmp("x.json"), "--evaluate-only"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("malformed JSON: line 1, column 75: nesting deeper than 64 levels"),
             std::string::npos)
       << r.err;
-  r = run_tool({"--annotations", g_data + "/annotations.json", "--results", deep, "--evaluate-only"});
+  r = run_tool(
+      {"--annotations", g_data + "/annotations.json", "--results", deep, "--evaluate-only"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("cannot read the results: " + deep + ": malformed JSON"), std::string::npos)
       << r.err;
@@ -312,7 +318,8 @@ int main(int argc, char **argv) {
   g_tool = argv[1];
   const std::string shared = pose_test_shared_data_dir();
   const std::string d = shared + "/eval/coco_val2017_mmpose";
-  if (!shared.empty() && g_file_test((d + "/annotations.json").c_str(), G_FILE_TEST_EXISTS)) g_data = d;
+  if (!shared.empty() && g_file_test((d + "/annotations.json").c_str(), G_FILE_TEST_EXISTS))
+    g_data = d;
   if (g_data.empty()) {
     std::fprintf(stderr, "SKIP: shared data eval/coco_val2017_mmpose not found (looked in %s)\n",
                  GST_POSE_SHARED_DATA_DIR);

@@ -23,7 +23,8 @@ const std::vector<Pt> &coco_template() {
 std::vector<Pt> model_template(ModelType type) {
   const auto &c = coco_template();
   switch (type) {
-    case ModelType::kCoco18: return c;
+    case ModelType::kCoco18:
+      return c;
     case ModelType::kBody25: {
       // BODY_25 order: COCO's first 8, MidHip, then the rest shifted by one,
       // then the feet.
@@ -50,7 +51,8 @@ std::vector<Pt> model_template(ModelType type) {
 
 void clip_to_grid(TruthPerson &p, const FieldOptions &o) {
   for (size_t i = 0; i < p.x.size(); ++i) {
-    if (p.x[i] < 0 || p.y[i] < 0 || p.x[i] > o.grid_width - 1 || p.y[i] > o.grid_height - 1) p.visible[i] = false;
+    if (p.x[i] < 0 || p.y[i] < 0 || p.x[i] > o.grid_width - 1 || p.y[i] > o.grid_height - 1)
+      p.visible[i] = false;
   }
 }
 
@@ -67,7 +69,8 @@ TruthPerson template_person(const ModelDef &model, float x0, float y0, float sca
   return p;
 }
 
-Fields render_fields(const ModelDef &model, const std::vector<TruthPerson> &people, const FieldOptions &o) {
+Fields render_fields(const ModelDef &model, const std::vector<TruthPerson> &people,
+                     const FieldOptions &o) {
   Fields f;
   f.channels = model.layout.num_channels;
   f.height = o.grid_height;
@@ -86,8 +89,10 @@ Fields render_fields(const ModelDef &model, const std::vector<TruthPerson> &peop
     for (const TruthPerson &p : people) {
       if (!p.visible[static_cast<size_t>(part)]) continue;
       const float px = p.x[static_cast<size_t>(part)], py = p.y[static_cast<size_t>(part)];
-      for (int y = std::max(0, static_cast<int>(py) - reach); y <= std::min(f.height - 1, static_cast<int>(py) + reach + 1); ++y)
-        for (int x = std::max(0, static_cast<int>(px) - reach); x <= std::min(f.width - 1, static_cast<int>(px) + reach + 1); ++x) {
+      for (int y = std::max(0, static_cast<int>(py) - reach);
+           y <= std::min(f.height - 1, static_cast<int>(py) + reach + 1); ++y)
+        for (int x = std::max(0, static_cast<int>(px) - reach);
+             x <= std::min(f.width - 1, static_cast<int>(px) + reach + 1); ++x) {
           const float d2 = (x - px) * (x - px) + (y - py) * (y - py);
           float &v = m[y * f.width + x];
           v = std::max(v, o.peak_value * std::exp(-d2 / two_s2));
@@ -98,7 +103,8 @@ Fields render_fields(const ModelDef &model, const std::vector<TruthPerson> &peop
     float *bg = ch(model.layout.background);
     for (size_t i = 0; i < plane; ++i) {
       float mx = 0;
-      for (int part = 0; part < model.num_parts(); ++part) mx = std::max(mx, ch(model.layout.heatmap_offset + part)[i]);
+      for (int part = 0; part < model.num_parts(); ++part)
+        mx = std::max(mx, ch(model.layout.heatmap_offset + part)[i]);
       bg[i] = std::max(0.f, 1.f - mx);
     }
   }
@@ -117,9 +123,11 @@ Fields render_fields(const ModelDef &model, const std::vector<TruthPerson> &peop
       if (len < 1e-6f) continue;
       const float ux = dx / len, uy = dy / len;
       const int x0 = std::max(0, static_cast<int>(std::floor(std::min(ax, p.x[b]) - o.limb_width)));
-      const int x1 = std::min(f.width - 1, static_cast<int>(std::ceil(std::max(ax, p.x[b]) + o.limb_width)));
+      const int x1 =
+          std::min(f.width - 1, static_cast<int>(std::ceil(std::max(ax, p.x[b]) + o.limb_width)));
       const int y0 = std::max(0, static_cast<int>(std::floor(std::min(ay, p.y[b]) - o.limb_width)));
-      const int y1 = std::min(f.height - 1, static_cast<int>(std::ceil(std::max(ay, p.y[b]) + o.limb_width)));
+      const int y1 =
+          std::min(f.height - 1, static_cast<int>(std::ceil(std::max(ay, p.y[b]) + o.limb_width)));
       for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
           const float t = std::clamp(((x - ax) * ux + (y - ay) * uy) / len, 0.f, 1.f);

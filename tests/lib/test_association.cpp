@@ -36,7 +36,8 @@ struct Scene {
 
 TEST(Association, OnePersonFromAChain) {
   Scene s;
-  const int neck = s.add(1, 5, 2), rsh = s.add(2, 4, 2), rel = s.add(3, 4, 4), rwr = s.add(4, 4, 6, 0.5f);
+  const int neck = s.add(1, 5, 2), rsh = s.add(2, 4, 2), rel = s.add(3, 4, 4),
+            rwr = s.add(4, 4, 6, 0.5f);
   s.connect(1, neck, 2, rsh, 0.9f);
   s.connect(2, rsh, 3, rel, 0.8f);
   s.connect(3, rel, 4, rwr, 0.7f);
@@ -182,13 +183,14 @@ TEST(Association, MaxPeopleKeepsScoreTimesSqrtArea) {
   p.min_score = 0;
   // Three 3-part people: A small and confident, B big, C small and weak.
   auto person = [&](float x, float y, float size, float peak, float paf) {
-    const int n = s.add(1, x, y, peak), a = s.add(2, x - size, y, peak), e = s.add(3, x - size, y + size, peak);
+    const int n = s.add(1, x, y, peak), a = s.add(2, x - size, y, peak),
+              e = s.add(3, x - size, y + size, peak);
     s.connect(1, n, 2, a, paf);
     s.connect(2, a, 3, e, paf);
   };
-  person(5, 2, 1, 1.0f, 1.0f);    // score 5, area 1 -> 5
-  person(20, 2, 6, 0.6f, 0.6f);   // score 3, area 36 -> 18
-  person(40, 2, 1, 0.3f, 0.3f);   // score 1.5, area 1 -> 1.5
+  person(5, 2, 1, 1.0f, 1.0f);   // score 5, area 1 -> 5
+  person(20, 2, 6, 0.6f, 0.6f);  // score 3, area 36 -> 18
+  person(40, 2, 1, 0.3f, 0.3f);  // score 1.5, area 1 -> 1.5
   ASSERT_EQ(s.run(p).size(), 3u);
   p.max_people = 1;
   auto people = s.run(p);

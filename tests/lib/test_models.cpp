@@ -46,7 +46,8 @@ TEST(Models, TablesAreConsistent) {
     std::set<int> touched;
     for (const auto &rp : m->render_pairs) touched.insert({rp[0], rp[1]});
     EXPECT_EQ(static_cast<int>(touched.size()), m->num_parts());
-    EXPECT_EQ(m->render_pairs.size(), static_cast<size_t>(m->num_parts() - 1)) << "render pairs form a tree";
+    EXPECT_EQ(m->render_pairs.size(), static_cast<size_t>(m->num_parts() - 1))
+        << "render pairs form a tree";
   }
 }
 

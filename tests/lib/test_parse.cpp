@@ -35,10 +35,11 @@ CellTransform frame_transform() {
 
 // Every truth person must match one parsed person: the same visible parts,
 // each within tolerance in frame pixels; no extra people.
-::testing::AssertionResult same_people(const std::vector<TruthPerson> &truth, const std::vector<Person> &got,
-                                       const CellTransform &t) {
+::testing::AssertionResult same_people(const std::vector<TruthPerson> &truth,
+                                       const std::vector<Person> &got, const CellTransform &t) {
   if (truth.size() != got.size())
-    return ::testing::AssertionFailure() << "expected " << truth.size() << " people, got " << got.size();
+    return ::testing::AssertionFailure()
+           << "expected " << truth.size() << " people, got " << got.size();
   std::vector<bool> used(got.size(), false);
   float worst = 0;
   for (size_t i = 0; i < truth.size(); ++i) {
@@ -56,7 +57,8 @@ CellTransform frame_transform() {
           break;
         }
         if (!tp.visible[k]) continue;
-        const float ex = static_cast<float>(t.to_frame_x(tp.x[k])), ey = static_cast<float>(t.to_frame_y(tp.y[k]));
+        const float ex = static_cast<float>(t.to_frame_x(tp.x[k])),
+                    ey = static_cast<float>(t.to_frame_y(tp.y[k]));
         const float d = std::hypot(p.keypoints[k].x - ex, p.keypoints[k].y - ey);
         person_worst = std::max(person_worst, d);
         if (d > kTolerancePx) {
@@ -72,8 +74,9 @@ CellTransform frame_transform() {
     if (!found) {
       int visible = 0;
       for (bool v : tp.visible) visible += v;
-      return ::testing::AssertionFailure() << "truth person " << i << " (" << visible << " visible parts, neck at "
-                                           << tp.x[1] << "," << tp.y[1] << ") not found:" << why.str();
+      return ::testing::AssertionFailure()
+             << "truth person " << i << " (" << visible << " visible parts, neck at " << tp.x[1]
+             << "," << tp.y[1] << ") not found:" << why.str();
     }
   }
   return ::testing::AssertionSuccess() << "worst error " << worst << " px";
@@ -97,7 +100,8 @@ void keep_connected(const ModelDef &m, TruthPerson &tp) {
       ++size;
       for (const LimbDef &l : m.limbs) {
         const int q = l.part_a == p ? l.part_b : l.part_b == p ? l.part_a : -1;
-        if (q < 0 || !tp.visible[static_cast<size_t>(q)] || comp[static_cast<size_t>(q)] >= 0) continue;
+        if (q < 0 || !tp.visible[static_cast<size_t>(q)] || comp[static_cast<size_t>(q)] >= 0)
+          continue;
         comp[static_cast<size_t>(q)] = start;
         stack.push_back(q);
       }
@@ -167,8 +171,8 @@ TEST_P(ParseSynthetic, FortyPeople) {
   std::uniform_real_distribution<float> sub(0.f, 0.8f);
   for (int row = 0; row < 5; ++row)
     for (int col = 0; col < 8; ++col)
-      truth.push_back(testing::template_person(model(), col * 6.75f + 1.0f + sub(rng_), row * 9.2f + 0.2f + sub(rng_),
-                                               1.0f, 0.15f, rng_));
+      truth.push_back(testing::template_person(model(), col * 6.75f + 1.0f + sub(rng_),
+                                               row * 9.2f + 0.2f + sub(rng_), 1.0f, 0.15f, rng_));
   ASSERT_EQ(truth.size(), 40u);
   check(truth);
 }
@@ -180,7 +184,8 @@ TEST_P(ParseSynthetic, PeopleTouchingTheBorders) {
   // Top edge: the eyes on the first row.
   truth.push_back(testing::template_person(model(), 20.2f, -0.5f, 1.5f, 0.f, rng_));
   // Bottom-right corner: feet on the last row, left wrist on the last column.
-  TruthPerson br = testing::template_person(model(), 53.f - 3.7f * 1.4f, 45.f - 7.45f * 1.4f, 1.4f, 0.f, rng_);
+  TruthPerson br =
+      testing::template_person(model(), 53.f - 3.7f * 1.4f, 45.f - 7.45f * 1.4f, 1.4f, 0.f, rng_);
   truth.push_back(br);
   for (const TruthPerson &p : truth)
     for (bool v : p.visible) ASSERT_TRUE(v) << "test setup: all parts inside";
@@ -223,20 +228,25 @@ TEST_P(ParseSynthetic, CrossingLimbs) {
   const float ax = a.x[el], ay = a.y[el], adx = a.x[wr] - ax, ady = a.y[wr] - ay;
   const float bx = b.x[el], by = b.y[el], bdx = b.x[wr] - bx, bdy = b.y[wr] - by;
   const float den = adx * bdy - ady * bdx;
-  const float ta = ((bx - ax) * bdy - (by - ay) * bdx) / den, tb = ((bx - ax) * ady - (by - ay) * adx) / den;
+  const float ta = ((bx - ax) * bdy - (by - ay) * bdx) / den,
+              tb = ((bx - ax) * ady - (by - ay) * adx) / den;
   ASSERT_TRUE(ta > 0 && ta < 1 && tb > 0 && tb < 1) << "test setup: limbs must cross";
   check({a, b});
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ParseSynthetic,
-                         ::testing::Values(Case{ModelType::kCoco18, "coco18"}, Case{ModelType::kBody25, "body25"},
+                         ::testing::Values(Case{ModelType::kCoco18, "coco18"},
+                                           Case{ModelType::kBody25, "body25"},
                                            Case{ModelType::kMpi15, "mpi15"}),
-                         [](const ::testing::TestParamInfo<Case> &i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<Case> &i) {
+                           return std::string(i.param.name);
+                         });
 
 TEST(ParseSyntheticHwc, SameResultFromHwcLayout) {
   const ModelDef &m = model_def(ModelType::kCoco18);
   std::mt19937 rng(7);
-  const Fields f = testing::render_fields(m, {testing::template_person(m, 12.2f, 9.7f, 2.f, 0.2f, rng)});
+  const Fields f =
+      testing::render_fields(m, {testing::template_person(m, 12.2f, 9.7f, 2.f, 0.2f, rng)});
   std::vector<float> hwc(f.data.size());
   for (int c = 0; c < f.channels; ++c)
     for (int y = 0; y < f.height; ++y)
@@ -245,7 +255,8 @@ TEST(ParseSyntheticHwc, SameResultFromHwcLayout) {
             f.data[(static_cast<size_t>(c) * f.height + y) * f.width + x];
   const CellTransform t = frame_transform();
   const ParseResult a = parse(m, f.view(), t, ParseParams{}, 8.f);
-  const ParseResult b = parse(m, TensorView::hwc(hwc.data(), f.channels, f.height, f.width), t, ParseParams{}, 8.f);
+  const ParseResult b =
+      parse(m, TensorView::hwc(hwc.data(), f.channels, f.height, f.width), t, ParseParams{}, 8.f);
   ASSERT_TRUE(a.ok() && b.ok());
   ASSERT_EQ(a.people.size(), 1u);
   ASSERT_EQ(b.people.size(), 1u);
@@ -305,7 +316,8 @@ TEST(ParseErrors, EmptyTensor) {
 TEST(ParseErrors, ChannelMismatchNamesBothCounts) {
   const ModelDef &m = model_def(ModelType::kCoco18);
   std::vector<float> d(44 * 46 * 54, 0.f);
-  const ParseResult r = parse(m, TensorView::chw(d.data(), 44, 46, 54), CellTransform{}, ParseParams{});
+  const ParseResult r =
+      parse(m, TensorView::chw(d.data(), 44, 46, 54), CellTransform{}, ParseParams{});
   EXPECT_EQ(r.status, ParseStatus::kChannelMismatch);
   EXPECT_NE(r.error.find("57"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("44"), std::string::npos) << r.error;
@@ -339,10 +351,13 @@ TEST(ParseErrors, BadParams) {
   ParseResult r = status_with([](ParseParams &p) { p.min_above_fraction = 1.5f; });
   EXPECT_EQ(r.status, ParseStatus::kBadParams);
   EXPECT_NE(r.error.find("min-above-fraction"), std::string::npos) << r.error;
-  EXPECT_EQ(status_with([](ParseParams &p) { p.peak_threshold = NAN; }).status, ParseStatus::kBadParams);
+  EXPECT_EQ(status_with([](ParseParams &p) { p.peak_threshold = NAN; }).status,
+            ParseStatus::kBadParams);
   EXPECT_EQ(status_with([](ParseParams &p) { p.max_people = -1; }).status, ParseStatus::kBadParams);
-  EXPECT_EQ(status_with([](ParseParams &p) { p.max_peaks_per_part = 0; }).status, ParseStatus::kBadParams);
-  EXPECT_EQ(status_with([](ParseParams &p) { p.refine_radius = -1; }).status, ParseStatus::kBadParams);
+  EXPECT_EQ(status_with([](ParseParams &p) { p.max_peaks_per_part = 0; }).status,
+            ParseStatus::kBadParams);
+  EXPECT_EQ(status_with([](ParseParams &p) { p.refine_radius = -1; }).status,
+            ParseStatus::kBadParams);
   EXPECT_EQ(status_with([](ParseParams &p) { p.min_parts = -2; }).status, ParseStatus::kBadParams);
   EXPECT_EQ(parse(m, v, CellTransform{}, ParseParams{}, 0.f).status, ParseStatus::kBadParams);
   CellTransform zero;

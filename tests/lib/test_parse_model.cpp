@@ -35,8 +35,8 @@ pose::ParseResult parse_image(const std::string &name) {
   v.strides[0] = img.step[0];
   pose::RunResult run;
   EXPECT_TRUE(runner->run(v, &run, &error)) << error;
-  const pose::TensorView t =
-      pose::TensorView::chw(run.tensor.ptr<float>(), run.tensor.size[0], run.tensor.size[1], run.tensor.size[2]);
+  const pose::TensorView t = pose::TensorView::chw(run.tensor.ptr<float>(), run.tensor.size[0],
+                                                   run.tensor.size[1], run.tensor.size[2]);
   const pose::ModelDef &m = pose::model_def(pose::ModelType::kCoco18);
   return pose::parse(m, t, run.transform, pose::ParseParams::defaults_for(m.type), run.stride);
 }

@@ -63,7 +63,8 @@ TEST(Peaks, GaussianBetweenCells) {
   Map m(10, 14);
   for (int y = 0; y < 10; ++y)
     for (int x = 0; x < 14; ++x)
-      m.at(y, x) = std::exp(-((x - 6.5f) * (x - 6.5f) + (y - 4.25f) * (y - 4.25f)) / (2 * 0.55f * 0.55f));
+      m.at(y, x) =
+          std::exp(-((x - 6.5f) * (x - 6.5f) + (y - 4.25f) * (y - 4.25f)) / (2 * 0.55f * 0.55f));
   const auto p = m.peaks();
   ASSERT_EQ(p.size(), 1u);
   EXPECT_NEAR(p[0].x, 6.5f, 0.03f);

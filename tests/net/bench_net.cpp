@@ -96,11 +96,12 @@ bool element_step(pose::NetRunner &r, const Frame &f, GstBuffer *buf) {
   std::string e;
   if (!r.run(f.view(), &res, &e)) return false;
   auto *keep = new cv::Mat(res.tensor);
-  GBytes *bytes = g_bytes_new_with_free_func(keep->data, keep->total() * keep->elemSize(),
-                                             [](gpointer p) { delete static_cast<cv::Mat *>(p); }, keep);
-  GstPoseTensorMeta *m = gst_buffer_add_pose_tensor_meta(buf, bytes, GST_POSE_MODEL_TYPE_COCO_18,
-                                                         res.tensor.size[0], res.tensor.size[1],
-                                                         res.tensor.size[2]);
+  GBytes *bytes = g_bytes_new_with_free_func(
+      keep->data, keep->total() * keep->elemSize(),
+      [](gpointer p) { delete static_cast<cv::Mat *>(p); }, keep);
+  GstPoseTensorMeta *m =
+      gst_buffer_add_pose_tensor_meta(buf, bytes, GST_POSE_MODEL_TYPE_COCO_18, res.tensor.size[0],
+                                      res.tensor.size[1], res.tensor.size[2]);
   m->scale_x = res.transform.scale_x;
   g_bytes_unref(bytes);
   gst_buffer_remove_meta(buf, &m->meta);
@@ -111,8 +112,9 @@ void label(benchmark::State &state, pose::NetRunner &r) {
   pose::RunResult res;
   std::string e;
   r.run(g_frames[0].view(), &res, &e);
-  state.SetLabel(std::string(state.range(0) ? "opencl " : "cpu ") + std::to_string(res.geometry.net_width) +
-                 "x" + std::to_string(res.geometry.net_height) + " threads=" + std::to_string(state.range(2)));
+  state.SetLabel(
+      std::string(state.range(0) ? "opencl " : "cpu ") + std::to_string(res.geometry.net_width) +
+      "x" + std::to_string(res.geometry.net_height) + " threads=" + std::to_string(state.range(2)));
 }
 
 void BM_Forward(benchmark::State &state) {
@@ -189,7 +191,8 @@ int main(int argc, char **argv) {
   // What posepaf device=opencl sets: PoCL's CPU device is the only one here.
   for (const auto &e : pose::opencl_environment_defaults()) setenv(e.name, e.value, 0);
   if (pose::default_model_path().empty() || !load_frames(8)) {
-    fprintf(stderr, "SKIP: needs the default model (scripts/fetch-model.sh) and ../shared/data/video\n");
+    fprintf(stderr,
+            "SKIP: needs the default model (scripts/fetch-model.sh) and ../shared/data/video\n");
     return 77;
   }
   benchmark::Initialize(&argc, argv);

@@ -23,12 +23,18 @@ struct RefTensor {
 inline float ref_activate(const pose::net::Activation &a, float v) {
   using pose::net::ActivationKind;
   switch (a.kind) {
-    case ActivationKind::kNone: return v;
-    case ActivationKind::kRelu: return v > 0 ? v : 0;
-    case ActivationKind::kClip: return std::min(std::max(v, a.lo), a.hi);
-    case ActivationKind::kElu: return v > 0 ? v : a.alpha * (std::exp(v) - 1);
-    case ActivationKind::kSigmoid: return 1 / (1 + std::exp(-v));
-    case ActivationKind::kTanh: return std::tanh(v);
+    case ActivationKind::kNone:
+      return v;
+    case ActivationKind::kRelu:
+      return v > 0 ? v : 0;
+    case ActivationKind::kClip:
+      return std::min(std::max(v, a.lo), a.hi);
+    case ActivationKind::kElu:
+      return v > 0 ? v : a.alpha * (std::exp(v) - 1);
+    case ActivationKind::kSigmoid:
+      return 1 / (1 + std::exp(-v));
+    case ActivationKind::kTanh:
+      return std::tanh(v);
   }
   return v;
 }
@@ -43,8 +49,10 @@ inline float ref_resize_coord(pose::net::ResizeCoordinates mode, int o, int in, 
   using pose::net::ResizeCoordinates;
   const float scale = static_cast<float>(out) / in;
   switch (mode) {
-    case ResizeCoordinates::kAsymmetric: return o / scale;
-    case ResizeCoordinates::kHalfPixel: return std::max((o + 0.5f) / scale - 0.5f, 0.0f);
+    case ResizeCoordinates::kAsymmetric:
+      return o / scale;
+    case ResizeCoordinates::kHalfPixel:
+      return std::max((o + 0.5f) / scale - 0.5f, 0.0f);
     case ResizeCoordinates::kAlignCorners:
       return out > 1 ? o * static_cast<float>(in - 1) / (out - 1) : 0.0f;
   }
@@ -68,7 +76,9 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
     o.data.assign(static_cast<size_t>(o.c) * o.h * o.w, 0.0f);
     const RefTensor *x = n.inputs.empty() ? nullptr : &v[n.inputs[0]];
     switch (n.op) {
-      case OpKind::kInput: o = input; break;
+      case OpKind::kInput:
+        o = input;
+        break;
       case OpKind::kConvolution: {
         int t, l, b, r;
         resolve_padding(n, x->h, x->w, &t, &l, &b, &r);
@@ -101,9 +111,9 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
         for (int c = 0; c < o.c; ++c)
           for (int y = 0; y < o.h; ++y)
             for (int xx = 0; xx < o.w; ++xx)
-              o.at(c, y, xx) = ref_activate(n.activation, x->at(c, y, xx) *
-                                                              ref_per_channel(n.scale, c, 1.0f) +
-                                                          ref_per_channel(n.shift, c, 0.0f));
+              o.at(c, y, xx) =
+                  ref_activate(n.activation, x->at(c, y, xx) * ref_per_channel(n.scale, c, 1.0f) +
+                                                 ref_per_channel(n.shift, c, 0.0f));
         break;
       case OpKind::kMeanVarianceNorm:
         for (int c = 0; c < o.c; ++c) {
@@ -112,9 +122,11 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
             for (int xx = 0; xx < o.w; ++xx) sum += x->at(c, y, xx);
           const double mean = sum / (static_cast<double>(o.h) * o.w);
           for (int y = 0; y < o.h; ++y)
-            for (int xx = 0; xx < o.w; ++xx) sq += (x->at(c, y, xx) - mean) * (x->at(c, y, xx) - mean);
+            for (int xx = 0; xx < o.w; ++xx)
+              sq += (x->at(c, y, xx) - mean) * (x->at(c, y, xx) - mean);
           const double inv = 1.0 / std::sqrt(sq / (static_cast<double>(o.h) * o.w) + n.epsilon);
-          const float sc = ref_per_channel(n.scale, c, 1.0f), sh = ref_per_channel(n.shift, c, 0.0f);
+          const float sc = ref_per_channel(n.scale, c, 1.0f),
+                      sh = ref_per_channel(n.shift, c, 0.0f);
           for (int y = 0; y < o.h; ++y)
             for (int xx = 0; xx < o.w; ++xx)
               o.at(c, y, xx) = ref_activate(
@@ -173,13 +185,14 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
                   sum += x->at(c, iy, ix);
                   ++count;
                 }
-              o.at(c, oy, ox) = n.op == OpKind::kMaxPool ? best
-                                                         : static_cast<float>(sum / std::max(count, 1));
+              o.at(c, oy, ox) =
+                  n.op == OpKind::kMaxPool ? best : static_cast<float>(sum / std::max(count, 1));
             }
         break;
       }
       case OpKind::kActivation:
-        for (size_t i = 0; i < o.data.size(); ++i) o.data[i] = ref_activate(n.activation, x->data[i]);
+        for (size_t i = 0; i < o.data.size(); ++i)
+          o.data[i] = ref_activate(n.activation, x->data[i]);
         break;
     }
   }

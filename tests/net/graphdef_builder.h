@@ -90,7 +90,9 @@ class TfNode {
     p_.message(5, Proto().bytes_field(1, key).message(2, value));
     return *this;
   }
-  TfNode &attr_s(const std::string &key, const std::string &s) { return attr(key, Proto().bytes_field(2, s)); }
+  TfNode &attr_s(const std::string &key, const std::string &s) {
+    return attr(key, Proto().bytes_field(2, s));
+  }
   TfNode &attr_i(const std::string &key, std::int64_t i) {
     return attr(key, Proto().varint_field(3, static_cast<std::uint64_t>(i)));
   }
@@ -121,7 +123,9 @@ class GraphDefBuilder {
     return nodes_.back();
   }
   TfNode &placeholder(const std::string &name, int channels) {
-    return node(name, "Placeholder").attr_type("dtype", 1).attr_shape("shape", {-1, -1, -1, channels});
+    return node(name, "Placeholder")
+        .attr_type("dtype", 1)
+        .attr_shape("shape", {-1, -1, -1, channels});
   }
   TfNode &const_floats(const std::string &name, const std::vector<std::int64_t> &dims,
                        const std::vector<float> &v) {

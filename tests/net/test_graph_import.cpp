@@ -162,7 +162,8 @@ TEST_P(ShippedModelGraph, OpenCvNetOfTheGraphMatchesTodaysLoader) {
   ASSERT_TRUE(pose::net::import_graph(path, "", options, &graph, &error)) << error;
   pose::LoadOptions load;
   load.tflite_real_input = real_input;
-  const bool is_default = GetParam().preset && std::string(GetParam().preset) == "mobilenet-v2-small";
+  const bool is_default =
+      GetParam().preset && std::string(GetParam().preset) == "mobilenet-v2-small";
   for (const cv::Size size : {cv::Size(432, 368), cv::Size(656, 368)}) {
     if (size.width != 432 && !is_default) continue;
     const cv::Mat blob = frame_blob(size.width, size.height);
@@ -181,9 +182,10 @@ TEST_P(ShippedModelGraph, OpenCvNetOfTheGraphMatchesTodaysLoader) {
     double abs_error = 0, range = 0;
     const double rel = max_rel_error(want, got, &channel, &abs_error, &range);
     EXPECT_LT(rel, 1e-4) << "channel " << channel << " of " << path << " at " << size;
-    std::printf("%s at %dx%d through build_opencv_net: max error %.2e of the channel range "
-                "(channel %d: %.2e of %.3g)\n",
-                path.c_str(), size.width, size.height, rel, channel, abs_error, range);
+    std::printf(
+        "%s at %dx%d through build_opencv_net: max error %.2e of the channel range "
+        "(channel %d: %.2e of %.3g)\n",
+        path.c_str(), size.width, size.height, rel, channel, abs_error, range);
   }
 }
 

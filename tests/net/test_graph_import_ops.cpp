@@ -65,7 +65,8 @@ int count_ops(const Graph &g, OpKind op) {
 constexpr int kConv2d = 3, kDepthwise = 4, kConcat = 2, kResizeBilinear = 23, kAdd = 0,
               kMaxPool = 17, kAvgPool = 1, kMul = 18;
 
-Graph tflite_graph(const std::vector<std::uint8_t> &model, const pose::TfliteImportOptions &o = {}) {
+Graph tflite_graph(const std::vector<std::uint8_t> &model,
+                   const pose::TfliteImportOptions &o = {}) {
   Graph g;
   std::string error;
   EXPECT_TRUE(pose::net::tflite_to_graph(model.data(), model.size(), o, &g, &error)) << error;
@@ -123,7 +124,8 @@ std::vector<std::uint8_t> tflite_conv(int h, int w, int cin, int cout, int k, in
   const int out = b.tensor({1, oh, ow, cout}, tflite::TensorType_FLOAT32, "out");
   if (depthwise) {
     auto o = tflite::CreateDepthwiseConv2DOptions(b.fbb(), pad, stride, stride, cout / cin, act);
-    b.op(kDepthwise, {in, f, bias}, {out}, tflite::BuiltinOptions_DepthwiseConv2DOptions, o.Union());
+    b.op(kDepthwise, {in, f, bias}, {out}, tflite::BuiltinOptions_DepthwiseConv2DOptions,
+         o.Union());
   } else {
     auto o = tflite::CreateConv2DOptions(b.fbb(), pad, stride, stride, act);
     b.op(kConv2d, {in, f, bias}, {out}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
@@ -450,8 +452,14 @@ TEST(TfGraph, FusedBatchNormFoldsIntoTheConvolution) {
   b.const_floats("mean", {2}, {0.5f, -1.0f});
   b.const_floats("var", {2}, {4.0f, 0.25f});
   b.conv("conv", "image", "w", 1);
-  b.node("bn", "FusedBatchNorm").input("conv").input("gamma").input("beta").input("mean")
-      .input("var").attr_f("epsilon", 0.0f).attr_b("is_training", false);
+  b.node("bn", "FusedBatchNorm")
+      .input("conv")
+      .input("gamma")
+      .input("beta")
+      .input("mean")
+      .input("var")
+      .attr_f("epsilon", 0.0f)
+      .attr_b("is_training", false);
   const Graph g = tf_graph(b.finish());
   ASSERT_EQ(g.nodes.size(), 2u);
   // x = 3: channel 0: (3 - 0.5) / 2 * 2 + 1 = 3.5; channel 1: (-6 + 1) / 0.5 * 0.5 = -5.
@@ -471,8 +479,14 @@ TEST(TfGraph, TrainingBatchNormIsAPerFrameNormalisation) {
   b.const_floats("beta", {1}, {1.0f});
   b.const_floats("empty", {0}, {});
   b.conv("conv", "image", "w", 1);
-  b.node("bn", "FusedBatchNorm").input("conv").input("gamma").input("beta").input("empty")
-      .input("empty").attr_f("epsilon", 0.001f).attr_b("is_training", true);
+  b.node("bn", "FusedBatchNorm")
+      .input("conv")
+      .input("gamma")
+      .input("beta")
+      .input("empty")
+      .input("empty")
+      .attr_f("epsilon", 0.001f)
+      .attr_b("is_training", true);
   b.node("relu", "Relu").input("bn");
   const Graph g = tf_graph(b.finish());
   ASSERT_EQ(g.nodes.size(), 3u);
@@ -483,8 +497,8 @@ TEST(TfGraph, TrainingBatchNormIsAPerFrameNormalisation) {
   const RefTensor out = run_graph(g, chw_from_nhwc(1, 4, 1, {1, 2, 3, 4}));
   // mean 2.5, std sqrt(1.25): (x - 2.5) / 1.118 * 2 / sqrt(1.001) + 1, then ReLU.
   const float s = 2.0f / std::sqrt(1.001f) / std::sqrt(1.25f);
-  const float want[] = {std::max(0.0f, -1.5f * s + 1), std::max(0.0f, -0.5f * s + 1),
-                        0.5f * s + 1, 1.5f * s + 1};
+  const float want[] = {std::max(0.0f, -1.5f * s + 1), std::max(0.0f, -0.5f * s + 1), 0.5f * s + 1,
+                        1.5f * s + 1};
   for (int x = 0; x < 4; ++x) EXPECT_NEAR(out.at(0, 0, x), want[x], 1e-5) << x;
 
   // TensorFlow's own formula: (x - 2.5) / sqrt(1.25 + 0.001) * 2 + 1.
@@ -548,8 +562,11 @@ TEST(TfGraph, IdentityIsAnAliasThatNothingFusesThrough) {
   b.conv("conv", "image", "w_read", 1);
   b.node("id", "Identity").input("conv");
   b.node("relu", "Relu").input("id");
-  b.node("pool", "MaxPool").input("relu").attr_ints("ksize", {1, 2, 2, 1})
-      .attr_ints("strides", {1, 2, 2, 1}).attr_s("padding", "VALID");
+  b.node("pool", "MaxPool")
+      .input("relu")
+      .attr_ints("ksize", {1, 2, 2, 1})
+      .attr_ints("strides", {1, 2, 2, 1})
+      .attr_s("padding", "VALID");
   const Graph g = tf_graph(b.finish());
   ASSERT_EQ(g.nodes.size(), 4u);  // input, conv, relu (not fused through the Identity), pool
   EXPECT_EQ(g.nodes[2].op, OpKind::kActivation);
@@ -584,7 +601,8 @@ TEST(TfGraph, UnsupportedAndInconsistentGraphsAreClearErrors) {
     return b.finish();
   };
   std::string e = tf_error(with([](GraphDefBuilder &b) { b.node("sq", "Square").input("image"); }));
-  EXPECT_NE(e.find("node 'sq' (Square): operator 'Square' is not supported"), std::string::npos) << e;
+  EXPECT_NE(e.find("node 'sq' (Square): operator 'Square' is not supported"), std::string::npos)
+      << e;
   e = tf_error(with([](GraphDefBuilder &b) { b.node("r", "Relu").input("missing"); }));
   EXPECT_NE(e.find("input 'missing' is not a node"), std::string::npos) << e;
   e = tf_error(with([](GraphDefBuilder &b) { b.node("r", "Relu").input("image:1"); }));

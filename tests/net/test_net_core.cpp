@@ -40,7 +40,8 @@ std::string node(const std::string &name, const std::string &op,
 
 std::string strides_attr(int s) {
   return "  attr {\n    key: \"strides\"\n    value {\n      list {\n        i: 1\n        i: " +
-         std::to_string(s) + "\n        i: " + std::to_string(s) + "\n        i: 1\n      }\n    }\n  }\n";
+         std::to_string(s) + "\n        i: " + std::to_string(s) +
+         "\n        i: 1\n      }\n    }\n  }\n";
 }
 
 // image -> conv s2 (a) -> conv s2 (b) -> conv s2 (c); resize(c, shape(a)[1:3])
@@ -66,7 +67,8 @@ TEST(TfGraphPatch, PatchesRunTimeSizedResizesWithStrideRatio) {
   EXPECT_EQ(r.text.find("op: \"Shape\""), std::string::npos);
   EXPECT_EQ(r.text.find("op: \"StridedSlice\""), std::string::npos);
   EXPECT_EQ(r.text.find("name: \"w\""), std::string::npos);
-  EXPECT_NE(r.text.find("input: \"up/gst_pose_zoom_h\"\n  input: \"up/gst_pose_zoom_w\""), std::string::npos);
+  EXPECT_NE(r.text.find("input: \"up/gst_pose_zoom_h\"\n  input: \"up/gst_pose_zoom_w\""),
+            std::string::npos);
   EXPECT_NE(r.text.find("int_val: 4"), std::string::npos);
   EXPECT_NE(r.text.find("versions {\n  producer: 27\n}"), std::string::npos);
   EXPECT_NE(r.text.find("name: \"out\""), std::string::npos);
@@ -128,8 +130,8 @@ TEST(ScaleLevels, OpenPoseRounding) {
   ASSERT_EQ(l.size(), 3u);
   EXPECT_EQ(l[1].net_width, 320);  // floor(324 / 16) * 16
   EXPECT_EQ(l[1].net_height, 272);
-  EXPECT_EQ(l[2].net_width, 208);  // 216
-  EXPECT_EQ(l[2].net_height, 176);  // 184
+  EXPECT_EQ(l[2].net_width, 208);                                  // 216
+  EXPECT_EQ(l[2].net_height, 176);                                 // 184
   EXPECT_TRUE(pose::scale_levels(432, 368, 5, 0.25, &e).empty());  // scale 0 at i = 4
   EXPECT_FALSE(e.empty());
 }
@@ -257,13 +259,14 @@ TEST(Preprocess, LetterboxMapsBackExactly) {
   g.grid_height = 46;
   cv::Mat blob;
   std::string e;
-  ASSERT_TRUE(pre.run(view_of(img, pose::PixelFormat::kBgr), pose::openpose_input_spec(), g, &blob, &e));
+  ASSERT_TRUE(
+      pre.run(view_of(img, pose::PixelFormat::kBgr), pose::openpose_input_spec(), g, &blob, &e));
   EXPECT_EQ(g.content_width, 432);
   EXPECT_EQ(g.content_height, 216);
   EXPECT_EQ(g.content_x, 0);
   cv::Mat p0 = blob_plane(blob, 0);
-  EXPECT_NEAR(p0.at<float>(300, 100), -0.5f, 1e-6);          // padding
-  EXPECT_NEAR(p0.at<float>(10, 10), -0.5f, 1e-6);            // black content
+  EXPECT_NEAR(p0.at<float>(300, 100), -0.5f, 1e-6);  // padding
+  EXPECT_NEAR(p0.at<float>(10, 10), -0.5f, 1e-6);    // black content
   // Block centre (424.5, 124.5) in the frame -> net (305.64, 89.64).
   EXPECT_NEAR(p0.at<float>(90, 306), 255.f / 256 - 0.5f, 1e-6);
   // The cell transform of compute_geometry agrees with the resize: the net
@@ -283,7 +286,8 @@ TEST(ScaleMerger, OneScaleIsIdentityAndAlignsByContent) {
     for (int k = 0; k < c; ++k)
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-          m.at<float>(k, y, x) = static_cast<float>(0.01 * t.to_frame_x(x) - 0.02 * t.to_frame_y(y) + k);
+          m.at<float>(k, y, x) =
+              static_cast<float>(0.01 * t.to_frame_x(x) - 0.02 * t.to_frame_y(y) + k);
     return m;
   };
   pose::NetGeometry g0, g1;
@@ -303,7 +307,8 @@ TEST(ScaleMerger, OneScaleIsIdentityAndAlignsByContent) {
   // Inside scale 1's content area the average equals the function itself.
   double worst = 0;
   for (int y = 2; y < 36; ++y)
-    for (int x = 2; x < 40; ++x) worst = std::max(worst, double(std::fabs(r.at<float>(1, y, x) - a.at<float>(1, y, x))));
+    for (int x = 2; x < 40; ++x)
+      worst = std::max(worst, double(std::fabs(r.at<float>(1, y, x) - a.at<float>(1, y, x))));
   EXPECT_LT(worst, 1e-4);
   const int bad[] = {4, 34, 40};
   EXPECT_FALSE(m.add(cv::Mat(3, bad, CV_32F, cv::Scalar(0)), t1, &e));
@@ -392,7 +397,8 @@ TEST(LoadNetwork, ClearErrorsForBadFiles) {
 
   // Weights that do not match the prototxt: fail at load or at the probe.
   ASSERT_TRUE(tiny::write_caffe(dir, "mismatch", 78, 44));
-  cv::dnn::Net net = pose::load_network(dir + "/mismatch.caffemodel", dir + "/mismatch.prototxt", &e);
+  cv::dnn::Net net =
+      pose::load_network(dir + "/mismatch.caffemodel", dir + "/mismatch.prototxt", &e);
   bool failed = net.empty();
   if (!failed) {
     auto r = pose::NetRunner::create(std::move(net), pose::RunnerConfig(), &e);

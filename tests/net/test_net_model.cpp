@@ -51,7 +51,8 @@ std::vector<Peak> peaks(const pose::RunResult &r, int channel, float threshold) 
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int yy = y + dy, xx = x + dx;
-          if ((dx || dy) && yy >= 0 && yy < h && xx >= 0 && xx < w && m.at<float>(yy, xx) >= v) is_max = false;
+          if ((dx || dy) && yy >= 0 && yy < h && xx >= 0 && xx < w && m.at<float>(yy, xx) >= v)
+            is_max = false;
         }
       if (is_max) out.push_back({r.transform.to_frame_x(x), r.transform.to_frame_y(y), v});
     }

@@ -53,8 +53,15 @@ struct ConvSpec {
   ConvSpec(int out_ = 8, int k_ = 3, int stride_ = 1, int dilation_ = 1, int groups_ = 1,
            int pad_ = -1, PadMode mode_ = PadMode::kExplicit, Activation act_ = {},
            bool bias_ = true)
-      : out(out_), k(k_), stride(stride_), dilation(dilation_), groups(groups_), pad(pad_),
-        mode(mode_), act(act_), bias(bias_) {}
+      : out(out_),
+        k(k_),
+        stride(stride_),
+        dilation(dilation_),
+        groups(groups_),
+        pad(pad_),
+        mode(mode_),
+        act(act_),
+        bias(bias_) {}
   int out, k, stride, dilation, groups, pad;  // pad -1: same (k/2 * dilation)
   PadMode mode;
   Activation act;
@@ -116,7 +123,8 @@ int pool(Graph &g, int in, OpKind kind, int k, int stride, PadMode mode, int pad
   return g.add(n);
 }
 
-int affine(Graph &g, int in, std::vector<float> scale, std::vector<float> shift, Activation act = {}) {
+int affine(Graph &g, int in, std::vector<float> scale, std::vector<float> shift,
+           Activation act = {}) {
   Node n;
   n.op = OpKind::kChannelAffine;
   n.name = "affine" + std::to_string(g.nodes.size());
@@ -152,10 +160,12 @@ double engine_error(Graph g, int out, int w, int h, Precision p = Precision::kFp
   EXPECT_EQ(eng->output_width(), ref.w);
   std::vector<float> got(ref.data.size(), -7.f);
   // Twice: the planned buffers must not carry state from one frame to the next.
-  for (int pass = 0; pass < 2; ++pass) EXPECT_TRUE(eng->forward(in.data.data(), got.data(), &e)) << e;
+  for (int pass = 0; pass < 2; ++pass)
+    EXPECT_TRUE(eng->forward(in.data.data(), got.data(), &e)) << e;
   const auto [mn, mx] = std::minmax_element(ref.data.begin(), ref.data.end());
   double worst = 0;
-  for (size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::abs(double(got[i]) - ref.data[i]));
+  for (size_t i = 0; i < got.size(); ++i)
+    worst = std::max(worst, std::abs(double(got[i]) - ref.data[i]));
   return worst / std::max(1.0, double(*mx - *mn));
 }
 
@@ -178,8 +188,12 @@ TEST(OneDnnEngine, Convolutions) {
       {"3x3 depthwise s2", {24, 3, 2, 1, 24, 0, PadMode::kSameUpper, Activation::relu()}, 24},
       {"3x3 grouped", {16, 3, 1, 1, 4, -1}, 8},
       {"7x7 elu", {8, 7, 1, 1, 1, -1, PadMode::kExplicit, Activation::elu(0.5f)}, 8},
-      {"1x1 sigmoid", {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kSigmoid, 0.f, 0.f, 1.f}}, 16},
-      {"1x1 tanh", {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kTanh, 0.f, 0.f, 1.f}}, 16},
+      {"1x1 sigmoid",
+       {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kSigmoid, 0.f, 0.f, 1.f}},
+       16},
+      {"1x1 tanh",
+       {19, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kTanh, 0.f, 0.f, 1.f}},
+       16},
   };
   for (const Case &c : cases) {
     Graph g = start(c.in_c);
@@ -218,7 +232,8 @@ TEST(OneDnnEngine, ChainedClampedResiduals) {
     const int e = conv(g, x, {48, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu6()});
     const int d = conv(g, e, {48, 3, 1, 1, 48, -1, PadMode::kExplicit, Activation::relu6()});
     // The projection clamped too, before the sum.
-    const int p = conv(g, d, {16, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::clip(-0.5f, 0.6f)});
+    const int p =
+        conv(g, d, {16, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::clip(-0.5f, 0.6f)});
     x = op(g, OpKind::kAdd, {p, x}, Activation::clip(-0.8f, 0.9f));
   }
   EXPECT_LT(engine_error(g, x, 12, 10), kFp32Tol);
@@ -258,7 +273,8 @@ TEST(OneDnnEngine, ResizeEveryCoordinateMode) {
         const int r = resize(g, c, zh, zw, m, bilinear);
         const int cat = op(g, OpKind::kConcat, {r, resize(g, 0, zh, zw, m, bilinear)});
         EXPECT_LT(engine_error(g, cat, 7, 5), kFp32Tol)
-            << "mode " << static_cast<int>(m) << " bilinear " << bilinear << " zoom " << zh << "x" << zw;
+            << "mode " << static_cast<int>(m) << " bilinear " << bilinear << " zoom " << zh << "x"
+            << zw;
       }
 }
 
@@ -301,7 +317,8 @@ Graph mobilenet_like(int width_mult = 16) {
   auto block = [&](int in, int out, int stride, bool residual) {
     const int ic = channels_of(g, in);
     const int e = conv(g, in, {ic * 6, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu6()});
-    const int d = conv(g, e, {ic * 6, 3, stride, 1, ic * 6, 0, PadMode::kSameUpper, Activation::relu6()});
+    const int d =
+        conv(g, e, {ic * 6, 3, stride, 1, ic * 6, 0, PadMode::kSameUpper, Activation::relu6()});
     const int p = conv(g, d, {out, 1, 1, 1, 1, 0});
     return residual ? op(g, OpKind::kAdd, {in, p}) : p;
   };
@@ -470,7 +487,8 @@ void calibrate(Graph &g, const RefTensor &in) {
     r.hi = -1e30f;
     const bool dw = n.groups > 1 && n.groups == v.c;
     for (int c = 0; c < v.c; ++c) {
-      const auto [mn, mx] = std::minmax_element(v.data.begin() + c * plane, v.data.begin() + (c + 1) * plane);
+      const auto [mn, mx] =
+          std::minmax_element(v.data.begin() + c * plane, v.data.begin() + (c + 1) * plane);
       const float lo = *mn >= 0.f ? 0.f : *mn, hi = std::max(*mx, lo + 1e-3f);
       if (dw) {
         r.channel_lo.push_back(lo);
@@ -487,7 +505,8 @@ void calibrate(Graph &g, const RefTensor &in) {
       float amax = 0.f;
       for (size_t k = 0; k < per; ++k) amax = std::max(amax, std::fabs(n.weights[o * per + k]));
       const float s = amax / 127.f;
-      for (size_t k = 0; k < per; ++k) n.weights[o * per + k] = std::nearbyint(n.weights[o * per + k] / s) * s;
+      for (size_t k = 0; k < per; ++k)
+        n.weights[o * per + k] = std::nearbyint(n.weights[o * per + k] / s) * s;
     }
     n.weights_were_quantized = true;
   }
@@ -540,9 +559,9 @@ TEST(OneDnnEngine, Int8WithinTheQuantisationStepOfTheEmulation) {
     opt.precision = Precision::kInt8;
     auto eng = OneDnnEngine::create(g, w, h, opt, &e);
     ASSERT_TRUE(eng) << e;
-    ASSERT_EQ(static_cast<size_t>(eng->output_channels()) * eng->output_height() *
-                  eng->output_width(),
-              want.total());
+    ASSERT_EQ(
+        static_cast<size_t>(eng->output_channels()) * eng->output_height() * eng->output_width(),
+        want.total());
     std::vector<float> got(want.total());
     for (int pass = 0; pass < 2; ++pass)
       ASSERT_TRUE(eng->forward(in.data.data(), got.data(), &e)) << e;

@@ -97,8 +97,10 @@ TEST(OneDnnInt8Model, MatchesTheEmulatedQuantisation) {
   std::vector<float> flt(want.total());
   ASSERT_TRUE(fp32->forward(blob.ptr<float>(), flt.data(), &error)) << error;
   const Deviation int8_dev = deviation(want, got), float_dev = deviation(want, flt);
-  std::printf("int8 vs OpenCV DNN emulated: max %.4f, mean %.6f, over 0.02: %.5f of the values "
-              "(channel ranges)\n", int8_dev.max, int8_dev.mean, int8_dev.over);
+  std::printf(
+      "int8 vs OpenCV DNN emulated: max %.4f, mean %.6f, over 0.02: %.5f of the values "
+      "(channel ranges)\n",
+      int8_dev.max, int8_dev.mean, int8_dev.over);
   std::printf("fp32 (no emulation) vs emulated: max %.4f, mean %.6f, over 0.02: %.5f\n",
               float_dev.max, float_dev.mean, float_dev.over);
   // Measured at 432x368: int8 mean 5.7e-4, 0.58 % of the values over 0.02,
@@ -185,7 +187,8 @@ int main(int argc, char **argv) {
   g_data_dir = pose_test_shared_data_dir();
   g_model = pose_test_model_file("lightweight-openpose");
   if (g_data_dir.empty() || g_model.empty()) {
-    std::printf("SKIP: model lightweight-openpose or shared data absent (scripts/fetch-model.sh)\n");
+    std::printf(
+        "SKIP: model lightweight-openpose or shared data absent (scripts/fetch-model.sh)\n");
     return 77;
   }
   return RUN_ALL_TESTS();

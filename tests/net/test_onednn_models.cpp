@@ -23,9 +23,9 @@ using pose::net::Graph;
 using pose::net::OneDnnEngine;
 using pose::net::Precision;
 
-const char *const kPresets[] = {"mobilenet-v2-small", "mobilenet-v2-0.5", "mobilenet-v2-0.75",
-                                "mobilenet-v2-1.0",   "mobilenet-v2-1.4", "mobilenet-v2-1.4-uint8",
-                                "lightweight-openpose-float"};
+const char *const kPresets[] = {
+    "mobilenet-v2-small", "mobilenet-v2-0.5",       "mobilenet-v2-0.75",         "mobilenet-v2-1.0",
+    "mobilenet-v2-1.4",   "mobilenet-v2-1.4-uint8", "lightweight-openpose-float"};
 
 cv::Mat frame_blob(int w, int h) {
   const std::string dir = pose_test_shared_data_dir();

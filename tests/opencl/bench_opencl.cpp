@@ -143,7 +143,8 @@ void BM_PairsCpu(benchmark::State &state) {
     benchmark::DoNotOptimize(steps::score_all_candidates(model, t, peaks, params, 8.f));
   size_t pairs = 0;
   for (const LimbDef &l : model.limbs)
-    pairs += peaks[static_cast<size_t>(l.part_a)].size() * peaks[static_cast<size_t>(l.part_b)].size();
+    pairs +=
+        peaks[static_cast<size_t>(l.part_a)].size() * peaks[static_cast<size_t>(l.part_b)].size();
   state.counters["pairs"] = static_cast<double>(pairs);
 }
 
@@ -318,12 +319,26 @@ BENCHMARK(BM_PairsCpu)->Name("Pairs/cpu")->Apply(crowd_args);
 BENCHMARK(BM_PairsOpenCl)->Name("Pairs/opencl")->Apply(crowd_args);
 BENCHMARK(BM_RoundTripOpenCl)->Name("RoundTrip/opencl")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelBuild)->Name("KernelBuild")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_Image, p3_cpu, "tfpose-p3.jpg", false)->Name("Image/cpu/p3")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Image, p3_opencl, "tfpose-p3.jpg", true)->Name("Image/opencl/p3")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Image, ski_cpu, "tfpose-ski.jpg", false)->Name("Image/cpu/ski")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Image, ski_opencl, "tfpose-ski.jpg", true)->Name("Image/opencl/ski")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Net, cpu, false)->Name("Net/cpu")->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(BM_Net, opencl, true)->Name("Net/opencl")->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_Image, p3_cpu, "tfpose-p3.jpg", false)
+    ->Name("Image/cpu/p3")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Image, p3_opencl, "tfpose-p3.jpg", true)
+    ->Name("Image/opencl/p3")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Image, ski_cpu, "tfpose-ski.jpg", false)
+    ->Name("Image/cpu/ski")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Image, ski_opencl, "tfpose-ski.jpg", true)
+    ->Name("Image/opencl/ski")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Net, cpu, false)
+    ->Name("Net/cpu")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(BM_Net, opencl, true)
+    ->Name("Net/opencl")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace
 }  // namespace pose

@@ -45,11 +45,12 @@ inline ::testing::AssertionResult same_peaks(const std::vector<std::vector<Peak>
     for (size_t i = 0; i < cpu[p].size(); ++i) {
       const Peak &a = cpu[p][i], &b = cl[p][i];
       if (a.id != b.id || std::fabs(a.x - b.x) > kPositionTolerance ||
-          std::fabs(a.y - b.y) > kPositionTolerance || std::fabs(a.score - b.score) > kScoreTolerance) {
+          std::fabs(a.y - b.y) > kPositionTolerance ||
+          std::fabs(a.score - b.score) > kScoreTolerance) {
         return ::testing::AssertionFailure()
-               << "part " << p << " peak " << i << ": cpu (" << a.x << ", " << a.y << ", " << a.score
-               << ", id " << a.id << ") opencl (" << b.x << ", " << b.y << ", " << b.score << ", id "
-               << b.id << ")";
+               << "part " << p << " peak " << i << ": cpu (" << a.x << ", " << a.y << ", "
+               << a.score << ", id " << a.id << ") opencl (" << b.x << ", " << b.y << ", "
+               << b.score << ", id " << b.id << ")";
       }
     }
   }
@@ -59,7 +60,8 @@ inline ::testing::AssertionResult same_peaks(const std::vector<std::vector<Peak>
 inline ::testing::AssertionResult same_candidates(const std::vector<Connection> &cpu,
                                                   const std::vector<Connection> &cl) {
   if (cpu.size() != cl.size())
-    return ::testing::AssertionFailure() << "candidates: cpu " << cpu.size() << ", opencl " << cl.size();
+    return ::testing::AssertionFailure()
+           << "candidates: cpu " << cpu.size() << ", opencl " << cl.size();
   float worst = 0;
   for (size_t i = 0; i < cpu.size(); ++i) {
     const Connection &a = cpu[i], &b = cl[i];
@@ -68,11 +70,12 @@ inline ::testing::AssertionResult same_candidates(const std::vector<Connection> 
         std::fabs(a.score - b.score) > kScoreTolerance) {
       return ::testing::AssertionFailure()
              << "candidate " << i << ": cpu (limb " << a.limb << ", " << a.peak_a << "-" << a.peak_b
-             << ", " << a.score << ") opencl (limb " << b.limb << ", " << b.peak_a << "-" << b.peak_b
-             << ", " << b.score << ")";
+             << ", " << a.score << ") opencl (limb " << b.limb << ", " << b.peak_a << "-"
+             << b.peak_b << ", " << b.score << ")";
     }
   }
-  return ::testing::AssertionSuccess() << cpu.size() << " candidates, worst score difference " << worst;
+  return ::testing::AssertionSuccess()
+         << cpu.size() << " candidates, worst score difference " << worst;
 }
 
 // People in the same order (both backends run the same association on the
@@ -84,18 +87,21 @@ inline ::testing::AssertionResult same_result(const ParseResult &cpu, const Pars
            << parse_status_name(cl.status) << " '" << cl.error << "'";
   }
   if (cpu.people.size() != cl.people.size())
-    return ::testing::AssertionFailure() << "people: cpu " << cpu.people.size() << ", opencl "
-                                         << cl.people.size();
+    return ::testing::AssertionFailure()
+           << "people: cpu " << cpu.people.size() << ", opencl " << cl.people.size();
   float worst = 0;
   for (size_t i = 0; i < cpu.people.size(); ++i) {
     const Person &a = cpu.people[i], &b = cl.people[i];
     std::ostringstream where;
     where << "person " << i << ": ";
     if (a.keypoints.size() != b.keypoints.size() || a.num_parts != b.num_parts)
-      return ::testing::AssertionFailure() << where.str() << "parts " << a.num_parts << " vs " << b.num_parts;
+      return ::testing::AssertionFailure()
+             << where.str() << "parts " << a.num_parts << " vs " << b.num_parts;
     if (std::fabs(a.score - b.score) > kScoreTolerance)
-      return ::testing::AssertionFailure() << where.str() << "score " << a.score << " vs " << b.score;
-    const float box[4][2] = {{a.bbox_x, b.bbox_x}, {a.bbox_y, b.bbox_y}, {a.bbox_w, b.bbox_w}, {a.bbox_h, b.bbox_h}};
+      return ::testing::AssertionFailure()
+             << where.str() << "score " << a.score << " vs " << b.score;
+    const float box[4][2] = {
+        {a.bbox_x, b.bbox_x}, {a.bbox_y, b.bbox_y}, {a.bbox_w, b.bbox_w}, {a.bbox_h, b.bbox_h}};
     for (const auto &v : box) {
       if (std::fabs(v[0] - v[1]) > kPositionTolerance)
         return ::testing::AssertionFailure() << where.str() << "box " << v[0] << " vs " << v[1];
@@ -103,19 +109,20 @@ inline ::testing::AssertionResult same_result(const ParseResult &cpu, const Pars
     for (size_t k = 0; k < a.keypoints.size(); ++k) {
       const Keypoint &p = a.keypoints[k], &q = b.keypoints[k];
       if (p.valid != q.valid)
-        return ::testing::AssertionFailure() << where.str() << "part " << k << " valid " << p.valid << " vs " << q.valid;
+        return ::testing::AssertionFailure()
+               << where.str() << "part " << k << " valid " << p.valid << " vs " << q.valid;
       if (!p.valid) continue;
       const float d = std::max(std::fabs(p.x - q.x), std::fabs(p.y - q.y));
       worst = std::max(worst, d);
       if (d > kPositionTolerance || std::fabs(p.confidence - q.confidence) > kScoreTolerance) {
-        return ::testing::AssertionFailure() << where.str() << "part " << k << " cpu (" << p.x << ", " << p.y
-                                             << ", " << p.confidence << ") opencl (" << q.x << ", " << q.y
-                                             << ", " << q.confidence << ")";
+        return ::testing::AssertionFailure()
+               << where.str() << "part " << k << " cpu (" << p.x << ", " << p.y << ", "
+               << p.confidence << ") opencl (" << q.x << ", " << q.y << ", " << q.confidence << ")";
       }
     }
   }
-  return ::testing::AssertionSuccess() << cpu.people.size() << " people, worst keypoint difference "
-                                       << worst;
+  return ::testing::AssertionSuccess()
+         << cpu.people.size() << " people, worst keypoint difference " << worst;
 }
 
 }  // namespace pose::testing

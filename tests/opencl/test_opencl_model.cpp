@@ -94,8 +94,8 @@ TEST_P(OnImage, OpenClMatchesCpu) {
   for (const auto &p : peaks) total_peaks += p.size();
 
   std::vector<Connection> cl_candidates;
-  ASSERT_TRUE(processor().score_candidates(model, t, peaks, params, out.run.stride,
-                                           &cl_candidates, &error))
+  ASSERT_TRUE(
+      processor().score_candidates(model, t, peaks, params, out.run.stride, &cl_candidates, &error))
       << error;
   const auto same_candidates = testing::same_candidates(
       steps::score_all_candidates(model, t, peaks, params, out.run.stride), cl_candidates);
@@ -143,7 +143,8 @@ int main(int argc, char **argv) {
   }
   pose::g_images = pose::find_images();
   if (pose::g_images.empty()) {
-    std::fprintf(stderr, "SKIP: shared images not found (../shared/data/images next to the source tree)\n");
+    std::fprintf(stderr,
+                 "SKIP: shared images not found (../shared/data/images next to the source tree)\n");
     return 77;
   }
   return pose::testing::run_opencl_tests(argc, argv);

@@ -183,8 +183,10 @@ TEST(OpenClPostprocess, ClosePeakRuleMatchesCpu) {
   std::vector<std::vector<Peak>> peaks(static_cast<size_t>(model.num_parts()));
   const LimbDef &l = model.limbs[0];
   peaks[static_cast<size_t>(l.part_a)] = {{10.f, 10.f, 0.9f, 0}, {30.f, 20.f, 0.9f, 1}};
-  peaks[static_cast<size_t>(l.part_b)] = {{10.3f, 10.2f, 0.8f, 0}, {30.35f, 20.25f, 0.8f, 1},
-                                          {10.f, 10.4094f, 0.8f, 2}, {10.f, 10.4095f, 0.8f, 3}};
+  peaks[static_cast<size_t>(l.part_b)] = {{10.3f, 10.2f, 0.8f, 0},
+                                          {30.35f, 20.25f, 0.8f, 1},
+                                          {10.f, 10.4094f, 0.8f, 2},
+                                          {10.f, 10.4095f, 0.8f, 3}};
   const ParseParams params;
   const auto cpu = steps::score_all_candidates(model, t, peaks, params, 8.f);
   std::vector<Connection> cl;
@@ -286,7 +288,8 @@ TEST(OpenClPostprocess, ValidationErrorsMatchCpu) {
   EXPECT_NE(error.find("expects"), std::string::npos) << error;
   data[5 * 120 + 7] = 0.f;
   std::vector<Connection> candidates;
-  EXPECT_FALSE(processor().score_candidates(model, good, {}, ParseParams{}, 8.f, &candidates, &error));
+  EXPECT_FALSE(
+      processor().score_candidates(model, good, {}, ParseParams{}, 8.f, &candidates, &error));
   EXPECT_NE(error.find("peak list per part"), std::string::npos) << error;
 }
 

@@ -32,7 +32,8 @@ std::string shared_dir() {
 // patched by tf_graph_patch), as the baseline measured in the same run.
 cv::dnn::Net load_default_tf(const std::string &dir, std::string *error) {
   const std::string pb = dir + "/models/tf-pose-mobilenet-v2-small/graph_opt.pb";
-  const std::string raw = "/tmp/gst-pose-bench-graph.pbtxt", patched = "/tmp/gst-pose-bench-patched.pbtxt";
+  const std::string raw = "/tmp/gst-pose-bench-graph.pbtxt",
+                    patched = "/tmp/gst-pose-bench-patched.pbtxt";
   try {
     cv::dnn::writeTextGraph(pb, raw);
     std::ifstream in(raw);
@@ -59,9 +60,9 @@ void forward(benchmark::State &state, const char *file, bool real_input) {
   pose::TfliteImportOptions opt;
   if (real_input) opt.input_mode = pose::TfliteInputMode::kReal;
   std::string error;
-  cv::dnn::Net net =
-      file ? pose::read_tflite_net(dir + "/models/pinto-mobilenetv2-pose/" + file, nullptr, &error, opt)
-           : load_default_tf(dir, &error);
+  cv::dnn::Net net = file ? pose::read_tflite_net(dir + "/models/pinto-mobilenetv2-pose/" + file,
+                                                  nullptr, &error, opt)
+                          : load_default_tf(dir, &error);
   cv::Mat img = cv::imread(dir + "/data/images/tfpose-p3.jpg");
   if (net.empty() || img.empty()) {
     state.SkipWithError(net.empty() ? error.c_str() : "tfpose-p3.jpg not found");
@@ -81,13 +82,17 @@ void forward(benchmark::State &state, const char *file, bool real_input) {
 }  // namespace
 
 BENCHMARK_CAPTURE(forward, default_tf_pb_small, nullptr, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forward, dm05_weight_quant, "mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", false)
+BENCHMARK_CAPTURE(forward, dm05_weight_quant, "mobilenet_v2_pose_dm05_368_432_weight_quant.tflite",
+                  false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forward, dm07_weight_quant, "mobilenet_v2_pose_dm07_368_432_weight_quant.tflite", false)
+BENCHMARK_CAPTURE(forward, dm07_weight_quant, "mobilenet_v2_pose_dm07_368_432_weight_quant.tflite",
+                  false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forward, dm10_weight_quant, "mobilenet_v2_pose_dm10_368_432_weight_quant.tflite", false)
+BENCHMARK_CAPTURE(forward, dm10_weight_quant, "mobilenet_v2_pose_dm10_368_432_weight_quant.tflite",
+                  false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(forward, dm14_weight_quant, "mobilenet_v2_pose_dm14_368_432_weight_quant.tflite", false)
+BENCHMARK_CAPTURE(forward, dm14_weight_quant, "mobilenet_v2_pose_dm14_368_432_weight_quant.tflite",
+                  false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(forward, uint8_1_0, "mobilenet_v2_1.0_224_uint8.tflite", true)
     ->Unit(benchmark::kMillisecond);

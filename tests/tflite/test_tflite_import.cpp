@@ -48,7 +48,9 @@ cv::Mat run(const std::vector<std::uint8_t> &model, const std::vector<int> &nhwc
   return net.forward().clone();
 }
 
-float at(const cv::Mat &nchw, int c, int y, int x) { return nchw.ptr<float>(0, c)[y * nchw.size[3] + x]; }
+float at(const cv::Mat &nchw, int c, int y, int x) {
+  return nchw.ptr<float>(0, c)[y * nchw.size[3] + x];
+}
 
 std::vector<float> iota(int n, float start = 1.0f, float step = 1.0f) {
   std::vector<float> v(n);
@@ -97,7 +99,8 @@ std::vector<float> reference_conv(const ConvSpec &s, const std::vector<float> &i
               acc += in[(iy * s.w + ix) * s.cin + c] * filt[(ky * s.kw + kx) * s.cout + o];
             } else {
               for (int c = 0; c < s.cin; ++c)
-                acc += in[(iy * s.w + ix) * s.cin + c] * filt[((o * s.kh + ky) * s.kw + kx) * s.cin + c];
+                acc += in[(iy * s.w + ix) * s.cin + c] *
+                       filt[((o * s.kh + ky) * s.kw + kx) * s.cin + c];
             }
           }
         out[(y * ow + x) * s.cout + o] = std::min(hi, std::max(lo, static_cast<float>(acc)));
@@ -114,20 +117,24 @@ void expect_nhwc_near(const cv::Mat &nchw, const std::vector<float> &ref, int h,
   float worst = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int k = 0; k < c; ++k) worst = std::max(worst, std::abs(at(nchw, k, y, x) - ref[(y * w + x) * c + k]));
+      for (int k = 0; k < c; ++k)
+        worst = std::max(worst, std::abs(at(nchw, k, y, x) - ref[(y * w + x) * c + k]));
   EXPECT_LE(worst, tol);
 }
 
 std::vector<std::uint8_t> conv_model(const ConvSpec &s, const std::vector<float> &filt,
-                                     const std::vector<float> &bias, tflite::ActivationFunctionType act) {
+                                     const std::vector<float> &bias,
+                                     tflite::ActivationFunctionType act) {
   TfliteBuilder b;
   const int in = b.tensor({1, s.h, s.w, s.cin}, tflite::TensorType_FLOAT32, "image");
-  const int f = s.depthwise ? b.floats({1, s.kh, s.kw, s.cout}, filt) : b.floats({s.cout, s.kh, s.kw, s.cin}, filt);
+  const int f = s.depthwise ? b.floats({1, s.kh, s.kw, s.cout}, filt)
+                            : b.floats({s.cout, s.kh, s.kw, s.cin}, filt);
   const int bi = b.floats({s.cout}, bias);
   const int out = b.tensor({1, s.out_h(), s.out_w(), s.cout}, tflite::TensorType_FLOAT32, "out");
   const auto pad = s.same ? tflite::Padding_SAME : tflite::Padding_VALID;
   if (s.depthwise) {
-    auto o = tflite::CreateDepthwiseConv2DOptions(b.fbb(), pad, s.sw, s.sh, s.cout / s.cin, act, s.dw, s.dh);
+    auto o = tflite::CreateDepthwiseConv2DOptions(b.fbb(), pad, s.sw, s.sh, s.cout / s.cin, act,
+                                                  s.dw, s.dh);
     b.op(kDepthwise, {in, f, bi}, {out}, tflite::BuiltinOptions_DepthwiseConv2DOptions, o.Union());
   } else {
     auto o = tflite::CreateConv2DOptions(b.fbb(), pad, s.sw, s.sh, act, s.dw, s.dh);
@@ -168,8 +175,9 @@ TEST(TfliteConv, SameStride2PadsAtTheEndLikeTensorFlow) {
   // the bottom/right, so out(0,0) sees 3x3 = 9 pixels, out(0,1) 3x2 = 6,
   // out(1,1) 2x2 = 4. (Padding at the start would give 4, 6, 9.)
   ConvSpec s{4, 4, 1, 3, 3, 1, 2, 2};
-  cv::Mat out = run(conv_model(s, std::vector<float>(9, 1.0f), {0.0f}, tflite::ActivationFunctionType_NONE),
-                    {1, 4, 4, 1}, std::vector<float>(16, 1.0f));
+  cv::Mat out =
+      run(conv_model(s, std::vector<float>(9, 1.0f), {0.0f}, tflite::ActivationFunctionType_NONE),
+          {1, 4, 4, 1}, std::vector<float>(16, 1.0f));
   ASSERT_FALSE(out.empty());
   EXPECT_FLOAT_EQ(at(out, 0, 0, 0), 9.0f);
   EXPECT_FLOAT_EQ(at(out, 0, 0, 1), 6.0f);
@@ -182,8 +190,10 @@ TEST(TfliteConv, MultiChannelOhwiLayoutMatchesReference) {
   const auto in = random_floats(s.h * s.w * s.cin, 1);
   const auto f = random_floats(s.cout * s.kh * s.kw * s.cin, 2);
   const auto bias = random_floats(s.cout, 3);
-  cv::Mat out = run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
-  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout, 1e-4f);
+  cv::Mat out =
+      run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
+  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout,
+                   1e-4f);
 }
 
 TEST(TfliteConv, DilationAndFusedRelu6) {
@@ -193,7 +203,8 @@ TEST(TfliteConv, DilationAndFusedRelu6) {
   auto f = random_floats(s.cout * s.kh * s.kw * s.cin, 5);
   for (float &v : f) v *= 4;  // push some sums past 6 and below 0
   const auto bias = random_floats(s.cout, 6);
-  cv::Mat out = run(conv_model(s, f, bias, tflite::ActivationFunctionType_RELU6), {1, s.h, s.w, s.cin}, in);
+  cv::Mat out =
+      run(conv_model(s, f, bias, tflite::ActivationFunctionType_RELU6), {1, s.h, s.w, s.cin}, in);
   const auto ref = reference_conv(s, in, f, bias, 0.0f, 6.0f);
   expect_nhwc_near(out, ref, s.out_h(), s.out_w(), s.cout, 1e-4f);
   EXPECT_NE(std::count(ref.begin(), ref.end(), 6.0f), 0);
@@ -208,8 +219,10 @@ TEST(TfliteConv, DilatedStride2WithOddSamePadding) {
   const auto in = random_floats(s.h * s.w * s.cin, 13);
   const auto f = random_floats(s.cout * s.kh * s.kw * s.cin, 14);
   const auto bias = random_floats(s.cout, 15);
-  cv::Mat out = run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
-  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout, 1e-4f);
+  cv::Mat out =
+      run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
+  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout,
+                   1e-4f);
 }
 
 TEST(TfliteConv, ValidPaddingAndFusedRelu) {
@@ -218,8 +231,10 @@ TEST(TfliteConv, ValidPaddingAndFusedRelu) {
   const auto in = random_floats(s.h * s.w * s.cin, 7);
   const auto f = random_floats(s.cout * s.kh * s.kw * s.cin, 8);
   const auto bias = random_floats(s.cout, 9);
-  cv::Mat out = run(conv_model(s, f, bias, tflite::ActivationFunctionType_RELU), {1, s.h, s.w, s.cin}, in);
-  expect_nhwc_near(out, reference_conv(s, in, f, bias, 0.0f, 1e9f), s.out_h(), s.out_w(), s.cout, 1e-4f);
+  cv::Mat out =
+      run(conv_model(s, f, bias, tflite::ActivationFunctionType_RELU), {1, s.h, s.w, s.cin}, in);
+  expect_nhwc_near(out, reference_conv(s, in, f, bias, 0.0f, 1e9f), s.out_h(), s.out_w(), s.cout,
+                   1e-4f);
 }
 
 TEST(TfliteDepthwise, MultiplierTwoStride2MatchesReference) {
@@ -228,8 +243,10 @@ TEST(TfliteDepthwise, MultiplierTwoStride2MatchesReference) {
   const auto in = random_floats(s.h * s.w * s.cin, 10);
   const auto f = random_floats(s.kh * s.kw * s.cout, 11);
   const auto bias = random_floats(s.cout, 12);
-  cv::Mat out = run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
-  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout, 1e-4f);
+  cv::Mat out =
+      run(conv_model(s, f, bias, tflite::ActivationFunctionType_NONE), {1, s.h, s.w, s.cin}, in);
+  expect_nhwc_near(out, reference_conv(s, in, f, bias, -1e9f, 1e9f), s.out_h(), s.out_w(), s.cout,
+                   1e-4f);
 }
 
 TEST(TfliteDepthwise, HandComputedPerChannelScale) {
@@ -237,7 +254,8 @@ TEST(TfliteDepthwise, HandComputedPerChannelScale) {
   ConvSpec s{2, 2, 2, 1, 1, 2};
   s.depthwise = true;
   const std::vector<float> in = {1, 10, 2, 20, 3, 30, 4, 40};  // NHWC
-  cv::Mat out = run(conv_model(s, {2, -3}, {1, 0}, tflite::ActivationFunctionType_NONE), {1, 2, 2, 2}, in);
+  cv::Mat out =
+      run(conv_model(s, {2, -3}, {1, 0}, tflite::ActivationFunctionType_NONE), {1, 2, 2, 2}, in);
   ASSERT_FALSE(out.empty());
   EXPECT_FLOAT_EQ(at(out, 0, 0, 0), 3.0f);
   EXPECT_FLOAT_EQ(at(out, 0, 1, 1), 9.0f);
@@ -251,7 +269,8 @@ TEST(TfliteConcat, ChannelAxisAndOrder) {
   // Two 1x1 convs making 1 and 2 channels (x*1, then x*10 and x*100).
   const int f1 = b.floats({1, 1, 1, 1}, {1}), b1 = b.floats({1}, {0});
   const int f2 = b.floats({2, 1, 1, 1}, {10, 100}), b2 = b.floats({2}, {0, 0});
-  const int a = b.tensor({1, 2, 2, 1}), c = b.tensor({1, 2, 2, 2}), out = b.tensor({1, 2, 2, 3}, tflite::TensorType_FLOAT32, "cat");
+  const int a = b.tensor({1, 2, 2, 1}), c = b.tensor({1, 2, 2, 2}),
+            out = b.tensor({1, 2, 2, 3}, tflite::TensorType_FLOAT32, "cat");
   auto o1 = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
   b.op(kConv2d, {in, f1, b1}, {a}, tflite::BuiltinOptions_Conv2DOptions, o1.Union());
   auto o2 = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
@@ -318,7 +337,8 @@ TEST(TfliteAdd, SumWithFusedRelu) {
   TfliteBuilder b;
   const int in = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "image");
   const int f = b.floats({1, 1, 1, 1}, {-3}), bias = b.floats({1}, {0});
-  const int neg = b.tensor({1, 1, 2, 1}), out = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "sum");
+  const int neg = b.tensor({1, 1, 2, 1}),
+            out = b.tensor({1, 1, 2, 1}, tflite::TensorType_FLOAT32, "sum");
   auto oc = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_VALID, 1, 1);
   b.op(kConv2d, {in, f, bias}, {neg}, tflite::BuiltinOptions_Conv2DOptions, oc.Union());
   auto oa = tflite::CreateAddOptions(b.fbb(), tflite::ActivationFunctionType_RELU);
@@ -401,8 +421,8 @@ namespace {
 std::vector<std::uint8_t> quantized_model() {
   TfliteBuilder b;
   const int in = b.tensor({1, 1, 3, 1}, tflite::TensorType_UINT8, "image", Quant{{0.5f}, {10}});
-  const int f = b.uint8s({1, 1, 1, 1}, {136}, Quant{{0.25f}, {128}});       // 2.0
-  const int bias = b.int32s({1}, {8}, Quant{{0.125f}, {0}});                  // 1.0
+  const int f = b.uint8s({1, 1, 1, 1}, {136}, Quant{{0.25f}, {128}});  // 2.0
+  const int bias = b.int32s({1}, {8}, Quant{{0.125f}, {0}});           // 1.0
   const int out = b.tensor({1, 1, 3, 1}, tflite::TensorType_UINT8, "out", Quant{{0.1f}, {5}});
   auto o = tflite::CreateConv2DOptions(b.fbb(), tflite::Padding_SAME, 1, 1);
   b.op(kConv2d, {in, f, bias}, {out}, tflite::BuiltinOptions_Conv2DOptions, o.Union());
@@ -462,7 +482,10 @@ TEST(TfliteErrors, CorruptAndTruncatedFiles) {
   EXPECT_NE(e.find("corrupt or truncated"), std::string::npos) << e;
   // Corrupt: the root offset points outside the buffer.
   auto bad = good;
-  bad[0] = 0xff; bad[1] = 0xff; bad[2] = 0xff; bad[3] = 0x7f;
+  bad[0] = 0xff;
+  bad[1] = 0xff;
+  bad[2] = 0xff;
+  bad[3] = 0x7f;
   e = read_error(bad);
   EXPECT_NE(e.find("corrupt or truncated"), std::string::npos) << e;
   // Not a TensorFlow Lite file at all.
@@ -558,23 +581,32 @@ namespace {
 
 std::string shared_data_dir() { return pose_test_shared_data_dir(); }
 
-std::string pinto_dir() { return shared_data_dir().empty() ? std::string() : shared_data_dir() + "/../models/pinto-mobilenetv2-pose"; }
+std::string pinto_dir() {
+  return shared_data_dir().empty() ? std::string()
+                                   : shared_data_dir() + "/../models/pinto-mobilenetv2-pose";
+}
 
 struct SharedModel {
   const char *file;
   pose::TfliteModelKind kind;
   int conv, depthwise, add, dequantize;
-  bool real_input;     // load with TfliteInputMode::kReal (see docs/TFLITE.md)
-  bool finds_people;   // heatmap peaks on the three people
+  bool real_input;    // load with TfliteInputMode::kReal (see docs/TFLITE.md)
+  bool finds_people;  // heatmap peaks on the three people
 };
 
 const SharedModel kSharedModels[] = {
-    {"mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized, 86, 73, 8, 16, false, true},
-    {"mobilenet_v2_pose_dm07_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized, 86, 73, 8, 21, false, true},
-    {"mobilenet_v2_pose_dm10_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized, 86, 73, 8, 47, false, true},
-    {"mobilenet_v2_pose_dm14_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized, 86, 73, 8, 48, false, true},
-    {"mobilenet_v2_1.4_224_uint8.tflite", pose::TfliteModelKind::kFullyQuantized, 86, 73, 8, 0, true, true},
-    {"mobilenet_v2_1.0_224_uint8.tflite", pose::TfliteModelKind::kFullyQuantized, 86, 73, 8, 0, true, false},
+    {"mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized,
+     86, 73, 8, 16, false, true},
+    {"mobilenet_v2_pose_dm07_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized,
+     86, 73, 8, 21, false, true},
+    {"mobilenet_v2_pose_dm10_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized,
+     86, 73, 8, 47, false, true},
+    {"mobilenet_v2_pose_dm14_368_432_weight_quant.tflite", pose::TfliteModelKind::kWeightQuantized,
+     86, 73, 8, 48, false, true},
+    {"mobilenet_v2_1.4_224_uint8.tflite", pose::TfliteModelKind::kFullyQuantized, 86, 73, 8, 0,
+     true, true},
+    {"mobilenet_v2_1.0_224_uint8.tflite", pose::TfliteModelKind::kFullyQuantized, 86, 73, 8, 0,
+     true, false},
 };
 
 int count_of(const pose::TfliteModelInfo &info, const std::string &op) {
@@ -696,8 +728,8 @@ TEST(TflitePinto, OtherInputSizesWork) {
   // imported as a zoom factor, so a 16:9 input (656x368) runs too.
   if (pinto_dir().empty()) GTEST_SKIP() << "shared data not found";
   std::string error;
-  cv::dnn::Net net =
-      pose::read_tflite_net(pinto_dir() + "/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", &error);
+  cv::dnn::Net net = pose::read_tflite_net(
+      pinto_dir() + "/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", &error);
   ASSERT_FALSE(net.empty()) << error;
   cv::Mat img = cv::imread(shared_data_dir() + "/images/tfpose-p3.jpg");
   net.setInput(cv::dnn::blobFromImage(img, 1.0, cv::Size(656, 368), cv::Scalar(), false, false));

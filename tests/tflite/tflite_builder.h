@@ -26,10 +26,12 @@ class TfliteBuilder {
              const std::string &name = "", const Quant &q = {}) {
     return add_tensor(shape, type, 0, name, q);
   }
-  int floats(const std::vector<int> &shape, const std::vector<float> &v, const std::string &name = "") {
+  int floats(const std::vector<int> &shape, const std::vector<float> &v,
+             const std::string &name = "") {
     return add_tensor(shape, tflite::TensorType_FLOAT32, bytes(v), name, {});
   }
-  int int32s(const std::vector<int> &shape, const std::vector<std::int32_t> &v, const Quant &q = {}) {
+  int int32s(const std::vector<int> &shape, const std::vector<std::int32_t> &v,
+             const Quant &q = {}) {
     return add_tensor(shape, tflite::TensorType_INT32, bytes(v), "", q);
   }
   int uint8s(const std::vector<int> &shape, const std::vector<std::uint8_t> &v, const Quant &q) {
@@ -64,18 +66,20 @@ class TfliteBuilder {
                                      fbb_.CreateVector(outputs), fbb_.CreateVector(ops_),
                                      fbb_.CreateString("main"));
     std::vector<flatbuffers::Offset<tflite::SubGraph>> sgs{sg};
-    auto model = tflite::CreateModel(fbb_, version, fbb_.CreateVector(codes_), fbb_.CreateVector(sgs),
-                                     fbb_.CreateString("gst-pose test model"),
-                                     fbb_.CreateVector(buffers_));
+    auto model =
+        tflite::CreateModel(fbb_, version, fbb_.CreateVector(codes_), fbb_.CreateVector(sgs),
+                            fbb_.CreateString("gst-pose test model"), fbb_.CreateVector(buffers_));
     tflite::FinishModelBuffer(fbb_, model);
-    return std::vector<std::uint8_t>(fbb_.GetBufferPointer(), fbb_.GetBufferPointer() + fbb_.GetSize());
+    return std::vector<std::uint8_t>(fbb_.GetBufferPointer(),
+                                     fbb_.GetBufferPointer() + fbb_.GetSize());
   }
 
  private:
   template <typename T>
   std::uint32_t bytes(const std::vector<T> &v) {
     fbb_.ForceVectorAlignment(v.size() * sizeof(T), 1, 16);
-    auto data = fbb_.CreateVector(reinterpret_cast<const std::uint8_t *>(v.data()), v.size() * sizeof(T));
+    auto data =
+        fbb_.CreateVector(reinterpret_cast<const std::uint8_t *>(v.data()), v.size() * sizeof(T));
     buffers_.push_back(tflite::CreateBuffer(fbb_, data));
     return static_cast<std::uint32_t>(buffers_.size() - 1);
   }

@@ -15,7 +15,7 @@
 
 #include "pose/json_scan.h"
 
-G_DEFINE_QUARK(gst-pose-json-error-quark, gst_pose_json_error)
+G_DEFINE_QUARK(gst - pose - json - error - quark, gst_pose_json_error)
 
 namespace {
 
@@ -29,9 +29,8 @@ constexpr gint64 kMaxFrameSide = 16777216;
 // OpenPose writes the version as the number 1.3.
 constexpr const char *kOpenPoseVersion = "1.3";
 constexpr const char *kOpenPoseEmptyArrays[] = {
-    "face_keypoints_2d",      "hand_left_keypoints_2d", "hand_right_keypoints_2d",
-    "pose_keypoints_3d",      "face_keypoints_3d",      "hand_left_keypoints_3d",
-    "hand_right_keypoints_3d"};
+    "face_keypoints_2d", "hand_left_keypoints_2d", "hand_right_keypoints_2d", "pose_keypoints_3d",
+    "face_keypoints_3d", "hand_left_keypoints_3d", "hand_right_keypoints_3d"};
 
 struct GObjectDeleter {
   void operator()(gpointer p) const { g_object_unref(p); }
@@ -165,7 +164,8 @@ struct Reader {
   }
 
   bool number(JsonNode *node, const std::string &name, double *out) const {
-    if (!is_number(node)) return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" must be a number");
+    if (!is_number(node))
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + name + "\" must be a number");
     const double v = json_node_get_double(node);
     if (!std::isfinite(v) || std::fabs(v) > kMaxAbsValue) {
       char shown[G_ASCII_DTOSTR_BUF_SIZE];
@@ -180,15 +180,15 @@ struct Reader {
 
   bool integer(JsonObject *obj, const char *member, gint64 min, gint64 max, gint64 *out) const {
     JsonNode *node = json_object_get_member(obj, member);
-    if (!node) return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("missing member \"") + member + "\"");
+    if (!node)
+      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("missing member \"") + member + "\"");
     if (!is_integer(node))
       return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" must be an integer");
     const gint64 v = json_node_get_int(node);
     if (v < min || v > max)
-      return fail(GST_POSE_JSON_ERROR_SCHEMA, std::string("\"") + member + "\" is " +
-                                                  std::to_string(v) + ", out of range [" +
-                                                  std::to_string(min) + ", " +
-                                                  std::to_string(max) + "]");
+      return fail(GST_POSE_JSON_ERROR_SCHEMA,
+                  std::string("\"") + member + "\" is " + std::to_string(v) + ", out of range [" +
+                      std::to_string(min) + ", " + std::to_string(max) + "]");
     *out = v;
     return true;
   }
@@ -210,7 +210,8 @@ struct Reader {
     if (!scan.ok) {
       std::string detail = scan.error;
       // Within one JSON line the line is the file's, given by the caller.
-      if (line > 0 && detail.rfind("line 1, ", 0) == 0) detail = detail.substr(std::strlen("line 1, "));
+      if (line > 0 && detail.rfind("line 1, ", 0) == 0)
+        detail = detail.substr(std::strlen("line 1, "));
       return fail(GST_POSE_JSON_ERROR_SYNTAX, "invalid JSON: " + detail);
     }
     parser.reset(json_parser_new());
@@ -223,9 +224,10 @@ struct Reader {
       int consumed = 0;
       if (std::sscanf(detail.c_str(), "<data>:%u:%u: %n", &l, &c, &consumed) == 2 && consumed > 0) {
         detail = detail.substr(static_cast<size_t>(consumed));
-        detail = (line > 0 && l <= 1 ? "column " + std::to_string(c)
-                                     : "line " + std::to_string(l) + ", column " + std::to_string(c)) +
-                 ": " + detail;
+        detail =
+            (line > 0 && l <= 1 ? "column " + std::to_string(c)
+                                : "line " + std::to_string(l) + ", column " + std::to_string(c)) +
+            ": " + detail;
       }
       std::string msg = "invalid JSON: " + detail;
       g_clear_error(&err);
@@ -292,9 +294,10 @@ LayoutPtr read_layout(const Reader &rd, JsonObject *root) {
     }
   }
   LayoutPtr layout(gst_pose_layout_new_custom(name, name_ptrs.data(),
-                                              static_cast<guint>(name_ptrs.size()),
-                                              pairs.data(), static_cast<guint>(pairs.size())));
-  if (!layout) rd.fail(GST_POSE_JSON_ERROR_LAYOUT, "invalid custom layout (empty name or no keypoints)");
+                                              static_cast<guint>(name_ptrs.size()), pairs.data(),
+                                              static_cast<guint>(pairs.size())));
+  if (!layout)
+    rd.fail(GST_POSE_JSON_ERROR_LAYOUT, "invalid custom layout (empty name or no keypoints)");
   return layout;
 }
 
@@ -305,9 +308,9 @@ bool read_keypoints(const Reader &rd, JsonNode *node, guint person, guint n,
   JsonArray *arr = nullptr;
   if (!rd.array(node, where, &arr)) return false;
   if (json_array_get_length(arr) != n)
-    return rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
-                   "\"" + where + "\" has " + std::to_string(json_array_get_length(arr)) +
-                       " entries, the layout has " + std::to_string(n));
+    return rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + "\" has " +
+                                                   std::to_string(json_array_get_length(arr)) +
+                                                   " entries, the layout has " + std::to_string(n));
   out->assign(n, GstPoseKeypoint{0.f, 0.f, 0.f, FALSE});
   for (guint k = 0; k < n; ++k) {
     const std::string kw = where + "[" + std::to_string(k) + "]";
@@ -426,8 +429,7 @@ gchar *gst_pose_meta_to_json_message(const GstPoseMeta *meta, guint64 frame, Gst
 }
 
 GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *json, guint line,
-                                                guint64 *frame, GstClockTime *pts,
-                                                GError **error) {
+                                                guint64 *frame, GstClockTime *pts, GError **error) {
   g_return_val_if_fail(GST_IS_BUFFER(buffer), nullptr);
   Reader rd{line, error};
   GObjectPtr<JsonParser> parser;
@@ -485,8 +487,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
       return nullptr;
     }
     JsonObject *po = json_node_get_object(pn);
-    if (json_object_has_member(po, "id") &&
-        !rd.integer(po, "id", G_MININT, G_MAXINT, &in[p].id))
+    if (json_object_has_member(po, "id") && !rd.integer(po, "id", G_MININT, G_MAXINT, &in[p].id))
       return nullptr;
     if (JsonNode *s = json_object_get_member(po, "score"))
       if (!rd.number(s, where + ".score", &in[p].score)) return nullptr;
@@ -502,7 +503,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
                        &in[p].box[j]))
           return nullptr;
       if (in[p].box[2] < 0 || in[p].box[3] < 0) {
-        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".bbox\" has a negative width or height");
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
+                "\"" + where + ".bbox\" has a negative width or height");
         return nullptr;
       }
       in[p].has_box = true;
@@ -664,9 +666,8 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
       return nullptr;
     const guint len = json_array_get_length(kp);
     if (len % 3 != 0) {
-      rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
-              "\"" + where + ".pose_keypoints_2d\" length " + std::to_string(len) +
-                  " is not a multiple of 3");
+      rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + where + ".pose_keypoints_2d\" length " +
+                                              std::to_string(len) + " is not a multiple of 3");
       return nullptr;
     }
     in[p].flat.resize(len);
@@ -718,9 +719,9 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
     for (guint k = 0; k < n_kp; ++k) {
       const double c = pi.flat[3 * k + 2];
       if (!(static_cast<gfloat>(c) > 0.f)) continue;
-      kps[k] = GstPoseKeypoint{static_cast<gfloat>(pi.flat[3 * k]),
-                               static_cast<gfloat>(pi.flat[3 * k + 1]), static_cast<gfloat>(c),
-                               TRUE};
+      kps[k] =
+          GstPoseKeypoint{static_cast<gfloat>(pi.flat[3 * k]),
+                          static_cast<gfloat>(pi.flat[3 * k + 1]), static_cast<gfloat>(c), TRUE};
       sum += c;
       ++visible;
     }

@@ -15,9 +15,9 @@ G_BEGIN_DECLS
  *
  * Error domain of the JSON readers.
  */
-#define GST_POSE_JSON_ERROR (gst_pose_json_error_quark ())
+#define GST_POSE_JSON_ERROR (gst_pose_json_error_quark())
 GST_POSE_API
-GQuark gst_pose_json_error_quark (void);
+GQuark gst_pose_json_error_quark(void);
 
 /**
  * GstPoseJsonError:
@@ -60,8 +60,8 @@ typedef enum {
  * Returns: (transfer full): the JSON text, without a trailing newline
  */
 GST_POSE_API
-gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
-    const gchar *layout_name, guint width, guint height);
+gchar *gst_pose_meta_to_json(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                             const gchar *layout_name, guint width, guint height);
 
 /**
  * GST_POSE_JSON_SCHEMA:
@@ -92,9 +92,9 @@ gchar *gst_pose_meta_to_json (const GstPoseMeta *meta, guint64 frame, GstClockTi
  * Returns: (transfer full): the JSON text, without a trailing newline
  */
 GST_POSE_API
-gchar *gst_pose_meta_to_json_message (const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
-    const gchar *layout_name, guint width, guint height, const gchar *source,
-    gint64 wall_time_us);
+gchar *gst_pose_meta_to_json_message(const GstPoseMeta *meta, guint64 frame, GstClockTime pts,
+                                     const gchar *layout_name, guint width, guint height,
+                                     const gchar *source, gint64 wall_time_us);
 
 /**
  * gst_buffer_add_pose_meta_from_json:
@@ -113,8 +113,8 @@ gchar *gst_pose_meta_to_json_message (const GstPoseMeta *meta, guint64 frame, Gs
  * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
  */
 GST_POSE_API
-GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar *json, guint line,
-    guint64 *frame, GstClockTime *pts, GError **error);
+GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *json, guint line,
+                                                guint64 *frame, GstClockTime *pts, GError **error);
 
 /**
  * gst_pose_meta_to_openpose_json:
@@ -127,7 +127,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json (GstBuffer *buffer, const gchar 
  * Returns: (transfer full): the JSON text
  */
 GST_POSE_API
-gchar *gst_pose_meta_to_openpose_json (const GstPoseMeta *meta);
+gchar *gst_pose_meta_to_openpose_json(const GstPoseMeta *meta);
 
 /**
  * GstPoseKeypointScale:
@@ -163,8 +163,9 @@ typedef enum {
  * Returns: (transfer full): the JSON text
  */
 GST_POSE_API
-gchar *gst_pose_meta_to_openpose_json_full (const GstPoseMeta *meta, GstPoseKeypointScale scale,
-    guint width, guint height, const gfloat *candidates, const guint *counts, guint n_parts);
+gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypointScale scale,
+                                           guint width, guint height, const gfloat *candidates,
+                                           const guint *counts, guint n_parts);
 
 /**
  * gst_buffer_add_pose_meta_from_openpose_json:
@@ -184,8 +185,9 @@ gchar *gst_pose_meta_to_openpose_json_full (const GstPoseMeta *meta, GstPoseKeyp
  * Returns: (transfer none) (nullable): the new meta, or %NULL with @error set
  */
 GST_POSE_API
-GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, const gchar *json,
-    const gchar *layout_name, guint width, guint height, GError **error);
+GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, const gchar *json,
+                                                         const gchar *layout_name, guint width,
+                                                         guint height, GError **error);
 
 /**
  * gst_pose_openpose_json_filename:
@@ -195,7 +197,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json (GstBuffer *buffer, con
  * "<12-digit frame>_keypoints.json", e.g. "000000000042_keypoints.json"
  */
 GST_POSE_API
-gchar *gst_pose_openpose_json_filename (guint64 frame);
+gchar *gst_pose_openpose_json_filename(guint64 frame);
 
 /**
  * gst_pose_openpose_json_filename_for_input:
@@ -213,7 +215,7 @@ gchar *gst_pose_openpose_json_filename (guint64 frame);
  * Returns: (transfer full): the file name
  */
 GST_POSE_API
-gchar *gst_pose_openpose_json_filename_for_input (const gchar *input, gboolean is_image,
-    guint64 frame);
+gchar *gst_pose_openpose_json_filename_for_input(const gchar *input, gboolean is_image,
+                                                 guint64 frame);
 
 G_END_DECLS

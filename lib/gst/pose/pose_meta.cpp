@@ -113,8 +113,7 @@ const gchar *gst_pose_layout_get_name(const GstPoseLayout *layout) {
   return layout->name.c_str();
 }
 
-gboolean gst_pose_layout_get_model_type(const GstPoseLayout *layout,
-                                        GstPoseModelType *model_type) {
+gboolean gst_pose_layout_get_model_type(const GstPoseLayout *layout, GstPoseModelType *model_type) {
   g_return_val_if_fail(layout != nullptr, FALSE);
   if (!layout->builtin) return FALSE;
   if (model_type) *model_type = layout->model_type;
@@ -373,8 +372,7 @@ void gst_pose_meta_scale(GstPoseMeta *meta, guint width, guint height) {
   g_return_if_fail(width > 0 && height > 0);
   PoseMetaPriv *p = priv_of(meta);
   if (p->width > 0 && p->height > 0)
-    scale_people(p, static_cast<double>(width) / p->width,
-                 static_cast<double>(height) / p->height);
+    scale_people(p, static_cast<double>(width) / p->width, static_cast<double>(height) / p->height);
   p->width = width;
   p->height = height;
 }
@@ -475,8 +473,8 @@ gboolean gst_pose_meta_set_person_score(GstPoseMeta *meta, guint person, gfloat 
   return TRUE;
 }
 
-gboolean gst_pose_meta_get_person_bbox(const GstPoseMeta *meta, guint person, gfloat *x,
-                                       gfloat *y, gfloat *width, gfloat *height) {
+gboolean gst_pose_meta_get_person_bbox(const GstPoseMeta *meta, guint person, gfloat *x, gfloat *y,
+                                       gfloat *width, gfloat *height) {
   g_return_val_if_fail(meta != nullptr, FALSE);
   const PersonRecord *r = person_of(meta, person);
   if (x) *x = r ? r->bbox_x : 0.f;

@@ -42,9 +42,9 @@ typedef struct _GstPoseKeypoint {
   gboolean visible;
 } GstPoseKeypoint;
 
-#define GST_POSE_TYPE_KEYPOINT (gst_pose_keypoint_get_type ())
+#define GST_POSE_TYPE_KEYPOINT (gst_pose_keypoint_get_type())
 GST_POSE_API
-GType gst_pose_keypoint_get_type (void);
+GType gst_pose_keypoint_get_type(void);
 
 /**
  * gst_pose_keypoint_copy:
@@ -53,14 +53,14 @@ GType gst_pose_keypoint_get_type (void);
  * Returns: (transfer full): a newly allocated copy of @keypoint
  */
 GST_POSE_API
-GstPoseKeypoint *gst_pose_keypoint_copy (const GstPoseKeypoint *keypoint);
+GstPoseKeypoint *gst_pose_keypoint_copy(const GstPoseKeypoint *keypoint);
 
 /**
  * gst_pose_keypoint_free:
  * @keypoint: (transfer full): a #GstPoseKeypoint from gst_pose_keypoint_copy()
  */
 GST_POSE_API
-void gst_pose_keypoint_free (GstPoseKeypoint *keypoint);
+void gst_pose_keypoint_free(GstPoseKeypoint *keypoint);
 
 /* ---- GstPoseLayout ------------------------------------------------------ */
 
@@ -73,9 +73,9 @@ void gst_pose_keypoint_free (GstPoseKeypoint *keypoint);
  */
 typedef struct _GstPoseLayout GstPoseLayout;
 
-#define GST_POSE_TYPE_LAYOUT (gst_pose_layout_get_type ())
+#define GST_POSE_TYPE_LAYOUT (gst_pose_layout_get_type())
 GST_POSE_API
-GType gst_pose_layout_get_type (void);
+GType gst_pose_layout_get_type(void);
 
 /**
  * gst_pose_layout_new_from_name:
@@ -86,7 +86,7 @@ GType gst_pose_layout_get_type (void);
  * built-in layout
  */
 GST_POSE_API
-GstPoseLayout *gst_pose_layout_new_from_name (const gchar *name);
+GstPoseLayout *gst_pose_layout_new_from_name(const gchar *name);
 
 /**
  * gst_pose_layout_new_from_model:
@@ -96,7 +96,7 @@ GstPoseLayout *gst_pose_layout_new_from_name (const gchar *name);
  * value is out of range
  */
 GST_POSE_API
-GstPoseLayout *gst_pose_layout_new_from_model (GstPoseModelType model_type);
+GstPoseLayout *gst_pose_layout_new_from_model(GstPoseModelType model_type);
 
 /**
  * gst_pose_layout_new_custom:
@@ -113,8 +113,9 @@ GstPoseLayout *gst_pose_layout_new_from_model (GstPoseModelType model_type);
  * @n_keypoints is 0, @n_pair_indices is odd or a pair index is out of range
  */
 GST_POSE_API
-GstPoseLayout *gst_pose_layout_new_custom (const gchar *name, const gchar *const *keypoint_names,
-    guint n_keypoints, const guint *pairs, guint n_pair_indices);
+GstPoseLayout *gst_pose_layout_new_custom(const gchar *name, const gchar *const *keypoint_names,
+                                          guint n_keypoints, const guint *pairs,
+                                          guint n_pair_indices);
 
 /**
  * gst_pose_layout_ref:
@@ -123,14 +124,14 @@ GstPoseLayout *gst_pose_layout_new_custom (const gchar *name, const gchar *const
  * Returns: (transfer full): @layout
  */
 GST_POSE_API
-GstPoseLayout *gst_pose_layout_ref (GstPoseLayout *layout);
+GstPoseLayout *gst_pose_layout_ref(GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_unref:
  * @layout: (transfer full): a #GstPoseLayout
  */
 GST_POSE_API
-void gst_pose_layout_unref (GstPoseLayout *layout);
+void gst_pose_layout_unref(GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_get_name:
@@ -139,7 +140,7 @@ void gst_pose_layout_unref (GstPoseLayout *layout);
  * Returns: (transfer none): the layout name, e.g. "coco-18"
  */
 GST_POSE_API
-const gchar *gst_pose_layout_get_name (const GstPoseLayout *layout);
+const gchar *gst_pose_layout_get_name(const GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_get_model_type:
@@ -149,8 +150,7 @@ const gchar *gst_pose_layout_get_name (const GstPoseLayout *layout);
  * Returns: %TRUE if @layout is one of the built-in models
  */
 GST_POSE_API
-gboolean gst_pose_layout_get_model_type (const GstPoseLayout *layout,
-    GstPoseModelType *model_type);
+gboolean gst_pose_layout_get_model_type(const GstPoseLayout *layout, GstPoseModelType *model_type);
 
 /**
  * gst_pose_layout_get_n_keypoints:
@@ -159,7 +159,7 @@ gboolean gst_pose_layout_get_model_type (const GstPoseLayout *layout,
  * Returns: the number of keypoints of every person in this layout
  */
 GST_POSE_API
-guint gst_pose_layout_get_n_keypoints (const GstPoseLayout *layout);
+guint gst_pose_layout_get_n_keypoints(const GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_get_keypoint_name:
@@ -170,7 +170,7 @@ guint gst_pose_layout_get_n_keypoints (const GstPoseLayout *layout);
  * "Nose"), %NULL if out of range
  */
 GST_POSE_API
-const gchar *gst_pose_layout_get_keypoint_name (const GstPoseLayout *layout, guint index);
+const gchar *gst_pose_layout_get_keypoint_name(const GstPoseLayout *layout, guint index);
 
 /**
  * gst_pose_layout_find_keypoint:
@@ -180,7 +180,7 @@ const gchar *gst_pose_layout_get_keypoint_name (const GstPoseLayout *layout, gui
  * Returns: the index of the keypoint called @name, or -1
  */
 GST_POSE_API
-gint gst_pose_layout_find_keypoint (const GstPoseLayout *layout, const gchar *name);
+gint gst_pose_layout_find_keypoint(const GstPoseLayout *layout, const gchar *name);
 
 /**
  * gst_pose_layout_get_n_pairs:
@@ -190,7 +190,7 @@ gint gst_pose_layout_find_keypoint (const GstPoseLayout *layout, const gchar *na
  * OpenPose draws, i.e. without the redundant ear-shoulder limbs)
  */
 GST_POSE_API
-guint gst_pose_layout_get_n_pairs (const GstPoseLayout *layout);
+guint gst_pose_layout_get_n_pairs(const GstPoseLayout *layout);
 
 /**
  * gst_pose_layout_get_pair:
@@ -202,13 +202,13 @@ guint gst_pose_layout_get_n_pairs (const GstPoseLayout *layout);
  * Returns: %TRUE if @index is in range
  */
 GST_POSE_API
-gboolean gst_pose_layout_get_pair (const GstPoseLayout *layout, guint index, guint *keypoint_a,
-    guint *keypoint_b);
+gboolean gst_pose_layout_get_pair(const GstPoseLayout *layout, guint index, guint *keypoint_a,
+                                  guint *keypoint_b);
 
 /* ---- GstPoseMeta -------------------------------------------------------- */
 
-#define GST_POSE_META_API_TYPE (gst_pose_meta_api_get_type ())
-#define GST_POSE_META_INFO (gst_pose_meta_get_info ())
+#define GST_POSE_META_API_TYPE (gst_pose_meta_api_get_type())
+#define GST_POSE_META_INFO (gst_pose_meta_get_info())
 
 typedef struct _GstPoseMeta GstPoseMeta;
 
@@ -228,9 +228,9 @@ struct _GstPoseMeta {
 };
 
 GST_POSE_API
-GType gst_pose_meta_api_get_type (void);
+GType gst_pose_meta_api_get_type(void);
 GST_POSE_API
-const GstMetaInfo *gst_pose_meta_get_info (void);
+const GstMetaInfo *gst_pose_meta_get_info(void);
 
 /**
  * gst_buffer_add_pose_meta:
@@ -245,8 +245,8 @@ const GstMetaInfo *gst_pose_meta_get_info (void);
  * Returns: (transfer none) (nullable): the new meta, %NULL on bad arguments
  */
 GST_POSE_API
-GstPoseMeta *gst_buffer_add_pose_meta (GstBuffer *buffer, GstPoseLayout *layout, guint width,
-    guint height);
+GstPoseMeta *gst_buffer_add_pose_meta(GstBuffer *buffer, GstPoseLayout *layout, guint width,
+                                      guint height);
 
 /**
  * gst_buffer_add_pose_meta_from_name:
@@ -259,8 +259,8 @@ GstPoseMeta *gst_buffer_add_pose_meta (GstBuffer *buffer, GstPoseLayout *layout,
  * is unknown
  */
 GST_POSE_API
-GstPoseMeta *gst_buffer_add_pose_meta_from_name (GstBuffer *buffer, const gchar *layout_name,
-    guint width, guint height);
+GstPoseMeta *gst_buffer_add_pose_meta_from_name(GstBuffer *buffer, const gchar *layout_name,
+                                                guint width, guint height);
 
 /**
  * gst_buffer_get_pose_meta:
@@ -269,7 +269,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_name (GstBuffer *buffer, const gchar 
  * Returns: (transfer none) (nullable): the pose meta of @buffer, if any
  */
 GST_POSE_API
-GstPoseMeta *gst_buffer_get_pose_meta (GstBuffer *buffer);
+GstPoseMeta *gst_buffer_get_pose_meta(GstBuffer *buffer);
 
 /**
  * gst_pose_meta_get_layout:
@@ -278,7 +278,7 @@ GstPoseMeta *gst_buffer_get_pose_meta (GstBuffer *buffer);
  * Returns: (transfer none): the skeleton layout
  */
 GST_POSE_API
-GstPoseLayout *gst_pose_meta_get_layout (const GstPoseMeta *meta);
+GstPoseLayout *gst_pose_meta_get_layout(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_layout_name:
@@ -287,7 +287,7 @@ GstPoseLayout *gst_pose_meta_get_layout (const GstPoseMeta *meta);
  * Returns: (transfer none): the layout name, e.g. "coco-18"
  */
 GST_POSE_API
-const gchar *gst_pose_meta_get_layout_name (const GstPoseMeta *meta);
+const gchar *gst_pose_meta_get_layout_name(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_n_keypoints:
@@ -296,7 +296,7 @@ const gchar *gst_pose_meta_get_layout_name (const GstPoseMeta *meta);
  * Returns: keypoints per person (the layout's count)
  */
 GST_POSE_API
-guint gst_pose_meta_get_n_keypoints (const GstPoseMeta *meta);
+guint gst_pose_meta_get_n_keypoints(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_keypoint_name:
@@ -306,7 +306,7 @@ guint gst_pose_meta_get_n_keypoints (const GstPoseMeta *meta);
  * Returns: (transfer none) (nullable): the layout's name of keypoint @index
  */
 GST_POSE_API
-const gchar *gst_pose_meta_get_keypoint_name (const GstPoseMeta *meta, guint index);
+const gchar *gst_pose_meta_get_keypoint_name(const GstPoseMeta *meta, guint index);
 
 /**
  * gst_pose_meta_get_n_pairs:
@@ -315,7 +315,7 @@ const gchar *gst_pose_meta_get_keypoint_name (const GstPoseMeta *meta, guint ind
  * Returns: the layout's number of limb pairs
  */
 GST_POSE_API
-guint gst_pose_meta_get_n_pairs (const GstPoseMeta *meta);
+guint gst_pose_meta_get_n_pairs(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_pair:
@@ -327,8 +327,8 @@ guint gst_pose_meta_get_n_pairs (const GstPoseMeta *meta);
  * Returns: %TRUE if @index is in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_get_pair (const GstPoseMeta *meta, guint index, guint *keypoint_a,
-    guint *keypoint_b);
+gboolean gst_pose_meta_get_pair(const GstPoseMeta *meta, guint index, guint *keypoint_a,
+                                guint *keypoint_b);
 
 /**
  * gst_pose_meta_get_width:
@@ -337,7 +337,7 @@ gboolean gst_pose_meta_get_pair (const GstPoseMeta *meta, guint index, guint *ke
  * Returns: width of the frame the coordinates refer to
  */
 GST_POSE_API
-guint gst_pose_meta_get_width (const GstPoseMeta *meta);
+guint gst_pose_meta_get_width(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_height:
@@ -346,7 +346,7 @@ guint gst_pose_meta_get_width (const GstPoseMeta *meta);
  * Returns: height of the frame the coordinates refer to
  */
 GST_POSE_API
-guint gst_pose_meta_get_height (const GstPoseMeta *meta);
+guint gst_pose_meta_get_height(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_set_frame_size:
@@ -358,7 +358,7 @@ guint gst_pose_meta_get_height (const GstPoseMeta *meta);
  * gst_pose_meta_scale() to rescale them).
  */
 GST_POSE_API
-void gst_pose_meta_set_frame_size (GstPoseMeta *meta, guint width, guint height);
+void gst_pose_meta_set_frame_size(GstPoseMeta *meta, guint width, guint height);
 
 /**
  * gst_pose_meta_scale:
@@ -371,7 +371,7 @@ void gst_pose_meta_set_frame_size (GstPoseMeta *meta, guint width, guint height)
  * transform, see docs/METADATA.md), then sets the frame size.
  */
 GST_POSE_API
-void gst_pose_meta_scale (GstPoseMeta *meta, guint width, guint height);
+void gst_pose_meta_scale(GstPoseMeta *meta, guint width, guint height);
 
 /**
  * gst_pose_meta_get_n_people:
@@ -380,7 +380,7 @@ void gst_pose_meta_scale (GstPoseMeta *meta, guint width, guint height);
  * Returns: the number of people
  */
 GST_POSE_API
-guint gst_pose_meta_get_n_people (const GstPoseMeta *meta);
+guint gst_pose_meta_get_n_people(const GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_add_person:
@@ -395,7 +395,7 @@ guint gst_pose_meta_get_n_people (const GstPoseMeta *meta);
  * Returns: the index of the new person
  */
 GST_POSE_API
-guint gst_pose_meta_add_person (GstPoseMeta *meta, gint id, gfloat score);
+guint gst_pose_meta_add_person(GstPoseMeta *meta, gint id, gfloat score);
 
 /**
  * gst_pose_meta_remove_person:
@@ -407,7 +407,7 @@ guint gst_pose_meta_add_person (GstPoseMeta *meta, gint id, gfloat score);
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_remove_person (GstPoseMeta *meta, guint person);
+gboolean gst_pose_meta_remove_person(GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_clear_people:
@@ -416,7 +416,7 @@ gboolean gst_pose_meta_remove_person (GstPoseMeta *meta, guint person);
  * Removes all people.
  */
 GST_POSE_API
-void gst_pose_meta_clear_people (GstPoseMeta *meta);
+void gst_pose_meta_clear_people(GstPoseMeta *meta);
 
 /**
  * gst_pose_meta_get_person_id:
@@ -426,7 +426,7 @@ void gst_pose_meta_clear_people (GstPoseMeta *meta);
  * Returns: the id of @person, -1 if @person is out of range or not tracked
  */
 GST_POSE_API
-gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
+gint gst_pose_meta_get_person_id(const GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_set_person_id:
@@ -437,7 +437,7 @@ gint gst_pose_meta_get_person_id (const GstPoseMeta *meta, guint person);
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
+gboolean gst_pose_meta_set_person_id(GstPoseMeta *meta, guint person, gint id);
 
 /**
  * gst_pose_meta_get_person_predicted:
@@ -451,7 +451,7 @@ gboolean gst_pose_meta_set_person_id (GstPoseMeta *meta, guint person, gint id);
  * Returns: %TRUE if @person is predicted; %FALSE if detected or out of range
  */
 GST_POSE_API
-gboolean gst_pose_meta_get_person_predicted (const GstPoseMeta *meta, guint person);
+gboolean gst_pose_meta_get_person_predicted(const GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_set_person_predicted:
@@ -463,8 +463,7 @@ gboolean gst_pose_meta_get_person_predicted (const GstPoseMeta *meta, guint pers
 
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_person_predicted (GstPoseMeta *meta, guint person,
-    gboolean predicted);
+gboolean gst_pose_meta_set_person_predicted(GstPoseMeta *meta, guint person, gboolean predicted);
 
 /**
  * gst_pose_meta_get_raw_keypoints:
@@ -479,8 +478,8 @@ gboolean gst_pose_meta_set_person_predicted (GstPoseMeta *meta, guint person,
  * keypoints in layout order, %NULL if @person is out of range or has none
  */
 GST_POSE_API
-const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints (const GstPoseMeta *meta, guint person,
-    guint *n_keypoints);
+const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints(const GstPoseMeta *meta, guint person,
+                                                       guint *n_keypoints);
 
 /**
  * gst_pose_meta_set_raw_keypoints:
@@ -493,8 +492,8 @@ const GstPoseKeypoint *gst_pose_meta_get_raw_keypoints (const GstPoseMeta *meta,
  * Returns: %TRUE if @person was in range and the count matched
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_raw_keypoints (GstPoseMeta *meta, guint person,
-    const GstPoseKeypoint *keypoints, guint n_keypoints);
+gboolean gst_pose_meta_set_raw_keypoints(GstPoseMeta *meta, guint person,
+                                         const GstPoseKeypoint *keypoints, guint n_keypoints);
 
 /**
  * gst_pose_meta_get_person_score:
@@ -504,7 +503,7 @@ gboolean gst_pose_meta_set_raw_keypoints (GstPoseMeta *meta, guint person,
  * Returns: the score of @person, 0 if out of range
  */
 GST_POSE_API
-gfloat gst_pose_meta_get_person_score (const GstPoseMeta *meta, guint person);
+gfloat gst_pose_meta_get_person_score(const GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_set_person_score:
@@ -515,7 +514,7 @@ gfloat gst_pose_meta_get_person_score (const GstPoseMeta *meta, guint person);
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_person_score (GstPoseMeta *meta, guint person, gfloat score);
+gboolean gst_pose_meta_set_person_score(GstPoseMeta *meta, guint person, gfloat score);
 
 /**
  * gst_pose_meta_get_person_bbox:
@@ -529,8 +528,8 @@ gboolean gst_pose_meta_set_person_score (GstPoseMeta *meta, guint person, gfloat
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_get_person_bbox (const GstPoseMeta *meta, guint person, gfloat *x,
-    gfloat *y, gfloat *width, gfloat *height);
+gboolean gst_pose_meta_get_person_bbox(const GstPoseMeta *meta, guint person, gfloat *x, gfloat *y,
+                                       gfloat *width, gfloat *height);
 
 /**
  * gst_pose_meta_set_person_bbox:
@@ -544,8 +543,8 @@ gboolean gst_pose_meta_get_person_bbox (const GstPoseMeta *meta, guint person, g
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_person_bbox (GstPoseMeta *meta, guint person, gfloat x, gfloat y,
-    gfloat width, gfloat height);
+gboolean gst_pose_meta_set_person_bbox(GstPoseMeta *meta, guint person, gfloat x, gfloat y,
+                                       gfloat width, gfloat height);
 
 /**
  * gst_pose_meta_update_person_bbox:
@@ -558,7 +557,7 @@ gboolean gst_pose_meta_set_person_bbox (GstPoseMeta *meta, guint person, gfloat 
  * Returns: %TRUE if @person was in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_update_person_bbox (GstPoseMeta *meta, guint person);
+gboolean gst_pose_meta_update_person_bbox(GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_get_keypoint:
@@ -571,8 +570,8 @@ gboolean gst_pose_meta_update_person_bbox (GstPoseMeta *meta, guint person);
  * zeroed)
  */
 GST_POSE_API
-gboolean gst_pose_meta_get_keypoint (const GstPoseMeta *meta, guint person, guint index,
-    GstPoseKeypoint *keypoint);
+gboolean gst_pose_meta_get_keypoint(const GstPoseMeta *meta, guint person, guint index,
+                                    GstPoseKeypoint *keypoint);
 
 /**
  * gst_pose_meta_set_keypoint:
@@ -584,8 +583,8 @@ gboolean gst_pose_meta_get_keypoint (const GstPoseMeta *meta, guint person, guin
  * Returns: %TRUE if @person and @index were in range
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_keypoint (GstPoseMeta *meta, guint person, guint index,
-    const GstPoseKeypoint *keypoint);
+gboolean gst_pose_meta_set_keypoint(GstPoseMeta *meta, guint person, guint index,
+                                    const GstPoseKeypoint *keypoint);
 
 /**
  * gst_pose_meta_get_keypoints:
@@ -600,8 +599,8 @@ gboolean gst_pose_meta_set_keypoint (GstPoseMeta *meta, guint person, guint inde
  * keypoints, %NULL if @person is out of range
  */
 GST_POSE_API
-const GstPoseKeypoint *gst_pose_meta_get_keypoints (const GstPoseMeta *meta, guint person,
-    guint *n_keypoints);
+const GstPoseKeypoint *gst_pose_meta_get_keypoints(const GstPoseMeta *meta, guint person,
+                                                   guint *n_keypoints);
 
 /**
  * gst_pose_meta_set_keypoints:
@@ -613,8 +612,8 @@ const GstPoseKeypoint *gst_pose_meta_get_keypoints (const GstPoseMeta *meta, gui
  * Returns: %TRUE if @person was in range and the count matched
  */
 GST_POSE_API
-gboolean gst_pose_meta_set_keypoints (GstPoseMeta *meta, guint person,
-    const GstPoseKeypoint *keypoints, guint n_keypoints);
+gboolean gst_pose_meta_set_keypoints(GstPoseMeta *meta, guint person,
+                                     const GstPoseKeypoint *keypoints, guint n_keypoints);
 
 /**
  * gst_pose_meta_get_n_visible_keypoints:
@@ -624,6 +623,6 @@ gboolean gst_pose_meta_set_keypoints (GstPoseMeta *meta, guint person,
  * Returns: how many keypoints of @person are visible (0 if out of range)
  */
 GST_POSE_API
-guint gst_pose_meta_get_n_visible_keypoints (const GstPoseMeta *meta, guint person);
+guint gst_pose_meta_get_n_visible_keypoints(const GstPoseMeta *meta, guint person);
 
 G_END_DECLS

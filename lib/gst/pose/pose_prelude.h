@@ -8,9 +8,9 @@
 #include <gst/gstconfig.h>
 
 #ifndef GST_POSE_API
-#  ifdef BUILDING_GST_POSE
-#    define GST_POSE_API GST_API_EXPORT /* from gstconfig.h */
-#  else
-#    define GST_POSE_API GST_API_IMPORT
-#  endif
+#ifdef BUILDING_GST_POSE
+#define GST_POSE_API GST_API_EXPORT /* from gstconfig.h */
+#else
+#define GST_POSE_API GST_API_IMPORT
+#endif
 #endif

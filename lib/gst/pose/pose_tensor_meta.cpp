@@ -114,9 +114,9 @@ static gboolean pose_tensor_meta_transform(GstBuffer *dest, GstMeta *meta, GstBu
 const GstMetaInfo *gst_pose_tensor_meta_get_info(void) {
   static const GstMetaInfo *info = nullptr;
   if (g_once_init_enter(&info)) {
-    const GstMetaInfo *mi = gst_meta_register(
-        GST_POSE_TENSOR_META_API_TYPE, "GstPoseTensorMeta", sizeof(GstPoseTensorMeta),
-        pose_tensor_meta_init, pose_tensor_meta_free, pose_tensor_meta_transform);
+    const GstMetaInfo *mi = gst_meta_register(GST_POSE_TENSOR_META_API_TYPE, "GstPoseTensorMeta",
+                                              sizeof(GstPoseTensorMeta), pose_tensor_meta_init,
+                                              pose_tensor_meta_free, pose_tensor_meta_transform);
     g_once_init_leave(&info, mi);
   }
   return info;
@@ -128,11 +128,11 @@ GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta(GstBuffer *buffer, GBytes *by
   g_return_val_if_fail(GST_IS_BUFFER(buffer), nullptr);
   g_return_val_if_fail(gst_buffer_is_writable(buffer), nullptr);
   g_return_val_if_fail(bytes != nullptr, nullptr);
-  const guint64 needed =
-      static_cast<guint64>(channels) * height * width * sizeof(gfloat);
+  const guint64 needed = static_cast<guint64>(channels) * height * width * sizeof(gfloat);
   gsize size = 0;
   gconstpointer data = g_bytes_get_data(bytes, &size);
-  if (channels == 0 || height == 0 || width == 0 || size < needed || data == nullptr) return nullptr;
+  if (channels == 0 || height == 0 || width == 0 || size < needed || data == nullptr)
+    return nullptr;
   auto *m = reinterpret_cast<GstPoseTensorMeta *>(
       gst_buffer_add_meta(buffer, GST_POSE_TENSOR_META_INFO, nullptr));
   if (!m) return nullptr;

@@ -10,8 +10,8 @@
 
 G_BEGIN_DECLS
 
-#define GST_POSE_TENSOR_META_API_TYPE (gst_pose_tensor_meta_api_get_type ())
-#define GST_POSE_TENSOR_META_INFO (gst_pose_tensor_meta_get_info ())
+#define GST_POSE_TENSOR_META_API_TYPE (gst_pose_tensor_meta_api_get_type())
+#define GST_POSE_TENSOR_META_INFO (gst_pose_tensor_meta_get_info())
 
 typedef struct _GstPoseTensorMeta GstPoseTensorMeta;
 
@@ -70,9 +70,9 @@ struct _GstPoseTensorMeta {
 };
 
 GST_POSE_API
-GType gst_pose_tensor_meta_api_get_type (void);
+GType gst_pose_tensor_meta_api_get_type(void);
 GST_POSE_API
-const GstMetaInfo *gst_pose_tensor_meta_get_info (void);
+const GstMetaInfo *gst_pose_tensor_meta_get_info(void);
 
 /**
  * gst_buffer_add_pose_tensor_meta:
@@ -89,8 +89,9 @@ const GstMetaInfo *gst_pose_tensor_meta_get_info (void);
  * Returns: (transfer none) (nullable): the meta, or %NULL if @bytes is too small.
  */
 GST_POSE_API
-GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta (GstBuffer *buffer, GBytes *bytes,
-    GstPoseModelType model_type, guint channels, guint height, guint width);
+GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta(GstBuffer *buffer, GBytes *bytes,
+                                                   GstPoseModelType model_type, guint channels,
+                                                   guint height, guint width);
 
 /**
  * gst_buffer_get_pose_tensor_meta:
@@ -99,6 +100,6 @@ GstPoseTensorMeta *gst_buffer_add_pose_tensor_meta (GstBuffer *buffer, GBytes *b
  * Returns: (transfer none) (nullable): the tensor meta of @buffer, if any.
  */
 GST_POSE_API
-GstPoseTensorMeta *gst_buffer_get_pose_tensor_meta (GstBuffer *buffer);
+GstPoseTensorMeta *gst_buffer_get_pose_tensor_meta(GstBuffer *buffer);
 
 G_END_DECLS

@@ -21,7 +21,7 @@ typedef enum {
 } GstPoseModelType;
 
 GST_POSE_API
-GType gst_pose_model_type_get_type (void);
-#define GST_POSE_TYPE_MODEL_TYPE (gst_pose_model_type_get_type ())
+GType gst_pose_model_type_get_type(void);
+#define GST_POSE_TYPE_MODEL_TYPE (gst_pose_model_type_get_type())
 
 G_END_DECLS

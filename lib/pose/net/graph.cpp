@@ -7,16 +7,26 @@ namespace {
 
 const char *op_name(OpKind op) {
   switch (op) {
-    case OpKind::kInput: return "Input";
-    case OpKind::kConvolution: return "Convolution";
-    case OpKind::kChannelAffine: return "ChannelAffine";
-    case OpKind::kAdd: return "Add";
-    case OpKind::kConcat: return "Concat";
-    case OpKind::kResize: return "Resize";
-    case OpKind::kMaxPool: return "MaxPool";
-    case OpKind::kAvgPool: return "AvgPool";
-    case OpKind::kActivation: return "Activation";
-    case OpKind::kMeanVarianceNorm: return "MeanVarianceNorm";
+    case OpKind::kInput:
+      return "Input";
+    case OpKind::kConvolution:
+      return "Convolution";
+    case OpKind::kChannelAffine:
+      return "ChannelAffine";
+    case OpKind::kAdd:
+      return "Add";
+    case OpKind::kConcat:
+      return "Concat";
+    case OpKind::kResize:
+      return "Resize";
+    case OpKind::kMaxPool:
+      return "MaxPool";
+    case OpKind::kAvgPool:
+      return "AvgPool";
+    case OpKind::kActivation:
+      return "Activation";
+    case OpKind::kMeanVarianceNorm:
+      return "MeanVarianceNorm";
   }
   return "?";
 }
@@ -58,7 +68,9 @@ void resolve_padding(const Node &node, int in_h, int in_w, int *top, int *left, 
       *bottom = node.pad_bottom;
       *right = node.pad_right;
       return;
-    case PadMode::kValid: *top = *left = *bottom = *right = 0; return;
+    case PadMode::kValid:
+      *top = *left = *bottom = *right = 0;
+      return;
     case PadMode::kSameUpper:
     case PadMode::kSameLower: {
       const bool upper = node.pad_mode == PadMode::kSameUpper;
@@ -99,8 +111,8 @@ bool validate_graph(Graph &graph, std::string *error) {
                       std::to_string(n.groups) + " groups do not divide " +
                           std::to_string(in_ch(0)) + " input / " + std::to_string(n.channels) +
                           " output channels");
-        const size_t want = static_cast<size_t>(n.channels) * (in_ch(0) / n.groups) *
-                            n.kernel_h * n.kernel_w;
+        const size_t want =
+            static_cast<size_t>(n.channels) * (in_ch(0) / n.groups) * n.kernel_h * n.kernel_w;
         if (n.weights.size() != want)
           return fail(error, id, n,
                       "has " + std::to_string(n.weights.size()) + " weights, expected " +
@@ -151,10 +163,10 @@ bool validate_graph(Graph &graph, std::string *error) {
         n.channels = in_ch(0);
         break;
     }
-    if (is_windowed(n.op) && (n.stride_h <= 0 || n.stride_w <= 0 || n.dilation_h <= 0 ||
-                              n.dilation_w <= 0 || n.kernel_h <= 0 || n.kernel_w <= 0 ||
-                              n.pad_top < 0 || n.pad_left < 0 || n.pad_bottom < 0 ||
-                              n.pad_right < 0))
+    if (is_windowed(n.op) &&
+        (n.stride_h <= 0 || n.stride_w <= 0 || n.dilation_h <= 0 || n.dilation_w <= 0 ||
+         n.kernel_h <= 0 || n.kernel_w <= 0 || n.pad_top < 0 || n.pad_left < 0 ||
+         n.pad_bottom < 0 || n.pad_right < 0))
       return fail(error, id, n, "non-positive stride, dilation or kernel, or negative padding");
   }
   if (graph.output < 0 || static_cast<size_t>(graph.output) >= graph.nodes.size()) {
@@ -181,9 +193,9 @@ bool infer_sizes(const Graph &graph, int in_h, int in_w, std::vector<int> *heigh
       const int oh = window_out(h, n.kernel_h, n.stride_h, n.dilation_h, t, b);
       const int ow = window_out(w, n.kernel_w, n.stride_w, n.dilation_w, l, r);
       if (oh <= 0 || ow <= 0)
-        return fail(error, id, n,
-                    "window does not fit an input of " + std::to_string(w) + "x" +
-                        std::to_string(h));
+        return fail(
+            error, id, n,
+            "window does not fit an input of " + std::to_string(w) + "x" + std::to_string(h));
       h = oh;
       w = ow;
     } else if (n.op == OpKind::kResize) {
@@ -210,7 +222,8 @@ std::int64_t count_macs(const Graph &graph, int in_h, int in_w) {
   for (size_t id = 0; id < graph.nodes.size(); ++id) {
     const Node &n = graph.nodes[id];
     if (n.op != OpKind::kConvolution) continue;
-    macs += static_cast<std::int64_t>(hs[id]) * ws[id] * static_cast<std::int64_t>(n.weights.size());
+    macs +=
+        static_cast<std::int64_t>(hs[id]) * ws[id] * static_cast<std::int64_t>(n.weights.size());
   }
   return macs;
 }

@@ -29,9 +29,9 @@ namespace pose::net {
 // An activation fused into the node that produces a value.
 enum class ActivationKind {
   kNone,
-  kRelu,    // max(x, 0)
-  kClip,    // min(max(x, lo), hi): ReLU6 is kClip with [0, 6]
-  kElu,     // x > 0 ? x : alpha * (exp(x) - 1)
+  kRelu,  // max(x, 0)
+  kClip,  // min(max(x, lo), hi): ReLU6 is kClip with [0, 6]
+  kElu,   // x > 0 ? x : alpha * (exp(x) - 1)
   kSigmoid,
   kTanh,
 };

@@ -25,10 +25,14 @@ namespace pose::net {
 
 const char *precision_name(Precision p) {
   switch (p) {
-    case Precision::kAuto: return "auto";
-    case Precision::kFp32: return "fp32";
-    case Precision::kBf16: return "bf16";
-    case Precision::kInt8: return "int8";
+    case Precision::kAuto:
+      return "auto";
+    case Precision::kFp32:
+      return "fp32";
+    case Precision::kBf16:
+      return "bf16";
+    case Precision::kInt8:
+      return "int8";
   }
   return "?";
 }
@@ -50,7 +54,7 @@ Precision auto_precision(const Graph &graph) {
   // preset emulates it on OpenCV DNN and whose AP was measured that way); a
   // TFLite uint8 model's ranges are kept but its float run stays the default.
   return has_activation_ranges(graph) && graph.emulate_quantization ? Precision::kInt8
-                                                                     : Precision::kFp32;
+                                                                    : Precision::kFp32;
 }
 
 #ifndef POSE_HAVE_ONEDNN
@@ -138,20 +142,31 @@ struct PostOp {
 // A unit of work after the graph-level fusions: a node, plus what was fused
 // into it.
 struct Op {
-  int node = -1;             // the node giving the attributes
+  int node = -1;                     // the node giving the attributes
   std::vector<float> weights, bias;  // convolutions: possibly folded copies
-  int sum_value = -1;        // convolution + Add: the other operand's node
-  std::vector<PostOp> post;  // applied in order after the op itself
+  int sum_value = -1;                // convolution + Add: the other operand's node
+  std::vector<PostOp> post;          // applied in order after the op itself
 };
 
 bool append_eltwise(dnnl::post_ops &po, const Activation &a) {
   switch (a.kind) {
-    case ActivationKind::kNone: return true;
-    case ActivationKind::kRelu: po.append_eltwise(1.f, dnnl::algorithm::eltwise_relu, 0.f, 0.f); return true;
-    case ActivationKind::kClip: po.append_eltwise(1.f, dnnl::algorithm::eltwise_clip, a.lo, a.hi); return true;
-    case ActivationKind::kElu: po.append_eltwise(1.f, dnnl::algorithm::eltwise_elu, a.alpha, 0.f); return true;
-    case ActivationKind::kSigmoid: po.append_eltwise(1.f, dnnl::algorithm::eltwise_logistic, 0.f, 0.f); return true;
-    case ActivationKind::kTanh: po.append_eltwise(1.f, dnnl::algorithm::eltwise_tanh, 0.f, 0.f); return true;
+    case ActivationKind::kNone:
+      return true;
+    case ActivationKind::kRelu:
+      po.append_eltwise(1.f, dnnl::algorithm::eltwise_relu, 0.f, 0.f);
+      return true;
+    case ActivationKind::kClip:
+      po.append_eltwise(1.f, dnnl::algorithm::eltwise_clip, a.lo, a.hi);
+      return true;
+    case ActivationKind::kElu:
+      po.append_eltwise(1.f, dnnl::algorithm::eltwise_elu, a.alpha, 0.f);
+      return true;
+    case ActivationKind::kSigmoid:
+      po.append_eltwise(1.f, dnnl::algorithm::eltwise_logistic, 0.f, 0.f);
+      return true;
+    case ActivationKind::kTanh:
+      po.append_eltwise(1.f, dnnl::algorithm::eltwise_tanh, 0.f, 0.f);
+      return true;
   }
   return false;
 }
@@ -164,7 +179,9 @@ void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *
       *alg = dnnl::algorithm::eltwise_linear;
       *alpha = 1.f;
       break;
-    case ActivationKind::kRelu: *alg = dnnl::algorithm::eltwise_relu; break;
+    case ActivationKind::kRelu:
+      *alg = dnnl::algorithm::eltwise_relu;
+      break;
     case ActivationKind::kClip:
       *alg = dnnl::algorithm::eltwise_clip;
       *alpha = a.lo;
@@ -174,8 +191,12 @@ void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *
       *alg = dnnl::algorithm::eltwise_elu;
       *alpha = a.alpha;
       break;
-    case ActivationKind::kSigmoid: *alg = dnnl::algorithm::eltwise_logistic; break;
-    case ActivationKind::kTanh: *alg = dnnl::algorithm::eltwise_tanh; break;
+    case ActivationKind::kSigmoid:
+      *alg = dnnl::algorithm::eltwise_logistic;
+      break;
+    case ActivationKind::kTanh:
+      *alg = dnnl::algorithm::eltwise_tanh;
+      break;
   }
 }
 
@@ -189,12 +210,18 @@ double process_cpu_seconds() {
 
 float apply_activation(const Activation &a, float v) {
   switch (a.kind) {
-    case ActivationKind::kNone: return v;
-    case ActivationKind::kRelu: return v > 0.f ? v : 0.f;
-    case ActivationKind::kClip: return std::min(std::max(v, a.lo), a.hi);
-    case ActivationKind::kElu: return v > 0.f ? v : a.alpha * (std::exp(v) - 1.f);
-    case ActivationKind::kSigmoid: return 1.f / (1.f + std::exp(-v));
-    case ActivationKind::kTanh: return std::tanh(v);
+    case ActivationKind::kNone:
+      return v;
+    case ActivationKind::kRelu:
+      return v > 0.f ? v : 0.f;
+    case ActivationKind::kClip:
+      return std::min(std::max(v, a.lo), a.hi);
+    case ActivationKind::kElu:
+      return v > 0.f ? v : a.alpha * (std::exp(v) - 1.f);
+    case ActivationKind::kSigmoid:
+      return 1.f / (1.f + std::exp(-v));
+    case ActivationKind::kTanh:
+      return std::tanh(v);
   }
   return v;
 }
@@ -210,8 +237,12 @@ void resize_axis(int in, int out, ResizeCoordinates mode, bool bilinear, std::ve
   for (int o = 0; o < out; ++o) {
     float x = 0.f;
     switch (mode) {
-      case ResizeCoordinates::kAsymmetric: x = o / scale; break;
-      case ResizeCoordinates::kHalfPixel: x = std::max((o + 0.5f) / scale - 0.5f, 0.f); break;
+      case ResizeCoordinates::kAsymmetric:
+        x = o / scale;
+        break;
+      case ResizeCoordinates::kHalfPixel:
+        x = std::max((o + 0.5f) / scale - 0.5f, 0.f);
+        break;
       case ResizeCoordinates::kAlignCorners:
         x = out > 1 ? static_cast<float>(o) * (in - 1) / (out - 1) : 0.f;
         break;
@@ -237,7 +268,8 @@ bool onednn_built() { return true; }
 bool onednn_supports(Precision p, std::string *why) {
   switch (p) {
     case Precision::kAuto:
-    case Precision::kFp32: return true;
+    case Precision::kFp32:
+      return true;
     case Precision::kBf16:
       if (isa_at_least(dnnl_cpu_isa_avx512_core_bf16)) return true;
       if (why) *why = std::string("precision=bf16 needs AVX512-BF16; this CPU has ") + isa_name();
@@ -260,8 +292,8 @@ struct OneDnnEngine::Impl {
   struct Step {
     dnnl::primitive prim;
     bool has_prim = false;
-    std::vector<std::pair<int, int>> tensor_args;  // (DNNL_ARG_*, tensor)
-    std::vector<std::pair<int, memory>> const_args;
+    std::vector<std::pair<int, int> > tensor_args;  // (DNNL_ARG_*, tensor)
+    std::vector<std::pair<int, memory> > const_args;
     std::function<void()> custom;
     std::string kind;
     std::int64_t macs = 0;
@@ -275,10 +307,10 @@ struct OneDnnEngine::Impl {
   bool int8 = false;  // quantized convolutions (u8 between them where possible, else f32)
   std::vector<Tensor> tensors;
   std::vector<Step> steps;
-  std::vector<std::tuple<int, memory::desc, int>> converted;  // (tensor, md) -> tensor
+  std::vector<std::tuple<int, memory::desc, int> > converted;  // (tensor, md) -> tensor
   int input_tensor = -1, output_tensor = -1;
   int in_c = 0, out_c = 0, out_h = 0, out_w = 0;
-  std::vector<std::unique_ptr<char[], void (*)(char *)>> buffers;
+  std::vector<std::unique_ptr<char[], void (*)(char *)> > buffers;
   memory scratchpad;
   size_t scratch_bytes = 0;
   dnnl::primitive_attr base_attr;  // no post-ops, user scratchpad: never modified
@@ -302,7 +334,9 @@ struct OneDnnEngine::Impl {
     return static_cast<int>(tensors.size()) - 1;
   }
 
-  void note_scratch(const memory::desc &md) { scratch_bytes = std::max(scratch_bytes, md.get_size()); }
+  void note_scratch(const memory::desc &md) {
+    scratch_bytes = std::max(scratch_bytes, md.get_size());
+  }
 
   Step &add_step(dnnl::primitive prim, const std::string &kind) {
     Step s;
@@ -476,8 +510,9 @@ struct OneDnnEngine::Impl {
     Step &s = steps.back();
     use(s, 0, src, false);
     use(s, 0, dst, true);
-    auto lo = std::make_shared<std::vector<float>>(c), inv = std::make_shared<std::vector<float>>(c),
-         step = std::make_shared<std::vector<float>>(c);
+    auto lo = std::make_shared<std::vector<float> >(c),
+         inv = std::make_shared<std::vector<float> >(c),
+         step = std::make_shared<std::vector<float> >(c);
     const float top = static_cast<float>(range.levels - 1);
     for (int k = 0; k < c; ++k) {
       const float l = range.channel_lo.empty() ? range.lo : range.channel_lo[k];
@@ -578,10 +613,12 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
       if (src.op == OpKind::kConvolution) {
         op.weights = src.weights;
         op.bias = src.bias;
-        if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
+        if (src.activation.kind != ActivationKind::kNone)
+          op.post.push_back({false, src.activation});
       } else if (src.op == OpKind::kChannelAffine || src.op == OpKind::kAdd ||
                  src.op == OpKind::kMeanVarianceNorm) {
-        if (src.activation.kind != ActivationKind::kNone) op.post.push_back({false, src.activation});
+        if (src.activation.kind != ActivationKind::kNone)
+          op.post.push_back({false, src.activation});
       }
       ops.push_back(std::move(op));
       return static_cast<int>(ops.size()) - 1;
@@ -602,7 +639,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         const int o = emit(conv);
         ops[o].sum_value = n.inputs[0] == conv ? n.inputs[1] : n.inputs[0];
         ops[o].post.push_back({true, {}});
-        if (n.activation.kind != ActivationKind::kNone) ops[o].post.push_back({false, n.activation});
+        if (n.activation.kind != ActivationKind::kNone)
+          ops[o].post.push_back({false, n.activation});
         op_of[conv] = op_of[id] = o;
         break;
       }
@@ -643,7 +681,9 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         op_of[id] = emit(id);
         break;
       }
-      default: op_of[id] = emit(id); break;
+      default:
+        op_of[id] = emit(id);
+        break;
     }
   }
 
@@ -651,7 +691,9 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
   std::vector<int> tensor_of_op(ops.size(), -1);
   auto value = [&](int node) { return tensor_of_op[op_of[node]]; };
   auto dims4 = [&](int c, int h, int w) { return memory::dims{1, c, h, w}; };
-  auto f32_plain = [&](int c, int h, int w) { return memory::desc(dims4(c, h, w), dt::f32, tag::nchw); };
+  auto f32_plain = [&](int c, int h, int w) {
+    return memory::desc(dims4(c, h, w), dt::f32, tag::nchw);
+  };
   // The one zero-based per-tensor range every reader of op `oi`'s value
   // quantises it with, when all its readers are such convolutions (else null).
   auto consumers_range = [&](size_t oi) -> const QuantRange * {
@@ -664,10 +706,10 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         if (op_of[in] != static_cast<int>(oi)) continue;
         if (mn.op != OpKind::kConvolution || in != mn.inputs[0] || !mn.input_range.valid)
           return nullptr;
-        if (mn.input_range.channel_lo.empty() ? mn.input_range.lo != 0.f
-                                              : mn.input_range.lo != 0.f ||
-                                                    mn.input_range.channel_lo.size() !=
-                                                        static_cast<size_t>(g.nodes[in].channels))
+        if (mn.input_range.channel_lo.empty()
+                ? mn.input_range.lo != 0.f
+                : mn.input_range.lo != 0.f ||
+                      mn.input_range.channel_lo.size() != static_cast<size_t>(g.nodes[in].channels))
           return nullptr;  // (per channel, lo is the smallest channel_lo)
         if (r && !same_range(*r, mn.input_range)) return nullptr;
         r = &mn.input_range;
@@ -784,7 +826,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
               const float ws_o = amax > 0.f ? amax / 127.f : 1.f;
               for (size_t k = 0; k < per_out; ++k) {
                 const float v = std::nearbyint(w_eff[o * per_out + k] / ws_o);
-                wq[o * per_out + k] = static_cast<std::int8_t>(std::min(std::max(v, -127.f), 127.f));
+                wq[o * per_out + k] =
+                    static_cast<std::int8_t>(std::min(std::max(v, -127.f), 127.f));
               }
               out_scales[o] = ws_o;
               // oneDNN 2.x adds the bias before the output scale.
@@ -798,9 +841,9 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           const QuantRange *out_range = u8_conv ? consumers_range(oi) : nullptr;
           if (out_range) {
             for (const PostOp &p : op.post)
-              if (p.sum || (p.act.kind != ActivationKind::kRelu &&
-                            p.act.kind != ActivationKind::kClip &&
-                            p.act.kind != ActivationKind::kNone))
+              if (p.sum ||
+                  (p.act.kind != ActivationKind::kRelu && p.act.kind != ActivationKind::kClip &&
+                   p.act.kind != ActivationKind::kNone))
                 out_range = nullptr;
           }
           // Per-channel steps (a depthwise reader's range): one per output
@@ -812,13 +855,15 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             const float top = static_cast<float>(out_range->levels - 1);
             const bool per_channel = !out_range->channel_lo.empty();
             for (int o = 0; o < oc; ++o)
-              out_steps.push_back(per_channel ? (out_range->channel_hi[o] - out_range->channel_lo[o]) / top
-                                              : (out_range->hi - out_range->lo) / top);
+              out_steps.push_back(per_channel
+                                      ? (out_range->channel_hi[o] - out_range->channel_lo[o]) / top
+                                      : (out_range->hi - out_range->lo) / top);
             for (float st_o : out_steps)
               if (!(st_o > 0.f) || out_range->levels != 256) out_range = nullptr;
             if (out_range && per_channel)
               for (const PostOp &p : op.post)
-                if (p.act.kind == ActivationKind::kClip && !(p.act.lo <= 0.f && p.act.hi >= out_range->hi))
+                if (p.act.kind == ActivationKind::kClip &&
+                    !(p.act.lo <= 0.f && p.act.hi >= out_range->hi))
                   out_range = nullptr;
           }
           const bool per_channel_out = out_range && !out_range->channel_lo.empty();
@@ -836,7 +881,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
               po.append_sum(1.f);
             } else if (out_range && p.act.kind == ActivationKind::kClip) {
               if (!per_channel_out)
-                append_eltwise(po, Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
+                append_eltwise(po,
+                               Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
             } else {
               append_eltwise(po, p.act);
             }
@@ -844,10 +890,10 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           attr.set_post_ops(po);
           const memory::desc dst_final =
               out_range ? memory::desc(dims4(oc, oh, ow), dt::u8, tag::nhwc) : dst_md;
-          dnnl::convolution_forward::desc d(
-              dnnl::prop_kind::forward_inference, dnnl::algorithm::convolution_direct, src_md,
-              w_any, bias_md, dst_final, {n.stride_h, n.stride_w},
-              {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
+          dnnl::convolution_forward::desc d(dnnl::prop_kind::forward_inference,
+                                            dnnl::algorithm::convolution_direct, src_md, w_any,
+                                            bias_md, dst_final, {n.stride_h, n.stride_w},
+                                            {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
           dnnl::convolution_forward::primitive_desc pd(d, attr, eng);
           note_scratch(pd.scratchpad_desc());
           // Weights: reordered once into the layout the kernel wants.
@@ -863,9 +909,12 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           const int dst = add_tensor(pd.dst_desc());
           if (op.sum_value >= 0) add_reorder(value(op.sum_value), dst, "residual copy");
           const bool dw = n.groups == ic && n.groups == oc && n.groups > 1;
-          std::string kind = "conv " + std::to_string(n.kernel_h) + "x" + std::to_string(n.kernel_w);
-          if (dw) kind += " dw";
-          else if (n.groups > 1) kind += " grouped";
+          std::string kind =
+              "conv " + std::to_string(n.kernel_h) + "x" + std::to_string(n.kernel_w);
+          if (dw)
+            kind += " dw";
+          else if (n.groups > 1)
+            kind += " grouped";
           if (n.stride_h > 1 || n.stride_w > 1) kind += " s" + std::to_string(n.stride_h);
           if (n.dilation_h > 1 || n.dilation_w > 1) kind += " dil";
           if (id == 1 || ic <= 4) kind = "conv first";
@@ -876,7 +925,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             quantized_cache.push_back({dst, *out_range, true, dst});
           }
           Step &s = add_step(dnnl::convolution_forward(pd), kind);
-          s.macs = static_cast<std::int64_t>(oh) * ow * static_cast<std::int64_t>(op.weights.size());
+          s.macs =
+              static_cast<std::int64_t>(oh) * ow * static_cast<std::int64_t>(op.weights.size());
           use(s, DNNL_ARG_SRC, src, false);
           s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
           s.const_args.emplace_back(DNNL_ARG_BIAS, bm);
@@ -912,8 +962,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           for (const PostOp &p : op.post) append_eltwise(po, p.act);
           attr.set_post_ops(po);
           const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
-          const auto alg = add || n.scale.empty() ? dnnl::algorithm::binary_add
-                                                  : dnnl::algorithm::binary_mul;
+          const auto alg =
+              add || n.scale.empty() ? dnnl::algorithm::binary_add : dnnl::algorithm::binary_mul;
           dnnl::binary::desc d(alg, a_md, b_md, dst_any);
           dnnl::binary::primitive_desc pd(d, attr, eng);
           note_scratch(pd.scratchpad_desc());
@@ -925,7 +975,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           else
             s.const_args.emplace_back(DNNL_ARG_SRC_1, const_memory(b_md, scale.data()));
           if (affine_shift)
-            s.const_args.emplace_back(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1, shift_mem);
+            s.const_args.emplace_back(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1,
+                                      shift_mem);
           use(s, DNNL_ARG_DST, dst, true);
           tensor_of_op[oi] = dst;
           break;
@@ -946,7 +997,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           note_scratch(pd.scratchpad_desc());
           const int dst = add_tensor(pd.dst_desc());
           Step &s = add_step(dnnl::concat(pd), "concat");
-          for (size_t k = 0; k < srcs.size(); ++k) use(s, DNNL_ARG_MULTIPLE_SRC + static_cast<int>(k), srcs[k], false);
+          for (size_t k = 0; k < srcs.size(); ++k)
+            use(s, DNNL_ARG_MULTIPLE_SRC + static_cast<int>(k), srcs[k], false);
           use(s, DNNL_ARG_DST, dst, true);
           tensor_of_op[oi] = dst;
           break;
@@ -962,11 +1014,10 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             // the graph means by those two.
             const int src = value(in);
             const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
-            dnnl::resampling_forward::desc d(
-                dnnl::prop_kind::forward_inference,
-                n.bilinear ? dnnl::algorithm::resampling_linear
-                           : dnnl::algorithm::resampling_nearest,
-                tensors[src].md, dst_any);
+            dnnl::resampling_forward::desc d(dnnl::prop_kind::forward_inference,
+                                             n.bilinear ? dnnl::algorithm::resampling_linear
+                                                        : dnnl::algorithm::resampling_nearest,
+                                             tensors[src].md, dst_any);
             dnnl::resampling_forward::primitive_desc pd(d, base_attr, eng);
             note_scratch(pd.scratchpad_desc());
             const int dst = add_tensor(pd.dst_desc());
@@ -986,9 +1037,12 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           Step &st = steps.back();
           use(st, 0, src, false);
           use(st, 0, dst, true);
-          auto y0 = std::make_shared<std::vector<int>>(), y1 = std::make_shared<std::vector<int>>(),
-               x0 = std::make_shared<std::vector<int>>(), x1 = std::make_shared<std::vector<int>>();
-          auto wy = std::make_shared<std::vector<float>>(), wx = std::make_shared<std::vector<float>>();
+          auto y0 = std::make_shared<std::vector<int> >(),
+               y1 = std::make_shared<std::vector<int> >(),
+               x0 = std::make_shared<std::vector<int> >(),
+               x1 = std::make_shared<std::vector<int> >();
+          auto wy = std::make_shared<std::vector<float> >(),
+               wx = std::make_shared<std::vector<float> >();
           resize_axis(ih, oh, n.coordinates, n.bilinear, y0.get(), y1.get(), wy.get());
           resize_axis(iw, ow, n.coordinates, n.bilinear, x0.get(), x1.get(), wx.get());
           memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
@@ -1021,12 +1075,12 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           resolve_padding(n, hs[in], ws[in], &t, &l, &b, &r);
           const int src = value(in);
           const memory::desc dst_any(dims4(oc, oh, ow), tensors[src].md.data_type(), tag::any);
-          dnnl::pooling_forward::desc d(
-              dnnl::prop_kind::forward_inference,
-              n.op == OpKind::kMaxPool ? dnnl::algorithm::pooling_max
-                                       : dnnl::algorithm::pooling_avg_exclude_padding,
-              tensors[src].md, dst_any, {n.stride_h, n.stride_w}, {n.kernel_h, n.kernel_w},
-              {t, l}, {b, r});
+          dnnl::pooling_forward::desc d(dnnl::prop_kind::forward_inference,
+                                        n.op == OpKind::kMaxPool
+                                            ? dnnl::algorithm::pooling_max
+                                            : dnnl::algorithm::pooling_avg_exclude_padding,
+                                        tensors[src].md, dst_any, {n.stride_h, n.stride_w},
+                                        {n.kernel_h, n.kernel_w}, {t, l}, {b, r});
           dnnl::pooling_forward::primitive_desc pd(d, base_attr, eng);
           note_scratch(pd.scratchpad_desc());
           const int dst = add_tensor(pd.dst_desc());
@@ -1057,7 +1111,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           Step &s = steps.back();
           use(s, 0, src, false);
           use(s, 0, dst, true);
-          auto scale = std::make_shared<std::vector<float>>(oc), shift = std::make_shared<std::vector<float>>(oc);
+          auto scale = std::make_shared<std::vector<float> >(oc),
+               shift = std::make_shared<std::vector<float> >(oc);
           for (int c = 0; c < oc; ++c) {
             (*scale)[c] = n.scale.empty() ? 1.f : n.scale[n.scale.size() == 1 ? 0 : c];
             (*shift)[c] = n.shift.empty() ? 0.f : n.shift[n.shift.size() == 1 ? 0 : c];
@@ -1082,8 +1137,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           const size_t hw = static_cast<size_t>(oh) * ow;
           const int nt = options.threads > 0 ? options.threads : omp_get_max_threads();
           // Per-thread partial sums and the per-channel factors: allocated here, once.
-          auto sums = std::make_shared<std::vector<double>>(static_cast<size_t>(nt) * 2 * oc);
-          auto ab = std::make_shared<std::vector<float>>(2 * static_cast<size_t>(oc));
+          auto sums = std::make_shared<std::vector<double> >(static_cast<size_t>(nt) * 2 * oc);
+          auto ab = std::make_shared<std::vector<float> >(2 * static_cast<size_t>(oc));
           memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
           s.custom = [=]() {
             const float *x = static_cast<const float *>(src_mem.get_data_handle());
@@ -1210,9 +1265,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
 OneDnnEngine::OneDnnEngine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 OneDnnEngine::~OneDnnEngine() = default;
 
-std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_width,
-                                                   int in_height, const Options &options,
-                                                   std::string *error) {
+std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_width, int in_height,
+                                                   const Options &options, std::string *error) {
   std::string local;
   if (!error) error = &local;
   Graph g = graph;
@@ -1226,8 +1280,10 @@ std::unique_ptr<OneDnnEngine> OneDnnEngine::create(const Graph &graph, int in_wi
   if (opt.precision == Precision::kAuto) opt.precision = auto_precision(g);
   if (!onednn_supports(opt.precision, error)) return nullptr;
   if (opt.precision == Precision::kInt8 && !has_activation_ranges(g)) {
-    *error = "precision=int8 needs a quantized model (activation ranges on its convolutions, "
-             "as an INT8 OpenVINO IR has); " + g.source + " has none: use fp32 or bf16";
+    *error =
+        "precision=int8 needs a quantized model (activation ranges on its convolutions, "
+        "as an INT8 OpenVINO IR has); " +
+        g.source + " has none: use fp32 or bf16";
     return nullptr;
   }
   if (g.emulate_quantization && opt.precision != Precision::kInt8) {

@@ -58,8 +58,8 @@ bool onednn_supports(Precision p, std::string *why);
 
 // The time one kind of step took in profiled forwards (see forward_profiled).
 struct StepProfile {
-  std::string kind;  // "conv 1x1", "conv 3x3 dw", "concat", "reorder", ...
-  int count = 0;     // steps of this kind per forward
+  std::string kind;       // "conv 1x1", "conv 3x3 dw", "concat", "reorder", ...
+  int count = 0;          // steps of this kind per forward
   double seconds = 0.0;   // process CPU time (all threads), summed over forwards
   std::int64_t macs = 0;  // multiply-adds per forward (convolutions)
 };

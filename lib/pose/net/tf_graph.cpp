@@ -35,7 +35,8 @@ constexpr std::int64_t kMaxElements = std::int64_t{1} << 24;  // 64 MiB of float
 
 class Wire {
  public:
-  Wire(std::string_view bytes, const char *message) : p_(bytes.data()), end_(p_ + bytes.size()), message_(message) {}
+  Wire(std::string_view bytes, const char *message)
+      : p_(bytes.data()), end_(p_ + bytes.size()), message_(message) {}
 
   bool done() const { return p_ >= end_; }
 
@@ -82,14 +83,21 @@ class Wire {
 
   void skip(int wire_type) {
     switch (wire_type) {
-      case 0: varint(); return;
+      case 0:
+        varint();
+        return;
       case 1:
         if (end_ - p_ < 8) bad("truncated 64-bit value");
         p_ += 8;
         return;
-      case 2: bytes(); return;
-      case 5: fixed32(); return;
-      default: bad("unsupported wire type " + std::to_string(wire_type));
+      case 2:
+        bytes();
+        return;
+      case 5:
+        fixed32();
+        return;
+      default:
+        bad("unsupported wire type " + std::to_string(wire_type));
     }
   }
 
@@ -194,9 +202,18 @@ Tensor parse_tensor(std::string_view bytes) {
   const std::size_t limit = static_cast<std::size_t>(kMaxElements);
   while (w.next(&f, &t)) {
     switch (f) {
-      case 1: w.expect(t, 0, "dtype"); tensor.dtype = static_cast<int>(w.varint()); break;
-      case 2: w.expect(t, 2, "tensor_shape"); tensor.shape = parse_shape(w.bytes()); break;
-      case 4: w.expect(t, 2, "tensor_content"); tensor.content = w.bytes(); break;
+      case 1:
+        w.expect(t, 0, "dtype");
+        tensor.dtype = static_cast<int>(w.varint());
+        break;
+      case 2:
+        w.expect(t, 2, "tensor_shape");
+        tensor.shape = parse_shape(w.bytes());
+        break;
+      case 4:
+        w.expect(t, 2, "tensor_content");
+        tensor.content = w.bytes();
+        break;
       case 5:
         repeated(w, t, 5, limit, [&](Wire &r) {
           const std::uint32_t bits = r.fixed32();
@@ -208,11 +225,11 @@ Tensor parse_tensor(std::string_view bytes) {
       case 7:   // int_val (int32)
       case 10:  // int64_val
       case 13:  // half_val (the 16 bits in an int32)
-        repeated(w, t, 0, limit, [&](Wire &r) {
-          tensor.int_val.push_back(static_cast<std::int64_t>(r.varint()));
-        });
+        repeated(w, t, 0, limit,
+                 [&](Wire &r) { tensor.int_val.push_back(static_cast<std::int64_t>(r.varint())); });
         break;
-      default: w.skip(t);
+      default:
+        w.skip(t);
     }
   }
   return tensor;
@@ -233,24 +250,35 @@ AttrValue parse_attr_value(std::string_view bytes) {
         int lt;
         while (l.next(&lf, &lt)) {
           if (lf == 3)
-            repeated(l, lt, 0, kMaxInputs, [&](Wire &r) {
-              a.list_i.push_back(static_cast<std::int64_t>(r.varint()));
-            });
+            repeated(l, lt, 0, kMaxInputs,
+                     [&](Wire &r) { a.list_i.push_back(static_cast<std::int64_t>(r.varint())); });
           else
             l.skip(lt);
         }
         break;
       }
-      case 2: w.expect(t, 2, "s"); a.s = std::string(w.bytes()); break;
-      case 3: w.expect(t, 0, "i"); a.i = static_cast<std::int64_t>(w.varint()); break;
+      case 2:
+        w.expect(t, 2, "s");
+        a.s = std::string(w.bytes());
+        break;
+      case 3:
+        w.expect(t, 0, "i");
+        a.i = static_cast<std::int64_t>(w.varint());
+        break;
       case 4: {
         w.expect(t, 5, "f");
         const std::uint32_t bits = w.fixed32();
         std::memcpy(&a.f, &bits, 4);
         break;
       }
-      case 5: w.expect(t, 0, "b"); a.b = w.varint() != 0; break;
-      case 6: w.expect(t, 0, "type"); a.type = static_cast<int>(w.varint()); break;
+      case 5:
+        w.expect(t, 0, "b");
+        a.b = w.varint() != 0;
+        break;
+      case 6:
+        w.expect(t, 0, "type");
+        a.type = static_cast<int>(w.varint());
+        break;
       case 7:
         w.expect(t, 2, "shape");
         a.has_shape = true;
@@ -261,7 +289,8 @@ AttrValue parse_attr_value(std::string_view bytes) {
         a.has_tensor = true;
         a.tensor = parse_tensor(w.bytes());
         break;
-      default: w.skip(t);
+      default:
+        w.skip(t);
     }
   }
   return a;
@@ -274,8 +303,14 @@ NodeDef parse_node(std::string_view bytes) {
   int t;
   while (w.next(&f, &t)) {
     switch (f) {
-      case 1: w.expect(t, 2, "name"); n.name = std::string(w.bytes()); break;
-      case 2: w.expect(t, 2, "op"); n.op = std::string(w.bytes()); break;
+      case 1:
+        w.expect(t, 2, "name");
+        n.name = std::string(w.bytes());
+        break;
+      case 2:
+        w.expect(t, 2, "op");
+        n.op = std::string(w.bytes());
+        break;
       case 3:
         w.expect(t, 2, "input");
         if (n.inputs.size() >= kMaxInputs) w.bad("too many inputs");
@@ -302,7 +337,8 @@ NodeDef parse_node(std::string_view bytes) {
         n.attrs[key] = std::move(value);
         break;
       }
-      default: w.skip(t);
+      default:
+        w.skip(t);
     }
   }
   return n;
@@ -373,8 +409,8 @@ Constant decode_constant(const Tensor &t, const std::string &where) {
     case kDtFloat:
       if (!t.content.empty()) {
         if (t.content.size() != n * 4)
-          fail(where + ": tensor_content has " + std::to_string(t.content.size()) +
-               " bytes for " + std::to_string(n) + " floats");
+          fail(where + ": tensor_content has " + std::to_string(t.content.size()) + " bytes for " +
+               std::to_string(n) + " floats");
         std::memcpy(c.values.data(), t.content.data(), n * 4);
       } else {
         fill_from(t.float_val, [](float v) { return v; });
@@ -389,7 +425,8 @@ Constant decode_constant(const Tensor &t, const std::string &where) {
           c.values[i] = half_to_float(h);
         }
       } else {
-        fill_from(t.int_val, [](std::int64_t v) { return half_to_float(static_cast<std::uint16_t>(v)); });
+        fill_from(t.int_val,
+                  [](std::int64_t v) { return half_to_float(static_cast<std::uint16_t>(v)); });
       }
       break;
     case kDtInt32:
@@ -416,7 +453,8 @@ Constant decode_constant(const Tensor &t, const std::string &where) {
       }
       break;
     }
-    default: fail(where + ": constant of unsupported data type " + std::to_string(t.dtype));
+    default:
+      fail(where + ": constant of unsupported data type " + std::to_string(t.dtype));
   }
   for (float v : c.values)
     if (!std::isfinite(v)) fail(where + ": constant holds a non-finite value");
@@ -429,8 +467,8 @@ struct Value {
   int node = -1;   // kTensor: the Graph node
   int owner = -1;  // kTensor: the TF node that created `node` (fusion is only into it)
   double stride_h = 1, stride_w = 1;  // kTensor: input pixels per cell
-  Constant constant;  // kConstant
-  int ref = -1;       // kShape / kSize: the TF node whose spatial size it is
+  Constant constant;                  // kConstant
+  int ref = -1;                       // kShape / kSize: the TF node whose spatial size it is
 };
 
 class Importer {
@@ -556,12 +594,15 @@ Value Importer::tensor_value(int i, Node node, double sh, double sw, const Value
     case OpKind::kResize:
     case OpKind::kMaxPool:
     case OpKind::kAvgPool:
-    case OpKind::kActivation: node.channels = channels(node.inputs[0]); break;
+    case OpKind::kActivation:
+      node.channels = channels(node.inputs[0]);
+      break;
     case OpKind::kConcat:
       node.channels = 0;
       for (int x : node.inputs) node.channels += channels(x);
       break;
-    default: break;
+    default:
+      break;
   }
   v.node = graph_.add(std::move(node));
   return v;
@@ -575,8 +616,7 @@ void Importer::placeholder(int i) {
   const AttrValue *dtype = attr(i, "dtype");
   if (dtype && dtype->type != kDtFloat) fail(label(i) + ": the input must be DT_FLOAT");
   const AttrValue *shape = attr(i, "shape");
-  if (!shape || !shape->has_shape || shape->shape.dims.size() != 4 ||
-      shape->shape.dims[3] <= 0)
+  if (!shape || !shape->has_shape || shape->shape.dims.size() != 4 || shape->shape.dims[3] <= 0)
     fail(label(i) + ": the input must be NHWC with a known channel count");
   const auto &d = shape->shape.dims;
   if (d[3] > 4096) fail(label(i) + ": " + std::to_string(d[3]) + " input channels");
@@ -623,7 +663,8 @@ void Importer::conv(int i, bool depthwise) {
   spatial_pair(attr(i, "strides"), label(i) + ": strides", &n.stride_h, &n.stride_w);
   spatial_pair(attr(i, "dilations"), label(i) + ": dilations", &n.dilation_h, &n.dilation_w);
   n.pad_mode = padding_of(attr_or<std::string>(i, "padding", ""), label(i));
-  if (w.shape.size() != 4 || std::any_of(w.shape.begin(), w.shape.end(), [](auto d) { return d <= 0; }))
+  if (w.shape.size() != 4 ||
+      std::any_of(w.shape.begin(), w.shape.end(), [](auto d) { return d <= 0; }))
     fail(label(i) + ": the filter must be 4-D with positive sizes");
   const int kh = static_cast<int>(w.shape[0]), kw = static_cast<int>(w.shape[1]);
   const int a = static_cast<int>(w.shape[2]), b = static_cast<int>(w.shape[3]);
@@ -727,7 +768,8 @@ void Importer::batch_norm(int i) {
     n.inputs = {x.node};
     n.epsilon = tf ? eps : 1e-9f;
     n.scale.resize(c);
-    for (int k = 0; k < c; ++k) n.scale[k] = tf ? gamma.values[k] : gamma.values[k] / std::sqrt(1.0f + eps);
+    for (int k = 0; k < c; ++k)
+      n.scale[k] = tf ? gamma.values[k] : gamma.values[k] / std::sqrt(1.0f + eps);
     n.shift = beta.values;
     values_[i] = tensor_value(i, std::move(n), 1, 1, &x);
     return;
@@ -812,8 +854,8 @@ void Importer::concat(int i) {
   for (std::size_t k = 0; k + 1 < n_in; ++k) {
     const Value &v = tensor_in(i, k);
     if (first && (v.stride_h != first->stride_h || v.stride_w != first->stride_w))
-      fail(label(i) + ": joins tensors of different resolutions ('" +
-           defs_[input_node(i, 0)].name + "', '" + defs_[input_node(i, k)].name + "')");
+      fail(label(i) + ": joins tensors of different resolutions ('" + defs_[input_node(i, 0)].name +
+           "', '" + defs_[input_node(i, k)].name + "')");
     if (!first) first = &v;
     n.inputs.push_back(v.node);
   }
@@ -843,8 +885,8 @@ void Importer::strided_slice(int i) {
   if (s.kind != Value::kShape)
     fail(label(i) + ": only slicing the height and width out of a Shape is supported");
   const Constant &begin = const_in(i, 1), &end = const_in(i, 2), &strides = const_in(i, 3);
-  for (const char *mask : {"begin_mask", "end_mask", "ellipsis_mask", "new_axis_mask",
-                           "shrink_axis_mask"}) {
+  for (const char *mask :
+       {"begin_mask", "end_mask", "ellipsis_mask", "new_axis_mask", "shrink_axis_mask"}) {
     if (attr_or<std::int64_t>(i, mask, 0) != 0) fail(label(i) + ": " + mask + " is not supported");
   }
   if (begin.values != std::vector<float>{1} || end.values != std::vector<float>{3} ||
@@ -863,9 +905,10 @@ void Importer::resize(int i, bool bilinear) {
   if (align_corners && half_pixel)
     fail(label(i) + ": align_corners and half_pixel_centers cannot both be set");
   if (size.kind != Value::kSize)
-    fail(label(i) + ": the size must be the height and width of another tensor "
-                    "(StridedSlice(Shape(t), [1], [3])); a constant size is not supported "
-                    "(the graph representation has zoom factors only)");
+    fail(label(i) +
+         ": the size must be the height and width of another tensor "
+         "(StridedSlice(Shape(t), [1], [3])); a constant size is not supported "
+         "(the graph representation has zoom factors only)");
   const Value &ref = values_[size.ref];
   if (ref.kind != Value::kTensor) fail(label(i) + ": the size is taken from a non-tensor");
   const double zh = x.stride_h / ref.stride_h, zw = x.stride_w / ref.stride_w;
@@ -987,11 +1030,10 @@ void Importer::run(Graph *graph) {
     std::string names;
     for (std::size_t k = 0; k < sinks.size() && k < 5; ++k)
       names += (k ? ", '" : "'") + defs_[sinks[k]].name + "'";
-    fail(sinks.empty() ? "the graph has no output (every node is read by another: a cycle?)"
-                       : "the graph has " + std::to_string(sinks.size()) +
-                             " unread nodes (" + names +
-                             (sinks.size() > 5 ? ", ..." : "") +
-                             "); one output is expected");
+    fail(sinks.empty()
+             ? "the graph has no output (every node is read by another: a cycle?)"
+             : "the graph has " + std::to_string(sinks.size()) + " unread nodes (" + names +
+                   (sinks.size() > 5 ? ", ..." : "") + "); one output is expected");
   }
   const int output = sinks[0];
 

@@ -82,8 +82,8 @@ void GraphBuilder::finish(int out, Node node, bool fusable, tflite::ActivationFu
   const std::string name = file_.tensor_name(out);
   node.name = name;
   // A clamp is a no-op when the values already lie inside it.
-  const bool clamp = c.clamps() && !(c.tanh ? (c.lo <= -1 && c.hi >= 1)
-                                            : (c.lo <= in_lo && c.hi >= in_hi));
+  const bool clamp =
+      c.clamps() && !(c.tanh ? (c.lo <= -1 && c.hi >= 1) : (c.lo <= in_lo && c.hi >= in_hi));
   Value v;
   if (c.tanh) {
     if (fusable) {
@@ -233,12 +233,23 @@ void GraphBuilder::unary(const tflite::Operator &op, int code, const std::string
   n.op = OpKind::kActivation;
   n.inputs = {in.node};
   switch (code) {
-    case kRelu: n.activation = Activation::relu(); break;
-    case kRelu6: n.activation = Activation::relu6(); break;
-    case kReluN1To1: n.activation = Activation::clip(-1, 1); break;
-    case kLogistic: n.activation = {ActivationKind::kSigmoid}; break;
-    case kTanh: n.activation = {ActivationKind::kTanh}; break;
-    default: break;  // QUANTIZE: real values stay real, only the clamp
+    case kRelu:
+      n.activation = Activation::relu();
+      break;
+    case kRelu6:
+      n.activation = Activation::relu6();
+      break;
+    case kReluN1To1:
+      n.activation = Activation::clip(-1, 1);
+      break;
+    case kLogistic:
+      n.activation = {ActivationKind::kSigmoid};
+      break;
+    case kTanh:
+      n.activation = {ActivationKind::kTanh};
+      break;
+    default:
+      break;  // QUANTIZE: real values stay real, only the clamp
   }
   if (n.activation.kind == ActivationKind::kNone) {
     const OutputClamp c = file_.output_clamp(out, act, options_.emulate_saturation, label);
@@ -293,21 +304,41 @@ void GraphBuilder::import_operator(int index) {
   const int code = file_.operator_code(index, &label);
   file_.check_outputs_fresh(op, label, produced_);
   switch (code) {
-    case kConv2d: conv(op, false, label); break;
-    case kDepthwiseConv2d: conv(op, true, label); break;
-    case kConcatenation: concat(op, label); break;
-    case kResizeBilinear: resize(op, true, label); break;
-    case kResizeNearestNeighbor: resize(op, false, label); break;
-    case kAdd: add_op(op, label); break;
-    case kMaxPool2d: pool(op, true, label); break;
-    case kAveragePool2d: pool(op, false, label); break;
+    case kConv2d:
+      conv(op, false, label);
+      break;
+    case kDepthwiseConv2d:
+      conv(op, true, label);
+      break;
+    case kConcatenation:
+      concat(op, label);
+      break;
+    case kResizeBilinear:
+      resize(op, true, label);
+      break;
+    case kResizeNearestNeighbor:
+      resize(op, false, label);
+      break;
+    case kAdd:
+      add_op(op, label);
+      break;
+    case kMaxPool2d:
+      pool(op, true, label);
+      break;
+    case kAveragePool2d:
+      pool(op, false, label);
+      break;
     case kRelu:
     case kRelu6:
     case kReluN1To1:
     case kLogistic:
     case kTanh:
-    case kQuantize: unary(op, code, label); break;
-    case kDequantize: dequantize(op, label); break;
+    case kQuantize:
+      unary(op, code, label);
+      break;
+    case kDequantize:
+      dequantize(op, label);
+      break;
     default:
       fail(label + " is not supported by gst-pose's TensorFlow Lite importer (supported: " +
            kSupportedOperators + ")");
@@ -356,9 +387,8 @@ void GraphBuilder::run(Graph *graph, TfliteModelInfo *info) {
   }
   // Several outputs (heatmaps and PAFs split): joined, fewer channels first,
   // as read_tflite_net() does.
-  std::stable_sort(outs.begin(), outs.end(), [&](int a, int b) {
-    return file_.shape_of(a)[3] < file_.shape_of(b)[3];
-  });
+  std::stable_sort(outs.begin(), outs.end(),
+                   [&](int a, int b) { return file_.shape_of(a)[3] < file_.shape_of(b)[3]; });
   mi.output_channels = 0;
   for (int o : outs) {
     graph_.output_names.push_back(file_.tensor_name(o));
@@ -383,7 +413,8 @@ void GraphBuilder::run(Graph *graph, TfliteModelInfo *info) {
   }
   // The output grid's stride: the nominal input over the output size.
   const std::vector<int> os = file_.shape_of(outs[0]);
-  if (os[1] > 0 && graph_.native_height % os[1] == 0) graph_.output_stride = graph_.native_height / os[1];
+  if (os[1] > 0 && graph_.native_height % os[1] == 0)
+    graph_.output_stride = graph_.native_height / os[1];
   graph_.source = "TensorFlow Lite (" + std::string(tflite_model_kind_name(mi.kind)) + ", " +
                   std::to_string(file_.operator_count()) + " operators)";
   std::string error;
