@@ -14,6 +14,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 input="${1:-$root/../shared/data/video/video.avi}"
 outdir="${2:-$root/out}"
 build="${GST_POSE_BUILD_DIR:-$root/build}"
+# oneDNN's OpenMP threads sleep instead of spinning while they wait, so they
+# do not take the cores from the decoder and encoder (docs/PERFORMANCE.md,
+# "1 and 2 threads, and OpenMP's wait policy"); libgomp reads this once, at
+# load, so only the environment can set it. A value the caller exported wins.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 
 if [ ! -f "$input" ]; then
   echo "run-pose: input '$input' not found; give a video file as the first argument" >&2
