@@ -398,8 +398,9 @@ GST_END_TEST;
 // The shared video, 60 frames, the network on every second frame: every
 // frame has poses, the skipped ones predicted, with ids that stay few. On
 // mobilenet-v2-small, the model the id bound was set with (docs/TRACKING.md);
-// the default model (Lightweight OpenPose) finds more people here and
-// gave 23 ids for at most 8 people a frame (not yet analysed).
+// the default model (Lightweight OpenPose) finds more people here, small
+// background figures it detects on some frames only, and gave 23 ids for at
+// most 8 people a frame (docs/TRACKING.md, "on today's default model").
 GST_START_TEST(test_real_video_interval_2) {
   const std::string data = pose_test_shared_data_dir();
   const std::string jsonl = std::string(g_get_tmp_dir()) + "/posetrack-video.jsonl";
