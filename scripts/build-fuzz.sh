@@ -28,10 +28,12 @@ common=(-std=c++17 -g -O1 -fno-omit-frame-pointer -Ilib -Itools -I"$out/gen"
         -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 lib_flags=("${common[@]}" -fsanitize=fuzzer-no-link)
 
-# Object per source, rebuilt when the source is newer.
+# Object per source, rebuilt when the source or any header of lib/ and tools/
+# is newer (a header that changed a struct's layout, compiled into one object
+# and not another, made the objects disagree: a false heap overflow).
 compile() {
   local src=$1 obj="$out/obj/$(echo "$1" | tr / _).o"
-  if [[ ! -f $obj || $src -nt $obj || lib/pose/json_scan.h -nt $obj ]]; then
+  if [[ ! -f $obj || $src -nt $obj || -n $(find lib tools -name '*.h' -newer "$obj" -print -quit) ]]; then
     # shellcheck disable=SC2086
     "$CXX" "${lib_flags[@]}" $cflags -c "$src" -o "$obj" >&2
   fi
