@@ -18,9 +18,12 @@
  * defaults were chosen by measured COCO AP on the shipped models
  * (docs/ACCURACY.md); BODY_25 and MPI-15 use OpenPose's. The values, and
  * OpenPose's own for COCO, are in docs/ALGORITHM.md, section 2. Each person's `score` is
- * OpenPose's person score divided by its number of parts (the value
- * #GstPoseParse:min-score is compared with); ids are -1 ("not tracked"):
- * put `posetrack` after it for ids that follow each person.
+ * OpenPose's summed person score divided by its number of parts (the value
+ * #GstPoseParse:min-score is compared with); the sum itself and OpenPose's
+ * normalised score are in the meta too (gst_pose_meta_get_person_score_sum(),
+ * gst_pose_meta_get_person_openpose_score(), docs/METADATA.md "Scores"). Ids
+ * are -1 ("not tracked"): put `posetrack` after it for ids that follow each
+ * person.
  *
  * A buffer without a tensor meta passes through unchanged and the element
  * warns once (a WARNING message on the bus). A tensor that cannot be parsed
@@ -350,6 +353,7 @@ static GstFlowReturn gst_pose_parse_transform_ip(GstBaseTransform *trans, GstBuf
     const pose::Person &person = result.people[i];
     // -1: not tracked; posetrack gives ids that last.
     const guint idx = gst_pose_meta_add_person(meta, -1, person.mean_score());
+    gst_pose_meta_set_person_score_sum(meta, idx, person.score);
     for (guint k = 0; k < n_kp && k < person.keypoints.size(); ++k) {
       const pose::Keypoint &kp = person.keypoints[k];
       if (!kp.valid) continue;

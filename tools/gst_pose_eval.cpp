@@ -40,7 +40,6 @@
 #include "coco_eval.h"
 #include "coco_mapping.h"
 #include "gst_pose_config.h"
-#include "pose/models.h"
 
 namespace {
 
@@ -221,14 +220,6 @@ std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id, Person
   }
   const auto map =
       pose::eval::coco17_from_names(std::vector<std::string_view>(names.begin(), names.end()));
-  // OpenPose divides the summed part and limb scores by parts + limbs of the
-  // model (37 for COCO-18), a constant per model.
-  double denom = n_kp;
-  GstPoseModelType model_type;
-  if (gst_pose_layout_get_model_type(gst_pose_meta_get_layout(meta), &model_type)) {
-    const pose::ModelDef &def = pose::model_def(static_cast<pose::ModelType>(model_type));
-    denom = def.num_parts() + static_cast<double>(def.limbs.size());
-  }
   for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
     guint n = 0;
     const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
@@ -244,12 +235,10 @@ std::vector<Detection> to_detections(GstPoseMeta *meta, int64_t image_id, Person
       d.keypoints[3 * k + 1] = kps[src].y;
       d.keypoints[3 * k + 2] = kps[src].confidence;
     }
-    // poseparse's person score is the summed part and limb scores divided by
-    // the person's part count (what min-score is compared with); times the
-    // visible keypoints it is the sum again.
-    const double mean = gst_pose_meta_get_person_score(meta, p);
-    const guint visible = gst_pose_meta_get_n_visible_keypoints(meta, p);
-    d.score = score_kind == PersonScore::kOpenPose ? mean * visible / denom : mean;
+    // Both scores come from the meta (docs/METADATA.md, "Scores").
+    d.score = score_kind == PersonScore::kOpenPose
+                  ? gst_pose_meta_get_person_openpose_score(meta, p)
+                  : gst_pose_meta_get_person_score(meta, p);
     out.push_back(std::move(d));
   }
   return out;

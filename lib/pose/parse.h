@@ -49,10 +49,15 @@ struct Keypoint {
 
 struct Person {
   std::vector<Keypoint> keypoints;  // one per part of the model
-  float score = 0;                  // OpenPose's person score: sum of part and limb scores
-  int num_parts = 0;
+  // OpenPose's person score: the sum of its part (peak) and limb (PAF) scores.
+  // GstPoseMeta's `score` is mean_score(); the sum and OpenPose's normalised
+  // score (sum / (parts + limbs of the model)) are in the meta too
+  // (docs/METADATA.md, "Scores").
+  float score = 0;
+  int num_parts = 0;  // parts found (valid keypoints)
   // Bounding box of the valid keypoints (frame pixels).
   float bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;
+  // What min_score is compared with, and GstPoseMeta's person score.
   float mean_score() const { return num_parts > 0 ? score / num_parts : 0.f; }
 };
 

@@ -370,6 +370,48 @@ GST_START_TEST(test_predicted_and_raw_keypoints) {
 }
 GST_END_TEST;
 
+// The three scores (docs/METADATA.md, "Scores"): the summed part and limb
+// scores, the mean (score) and OpenPose's normalised score.
+GST_START_TEST(test_person_scores) {
+  GstBuffer *buf = gst_buffer_new();
+  GstPoseMeta *meta = add_sample_meta(buf);  // score 2.5, 2 visible keypoints
+  // Without a stored sum it is the score times the parts found.
+  fail_unless_equals_float(gst_pose_meta_get_person_score_sum(meta, 0), 5.f);
+  const pose::ModelDef &coco = pose::model_def(pose::ModelType::kCoco18);
+  const double coco_denom = coco.num_parts() + static_cast<double>(coco.limbs.size());
+  fail_unless_equals_int(static_cast<int>(coco_denom), 37);  // OpenPose's 18 parts + 19 limbs
+  fail_unless_equals_float(gst_pose_meta_get_person_openpose_score(meta, 0),
+                           static_cast<gfloat>(5.0 / 37));
+  // A stored sum is returned as is and drives OpenPose's score; the score stays.
+  fail_unless(gst_pose_meta_set_person_score_sum(meta, 0, 5.25f));
+  fail_unless_equals_float(gst_pose_meta_get_person_score_sum(meta, 0), 5.25f);
+  fail_unless_equals_float(gst_pose_meta_get_person_score(meta, 0), 2.5f);
+  fail_unless_equals_float(gst_pose_meta_get_person_openpose_score(meta, 0),
+                           static_cast<gfloat>(5.25 / 37));
+  // Copies keep it; out of range is 0 / FALSE.
+  GstBuffer *copy = gst_buffer_copy(buf);
+  fail_unless_equals_float(gst_pose_meta_get_person_score_sum(gst_buffer_get_pose_meta(copy), 0),
+                           5.25f);
+  gst_buffer_unref(copy);
+  fail_if(gst_pose_meta_set_person_score_sum(meta, 1, 1.f));
+  fail_unless_equals_float(gst_pose_meta_get_person_score_sum(meta, 1), 0.f);
+  fail_unless_equals_float(gst_pose_meta_get_person_openpose_score(meta, 1), 0.f);
+  gst_buffer_unref(buf);
+
+  // A custom layout divides by its keypoints plus pairs.
+  const gchar *names[] = {"head", "tail", "paw"};
+  const guint pairs[] = {0, 1, 1, 2};
+  GstPoseLayout *layout = gst_pose_layout_new_custom("critter-3", names, 3, pairs, 4);
+  buf = gst_buffer_new();
+  meta = gst_buffer_add_pose_meta(buf, layout, 64, 48);
+  gst_pose_layout_unref(layout);
+  gst_pose_meta_add_person(meta, -1, 1.f);
+  fail_unless(gst_pose_meta_set_person_score_sum(meta, 0, 2.5f));
+  fail_unless_equals_float(gst_pose_meta_get_person_openpose_score(meta, 0), 0.5f);
+  gst_buffer_unref(buf);
+}
+GST_END_TEST;
+
 static Suite *pose_meta_api_suite() {
   Suite *s = suite_create("pose_meta_api");
   TCase *tc = tcase_create("general");
@@ -381,6 +423,7 @@ static Suite *pose_meta_api_suite() {
   tcase_add_test(tc, test_buffer_copy_is_deep);
   tcase_add_test(tc, test_scale_method);
   tcase_add_test(tc, test_predicted_and_raw_keypoints);
+  tcase_add_test(tc, test_person_scores);
   tcase_add_test(tc, test_videoscale_scales_keypoints);
   tcase_add_test(tc, test_convert_queue_tee_scale);
   return s;

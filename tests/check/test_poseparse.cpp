@@ -176,7 +176,15 @@ GST_START_TEST(test_synthetic_person) {
   fail_unless(std::fabs(bx - (14 * kScale + kOffset)) < 0.01 &&
                   std::fabs(bw - 12 * kScale) < 0.01 && std::fabs(bh - 6 * kScale) < 0.01,
               "bbox %g %g %g %g", bx, by, bw, bh);
-  fail_unless(gst_pose_meta_get_person_score(meta, 0) > 0.4f);
+  // Four peaks of 0.9 and three limbs whose PAF is their unit vector (score
+  // 1): OpenPose's sum is 6.6; the score is its mean over the 4 parts and
+  // OpenPose's normalised score divides by 18 parts + 19 limbs.
+  const gfloat sum = gst_pose_meta_get_person_score_sum(meta, 0);
+  fail_unless(std::fabs(sum - 6.6f) < 0.02f, "score sum %g", sum);
+  const gfloat score = gst_pose_meta_get_person_score(meta, 0);
+  fail_unless(std::fabs(score - sum / 4) < 1e-6f, "score %g, sum %g", score, sum);
+  const gfloat openpose = gst_pose_meta_get_person_openpose_score(meta, 0);
+  fail_unless(std::fabs(openpose - sum / 37) < 1e-7f, "OpenPose score %g, sum %g", openpose, sum);
   // The tensor stays by default.
   fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
   gst_buffer_unref(out);

@@ -160,6 +160,10 @@ namespace {
 struct PersonRecord {
   gint id = -1;
   gfloat score = 0;
+  // The summed part and limb scores, when the producer gave them
+  // (gst_pose_meta_set_person_score_sum); otherwise derived from score.
+  bool has_score_sum = false;
+  gfloat score_sum = 0;
   gfloat bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;
   std::vector<GstPoseKeypoint> keypoints;
   bool predicted = false;
@@ -471,6 +475,52 @@ gboolean gst_pose_meta_set_person_score(GstPoseMeta *meta, guint person, gfloat 
   if (!r) return FALSE;
   r->score = score;
   return TRUE;
+}
+
+namespace {
+
+guint count_visible(const PersonRecord &r) {
+  guint n = 0;
+  for (const GstPoseKeypoint &k : r.keypoints) n += k.visible ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+gfloat gst_pose_meta_get_person_score_sum(const GstPoseMeta *meta, guint person) {
+  g_return_val_if_fail(meta != nullptr, 0.f);
+  const PersonRecord *r = person_of(meta, person);
+  if (!r) return 0.f;
+  if (r->has_score_sum) return r->score_sum;
+  return static_cast<gfloat>(static_cast<double>(r->score) * count_visible(*r));
+}
+
+gboolean gst_pose_meta_set_person_score_sum(GstPoseMeta *meta, guint person, gfloat score_sum) {
+  g_return_val_if_fail(meta != nullptr, FALSE);
+  PersonRecord *r = person_of(meta, person);
+  if (!r) return FALSE;
+  r->has_score_sum = true;
+  r->score_sum = score_sum;
+  return TRUE;
+}
+
+gfloat gst_pose_meta_get_person_openpose_score(const GstPoseMeta *meta, guint person) {
+  g_return_val_if_fail(meta != nullptr, 0.f);
+  const PoseMetaPriv *p = priv_of(meta);
+  const PersonRecord *r = person_of(meta, person);
+  if (!r || !p->layout) return 0.f;
+  // OpenPose divides by the model's parts plus the limbs the association
+  // scores (the redundant ear-shoulder limbs included: 18 + 19 for COCO-18),
+  // a constant per model; a custom layout has no such table, its pairs count.
+  double denom = static_cast<double>(p->n_keypoints()) + p->layout->pairs.size();
+  GstPoseModelType model_type;
+  if (gst_pose_layout_get_model_type(p->layout, &model_type)) {
+    const pose::ModelDef &def = pose::model_def(static_cast<pose::ModelType>(model_type));
+    denom = def.num_parts() + static_cast<double>(def.limbs.size());
+  }
+  const double sum = r->has_score_sum ? static_cast<double>(r->score_sum)
+                                      : static_cast<double>(r->score) * count_visible(*r);
+  return denom > 0 ? static_cast<gfloat>(sum / denom) : 0.f;
 }
 
 gboolean gst_pose_meta_get_person_bbox(const GstPoseMeta *meta, guint person, gfloat *x, gfloat *y,

@@ -9,8 +9,9 @@
  *
  * Coordinates: frame pixels with pixel centres at integers (pixel i covers
  * [i - 0.5, i + 0.5)), as in lib/pose/geometry.h. The meta's scale transform
- * (videoscale and friends) multiplies coordinates by the size ratio, see
- * docs/METADATA.md.
+ * (videoscale and friends) multiplies coordinates by the size ratio. Both
+ * conventions, and the scores, are in docs/METADATA.md ("Coordinates",
+ * "Scores").
  *
  * C API, usable from C, C++ and Python (GObject introspection, namespace
  * GstPose).
@@ -500,6 +501,12 @@ gboolean gst_pose_meta_set_raw_keypoints(GstPoseMeta *meta, guint person,
  * @meta: a #GstPoseMeta
  * @person: person index
  *
+ * The person score (`score` in JSON). From `poseparse`: OpenPose's summed part
+ * and limb scores (gst_pose_meta_get_person_score_sum()) divided by the number
+ * of parts found, the value #GstPoseParse:min-score is compared with; 0 to
+ * about 2, not a probability. Read from OpenPose JSON: the mean confidence of
+ * the visible keypoints. See docs/METADATA.md, "Scores".
+ *
  * Returns: the score of @person, 0 if out of range
  */
 GST_POSE_API
@@ -515,6 +522,52 @@ gfloat gst_pose_meta_get_person_score(const GstPoseMeta *meta, guint person);
  */
 GST_POSE_API
 gboolean gst_pose_meta_set_person_score(GstPoseMeta *meta, guint person, gfloat score);
+
+/**
+ * gst_pose_meta_get_person_score_sum:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * OpenPose's person score before any division: the sum of the person's part
+ * (heatmap peak) scores and limb (PAF) scores, as `poseparse` computed it.
+ * For a person whose producer did not set it (gst_pose_meta_add_person()
+ * alone, JSON import) it is the score times the number of visible keypoints.
+ *
+ * Returns: the summed score of @person, 0 if out of range
+ */
+GST_POSE_API
+gfloat gst_pose_meta_get_person_score_sum(const GstPoseMeta *meta, guint person);
+
+/**
+ * gst_pose_meta_set_person_score_sum:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @score_sum: the summed part and limb scores
+ *
+ * Stores the summed score (what `poseparse` does for each person); the score
+ * itself is not changed.
+ *
+ * Returns: %TRUE if @person was in range
+ */
+GST_POSE_API
+gboolean gst_pose_meta_set_person_score_sum(GstPoseMeta *meta, guint person, gfloat score_sum);
+
+/**
+ * gst_pose_meta_get_person_openpose_score:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ *
+ * The score OpenPose reports for a person (its COCO results and `poseScores`):
+ * gst_pose_meta_get_person_score_sum() divided by the model's number of parts
+ * plus the limbs its association scores, a constant per model (18 + 19 = 37
+ * for COCO-18, the redundant ear-shoulder limbs included); for a custom layout
+ * the keypoints plus the pairs. Use it to rank people like OpenPose does;
+ * `gst-pose-eval --person-score openpose` writes it.
+ *
+ * Returns: OpenPose's score of @person, 0 if out of range
+ */
+GST_POSE_API
+gfloat gst_pose_meta_get_person_openpose_score(const GstPoseMeta *meta, guint person);
 
 /**
  * gst_pose_meta_get_person_bbox:

@@ -27,7 +27,8 @@ typedef struct _GstPoseTensorMeta GstPoseTensorMeta;
  * @col_stride: elements between columns
  * @data: the float tensor (owned through @bytes; read-only)
  * @bytes: the storage of @data (shared, ref-counted)
- * @scale_x: frame x = @scale_x * cell x + @offset_x
+ * @scale_x: frame x = @scale_x * cell x + @offset_x, both in the pixel-centre
+ *   convention (centres at integers; the half-pixel terms are in @offset_x)
  * @offset_x: see @scale_x
  * @scale_y: frame y = @scale_y * cell y + @offset_y
  * @offset_y: see @scale_y
@@ -40,7 +41,10 @@ typedef struct _GstPoseTensorMeta GstPoseTensorMeta;
  * @source_frame: index of the frame the network ran on
  *
  * Cell coordinates are continuous with cell centres at integers; frame pixel
- * centres are at integers too (see docs/ALGORITHM.md, "Coordinates").
+ * centres are at integers too, the convention of GstPoseMeta's keypoints
+ * (docs/METADATA.md, "Coordinates"; the derivation is in docs/ALGORITHM.md).
+ * The meta's scale transform (videoscale) keeps that mapping exact:
+ * scale' = scale * r, offset' = (offset + 0.5) * r - 0.5.
  */
 struct _GstPoseTensorMeta {
   GstMeta meta;
