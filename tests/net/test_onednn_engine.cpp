@@ -437,6 +437,14 @@ TEST(OneDnnEngine, BadInputIsAClearError) {
   e.clear();
   EXPECT_FALSE(OneDnnEngine::create(h, 4, 4, {}, &e));
   EXPECT_NE(e.find("does not fit"), std::string::npos) << e;
+  // A hostile dilation: refused by validate_graph, not an int overflow in the
+  // size arithmetic (found by fuzz_tflite_import through the TFLite importer).
+  Graph big = start(3);
+  big.output = conv(big, 0, {8, 3, 1, 1, 1, 0, PadMode::kSameUpper});
+  big.nodes[big.output].dilation_h = 1610612738;
+  e.clear();
+  EXPECT_FALSE(validate_graph(big, &e));
+  EXPECT_NE(e.find("over 4096"), std::string::npos) << e;
   // Non-positive sizes and thread counts.
   e.clear();
   EXPECT_FALSE(OneDnnEngine::create(h, 0, 16, {}, &e));

@@ -1,9 +1,16 @@
 #include "pose/net/graph.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 
 namespace pose::net {
 namespace {
+
+// The largest kernel, stride, dilation or padding a node may have: network
+// inputs are at most pose::kMaxNetSide (4096) on a side, so anything larger is
+// a broken file, refused with a message rather than computed with.
+constexpr int kMaxWindowParam = 4096;
 
 const char *op_name(OpKind op) {
   switch (op) {
@@ -43,18 +50,25 @@ bool is_windowed(OpKind op) {
 }
 
 // Output size of a window op along one axis; -1 when the window does not fit.
+// 64-bit arithmetic: validate() bounds each parameter by kMaxWindowParam, but
+// sizes may grow through the graph (a hostile file's int overflowed here;
+// found by fuzz_tflite_import).
 int window_out(int in, int k, int stride, int dilation, int pad_begin, int pad_end) {
-  const int span = (k - 1) * dilation + 1;
-  const int padded = in + pad_begin + pad_end;
+  const std::int64_t span = static_cast<std::int64_t>(k - 1) * dilation + 1;
+  const std::int64_t padded = static_cast<std::int64_t>(in) + pad_begin + pad_end;
   if (padded < span) return -1;
-  return (padded - span) / stride + 1;
+  const std::int64_t out = (padded - span) / stride + 1;
+  return out > std::numeric_limits<int>::max() ? -1 : static_cast<int>(out);
 }
 
 void same_padding(int in, int k, int stride, int dilation, bool upper, int *begin, int *end) {
-  const int out = (in + stride - 1) / stride;
-  const int total = std::max((out - 1) * stride + (k - 1) * dilation + 1 - in, 0);
-  *begin = upper ? total / 2 : total - total / 2;
-  *end = total - *begin;
+  const std::int64_t out = (static_cast<std::int64_t>(in) + stride - 1) / stride;
+  std::int64_t total = std::max<std::int64_t>(
+      (out - 1) * stride + static_cast<std::int64_t>(k - 1) * dilation + 1 - in, 0);
+  // A padding that does not fit an int cannot give a usable size anyway.
+  total = std::min<std::int64_t>(total, std::numeric_limits<int>::max() / 2);
+  *begin = static_cast<int>(upper ? total / 2 : total - total / 2);
+  *end = static_cast<int>(total) - *begin;
 }
 
 }  // namespace
@@ -168,6 +182,11 @@ bool validate_graph(Graph &graph, std::string *error) {
          n.kernel_h <= 0 || n.kernel_w <= 0 || n.pad_top < 0 || n.pad_left < 0 ||
          n.pad_bottom < 0 || n.pad_right < 0))
       return fail(error, id, n, "non-positive stride, dilation or kernel, or negative padding");
+    if (is_windowed(n.op) &&
+        std::max({n.stride_h, n.stride_w, n.dilation_h, n.dilation_w, n.kernel_h, n.kernel_w,
+                  n.pad_top, n.pad_left, n.pad_bottom, n.pad_right}) > kMaxWindowParam)
+      return fail(error, id, n,
+                  "stride, dilation, kernel or padding over " + std::to_string(kMaxWindowParam));
   }
   if (graph.output < 0 || static_cast<size_t>(graph.output) >= graph.nodes.size()) {
     if (error) *error = "the graph has no output node";
