@@ -18,7 +18,8 @@
 # FUZZ_SEED=S fixes libFuzzer's random seed: with both, a run from a fresh
 # build-fuzz/ is the same sequence of inputs on any machine (what .ci/run does,
 # so that CI's verdict does not depend on the fuzzer's luck or the machine's
-# speed; long runs with fresh seeds find the new bugs).
+# speed; long runs with fresh seeds find the new bugs). FUZZ_RUNS_<target>=N
+# sets one target's count.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-30}
@@ -102,6 +103,9 @@ for t in "${targets[@]}"; do
   # -rss_limit_mb: 2 GB (unbounded allocation is a finding); -max_len 64 KB.
   limit=(-max_total_time="$seconds")
   [[ -n ${FUZZ_RUNS:-} ]] && limit=(-runs="$FUZZ_RUNS")
+  # FUZZ_RUNS_<target> sets one target's count (a slow target's slice).
+  per_target=FUZZ_RUNS_$t
+  [[ -n ${!per_target:-} ]] && limit=(-runs="${!per_target}")
   [[ -n ${FUZZ_SEED:-} ]] && limit+=(-seed="$FUZZ_SEED")
   rc=0
   # tests/lsan.supp: GLib's, GStreamer's and OpenCV's one-time allocations (as in
