@@ -496,7 +496,8 @@ static Suite *posetrack_suite(bool real) {
 int main(int argc, char **argv) {
   gst_check_init(&argc, &argv);
   const std::string data = pose_test_shared_data_dir();
-  const bool real = !data.empty() && !pose_test_default_model().empty() &&
+  // The real case runs mobilenet-v2-small (see test_real_video_interval_2).
+  const bool real = !data.empty() && !pose_test_model_file("mobilenet-v2-small").empty() &&
                     g_file_test((data + "/video/video.avi").c_str(), G_FILE_TEST_EXISTS);
   if (!real)
     g_print(
