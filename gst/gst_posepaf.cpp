@@ -54,6 +54,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -64,6 +66,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst/pose/pose_types.h"
 #include "gst_pose_config.h"
+#include "pose/inference_pool.h"
 #include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/net_runner.h"
@@ -312,6 +315,7 @@ enum {
   PROP_SCALE_GAP,
   PROP_DEVICE,
   PROP_THREADS,
+  PROP_PARALLEL_FRAMES,
   PROP_ENGINE,
   PROP_PRECISION,
   PROP_INFERENCE_INTERVAL,
@@ -332,6 +336,8 @@ enum {
 #define DEFAULT_SCALE_GAP 0.25
 #define DEFAULT_DEVICE GST_POSE_PAF_DEVICE_CPU
 #define DEFAULT_THREADS 0
+#define DEFAULT_PARALLEL_FRAMES 0
+#define MAX_PARALLEL_FRAMES 16
 #define DEFAULT_ENGINE GST_POSE_PAF_ENGINE_AUTO
 #define DEFAULT_PRECISION GST_POSE_PAF_PRECISION_AUTO
 #define DEFAULT_INFERENCE_INTERVAL 1
@@ -356,6 +362,7 @@ struct Settings {
   double scale_gap = DEFAULT_SCALE_GAP;
   GstPosePafDevice device = DEFAULT_DEVICE;
   int threads = DEFAULT_THREADS;
+  guint parallel_frames = DEFAULT_PARALLEL_FRAMES;  // 0: auto (parallel_frames_of)
   GstPosePafEngine engine = DEFAULT_ENGINE;
   GstPosePafPrecision precision = DEFAULT_PRECISION;
   guint inference_interval = DEFAULT_INFERENCE_INTERVAL;
@@ -423,6 +430,40 @@ GstClockTime elapsed_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+// A frame between submit and push when frames run in parallel
+// (parallel-frames > 1): its buffer, mapped for the worker that reads it, and
+// its job (none for a frame that inference-interval skips: it carries the
+// tensor of the frame before it, known once that one is done).
+struct PendingFrame {
+  PendingFrame() = default;
+  PendingFrame(const PendingFrame &) = delete;
+  PendingFrame &operator=(const PendingFrame &) = delete;
+  ~PendingFrame() {
+    unmap();  // waits for the worker first
+    if (buffer) gst_buffer_unref(buffer);
+  }
+  // The worker is done with the pixels once its job is.
+  void unmap() {
+    if (!mapped) return;
+    if (job) job->wait();
+    gst_video_frame_unmap(&frame);
+    mapped = false;
+  }
+  GstBuffer *take_buffer() {
+    unmap();
+    GstBuffer *b = buffer;
+    buffer = nullptr;
+    return b;
+  }
+
+  GstBuffer *buffer = nullptr;  // owned, writable
+  GstVideoFrame frame;
+  bool mapped = false;
+  std::shared_ptr<pose::InferencePool::Job> job;
+  guint64 index = 0;
+  GstPoseModelType type = GST_POSE_MODEL_TYPE_COCO_18;
+};
+
 // The element's C++ state (docs/ARCHITECTURE.md, "Element private state"):
 // created in _init, deleted in finalize, so constructors and destructors run.
 struct GstPosePafPrivate {
@@ -436,6 +477,15 @@ struct GstPosePafPrivate {
     if (last_bytes) g_bytes_unref(last_bytes);
     last_bytes = nullptr;
   }
+  // The next frame runs the network (after a seek, a new segment or caps):
+  // no frame may carry a tensor from before. Streaming thread, with no frame
+  // in flight.
+  void forget_last() {
+    clear_last();
+    ran_any = false;
+  }
+  // The network in use (the pool's first when frames run in parallel).
+  const pose::NetRunner *active_runner() const { return pool ? &pool->runner() : runner.get(); }
 
   std::mutex lock;  // guards settings, the read-only info and the latency below
   Settings settings;
@@ -448,13 +498,29 @@ struct GstPosePafPrivate {
   bool running = false;
 
   // Streaming-thread state (start/stop/set_caps/transform_ip only).
-  std::unique_ptr<pose::NetRunner> runner;
+  std::unique_ptr<pose::NetRunner> runner;  // parallel-frames 1
   GstVideoInfo info;
   bool have_info = false;
   guint64 frame_index = 0;
+  // Which frames run the network (inference-interval), decided on arrival.
+  bool ran_any = false;
+  guint64 last_run_index = 0;
+  // The last tensor, attached to the frames that do not run: written by the
+  // thread that pushes (the upstream one, or the output task in parallel).
   GBytes *last_bytes = nullptr;  // tensor of the last inference (shared with metas)
   pose::RunResult last;
   guint64 last_source_frame = 0;
+
+  // Frames in parallel (parallel-frames > 1): the upstream thread submits
+  // frames to the pool, the output task (on the source pad) waits for each in
+  // order and pushes it. Guarded by out_lock; out_cond signals every change.
+  std::unique_ptr<pose::InferencePool> pool;
+  std::mutex out_lock;
+  std::condition_variable out_cond;
+  std::deque<std::unique_ptr<PendingFrame>> pending;  // in frame order
+  bool pushing = false;                 // the output task holds a frame it took from pending
+  bool flushing = false;                // flush or stop: nothing is submitted or pushed
+  GstFlowReturn out_ret = GST_FLOW_OK;  // the output task's last push
   // The network's parser thresholds (its preset's), sent downstream once per start.
   pose::PresetParseThresholds parse_defaults;
   bool parse_defaults_sent = false;
@@ -713,6 +779,23 @@ static void log_network(GstPosePaf *self, const Settings &s, const pose::RunnerC
                   runner.engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
 }
 
+// parallel-frames resolved: auto is 2 where two single-threaded forwards
+// beat one forward on every core (docs/PERFORMANCE.md, "Frames in
+// parallel"): the CPU, 2 or more cores, threads left to the element, and an
+// engine that may be oneDNN (start() keeps 1 when auto ends on OpenCV DNN,
+// whose threads are process-global).
+static guint parallel_frames_of(const Settings &s) {
+  if (s.parallel_frames > 0) return s.parallel_frames;
+  const bool cpu_onednn =
+      s.device == GST_POSE_PAF_DEVICE_CPU && s.engine != GST_POSE_PAF_ENGINE_OPENCV;
+  return cpu_onednn && s.threads == 0 && g_get_num_processors() >= 2 ? 2 : 1;
+}
+
+// Frames in parallel (below the vfuncs).
+static void set_flushing(GstPosePaf *self, bool flushing);
+static GstFlowReturn drain_pending(GstPosePaf *self);
+static void discard_pending(GstPosePaf *self);
+
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
 static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
@@ -720,9 +803,11 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   GstPosePafPrivate *priv = self->priv;
   Settings s = priv->snapshot();
   apply_preset_size(&s);
+  priv->pool.reset();
   priv->runner.reset();
-  priv->clear_last();
+  priv->forget_last();
   priv->frame_index = 0;
+  set_flushing(self, false);
 
   const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
   if (!check_model_file_set(self, s, preset)) return FALSE;
@@ -736,13 +821,33 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->parse_defaults = network ? network->parse : pose::PresetParseThresholds();
   priv->parse_defaults_sent = false;
   apply_process_settings(cfg);
-  std::unique_ptr<pose::NetRunner> runner =
-      create_runner(self, s, cfg, load_options_of(s, preset, network));
+  // Frames in parallel: each worker gets its share of the cores.
+  const guint frames = parallel_frames_of(s);
+  pose::RunnerConfig worker_cfg = cfg;
+  if (frames > 1 && cfg.threads == 0)
+    worker_cfg.threads = std::max(1, static_cast<int>(g_get_num_processors() / frames));
+  const pose::LoadOptions load = load_options_of(s, preset, network);
+  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, worker_cfg, load);
   if (!runner) return FALSE;
   int channels = 0;
   const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
   if (!type) return FALSE;
   log_network(self, s, cfg, *runner, channels, *type);
+  // auto: frames in parallel on oneDNN only (auto may have fallen back to OpenCV DNN).
+  const bool parallel =
+      frames > 1 && (s.parallel_frames > 1 || runner->engine_name() == std::string("onednn"));
+  if (parallel) {
+    std::vector<std::unique_ptr<pose::NetRunner>> runners;
+    runners.push_back(std::move(runner));
+    for (guint i = 1; i < frames; ++i) {
+      std::unique_ptr<pose::NetRunner> more = create_runner(self, s, worker_cfg, load);
+      if (!more) return FALSE;
+      runners.push_back(std::move(more));
+    }
+    priv->pool = std::make_unique<pose::InferencePool>(std::move(runners));
+  }
+  GST_INFO_OBJECT(self, "%u frame(s) in parallel, %d thread(s) each", parallel ? frames : 1u,
+                  parallel ? worker_cfg.threads : cfg.threads);
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->output_channels = static_cast<guint>(channels);
@@ -751,7 +856,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     priv->reported_latency = 0;
     priv->running = true;
   }
-  priv->runner = std::move(runner);
+  if (!parallel) priv->runner = std::move(runner);
   return TRUE;
 }
 
@@ -774,8 +879,8 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps,
   // the runner would refuse (or could not allocate) fails negotiation, with the
   // reason, rather than the first frame.
   std::string size_error;
-  if (priv->runner &&
-      !pose::net_input_size(priv->runner->config(),
+  if (priv->active_runner() &&
+      !pose::net_input_size(priv->active_runner()->config(),
                             {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)},
                             &size_error)) {
     GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The frame size does not fit the network settings"),
@@ -785,7 +890,7 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps,
   priv->info = info;
   priv->have_info = true;
   // A tensor of the old geometry must not be carried onto new frames.
-  priv->clear_last();
+  priv->forget_last();
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->latency.skip_next();
@@ -795,21 +900,45 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps,
 }
 
 static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event) {
-  GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  GstPosePafPrivate *priv = self->priv;
+  GstBaseTransformClass *parent = GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class);
+  if (priv->pool) {
+    if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) {
+      // Out of band: wake the upstream thread and the output task, let the
+      // flush reach downstream (its push returns FLUSHING), then wait for
+      // the task to stop.
+      set_flushing(self, true);
+      const gboolean ok = parent->sink_event(trans, event);
+      gst_pad_pause_task(GST_BASE_TRANSFORM_SRC_PAD(trans));
+      return ok;
+    }
+    if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) {
+      discard_pending(self);
+      set_flushing(self, false);
+    } else if (GST_EVENT_IS_SERIALIZED(event)) {
+      // In order: after every frame that came before it.
+      const GstFlowReturn ret = drain_pending(self);
+      if (GST_EVENT_TYPE(event) == GST_EVENT_EOS &&
+          (ret == GST_FLOW_NOT_LINKED || ret < GST_FLOW_EOS))
+        // Upstream learns a push's result from its next frame; after the last
+        // one nobody else would say why frames were lost.
+        GST_ELEMENT_FLOW_ERROR(self, ret);
+    }
+  }
   switch (GST_EVENT_TYPE(event)) {
     case GST_EVENT_FLUSH_STOP:
     case GST_EVENT_SEGMENT:
       // After a flushing seek or a new segment the next frame is from another
       // part of the stream: a frame skipped by inference-interval must not
       // carry the people of a frame before the seek, so the next one runs the
-      // network. (Serialized events: the streaming thread is not in
-      // transform_ip meanwhile.)
-      priv->clear_last();
+      // network. (Serialized events: no frame is in flight meanwhile.)
+      priv->forget_last();
       break;
     default:
       break;
   }
-  return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->sink_event(trans, event);
+  return parent->sink_event(trans, event);
 }
 
 // LATENCY: every frame that runs the network leaves posepaf that much later,
@@ -819,6 +948,9 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
 static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection direction,
                                    GstQuery *query) {
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  // A decoder's DRAIN query (before it reuses its buffers): every frame out.
+  if (direction == GST_PAD_SINK && GST_QUERY_TYPE(query) == GST_QUERY_DRAIN && priv->pool)
+    drain_pending(GST_POSE_PAF(trans));
   if (direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY)
     return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query);
   if (!GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query))
@@ -878,6 +1010,9 @@ static bool frame_view_of(const GstVideoFrame &frame, pose::FrameView *view) {
   return true;
 }
 
+static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64 index,
+                        GstClockTime took);
+
 // Runs the network on the frame and keeps its tensor as the last one.
 static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
   GstPosePafPrivate *priv = self->priv;
@@ -910,7 +1045,15 @@ static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
                       ("%s", error.c_str()));
     return GST_FLOW_ERROR;
   }
-  const GstClockTime took = elapsed_since(t0);
+  keep_result(self, result, index, elapsed_since(t0));
+  return GST_FLOW_OK;
+}
+
+// The tensor of frame `index` becomes the last one (what the frames that do
+// not run carry), and its time goes into the latency estimate.
+static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64 index,
+                        GstClockTime took) {
+  GstPosePafPrivate *priv = self->priv;
   // The GBytes owns a header of the result matrix, so the tensor is shared
   // by every meta that refers to it without another copy.
   auto *keep = new cv::Mat(result.tensor);
@@ -926,7 +1069,6 @@ static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
     priv->inference_ms = static_cast<double>(took) / GST_MSECOND;
   }
   update_latency(self, took);
-  return GST_FLOW_OK;
 }
 
 // The last tensor as this buffer's meta (stale when this frame did not run).
@@ -956,29 +1098,49 @@ static GstFlowReturn attach_meta(GstPosePaf *self, GstBuffer *buf, GstPoseModelT
   return GST_FLOW_OK;
 }
 
-static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
-  GstPosePaf *self = GST_POSE_PAF(trans);
+// inference-interval: whether frame `index` runs the network (the first one
+// after start, a seek, a segment or caps always does).
+static bool runs_network(GstPosePafPrivate *priv, guint64 index, guint interval) {
+  const bool run = !priv->ran_any || interval <= 1 || index - priv->last_run_index >= interval;
+  if (run) {
+    priv->ran_any = true;
+    priv->last_run_index = index;
+  }
+  return run;
+}
+
+// What every frame needs before it is processed: a network and caps, the
+// current interval and skeleton, and (once per start) the parser thresholds
+// event ahead of the first frame.
+static GstFlowReturn prepare_frame(GstPosePaf *self, guint *interval, GstPoseModelType *type) {
   GstPosePafPrivate *priv = self->priv;
-  if (!priv->runner || !priv->have_info) {
+  if (!priv->active_runner() || !priv->have_info) {
     GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Not negotiated"),
                       ("no caps or model before data"));
     return GST_FLOW_NOT_NEGOTIATED;
   }
-  guint interval;
-  GstPoseModelType type;
   {
     std::lock_guard<std::mutex> g(priv->lock);
-    interval = priv->settings.inference_interval;
-    type = priv->active_model_type;
+    *interval = priv->settings.inference_interval;
+    *type = priv->active_model_type;
   }
   if (!priv->parse_defaults_sent) {
     priv->parse_defaults_sent = true;
-    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(trans),
-                       gst_pose_parse_defaults_event_new(priv->parse_defaults, type));
+    gst_pad_push_event(GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)),
+                       gst_pose_parse_defaults_event_new(priv->parse_defaults, *type));
   }
+  return GST_FLOW_OK;
+}
+
+static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  GstPosePafPrivate *priv = self->priv;
+  guint interval;
+  GstPoseModelType type;
+  const GstFlowReturn prepared = prepare_frame(self, &interval, &type);
+  if (prepared != GST_FLOW_OK) return prepared;
   const guint64 index = priv->frame_index++;
-  const bool run =
-      priv->last_bytes == nullptr || interval <= 1 || index - priv->last_source_frame >= interval;
+  const bool run = runs_network(priv, index, interval);
   if (run) {
     const GstFlowReturn ret = infer(self, buf, index);
     if (ret != GST_FLOW_OK) return ret;
@@ -986,10 +1148,186 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
   return attach_meta(self, buf, type, !run);
 }
 
+/* --- Frames in parallel (parallel-frames > 1) ----------------------------
+ *
+ * The upstream thread maps each frame and hands it to the pool
+ * (generate_output, at most parallel-frames of them waiting), the output task
+ * on the source pad waits for the oldest, attaches its tensor and pushes it,
+ * so frames leave in order while the next ones run, and everything downstream
+ * runs beside the network. Serialized events and the DRAIN query wait until
+ * every frame before them has been pushed (drain_pending), so nothing
+ * overtakes a frame; a flush drops the frames in flight. */
+
+static void output_loop(gpointer data);
+
+static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBuffer **outbuf) {
+  GstPosePaf *self = GST_POSE_PAF(trans);
+  GstPosePafPrivate *priv = self->priv;
+  if (!priv->pool)
+    return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->generate_output(trans, outbuf);
+  *outbuf = nullptr;
+  GstBuffer *in = trans->queued_buf;
+  trans->queued_buf = nullptr;
+  if (!in) return GST_FLOW_OK;
+  guint interval;
+  GstPoseModelType type;
+  const GstFlowReturn prepared = prepare_frame(self, &interval, &type);
+  if (prepared != GST_FLOW_OK) {
+    gst_buffer_unref(in);
+    return prepared;
+  }
+  {
+    // Room for one more: frames wait upstream, not here, when the pool is busy.
+    std::unique_lock<std::mutex> l(priv->out_lock);
+    priv->out_cond.wait(l, [priv] {
+      return priv->flushing || priv->out_ret != GST_FLOW_OK ||
+             priv->pending.size() < priv->pool->workers();
+    });
+    if (priv->flushing || priv->out_ret != GST_FLOW_OK) {
+      gst_buffer_unref(in);
+      return priv->flushing ? GST_FLOW_FLUSHING : priv->out_ret;
+    }
+  }
+  auto p = std::make_unique<PendingFrame>();
+  p->buffer = gst_buffer_make_writable(in);
+  p->index = priv->frame_index++;
+  p->type = type;
+  if (runs_network(priv, p->index, interval)) {
+    if (!gst_video_frame_map(
+            &p->frame, &priv->info, p->buffer,
+            static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
+                        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
+                         gst_buffer_get_size(p->buffer)));
+      return GST_FLOW_ERROR;
+    }
+    p->mapped = true;
+    pose::FrameView view;
+    if (!frame_view_of(p->frame, &view)) {
+      GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
+      return GST_FLOW_NOT_NEGOTIATED;
+    }
+    p->job = priv->pool->submit(view);
+  }
+  {
+    std::lock_guard<std::mutex> l(priv->out_lock);
+    priv->pending.push_back(std::move(p));
+  }
+  priv->out_cond.notify_all();
+  gst_pad_start_task(GST_BASE_TRANSFORM_SRC_PAD(trans), output_loop, self, nullptr);
+  return GST_FLOW_OK;
+}
+
+// The frame's tensor (its own once its job is done, else the last one) as
+// its meta, the buffer ready to push; an inference error is an element error.
+static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
+  GstPosePafPrivate *priv = self->priv;
+  if (p->job) {
+    const pose::InferencePool::Outcome &o = p->job->wait();
+    if (!o.ok) {
+      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"),
+                        ("%s", o.error.c_str()));
+      return GST_FLOW_ERROR;
+    }
+    keep_result(self, o.result, p->index, static_cast<GstClockTime>(o.took.count()));
+  }
+  if (!priv->last_bytes) {  // cannot happen: the first frame of a stretch runs
+    GST_ELEMENT_ERROR(self, STREAM, FAILED, ("No pose tensor for a frame"), (nullptr));
+    return GST_FLOW_ERROR;
+  }
+  p->unmap();
+  return attach_meta(self, p->buffer, p->type, !p->job);
+}
+
+// The output task: one frame per iteration, in order. Pauses itself when
+// flushing or when downstream returned anything but OK (the upstream thread
+// returns that on its next frame).
+static void output_loop(gpointer data) {
+  GstPosePaf *self = GST_POSE_PAF(data);
+  GstPosePafPrivate *priv = self->priv;
+  GstPad *srcpad = GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self));
+  std::unique_ptr<PendingFrame> p;
+  {
+    std::unique_lock<std::mutex> l(priv->out_lock);
+    priv->out_cond.wait(l, [priv] { return priv->flushing || !priv->pending.empty(); });
+    if (priv->flushing) {
+      l.unlock();
+      gst_pad_pause_task(srcpad);
+      return;
+    }
+    p = std::move(priv->pending.front());
+    priv->pending.pop_front();
+    priv->pushing = true;
+  }
+  priv->out_cond.notify_all();  // room for the next frame
+  GstFlowReturn ret = finish_frame(self, p.get());
+  if (ret == GST_FLOW_OK) ret = gst_pad_push(srcpad, p->take_buffer());
+  p.reset();
+  {
+    std::lock_guard<std::mutex> l(priv->out_lock);
+    priv->pushing = false;
+    if (ret != GST_FLOW_OK && priv->out_ret == GST_FLOW_OK) priv->out_ret = ret;
+  }
+  priv->out_cond.notify_all();
+  if (ret != GST_FLOW_OK) {
+    GST_DEBUG_OBJECT(self, "output task pausing: %s", gst_flow_get_name(ret));
+    gst_pad_pause_task(srcpad);
+  }
+}
+
+// Until every frame submitted has been pushed, or pushing stopped (flush, or
+// a flow error, whose frames are dropped). Returns the output task's flow.
+static GstFlowReturn drain_pending(GstPosePaf *self) {
+  GstPosePafPrivate *priv = self->priv;
+  std::unique_lock<std::mutex> l(priv->out_lock);
+  priv->out_cond.wait(l, [priv] {
+    return priv->flushing || priv->out_ret != GST_FLOW_OK ||
+           (priv->pending.empty() && !priv->pushing);
+  });
+  return priv->out_ret;
+}
+
+// Drops the frames not pushed (each after its worker is done with it).
+static void discard_pending(GstPosePaf *self) {
+  GstPosePafPrivate *priv = self->priv;
+  std::deque<std::unique_ptr<PendingFrame>> dropped;
+  {
+    std::lock_guard<std::mutex> l(priv->out_lock);
+    dropped.swap(priv->pending);
+  }
+  priv->out_cond.notify_all();
+}
+
+// Flushing on (FLUSH_START, PAUSED -> READY): waiting threads wake, the
+// output task stops taking frames.
+static void set_flushing(GstPosePaf *self, bool flushing) {
+  GstPosePafPrivate *priv = self->priv;
+  {
+    std::lock_guard<std::mutex> l(priv->out_lock);
+    priv->flushing = flushing;
+    if (!flushing) priv->out_ret = GST_FLOW_OK;
+  }
+  priv->out_cond.notify_all();
+}
+
+static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
+                                                      GstStateChange transition) {
+  GstPosePaf *self = GST_POSE_PAF(element);
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) {
+    // Before the pads deactivate: the output task must not be waiting for
+    // frames while its pad's stream lock is taken.
+    set_flushing(self, true);
+    gst_pad_stop_task(GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)));
+  }
+  return GST_ELEMENT_CLASS(gst_pose_paf_parent_class)->change_state(element, transition);
+}
+
 static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  discard_pending(GST_POSE_PAF(trans));
+  priv->pool.reset();
   priv->runner.reset();
-  priv->clear_last();
+  priv->forget_last();
   priv->last = pose::RunResult();
   priv->have_info = false;
   std::lock_guard<std::mutex> g(priv->lock);
@@ -1064,6 +1402,9 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
     case PROP_THREADS:
       s.threads = g_value_get_int(value);
       break;
+    case PROP_PARALLEL_FRAMES:
+      s.parallel_frames = g_value_get_uint(value);
+      break;
     case PROP_ENGINE:
       s.engine = static_cast<GstPosePafEngine>(g_value_get_enum(value));
       break;
@@ -1123,6 +1464,9 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
       break;
     case PROP_THREADS:
       g_value_set_int(value, s.threads);
+      break;
+    case PROP_PARALLEL_FRAMES:
+      g_value_set_uint(value, s.parallel_frames);
       break;
     case PROP_ENGINE:
       g_value_set_enum(value, s.engine);
@@ -1267,6 +1611,16 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
           "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
           0, 256, DEFAULT_THREADS, ready));
   g_object_class_install_property(
+      gobject_class, PROP_PARALLEL_FRAMES,
+      g_param_spec_uint(
+          "parallel-frames", "Parallel frames",
+          "Frames the network runs on at once, each on its own network instance and thread(s) "
+          "(threads each; with threads=0 the cores are shared out), pushed in order from "
+          "posepaf's own streaming thread. More throughput on a few cores, at one frame "
+          "more of latency. 1: one frame at a time, in the upstream thread. 0 (auto): 2 for "
+          "oneDNN on the CPU with 2 or more cores and threads=0, else 1",
+          0, MAX_PARALLEL_FRAMES, DEFAULT_PARALLEL_FRAMES, ready));
+  g_object_class_install_property(
       gobject_class, PROP_ENGINE,
       g_param_spec_enum(
           "engine", "Engine",
@@ -1329,6 +1683,8 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_paf_sink_event);
   trans_class->query = GST_DEBUG_FUNCPTR(gst_pose_paf_query);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_paf_transform_ip);
+  trans_class->generate_output = GST_DEBUG_FUNCPTR(gst_pose_paf_generate_output);
+  element_class->change_state = GST_DEBUG_FUNCPTR(gst_pose_paf_change_state);
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_paf_stop);
   trans_class->passthrough_on_same_caps = FALSE;
   trans_class->transform_ip_on_passthrough = FALSE;

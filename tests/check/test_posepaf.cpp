@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/core/ocl.hpp>
@@ -399,6 +400,76 @@ GST_START_TEST(test_inference_interval_stale) {
 }
 GST_END_TEST;
 
+// parallel-frames=2 (the default on 2 cores): every frame comes out once,
+// in order, with the tensor one-at-a-time gives it (each worker runs one
+// thread, as threads=1 does), and EOS leaves only after every frame.
+GST_START_TEST(test_parallel_frames_in_order_and_drained) {
+  cv::Mat mirrored;
+  cv::flip(g_p3, mirrored, 1);
+  const int n = 6;
+  std::vector<std::vector<float>> want;
+  for (const char *launch : {"posepaf parallel-frames=1 threads=1", "posepaf parallel-frames=2"}) {
+    GstHarness *h = harness(launch, GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+    for (int i = 0; i < n; ++i) {
+      GstBuffer *b = frame_buffer(i % 2 ? mirrored : g_p3, GST_VIDEO_FORMAT_BGR);
+      GST_BUFFER_PTS(b) = i * 40 * GST_MSECOND;
+      fail_unless_equals_int(gst_harness_push(h, b), GST_FLOW_OK);
+    }
+    fail_unless(gst_harness_push_event(h, gst_event_new_eos()));
+    // The EOS waited for the frames before it.
+    fail_unless_equals_int(gst_harness_buffers_in_queue(h), n);
+    for (int i = 0; i < n; ++i) {
+      GstBuffer *out = gst_harness_pull(h);
+      fail_unless_equals_uint64(GST_BUFFER_PTS(out), i * 40 * GST_MSECOND);
+      const GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+      fail_unless(m != nullptr && !m->stale);
+      fail_unless_equals_uint64(m->source_frame, static_cast<guint64>(i));
+      const size_t values = g_bytes_get_size(m->bytes) / sizeof(float);
+      if (want.size() < static_cast<size_t>(n)) {
+        want.emplace_back(m->data, m->data + values);
+      } else {
+        fail_unless_equals_int(values, want[i].size());
+        fail_unless(std::memcmp(m->data, want[i].data(), values * sizeof(float)) == 0,
+                    "%s: frame %d's tensor differs from one at a time", launch, i);
+      }
+      gst_buffer_unref(out);
+    }
+    // The mirrored frames really differ (a tensor given to the wrong frame shows).
+    fail_unless(std::memcmp(want[0].data(), want[1].data(), want[0].size() * sizeof(float)) != 0);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
+// inference-interval with frames in parallel: the frames in between carry the
+// tensor of the frame that ran before them, as one at a time.
+GST_START_TEST(test_parallel_frames_inference_interval) {
+  GstHarness *h = harness("posepaf parallel-frames=2 inference-interval=3", GST_VIDEO_FORMAT_BGR,
+                          g_p3.cols, g_p3.rows);
+  const gboolean stale[] = {FALSE, TRUE, TRUE, FALSE, TRUE, TRUE, FALSE};
+  const guint64 source[] = {0, 0, 0, 3, 3, 3, 6};
+  for (int i = 0; i < 7; ++i)
+    fail_unless_equals_int(gst_harness_push(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR)),
+                           GST_FLOW_OK);
+  GBytes *prev = nullptr;
+  for (int i = 0; i < 7; ++i) {
+    GstBuffer *out = gst_harness_pull(h);
+    fail_unless(out != nullptr);
+    GstPoseTensorMeta *m = gst_buffer_get_pose_tensor_meta(out);
+    fail_unless(m != nullptr);
+    fail_unless_equals_int(m->stale, stale[i]);
+    fail_unless_equals_uint64(m->source_frame, source[i]);
+    if (stale[i]) fail_unless(m->bytes == prev, "a stale meta shares the last tensor");
+    if (i == 0) check_necks(m, 16.0);
+    if (prev) g_bytes_unref(prev);
+    prev = g_bytes_ref(m->bytes);
+    gst_buffer_unref(out);
+  }
+  g_bytes_unref(prev);
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_threads_property) {
   GstHarness *h = harness("posepaf threads=1", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
@@ -724,9 +795,12 @@ GST_END_TEST;
 // running time is before the reported earliest time are dropped before the
 // network runs; with qos=false they are processed; later frames always are.
 GST_START_TEST(test_qos_drops_late_frames) {
-  for (const bool qos : {true, false}) {
-    GstHarness *h =
-        harness(qos ? "posepaf" : "posepaf qos=false", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
+  // One frame at a time and frames in parallel (where frames leave from
+  // posepaf's own thread: what comes out is checked by order, not by timing).
+  for (const char *launch : {"posepaf parallel-frames=1", "posepaf parallel-frames=1 qos=false",
+                             "posepaf parallel-frames=2", "posepaf parallel-frames=2 qos=false"}) {
+    const bool qos = std::strstr(launch, "qos=false") == nullptr;
+    GstHarness *h = harness(launch, GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
     auto frame_at = [](GstClockTime pts) {
       GstBuffer *b = frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR);
       GST_BUFFER_PTS(b) = pts;
@@ -734,19 +808,28 @@ GST_START_TEST(test_qos_drops_late_frames) {
       return b;
     };
     GstBuffer *out = gst_harness_push_and_pull(h, frame_at(0));
-    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr, "%s", launch);
     gst_buffer_unref(out);
     // A sink rendered the frame at 40 ms one second late: earliest is 1.04 s.
     fail_unless(gst_harness_push_upstream_event(
         h, gst_event_new_qos(GST_QOS_TYPE_UNDERFLOW, 0.5, GST_SECOND, 40 * GST_MSECOND)));
     fail_unless_equals_int(gst_harness_push(h, frame_at(80 * GST_MSECOND)), GST_FLOW_OK);
-    fail_unless_equals_int(gst_harness_buffers_in_queue(h), qos ? 0 : 1);
-    if (!qos) gst_buffer_unref(gst_harness_pull(h));
     // A frame after the earliest time is processed.
-    out = gst_harness_push_and_pull(h, frame_at(2 * GST_SECOND));
-    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
+    fail_unless_equals_int(gst_harness_push(h, frame_at(2 * GST_SECOND)), GST_FLOW_OK);
+    if (!qos) {
+      out = gst_harness_pull(h);
+      fail_unless(out != nullptr, "%s", launch);
+      fail_unless_equals_uint64(GST_BUFFER_PTS(out), 80 * GST_MSECOND);
+      fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr, "%s", launch);
+      gst_buffer_unref(out);
+    }
+    // With qos the late frame was dropped: the next one out is the 2 s frame.
+    out = gst_harness_pull(h);
+    fail_unless(out != nullptr, "%s", launch);
     fail_unless_equals_uint64(GST_BUFFER_PTS(out), 2 * GST_SECOND);
+    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr, "%s", launch);
     gst_buffer_unref(out);
+    fail_unless_equals_int(gst_harness_buffers_in_queue(h), 0);
     gst_harness_teardown(h);
   }
 }
@@ -774,6 +857,8 @@ static void add_model_cases(Suite *s) {
   tcase_add_test(tc, test_scale_number);
   tcase_add_test(tc, test_inference_interval_stale);
   tcase_add_test(tc, test_qos_drops_late_frames);
+  tcase_add_test(tc, test_parallel_frames_in_order_and_drained);
+  tcase_add_test(tc, test_parallel_frames_inference_interval);
   tcase_add_test(tc, test_threads_property);
   tcase_add_test(tc, test_caps_change_midstream);
   tcase_add_test(tc, test_meta_survives_queue_tee_videoconvert_and_scales);

@@ -26,6 +26,11 @@ test_onednn_int8_model = executable('test_onednn_int8_model', 'test_onednn_int8_
   include_directories : [config_inc, test_common_inc],
   dependencies : [gtest_nomain_dep, pose_core_dep])
 test('test_onednn_int8_model', test_onednn_int8_model, env : test_env, suite : 'net', timeout : 300)
+# Frames through several runners at once (posepaf's parallel-frames).
+test_inference_pool = executable('test_inference_pool', 'test_inference_pool.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [gtest_dep, pose_core_dep, dependency('glib-2.0')])
+test('test_inference_pool', test_inference_pool, env : test_env, suite : 'net', timeout : 300)
 
 if benchmark_dep.found()
   bench_net = executable('bench_net', 'bench_net.cpp',
