@@ -35,6 +35,15 @@
  * quarter, so that the application recalculates the pipeline latency.
  * docs/USAGE.md has the RTSP recipe (leaky queue, rtspsrc latency).
  *
+ * Frames in parallel: with #GstPosePaf:parallel-frames N > 1 (auto: 2 for
+ * oneDNN on a CPU with 2 or more cores) N network instances run N frames at
+ * once, one worker thread each, and an output task on the source pad pushes
+ * the frames in order; downstream elements then run in that task, beside the
+ * network. Serialized events wait for the frames before them; a flush drops
+ * the frames in flight. More frames per second on few cores for about one
+ * frame more of latency; parallel-frames=1 processes one frame at a time in
+ * the upstream thread.
+ *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
  * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
  * Bus messages: none besides errors (missing/corrupt model, bad net size, a
@@ -839,9 +848,16 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   if (parallel) {
     std::vector<std::unique_ptr<pose::NetRunner>> runners;
     runners.push_back(std::move(runner));
+    // The others share the first one's graph and build their engines on
+    // their first frame (each in its own thread, beside the others).
     for (guint i = 1; i < frames; ++i) {
-      std::unique_ptr<pose::NetRunner> more = create_runner(self, s, worker_cfg, load);
-      if (!more) return FALSE;
+      std::string error;
+      std::unique_ptr<pose::NetRunner> more = runners.front()->another(&error);
+      if (!more) {
+        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"),
+                          ("parallel-frames=%u: %s", frames, error.c_str()));
+        return FALSE;
+      }
       runners.push_back(std::move(more));
     }
     priv->pool = std::make_unique<pose::InferencePool>(std::move(runners));

@@ -21,7 +21,7 @@ variant="${BENCH_VARIANT:-full}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-declare -A fps cpu
+declare -A fps cpu steady
 labels=()
 for c in "$@"; do labels+=("${c%%|*}"); done
 for ((i = 1; i <= runs; i++)); do
@@ -39,8 +39,10 @@ for ((i = 1; i <= runs; i++)); do
     line=$(grep -E '^\| (decode|same)' "$tmp/out.txt" | tail -1)
     f=$(echo "$line" | awk -F'|' '{gsub(/ /, "", $4); print $4}')
     u=$(echo "$line" | awk -F'|' '{gsub(/ /, "", $5); print $5}')
-    echo "round $i: $label: $f fps, CPU $u s (load $(cut -d' ' -f1 /proc/loadavg))" >&2
+    st=$(echo "$line" | awk -F'|' '{gsub(/ /, "", $8); print $8}')
+    echo "round $i: $label: $f fps ($st after start-up), CPU $u s (load $(cut -d' ' -f1 /proc/loadavg))" >&2
     fps[$label]="${fps[$label]:-} $f"
+    steady[$label]="${steady[$label]:-} $st"
     cpu[$label]="${cpu[$label]:-} $u"
   done
 done
@@ -48,11 +50,13 @@ done
 median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 echo
 echo "input: $input, pipeline $variant, median of $runs rounds"
-echo "| config | fps | CPU s | fps vs ${labels[0]} |"
-echo "|---|---:|---:|---:|"
+echo "| config | fps | CPU s | fps vs ${labels[0]} | fps after start-up | vs ${labels[0]} |"
+echo "|---|---:|---:|---:|---:|---:|"
 base=$(echo "${fps[${labels[0]}]}" | median)
+base_steady=$(echo "${steady[${labels[0]}]}" | median)
 for l in "${labels[@]}"; do
   f=$(echo "${fps[$l]}" | median)
-  awk -v l="$l" -v f="$f" -v c="$(echo "${cpu[$l]}" | median)" -v b="$base" \
-    'BEGIN { printf "| %s | %.2f | %.2f | %.2fx |\n", l, f, c, f / b }'
+  st=$(echo "${steady[$l]}" | median)
+  awk -v l="$l" -v f="$f" -v c="$(echo "${cpu[$l]}" | median)" -v b="$base" -v st="$st" -v bs="$base_steady" \
+    'BEGIN { printf "| %s | %.2f | %.2f | %.2fx | %.2f | %.2fx |\n", l, f, c, f / b, st, st / bs }'
 done

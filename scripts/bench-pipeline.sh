@@ -4,8 +4,12 @@
 # and poseoverlay, on the same video in one run. The variants are run in turn,
 # RUNS rounds of all of them, so that machine drift hits every variant alike.
 # Prints the median frames per second (frames / wall time of gst-launch-1.0),
-# the median CPU seconds (user + system, all threads) and the largest peak
-# memory (maximum resident set size, /usr/bin/time -v).
+# the median CPU seconds (user + system, all threads), the largest peak
+# memory (maximum resident set size, /usr/bin/time -v) and the frame rate
+# after start-up: each round also runs every pipeline on the first frame only
+# (identity eos-after=1 after the decoder: loading the model, building the
+# network, the first frame), and (frames - 1) / (median wall - median
+# first-frame wall) is the rate a longer video or a live stream runs at.
 #
 #   scripts/bench-pipeline.sh [INPUT] [RUNS]      (defaults: shared video, 3)
 #
@@ -20,6 +24,7 @@
 #                       parse-sink decode ! posepaf ! poseparse ! fakesink
 #                       codec      decode ! encode                      (no network)
 #   BENCH_POSEPAF     extra posepaf properties, e.g. "net-width=432 model=accurate"
+#   BENCH_ENCODER     the encoder (default: the main job's, x264enc speed-preset=superfast)
 #   GST_POSE_BUILD_DIR the build whose plugin is used (default build/)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -38,7 +43,10 @@ trap 'rm -rf "$tmp"' EXIT
 
 # decodebin, as in scripts/run-pose.sh, so any container and codec works.
 decode="filesrc location=$input ! decodebin ! videoconvert"
-encode="videoconvert ! x264enc speed-preset=veryfast ! mp4mux ! filesink location=$tmp/out.mp4"
+decode_first="filesrc location=$input ! decodebin ! identity eos-after=1 ! videoconvert"
+# The main job's encoder (scripts/run-pose.sh); BENCH_ENCODER replaces it.
+encoder="${BENCH_ENCODER:-x264enc speed-preset=superfast}"
+encode="videoconvert ! $encoder ! mp4mux ! filesink location=$tmp/out.mp4"
 paf="posepaf $paf_props"
 post="poseparse ! posemeta location=$tmp/out.jsonl ! poseoverlay"
 declare -A desc label
@@ -60,9 +68,18 @@ frames=$(gst-launch-1.0 -v $decode ! identity silent=false ! fakesink 2>/dev/nul
            grep -c "last-message = chain" || true)
 [ "$frames" -gt 0 ] || { echo "bench-pipeline: could not count the frames of '$input'" >&2; exit 1; }
 
-declare -A times cpus max_rss
+declare -A times cpus max_rss first_times
 for ((i = 1; i <= runs; i++)); do
   for v in $variants; do
+    # The first frame alone: start-up.
+    first_desc="${desc[$v]/"$decode"/"$decode_first"}"
+    # shellcheck disable=SC2086
+    /usr/bin/time -f %e -o "$tmp/time1.txt" gst-launch-1.0 -q $first_desc >"$tmp/log.txt" 2>&1 || {
+      echo "bench-pipeline: the $v pipeline failed on its first frame:" >&2
+      tail -20 "$tmp/log.txt" >&2
+      exit 1
+    }
+    first_times[$v]="${first_times[$v]:-} $(tail -1 "$tmp/time1.txt")"
     # shellcheck disable=SC2086
     /usr/bin/time -v -o "$tmp/time.txt" gst-launch-1.0 -q ${desc[$v]} >"$tmp/log.txt" 2>&1 || {
       echo "bench-pipeline: the $v pipeline failed:" >&2
@@ -88,13 +105,16 @@ median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR] = $1} END {print (NR % 2
 declare -A med med_cpu
 echo
 echo "input: $input ($frames frames), posepaf ${paf_props:-(defaults)}, median of $runs runs"
-printf '| %-66s | %8s | %8s | %8s | %12s |\n' "pipeline" "wall s" "fps" "CPU s" "max RSS MiB"
-printf '|%s|---------:|---------:|---------:|-------------:|\n' "--------------------------------------------------------------------"
+printf '| %-66s | %8s | %8s | %8s | %12s | %8s | %10s |\n' "pipeline" "wall s" "fps" "CPU s" "max RSS MiB" \
+  "start s" "steady fps"
+printf '|%s|---------:|---------:|---------:|-------------:|---------:|-----------:|\n' "--------------------------------------------------------------------"
 for v in $variants; do
   med[$v]=$(echo "${times[$v]}" | median)
   med_cpu[$v]=$(echo "${cpus[$v]}" | median)
+  first=$(echo "${first_times[$v]}" | median)
   awk -v l="${label[$v]}" -v s="${med[$v]}" -v f="$frames" -v c="${med_cpu[$v]}" -v r="${max_rss[$v]}" \
-    'BEGIN { printf "| %-66s | %8.2f | %8.2f | %8.2f | %12.1f |\n", l, s, f / s, c, r / 1024 }'
+    -v s1="$first" \
+    'BEGIN { printf "| %-66s | %8.2f | %8.2f | %8.2f | %12.1f | %8.2f | %10.2f |\n", l, s, f / s, c, r / 1024, s1, (f - 1) / (s - s1) }'
 done
 echo
 for pair in "paf full" "paf full-undrawn" "paf-sink full-sink" "paf-sink parse-sink"; do

@@ -25,7 +25,7 @@ trap 'rm -rf "$tmp"' EXIT
 GST_TRACERS="latency(flags=element)" GST_DEBUG="GST_TRACER:7" GST_DEBUG_NO_COLOR=1 \
   gst-launch-1.0 -q filesrc location="$input" ! decodebin ! videoconvert ! posepaf "$@" \
   ! poseparse ! posemeta location="$tmp/out.jsonl" ! poseoverlay ! videoconvert \
-  ! x264enc speed-preset=veryfast ! mp4mux ! filesink location="$tmp/out.mp4" 2> "$tmp/trace.log"
+  ! x264enc speed-preset=superfast ! mp4mux ! filesink location="$tmp/out.mp4" 2> "$tmp/trace.log"
 
 python3 - "$tmp/trace.log" <<'PY'
 import re, statistics, sys

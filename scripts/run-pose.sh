@@ -51,6 +51,9 @@ gst-inspect-1.0 posepaf >/dev/null 2>&1 || {
 
 echo "run-pose: $input -> $outdir"
 start=$(date +%s.%N)
+# x264enc speed-preset=superfast: 13 ms of CPU per 1280x720 frame here against
+# veryfast's 23, which on 2 cores decides whether the job keeps up with a 25 fps
+# video (docs/PERFORMANCE.md, "Frames in parallel"); the bitrate is the same.
 # decodebin decodes whatever the container holds; gst-launch links only its
 # video pad here, and an unlinked audio pad does not stop the pipeline while
 # the video stream is linked.
@@ -60,7 +63,7 @@ gst-launch-1.0 -e \
   dec. ! queue ! videoconvert ! posepaf ${GST_POSE_PAF_ARGS:-} ! poseparse \
   ! posemeta location="$json_out" \
   ! poseoverlay ! progressreport update-freq=2 name=progress \
-  ! videoconvert ! x264enc speed-preset=veryfast ! mp4mux ! filesink location="$video_out"
+  ! videoconvert ! x264enc speed-preset=superfast ! mp4mux ! filesink location="$video_out"
 end=$(date +%s.%N)
 
 if [ ! -s "$json_out" ]; then

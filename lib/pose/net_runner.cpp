@@ -469,6 +469,20 @@ bool NetRunner::configure(cv::dnn::Net &net, std::vector<std::string> *out_names
   return true;
 }
 
+std::unique_ptr<NetRunner> NetRunner::another(std::string *error) const {
+  if (!graph_ && !factory_) {
+    *error = "this runner was made from a single network and has no way to make another";
+    return nullptr;
+  }
+  std::unique_ptr<NetRunner> r(new NetRunner());
+  r->config_ = config_;
+  r->factory_ = factory_;
+  r->graph_ = graph_;  // immutable once compiled: shared by every runner
+  r->precision_ = precision_;
+  r->engine_note_ = engine_note_;
+  return r;
+}
+
 NetRunner::Instance *NetRunner::instance_for(int width, int height, std::string *error) {
   for (Instance &i : instances_)
     if (i.width == width && i.height == height) return &i;

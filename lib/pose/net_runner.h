@@ -199,6 +199,13 @@ class NetRunner {
                                                   const RunnerConfig &config,
                                                   const LoadOptions &options, std::string *error);
 
+  // Another runner of the same network and settings, for another thread
+  // (InferencePool): on oneDNN it shares this one's imported graph and builds
+  // its engine on its first frame, at that frame's size; on OpenCV DNN it
+  // loads its instance then, from the factory. Nullptr (and *error) for a
+  // runner made without a factory from a single cv::dnn::Net.
+  std::unique_ptr<NetRunner> another(std::string *error) const;
+
   // The engine in use: "opencv" or "onednn".
   const char *engine_name() const { return graph_ ? "onednn" : "opencv"; }
   // The precision in use (kFp32 on OpenCV DNN).

@@ -73,10 +73,14 @@ void expect_pool_matches_one_runner(const std::string &model, const pose::Runner
     ASSERT_TRUE(one->run(view_of(f), &r, &error)) << error;
     want.push_back(r.tensor.clone());
   }
+  // As posepaf makes them: one loaded, the others another() of it.
   std::vector<std::unique_ptr<pose::NetRunner>> runners;
-  for (size_t i = 0; i < workers; ++i) {
-    runners.push_back(make(model, cfg));
-    ASSERT_TRUE(runners.back());
+  runners.push_back(make(model, cfg));
+  ASSERT_TRUE(runners.back());
+  for (size_t i = 1; i < workers; ++i) {
+    runners.push_back(runners.front()->another(&error));
+    ASSERT_TRUE(runners.back()) << error;
+    EXPECT_STREQ(runners.back()->engine_name(), runners.front()->engine_name());
   }
   pose::InferencePool pool(std::move(runners));
   EXPECT_EQ(pool.workers(), workers);
