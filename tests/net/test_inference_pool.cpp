@@ -93,7 +93,9 @@ void expect_pool_matches_one_runner(const std::string &model, const pose::Runner
     EXPECT_GT(o.took.count(), 0);
     EXPECT_LE(max_abs_diff(o.result.tensor, want[i]), tolerance) << "frame " << i;
     // And not the tensor of its neighbour (the frames do differ).
-    if (i > 0) EXPECT_GT(max_abs_diff(want[i], want[i - 1]), 10 * tolerance) << "frame " << i;
+    if (i > 0) {
+      EXPECT_GT(max_abs_diff(want[i], want[i - 1]), 10 * tolerance) << "frame " << i;
+    }
   }
 }
 
