@@ -1193,7 +1193,9 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     return prepared;
   }
   {
-    // Room for one more: frames wait upstream, not here, when the pool is busy.
+    // Room for one more. With every worker taken the upstream thread waits
+    // here, so frames back up upstream (where a leaky queue drops them), not
+    // in posepaf.
     std::unique_lock<std::mutex> l(priv->out_lock);
     priv->out_cond.wait(l, [priv] {
       return priv->flushing || priv->out_ret != GST_FLOW_OK ||
