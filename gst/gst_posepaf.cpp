@@ -1026,6 +1026,27 @@ static bool frame_view_of(const GstVideoFrame &frame, pose::FrameView *view) {
   return true;
 }
 
+// Maps the buffer read-only with the negotiated info and gives the core's
+// view of it; on GST_FLOW_OK the caller unmaps `frame`, on anything else it
+// is not mapped and the element error is posted.
+static GstFlowReturn map_frame(GstPosePaf *self, GstBuffer *buf, GstVideoFrame *frame,
+                               pose::FrameView *view) {
+  if (!gst_video_frame_map(
+          frame, &self->priv->info, buf,
+          static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
+    GST_ELEMENT_ERROR(
+        self, STREAM, FAILED, ("Could not map video frame"),
+        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps", gst_buffer_get_size(buf)));
+    return GST_FLOW_ERROR;
+  }
+  if (!frame_view_of(*frame, view)) {
+    gst_video_frame_unmap(frame);
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
+  return GST_FLOW_OK;
+}
+
 static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64 index,
                         GstClockTime took);
 
@@ -1033,20 +1054,10 @@ static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64
 static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
   GstPosePafPrivate *priv = self->priv;
   FrameMap map;
-  if (!gst_video_frame_map(
-          &map.frame, &priv->info, buf,
-          static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
-    GST_ELEMENT_ERROR(
-        self, STREAM, FAILED, ("Could not map video frame"),
-        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps", gst_buffer_get_size(buf)));
-    return GST_FLOW_ERROR;
-  }
-  map.mapped = true;
   pose::FrameView view;
-  if (!frame_view_of(map.frame, &view)) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
-    return GST_FLOW_NOT_NEGOTIATED;
-  }
+  const GstFlowReturn mapped = map_frame(self, buf, &map.frame, &view);
+  if (mapped != GST_FLOW_OK) return mapped;
+  map.mapped = true;
   std::string error;
   pose::RunResult result;
   const auto t0 = std::chrono::steady_clock::now();
@@ -1211,20 +1222,10 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
   p->index = priv->frame_index++;
   p->type = type;
   if (runs_network(priv, p->index, interval)) {
-    if (!gst_video_frame_map(
-            &p->frame, &priv->info, p->buffer,
-            static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF))) {
-      GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not map video frame"),
-                        ("buffer of %" G_GSIZE_FORMAT " bytes does not fit the caps",
-                         gst_buffer_get_size(p->buffer)));
-      return GST_FLOW_ERROR;
-    }
-    p->mapped = true;
     pose::FrameView view;
-    if (!frame_view_of(p->frame, &view)) {
-      GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported pixel format"), (nullptr));
-      return GST_FLOW_NOT_NEGOTIATED;
-    }
+    const GstFlowReturn mapped = map_frame(self, p->buffer, &p->frame, &view);
+    if (mapped != GST_FLOW_OK) return mapped;
+    p->mapped = true;
     p->job = priv->pool->submit(view);
   }
   {

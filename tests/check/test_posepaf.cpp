@@ -739,6 +739,38 @@ GST_END_TEST;
 // measured on the frames it ran after the first (one such frame: exactly its
 // inference-time), and posts a LATENCY message when that changes, so the
 // pipeline asks again.
+// A buffer smaller than its caps say: a clear STREAM error and GST_FLOW_ERROR
+// from the push, one frame at a time and in parallel (where the frame is
+// mapped before it reaches a worker), after a good frame went through.
+GST_START_TEST(test_short_buffer_is_an_error) {
+  for (const char *frames : {"1", "2"}) {
+    const std::string launch = std::string("posepaf net-width=432 parallel-frames=") + frames +
+                               " model-file=" + tiny_caffe();
+    GstHarness *h = harness(launch.c_str(), GST_VIDEO_FORMAT_BGR, 320, 240);
+    GstElement *paf = gst_harness_find_element(h, "posepaf");
+    GstBus *bus = gst_bus_new();
+    gst_element_set_bus(paf, bus);
+    cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
+    GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(frame, GST_VIDEO_FORMAT_BGR));
+    fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr, "parallel-frames=%s", frames);
+    gst_buffer_unref(out);
+    fail_unless_equals_int(gst_harness_push(h, gst_buffer_new_allocate(nullptr, 100, nullptr)),
+                           GST_FLOW_ERROR);
+    GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+    fail_unless(msg != nullptr, "parallel-frames=%s: no ERROR message", frames);
+    GError *err = nullptr;
+    gst_message_parse_error(msg, &err, nullptr);
+    expect_contains(err->message, "Could not map video frame");
+    g_error_free(err);
+    gst_message_unref(msg);
+    gst_element_set_bus(paf, nullptr);
+    gst_object_unref(bus);
+    gst_object_unref(paf);
+    gst_harness_teardown(h);
+  }
+}
+GST_END_TEST;
+
 GST_START_TEST(test_latency_query_adds_inference_time) {
   const std::string launch = "posepaf net-width=432 model-file=" + tiny_caffe();
   GstHarness *h = harness(launch.c_str(), GST_VIDEO_FORMAT_BGR, 320, 240);
@@ -843,6 +875,7 @@ static void add_tiny_cases(Suite *s) {
   tcase_add_test(tc, test_tiny_caffe_body25_and_onnx_mpi);
   tcase_add_test(tc, test_errors_fail_the_state_change);
   tcase_add_test(tc, test_latency_query_adds_inference_time);
+  tcase_add_test(tc, test_short_buffer_is_an_error);
 }
 
 // The cases on the default model and the shared images.

@@ -13,21 +13,12 @@
 
 #include "pose/inference_pool.h"
 #include "pose/net_runner.h"
+#include "pose_test_frames.h"
 #include "pose_test_paths.h"
 #include "pose_test_tempdir.h"
 #include "tiny_models.h"
 
 namespace {
-
-pose::FrameView view_of(const cv::Mat &bgr) {
-  pose::FrameView v;
-  v.format = pose::PixelFormat::kBgr;
-  v.width = bgr.cols;
-  v.height = bgr.rows;
-  v.planes[0] = bgr.data;
-  v.strides[0] = bgr.step[0];
-  return v;
-}
 
 // Frames that differ from each other (so that a result given to the wrong
 // frame shows): a picture, its mirror image, shifted copies.
@@ -70,7 +61,7 @@ void expect_pool_matches_one_runner(const std::string &model, const pose::Runner
   std::string error;
   for (const cv::Mat &f : frames) {
     pose::RunResult r;
-    ASSERT_TRUE(one->run(view_of(f), &r, &error)) << error;
+    ASSERT_TRUE(one->run(pose_test_bgr_view(f), &r, &error)) << error;
     want.push_back(r.tensor.clone());
   }
   // As posepaf makes them: one loaded, the others another() of it.
@@ -85,7 +76,7 @@ void expect_pool_matches_one_runner(const std::string &model, const pose::Runner
   pose::InferencePool pool(std::move(runners));
   EXPECT_EQ(pool.workers(), workers);
   std::vector<std::shared_ptr<pose::InferencePool::Job>> jobs;
-  for (const cv::Mat &f : frames) jobs.push_back(pool.submit(view_of(f)));
+  for (const cv::Mat &f : frames) jobs.push_back(pool.submit(pose_test_bgr_view(f)));
   for (size_t i = 0; i < frames.size(); ++i) {
     const pose::InferencePool::Outcome &o = jobs[i]->wait();
     ASSERT_TRUE(o.ok) << o.error;
@@ -122,7 +113,7 @@ TEST(InferencePool, JobsLeftWhenThePoolStopsFailWithAReason) {
   std::vector<std::shared_ptr<pose::InferencePool::Job>> jobs;
   {
     pose::InferencePool pool(std::move(runners));
-    for (int i = 0; i < 50; ++i) jobs.push_back(pool.submit(view_of(img)));
+    for (int i = 0; i < 50; ++i) jobs.push_back(pool.submit(pose_test_bgr_view(img)));
   }  // stopped with most of the 50 still queued behind the one worker
   int ran = 0, stopped = 0;
   for (auto &j : jobs) {

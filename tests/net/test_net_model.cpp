@@ -15,6 +15,7 @@
 #include "pose/models.h"
 #include "pose/multiscale.h"
 #include "pose/net_runner.h"
+#include "pose_test_frames.h"
 
 namespace {
 
@@ -22,16 +23,6 @@ namespace fs = std::filesystem;
 
 std::string g_data_dir;
 std::string g_model;
-
-pose::FrameView view_of(const cv::Mat &m) {
-  pose::FrameView v;
-  v.format = pose::PixelFormat::kBgr;
-  v.width = m.cols;
-  v.height = m.rows;
-  v.planes[0] = m.data;
-  v.strides[0] = m.step[0];
-  return v;
-}
 
 struct Peak {
   double x, y;  // frame pixels
@@ -93,7 +84,7 @@ TEST(TfModel, GraphPatchLoadsAndGives57x46x54) {
   cv::Mat img = image("tfpose-p3.jpg");
   pose::RunResult res;
   std::string e;
-  ASSERT_TRUE(r->run(view_of(img), &res, &e)) << e;
+  ASSERT_TRUE(r->run(pose_test_bgr_view(img), &res, &e)) << e;
   ASSERT_EQ(res.tensor.dims, 3);
   EXPECT_EQ(res.tensor.size[0], 57);
   EXPECT_EQ(res.tensor.size[1], 46);
@@ -123,13 +114,13 @@ TEST(TfModel, ChangingFrameSizeKeepsOutputsCorrect) {
   cv::resize(img, wide, cv::Size(800, 400));
   pose::RunResult r1, r2, r3;
   std::string e;
-  ASSERT_TRUE(changing->run(view_of(img), &r1, &e)) << e;
-  ASSERT_TRUE(changing->run(view_of(wide), &r2, &e)) << e;
-  ASSERT_TRUE(changing->run(view_of(img), &r3, &e)) << e;
+  ASSERT_TRUE(changing->run(pose_test_bgr_view(img), &r1, &e)) << e;
+  ASSERT_TRUE(changing->run(pose_test_bgr_view(wide), &r2, &e)) << e;
+  ASSERT_TRUE(changing->run(pose_test_bgr_view(img), &r3, &e)) << e;
   EXPECT_EQ(r2.geometry.net_width, 736);
   auto fresh = make_runner(cfg);
   pose::RunResult ref;
-  ASSERT_TRUE(fresh->run(view_of(wide), &ref, &e)) << e;
+  ASSERT_TRUE(fresh->run(pose_test_bgr_view(wide), &ref, &e)) << e;
   auto flat = [](const cv::Mat &m) {
     return cv::Mat(1, static_cast<int>(m.total()), CV_32F, const_cast<float *>(m.ptr<float>()));
   };
@@ -161,7 +152,7 @@ TEST(TfModel, P3HeatmapPeaksLandOnThePeople) {
     cv::Mat img = image("tfpose-p3.jpg");
     pose::RunResult res;
     std::string e;
-    ASSERT_TRUE(r->run(view_of(img), &res, &e)) << e;
+    ASSERT_TRUE(r->run(pose_test_bgr_view(img), &res, &e)) << e;
     if (net_width == -1) {
       EXPECT_EQ(res.geometry.net_width, 464);  // 368 * 600 / 471 = 468.8
     }
@@ -177,7 +168,7 @@ TEST(TfModel, CatHasNoPeaksForMostParts) {
   cv::Mat img = image("tfpose-cat.jpg");
   pose::RunResult res;
   std::string e;
-  ASSERT_TRUE(r->run(view_of(img), &res, &e)) << e;
+  ASSERT_TRUE(r->run(pose_test_bgr_view(img), &res, &e)) << e;
   const auto &def = pose::model_def(pose::ModelType::kCoco18);
   const float thr = def.defaults.peak_threshold;
   int parts_with_peaks = 0;
@@ -193,7 +184,7 @@ TEST(TfModel, MultiScaleAveragesContentAlignedScales) {
   auto r1 = make_runner(one);
   ASSERT_TRUE(r1);
   pose::RunResult single;
-  ASSERT_TRUE(r1->run(view_of(img), &single, &e)) << e;
+  ASSERT_TRUE(r1->run(pose_test_bgr_view(img), &single, &e)) << e;
 
   // scale-number=1 is the plain single-scale output (merger identity).
   pose::ScaleMerger m;
@@ -210,7 +201,7 @@ TEST(TfModel, MultiScaleAveragesContentAlignedScales) {
   auto r075 = make_runner(small);
   ASSERT_TRUE(r075);
   pose::RunResult low;
-  ASSERT_TRUE(r075->run(view_of(img), &low, &e)) << e;
+  ASSERT_TRUE(r075->run(pose_test_bgr_view(img), &low, &e)) << e;
   EXPECT_EQ(low.tensor.size[2], 40);
   EXPECT_EQ(low.tensor.size[1], 34);
 
@@ -219,7 +210,7 @@ TEST(TfModel, MultiScaleAveragesContentAlignedScales) {
   auto r2 = make_runner(two);
   ASSERT_TRUE(r2);
   pose::RunResult multi;
-  ASSERT_TRUE(r2->run(view_of(img), &multi, &e)) << e;
+  ASSERT_TRUE(r2->run(pose_test_bgr_view(img), &multi, &e)) << e;
   ASSERT_EQ(multi.tensor.size[1], 46);
   ASSERT_EQ(multi.tensor.size[2], 54);
   // Exactly the average of the base output and the 0.75 output resampled by content.

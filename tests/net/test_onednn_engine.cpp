@@ -12,6 +12,7 @@
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/net_runner.h"
+#include "pose_test_frames.h"
 
 namespace {
 
@@ -378,12 +379,7 @@ TEST(OneDnnEngine, NetRunnerEnginesAgree) {
   const Graph g = mobilenet_like();
   cv::Mat frame(96, 128, CV_8UC3);
   cv::randu(frame, 0, 255);
-  pose::FrameView view;
-  view.format = pose::PixelFormat::kBgr;
-  view.width = frame.cols;
-  view.height = frame.rows;
-  view.planes[0] = frame.data;
-  view.strides[0] = frame.step[0];
+  const pose::FrameView view = pose_test_bgr_view(frame);
   pose::RunnerConfig cfg;
   cfg.net_width = 64;
   cfg.net_height = 48;

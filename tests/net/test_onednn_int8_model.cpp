@@ -19,6 +19,7 @@
 #include "pose/net/opencv_graph.h"
 #include "pose/net_runner.h"
 #include "pose/parse.h"
+#include "pose_test_frames.h"
 #include "pose_test_paths.h"
 
 namespace {
@@ -134,11 +135,7 @@ pose::ParseResult parse_image(const std::string &name) {
   if (!runner || img.empty()) return {};
   EXPECT_STREQ(runner->engine_name(), "onednn");
   EXPECT_EQ(runner->precision(), Precision::kInt8);
-  pose::FrameView v;
-  v.format = pose::PixelFormat::kBgr;
-  v.width = img.cols, v.height = img.rows;
-  v.planes[0] = img.data;
-  v.strides[0] = img.step[0];
+  const pose::FrameView v = pose_test_bgr_view(img);
   pose::RunResult run;
   EXPECT_TRUE(runner->run(v, &run, &error)) << error;
   const pose::TensorView t = pose::TensorView::chw(run.tensor.ptr<float>(), run.tensor.size[0],

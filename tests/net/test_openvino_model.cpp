@@ -15,6 +15,7 @@
 #include "pose/net/openvino_ir.h"
 #include "pose/net_runner.h"
 #include "pose/parse.h"
+#include "pose_test_frames.h"
 #include "pose_test_paths.h"
 
 namespace {
@@ -41,11 +42,7 @@ bool run_image(const std::string &name, const pose::RunnerConfig &config, pose::
   auto runner = pose::NetRunner::create(g_model, "", config, &error, load);
   EXPECT_TRUE(runner) << error;
   if (!runner || img.empty()) return false;
-  pose::FrameView v;
-  v.format = pose::PixelFormat::kBgr;
-  v.width = img.cols, v.height = img.rows;
-  v.planes[0] = img.data;
-  v.strides[0] = img.step[0];
+  const pose::FrameView v = pose_test_bgr_view(img);
   const bool ok = runner->run(v, run, &error);
   EXPECT_TRUE(ok) << error;
   return ok;
