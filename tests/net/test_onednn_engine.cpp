@@ -252,6 +252,62 @@ TEST(OneDnnEngine, ChannelAffineAtInputAndFolded) {
   EXPECT_LT(engine_error(s, sh, 9, 9), kFp32Tol);
 }
 
+// Steps of one kind in a profiled forward of `g` (to see what was fused).
+int steps_of_kind(Graph g, int out, int w, int h, const std::string &kind) {
+  g.output = out;
+  std::string e;
+  EXPECT_TRUE(validate_graph(g, &e)) << e;
+  auto eng = OneDnnEngine::create(g, w, h, {}, &e);
+  EXPECT_TRUE(eng) << e;
+  if (!eng) return -1;
+  std::vector<float> in(static_cast<size_t>(g.nodes[0].channels) * w * h, 0.5f);
+  std::vector<float> got(static_cast<size_t>(eng->output_channels()) * eng->output_height() *
+                         eng->output_width());
+  std::vector<StepProfile> profile;
+  EXPECT_TRUE(eng->forward_profiled(in.data(), got.data(), &profile, &e)) << e;
+  for (const StepProfile &p : profile)
+    if (p.kind == kind) return p.count;
+  return 0;
+}
+
+// The PINTO models' separable convolutions: a depthwise 1x1 (per-channel scale
+// and shift) before a pointwise one is folded into it; a padded reader, a
+// second reader or the graph's output keep it as a step of its own.
+TEST(OneDnnEngine, DepthwiseScaleFoldedIntoItsReader) {
+  // (Each graph starts with a convolution: the first one's step is "conv first".)
+  Graph g = start(3);
+  const int dw = conv(g, conv(g, 0, {8, 3, 1, 1, 1, -1}), {8, 3, 1, 1, 8, -1});
+  const int pw = conv(g, dw, {16, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation::relu()});
+  const int scale = conv(g, pw, {16, 1, 1, 1, 16, 0});
+  const int out = conv(g, scale, {12, 1, 1, 1, 1, 0});
+  EXPECT_LT(engine_error(g, out, 13, 11), kFp32Tol);
+  EXPECT_EQ(steps_of_kind(g, out, 13, 11, "conv 1x1 dw"), 0);
+
+  // A strided unpadded reader: folded too.
+  Graph s = start(3);
+  const int ss = conv(s, conv(s, 0, {8, 3, 1, 1, 1, -1}), {8, 1, 1, 1, 8, 0});
+  const int strided = conv(s, ss, {12, 3, 2, 1, 1, 0, PadMode::kValid});
+  EXPECT_LT(engine_error(s, strided, 13, 11), kFp32Tol);
+  EXPECT_EQ(steps_of_kind(s, strided, 13, 11, "conv 1x1 dw"), 0);
+
+  // A padded reader keeps it: the padding must read 0, not the shift.
+  Graph p = start(3);
+  const int ps = conv(p, conv(p, 0, {8, 3, 1, 1, 1, -1}), {8, 1, 1, 1, 8, 0});
+  const int padded = conv(p, ps, {6, 3, 1, 1, 1, -1});
+  EXPECT_LT(engine_error(p, padded, 13, 11), kFp32Tol);
+  EXPECT_EQ(steps_of_kind(p, padded, 13, 11, "conv 1x1 dw"), 1);
+
+  // So do two readers, and the graph's output.
+  Graph t = start(3);
+  const int ts = conv(t, conv(t, 0, {8, 3, 1, 1, 1, -1}), {8, 1, 1, 1, 8, 0});
+  const int cat =
+      op(t, OpKind::kConcat, {conv(t, ts, {4, 1, 1, 1, 1, 0}), conv(t, ts, {4, 1, 1, 1, 1, 0})});
+  EXPECT_LT(engine_error(t, cat, 13, 11), kFp32Tol);
+  EXPECT_EQ(steps_of_kind(t, cat, 13, 11, "conv 1x1 dw"), 1);
+  EXPECT_LT(engine_error(t, ts, 13, 11), kFp32Tol);
+  EXPECT_EQ(steps_of_kind(t, ts, 13, 11, "conv 1x1 dw"), 1);
+}
+
 TEST(OneDnnEngine, ConcatOfUnalignedChannelCounts) {
   Graph g = start(8);
   const int a = conv(g, 0, {19, 1, 1, 1, 1, 0});

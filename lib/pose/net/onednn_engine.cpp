@@ -145,6 +145,7 @@ struct Op {
   int node = -1;                     // the node giving the attributes
   std::vector<float> weights, bias;  // convolutions: possibly folded copies
   int sum_value = -1;                // convolution + Add: the other operand's node
+  int src_node = -1;                 // convolutions: the input's node, if not inputs[0]
   std::vector<PostOp> post;          // applied in order after the op itself
 };
 
@@ -602,6 +603,34 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
       }
     }
   }
+  // A depthwise 1x1 convolution (a per-channel scale and shift: the PINTO
+  // models' separable convolutions end with one before each pointwise
+  // convolution) whose only reader is an unpadded convolution: folded into
+  // that reader, exactly, since sum_i w_oi (s_i x_i + b_i) + c_o =
+  // sum_i (w_oi s_i) x_i + (c_o + sum_i w_oi b_i). Padding would read the
+  // scaled value as 0, not b_i, so padded readers keep it. Not in INT8: the
+  // reader quantises the scaled value with its own range.
+  std::vector<int> scale_of_reader(n_nodes, -1);  // reader conv -> the folded scale
+  std::vector<bool> folded_forward(n_nodes, false);
+  for (int id = 0; id < n_nodes && !int8; ++id) {
+    const Node &m = g.nodes[id];
+    if (m.op != OpKind::kConvolution || m.groups != 1) continue;
+    const int sid = m.inputs[0];
+    const Node &sn = g.nodes[sid];
+    const int c = sn.channels;
+    if (sn.op != OpKind::kConvolution || sid == g.output || consumers[sid] != 1 || sn.groups != c ||
+        g.nodes[sn.inputs[0]].channels != c || sn.kernel_h != 1 || sn.kernel_w != 1 ||
+        sn.stride_h != 1 || sn.stride_w != 1 || sn.activation.kind != ActivationKind::kNone ||
+        sn.weights.size() != static_cast<size_t>(c))
+      continue;
+    int t, l, b, r;
+    resolve_padding(sn, hs[sn.inputs[0]], ws[sn.inputs[0]], &t, &l, &b, &r);
+    if (t || l || b || r) continue;
+    resolve_padding(m, hs[sid], ws[sid], &t, &l, &b, &r);
+    if (t || l || b || r) continue;
+    scale_of_reader[id] = sid;
+    folded_forward[sid] = true;
+  }
   std::vector<Op> ops;
   std::vector<int> op_of(n_nodes, -1);  // node -> op holding its value
   for (int id = 0; id < n_nodes; ++id) {
@@ -613,6 +642,23 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
       if (src.op == OpKind::kConvolution) {
         op.weights = src.weights;
         op.bias = src.bias;
+        if (const int sid = scale_of_reader[node]; sid >= 0) {
+          const Node &sn = g.nodes[sid];
+          const int c = sn.channels, oc = src.channels;
+          const size_t k_hw = static_cast<size_t>(src.kernel_h) * src.kernel_w;
+          if (op.bias.empty()) op.bias.assign(oc, 0.f);
+          for (int o = 0; o < oc; ++o) {
+            double shift = 0.0;
+            for (int i = 0; i < c; ++i)
+              for (size_t k = 0; k < k_hw; ++k) {
+                float &w = op.weights[(static_cast<size_t>(o) * c + i) * k_hw + k];
+                if (!sn.bias.empty()) shift += static_cast<double>(w) * sn.bias[i];
+                w *= sn.weights[i];
+              }
+            op.bias[o] += static_cast<float>(shift);
+          }
+          op.src_node = sn.inputs[0];
+        }
         if (src.activation.kind != ActivationKind::kNone)
           op.post.push_back({false, src.activation});
       } else if (src.op == OpKind::kChannelAffine || src.op == OpKind::kAdd ||
@@ -625,7 +671,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
     };
     switch (n.op) {
       case OpKind::kConvolution:
-        if (add_of_conv[id] >= 0) break;  // emitted at its Add
+        if (add_of_conv[id] >= 0 || folded_forward[id]) break;  // emitted at its Add / reader
         op_of[id] = emit(id);
         break;
       case OpKind::kAdd: {
@@ -734,7 +780,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           break;
         }
         case OpKind::kConvolution: {
-          const int in = n.inputs[0];
+          const int in = op.src_node >= 0 ? op.src_node : n.inputs[0];
           const int ic = g.nodes[in].channels;
           const int ih = hs[in], iw = ws[in];
           int t, l, b, r;
