@@ -6,7 +6,7 @@
 #   tools/eval-all.sh [BUILD_DIR] [SECTION...]
 #
 # BUILD_DIR defaults to build/. SECTION is any of: sizes, postproc, score,
-# models, lightweight (default: sizes, postproc, score). postproc and score run at EVAL_NET
+# models, lightweight, precisions (default: sizes, postproc, score). postproc and score run at EVAL_NET
 # (WxH, default 432x368; docs/ACCURACY.md also has EVAL_NET=-1x368). models
 # runs every posepaf model preset at 432x368 and -1x368 on the pooled set (one
 # network run per image; the per-set APs are re-scored from its results). Results and logs go to
@@ -17,6 +17,8 @@
 # FakeQuantize, and lightweight-openpose-float) at -1x368, 456x256 and with 2
 # and 3 scales on the pooled set, with its preset's thresholds and, in
 # brackets, the COCO-18 defaults (a --variant); 1-2 hours on 2 cores.
+# precisions runs the oneDNN engine's int8 / fp32 / bf16 on Lightweight
+# OpenPose and two TFLite mobilenets at -1x368 on the pooled set (10-20 min).
 # Takes about 15-25 minutes on 2 cores (the sizes section is most of it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -32,6 +34,8 @@ out="$root/out/eval"
 [ -d "$data" ] || { echo "eval-all: $data not found (shared data)" >&2; exit 2; }
 export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 export OPENCV_LOG_LEVEL=ERROR
+# The source tree's models (scripts/fetch-model.sh), after any folders already set.
+export GST_POSE_MODEL_DIR="${GST_POSE_MODEL_DIR:+$GST_POSE_MODEL_DIR:}$root/models"
 mkdir -p "$out"
 sets=(coco_val2017_mmpose coco_train2017_cocomini crowdpose_mmpose ochuman_mmpose aic_mmpose mhp_mmpose)
 tables="${EVAL_TABLES:-$out/tables.md}"
@@ -248,7 +252,22 @@ for section in "${sections[@]}"; do
         pooled_row "$run" coco18 "$label"
       done
       ;;
-    *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models, lightweight)" >&2; exit 2 ;;
+    precisions)
+      # The oneDNN engine's precisions against FP32 on the same network (issue
+      # #12: pooled AP within 0.01), at -1x368 with each preset's thresholds.
+      header "### Engine precisions (-1x368; in brackets: OpenPose's thresholds)" "model, engine, precision"
+      for cfg in "lightweight-openpose onednn int8" "lightweight-openpose-float onednn fp32" \
+                 "lightweight-openpose-float onednn bf16" "mobilenet-v2-1.4 onednn fp32" \
+                 "mobilenet-v2-1.4 onednn bf16" "mobilenet-v2-0.75 onednn fp32" \
+                 "mobilenet-v2-0.75 onednn bf16"; do
+        read -r m engine precision <<< "$cfg"
+        run="precision-$m-$engine-$precision"
+        evaluate "$run" pooled --model "$m" --net-width -1 --net-height 368 \
+          --set engine="$engine" --set precision="$precision" --variant "$openpose_variant"
+        pooled_row "$run" openpose "$m, $engine, $precision"
+      done
+      ;;
+    *) echo "eval-all: unknown section '$section' (sizes, postproc, score, models, lightweight, precisions)" >&2; exit 2 ;;
   esac
 done
 echo "tables written to $tables" >&2
