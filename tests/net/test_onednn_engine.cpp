@@ -306,6 +306,14 @@ TEST(OneDnnEngine, DepthwiseScaleFoldedIntoItsReader) {
   EXPECT_EQ(steps_of_kind(t, cat, 13, 11, "conv 1x1 dw"), 1);
   EXPECT_LT(engine_error(t, ts, 13, 11), kFp32Tol);
   EXPECT_EQ(steps_of_kind(t, ts, 13, 11, "conv 1x1 dw"), 1);
+
+  // One-channel 1x1 convolutions in a row (each both a scale and a dense
+  // reader of the one before): none is folded, and the result is right.
+  Graph one = start(3);
+  const int s1 = conv(one, conv(one, 0, {1, 3, 1, 1, 1, -1}), {1, 1, 1, 1, 1, 0});
+  const int s2 = conv(one, s1, {1, 1, 1, 1, 1, 0});
+  const int last = conv(one, s2, {4, 1, 1, 1, 1, 0});
+  EXPECT_LT(engine_error(one, last, 13, 11), kFp32Tol);
 }
 
 TEST(OneDnnEngine, ConcatOfUnalignedChannelCounts) {

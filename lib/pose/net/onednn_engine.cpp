@@ -618,10 +618,11 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
     const int sid = m.inputs[0];
     const Node &sn = g.nodes[sid];
     const int c = sn.channels;
-    if (sn.op != OpKind::kConvolution || sid == g.output || consumers[sid] != 1 || sn.groups != c ||
-        g.nodes[sn.inputs[0]].channels != c || sn.kernel_h != 1 || sn.kernel_w != 1 ||
-        sn.stride_h != 1 || sn.stride_w != 1 || sn.activation.kind != ActivationKind::kNone ||
-        sn.weights.size() != static_cast<size_t>(c))
+    // (c > 1: a one-channel scale would also count as a reader of another.)
+    if (sn.op != OpKind::kConvolution || sid == g.output || consumers[sid] != 1 || c < 2 ||
+        sn.groups != c || g.nodes[sn.inputs[0]].channels != c || sn.kernel_h != 1 ||
+        sn.kernel_w != 1 || sn.stride_h != 1 || sn.stride_w != 1 ||
+        sn.activation.kind != ActivationKind::kNone || sn.weights.size() != static_cast<size_t>(c))
       continue;
     int t, l, b, r;
     resolve_padding(sn, hs[sn.inputs[0]], ws[sn.inputs[0]], &t, &l, &b, &r);
