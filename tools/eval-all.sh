@@ -18,7 +18,7 @@
 # and 3 scales on the pooled set, with its preset's thresholds and, in
 # brackets, the COCO-18 defaults (a --variant); 1-2 hours on 2 cores.
 # precisions runs the oneDNN engine's int8 / fp32 / bf16 on Lightweight
-# OpenPose and two TFLite mobilenets at -1x368 on the pooled set (10-20 min).
+# OpenPose and two TFLite mobilenets at -1x368 on the pooled set (about 2 min).
 # Takes about 15-25 minutes on 2 cores (the sizes section is most of it).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
