@@ -13,6 +13,9 @@ pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvin
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
                             'track/optical_flow.cpp')
+# Hands and faces (lib/pose/landmarks/): crops from the body keypoints, the
+# landmark networks, the face layout.
+pose_core_sources += files('landmarks/crops.cpp', 'landmarks/face_layout.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

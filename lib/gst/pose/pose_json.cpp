@@ -28,9 +28,21 @@ constexpr double kMaxAbsValue = 16777216.0;
 constexpr gint64 kMaxFrameSide = 16777216;
 // OpenPose writes the version as the number 1.3.
 constexpr const char *kOpenPoseVersion = "1.3";
-constexpr const char *kOpenPoseEmptyArrays[] = {
-    "face_keypoints_2d", "hand_left_keypoints_2d", "hand_right_keypoints_2d", "pose_keypoints_3d",
-    "face_keypoints_3d", "hand_left_keypoints_3d", "hand_right_keypoints_3d"};
+
+// The hand and face sets: their gst-pose/1 member and their OpenPose array,
+// in the order OpenPose writes them (face first).
+struct KeypointSetMember {
+  GstPoseKeypointSet set;
+  const char *json;
+  const char *openpose;
+};
+constexpr KeypointSetMember kKeypointSetMembers[] = {
+    {GST_POSE_KEYPOINT_SET_FACE, "face", "face_keypoints_2d"},
+    {GST_POSE_KEYPOINT_SET_HAND_LEFT, "hand_left", "hand_left_keypoints_2d"},
+    {GST_POSE_KEYPOINT_SET_HAND_RIGHT, "hand_right", "hand_right_keypoints_2d"},
+};
+constexpr const char *kOpenPose3dArrays[] = {"pose_keypoints_3d", "face_keypoints_3d",
+                                             "hand_left_keypoints_3d", "hand_right_keypoints_3d"};
 
 struct GObjectDeleter {
   void operator()(gpointer p) const { g_object_unref(p); }
@@ -390,6 +402,16 @@ void write_frame(Writer &w, const GstPoseMeta *meta, guint64 frame, GstClockTime
       for (guint k = 0; k < n_raw; ++k) w.begin('[').keypoint(raw[k]).end(']');
       w.end(']');
     }
+    // Hands and face: only where found (posehand, poseface), so output
+    // without them keeps its old form.
+    for (const KeypointSetMember &m : kKeypointSetMembers) {
+      guint n_set = 0;
+      const GstPoseKeypoint *set = gst_pose_meta_get_person_keypoint_set(meta, p, m.set, &n_set);
+      if (!set) continue;
+      w.key(m.json).begin('[');
+      for (guint k = 0; k < n_set; ++k) w.begin('[').keypoint(set[k]).end(']');
+      w.end(']');
+    }
     w.end('}');
   }
   w.end(']');
@@ -476,6 +498,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     std::vector<GstPoseKeypoint> kps;
     bool predicted = false;
     std::vector<GstPoseKeypoint> raw;
+    std::vector<GstPoseKeypoint> sets[3];
   };
   const guint n_kp = gst_pose_layout_get_n_keypoints(layout.get());
   std::vector<PersonIn> in(json_array_get_length(people));
@@ -520,6 +543,11 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     }
     if (JsonNode *raw = json_object_get_member(po, "raw_keypoints"))
       if (!read_keypoints(rd, raw, p, n_kp, &in[p].raw, "raw_keypoints")) return nullptr;
+    for (const KeypointSetMember &m : kKeypointSetMembers)
+      if (JsonNode *sn = json_object_get_member(po, m.json))
+        if (!read_keypoints(rd, sn, p, gst_pose_keypoint_set_get_n_keypoints(m.set),
+                            &in[p].sets[m.set], m.json))
+          return nullptr;
   }
 
   GstPoseMeta *meta = gst_buffer_add_pose_meta(buffer, layout.get(), static_cast<guint>(width),
@@ -534,6 +562,10 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
     gst_pose_meta_set_keypoints(meta, idx, pi.kps.data(), n_kp);
     gst_pose_meta_set_person_predicted(meta, idx, pi.predicted);
     if (!pi.raw.empty()) gst_pose_meta_set_raw_keypoints(meta, idx, pi.raw.data(), n_kp);
+    for (const KeypointSetMember &m : kKeypointSetMembers)
+      if (!pi.sets[m.set].empty())
+        gst_pose_meta_set_person_keypoint_set(meta, idx, m.set, pi.sets[m.set].data(),
+                                              static_cast<guint>(pi.sets[m.set].size()));
     if (pi.has_box)
       gst_pose_meta_set_person_bbox(meta, idx, static_cast<gfloat>(pi.box[0]),
                                     static_cast<gfloat>(pi.box[1]), static_cast<gfloat>(pi.box[2]),
@@ -582,6 +614,11 @@ gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypo
   w.key("version").raw(kOpenPoseVersion);
   w.key("people").begin('[');
   const guint n_people = meta ? gst_pose_meta_get_n_people(meta) : 0;
+  bool set_in_frame[3] = {false, false, false};
+  for (guint p = 0; p < n_people; ++p)
+    for (const KeypointSetMember &m : kKeypointSetMembers)
+      if (gst_pose_meta_get_person_keypoint_set(meta, p, m.set, nullptr))
+        set_in_frame[m.set] = true;
   for (guint p = 0; p < n_people; ++p) {
     w.begin('{');
     w.key("person_id").begin('[').integer(gst_pose_meta_get_person_id(meta, p)).end(']');
@@ -595,7 +632,27 @@ gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypo
         w.keypoint(kps[k]);  // 0, 0, 0 in every scale
     }
     w.end(']');
-    for (const char *name : kOpenPoseEmptyArrays) w.key(name).begin('[').end(']');
+    // OpenPose with --face or --hand writes every person's array at full
+    // length, 0,0,0 for a part not found, and [] with the module off. A set
+    // any person of the frame has counts as its module being on.
+    for (const KeypointSetMember &m : kKeypointSetMembers) {
+      w.key(m.openpose).begin('[');
+      guint n_set = 0;
+      const GstPoseKeypoint *set = gst_pose_meta_get_person_keypoint_set(meta, p, m.set, &n_set);
+      if (set) {
+        for (guint k = 0; k < n_set; ++k) {
+          if (set[k].visible)
+            point(w, set[k].x, set[k].y, set[k].confidence);
+          else
+            w.keypoint(set[k]);
+        }
+      } else if (set_in_frame[m.set]) {
+        for (guint k = 0; k < gst_pose_keypoint_set_get_n_keypoints(m.set); ++k)
+          w.integer(0).integer(0).integer(0);
+      }
+      w.end(']');
+    }
+    for (const char *name : kOpenPose3dArrays) w.key(name).begin('[').end(']');
     w.end('}');
   }
   w.end(']');
@@ -627,6 +684,7 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
   struct PersonIn {
     gint id = -1;
     std::vector<double> flat;
+    std::vector<double> sets[3];  // face, hands: empty or n * 3 values
   };
   std::vector<PersonIn> in(json_array_get_length(people));
   for (guint p = 0; p < in.size(); ++p) {
@@ -675,6 +733,27 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
       if (!rd.number(json_array_get_element(kp, j),
                      where + ".pose_keypoints_2d[" + std::to_string(j) + "]", &in[p].flat[j]))
         return nullptr;
+    // Face and hands: [] (module off) or the set's full length.
+    for (const KeypointSetMember &m : kKeypointSetMembers) {
+      JsonNode *sn = json_object_get_member(po, m.openpose);
+      if (!sn) continue;
+      const std::string member = where + "." + m.openpose;
+      JsonArray *sa = nullptr;
+      if (!rd.array(sn, member, &sa)) return nullptr;
+      const guint slen = json_array_get_length(sa);
+      const guint want = 3 * gst_pose_keypoint_set_get_n_keypoints(m.set);
+      if (slen == 0) continue;
+      if (slen != want) {
+        rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"" + member + "\" has " + std::to_string(slen) +
+                                                " values, not 0 or " + std::to_string(want));
+        return nullptr;
+      }
+      in[p].sets[m.set].resize(slen);
+      for (guint j = 0; j < slen; ++j)
+        if (!rd.number(json_array_get_element(sa, j), member + "[" + std::to_string(j) + "]",
+                       &in[p].sets[m.set][j]))
+          return nullptr;
+    }
   }
 
   LayoutPtr layout;
@@ -729,6 +808,23 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, cons
         meta, pi.id, visible > 0 ? static_cast<gfloat>(sum / visible) : 0.f);
     gst_pose_meta_set_keypoints(meta, idx, kps.data(), n_kp);
     gst_pose_meta_update_person_bbox(meta, idx);
+    for (const KeypointSetMember &m : kKeypointSetMembers) {
+      const std::vector<double> &flat = pi.sets[m.set];
+      std::vector<GstPoseKeypoint> set(flat.size() / 3, GstPoseKeypoint{0.f, 0.f, 0.f, FALSE});
+      bool any = false;
+      for (size_t k = 0; k < set.size(); ++k) {
+        const double c = flat[3 * k + 2];
+        if (!(static_cast<gfloat>(c) > 0.f)) continue;
+        set[k] =
+            GstPoseKeypoint{static_cast<gfloat>(flat[3 * k]), static_cast<gfloat>(flat[3 * k + 1]),
+                            static_cast<gfloat>(c), TRUE};
+        any = true;
+      }
+      // All zeros: OpenPose's "module on, not found", which is no set here.
+      if (any)
+        gst_pose_meta_set_person_keypoint_set(meta, idx, m.set, set.data(),
+                                              static_cast<guint>(set.size()));
+    }
   }
   return meta;
 }

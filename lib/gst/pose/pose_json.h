@@ -55,7 +55,9 @@ typedef enum {
  * with one [x, y, c] per layout keypoint and [0, 0, 0] for a missing one. A
  * custom layout also writes "keypoint_names" and "pairs". A predicted person
  * (gst_pose_meta_get_person_predicted()) also has "predicted": true, and one
- * with raw keypoints "raw_keypoints" in the form of "keypoints".
+ * with raw keypoints "raw_keypoints" in the form of "keypoints". A person with
+ * hands or a face (#GstPoseKeypointSet) also has "hand_left", "hand_right"
+ * (21 [x, y, c] each) and "face" (70), each only where present.
  *
  * Returns: (transfer full): the JSON text, without a trailing newline
  */
@@ -122,7 +124,12 @@ GstPoseMeta *gst_buffer_add_pose_meta_from_json(GstBuffer *buffer, const gchar *
  *
  * Writes OpenPose's --write_json form: {"version":1.3,"people":[{"person_id":
  * [id],"pose_keypoints_2d":[x,y,c,...],"face_keypoints_2d":[], ...}]} with the
- * six other keypoint arrays empty and 0,0,0 for missing keypoints.
+ * the 3-D arrays empty and 0,0,0 for missing keypoints. "face_keypoints_2d",
+ * "hand_left_keypoints_2d" and "hand_right_keypoints_2d" hold the person's
+ * #GstPoseKeypointSet (70 * 3 and 21 * 3 values); when some person of the
+ * frame has a set and another has not, the other's array is all zeros at full
+ * length, as OpenPose writes a part it did not find; with no person having
+ * it, the array is empty (OpenPose with that module off).
  *
  * Returns: (transfer full): the JSON text
  */
@@ -178,6 +185,9 @@ gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypo
  * @error: return location for a #GError
  *
  * Parses an OpenPose file. A keypoint is visible when its confidence is > 0;
+ * "face_keypoints_2d" and the hand arrays, when they hold any visible point,
+ * become the person's #GstPoseKeypointSet (they must be empty or 70 * 3 and
+ * 21 * 3 values long);
  * the person score is the mean confidence of the visible keypoints and the box
  * their tight box (OpenPose stores neither); "person_id" [-1] or absent gives
  * id -1.

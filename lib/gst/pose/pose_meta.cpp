@@ -168,6 +168,8 @@ struct PersonRecord {
   std::vector<GstPoseKeypoint> keypoints;
   bool predicted = false;
   std::vector<GstPoseKeypoint> raw_keypoints;  // empty: none kept
+  // Hands and face (GstPoseKeypointSet order); empty: not found or not asked.
+  std::array<std::vector<GstPoseKeypoint>, 3> sets;
 };
 
 struct PoseMetaPriv {
@@ -222,7 +224,7 @@ void scale_people(PoseMetaPriv *p, double sx, double sy) {
     r.bbox_y = static_cast<gfloat>(r.bbox_y * sy);
     r.bbox_w = static_cast<gfloat>(r.bbox_w * sx);
     r.bbox_h = static_cast<gfloat>(r.bbox_h * sy);
-    for (auto *kps : {&r.keypoints, &r.raw_keypoints})
+    for (auto *kps : {&r.keypoints, &r.raw_keypoints, &r.sets[0], &r.sets[1], &r.sets[2]})
       for (GstPoseKeypoint &kp : *kps) {
         if (!kp.visible) continue;
         kp.x = static_cast<gfloat>(kp.x * sx);
@@ -613,4 +615,64 @@ guint gst_pose_meta_get_n_visible_keypoints(const GstPoseMeta *meta, guint perso
   if (!r) return 0;
   return static_cast<guint>(std::count_if(r->keypoints.begin(), r->keypoints.end(),
                                           [](const GstPoseKeypoint &k) { return k.visible; }));
+}
+
+// ---- Hand and face keypoint sets ---------------------------------------------
+
+GType gst_pose_keypoint_set_get_type(void) {
+  static gsize type_id = 0;
+  if (g_once_init_enter(&type_id)) {
+    // Nicks are the gst-pose/1 JSON member names with '-' for '_'.
+    static const GEnumValue values[] = {
+        {GST_POSE_KEYPOINT_SET_HAND_LEFT, "The left hand, 21 keypoints", "hand-left"},
+        {GST_POSE_KEYPOINT_SET_HAND_RIGHT, "The right hand, 21 keypoints", "hand-right"},
+        {GST_POSE_KEYPOINT_SET_FACE, "The face, 70 keypoints (68 iBUG + 2 pupils)", "face"},
+        {0, nullptr, nullptr},
+    };
+    GType t = g_enum_register_static("GstPoseKeypointSet", values);
+    g_once_init_leave(&type_id, t);
+  }
+  return static_cast<GType>(type_id);
+}
+
+guint gst_pose_keypoint_set_get_n_keypoints(GstPoseKeypointSet set) {
+  switch (set) {
+    case GST_POSE_KEYPOINT_SET_HAND_LEFT:
+    case GST_POSE_KEYPOINT_SET_HAND_RIGHT:
+      return 21;
+    case GST_POSE_KEYPOINT_SET_FACE:
+      return 70;
+  }
+  return 0;
+}
+
+const GstPoseKeypoint *gst_pose_meta_get_person_keypoint_set(const GstPoseMeta *meta, guint person,
+                                                             GstPoseKeypointSet set,
+                                                             guint *n_keypoints) {
+  g_return_val_if_fail(meta != nullptr, nullptr);
+  const PersonRecord *r = person_of(meta, person);
+  const int s = static_cast<int>(set);
+  const bool have = r && s >= 0 && s < 3 && !r->sets[s].empty();
+  if (n_keypoints) *n_keypoints = have ? static_cast<guint>(r->sets[s].size()) : 0;
+  return have ? r->sets[s].data() : nullptr;
+}
+
+gboolean gst_pose_meta_set_person_keypoint_set(GstPoseMeta *meta, guint person,
+                                               GstPoseKeypointSet set,
+                                               const GstPoseKeypoint *keypoints,
+                                               guint n_keypoints) {
+  g_return_val_if_fail(meta != nullptr, FALSE);
+  PersonRecord *r = person_of(meta, person);
+  const guint expected = gst_pose_keypoint_set_get_n_keypoints(set);
+  if (!r || expected == 0) return FALSE;
+  std::vector<GstPoseKeypoint> &dst = r->sets[static_cast<int>(set)];
+  if (!keypoints) {
+    if (n_keypoints != 0) return FALSE;
+    dst.clear();
+    return TRUE;
+  }
+  if (n_keypoints != expected) return FALSE;
+  dst.assign(keypoints, keypoints + n_keypoints);
+  for (GstPoseKeypoint &k : dst) k.visible = k.visible ? TRUE : FALSE;
+  return TRUE;
 }

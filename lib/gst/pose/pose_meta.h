@@ -5,7 +5,8 @@
  * the people: per person an id, a score, a bounding box and one keypoint per
  * layout entry (float x, y in frame pixels, a confidence, a visible flag),
  * a predicted flag and, optionally, the raw (unsmoothed)
- * keypoints. Ids are -1 until a tracker (`posetrack`) assigns them.
+ * keypoints, and the keypoints of the left and right hand and of the face
+ * (#GstPoseKeypointSet). Ids are -1 until a tracker (`posetrack`) assigns them.
  *
  * Coordinates: frame pixels with pixel centres at integers (pixel i covers
  * [i - 0.5, i + 0.5)), as in lib/pose/geometry.h. The meta's scale transform
@@ -677,5 +678,75 @@ gboolean gst_pose_meta_set_keypoints(GstPoseMeta *meta, guint person,
  */
 GST_POSE_API
 guint gst_pose_meta_get_n_visible_keypoints(const GstPoseMeta *meta, guint person);
+
+/* ---- Hand and face keypoint sets ----------------------------------------- */
+
+/**
+ * GstPoseKeypointSet:
+ * @GST_POSE_KEYPOINT_SET_HAND_LEFT: the person's left hand, 21 keypoints
+ *   (wrist, then 4 joints each of thumb, index, middle, ring and pinky: the
+ *   layout of OpenPose's and MediaPipe's hand models)
+ * @GST_POSE_KEYPOINT_SET_HAND_RIGHT: the person's right hand, 21 keypoints
+ * @GST_POSE_KEYPOINT_SET_FACE: the face, 70 keypoints in OpenPose's layout
+ *   (the 68 iBUG 300-W points, then the right and the left pupil)
+ *
+ * Keypoint sets a person can carry besides its body keypoints (`posehand`
+ * and `poseface` add them). Left and right are the person's own (anatomical)
+ * sides, as for the body's LWrist and RWrist.
+ */
+typedef enum {
+  GST_POSE_KEYPOINT_SET_HAND_LEFT = 0,
+  GST_POSE_KEYPOINT_SET_HAND_RIGHT = 1,
+  GST_POSE_KEYPOINT_SET_FACE = 2,
+} GstPoseKeypointSet;
+
+GST_POSE_API
+GType gst_pose_keypoint_set_get_type(void);
+#define GST_POSE_TYPE_KEYPOINT_SET (gst_pose_keypoint_set_get_type())
+
+/**
+ * gst_pose_keypoint_set_get_n_keypoints:
+ * @set: a #GstPoseKeypointSet
+ *
+ * Returns: the number of keypoints of @set: 21 for a hand, 70 for the face,
+ * 0 for a value out of range
+ */
+GST_POSE_API
+guint gst_pose_keypoint_set_get_n_keypoints(GstPoseKeypointSet set);
+
+/**
+ * gst_pose_meta_get_person_keypoint_set:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @set: which set
+ * @n_keypoints: (out): the number of keypoints returned (0 if none)
+ *
+ * A hand or the face of one person, in frame pixels like the body keypoints;
+ * valid until the meta or its people change.
+ *
+ * Returns: (transfer none) (array length=n_keypoints) (nullable): the
+ * keypoints of @set, %NULL if @person is out of range or has no such set
+ */
+GST_POSE_API
+const GstPoseKeypoint *gst_pose_meta_get_person_keypoint_set(const GstPoseMeta *meta, guint person,
+                                                             GstPoseKeypointSet set,
+                                                             guint *n_keypoints);
+
+/**
+ * gst_pose_meta_set_person_keypoint_set:
+ * @meta: a #GstPoseMeta
+ * @person: person index
+ * @set: which set
+ * @keypoints: (array length=n_keypoints) (nullable): the keypoints, or %NULL
+ *   to remove the set
+ * @n_keypoints: gst_pose_keypoint_set_get_n_keypoints() of @set, or 0 with
+ *   %NULL
+ *
+ * Returns: %TRUE if @person and @set were in range and the count matched
+ */
+GST_POSE_API
+gboolean gst_pose_meta_set_person_keypoint_set(GstPoseMeta *meta, guint person,
+                                               GstPoseKeypointSet set,
+                                               const GstPoseKeypoint *keypoints, guint n_keypoints);
 
 G_END_DECLS
