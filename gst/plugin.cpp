@@ -9,6 +9,8 @@ GST_ELEMENT_REGISTER_DECLARE(poseparse);
 GST_ELEMENT_REGISTER_DECLARE(poseoverlay);
 GST_ELEMENT_REGISTER_DECLARE(posemeta);
 GST_ELEMENT_REGISTER_DECLARE(posetrack);
+GST_ELEMENT_REGISTER_DECLARE(posehand);
+GST_ELEMENT_REGISTER_DECLARE(poseface);
 
 // An installed plugin (in <prefix>/GST_POSE_PLUGIN_SUBDIR) finds the models
 // folder of its own prefix, wherever that prefix is now.
@@ -34,6 +36,8 @@ static gboolean plugin_init(GstPlugin *plugin) {
   ok &= GST_ELEMENT_REGISTER(poseoverlay, plugin);
   ok &= GST_ELEMENT_REGISTER(posemeta, plugin);
   ok &= GST_ELEMENT_REGISTER(posetrack, plugin);
+  ok &= GST_ELEMENT_REGISTER(posehand, plugin);
+  ok &= GST_ELEMENT_REGISTER(poseface, plugin);
   return ok;
 }
 

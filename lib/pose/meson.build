@@ -15,7 +15,8 @@ pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_e
                             'track/optical_flow.cpp')
 # Hands and faces (lib/pose/landmarks/): crops from the body keypoints, the
 # landmark networks, the face layout.
-pose_core_sources += files('landmarks/crops.cpp', 'landmarks/face_layout.cpp')
+pose_core_sources += files('landmarks/crops.cpp', 'landmarks/face_layout.cpp',
+                            'landmarks/landmark_net.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

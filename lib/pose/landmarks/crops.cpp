@@ -11,18 +11,30 @@ BodyPartIndices body_part_indices(const std::vector<std::string_view> &names) {
   BodyPartIndices p;
   for (int i = 0; i < static_cast<int>(names.size()); ++i) {
     const std::string_view n = names[i];
-    if (n == "Nose" || n == "Head") p.nose = i;
-    else if (n == "Neck") p.neck = i;
-    else if (n == "REye") p.r_eye = i;
-    else if (n == "LEye") p.l_eye = i;
-    else if (n == "REar") p.r_ear = i;
-    else if (n == "LEar") p.l_ear = i;
-    else if (n == "RShoulder") p.r_shoulder = i;
-    else if (n == "RElbow") p.r_elbow = i;
-    else if (n == "RWrist") p.r_wrist = i;
-    else if (n == "LShoulder") p.l_shoulder = i;
-    else if (n == "LElbow") p.l_elbow = i;
-    else if (n == "LWrist") p.l_wrist = i;
+    if (n == "Nose" || n == "Head")
+      p.nose = i;
+    else if (n == "Neck")
+      p.neck = i;
+    else if (n == "REye")
+      p.r_eye = i;
+    else if (n == "LEye")
+      p.l_eye = i;
+    else if (n == "REar")
+      p.r_ear = i;
+    else if (n == "LEar")
+      p.l_ear = i;
+    else if (n == "RShoulder")
+      p.r_shoulder = i;
+    else if (n == "RElbow")
+      p.r_elbow = i;
+    else if (n == "RWrist")
+      p.r_wrist = i;
+    else if (n == "LShoulder")
+      p.l_shoulder = i;
+    else if (n == "LElbow")
+      p.l_elbow = i;
+    else if (n == "LWrist")
+      p.l_wrist = i;
   }
   return p;
 }

@@ -78,9 +78,7 @@ class CropTransform {
   cv::Point2d to_crop(cv::Point2d frame) const;
   // Landmark models give positions in [0, N] with pixel i covering [i, i+1)
   // (corner convention): this maps one of those to frame pixels.
-  cv::Point2d model_to_frame(double mx, double my) const {
-    return to_frame({mx - 0.5, my - 0.5});
-  }
+  cv::Point2d model_to_frame(double mx, double my) const { return to_frame({mx - 0.5, my - 0.5}); }
   // crop -> frame as a 2x3 CV_64F matrix, for cv::warpAffine(WARP_INVERSE_MAP).
   const cv::Mat &crop_to_frame_matrix() const { return crop_to_frame_; }
   int crop_size() const { return size_; }

@@ -76,12 +76,12 @@ const std::vector<std::array<unsigned char, 3>> &openpose_hand_colours() {
   // from the base to the tip, one per keypoint; a line takes its second
   // keypoint's colour, as for bodies.
   static const std::vector<std::array<unsigned char, 3>> colours = {
-      {100, 100, 100},                                                       // wrist
-      {100, 0, 0},     {150, 0, 0},     {200, 0, 0},     {255, 0, 0},      // thumb
-      {100, 100, 0},   {150, 150, 0},   {200, 200, 0},   {255, 255, 0},    // index
-      {0, 100, 50},    {0, 150, 75},    {0, 200, 100},   {0, 255, 125},    // middle
-      {0, 50, 100},    {0, 75, 150},    {0, 100, 200},   {0, 125, 255},    // ring
-      {100, 0, 100},   {150, 0, 150},   {200, 0, 200},   {255, 0, 255},    // pinky
+      {100, 100, 100},                                               // wrist
+      {100, 0, 0},     {150, 0, 0},   {200, 0, 0},   {255, 0, 0},    // thumb
+      {100, 100, 0},   {150, 150, 0}, {200, 200, 0}, {255, 255, 0},  // index
+      {0, 100, 50},    {0, 150, 75},  {0, 200, 100}, {0, 255, 125},  // middle
+      {0, 50, 100},    {0, 75, 150},  {0, 100, 200}, {0, 125, 255},  // ring
+      {100, 0, 100},   {150, 0, 150}, {200, 0, 200}, {255, 0, 255},  // pinky
   };
   return colours;
 }

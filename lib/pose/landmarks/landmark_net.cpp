@@ -7,7 +7,10 @@
 #include "pose/landmarks/face_layout.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
+#if __has_include("pose/net/tfjs_graph.h")
 #include "pose/net/tfjs_graph.h"
+#define POSE_HAVE_TFJS 1
+#endif
 
 namespace pose::landmarks {
 
@@ -16,10 +19,14 @@ namespace {
 // Where an output of the graph lies in the concatenated output, or -1.
 int output_offset(const net::Graph &graph, const std::string &name, int channels) {
   int offset = 0;
+#ifdef POSE_HAVE_TFJS
   for (size_t i = 0; i < graph.output_names.size() && i < graph.output_channels.size(); ++i) {
     if (graph.output_names[i] == name) return graph.output_channels[i] == channels ? offset : -1;
     offset += graph.output_channels[i];
   }
+#else
+  (void)graph, (void)name, (void)channels, (void)offset;
+#endif
   return -1;
 }
 
@@ -95,7 +102,12 @@ std::unique_ptr<LandmarkNet> LandmarkNet::load(const std::string &json_path, Lan
                                                const std::string &engine, int threads,
                                                std::string *error) {
   net::Graph graph;
+#ifdef POSE_HAVE_TFJS
   if (!net::read_tfjs_graph(json_path, &graph, error)) return nullptr;
+#else
+  *error = "'" + json_path + "': this build has no TensorFlow.js importer";
+  return nullptr;
+#endif
   const bool hand = kind == LandmarkKind::kHand;
   const int size = hand ? 224 : 192;
   const int points = output_offset(graph, hand ? "Identity" : "Identity_2", hand ? 63 : 1404);
@@ -133,13 +145,17 @@ std::unique_ptr<LandmarkNet> LandmarkNet::load(const std::string &json_path, Lan
   return n;
 }
 
-bool LandmarkNet::run(const cv::Mat &rgb, const std::vector<CropBox> &crops,
+bool LandmarkNet::run(const cv::Mat &frame, int to_rgb, const std::vector<CropBox> &crops,
                       std::vector<LandmarkResult> *results, std::string *error) {
   results->clear();
   std::vector<float> out;
+  cv::Mat crop;
   for (const CropBox &box : crops) {
     const CropTransform t(box, input_size());
-    const cv::Mat crop = extract_crop(rgb, t);
+    if (to_rgb >= 0)
+      cv::cvtColor(extract_crop(frame, t), crop, to_rgb);
+    else
+      crop = extract_crop(frame, t);
     if (!forward(crop, &out, error)) return false;
     results->push_back(
         decode_landmarks(kind_, out, points_offset_, presence_offset_, handedness_offset_, t));
@@ -147,8 +163,8 @@ bool LandmarkNet::run(const cv::Mat &rgb, const std::vector<CropBox> &crops,
   return true;
 }
 
-LandmarkResult decode_landmarks(LandmarkKind kind, const std::vector<float> &out,
-                                int points_offset, int presence_offset, int handedness_offset,
+LandmarkResult decode_landmarks(LandmarkKind kind, const std::vector<float> &out, int points_offset,
+                                int presence_offset, int handedness_offset,
                                 const CropTransform &transform) {
   LandmarkResult r;
   const int n = kind == LandmarkKind::kHand ? 21 : kFaceMeshPoints;

@@ -28,8 +28,8 @@ enum class LandmarkKind { kHand, kFace };
 
 // What one crop gave, in frame pixels.
 struct LandmarkResult {
-  float presence = 0;    // hand or face presence, 0..1
-  float handedness = 0;  // hands: the network's P(right hand); faces: 0
+  float presence = 0;               // hand or face presence, 0..1
+  float handedness = 0;             // hands: the network's P(right hand); faces: 0
   std::vector<cv::Point2d> points;  // 21 hand points, or 70 OpenPose face points
   std::vector<cv::Point2d> mesh;    // faces: the 468 mesh points (else empty)
 };
@@ -48,9 +48,11 @@ class LandmarkNet {
   // "oneDNN 2.7.3 fp32, ..." or "OpenCV DNN", for logs.
   virtual std::string describe() const = 0;
 
-  // Runs the network on `rgb` (CV_8UC3 RGB, the whole frame) for each crop
-  // and maps the points back to the frame.
-  bool run(const cv::Mat &rgb, const std::vector<CropBox> &crops,
+  // Runs the network for each crop of `frame` (8-bit, 3 or 4 channels) and
+  // maps the points back to the frame. `to_rgb` is the cv::cvtColor code
+  // that turns a crop of `frame` into RGB (cv::COLOR_BGR2RGB, ...), or -1 when
+  // it is RGB already: only the small crops are converted, never the frame.
+  bool run(const cv::Mat &frame, int to_rgb, const std::vector<CropBox> &crops,
            std::vector<LandmarkResult> *results, std::string *error);
 
   // The raw outputs for one crop image (input_size() square, CV_8UC3 RGB):
@@ -65,8 +67,8 @@ class LandmarkNet {
 };
 
 // Decodes one crop's outputs (see forward()) with the crop's transform.
-LandmarkResult decode_landmarks(LandmarkKind kind, const std::vector<float> &out,
-                                int points_offset, int presence_offset, int handedness_offset,
+LandmarkResult decode_landmarks(LandmarkKind kind, const std::vector<float> &out, int points_offset,
+                                int presence_offset, int handedness_offset,
                                 const CropTransform &transform);
 
 }  // namespace pose::landmarks
