@@ -114,15 +114,14 @@ static gboolean gst_pose_face_start(GstBaseTransform *trans) {
       pose_landmark_glue::find_model(GST_ELEMENT(trans), s.model_file, relative, "face mesh");
   if (path.empty()) return FALSE;
   std::string error;
-  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kFace,
-                                                 "auto", s.threads, &error);
+  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kFace, "auto",
+                                                 s.threads, &error);
   if (!priv->net) {
     GST_ELEMENT_ERROR(trans, RESOURCE, FAILED, ("Could not load the face mesh model"),
                       ("%s", error.c_str()));
     return FALSE;
   }
-  GST_INFO_OBJECT(trans, "face mesh from %s on %s", path.c_str(),
-                  priv->net->describe().c_str());
+  GST_INFO_OBJECT(trans, "face mesh from %s on %s", path.c_str(), priv->net->describe().c_str());
   priv->warned_format = false;
   return TRUE;
 }
@@ -279,10 +278,10 @@ static void gst_pose_face_class_init(GstPoseFaceClass *klass) {
   gobject_class->set_property = gst_pose_face_set_property;
   gobject_class->get_property = gst_pose_face_get_property;
   gobject_class->finalize = gst_pose_face_finalize;
-  const auto flags =
-      static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
-  const auto live =
-      static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
+  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                              GST_PARAM_MUTABLE_READY);
+  const auto live = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                             GST_PARAM_MUTABLE_PLAYING);
   g_object_class_install_property(
       gobject_class, PROP_MODEL_FILE,
       g_param_spec_string("model-file", "Model file",
@@ -309,9 +308,8 @@ static void gst_pose_face_class_init(GstPoseFaceClass *klass) {
                        0, G_MAXINT, DEFAULT_MAX_PEOPLE, live));
   g_object_class_install_property(
       gobject_class, PROP_THREADS,
-      g_param_spec_int("threads", "Threads",
-                       "Threads of the oneDNN engine (0: one per core)", 0, 1024,
-                       DEFAULT_THREADS, flags));
+      g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
+                       1024, DEFAULT_THREADS, flags));
   gst_element_class_set_static_metadata(
       element_class, "Pose face keypoints", "Filter/Analyzer/Video",
       "OpenPose's 70 face keypoints from crops placed by the body keypoints (MediaPipe face "

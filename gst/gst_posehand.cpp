@@ -146,8 +146,8 @@ static gboolean gst_pose_hand_start(GstBaseTransform *trans) {
       pose_landmark_glue::find_model(GST_ELEMENT(trans), s.model_file, relative, "hand landmark");
   if (path.empty()) return FALSE;
   std::string error;
-  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kHand,
-                                                 "auto", s.threads, &error);
+  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kHand, "auto",
+                                                 s.threads, &error);
   if (!priv->net) {
     GST_ELEMENT_ERROR(trans, RESOURCE, FAILED, ("Could not load the hand landmark model"),
                       ("%s", error.c_str()));
@@ -246,8 +246,8 @@ static GstFlowReturn gst_pose_hand_transform_ip(GstBaseTransform *trans, GstBuff
   for (size_t i = 0; i < results.size(); ++i) {
     const pose::landmarks::LandmarkResult &r = results[i];
     GST_LOG_OBJECT(self, "person %u %s hand: presence %.3f, handedness %.3f", jobs[i].person,
-                   jobs[i].side == pose::landmarks::HandSide::kLeft ? "left" : "right",
-                   r.presence, r.handedness);
+                   jobs[i].side == pose::landmarks::HandSide::kLeft ? "left" : "right", r.presence,
+                   r.handedness);
     if (!(r.presence >= s.min_presence) || r.points.size() != 21) continue;
     const std::vector<GstPoseKeypoint> kps =
         pose_landmark_glue::to_meta(r.points, r.presence, sx, sy);
@@ -332,10 +332,10 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
   gobject_class->set_property = gst_pose_hand_set_property;
   gobject_class->get_property = gst_pose_hand_get_property;
   gobject_class->finalize = gst_pose_hand_finalize;
-  const auto flags =
-      static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
-  const auto live =
-      static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_PLAYING);
+  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                              GST_PARAM_MUTABLE_READY);
+  const auto live = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
+                                             GST_PARAM_MUTABLE_PLAYING);
   g_object_class_install_property(
       gobject_class, PROP_MODEL,
       g_param_spec_enum("model", "Model",
@@ -368,9 +368,8 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
                        0, G_MAXINT, DEFAULT_MAX_PEOPLE, live));
   g_object_class_install_property(
       gobject_class, PROP_THREADS,
-      g_param_spec_int("threads", "Threads",
-                       "Threads of the oneDNN engine (0: one per core)", 0, 1024,
-                       DEFAULT_THREADS, flags));
+      g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
+                       1024, DEFAULT_THREADS, flags));
   gst_element_class_set_static_metadata(
       element_class, "Pose hand keypoints", "Filter/Analyzer/Video",
       "21 keypoints per hand from crops placed by the body keypoints (MediaPipe hand landmark "

@@ -176,6 +176,40 @@ static const pose::ModelDef &model_for_layout(GstPoseOverlayPrivate *priv,
   return *slot;
 }
 
+// The hands and faces of the meta's people (posehand, poseface) in this
+// frame's pixels, as people_from_meta() scales the bodies.
+static std::vector<pose::RenderLandmarks> landmarks_from_meta(const GstPoseMeta *meta, int width,
+                                                              int height) {
+  const guint mw = gst_pose_meta_get_width(meta), mh = gst_pose_meta_get_height(meta);
+  const double sx = mw > 0 ? double(width) / mw : 1.0;
+  const double sy = mh > 0 ? double(height) / mh : 1.0;
+  std::vector<pose::RenderLandmarks> out;
+  for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
+    pose::RenderLandmarks person;
+    bool any = false;
+    const std::pair<GstPoseKeypointSet, std::vector<pose::Keypoint> *> sets[] = {
+        {GST_POSE_KEYPOINT_SET_HAND_LEFT, &person.hand_left},
+        {GST_POSE_KEYPOINT_SET_HAND_RIGHT, &person.hand_right},
+        {GST_POSE_KEYPOINT_SET_FACE, &person.face}};
+    for (const auto &set : sets) {
+      guint n = 0;
+      const GstPoseKeypoint *kps = gst_pose_meta_get_person_keypoint_set(meta, p, set.first, &n);
+      if (!kps) continue;
+      any = true;
+      set.second->resize(n);
+      for (guint k = 0; k < n; ++k) {
+        pose::Keypoint &d = (*set.second)[k];
+        d.x = static_cast<float>(kps[k].x * sx);
+        d.y = static_cast<float>(kps[k].y * sy);
+        d.confidence = kps[k].confidence;
+        d.valid = kps[k].visible && std::isfinite(d.x) && std::isfinite(d.y);
+      }
+    }
+    if (any) out.push_back(std::move(person));
+  }
+  return out;
+}
+
 // The people of the meta in this frame's pixels (the meta may refer to a
 // frame of another size if an element scaled the video without transforming
 // the meta).
@@ -311,8 +345,12 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
     if (!meta) return GST_FLOW_OK;
     const pose::ModelDef &model = model_for_layout(priv, gst_pose_meta_get_layout(meta));
     const auto people = people_from_meta(meta, canvas.width(), canvas.height());
-    const auto prims =
-        pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
+    auto prims = pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
+    // Hands and faces (posehand, poseface) on top of the bodies.
+    const auto landmark_prims =
+        pose::build_landmark_primitives(landmarks_from_meta(meta, canvas.width(), canvas.height()),
+                                        canvas.width(), canvas.height(), s.render);
+    prims.insert(prims.end(), landmark_prims.begin(), landmark_prims.end());
     const pose::RenderResult r = pose::draw_primitives(canvas, prims, s.render.alpha);
     if (!r.ok()) {
       GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Could not draw the skeletons"),

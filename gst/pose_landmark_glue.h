@@ -105,7 +105,7 @@ inline bool frame_pixels(GstVideoFrame *frame, cv::Mat *converted, cv::Mat *pixe
 // One person's body keypoints in video pixels (the meta may refer to another
 // frame size: sx, sy are video / meta).
 inline std::vector<pose::landmarks::BodyPoint> body_of(const GstPoseMeta *meta, guint person,
-                                                      double sx, double sy) {
+                                                       double sx, double sy) {
   guint n = 0;
   const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, person, &n);
   std::vector<pose::landmarks::BodyPoint> body(n);

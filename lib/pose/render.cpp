@@ -2,6 +2,8 @@
 // frames, and the heatmap / PAF channel view. See render.h.
 #include "pose/render.h"
 
+#include "pose/landmarks/face_layout.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -446,6 +448,62 @@ RenderResult blend_image(Canvas &canvas, const cv::Mat &bgr, double alpha) {
     cv::addWeighted(canvas.planes[1], 1.0 - alpha, uv, alpha, 0.0, canvas.planes[1]);
   }
   return {};
+}
+
+// ---- Hands and faces ------------------------------------------------------
+
+std::vector<Primitive> build_landmark_primitives(const std::vector<RenderLandmarks> &people,
+                                                 int width, int height,
+                                                 const RenderParams &params) {
+  std::vector<Primitive> lines, joints;
+  const auto &hand_pairs = landmarks::openpose_hand_pairs();
+  const auto &hand_colours = landmarks::openpose_hand_colours();
+  const auto add_set = [&](const std::vector<Keypoint> &kps,
+                           const std::vector<std::array<int, 2>> &pairs, bool hand) {
+    if (kps.empty()) return;
+    RenderPerson as_person;
+    as_person.keypoints = kps;
+    const int base = openpose_base_size(as_person, width, height);
+    const int line_w = params.line_thickness > 0
+                           ? params.line_thickness
+                           : std::max(1, static_cast<int>(std::lround(0.5 * base)));
+    const auto ok = [&](int k) {
+      return k >= 0 && static_cast<size_t>(k) < kps.size() &&
+             drawable(kps[static_cast<size_t>(k)], params.render_threshold);
+    };
+    const auto colour = [&](int k) {
+      if (!hand) return Rgb{255, 255, 255};
+      const auto &c = hand_colours[static_cast<size_t>(k) % hand_colours.size()];
+      return Rgb{c[0], c[1], c[2]};
+    };
+    for (const auto &pair : pairs) {
+      if (!ok(pair[0]) || !ok(pair[1])) continue;
+      Primitive p;
+      p.kind = Primitive::Kind::kLine;
+      p.a = {kps[pair[0]].x, kps[pair[0]].y};
+      p.b = {kps[pair[1]].x, kps[pair[1]].y};
+      p.thickness = line_w;
+      p.colour = colour(pair[1]);  // a line takes its second point's colour
+      lines.push_back(p);
+    }
+    for (int k = 0; k < static_cast<int>(kps.size()); ++k) {
+      if (!ok(k)) continue;
+      Primitive p;
+      p.kind = Primitive::Kind::kCircle;
+      p.a = p.b = {kps[k].x, kps[k].y};
+      p.radius = params.point_radius > 0 ? params.point_radius : std::max(1, base / 2);
+      p.thickness = -1;
+      p.colour = colour(k);
+      joints.push_back(p);
+    }
+  };
+  for (const RenderLandmarks &person : people) {
+    add_set(person.hand_left, hand_pairs, true);
+    add_set(person.hand_right, hand_pairs, true);
+    add_set(person.face, landmarks::openpose_face_pairs(), false);
+  }
+  lines.insert(lines.end(), joints.begin(), joints.end());
+  return lines;
 }
 
 }  // namespace pose

@@ -121,4 +121,18 @@ RenderResult channel_to_colour(const TensorView &tensor, int channel, bool signe
 // Blends a frame-sized BGR image over the whole canvas: out = (1-a) in + a img.
 RenderResult blend_image(Canvas &canvas, const cv::Mat &bgr, double alpha);
 
+// Hands and faces of one person (posehand, poseface), in frame pixels; an
+// empty vector is a set the person does not have.
+struct RenderLandmarks {
+  std::vector<Keypoint> hand_left, hand_right;  // 21 each
+  std::vector<Keypoint> face;                   // 70, OpenPose's layout
+};
+
+// OpenPose's hand and face drawing: hands in its per-finger colours
+// (pose/landmarks/face_layout.h), faces white, lines then joints, sized like
+// the body (openpose_base_size() of each hand's or face's own box, so a small
+// hand gets thin lines). Points at or below render_threshold are left out.
+std::vector<Primitive> build_landmark_primitives(const std::vector<RenderLandmarks> &people,
+                                                 int width, int height, const RenderParams &params);
+
 }  // namespace pose

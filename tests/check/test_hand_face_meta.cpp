@@ -64,8 +64,8 @@ void check_sample(const GstPoseMeta *meta, float sx, float sy) {
   fail_unless_equals_int(n, 70);
   fail_unless_equals_float(f[69].x, 119.f * sx);
   fail_unless_equals_float(f[69].y, 25.5f * sy);
-  fail_unless(gst_pose_meta_get_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_HAND_LEFT,
-                                                    &n) == nullptr);
+  fail_unless(gst_pose_meta_get_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_HAND_LEFT, &n) ==
+              nullptr);
   fail_unless_equals_int(n, 0);
   const GstPoseKeypoint *l =
       gst_pose_meta_get_person_keypoint_set(meta, 1, GST_POSE_KEYPOINT_SET_HAND_LEFT, &n);
@@ -89,8 +89,8 @@ GST_START_TEST(test_api_and_copy) {
   check_sample(meta, 1.f, 1.f);
   // Wrong counts and persons are refused and change nothing.
   auto hand = sample_set(GST_POSE_KEYPOINT_SET_HAND_LEFT);
-  fail_if(gst_pose_meta_set_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE, hand.data(),
-                                                21));
+  fail_if(
+      gst_pose_meta_set_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE, hand.data(), 21));
   fail_if(gst_pose_meta_set_person_keypoint_set(meta, 5, GST_POSE_KEYPOINT_SET_HAND_LEFT,
                                                 hand.data(), 21));
   fail_if(gst_pose_meta_set_person_keypoint_set(meta, 0, static_cast<GstPoseKeypointSet>(3),
@@ -100,10 +100,10 @@ GST_START_TEST(test_api_and_copy) {
   GstBuffer *copy = gst_buffer_copy(buf);
   check_sample(gst_buffer_get_pose_meta(copy), 1.f, 1.f);
   // Removing a set on the original leaves the copy alone.
-  fail_unless(gst_pose_meta_set_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE, nullptr,
-                                                    0));
-  fail_unless(gst_pose_meta_get_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE,
-                                                    nullptr) == nullptr);
+  fail_unless(
+      gst_pose_meta_set_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE, nullptr, 0));
+  fail_unless(gst_pose_meta_get_person_keypoint_set(meta, 0, GST_POSE_KEYPOINT_SET_FACE, nullptr) ==
+              nullptr);
   check_sample(gst_buffer_get_pose_meta(copy), 1.f, 1.f);
   // gst_pose_meta_scale() moves the sets with the body.
   gst_pose_meta_scale(gst_buffer_get_pose_meta(copy), 200, 50);
@@ -149,8 +149,8 @@ GST_START_TEST(test_gst_pose_json_members) {
   gchar *json = gst_pose_meta_to_json(meta, 0, GST_CLOCK_TIME_NONE, nullptr, 0, 0);
   JsonParser *parser = json_parser_new();
   fail_unless(json_parser_load_from_data(parser, json, -1, nullptr));
-  JsonArray *people = json_object_get_array_member(
-      json_node_get_object(json_parser_get_root(parser)), "people");
+  JsonArray *people =
+      json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
   JsonObject *p0 = json_array_get_object_element(people, 0);
   JsonObject *p1 = json_array_get_object_element(people, 1);
   // Only where present.
@@ -198,8 +198,8 @@ GST_START_TEST(test_openpose_arrays) {
   gchar *json = gst_pose_meta_to_openpose_json(meta);
   JsonParser *parser = json_parser_new();
   fail_unless(json_parser_load_from_data(parser, json, -1, nullptr));
-  JsonArray *people = json_object_get_array_member(
-      json_node_get_object(json_parser_get_root(parser)), "people");
+  JsonArray *people =
+      json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
   JsonObject *p0 = json_array_get_object_element(people, 0);
   JsonObject *p1 = json_array_get_object_element(people, 1);
   // As OpenPose with --face --hand: every person's arrays at full length.
@@ -225,8 +225,8 @@ GST_START_TEST(test_openpose_arrays) {
       gst_buffer_add_pose_meta_from_openpose_json(back, json, nullptr, 100, 100, &err);
   fail_unless(read != nullptr, "%s", err ? err->message : "");
   check_sample(read, 1.f, 1.f);
-  fail_unless(gst_pose_meta_get_person_keypoint_set(read, 1, GST_POSE_KEYPOINT_SET_FACE,
-                                                    nullptr) == nullptr);
+  fail_unless(gst_pose_meta_get_person_keypoint_set(read, 1, GST_POSE_KEYPOINT_SET_FACE, nullptr) ==
+              nullptr);
   gst_buffer_unref(back);
   g_free(json);
 
@@ -235,20 +235,21 @@ GST_START_TEST(test_openpose_arrays) {
   GstPoseMeta *pm = gst_buffer_add_pose_meta_from_name(plain, "coco-18", 10, 10);
   gst_pose_meta_add_person(pm, -1, 1.f);
   json = gst_pose_meta_to_openpose_json(pm);
-  fail_unless(strstr(json, "\"face_keypoints_2d\":[],\"hand_left_keypoints_2d\":[],"
-                           "\"hand_right_keypoints_2d\":[]") != nullptr,
+  fail_unless(strstr(json,
+                     "\"face_keypoints_2d\":[],\"hand_left_keypoints_2d\":[],"
+                     "\"hand_right_keypoints_2d\":[]") != nullptr,
               "%s", json);
   g_free(json);
   gst_buffer_unref(plain);
 
   // A hand array of another length is an error naming it.
-  const char *bad = "{\"version\":1.3,\"people\":[{\"pose_keypoints_2d\":[],"
-                    "\"hand_left_keypoints_2d\":[1,2,3]}]}";
+  const char *bad =
+      "{\"version\":1.3,\"people\":[{\"pose_keypoints_2d\":[],"
+      "\"hand_left_keypoints_2d\":[1,2,3]}]}";
   back = gst_buffer_new();
   fail_unless(gst_buffer_add_pose_meta_from_openpose_json(back, bad, "coco-18", 10, 10, &err) ==
               nullptr);
-  fail_unless(err && strstr(err->message, "hand_left_keypoints_2d"), "%s",
-              err ? err->message : "");
+  fail_unless(err && strstr(err->message, "hand_left_keypoints_2d"), "%s", err ? err->message : "");
   g_clear_error(&err);
   gst_buffer_unref(back);
   gst_buffer_unref(buf);

@@ -12,6 +12,7 @@
 #include "pose/landmarks/crops.h"
 #include "pose/landmarks/face_layout.h"
 #include "pose/models.h"
+#include "pose/render.h"
 
 namespace pose::landmarks {
 namespace {
@@ -206,6 +207,37 @@ TEST(LandmarkFace, DrawingTables) {
   }
   // 16 jaw + 4 + 4 brows + 3 + 4 nose + 6 + 6 eyes + 12 + 8 lips.
   EXPECT_EQ(openpose_face_pairs().size(), 63u);
+}
+
+// Drawing: a hand gives its 20 lines in OpenPose's finger colours (a line
+// takes its second point's colour) and 21 joints; a face is white; points
+// at the render threshold or below are left out, with the lines they end.
+TEST(LandmarkRender, HandsInFingerColoursFacesWhite) {
+  RenderLandmarks person;
+  for (int k = 0; k < 21; ++k) person.hand_right.push_back({100.f + k, 200.f - 3 * k, 0.9f, true});
+  for (int k = 0; k < 70; ++k) person.face.push_back({300.f + k, 100.f + (k % 7), 0.8f, true});
+  RenderParams params;
+  auto prims = build_landmark_primitives({person}, 640, 480, params);
+  int lines = 0, circles = 0;
+  for (const Primitive &p : prims) {
+    if (p.kind == Primitive::Kind::kLine) ++lines;
+    if (p.kind == Primitive::Kind::kCircle) ++circles;
+  }
+  EXPECT_EQ(lines, 20 + 63);
+  EXPECT_EQ(circles, 21 + 70);
+  // The first line is wrist -> thumb base: the thumb base's colour.
+  ASSERT_FALSE(prims.empty());
+  EXPECT_EQ(prims[0].colour.r, 100);
+  EXPECT_EQ(prims[0].colour.g, 0);
+  EXPECT_EQ(prims[0].colour.b, 0);
+  const Primitive &last = prims.back();  // the face's last joint
+  EXPECT_EQ(last.colour.r, 255);
+  EXPECT_EQ(last.colour.g, 255);
+  EXPECT_EQ(last.colour.b, 255);
+  person.hand_right[8].confidence = 0.01f;  // index tip under the threshold
+  person.face.clear();
+  prims = build_landmark_primitives({person}, 640, 480, params);
+  EXPECT_EQ(prims.size(), 19u + 20u);
 }
 
 }  // namespace
