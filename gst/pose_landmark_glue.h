@@ -77,22 +77,28 @@ inline bool frame_pixels(GstVideoFrame *frame, cv::Mat *converted, cv::Mat *pixe
       return true;
     case GST_VIDEO_FORMAT_I420:
     case GST_VIDEO_FORMAT_NV12: {
-      // Planes of one allocation in the order cvtColor wants (I420: Y, U, V;
-      // NV12: Y, UV): copied into one block when strides or offsets differ.
+      // The planes copied into one block in the order cvtColor wants (I420:
+      // Y, U, V; NV12: Y, UV), at even sides (cvtColor's 4:2:0 needs them:
+      // an odd last row or column is repeated), then cropped back.
       const bool i420 = GST_VIDEO_FRAME_FORMAT(frame) == GST_VIDEO_FORMAT_I420;
-      if (w % 2 != 0 || h % 2 != 0) return false;  // cvtColor's YUV 4:2:0 needs even sides
-      cv::Mat yuv(h + h / 2, w, CV_8UC1);
-      for (int y = 0; y < h; ++y)
-        memcpy(yuv.ptr(y), static_cast<const guint8 *>(data) + y * stride, w);
-      guint8 *dst = yuv.ptr(h);
+      const int w2 = w + (w & 1), h2 = h + (h & 1);
+      cv::Mat yuv(h2 + h2 / 2, w2, CV_8UC1);
+      for (int y = 0; y < h2; ++y) {
+        guint8 *row = yuv.ptr(y);
+        memcpy(row, static_cast<const guint8 *>(data) + std::min(y, h - 1) * stride, w);
+        if (w2 > w) row[w] = row[w - 1];
+      }
+      guint8 *dst = yuv.ptr(h2);
       const int planes = i420 ? 2 : 1;
+      const int row_bytes = i420 ? w2 / 2 : w2;
       for (int p = 1; p <= planes; ++p) {
         const auto *src = static_cast<const guint8 *>(GST_VIDEO_FRAME_PLANE_DATA(frame, p));
         const int ps = GST_VIDEO_FRAME_PLANE_STRIDE(frame, p);
-        const int row = i420 ? w / 2 : w;
-        for (int y = 0; y < h / 2; ++y, dst += row) memcpy(dst, src + y * ps, row);
+        for (int y = 0; y < h2 / 2; ++y, dst += row_bytes) memcpy(dst, src + y * ps, row_bytes);
       }
-      cv::cvtColor(yuv, *converted, i420 ? cv::COLOR_YUV2RGB_I420 : cv::COLOR_YUV2RGB_NV12);
+      cv::Mat rgb;
+      cv::cvtColor(yuv, rgb, i420 ? cv::COLOR_YUV2RGB_I420 : cv::COLOR_YUV2RGB_NV12);
+      *converted = rgb(cv::Rect(0, 0, w, h));
       *pixels = *converted;
       *to_rgb = -1;
       return true;
