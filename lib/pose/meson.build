@@ -9,7 +9,8 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
 pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
-                             'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/import.cpp')
+                             'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/tfjs_graph.cpp',
+                             'net/import.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
                             'track/optical_flow.cpp')
@@ -78,7 +79,7 @@ endif
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
-  dependencies : [opencv_dep, eigen_dep, thread_dep, libxml2_dep] + pose_core_extra_deps,
+  dependencies : [opencv_dep, eigen_dep, thread_dep, libxml2_dep, jsonglib_dep] + pose_core_extra_deps,
   cpp_args : pose_core_cpp_args,
   link_with : pose_onednn_lib,
   # Linked statically into libgstpose-1.0, the plugin and the tools: hidden, so
@@ -87,7 +88,7 @@ pose_core_lib = static_library('pose-core', pose_core_sources,
   pic : true)
 pose_core_dep = declare_dependency(link_with : [pose_core_lib, pose_onednn_lib],
   include_directories : pose_core_inc,
-  dependencies : [opencv_dep, eigen_dep, libxml2_dep] + pose_core_extra_deps)
+  dependencies : [opencv_dep, eigen_dep, libxml2_dep, jsonglib_dep] + pose_core_extra_deps)
 
 # MQTT publishing (mqtt_publisher.cpp) over libmosquitto, optional: without it
 # posemeta reports an mqtt:// location as an error at start-up.

@@ -20,7 +20,8 @@ struct RefTensor {
   float at(int ch, int y, int x) const { return data[(static_cast<size_t>(ch) * h + y) * w + x]; }
 };
 
-inline float ref_activate(const pose::net::Activation &a, float v) {
+// `c`: the channel of v (PReLU's slope).
+inline float ref_activate(const pose::net::Activation &a, float v, int c = 0) {
   using pose::net::ActivationKind;
   switch (a.kind) {
     case ActivationKind::kNone:
@@ -35,6 +36,8 @@ inline float ref_activate(const pose::net::Activation &a, float v) {
       return 1 / (1 + std::exp(-v));
     case ActivationKind::kTanh:
       return std::tanh(v);
+    case ActivationKind::kPrelu:
+      return v > 0 ? v : v * a.slope[a.slope.size() == 1 ? 0 : c];
   }
   return v;
 }
@@ -102,7 +105,7 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
                          x->at(g * icg + ic, iy, ix);
                   }
                 }
-              o.at(oc, oy, ox) = ref_activate(n.activation, static_cast<float>(s));
+              o.at(oc, oy, ox) = ref_activate(n.activation, static_cast<float>(s), oc);
             }
         }
         break;
@@ -111,9 +114,10 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
         for (int c = 0; c < o.c; ++c)
           for (int y = 0; y < o.h; ++y)
             for (int xx = 0; xx < o.w; ++xx)
-              o.at(c, y, xx) =
-                  ref_activate(n.activation, x->at(c, y, xx) * ref_per_channel(n.scale, c, 1.0f) +
-                                                 ref_per_channel(n.shift, c, 0.0f));
+              o.at(c, y, xx) = ref_activate(n.activation,
+                                            x->at(c, y, xx) * ref_per_channel(n.scale, c, 1.0f) +
+                                                ref_per_channel(n.shift, c, 0.0f),
+                                            c);
         break;
       case OpKind::kMeanVarianceNorm:
         for (int c = 0; c < o.c; ++c) {
@@ -130,12 +134,13 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
           for (int y = 0; y < o.h; ++y)
             for (int xx = 0; xx < o.w; ++xx)
               o.at(c, y, xx) = ref_activate(
-                  n.activation, static_cast<float>((x->at(c, y, xx) - mean) * inv) * sc + sh);
+                  n.activation, static_cast<float>((x->at(c, y, xx) - mean) * inv) * sc + sh, c);
         }
         break;
       case OpKind::kAdd:
         for (size_t i = 0; i < o.data.size(); ++i)
-          o.data[i] = ref_activate(n.activation, x->data[i] + v[n.inputs[1]].data[i]);
+          o.data[i] = ref_activate(n.activation, x->data[i] + v[n.inputs[1]].data[i],
+                                   static_cast<int>(i / (static_cast<size_t>(o.h) * o.w)));
         break;
       case OpKind::kConcat: {
         size_t pos = 0;
@@ -192,7 +197,23 @@ inline bool run_reference(const pose::net::Graph &graph, const RefTensor &input,
       }
       case OpKind::kActivation:
         for (size_t i = 0; i < o.data.size(); ++i)
-          o.data[i] = ref_activate(n.activation, x->data[i]);
+          o.data[i] = ref_activate(n.activation, x->data[i],
+                                   static_cast<int>(i / (static_cast<size_t>(o.h) * o.w)));
+        break;
+      case OpKind::kGlobalAvgPool:
+        for (int c = 0; c < o.c; ++c) {
+          double sum = 0;
+          for (int y = 0; y < x->h; ++y)
+            for (int xx = 0; xx < x->w; ++xx) sum += x->at(c, y, xx);
+          o.at(c, 0, 0) = static_cast<float>(sum / (static_cast<double>(x->h) * x->w));
+        }
+        break;
+      case OpKind::kPad:
+        // o is zero-filled; the input goes inside.
+        for (int c = 0; c < x->c; ++c)
+          for (int y = 0; y < x->h; ++y)
+            for (int xx = 0; xx < x->w; ++xx)
+              o.at(c + n.pad_channels_begin, y + n.pad_top, xx + n.pad_left) = x->at(c, y, xx);
         break;
     }
   }

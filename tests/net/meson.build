@@ -50,3 +50,12 @@ test_graph_import_ops = executable('test_graph_import_ops', 'test_graph_import_o
   include_directories : [config_inc, test_common_inc, include_directories('../tflite')],
   dependencies : [gtest_dep, pose_core_dep])
 test('test_graph_import_ops', test_graph_import_ops, env : test_env, suite : 'net', timeout : 120)
+
+# The TensorFlow.js graph-model importer: generated models (weight encodings,
+# ops, hostile files) and the MediaPipe models against TensorFlow.js's outputs
+# (data/tfjs-reference.json, written by tests/tfjs-reference/run-reference.js).
+test_tfjs_import = executable('test_tfjs_import', 'test_tfjs_import.cpp',
+  include_directories : [config_inc, test_common_inc],
+  cpp_args : ['-DPOSE_TEST_SOURCE_DIR="' + meson.current_source_dir() + '"'],
+  dependencies : [gtest_dep, pose_core_dep, jsonglib_dep])
+test('test_tfjs_import', test_tfjs_import, env : test_env, suite : 'net', timeout : 300)

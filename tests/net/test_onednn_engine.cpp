@@ -354,6 +354,78 @@ TEST(OneDnnEngine, Pooling) {
   }
 }
 
+// The ops of the TensorFlow.js landmark models (tfjs_graph.h): PReLU fused
+// into a convolution, after a residual sum, and alone (one slope: LeakyRelu);
+// zero padding of channels and of rows and columns; a global average pool and
+// dense layers (1 x 1 convolutions of the pooled value) concatenated. Both
+// engines against the reference.
+double opencv_error(Graph g, int out, int w, int h) {
+  g.output = out;
+  std::string e;
+  EXPECT_TRUE(validate_graph(g, &e)) << e;
+  RefTensor in;
+  in.c = g.nodes[0].channels;
+  in.h = h;
+  in.w = w;
+  in.data = uniform(static_cast<size_t>(in.c) * h * w, -1.f, 1.f);
+  RefTensor ref;
+  EXPECT_TRUE(pose_test::run_reference(g, in, &ref, &e)) << e;
+  OpenCvNetOptions options;
+  options.input_height = h;
+  options.input_width = w;
+  cv::dnn::Net net = build_opencv_net(g, options, &e);
+  EXPECT_FALSE(net.empty()) << e;
+  if (net.empty()) return 1e9;
+  const int dims[] = {1, in.c, h, w};
+  net.setInput(cv::Mat(4, dims, CV_32F, in.data.data()));
+  const cv::Mat got = net.forward();
+  EXPECT_EQ(got.total(), ref.data.size());
+  if (got.total() != ref.data.size()) return 1e9;
+  const auto [mn, mx] = std::minmax_element(ref.data.begin(), ref.data.end());
+  double worst = 0;
+  for (size_t i = 0; i < ref.data.size(); ++i)
+    worst = std::max(worst, std::abs(double(got.ptr<float>()[i]) - ref.data[i]));
+  return worst / std::max(1.0, double(*mx - *mn));
+}
+
+int pad_node(Graph &g, int in, int top, int left, int bottom, int right, int c0, int c1) {
+  Node n;
+  n.op = OpKind::kPad;
+  n.name = "pad" + std::to_string(g.nodes.size());
+  n.inputs = {in};
+  n.pad_top = top;
+  n.pad_left = left;
+  n.pad_bottom = bottom;
+  n.pad_right = right;
+  n.pad_channels_begin = c0;
+  n.pad_channels_end = c1;
+  return g.add(n);
+}
+
+TEST(OneDnnEngine, LandmarkModelOps) {
+  Graph g = start(3);
+  const int a =
+      conv(g, 0, {16, 3, 2, 1, 1, 0, PadMode::kSameUpper, Activation::prelu(uniform(16, 0, 0.5f))});
+  const int d = conv(g, a, {16, 3, 1, 1, 16, -1});
+  const int p = conv(g, d, {16, 1, 1, 1, 1, 0});
+  const int sum = op(g, OpKind::kAdd, {p, a}, Activation::prelu(uniform(16, -0.3f, 0.3f)));
+  const int mp = pool(g, sum, OpKind::kMaxPool, 2, 2, PadMode::kValid);
+  const int padded = pad_node(g, mp, 0, 0, 0, 0, 0, 8);  // facemesh's channel padding
+  const int e = conv(g, padded, {24, 1, 1, 1, 1, 0});
+  const int sum2 = op(g, OpKind::kAdd, {e, padded});
+  const int leaky = op(g, OpKind::kActivation, {sum2}, Activation::prelu({0.1f}));
+  const int spatial = pad_node(g, leaky, 1, 2, 3, 0, 2, 1);
+  const int gap = op(g, OpKind::kGlobalAvgPool, {spatial});
+  const int dense1 = conv(g, gap, {63, 1, 1, 1, 1, 0});
+  const int dense2 =
+      conv(g, gap, {1, 1, 1, 1, 1, 0, PadMode::kExplicit, Activation{ActivationKind::kSigmoid}});
+  const int out = op(g, OpKind::kConcat, {dense1, dense2});
+  for (int node : {a, sum, padded, leaky, spatial, gap, out}) {
+    EXPECT_LT(engine_error(g, node, 21, 17), kFp32Tol) << "node " << node;
+    EXPECT_LT(opencv_error(g, node, 21, 17), kFp32Tol) << "node " << node;
+  }
+}
+
 TEST(OneDnnEngine, MeanVarianceNormPerFrame) {
   for (Activation act : {Activation::none(), Activation::relu(), Activation::relu6()}) {
     Graph g = start(5);

@@ -34,6 +34,10 @@ const char *op_name(OpKind op) {
       return "Activation";
     case OpKind::kMeanVarianceNorm:
       return "MeanVarianceNorm";
+    case OpKind::kGlobalAvgPool:
+      return "GlobalAvgPool";
+    case OpKind::kPad:
+      return "Pad";
   }
   return "?";
 }
@@ -173,10 +177,29 @@ bool validate_graph(Graph &graph, std::string *error) {
       case OpKind::kMaxPool:
       case OpKind::kAvgPool:
       case OpKind::kActivation:
+      case OpKind::kGlobalAvgPool:
         if (!need_inputs(1, 1)) return fail(error, id, n, "needs one input");
         n.channels = in_ch(0);
         break;
+      case OpKind::kPad: {
+        if (!need_inputs(1, 1)) return fail(error, id, n, "needs one input");
+        const int pads[] = {n.pad_top,   n.pad_left,           n.pad_bottom,
+                            n.pad_right, n.pad_channels_begin, n.pad_channels_end};
+        for (int p : pads)
+          if (p < 0 || p > kMaxWindowParam)
+            return fail(error, id, n,
+                        "padding " + std::to_string(p) + " is negative or over " +
+                            std::to_string(kMaxWindowParam));
+        n.channels = in_ch(0) + n.pad_channels_begin + n.pad_channels_end;
+        break;
+      }
     }
+    // A fused PReLU: one slope, or one per channel of the value it applies to.
+    if (n.activation.kind == ActivationKind::kPrelu && n.activation.slope.size() != 1 &&
+        n.activation.slope.size() != static_cast<size_t>(n.channels))
+      return fail(error, id, n,
+                  "PReLU with " + std::to_string(n.activation.slope.size()) + " slopes for " +
+                      std::to_string(n.channels) + " channels");
     if (is_windowed(n.op) &&
         (n.stride_h <= 0 || n.stride_w <= 0 || n.dilation_h <= 0 || n.dilation_w <= 0 ||
          n.kernel_h <= 0 || n.kernel_w <= 0 || n.pad_top < 0 || n.pad_left < 0 ||
@@ -220,6 +243,16 @@ bool infer_sizes(const Graph &graph, int in_h, int in_w, std::vector<int> *heigh
     } else if (n.op == OpKind::kResize) {
       h = n.out_h > 0 ? n.out_h : h * n.zoom_h;
       w = n.out_w > 0 ? n.out_w : w * n.zoom_w;
+    } else if (n.op == OpKind::kGlobalAvgPool) {
+      h = w = 1;
+    } else if (n.op == OpKind::kPad) {
+      // (validate_graph bounds each pad by 4096; sizes stay far below INT_MAX.)
+      const std::int64_t ph = static_cast<std::int64_t>(h) + n.pad_top + n.pad_bottom;
+      const std::int64_t pw = static_cast<std::int64_t>(w) + n.pad_left + n.pad_right;
+      if (ph > std::numeric_limits<int>::max() / 2 || pw > std::numeric_limits<int>::max() / 2)
+        return fail(error, id, n, "padded size overflows");
+      h = static_cast<int>(ph);
+      w = static_cast<int>(pw);
     }
     for (size_t i = 1; i < n.inputs.size(); ++i) {
       if ((*heights)[n.inputs[i]] != h || (*widths)[n.inputs[i]] != w)

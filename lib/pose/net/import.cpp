@@ -6,6 +6,7 @@
 
 #include "pose/net/openvino_ir.h"
 #include "pose/net/tf_graph.h"
+#include "pose/net/tfjs_graph.h"
 #include "pose/net/tflite_graph.h"
 
 namespace pose::net {
@@ -22,7 +23,7 @@ std::string lower_extension(const std::string &path) {
 
 bool can_import_graph(const std::string &model_file) {
   const std::string e = lower_extension(model_file);
-  return e == ".tflite" || e == ".pb" || e == ".xml";
+  return e == ".tflite" || e == ".pb" || e == ".xml" || e == ".json";
 }
 
 bool import_graph(const std::string &model_file, const std::string &model_config,
@@ -50,8 +51,9 @@ bool import_graph(const std::string &model_file, const std::string &model_config
     tf.tensorflow_training_batch_norm = options.tf_tensorflow_batch_norm;
     return read_tf_graph(model_file, graph, error, tf);
   }
+  if (e == ".json") return read_tfjs_graph(model_file, graph, error);
   *error = "model '" + model_file + "' has no graph importer for its extension (expected " +
-           ".tflite, .pb or .xml)";
+           ".tflite, .pb, .xml or .json)";
   return false;
 }
 

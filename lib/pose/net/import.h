@@ -4,6 +4,8 @@
 //   .pb      TensorFlow frozen GraphDef (tf_graph.h)
 //   .xml     OpenVINO IR v10/v11 (openvino_ir.h); model_config is its .bin
 //            (empty: the .bin next to the .xml)
+//   .json    TensorFlow.js graph model (tfjs_graph.h); its weight shards are
+//            the ones its manifest names, next to it
 // Other formats (Caffe, ONNX) have no Graph importer: they stay on OpenCV DNN.
 #pragma once
 

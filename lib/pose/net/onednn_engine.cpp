@@ -149,8 +149,29 @@ struct Op {
   std::vector<PostOp> post;          // applied in order after the op itself
 };
 
-bool append_eltwise(dnnl::post_ops &po, const Activation &a) {
+// PReLU's slopes for a post-op, and where they go at execution: oneDNN takes
+// them as DNNL_ARG_ATTR_MULTIPLE_POST_OP(index) | DNNL_ARG_WEIGHTS, f32 plain
+// (one value, or one per channel: mask 1 << 1).
+memory prelu_slopes(const dnnl::engine &eng, const Activation &a, int channels) {
+  const bool one = a.slope.size() == 1;
+  memory m(memory::desc({1, one ? 1 : channels, 1, 1}, dt::f32, tag::nchw), eng);
+  std::memcpy(m.get_data_handle(), a.slope.data(), a.slope.size() * sizeof(float));
+  return m;
+}
+
+// Appends activation `a` to the post-ops; a PReLU's slopes are added to
+// *args (the step's constant arguments).
+bool append_eltwise(dnnl::post_ops &po, const Activation &a, const dnnl::engine *eng = nullptr,
+                    int channels = 0, std::vector<std::pair<int, memory> > *args = nullptr) {
   switch (a.kind) {
+    case ActivationKind::kPrelu: {
+      if (!eng || !args) return false;
+      const int index = po.len();
+      po.append_prelu(a.slope.size() == 1 ? 0 : 1 << 1);
+      args->emplace_back(DNNL_ARG_ATTR_MULTIPLE_POST_OP(index) | DNNL_ARG_WEIGHTS,
+                         prelu_slopes(*eng, a, channels));
+      return true;
+    }
     case ActivationKind::kNone:
       return true;
     case ActivationKind::kRelu:
@@ -198,6 +219,10 @@ void eltwise_of(const Activation &a, dnnl::algorithm *alg, float *alpha, float *
     case ActivationKind::kTanh:
       *alg = dnnl::algorithm::eltwise_tanh;
       break;
+    case ActivationKind::kPrelu:  // a prelu primitive, not an eltwise (the caller's)
+      *alg = dnnl::algorithm::eltwise_linear;
+      *alpha = 1.f;
+      break;
   }
 }
 
@@ -209,7 +234,8 @@ double process_cpu_seconds() {
   return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-float apply_activation(const Activation &a, float v) {
+// `c`: the channel of v (PReLU's slope).
+float apply_activation(const Activation &a, float v, int c) {
   switch (a.kind) {
     case ActivationKind::kNone:
       return v;
@@ -223,6 +249,8 @@ float apply_activation(const Activation &a, float v) {
       return 1.f / (1.f + std::exp(-v));
     case ActivationKind::kTanh:
       return std::tanh(v);
+    case ActivationKind::kPrelu:
+      return v > 0.f ? v : v * a.slope[a.slope.size() == 1 ? 0 : c];
   }
   return v;
 }
@@ -923,6 +951,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             if (src_zero_point > 0) attr.set_zero_points(DNNL_ARG_SRC, 0, {src_zero_point});
           }
           dnnl::post_ops po;
+          std::vector<std::pair<int, memory> > post_args;  // PReLU slopes
           for (const PostOp &p : op.post) {
             if (p.sum) {
               po.append_sum(1.f);
@@ -931,7 +960,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
                 append_eltwise(po,
                                Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
             } else {
-              append_eltwise(po, p.act);
+              append_eltwise(po, p.act, &eng, oc, &post_args);
             }
           }
           attr.set_post_ops(po);
@@ -977,6 +1006,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           use(s, DNNL_ARG_SRC, src, false);
           s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
           s.const_args.emplace_back(DNNL_ARG_BIAS, bm);
+          for (auto &a : post_args) s.const_args.push_back(a);
           use(s, DNNL_ARG_DST, dst, true);
           tensor_of_op[oi] = dst;
           break;
@@ -1006,7 +1036,8 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
             po.append_binary(dnnl::algorithm::binary_add, s_md);
             shift_mem = const_memory(s_md, shift.data());
           }
-          for (const PostOp &p : op.post) append_eltwise(po, p.act);
+          std::vector<std::pair<int, memory> > post_args;  // PReLU slopes
+          for (const PostOp &p : op.post) append_eltwise(po, p.act, &eng, oc, &post_args);
           attr.set_post_ops(po);
           const memory::desc dst_any(dims4(oc, oh, ow), act, tag::any);
           const auto alg =
@@ -1024,6 +1055,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           if (affine_shift)
             s.const_args.emplace_back(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1,
                                       shift_mem);
+          for (auto &a : post_args) s.const_args.push_back(a);
           use(s, DNNL_ARG_DST, dst, true);
           tensor_of_op[oi] = dst;
           break;
@@ -1134,6 +1166,51 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           Step &s = add_step(dnnl::pooling_forward(pd), "pool");
           use(s, DNNL_ARG_SRC, src, false);
           use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kGlobalAvgPool: {
+          // An average pool whose window is the whole input.
+          const int in = n.inputs[0];
+          const int src = value(in);
+          const memory::desc dst_any(dims4(oc, 1, 1), tensors[src].md.data_type(), tag::any);
+          dnnl::pooling_forward::desc d(
+              dnnl::prop_kind::forward_inference, dnnl::algorithm::pooling_avg_exclude_padding,
+              tensors[src].md, dst_any, {1, 1}, {hs[in], ws[in]}, {0, 0}, {0, 0});
+          dnnl::pooling_forward::primitive_desc pd(d, base_attr, eng);
+          note_scratch(pd.scratchpad_desc());
+          const int dst = add_tensor(pd.dst_desc());
+          Step &s = add_step(dnnl::pooling_forward(pd), "global pool");
+          use(s, DNNL_ARG_SRC, src, false);
+          use(s, DNNL_ARG_DST, dst, true);
+          tensor_of_op[oi] = dst;
+          break;
+        }
+        case OpKind::kPad: {
+          // Our own loop on plain f32: zeros, then each input plane in its
+          // place (facemesh pads channels only: 3 times, at most 48 x 48 x 128).
+          const int in = n.inputs[0];
+          const int ic = g.nodes[in].channels, ih = hs[in], iw = ws[in];
+          const int src = as(value(in), f32_plain(ic, ih, iw));
+          const int dst = add_tensor(f32_plain(oc, oh, ow));
+          Step st;
+          st.kind = "pad";
+          steps.push_back(std::move(st));
+          Step &s = steps.back();
+          use(s, 0, src, false);
+          use(s, 0, dst, true);
+          const int c0 = n.pad_channels_begin, top = n.pad_top, left = n.pad_left;
+          memory src_mem = tensors[src].mem, dst_mem = tensors[dst].mem;
+          s.custom = [=]() {
+            const float *x = static_cast<const float *>(src_mem.get_data_handle());
+            float *y = static_cast<float *>(dst_mem.get_data_handle());
+            std::memset(y, 0, sizeof(float) * static_cast<size_t>(oc) * oh * ow);
+#pragma omp parallel for schedule(static)
+            for (int c = 0; c < ic; ++c)
+              for (int r = 0; r < ih; ++r)
+                std::memcpy(y + (static_cast<size_t>(c + c0) * oh + r + top) * ow + left,
+                            x + (static_cast<size_t>(c) * ih + r) * iw, sizeof(float) * iw);
+          };
           tensor_of_op[oi] = dst;
           break;
         }
@@ -1250,7 +1327,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
                   } else {
                     for (int c = 0; c < oc; ++c) {
                       float v = row[c] * a[c] + b[c];
-                      for (const Activation &act : acts) v = apply_activation(act, v);
+                      for (const Activation &act : acts) v = apply_activation(act, v, c);
                       out[c] = v;
                     }
                   }
@@ -1265,7 +1342,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
                     if (clamps_only)
                       v = std::min(std::max(v, lo), hi);
                     else
-                      for (const Activation &act : acts) v = apply_activation(act, v);
+                      for (const Activation &act : acts) v = apply_activation(act, v, c);
                     out[i] = v;
                   }
                 }
@@ -1277,6 +1354,26 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
         }
         case OpKind::kActivation: {
           const int src = value(n.inputs[0]);
+          if (n.activation.kind == ActivationKind::kPrelu) {
+            memory slopes = prelu_slopes(eng, n.activation, oc);
+            const memory::desc w_md = slopes.get_desc();
+            dnnl::prelu_forward::desc d(dnnl::prop_kind::forward_inference, tensors[src].md, w_md);
+            dnnl::prelu_forward::primitive_desc pd(d, base_attr, eng);
+            note_scratch(pd.scratchpad_desc());
+            memory w = slopes;
+            if (!(pd.weights_desc() == w_md)) {
+              w = memory(pd.weights_desc(), eng);
+              dnnl::reorder(slopes, w).execute(strm, slopes, w);
+              strm.wait();
+            }
+            const int dst = add_tensor(pd.dst_desc());
+            Step &s = add_step(dnnl::prelu_forward(pd), "prelu");
+            use(s, DNNL_ARG_SRC, src, false);
+            s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
+            use(s, DNNL_ARG_DST, dst, true);
+            tensor_of_op[oi] = dst;
+            break;
+          }
           dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
           float alpha, beta;
           eltwise_of(n.activation, &alg, &alpha, &beta);

@@ -95,6 +95,13 @@ int Builder::add_activation(const std::string &name, const Activation &act, int 
       return add_layer(name + "/sigmoid", "Sigmoid", p, {input});
     case ActivationKind::kTanh:
       return add_layer(name + "/tanh", "TanH", p, {input});
+    case ActivationKind::kPrelu:
+      if (act.slope.size() == 1) {
+        p.set("negative_slope", act.slope[0]);
+        return add_layer(name + "/leaky_relu", "ReLU", p, {input});
+      }
+      p.blobs.push_back(cv::Mat(act.slope, true).reshape(1, 1));
+      return add_layer(name + "/prelu", "PReLU", p, {input});
   }
   return input;
 }
@@ -344,6 +351,25 @@ cv::dnn::Net Builder::run() {
         if (n.activation.kind == ActivationKind::kNone)
           layer = add_layer(n.name, "Identity", p, ins);
         break;
+      case OpKind::kGlobalAvgPool:
+        p.set("pool", "ave");
+        p.set("global_pooling", true);
+        layer = add_layer(n.name, "Pooling", p, ins);
+        break;
+      case OpKind::kPad: {
+        const int v[] = {0,
+                         0,
+                         n.pad_channels_begin,
+                         n.pad_channels_end,
+                         n.pad_top,
+                         n.pad_bottom,
+                         n.pad_left,
+                         n.pad_right};
+        p.set("paddings", cv::dnn::DictValue::arrayInt(v, 8));
+        p.set("value", 0.0f);
+        layer = add_layer(n.name, "Padding", p, ins);
+        break;
+      }
     }
     if (n.op == OpKind::kActivation && layer < 0) layer = ins[0];
     layer = add_activation(n.name, n.activation, layer);

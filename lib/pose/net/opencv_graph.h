@@ -15,8 +15,11 @@
 //   kMaxPool        Pooling max (floor rounding, pads as given)
 //   kAvgPool        Pooling ave, padded cells not counted
 //   kActivation     the activation's layer alone
+//   kGlobalAvgPool  Pooling ave with global_pooling
+//   kPad            Padding (zeros; channels, rows and columns)
 // Fused activations become the layer after the op (ReLU, ReLU6 with the clip
-// bounds, ELU with alpha, Sigmoid, TanH); OpenCV fuses them back where it can.
+// bounds, ELU with alpha, Sigmoid, TanH, PReLU per channel or ReLU with a
+// negative_slope); OpenCV fuses them back where it can.
 //
 // Padding: kExplicit is taken as it is; kValid is no padding. kSameUpper and
 // kSameLower depend on the input size: when the resolved pads do not depend on

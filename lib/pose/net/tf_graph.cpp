@@ -1,6 +1,8 @@
 // TensorFlow GraphDef -> pose::net::Graph (tf_graph.h).
 #include "pose/net/tf_graph.h"
 
+#include "pose/net/tf_nodes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +17,7 @@
 #include <vector>
 
 namespace pose::net {
+namespace tf {
 namespace {
 
 struct TfError : std::runtime_error {
@@ -22,12 +25,6 @@ struct TfError : std::runtime_error {
 };
 
 [[noreturn]] void fail(const std::string &msg) { throw TfError(msg); }
-
-// Bounds on what a file may declare, far above any pose network's.
-constexpr std::size_t kMaxNodes = 1 << 20;
-constexpr std::size_t kMaxInputs = 1 << 16;
-constexpr std::size_t kMaxRank = 8;
-constexpr std::int64_t kMaxElements = std::int64_t{1} << 24;  // 64 MiB of floats
 
 // ---------------------------------------------------------------------------
 // Protobuf wire format: varints, fixed 32/64-bit values and length-delimited
@@ -127,40 +124,7 @@ void repeated(Wire &w, int wire_type, int scalar_wire, std::size_t limit, Read r
 }
 
 // ---------------------------------------------------------------------------
-// The messages, as far as the importer needs them.
-
-enum DataType { kDtFloat = 1, kDtInt32 = 3, kDtInt64 = 9, kDtHalf = 19 };
-
-struct TensorShape {
-  std::vector<std::int64_t> dims;
-  bool unknown_rank = false;
-};
-
-struct Tensor {
-  int dtype = 0;
-  TensorShape shape;
-  std::string_view content;  // tensor_content, into the file's bytes
-  std::vector<float> float_val;
-  std::vector<std::int64_t> int_val;  // int_val, int64_val and half_val (bits)
-};
-
-struct AttrValue {
-  std::string s;
-  std::int64_t i = 0;
-  float f = 0;
-  bool b = false;
-  int type = 0;
-  bool has_list = false, has_tensor = false, has_shape = false;
-  std::vector<std::int64_t> list_i;
-  TensorShape shape;
-  Tensor tensor;
-};
-
-struct NodeDef {
-  std::string name, op;
-  std::vector<std::string> inputs;
-  std::map<std::string, AttrValue> attrs;
-};
+// The messages, as far as the importer needs them: tf_nodes.h.
 
 TensorShape parse_shape(std::string_view bytes) {
   TensorShape s;
@@ -242,18 +206,23 @@ AttrValue parse_attr_value(std::string_view bytes) {
   int t;
   while (w.next(&f, &t)) {
     switch (f) {
-      case 1: {  // list: only the ints are needed (strides, ksize, dilations)
+      case 1: {  // list: ints (strides, ksize, dilations) and strings (fused_ops)
         w.expect(t, 2, "list");
         a.has_list = true;
         Wire l(w.bytes(), "AttrValue.ListValue");
         std::uint32_t lf;
         int lt;
         while (l.next(&lf, &lt)) {
-          if (lf == 3)
+          if (lf == 3) {
             repeated(l, lt, 0, kMaxInputs,
                      [&](Wire &r) { a.list_i.push_back(static_cast<std::int64_t>(r.varint())); });
-          else
+          } else if (lf == 2) {
+            l.expect(lt, 2, "list.s");
+            if (a.list_s.size() >= kMaxInputs) l.bad("too many strings");
+            a.list_s.emplace_back(l.bytes());
+          } else {
             l.skip(lt);
+          }
         }
         break;
       }
@@ -364,6 +333,8 @@ std::vector<NodeDef> parse_graph(std::string_view bytes) {
 // ---------------------------------------------------------------------------
 // From NodeDefs to the Graph.
 
+}  // namespace
+
 float half_to_float(std::uint16_t h) {
   const int sign = h >> 15, exp = (h >> 10) & 0x1f, mant = h & 0x3ff;
   float v;
@@ -375,6 +346,8 @@ float half_to_float(std::uint16_t h) {
     v = std::ldexp(static_cast<float>(mant | 0x400), exp - 25);
   return sign ? -v : v;
 }
+
+namespace {
 
 // A constant's values as float (ints converted), its shape.
 struct Constant {
@@ -467,13 +440,19 @@ struct Value {
   int node = -1;   // kTensor: the Graph node
   int owner = -1;  // kTensor: the TF node that created `node` (fusion is only into it)
   double stride_h = 1, stride_w = 1;  // kTensor: input pixels per cell
-  Constant constant;                  // kConstant
-  int ref = -1;                       // kShape / kSize: the TF node whose spatial size it is
+  // kTensor: 1 x 1 whatever the input size (after a Mean over height and
+  // width); the strides then mean nothing.
+  bool pooled = false;
+  // kTensor: rank 2, [batch, channels] (after Mean without keep_dims, a
+  // MatMul, or a Reshape that flattens a 1 x 1 tensor).
+  bool flat = false;
+  Constant constant;  // kConstant
+  int ref = -1;       // kShape / kSize: the TF node whose spatial size it is
 };
 
 class Importer {
  public:
-  Importer(std::vector<NodeDef> nodes, const TfGraphOptions &options)
+  Importer(std::vector<NodeDef> nodes, const MappingOptions &options)
       : defs_(std::move(nodes)), options_(options) {}
   void run(Graph *graph);
 
@@ -482,6 +461,8 @@ class Importer {
   int input_node(int i, std::size_t k) const;  // TF index of data input k
   const Value &in(int i, std::size_t k) const { return values_[input_node(i, k)]; }
   const Value &tensor_in(int i, std::size_t k) const;
+  // tensor_in, which must be 4-D (NHWC), not flattened.
+  const Value &image_in(int i, std::size_t k) const;
   const Constant &const_in(int i, std::size_t k) const;
   const AttrValue *attr(int i, const char *key) const;
   // The attribute's value of type T (std::string, float, bool, std::int64_t),
@@ -497,10 +478,23 @@ class Importer {
   Value tensor_value(int i, Node node, double sh = 1, double sw = 1, const Value *from = nullptr);
   void import_node(int i);
   void placeholder(int i);
-  void conv(int i, bool depthwise);
+  void conv(int i, bool depthwise, bool fused);
+  void matmul(int i, bool fused);
+  // The activation of a fused op's fused_ops[k] (its arguments from input
+  // `arg` on, for Prelu).
+  Activation fused_activation(int i, const std::string &name, std::size_t arg);
+  void set_bias(int i, Node *n, std::size_t arg);
+  void add_n(int i);
+  void mean(int i);
+  void pad(int i);
+  void reshape(int i);
+  void prelu(int i);
+  void check_same_grid(int i, const Value &a, const Value &b, const char *what) const;
   void channel_affine(int i, std::vector<float> scale, std::vector<float> shift);
   void batch_norm(int i);
-  void activation(int i, Activation act);
+  // Node i's activation of its input 0 (it has n_inputs inputs: Prelu's
+  // slopes are the second).
+  void activation(int i, Activation act, std::size_t n_inputs = 1);
   void add(int i);
   void mul(int i);
   void concat(int i);
@@ -509,7 +503,10 @@ class Importer {
   void strided_slice(int i);
 
   std::vector<NodeDef> defs_;
-  TfGraphOptions options_;
+  MappingOptions options_;
+  // Reshapes taken as flattening a 1 x 1 tensor: (Graph node, TF node), checked
+  // at the graph's native size once the graph is built.
+  std::vector<std::pair<int, int>> flattened_;
   std::unordered_map<std::string, int> by_name_;
   std::vector<std::vector<int>> data_inputs_;  // TF indices, control inputs dropped
   std::vector<int> consumers_;
@@ -565,6 +562,27 @@ const Value &Importer::tensor_in(int i, std::size_t k) const {
   return v;
 }
 
+const Value &Importer::image_in(int i, std::size_t k) const {
+  const Value &v = tensor_in(i, k);
+  if (v.flat)
+    fail(label(i) + ": input " + std::to_string(k) + " ('" + defs_[input_node(i, k)].name +
+         "') is a flattened [batch, channels] tensor; a 4-D NHWC one is needed");
+  return v;
+}
+
+// Whether two values lie on one grid, so that they combine cell by cell:
+// both flattened (their 1 x 1 is checked at the end), both pooled, or of the
+// same stride.
+bool same_grid(const Value &a, const Value &b) {
+  if (a.flat || b.flat) return a.flat == b.flat;
+  if (a.pooled || b.pooled) return a.pooled == b.pooled;
+  return a.stride_h == b.stride_h && a.stride_w == b.stride_w;
+}
+
+void Importer::check_same_grid(int i, const Value &a, const Value &b, const char *what) const {
+  if (!same_grid(a, b)) fail(label(i) + ": " + what + " tensors of different resolutions or ranks");
+}
+
 const Constant &Importer::const_in(int i, std::size_t k) const {
   const Value &v = in(i, k);
   if (v.kind != Value::kConstant)
@@ -586,6 +604,8 @@ Value Importer::tensor_value(int i, Node node, double sh, double sw, const Value
   v.owner = i;
   v.stride_h = (from ? from->stride_h : 1) * sh;
   v.stride_w = (from ? from->stride_w : 1) * sw;
+  v.pooled = from && from->pooled;
+  v.flat = from && from->flat;
   // Channels of the ops that derive them, as validate_graph() will.
   switch (node.op) {
     case OpKind::kChannelAffine:
@@ -595,7 +615,11 @@ Value Importer::tensor_value(int i, Node node, double sh, double sw, const Value
     case OpKind::kMaxPool:
     case OpKind::kAvgPool:
     case OpKind::kActivation:
+    case OpKind::kGlobalAvgPool:
       node.channels = channels(node.inputs[0]);
+      break;
+    case OpKind::kPad:
+      node.channels = channels(node.inputs[0]) + node.pad_channels_begin + node.pad_channels_end;
       break;
     case OpKind::kConcat:
       node.channels = 0;
@@ -652,9 +676,46 @@ PadMode padding_of(const std::string &padding, const std::string &where) {
   fail(where + ": padding '" + padding + "' is not supported (SAME or VALID)");
 }
 
-void Importer::conv(int i, bool depthwise) {
-  expect_inputs(i, 2, 2);
-  const Value &x = tensor_in(i, 0);
+// fused_ops[k] of a _FusedConv2D / _FusedMatMul after its BiasAdd.
+Activation Importer::fused_activation(int i, const std::string &name, std::size_t arg) {
+  if (name == "Relu") return Activation::relu();
+  if (name == "Relu6") return Activation::relu6();
+  if (name == "Elu") return Activation::elu(1.0f);
+  if (name == "Sigmoid") return {ActivationKind::kSigmoid};
+  if (name == "Tanh") return {ActivationKind::kTanh};
+  if (name == "LeakyRelu") return Activation::prelu({attr_or(i, "leakyrelu_alpha", 0.2f)});
+  if (name == "Prelu") return Activation::prelu(const_in(i, arg).values);
+  fail(label(i) + ": fused operation '" + name +
+       "' is not supported (BiasAdd, then Relu, Relu6, Elu, Sigmoid, Tanh, LeakyRelu or Prelu)");
+}
+
+// The bias of a fused op (input `arg`), one value per output channel.
+void Importer::set_bias(int i, Node *n, std::size_t arg) {
+  const Constant &b = const_in(i, arg);
+  if (b.values.size() != static_cast<std::size_t>(n->channels))
+    fail(label(i) + ": the bias has " + std::to_string(b.values.size()) + " values for " +
+         std::to_string(n->channels) + " channels");
+  n->bias = b.values;
+}
+
+void Importer::conv(int i, bool depthwise, bool fused) {
+  // _FusedConv2D: x, filter, then num_args arguments of fused_ops (BiasAdd's
+  // bias, Prelu's slopes).
+  const std::vector<std::string> fused_ops =
+      fused && attr(i, "fused_ops") ? attr(i, "fused_ops")->list_s : std::vector<std::string>{};
+  if (fused) {
+    const std::int64_t num_args = attr_or<std::int64_t>(i, "num_args", 0);
+    if (num_args < 0 || num_args > 2) fail(label(i) + ": num_args must be 0 to 2");
+    expect_inputs(i, 2 + static_cast<std::size_t>(num_args),
+                  2 + static_cast<std::size_t>(num_args));
+    if (fused_ops.empty() || fused_ops[0] != "BiasAdd" || fused_ops.size() > 2)
+      fail(label(i) + ": only fused_ops [BiasAdd] or [BiasAdd, activation] are supported");
+    if (num_args != (fused_ops.size() == 2 && fused_ops[1] == "Prelu" ? 2 : 1))
+      fail(label(i) + ": num_args does not match fused_ops");
+  } else {
+    expect_inputs(i, 2, 2);
+  }
+  const Value &x = image_in(i, 0);
   const Constant &w = const_in(i, 1);
   require_nhwc(i);
   Node n;
@@ -700,8 +761,167 @@ void Importer::conv(int i, bool depthwise) {
             n.weights[((static_cast<std::size_t>(o) * a + c) * kh + y) * kw + xx] =
                 w.values[((static_cast<std::size_t>(y) * kw + xx) * a + c) * b + o];
   }
+  if (fused) {
+    set_bias(i, &n, 2);
+    if (fused_ops.size() == 2) n.activation = fused_activation(i, fused_ops[1], 3);
+  }
   const double sh = n.stride_h, sw = n.stride_w;
   values_[i] = tensor_value(i, std::move(n), sh, sw, &x);
+}
+
+// MatMul of a [1, K] tensor by a constant [K, N] (or [N, K] with transpose_b):
+// a 1 x 1 convolution of the 1 x 1 value. _FusedMatMul adds its bias and
+// activation.
+void Importer::matmul(int i, bool fused) {
+  const std::vector<std::string> fused_ops =
+      fused && attr(i, "fused_ops") ? attr(i, "fused_ops")->list_s : std::vector<std::string>{};
+  if (fused) {
+    const std::int64_t num_args = attr_or<std::int64_t>(i, "num_args", 0);
+    if (num_args != 1 || fused_ops.empty() || fused_ops[0] != "BiasAdd" || fused_ops.size() > 2 ||
+        (fused_ops.size() == 2 && fused_ops[1] == "Prelu"))
+      fail(label(i) +
+           ": only fused_ops [BiasAdd] or [BiasAdd, activation] with one argument are supported");
+    expect_inputs(i, 3, 3);
+  } else {
+    expect_inputs(i, 2, 2);
+  }
+  const Value &x = tensor_in(i, 0);
+  if (!x.flat)
+    fail(label(i) + ": the left operand must be a [1, K] tensor (after Mean or Reshape)");
+  if (attr_or(i, "transpose_a", false)) fail(label(i) + ": transpose_a is not supported");
+  const bool tb = attr_or(i, "transpose_b", false);
+  const Constant &w = const_in(i, 1);
+  const int cin = channels(x.node);
+  if (w.shape.size() != 2 || w.shape[0] <= 0 || w.shape[1] <= 0 || w.shape[tb ? 1 : 0] != cin)
+    fail(label(i) + ": the right operand must be a constant [" + std::to_string(cin) +
+         ", N] matrix" + (tb ? " (transposed)" : ""));
+  const int cout = static_cast<int>(w.shape[tb ? 0 : 1]);
+  Node n;
+  n.op = OpKind::kConvolution;
+  n.inputs = {x.node};
+  n.channels = cout;
+  n.pad_mode = PadMode::kValid;
+  n.weights.resize(w.values.size());
+  for (int o = 0; o < cout; ++o)
+    for (int k = 0; k < cin; ++k)
+      n.weights[static_cast<std::size_t>(o) * cin + k] =
+          tb ? w.values[static_cast<std::size_t>(o) * cin + k]
+             : w.values[static_cast<std::size_t>(k) * cout + o];
+  if (fused) {
+    set_bias(i, &n, 2);
+    if (fused_ops.size() == 2) n.activation = fused_activation(i, fused_ops[1], 3);
+  }
+  values_[i] = tensor_value(i, std::move(n), 1, 1, &x);
+}
+
+// AddN: a chain of Adds.
+void Importer::add_n(int i) {
+  const std::size_t n_in = data_inputs_[i].size();
+  if (n_in < 1) fail(label(i) + ": no inputs");
+  Value acc = tensor_in(i, 0);
+  if (n_in == 1) {
+    values_[i] = acc;  // an alias, as Identity
+    return;
+  }
+  for (std::size_t k = 1; k < n_in; ++k) {
+    const Value &b = tensor_in(i, k);
+    if (channels(acc.node) != channels(b.node))
+      fail(label(i) + ": adds " + std::to_string(channels(acc.node)) + " and " +
+           std::to_string(channels(b.node)) + " channels");
+    check_same_grid(i, acc, b, "adds");
+    Node n;
+    n.op = OpKind::kAdd;
+    n.inputs = {acc.node, b.node};
+    acc = tensor_value(i, std::move(n), 1, 1, &acc);
+  }
+  values_[i] = acc;
+}
+
+// Mean over height and width (reduction_indices [1, 2]): a global average pool.
+void Importer::mean(int i) {
+  expect_inputs(i, 2, 2);
+  const Value &x = image_in(i, 0);
+  std::vector<float> axes = const_in(i, 1).values;
+  for (float &a : axes)
+    if (a < 0) a += 4;
+  std::sort(axes.begin(), axes.end());
+  if (axes != std::vector<float>{1, 2})
+    fail(label(i) + ": only the mean over height and width (axes 1 and 2 of NHWC) is supported");
+  Node n;
+  n.op = OpKind::kGlobalAvgPool;
+  n.inputs = {x.node};
+  Value v = tensor_value(i, std::move(n), 1, 1, &x);
+  v.pooled = true;
+  v.flat = !attr_or(i, "keep_dims", false);
+  values_[i] = v;
+}
+
+// Pad / PadV2 with zeros: paddings [[0, 0], [top, bottom], [left, right],
+// [channels before, after]].
+void Importer::pad(int i) {
+  const bool v2 = defs_[i].op == "PadV2";
+  expect_inputs(i, v2 ? 3 : 2, v2 ? 3 : 2);
+  const Value &x = image_in(i, 0);
+  const Constant &p = const_in(i, 1);
+  if (p.shape != std::vector<std::int64_t>{4, 2})
+    fail(label(i) + ": paddings must be a 4 x 2 constant (NHWC)");
+  if (v2 && (const_in(i, 2).values.size() != 1 || const_in(i, 2).values[0] != 0.0f))
+    fail(label(i) + ": only padding with zeros is supported");
+  const std::vector<float> &v = p.values;
+  if (v[0] != 0 || v[1] != 0) fail(label(i) + ": padding the batch is not supported");
+  for (float k : v)
+    if (k < 0 || k > 4096) fail(label(i) + ": paddings must be 0 to 4096");
+  if (x.pooled && (v[2] || v[3] || v[4] || v[5]))
+    fail(label(i) + ": pads a pooled 1 x 1 tensor spatially");
+  Node n;
+  n.op = OpKind::kPad;
+  n.inputs = {x.node};
+  n.pad_top = static_cast<int>(v[2]);
+  n.pad_bottom = static_cast<int>(v[3]);
+  n.pad_left = static_cast<int>(v[4]);
+  n.pad_right = static_cast<int>(v[5]);
+  n.pad_channels_begin = static_cast<int>(v[6]);
+  n.pad_channels_end = static_cast<int>(v[7]);
+  // Spatial padding shifts the grid by whole cells; the stride stays.
+  values_[i] = tensor_value(i, std::move(n), 1, 1, &x);
+}
+
+// Reshape, as far as the landmark models use it: flattening a 1 x 1 tensor to
+// [batch, channels] (checked at the native input size once the graph is
+// built), or the reverse, [batch, channels] to [batch, 1, 1, channels].
+void Importer::reshape(int i) {
+  expect_inputs(i, 2, 2);
+  const Value &x = tensor_in(i, 0);
+  const std::vector<float> &shape = const_in(i, 1).values;
+  const float c = static_cast<float>(channels(x.node));
+  auto batch = [](float b) { return b == -1 || b == 1; };
+  if (shape.size() == 2 && batch(shape[0]) && shape[1] == c) {
+    values_[i] = x;
+    values_[i].flat = true;
+    if (!x.pooled) flattened_.emplace_back(x.node, i);
+    return;
+  }
+  if (shape.size() == 4 && batch(shape[0]) && shape[1] == 1 && shape[2] == 1 && shape[3] == c &&
+      (x.flat || x.pooled)) {
+    values_[i] = x;
+    values_[i].flat = false;
+    values_[i].pooled = true;
+    return;
+  }
+  fail(label(i) + ": only flattening a 1 x 1 tensor to [batch, " +
+       std::to_string(channels(x.node)) + "] (or back) is supported");
+}
+
+// Prelu(x, alpha): alpha one value or one per channel ([C] or [1, 1, C]).
+void Importer::prelu(int i) {
+  expect_inputs(i, 2, 2);
+  const Value &x = tensor_in(i, 0);
+  const Constant &alpha = const_in(i, 1);
+  const std::size_t c = static_cast<std::size_t>(channels(x.node));
+  if (alpha.values.size() != 1 && alpha.values.size() != c)
+    fail(label(i) + ": " + std::to_string(alpha.values.size()) + " slopes for " +
+         std::to_string(c) + " channels");
+  activation(i, Activation::prelu(alpha.values), 2);
 }
 
 // scale/shift of one or `c` values applied to input 0 of node i: into the
@@ -762,7 +982,7 @@ void Importer::batch_norm(int i) {
     // mean-variance normalisation with epsilon 1e-9, then the scale as a batch
     // norm of mean 0 and variance 1, gamma / sqrt(1 + epsilon). TensorFlow's
     // own formula on request (TfGraphOptions).
-    const bool tf = options_.tensorflow_training_batch_norm;
+    const bool tf = options_.tf.tensorflow_training_batch_norm;
     Node n;
     n.op = OpKind::kMeanVarianceNorm;
     n.inputs = {x.node};
@@ -786,8 +1006,8 @@ void Importer::batch_norm(int i) {
   channel_affine(i, std::move(scale), std::move(shift));
 }
 
-void Importer::activation(int i, Activation act) {
-  expect_inputs(i, 1, 1);
+void Importer::activation(int i, Activation act, std::size_t n_inputs) {
+  expect_inputs(i, n_inputs, n_inputs);
   const Value x = tensor_in(i, 0);
   Node &prev = graph_.nodes[x.node];
   const bool fusable_op = prev.op == OpKind::kConvolution || prev.op == OpKind::kChannelAffine ||
@@ -812,8 +1032,7 @@ void Importer::add(int i) {
     if (channels(a.node) != channels(b.node))
       fail(label(i) + ": adds " + std::to_string(channels(a.node)) + " and " +
            std::to_string(channels(b.node)) + " channels");
-    if (a.stride_h != b.stride_h || a.stride_w != b.stride_w)
-      fail(label(i) + ": adds tensors of different resolutions");
+    check_same_grid(i, a, b, "adds");
     Node n;
     n.op = OpKind::kAdd;
     n.inputs = {a.node, b.node};
@@ -846,14 +1065,15 @@ void Importer::concat(int i) {
   const std::size_t n_in = data_inputs_[i].size();
   if (n_in < 2) fail(label(i) + ": needs inputs and an axis");
   const Constant &axis = const_in(i, n_in - 1);
-  if (axis.values.size() != 1 || (axis.values[0] != 3 && axis.values[0] != -1))
+  const bool flat = tensor_in(i, 0).flat;
+  if (axis.values.size() != 1 || (axis.values[0] != (flat ? 1 : 3) && axis.values[0] != -1))
     fail(label(i) + ": only concatenation along channels (NHWC axis 3) is supported");
   Node n;
   n.op = OpKind::kConcat;
   const Value *first = nullptr;
   for (std::size_t k = 0; k + 1 < n_in; ++k) {
     const Value &v = tensor_in(i, k);
-    if (first && (v.stride_h != first->stride_h || v.stride_w != first->stride_w))
+    if (first && !same_grid(v, *first))
       fail(label(i) + ": joins tensors of different resolutions ('" + defs_[input_node(i, 0)].name +
            "', '" + defs_[input_node(i, k)].name + "')");
     if (!first) first = &v;
@@ -865,7 +1085,7 @@ void Importer::concat(int i) {
 void Importer::pool(int i, bool max) {
   expect_inputs(i, 1, 1);
   require_nhwc(i);
-  const Value &x = tensor_in(i, 0);
+  const Value &x = image_in(i, 0);
   Node n;
   n.op = max ? OpKind::kMaxPool : OpKind::kAvgPool;
   n.inputs = {x.node};
@@ -898,7 +1118,7 @@ void Importer::strided_slice(int i) {
 
 void Importer::resize(int i, bool bilinear) {
   expect_inputs(i, 2, 2);
-  const Value &x = tensor_in(i, 0);
+  const Value &x = image_in(i, 0);
   const Value &size = in(i, 1);
   const bool align_corners = attr_or(i, "align_corners", false);
   const bool half_pixel = attr_or(i, "half_pixel_centers", false);
@@ -942,9 +1162,29 @@ void Importer::import_node(int i) {
     expect_inputs(i, 1, 1);
     values_[i] = in(i, 0);  // an alias: owner stays the producer's, so nothing fuses through it
   } else if (op == "Conv2D") {
-    conv(i, false);
+    conv(i, false, false);
   } else if (op == "DepthwiseConv2dNative") {
-    conv(i, true);
+    conv(i, true, false);
+  } else if (op == "_FusedConv2D") {
+    conv(i, false, true);
+  } else if (op == "FusedDepthwiseConv2dNative" || op == "_FusedDepthwiseConv2dNative") {
+    conv(i, true, true);
+  } else if (op == "MatMul") {
+    matmul(i, false);
+  } else if (op == "_FusedMatMul") {
+    matmul(i, true);
+  } else if (op == "AddN") {
+    add_n(i);
+  } else if (op == "Mean") {
+    mean(i);
+  } else if (op == "Pad" || op == "PadV2") {
+    pad(i);
+  } else if (op == "Reshape") {
+    reshape(i);
+  } else if (op == "Prelu") {
+    prelu(i);
+  } else if (op == "LeakyRelu") {
+    activation(i, Activation::prelu({attr_or(i, "alpha", 0.2f)}));
   } else if (op == "BiasAdd") {
     expect_inputs(i, 2, 2);
     require_nhwc(i);
@@ -985,9 +1225,11 @@ void Importer::import_node(int i) {
   } else {
     fail(label(i) + ": operator '" + op +
          "' is not supported by gst-pose's TensorFlow graph importer (supported: Placeholder, "
-         "Const, Identity, Conv2D, DepthwiseConv2dNative, BiasAdd, Add, AddV2, Mul, "
-         "FusedBatchNorm, FusedBatchNormV3, Relu, Relu6, Elu, Sigmoid, Tanh, ConcatV2, MaxPool, "
-         "AvgPool, ResizeBilinear, ResizeNearestNeighbor, Shape, StridedSlice)");
+         "Const, Identity, Conv2D, DepthwiseConv2dNative, _FusedConv2D, "
+         "_FusedDepthwiseConv2dNative, MatMul, _FusedMatMul, BiasAdd, Add, AddV2, AddN, Mul, "
+         "FusedBatchNorm, FusedBatchNormV3, Relu, Relu6, Elu, Sigmoid, Tanh, Prelu, LeakyRelu, "
+         "ConcatV2, MaxPool, AvgPool, Mean, Pad, PadV2, Reshape, ResizeBilinear, "
+         "ResizeNearestNeighbor, Shape, StridedSlice)");
   }
 }
 
@@ -1021,42 +1263,62 @@ void Importer::run(Graph *graph) {
       ++consumers_[it->second];
     }
   }
-  // The output: the one computed node nothing reads.
-  std::vector<int> sinks;
-  for (std::size_t i = 0; i < defs_.size(); ++i)
-    if (consumers_[i] == 0 && defs_[i].op != "Const" && defs_[i].op != "NoOp")
-      sinks.push_back(static_cast<int>(i));
-  if (sinks.size() != 1) {
-    std::string names;
-    for (std::size_t k = 0; k < sinks.size() && k < 5; ++k)
-      names += (k ? ", '" : "'") + defs_[sinks[k]].name + "'";
-    fail(sinks.empty()
-             ? "the graph has no output (every node is read by another: a cycle?)"
-             : "the graph has " + std::to_string(sinks.size()) + " unread nodes (" + names +
-                   (sinks.size() > 5 ? ", ..." : "") + "); one output is expected");
+  // The outputs: those named, or the one computed node nothing reads.
+  std::vector<int> outputs;
+  for (const std::string &name : options_.outputs) {
+    std::string node = name;
+    const auto colon = name.rfind(':');
+    if (colon != std::string::npos) {
+      if (name.substr(colon + 1) != "0")
+        fail("output '" + name + "': only first outputs (':0') are supported");
+      node = name.substr(0, colon);
+    }
+    auto it = by_name_.find(node);
+    if (it == by_name_.end()) fail("output '" + name + "' is not a node of the graph");
+    outputs.push_back(it->second);
+    ++consumers_[it->second];  // nothing fuses into an output in place
   }
-  const int output = sinks[0];
+  if (options_.outputs.empty()) {
+    std::vector<int> sinks;
+    for (std::size_t i = 0; i < defs_.size(); ++i)
+      if (consumers_[i] == 0 && defs_[i].op != "Const" && defs_[i].op != "NoOp")
+        sinks.push_back(static_cast<int>(i));
+    if (sinks.size() != 1) {
+      std::string names;
+      for (std::size_t k = 0; k < sinks.size() && k < 5; ++k)
+        names += (k ? ", '" : "'") + defs_[sinks[k]].name + "'";
+      fail(sinks.empty()
+               ? "the graph has no output (every node is read by another: a cycle?)"
+               : "the graph has " + std::to_string(sinks.size()) + " unread nodes (" + names +
+                     (sinks.size() > 5 ? ", ..." : "") + "); one output is expected");
+    }
+    outputs = sinks;
+  }
+  if (outputs.empty()) fail("the graph has no output");
 
-  // Nodes the output depends on, inputs first: an iterative depth-first walk
+  // Nodes the outputs depend on, inputs first: an iterative depth-first walk
   // (no recursion, so no depth limit to hit), cycles reported.
   std::vector<int> order;
   std::vector<char> state(defs_.size(), 0);  // 0 new, 1 on the stack, 2 done
-  std::vector<std::pair<int, std::size_t>> stack{{output, 0}};
-  state[output] = 1;
-  while (!stack.empty()) {
-    auto &[node, next] = stack.back();
-    if (next < data_inputs_[node].size()) {
-      const int in = data_inputs_[node][next++];
-      if (state[in] == 1) fail(label(in) + " is part of a cycle");
-      if (state[in] == 0) {
-        state[in] = 1;
-        stack.emplace_back(in, 0);
+  for (int output : outputs) {
+    if (state[output] != 0) continue;
+    std::vector<std::pair<int, std::size_t>> stack{{output, 0}};
+    state[output] = 1;
+    while (!stack.empty()) {
+      auto &[node, next] = stack.back();
+      if (next < data_inputs_[node].size()) {
+        const int in = data_inputs_[node][next++];
+        if (state[in] == 1) fail(label(in) + " is part of a cycle");
+        if (state[in] == 0) {
+          state[in] = 1;
+          stack.emplace_back(in, 0);
+        }
+        continue;
       }
-      continue;
+      state[node] = 2;
+      order.push_back(node);
+      stack.pop_back();
     }
-    state[node] = 2;
-    order.push_back(node);
-    stack.pop_back();
   }
 
   values_.resize(defs_.size());
@@ -1070,23 +1332,67 @@ void Importer::run(Graph *graph) {
   for (int i : order)
     if (i != placeholder_) import_node(i);
 
-  const Value &out = values_[output];
-  if (out.kind != Value::kTensor || out.node <= 0)
-    fail("the graph's output " + label(output) + " is not a computed tensor");
-  graph_.output = out.node;
-  graph_.output_names = {defs_[output].name};
-  graph_.output_stride = static_cast<int>(std::lround(out.stride_h));
-  if (std::fabs(out.stride_h - graph_.output_stride) > 1e-9 || out.stride_h != out.stride_w)
-    fail("the output's stride (" + std::to_string(out.stride_h) + " x " +
-         std::to_string(out.stride_w) + ") is not one whole number");
-  graph_.source = "TensorFlow GraphDef (" + std::to_string(defs_.size()) + " nodes)";
+  // One output value: the node itself, or the outputs concatenated along
+  // channels in the order given (they must share one grid).
+  std::vector<int> out_nodes;
+  for (int output : outputs) {
+    const Value &out = values_[output];
+    if (out.kind != Value::kTensor || out.node <= 0)
+      fail("the graph's output " + label(output) + " is not a computed tensor");
+    const Value &first = values_[outputs[0]];
+    if (!same_grid(out, first))
+      fail("the outputs " + label(outputs[0]) + " and " + label(output) +
+           " are of different resolutions");
+    out_nodes.push_back(out.node);
+    graph_.output_names.push_back(defs_[output].name);
+    graph_.output_channels.push_back(channels(out.node));
+  }
+  if (out_nodes.size() == 1) {
+    graph_.output = out_nodes[0];
+  } else {
+    Node n;
+    n.op = OpKind::kConcat;
+    n.name = "outputs";
+    n.inputs = out_nodes;
+    for (int x : out_nodes) n.channels += channels(x);
+    graph_.output = graph_.add(std::move(n));
+  }
+  const Value &out = values_[outputs[0]];
+  if (out.flat || out.pooled) {
+    graph_.output_stride = 0;  // no grid: fixed values
+  } else {
+    graph_.output_stride = static_cast<int>(std::lround(out.stride_h));
+    if (std::fabs(out.stride_h - graph_.output_stride) > 1e-9 || out.stride_h != out.stride_w)
+      fail("the output's stride (" + std::to_string(out.stride_h) + " x " +
+           std::to_string(out.stride_w) + ") is not one whole number");
+  }
+  graph_.source = options_.source.empty()
+                      ? "TensorFlow GraphDef (" + std::to_string(defs_.size()) + " nodes)"
+                      : options_.source;
   std::string error;
   if (!validate_graph(graph_, &error)) fail("the imported graph is inconsistent: " + error);
+  // A Reshape that flattens is only what the file means where its input is
+  // 1 x 1: at the input size the file states.
+  if (!flattened_.empty()) {
+    const int id = flattened_[0].second;
+    if (graph_.native_height <= 0 || graph_.native_width <= 0)
+      fail(label(id) +
+           ": flattens a tensor, which needs the input size (the Placeholder's shape "
+           "does not give it)");
+    std::vector<int> hs, ws;
+    if (!infer_sizes(graph_, graph_.native_height, graph_.native_width, &hs, &ws, &error))
+      fail("at the graph's own input size: " + error);
+    for (const auto &[node, tf_node] : flattened_)
+      if (hs[node] != 1 || ws[node] != 1)
+        fail(label(tf_node) + ": flattens a " + std::to_string(ws[node]) + "x" +
+             std::to_string(hs[node]) +
+             " tensor at the graph's input size (only 1 x 1 is supported)");
+  }
   *graph = std::move(graph_);
 }
 
-// Names in a corrupt file may hold any bytes: messages keep printable ASCII
-// (they end up in GStreamer errors, which must be UTF-8).
+}  // namespace
+
 std::string printable(const std::string &s) {
   std::string out = s;
   for (char &c : out)
@@ -1094,14 +1400,10 @@ std::string printable(const std::string &s) {
   return out;
 }
 
-}  // namespace
-
-bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error,
-                          const TfGraphOptions &options) {
+bool graph_from_nodes(std::vector<NodeDef> nodes, const MappingOptions &options, Graph *graph,
+                      std::string *error) {
   try {
-    if (!data && size) fail("no data");
-    std::string_view bytes(static_cast<const char *>(data), size);
-    Importer importer(parse_graph(bytes), options);
+    Importer importer(std::move(nodes), options);
     importer.run(graph);
     if (error) error->clear();
     return true;
@@ -1113,6 +1415,30 @@ bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std:
   return false;
 }
 
+}  // namespace tf
+
+bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error,
+                          const TfGraphOptions &options) {
+  std::vector<tf::NodeDef> nodes;
+  try {
+    if (!data && size) tf::fail("no data");
+    nodes = tf::parse_graph(std::string_view(static_cast<const char *>(data), size));
+  } catch (const tf::TfError &e) {
+    if (error) *error = tf::printable(e.what());
+    return false;
+  } catch (const std::bad_alloc &) {
+    if (error) *error = "out of memory reading the TensorFlow graph";
+    return false;
+  }
+  if (nodes.empty()) {
+    if (error) *error = "the GraphDef has no nodes";
+    return false;
+  }
+  tf::MappingOptions mapping;
+  mapping.tf = options;
+  mapping.source = "TensorFlow GraphDef (" + std::to_string(nodes.size()) + " nodes)";
+  return tf::graph_from_nodes(std::move(nodes), mapping, graph, error);
+}
 bool read_tf_graph(const std::string &path, Graph *graph, std::string *error,
                    const TfGraphOptions &options) {
   std::ifstream f(path, std::ios::binary);
