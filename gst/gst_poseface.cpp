@@ -33,7 +33,7 @@
  *
  * ## Example launch lines
  * |[
- * gst-launch-1.0 filesrc location=../shared/data/images/tfpose-apink2.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! poseface ! poseoverlay ! videoconvert ! pngenc ! filesink location=faces.png
+ * gst-launch-1.0 filesrc location=../shared/data/images/tfpose-apink2.jpg ! jpegdec ! videoconvert ! posepaf ! poseparse ! poseface ! poseoverlay ! videoconvert ! pngenc ! filesink location=out/faces.png
  * ]| Bodies and faces drawn on the picture.
  */
 #include <gst/base/gstbasetransform.h>

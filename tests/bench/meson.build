@@ -19,3 +19,9 @@ benchmark('bench_track', bench_track_exe, env : test_env, timeout : 300)
 bench_engines_exe = executable('bench_engines', 'bench_engines.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_core_dep, benchmark_dep])
+
+# bench_landmarks: one hand and one face (crop, MediaPipe network, mapping)
+# per engine (docs/HANDS_FACES.md). Needs models/mediapipe-tfjs.
+bench_landmarks_exe = executable('bench_landmarks', 'bench_landmarks.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, benchmark_dep])

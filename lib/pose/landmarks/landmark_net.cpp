@@ -7,10 +7,7 @@
 #include "pose/landmarks/face_layout.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
-#if __has_include("pose/net/tfjs_graph.h")
 #include "pose/net/tfjs_graph.h"
-#define POSE_HAVE_TFJS 1
-#endif
 
 namespace pose::landmarks {
 
@@ -19,14 +16,10 @@ namespace {
 // Where an output of the graph lies in the concatenated output, or -1.
 int output_offset(const net::Graph &graph, const std::string &name, int channels) {
   int offset = 0;
-#ifdef POSE_HAVE_TFJS
   for (size_t i = 0; i < graph.output_names.size() && i < graph.output_channels.size(); ++i) {
     if (graph.output_names[i] == name) return graph.output_channels[i] == channels ? offset : -1;
     offset += graph.output_channels[i];
   }
-#else
-  (void)graph, (void)name, (void)channels, (void)offset;
-#endif
   return -1;
 }
 
@@ -102,12 +95,7 @@ std::unique_ptr<LandmarkNet> LandmarkNet::load(const std::string &json_path, Lan
                                                const std::string &engine, int threads,
                                                std::string *error) {
   net::Graph graph;
-#ifdef POSE_HAVE_TFJS
   if (!net::read_tfjs_graph(json_path, &graph, error)) return nullptr;
-#else
-  *error = "'" + json_path + "': this build has no TensorFlow.js importer";
-  return nullptr;
-#endif
   const bool hand = kind == LandmarkKind::kHand;
   const int size = hand ? 224 : 192;
   const int points = output_offset(graph, hand ? "Identity" : "Identity_2", hand ? 63 : 1404);
