@@ -58,12 +58,16 @@ enum {
   PROP_MIN_PRESENCE,
   PROP_MAX_PEOPLE,
   PROP_THREADS,
+  PROP_ENGINE,
+  PROP_MIN_SIZE,
 };
 
 #define DEFAULT_MIN_BODY_CONFIDENCE 0.1f
 #define DEFAULT_MIN_PRESENCE 0.5f
 #define DEFAULT_MAX_PEOPLE 4
 #define DEFAULT_THREADS 0
+#define DEFAULT_ENGINE GST_POSE_LANDMARK_ENGINE_OPENCV
+#define DEFAULT_MIN_SIZE 40
 
 namespace {
 
@@ -73,6 +77,8 @@ struct Settings {
   float min_presence = DEFAULT_MIN_PRESENCE;
   int max_people = DEFAULT_MAX_PEOPLE;
   int threads = DEFAULT_THREADS;
+  GstPoseLandmarkEngine engine = DEFAULT_ENGINE;
+  int min_size = DEFAULT_MIN_SIZE;
 };
 
 }  // namespace
@@ -167,7 +173,8 @@ static GstFlowReturn gst_pose_face_transform_ip(GstBaseTransform *trans, GstBuff
     const auto body = pose_landmark_glue::body_of(meta, p, sx, sy);
     // A face from an earlier frame or element is replaced or removed.
     gst_pose_meta_set_person_keypoint_set(meta, p, GST_POSE_KEYPOINT_SET_FACE, nullptr, 0);
-    if (auto box = pose::landmarks::face_crop(body, parts, s.min_body_confidence)) {
+    auto box = pose::landmarks::face_crop(body, parts, s.min_body_confidence);
+    if (box && box->side >= s.min_size) {
       jobs.push_back(p);
       crops.push_back(*box);
     }
@@ -235,6 +242,12 @@ static void gst_pose_face_set_property(GObject *object, guint prop_id, const GVa
     case PROP_THREADS:
       s.threads = g_value_get_int(value);
       break;
+    case PROP_ENGINE:
+      s.engine = static_cast<GstPoseLandmarkEngine>(g_value_get_enum(value));
+      break;
+    case PROP_MIN_SIZE:
+      s.min_size = g_value_get_int(value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
@@ -260,6 +273,12 @@ static void gst_pose_face_get_property(GObject *object, guint prop_id, GValue *v
       break;
     case PROP_THREADS:
       g_value_set_int(value, s.threads);
+      break;
+    case PROP_ENGINE:
+      g_value_set_enum(value, s.engine);
+      break;
+    case PROP_MIN_SIZE:
+      g_value_set_int(value, s.min_size);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -310,11 +329,25 @@ static void gst_pose_face_class_init(GstPoseFaceClass *klass) {
       gobject_class, PROP_THREADS,
       g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
                        1024, DEFAULT_THREADS, flags));
+  g_object_class_install_property(
+      gobject_class, PROP_ENGINE,
+      g_param_spec_enum("engine", "Engine",
+                        "Which engine runs the network: opencv (OpenCV DNN, measured faster on "
+                        "these small networks) or onednn",
+                        gst_pose_landmark_engine_get_type(), DEFAULT_ENGINE, flags));
+  g_object_class_install_property(
+      gobject_class, PROP_MIN_SIZE,
+      g_param_spec_int("min-size", "Minimum size",
+                       "Face crops smaller than this many pixels a side are not looked at (too "
+                       "few pixels for the network; saves its cost on distant people)",
+                       0, G_MAXINT, DEFAULT_MIN_SIZE, live));
   gst_element_class_set_static_metadata(
       element_class, "Pose face keypoints", "Filter/Analyzer/Video",
       "OpenPose's 70 face keypoints from crops placed by the body keypoints (MediaPipe face "
       "mesh), into the GstPoseMeta",
       "gst-pose");
+  gst_type_mark_as_plugin_api(gst_pose_landmark_engine_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_face_start);

@@ -86,6 +86,8 @@ enum {
   PROP_MIN_PRESENCE,
   PROP_MAX_PEOPLE,
   PROP_THREADS,
+  PROP_ENGINE,
+  PROP_MIN_SIZE,
 };
 
 #define DEFAULT_MODEL GST_POSE_HAND_MODEL_LITE
@@ -93,6 +95,8 @@ enum {
 #define DEFAULT_MIN_PRESENCE 0.5f
 #define DEFAULT_MAX_PEOPLE 4
 #define DEFAULT_THREADS 0
+#define DEFAULT_ENGINE GST_POSE_LANDMARK_ENGINE_OPENCV
+#define DEFAULT_MIN_SIZE 32
 
 namespace {
 
@@ -103,6 +107,8 @@ struct Settings {
   float min_presence = DEFAULT_MIN_PRESENCE;
   int max_people = DEFAULT_MAX_PEOPLE;
   int threads = DEFAULT_THREADS;
+  GstPoseLandmarkEngine engine = DEFAULT_ENGINE;
+  int min_size = DEFAULT_MIN_SIZE;
 };
 
 }  // namespace
@@ -209,7 +215,8 @@ static GstFlowReturn gst_pose_hand_transform_ip(GstBaseTransform *trans, GstBuff
                                                 ? GST_POSE_KEYPOINT_SET_HAND_LEFT
                                                 : GST_POSE_KEYPOINT_SET_HAND_RIGHT,
                                             nullptr, 0);
-      if (auto box = pose::landmarks::hand_crop(body, parts, side, s.min_body_confidence)) {
+      auto box = pose::landmarks::hand_crop(body, parts, side, s.min_body_confidence);
+      if (box && box->side >= s.min_size) {
         jobs.push_back({p, side});
         crops.push_back(*box);
       }
@@ -286,6 +293,12 @@ static void gst_pose_hand_set_property(GObject *object, guint prop_id, const GVa
     case PROP_THREADS:
       s.threads = g_value_get_int(value);
       break;
+    case PROP_ENGINE:
+      s.engine = static_cast<GstPoseLandmarkEngine>(g_value_get_enum(value));
+      break;
+    case PROP_MIN_SIZE:
+      s.min_size = g_value_get_int(value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
@@ -314,6 +327,12 @@ static void gst_pose_hand_get_property(GObject *object, guint prop_id, GValue *v
       break;
     case PROP_THREADS:
       g_value_set_int(value, s.threads);
+      break;
+    case PROP_ENGINE:
+      g_value_set_enum(value, s.engine);
+      break;
+    case PROP_MIN_SIZE:
+      g_value_set_int(value, s.min_size);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -370,11 +389,25 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
       gobject_class, PROP_THREADS,
       g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
                        1024, DEFAULT_THREADS, flags));
+  g_object_class_install_property(
+      gobject_class, PROP_ENGINE,
+      g_param_spec_enum("engine", "Engine",
+                        "Which engine runs the network: opencv (OpenCV DNN, measured faster on "
+                        "these small networks) or onednn",
+                        gst_pose_landmark_engine_get_type(), DEFAULT_ENGINE, flags));
+  g_object_class_install_property(
+      gobject_class, PROP_MIN_SIZE,
+      g_param_spec_int("min-size", "Minimum size",
+                       "Hand crops smaller than this many pixels a side are not looked at (too "
+                       "few pixels for the network; saves its cost on distant people)",
+                       0, G_MAXINT, DEFAULT_MIN_SIZE, live));
   gst_element_class_set_static_metadata(
       element_class, "Pose hand keypoints", "Filter/Analyzer/Video",
       "21 keypoints per hand from crops placed by the body keypoints (MediaPipe hand landmark "
       "network), into the GstPoseMeta",
       "gst-pose");
+  gst_type_mark_as_plugin_api(gst_pose_landmark_engine_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_hand_start);

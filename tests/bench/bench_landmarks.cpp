@@ -45,8 +45,8 @@ void run(benchmark::State &state, const char *model, LandmarkKind kind, const ch
   }
   // The raised right hand of the man on the left, and his face (the boxes
   // posehand and poseface place there, rounded).
-  const CropBox box = kind == LandmarkKind::kHand ? CropBox{214, 150, 110, 0.3}
-                                                  : CropBox{156, 275, 95, 0.0};
+  const CropBox box =
+      kind == LandmarkKind::kHand ? CropBox{214, 150, 110, 0.3} : CropBox{156, 275, 95, 0.0};
   const int crops = static_cast<int>(state.range(0));
   const std::vector<CropBox> boxes(static_cast<size_t>(crops), box);
   std::vector<pose::landmarks::LandmarkResult> results;

@@ -202,10 +202,11 @@ GST_START_TEST(test_real_images) {
 }
 GST_END_TEST;
 
-// The full model too: the same bounds on the photo with raised hands.
+// The full model on the oneDNN engine (the other cases run lite on OpenCV
+// DNN): the same bounds on the photo with raised hands.
 GST_START_TEST(test_full_model) {
-  const ImageFigures f =
-      run_image(pose_test_shared_data_dir() + "/images/tfpose-handsup1.jpg", "model=full");
+  const ImageFigures f = run_image(pose_test_shared_data_dir() + "/images/tfpose-handsup1.jpg",
+                                   "model=full engine=onednn");
   fail_unless(f.hands >= 1);
   fail_unless(f.hands_on_confident_arms * 4 >= f.confident_arms * 3);
   fail_unless(f.worst_wrist_forearms <= kMaxWristDistanceForearms, "%.2f", f.worst_wrist_forearms);
