@@ -1,11 +1,13 @@
 // pose_print: runs pose estimation on a video and prints the people of each
 // frame, read from the GstPoseMeta in a pad probe.
 //
-//   pose_print [VIDEO] [MAX_FRAMES]
+//   pose_print [VIDEO] [MAX_FRAMES]     (MAX_FRAMES 0 or none: every frame)
 //
 // The pipeline is filesrc ! decodebin ! videoconvert ! posepaf ! poseparse !
 // fakesink; the probe sits on the fakesink's sink pad, so it sees every frame
-// after poseparse has attached its meta.
+// after poseparse has attached its meta. MAX_FRAMES (> 0) is exact: a probe on
+// videoconvert's output lets that many frames through, then sends EOS
+// (identity eos-after lets a few more through once decodebin has queued them).
 #include <gst/gst.h>
 #include <gst/pose/pose_meta.h>
 
@@ -45,6 +47,21 @@ GstPadProbeReturn on_buffer(GstPad * /*pad*/, GstPadProbeInfo *info, gpointer us
   return GST_PAD_PROBE_OK;
 }
 
+// Lets `*remaining` frames through, then ends the stream: EOS downstream once,
+// every later buffer dropped (the pipeline stops at the EOS message).
+GstPadProbeReturn limit_frames(GstPad *pad, GstPadProbeInfo * /*info*/, gpointer user_data) {
+  auto *remaining = static_cast<long *>(user_data);
+  if (*remaining > 0) {
+    --*remaining;
+    return GST_PAD_PROBE_OK;
+  }
+  if (*remaining == 0) {
+    *remaining = -1;
+    gst_pad_push_event(pad, gst_event_new_eos());
+  }
+  return GST_PAD_PROBE_DROP;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -70,14 +87,18 @@ int main(int argc, char **argv) {
     std::fprintf(stderr, "usage: %s VIDEO [MAX_FRAMES]\n", argv[0]);
     return 2;
   }
-  const long max_frames = argc > 2 ? std::strtol(argv[2], nullptr, 10) : 0;
+  // MAX_FRAMES: at most that many frames; 0 or none: the whole video.
+  char *end = nullptr;
+  const long max_frames = argc > 2 ? std::strtol(argv[2], &end, 10) : 0;
+  if (argc > 2 && (end == argv[2] || *end != '\0' || max_frames < 0)) {
+    std::fprintf(stderr, "MAX_FRAMES must be a whole number (0: every frame), not '%s'\n",
+                 argv[2]);
+    return 2;
+  }
 
   gchar *location = g_strescape(video.c_str(), nullptr);
-  // identity eos-after stops after MAX_FRAMES frames when one is given.
-  const std::string limit =
-      max_frames > 0 ? "identity eos-after=" + std::to_string(max_frames) + " ! " : "";
   const std::string desc = std::string("filesrc location=\"") + location +
-                           "\" ! decodebin ! videoconvert ! " + limit +
+                           "\" ! decodebin ! videoconvert name=convert ! "
                            "posepaf ! poseparse ! fakesink name=sink sync=false";
   g_free(location);
   GError *error = nullptr;
@@ -85,7 +106,8 @@ int main(int argc, char **argv) {
   if (error) {  // also for a "recoverable" error, e.g. a missing element
     std::fprintf(stderr,
                  "could not build the pipeline: %s\n"
-                 "(is the pose plugin on GST_PLUGIN_PATH?)\n",
+                 "(the pose plugin of the build tree did not load? `gst-inspect-1.0 -b` lists\n"
+                 "the plugins that failed to load; docs/USAGE.md, \"Installing\")\n",
                  error->message);
     g_clear_error(&error);
     if (pipeline) gst_object_unref(pipeline);
@@ -97,6 +119,14 @@ int main(int argc, char **argv) {
   gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER, on_buffer, &counters, nullptr);
   gst_object_unref(pad);
   gst_object_unref(sink);
+  long remaining = max_frames;
+  if (max_frames > 0) {
+    GstElement *convert = gst_bin_get_by_name(GST_BIN(pipeline), "convert");
+    GstPad *out = gst_element_get_static_pad(convert, "src");
+    gst_pad_add_probe(out, GST_PAD_PROBE_TYPE_BUFFER, limit_frames, &remaining, nullptr);
+    gst_object_unref(out);
+    gst_object_unref(convert);
+  }
 
   gst_element_set_state(pipeline, GST_STATE_PLAYING);
   GstBus *bus = gst_element_get_bus(pipeline);

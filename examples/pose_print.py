@@ -2,10 +2,18 @@
 """pose_print.py: runs pose estimation on a video and prints the people of each
 frame, read from GstPoseMeta through GObject introspection (GstPose-1.0).
 
-    GST_PLUGIN_PATH=build/gst GI_TYPELIB_PATH=build/lib/gst/pose \
-    LD_LIBRARY_PATH=build/lib/gst/pose /usr/bin/python3 examples/pose_print.py [VIDEO] [MAX_FRAMES]
+From the source tree (the repository root, after `ninja -C build`):
 
-Use Debian's /usr/bin/python3 (python3-gi), not a virtualenv without gi.
+    meson devenv -C build --workdir . /usr/bin/python3 examples/pose_print.py ../shared/data/video/video.avi 5
+
+Installed (`meson install`, then `gst-pose-fetch-model`; a prefix other than
+/usr also needs GI_TYPELIB_PATH=<prefix>/lib/<arch>/girepository-1.0), the same
+without meson:
+
+    /usr/bin/python3 examples/pose_print.py ../shared/data/video/video.avi 5
+
+MAX_FRAMES: at most that many frames (0 or none: the whole video). Use Debian's
+/usr/bin/python3 (python3-gi), not a virtualenv without gi.
 """
 import os
 import sys
@@ -13,7 +21,12 @@ import sys
 import gi
 
 gi.require_version("Gst", "1.0")
-gi.require_version("GstPose", "1.0")
+try:
+    gi.require_version("GstPose", "1.0")
+except ValueError:
+    sys.exit("the GstPose-1.0 typelib is not found: from the source tree run this under "
+             "`meson devenv -C build --workdir .`; installed, set GI_TYPELIB_PATH to the "
+             "prefix's lib/<arch>/girepository-1.0 (docs/USAGE.md, \"Installing\")")
 from gi.repository import GLib, Gst, GstPose  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -23,14 +36,21 @@ DEFAULT_VIDEO = os.path.join(HERE, "..", "..", "shared", "data", "video", "video
 def main():
     Gst.init(None)
     video = sys.argv[1] if len(sys.argv) > 1 else DEFAULT_VIDEO
-    max_frames = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+    try:
+        max_frames = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+    except ValueError:
+        max_frames = -1
+    if max_frames < 0:
+        sys.exit(f"MAX_FRAMES must be a whole number (0: every frame), not {sys.argv[2]!r}")
     if not os.path.exists(video):
         sys.exit(f"video {video!r} not found")
     if Gst.ElementFactory.find("posepaf") is None:
-        sys.exit("the pose plugin is not found: set GST_PLUGIN_PATH to build/gst")
-    limit = f"identity eos-after={max_frames} ! " if max_frames > 0 else ""
+        sys.exit("the pose plugin is not found: from the source tree run this under "
+                 "`meson devenv -C build --workdir .` (it sets GST_PLUGIN_PATH); installed, "
+                 "see whether `gst-inspect-1.0 -b` lists it as blacklisted "
+                 "(docs/USAGE.md, \"Installing\")")
     pipeline = Gst.parse_launch(
-        f'filesrc location="{video}" ! decodebin ! videoconvert ! {limit}'
+        f'filesrc location="{video}" ! decodebin ! videoconvert name=convert ! '
         "posepaf ! poseparse ! fakesink name=sink sync=false")
 
     totals = {"frames": 0, "people": 0}
@@ -50,6 +70,24 @@ def main():
 
     pipeline.get_by_name("sink").get_static_pad("sink").add_probe(
         Gst.PadProbeType.BUFFER, on_buffer)
+
+    # MAX_FRAMES is exact: videoconvert's output lets that many frames through,
+    # then sends EOS once and drops the rest (identity eos-after lets a few more
+    # through once decodebin has queued them).
+    remaining = [max_frames]
+
+    def limit_frames(pad, info):
+        if remaining[0] > 0:
+            remaining[0] -= 1
+            return Gst.PadProbeReturn.OK
+        if remaining[0] == 0:
+            remaining[0] = -1
+            pad.push_event(Gst.Event.new_eos())
+        return Gst.PadProbeReturn.DROP
+
+    if max_frames > 0:
+        pipeline.get_by_name("convert").get_static_pad("src").add_probe(
+            Gst.PadProbeType.BUFFER, limit_frames)
 
     loop = GLib.MainLoop()
     rc = [0]

@@ -2,8 +2,9 @@
 // a live camera would: every frame it processes is sent at once, re-timestamped
 // with the time it entered the pipeline.
 //
-//   rtsp_serve_pose [--address ADDR] [--port PORT] [--loop] [VIDEO]
-//     (defaults: 127.0.0.1, 8554, play once, the shared video)
+//   rtsp_serve_pose [--address ADDR] [--port PORT] [--loop] [VIDEO] [PORT]
+//     (defaults: 127.0.0.1, 8554, play once, the shared video; the port may be
+//     given either way)
 //   then: gst-launch-1.0 rtspsrc location=rtsp://127.0.0.1:8554/pose latency=200 ! decodebin ! autovideosink
 //   or:   ffplay / vlc rtsp://127.0.0.1:8554/pose
 //
@@ -141,7 +142,7 @@ int main(int argc, char **argv) {
        nullptr},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
   GOptionContext *context =
-      g_option_context_new("[VIDEO] - serve a video annotated with poses over RTSP");
+      g_option_context_new("[VIDEO] [PORT] - serve a video annotated with poses over RTSP");
   g_option_context_add_main_entries(context, entries, nullptr);
   g_option_context_add_group(context, gst_init_get_option_group());
   GError *err = nullptr;
@@ -162,6 +163,26 @@ int main(int argc, char **argv) {
     g_free(path);
   }
 #endif
+  if (argc > 3) {
+    std::fprintf(stderr, "too many arguments: %s [OPTIONS] [VIDEO] [PORT]\n", argv[0]);
+    return 2;
+  }
+  // The port: --port or the second argument (the same if both are given).
+  if (argc > 2) {
+    if (port && g_strcmp0(port, argv[2]) != 0) {
+      std::fprintf(stderr, "two ports given: --port %s and %s\n", port, argv[2]);
+      return 2;
+    }
+    g_free(port);
+    port = g_strdup(argv[2]);
+  }
+  if (port) {
+    guint64 number = 0;
+    if (!g_ascii_string_to_unsigned(port, 10, 0, 65535, &number, nullptr)) {
+      std::fprintf(stderr, "port '%s' is not a number from 0 to 65535\n", port);
+      return 2;
+    }
+  }
   Options opts;
   opts.video = argc > 1 ? argv[1] : "";
   opts.loop = loop;
@@ -171,7 +192,8 @@ int main(int argc, char **argv) {
   const std::string bind = address ? address : "127.0.0.1";
   const std::string service = port ? port : "8554";
   if (opts.video.empty()) {
-    std::fprintf(stderr, "usage: %s [--address ADDR] [--port PORT] [--loop] VIDEO\n", argv[0]);
+    std::fprintf(stderr, "usage: %s [--address ADDR] [--port PORT] [--loop] VIDEO [PORT]\n",
+                 argv[0]);
     return 2;
   }
   if (!g_file_test(opts.video.c_str(), G_FILE_TEST_EXISTS)) {
@@ -179,7 +201,9 @@ int main(int argc, char **argv) {
     return 1;
   }
   if (!gst_element_factory_find("posepaf")) {
-    std::fprintf(stderr, "the pose plugin is not found: set GST_PLUGIN_PATH to build/gst\n");
+    std::fprintf(stderr,
+                 "the pose plugin of the build tree did not load (`gst-inspect-1.0 -b` lists the "
+                 "plugins that failed to load)\n");
     return 1;
   }
 
@@ -207,8 +231,9 @@ int main(int argc, char **argv) {
                  service.c_str());
     return 1;
   }
-  std::printf("serving %s annotated at rtsp://%s:%s/pose%s\n", opts.video.c_str(), bind.c_str(),
-              service.c_str(), opts.loop ? " (looping)" : "");
+  // The bound port (port 0: one the system chose).
+  std::printf("serving %s annotated at rtsp://%s:%d/pose%s\n", opts.video.c_str(), bind.c_str(),
+              gst_rtsp_server_get_bound_port(server), opts.loop ? " (looping)" : "");
   std::fflush(stdout);
   g_main_loop_run(main_loop);
   g_object_unref(server);
