@@ -56,6 +56,26 @@ if not plugins_install_dir.startswith('/') and not pose_models_subdir.startswith
   endforeach
   plugin_to_models = '/'.join(up) / pose_models_subdir
 endif
+# RUNPATH of what is installed, so that a prefix outside the dynamic linker's
+# path (e.g. $HOME/.local) loads without LD_LIBRARY_PATH: the plugin and the
+# tools find libgstpose-1.0 in <libdir> relative to their own place ($ORIGIN),
+# so a moved or DESTDIR-staged prefix works too (tests/install checks it).
+# None for prefix /usr, where the linker looks anyway (distribution packages).
+pose_plugin_rpath = ''
+pose_bin_rpath = ''
+if get_option('prefix') != '/usr'
+  if get_option('libdir').startswith('/') or get_option('bindir').startswith('/')
+    pose_plugin_rpath = get_option('prefix') / get_option('libdir')
+    pose_bin_rpath = pose_plugin_rpath
+  else
+    pose_plugin_rpath = '$ORIGIN/..'  # <libdir>/gstreamer-1.0 -> <libdir>
+    bin_to_root = []
+    foreach part : get_option('bindir').split('/')
+      bin_to_root += '..'
+    endforeach
+    pose_bin_rpath = '$ORIGIN' / '/'.join(bin_to_root) / get_option('libdir')
+  endif
+endif
 cdata = configuration_data()
 cdata.set_quoted('GST_POSE_VERSION', meson.project_version())
 cdata.set_quoted('GST_POSE_PACKAGE', 'gst-pose')

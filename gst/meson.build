@@ -12,5 +12,6 @@ gstpose_plugin = library('gstpose', plugin_sources,
   link_args : cc_version_script_arg ? ['-Wl,--version-script=' + meson.current_source_dir() / 'plugin.map'] : [],
   link_depends : files('plugin.map'),
   install : true,
+  install_rpath : pose_plugin_rpath,
   install_dir : plugins_install_dir)
 plugin_build_dir = meson.current_build_dir()

@@ -13,6 +13,7 @@ pose_eval_dep = declare_dependency(link_with : pose_eval_lib,
 gst_pose_eval_exe = executable('gst-pose-eval', 'gst_pose_eval.cpp',
   include_directories : [config_inc],
   dependencies : [pose_eval_dep, gst_dep, gstapp_dep, gstvideo_dep, gstpose_dep, jsonglib_dep],
+  install_rpath : pose_bin_rpath,
   install : true)
 
 # gst-pose-fetch-model: scripts/fetch-model.sh with the installed catalogue and

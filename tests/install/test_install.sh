@@ -4,11 +4,17 @@
 # installed models folder with the installed gst-pose-fetch-model (from the
 # local copy ../shared/models), then, with the source and build trees hidden
 # (a tmpfs mounted over the source tree in a private mount namespace), runs
+# with no LD_LIBRARY_PATH (the stage is a prefix outside the dynamic linker's
+# path: the plugin and the tools find libgstpose-1.0 through their RUNPATH)
 #   1. a gst-launch-1.0 pipeline (posepaf with no model setting, no
-#      GST_POSE_MODEL_DIR) that must find people on the sample image,
+#      GST_POSE_MODEL_DIR) that must find the 3 people of the sample image,
 #   2. a C program compiled with `pkg-config --cflags --libs gstreamer-pose-1.0`
-#      that runs the same pipeline and reads GstPoseMeta,
+#      (and -Wl,-rpath to the prefix's libdir, as docs/USAGE.md says) that runs
+#      the same pipeline and reads GstPoseMeta,
 #   3. a Python GI script (GstPose typelib) that does the same,
+#   4. the installed gst-pose-eval (--help: it loads),
+#   5. the installed-prefix command of examples/pose_print.py's docstring, as
+#      written, which must print exactly the 5 frames it asks for,
 # and checks that no installed file contains the source or build path and that
 # libgstpose-1.0 exports only its C API (nm -D).
 #
@@ -49,6 +55,13 @@ if [ "$gir" = gir ]; then
 fi
 check '[ -x "$bin/gst-pose-fetch-model" ]' "gst-pose-fetch-model installed"
 check '[ -f "$root/share/gst-pose/model-catalogue.txt" ]' "models catalogue installed"
+# RUNPATH: libgstpose-1.0 resolves inside the stage for the plugin and the tool.
+for f in "$plugins/libgstpose.so" "$bin/gst-pose-eval"; do
+  runpath="$(readelf -d "$f" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')"
+  resolved="$(env -u LD_LIBRARY_PATH ldd "$f" | awk '$1 == "libgstpose-1.0.so.0" {print $3}')"
+  check '[ -n "$runpath" ] && [ "$(readlink -f "$resolved")" = "$(readlink -f "$lib/libgstpose-1.0.so.0")" ]' \
+    "$(basename "$f") finds the installed libgstpose-1.0 through its RUNPATH (${runpath:-none}; ldd: ${resolved:-not found})"
+done
 
 # No build machine path in anything installed (a compiled-in default would show
 # here): the data sections of binaries (not their debug info, which names the
@@ -92,6 +105,15 @@ if ! grep -q '^prefix=${pcfiledir}' "$pcdir/gstreamer-pose-1.0.pc"; then
   sed "s|^prefix=.*|prefix=$root|" "$pcdir/gstreamer-pose-1.0.pc" >"$tmp/pkgconfig/gstreamer-pose-1.0.pc"
   pcdir="$tmp/pkgconfig"
 fi
+
+# examples/pose_print.py's installed-prefix command, as its docstring writes
+# it (the first command after "Installed ("), run from a folder laid out as
+# a checkout's root: examples/pose_print.py and ../shared.
+pose_print_cmd="$(awk '/^Installed \(/ {want = 1; next} want && /^    [^ ]/ {sub(/^    /, ""); print; exit}' "$source/examples/pose_print.py")"
+mkdir -p "$tmp/checkout/examples"
+cp "$source/examples/pose_print.py" "$tmp/checkout/examples/"
+ln -s "$shared" "$tmp/shared"
+check '[ -n "$pose_print_cmd" ]' "examples/pose_print.py documents its installed-prefix command ($pose_print_cmd)"
 
 # The programs that run from the prefix alone.
 cat >"$tmp/count_people.c" <<'EOF'
@@ -150,16 +172,17 @@ set -u
 cd "$tmp"
 export GST_PLUGIN_PATH_1_0="$plugins" GST_PLUGIN_SYSTEM_PATH_1_0="$system_plugins"
 export GST_REGISTRY_1_0="$tmp/registry.bin" GST_REGISTRY_FORK=no OPENCV_LOG_LEVEL=ERROR
-export LD_LIBRARY_PATH="$lib" GI_TYPELIB_PATH="$lib/girepository-1.0"
+export GI_TYPELIB_PATH="$lib/girepository-1.0"
 export PKG_CONFIG_PATH="$pcdir"
-unset GST_POSE_MODEL_DIR GST_POSE_SOURCE_ROOT
+unset GST_POSE_MODEL_DIR GST_POSE_SOURCE_ROOT LD_LIBRARY_PATH
 fail=0
 if [ -e "$source/meson.build" ]; then echo "note: source tree still visible (no mount namespace)"; else echo "ok: source and build trees hidden"; fi
 gst-launch-1.0 -q filesrc location="$image" ! jpegdec ! videoconvert ! posepaf ! poseparse \
   ! posemeta location="$tmp/people.jsonl" ! fakesink >"$tmp/launch.log" 2>&1 \
-  && grep -q '"keypoints"' "$tmp/people.jsonl" && echo "ok: gst-launch-1.0 pipeline found people" \
-  || { cat "$tmp/launch.log"; echo "FAIL: gst-launch-1.0 pipeline from the prefix"; fail=1; }
-flags="\$(pkg-config --cflags --libs gstreamer-pose-1.0)" \
+  && people="\$(/usr/bin/python3 -c 'import json, sys; print(len(json.loads(open(sys.argv[1]).readline())["people"]))' "$tmp/people.jsonl")" \
+  && [ "\$people" = 3 ] && echo "ok: gst-launch-1.0 pipeline found the 3 people" \
+  || { cat "$tmp/launch.log"; echo "FAIL: gst-launch-1.0 pipeline from the prefix (people: \${people:-none})"; fail=1; }
+flags="\$(pkg-config --cflags --libs gstreamer-pose-1.0) -Wl,-rpath,\$(pkg-config --variable=libdir gstreamer-pose-1.0)" \
   || { echo "FAIL: pkg-config gstreamer-pose-1.0"; fail=1; }
 cc -std=c11 -Wall -Werror -o "$tmp/count_people" "$tmp/count_people.c" \$flags \
   && "$tmp/count_people" "$image" && echo "ok: C program built with pkg-config found people" \
@@ -167,9 +190,16 @@ cc -std=c11 -Wall -Werror -o "$tmp/count_people" "$tmp/count_people.c" \$flags \
 if [ "$gir" = gir ]; then
   /usr/bin/python3 "$tmp/count_people.py" "$image" && echo "ok: Python GI script found people" \
     || { echo "FAIL: Python GI script"; fail=1; }
+  (cd "$tmp/checkout" && eval "$pose_print_cmd") >"$tmp/pose_print.log" 2>&1 \
+    && [ "\$(grep -c '^frame ' "$tmp/pose_print.log")" = 5 ] && grep -q '^5 frames, ' "$tmp/pose_print.log" \
+    && echo "ok: examples/pose_print.py's installed command printed exactly 5 frames" \
+    || { tail -5 "$tmp/pose_print.log"; echo "FAIL: examples/pose_print.py from the prefix: $pose_print_cmd"; fail=1; }
 else
   echo "note: built without introspection: no Python GI step"
 fi
+"$bin/gst-pose-eval" --help >"$tmp/eval.log" 2>&1 && grep -q 'gst-pose-eval' "$tmp/eval.log" \
+  && echo "ok: the installed gst-pose-eval runs" \
+  || { cat "$tmp/eval.log"; echo "FAIL: the installed gst-pose-eval does not run"; fail=1; }
 exit \$fail
 EOF
 env_keep=(PATH="/usr/bin:/bin" HOME="$tmp" LANG=C.UTF-8)
