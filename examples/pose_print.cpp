@@ -91,8 +91,7 @@ int main(int argc, char **argv) {
   char *end = nullptr;
   const long max_frames = argc > 2 ? std::strtol(argv[2], &end, 10) : 0;
   if (argc > 2 && (end == argv[2] || *end != '\0' || max_frames < 0)) {
-    std::fprintf(stderr, "MAX_FRAMES must be a whole number (0: every frame), not '%s'\n",
-                 argv[2]);
+    std::fprintf(stderr, "MAX_FRAMES must be a whole number (0: every frame), not '%s'\n", argv[2]);
     return 2;
   }
 

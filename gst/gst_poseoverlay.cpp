@@ -23,7 +23,18 @@
  * the caps' colorimetry) to the half-size chroma planes.
  *
  * With #GstPoseOverlay:color-by=id every tracked person (an id from
- * `posetrack`) is drawn in one colour of their own, the same on every frame.
+ * `posetrack`) is drawn in one colour of their own, the same on every frame
+ * while the element runs: a new id takes the golden-angle hue of its number
+ * (ids n and n+1 137.5 degrees apart), or, when that hue is within 60 degrees
+ * of someone in view, the next golden-angle step that is not (in a crowd, the
+ * one farthest from everyone in view: about 180 / n degrees or more with n
+ * people), so people seen together stay apart in hue.
+ *
+ * With #GstPoseOverlay:draw-ids each person's id (its index if untracked) is
+ * written in black or white, whichever contrasts more (WCAG contrast ratio 4.5
+ * or more), on a box of the person's colour above their keypoints; the text
+ * is 12 % of the person's height, at least 14 pixels and at most a sixth of
+ * the frame.
  *
  * Reads: #GstPoseMeta, #GstPoseTensorMeta (only with show-channel). Writes:
  * nothing but pixels. Posts no messages. An out-of-range show-channel is an
@@ -138,6 +149,8 @@ struct GstPoseOverlayPrivate {
   // Model tables for layouts that are not built in (custom GstPoseLayouts),
   // built once per layout name; streaming thread only.
   std::map<std::string, std::unique_ptr<pose::ModelDef>> custom_models;
+  // color-by=id: the colour each id was given (streaming thread; cleared on stop).
+  pose::IdColours id_colours;
 };
 
 struct _GstPoseOverlay {
@@ -310,7 +323,8 @@ static GstFlowReturn gst_pose_overlay_transform_frame_ip(GstVideoFilter *filter,
     }
     if (!meta) return GST_FLOW_OK;
     const pose::ModelDef &model = model_for_layout(priv, gst_pose_meta_get_layout(meta));
-    const auto people = people_from_meta(meta, canvas.width(), canvas.height());
+    auto people = people_from_meta(meta, canvas.width(), canvas.height());
+    if (s.render.colour_by == pose::ColourBy::kId) priv->id_colours.assign(people);
     const auto prims =
         pose::build_primitives(model, people, canvas.width(), canvas.height(), s.render);
     const pose::RenderResult r = pose::draw_primitives(canvas, prims, s.render.alpha);
@@ -409,6 +423,12 @@ static void gst_pose_overlay_get_property(GObject *object, guint prop_id, GValue
   }
 }
 
+static gboolean gst_pose_overlay_stop(GstBaseTransform *trans) {
+  GST_POSE_OVERLAY(trans)->priv->id_colours.clear();  // a new run: fresh colours
+  const auto parent_stop = GST_BASE_TRANSFORM_CLASS(gst_pose_overlay_parent_class)->stop;
+  return parent_stop ? parent_stop(trans) : TRUE;
+}
+
 static void gst_pose_overlay_init(GstPoseOverlay *self) {
   self->priv = new GstPoseOverlayPrivate();
 }
@@ -455,7 +475,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_DRAW_IDS,
       g_param_spec_boolean("draw-ids", "Draw ids",
-                           "Label each person with its id (its index if untracked)",
+                           "Label each person with its id (its index if untracked): black or white "
+                           "text on a box of the person's colour, sized with the person",
                            DEFAULT_DRAW_IDS, flags));
   g_object_class_install_property(
       gobject_class, PROP_DRAW_BOXES,
@@ -477,8 +498,8 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
       gobject_class, PROP_COLOR_BY,
       g_param_spec_enum("color-by", "Colour by",
                         "What the skeleton colours follow: part (OpenPose's colour per "
-                        "keypoint and limb) or id (one stable colour per tracked person; "
-                        "put posetrack before)",
+                        "keypoint and limb) or id (one stable colour per tracked person, "
+                        "people in view together far apart in hue; put posetrack before)",
                         gst_pose_overlay_color_by_get_type(), DEFAULT_COLOR_BY, flags));
 
   gst_element_class_set_static_metadata(
@@ -489,6 +510,7 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
+  GST_BASE_TRANSFORM_CLASS(klass)->stop = GST_DEBUG_FUNCPTR(gst_pose_overlay_stop);
 
   gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(),
                               static_cast<GstPluginAPIFlags>(0));

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 
 namespace pose {
 namespace {
@@ -49,10 +50,18 @@ Rgb person_colour(const ModelDef &model, int id) {
 
 }  // namespace
 
-Rgb id_colour(int id) {
-  // Hue in [0, 6) sectors; S = V = 1 (the HSV to RGB conversion, plainly).
-  const double golden = 0.6180339887498949;
-  const double h = std::fmod(0.1 + std::max(id, 0) * golden, 1.0) * 6.0;
+namespace {
+
+// The golden angle as a fraction of the turn: 1 - 1/phi = 0.382 (stepping by
+// 1/phi = 0.618 of a turn is the same step the other way round).
+constexpr double kGoldenTurn = 0.6180339887498949;
+constexpr double kFirstHue = 0.1;  // id 0: orange (36 degrees)
+
+double golden_hue(int id) { return std::fmod(kFirstHue + std::max(id, 0) * kGoldenTurn, 1.0); }
+
+// S = V = 1; `turn` in [0, 1) (the HSV to RGB conversion, plainly).
+Rgb hue_colour(double turn) {
+  const double h = (turn - std::floor(turn)) * 6.0;
   const int sector = static_cast<int>(h) % 6;
   const double f = h - std::floor(h);
   const auto c = [](double v) { return static_cast<uint8_t>(std::lround(255.0 * v)); };
@@ -69,6 +78,98 @@ Rgb id_colour(int id) {
       return {c(f), 0, 255};
     default:
       return {255, 0, c(1 - f)};
+  }
+}
+
+}  // namespace
+
+Rgb id_colour(int id) { return hue_colour(golden_hue(id)); }
+
+double hue_degrees(Rgb c) {
+  const int mx = std::max({c.r, c.g, c.b}), mn = std::min({c.r, c.g, c.b});
+  if (mx == mn) return 0.0;
+  const double d = mx - mn;
+  double h;
+  if (mx == c.r)
+    h = std::fmod((c.g - c.b) / d + 6.0, 6.0);
+  else if (mx == c.g)
+    h = (c.b - c.r) / d + 2.0;
+  else
+    h = (c.r - c.g) / d + 4.0;
+  return std::fmod(h * 60.0, 360.0);
+}
+
+double hue_distance(double a, double b) {
+  const double d = std::fmod(std::fabs(a - b), 360.0);
+  return d > 180.0 ? 360.0 - d : d;
+}
+
+namespace {
+
+double relative_luminance(Rgb c) {
+  const auto lin = [](uint8_t v) {
+    const double s = v / 255.0;
+    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+  };
+  return 0.2126 * lin(c.r) + 0.7152 * lin(c.g) + 0.0722 * lin(c.b);
+}
+
+}  // namespace
+
+double contrast_ratio(Rgb a, Rgb b) {
+  const double la = relative_luminance(a), lb = relative_luminance(b);
+  return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+void IdColours::clear() {
+  ids_.clear();
+  frame_ = 0;
+}
+
+void IdColours::assign(std::vector<RenderPerson> &people) {
+  ++frame_;
+  std::vector<double> in_view;  // hues (turns) of the people of this frame so far
+  // Known ids first: they keep their colour, and new ones keep clear of them.
+  for (RenderPerson &p : people) {
+    if (p.id < 0) continue;
+    auto it = ids_.find(p.id);
+    if (it == ids_.end()) continue;
+    it->second.last_seen = frame_;
+    in_view.push_back(it->second.hue);
+    p.colour = hue_colour(it->second.hue);
+  }
+  const auto gap_to_view = [&](double hue) {
+    double gap = 180.0;
+    for (double v : in_view) gap = std::min(gap, hue_distance(hue * 360.0, v * 360.0));
+    return gap;
+  };
+  for (RenderPerson &p : people) {
+    if (p.id < 0 || p.colour) continue;
+    auto it = ids_.find(p.id);
+    if (it != ids_.end()) {  // the same id twice in one frame
+      p.colour = hue_colour(it->second.hue);
+      continue;
+    }
+    // Its own golden-angle hue if that is clear of everyone in view, else the
+    // golden-angle step farthest from them. n hues in view leave a gap of
+    // 360 / n at least, whose middle is 180 / n from both ends: the 64 steps
+    // (about 6 degrees apart) come within a few degrees of that.
+    constexpr int kSteps = 64;
+    double best = golden_hue(p.id), best_gap = gap_to_view(best);
+    for (int k = 1; k < kSteps && best_gap < kMinHueGap; ++k) {
+      const double hue = std::fmod(golden_hue(p.id) + k * kGoldenTurn, 1.0);
+      const double gap = gap_to_view(hue);
+      if (gap > best_gap) best = hue, best_gap = gap;
+    }
+    if (ids_.size() >= kRemembered) {  // forget the id seen longest ago
+      auto oldest = ids_.begin();
+      for (auto e = ids_.begin(); e != ids_.end(); ++e)
+        if (e->second.last_seen < oldest->second.last_seen) oldest = e;
+      ids_.erase(oldest);
+    }
+    ids_[p.id] = {best, frame_};
+    in_view.push_back(best);
+    p.colour = hue_colour(best);
   }
 }
 
@@ -167,6 +268,49 @@ void draw_plane(cv::Mat &plane, double scale, const std::vector<Primitive> &prim
 
 }  // namespace
 
+namespace {
+
+// The id label of a person (see render.h): its filled box, then its text.
+std::pair<Primitive, Primitive> id_label(const std::string &text, const PointBounds &box,
+                                         Rgb colour, int width, int height) {
+  const double size = std::max(double(box.height()), 0.5 * box.width());
+  const int max_height = std::max(kMinLabelHeight, height / 6);
+  const int text_h = std::clamp(static_cast<int>(std::lround(kLabelHeightRatio * size)),
+                                kMinLabelHeight, max_height);
+  // Hershey simplex: the digits' height at scale 1 (thickness grows them by
+  // about its half on each side, which the padding covers).
+  int baseline = 0;
+  const int thickness = std::max(1, static_cast<int>(std::lround(text_h / 9.0)));
+  const double unit_h = cv::getTextSize("0", cv::FONT_HERSHEY_SIMPLEX, 1.0, 1, &baseline).height;
+  const double scale = text_h / unit_h;
+  const cv::Size text_size =
+      cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
+  const int pad = std::max(2, text_h / 5) + thickness / 2;
+  const int box_w = text_size.width + 2 * pad, box_h = text_h + 2 * pad;
+  // Above the keypoint box's top-left corner; inside the frame where it fits.
+  int x0 = static_cast<int>(std::lround(box.min_x));
+  int y0 = static_cast<int>(std::lround(box.min_y)) - 2 - box_h;
+  x0 = std::clamp(x0, 0, std::max(0, width - box_w));
+  y0 = std::clamp(y0, 0, std::max(0, height - box_h));
+  Primitive back;
+  back.kind = Primitive::Kind::kRect;
+  back.a = {float(x0), float(y0)};
+  back.b = {float(x0 + box_w - 1), float(y0 + box_h - 1)};
+  back.thickness = -1;
+  back.colour = colour;
+  Primitive label;
+  label.kind = Primitive::Kind::kText;
+  label.text = text;
+  label.font_scale = scale;
+  label.thickness = thickness;
+  label.a = label.b = {float(x0 + pad), float(y0 + pad + text_h)};  // baseline origin
+  const Rgb black{0, 0, 0}, white{255, 255, 255};
+  label.colour = contrast_ratio(colour, black) >= contrast_ratio(colour, white) ? black : white;
+  return {back, label};
+}
+
+}  // namespace
+
 int openpose_base_size(const RenderPerson &person, int width, int height) {
   return person_size(person, width, height).base;
 }
@@ -184,7 +328,9 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
     };
     const PersonSize size = person_size(person, width, height);
     const bool by_id = params.colour_by == ColourBy::kId && person.id >= 0;
-    const Rgb own = by_id ? id_colour(person.id) : Rgb{255, 255, 255};
+    const Rgb own = !by_id          ? Rgb{255, 255, 255}
+                    : person.colour ? *person.colour
+                                    : id_colour(person.id);
     const int line_w = params.line_thickness > 0
                            ? params.line_thickness
                            : std::max(1, static_cast<int>(std::lround(0.75 * size.base)));
@@ -240,15 +386,9 @@ std::vector<Primitive> build_primitives(const ModelDef &model,
       extras.push_back(p);
     }
     if (params.draw_ids) {
-      Primitive p;
-      p.kind = Primitive::Kind::kText;
-      p.text = std::to_string(id);
-      // Hershey simplex at scale 1 is ~22 px tall; keep the label near 4 t.
-      p.font_scale = std::max(0.4, 0.15 * size.base);
-      p.thickness = std::max(1, size.base / 3);
-      p.a = p.b = {box.min_x, std::max(0.f, box.min_y - 4.f)};
-      p.colour = colour;
-      extras.push_back(p);
+      const auto label = id_label(std::to_string(id), box, colour, width, height);
+      extras.push_back(label.first);
+      extras.push_back(label.second);
     }
   }
   std::vector<Primitive> all;

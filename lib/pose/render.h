@@ -9,8 +9,11 @@
 // thickness t. A limb uses the colour of its second part.
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "pose/geometry.h"
@@ -25,10 +28,21 @@ namespace pose {
 // colours).
 enum class ColourBy { kPart, kId };
 
-// A stable, distinct colour for a person id: hues stepped by the golden
-// ratio (neighbouring ids far apart on the colour wheel), full saturation
-// and value. The same id always gives the same colour.
+// A stable, distinct colour for a person id: hues stepped by the golden angle
+// (137.5 degrees: ids n and n+1 are 137.5 degrees apart, n and n+2 85, n and
+// n+3 52), full saturation and value. The same id always gives the same
+// colour. Ids further apart can come close (10 and 36: 25 degrees), which
+// IdColours avoids for people in view together.
 Rgb id_colour(int id);
+
+// The hue of a colour in degrees [0, 360) (HSV; 0 for greys).
+double hue_degrees(Rgb c);
+// The distance of two hues on the colour wheel, in degrees [0, 180].
+double hue_distance(double a, double b);
+
+// WCAG 2 contrast ratio of two sRGB colours, (L1 + 0.05) / (L2 + 0.05) with
+// L the relative luminance of the lighter and the darker: 1 (same) to 21.
+double contrast_ratio(Rgb a, Rgb b);
 
 struct RenderParams {
   float render_threshold = 0.05f;  // OpenPose's --render_threshold
@@ -56,6 +70,49 @@ struct Primitive {
 struct RenderPerson {
   std::vector<Keypoint> keypoints;
   int id = -1;  // shown with draw_ids; -1 = the person's index
+  // colour-by=id: this person's colour (IdColours); unset: id_colour(id).
+  std::optional<Rgb> colour;
+};
+
+// Id labels (draw_ids): the id in black or white, whichever contrasts more
+// with the person's colour (a contrast ratio of at least kMinLabelContrast),
+// on a filled box of that colour, above the person's keypoint box and kept
+// inside the frame. The text is kLabelHeightRatio of the person's size
+// (the larger of box height and half the box width), at least kMinLabelHeight
+// pixels and at most a sixth of the frame height (or kMinLabelHeight).
+constexpr double kMinLabelContrast = 4.5;
+constexpr double kLabelHeightRatio = 0.12;
+constexpr int kMinLabelHeight = 14;
+// With draw_ids, each label is two primitives: the filled kRect box (thickness
+// -1, the person's colour), then the kText in the contrasting colour.
+
+// The colours of tracked people, one per id, as poseoverlay color-by=id draws
+// them. An id keeps the colour it was first given while it is remembered (the
+// kRemembered ids seen most recently). A new id takes its golden-angle hue
+// (id_colour) unless that is closer than kMinHueGap degrees to one of the
+// people already in view in the same frame; then it takes the first of the
+// next 63 golden-angle steps from there that is not, or, if none is, the one
+// farthest from them (with n in view, about 180 / n degrees or more). So two
+// people seen together are far apart in hue even when their ids come close on
+// the golden-angle sequence.
+class IdColours {
+ public:
+  static constexpr double kMinHueGap = 60.0;
+  static constexpr size_t kRemembered = 4096;
+
+  // Sets the colour of every person with an id >= 0 (untracked people are
+  // left as they are). Call once per frame, with all of its people.
+  void assign(std::vector<RenderPerson> &people);
+  void clear();
+  size_t remembered() const { return ids_.size(); }
+
+ private:
+  struct Entry {
+    double hue = 0;
+    uint64_t last_seen = 0;
+  };
+  std::unordered_map<int, Entry> ids_;
+  uint64_t frame_ = 0;
 };
 
 // OpenPose's per-person base size t (see the header comment) for a frame of

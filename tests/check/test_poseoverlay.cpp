@@ -155,7 +155,7 @@ GST_START_TEST(test_render_ids_and_boxes) {
   const auto prims = pose::build_primitives(coco, {p}, kW, kH, params);
   bool has_box = false, has_text = false;
   for (const auto &pr : prims) {
-    if (pr.kind == pose::Primitive::Kind::kRect) {
+    if (pr.kind == pose::Primitive::Kind::kRect && pr.thickness > 0) {  // not the label's
       has_box = true;
       fail_unless(pr.a.x == 40 && pr.a.y == 40 && pr.b.x == 120 && pr.b.y == 90);
     }
@@ -201,6 +201,193 @@ GST_START_TEST(test_render_colour_by_id) {
   fail_unless(prims[0].kind == pose::Primitive::Kind::kLine);
   fail_unless(prims[0].colour.r == kLimbColour.r && prims[0].colour.g == kLimbColour.g &&
               prims[0].colour.b == kLimbColour.b);
+}
+GST_END_TEST;
+
+// The golden-angle sequence: ids next to each other are far apart in hue.
+GST_START_TEST(test_render_id_hues_golden_angle) {
+  for (int id = 0; id < 1000; ++id) {
+    const double h = pose::hue_degrees(pose::id_colour(id));
+    const double d1 = pose::hue_distance(h, pose::hue_degrees(pose::id_colour(id + 1)));
+    const double d2 = pose::hue_distance(h, pose::hue_degrees(pose::id_colour(id + 2)));
+    const double d3 = pose::hue_distance(h, pose::hue_degrees(pose::id_colour(id + 3)));
+    // 137.5, 85.0 and 52.5 degrees, less the rounding to 8-bit RGB.
+    fail_unless(d1 >= 136 && d2 >= 84 && d3 >= 51, "ids %d..%d: hue steps %.1f %.1f %.1f", id,
+                id + 3, d1, d2, d3);
+  }
+}
+GST_END_TEST;
+
+// People in view together get far-apart hues, whatever their ids; an id keeps
+// its colour.
+GST_START_TEST(test_render_id_colours_in_view) {
+  const auto hue = [](const pose::RenderPerson &p) {
+    fail_unless(p.colour.has_value(), "id %d got no colour", p.id);
+    return pose::hue_degrees(*p.colour);
+  };
+  const auto person = [](int id) {
+    pose::RenderPerson p = two_point_person(10, 10, 20, 20);
+    p.id = id;
+    return p;
+  };
+  // The pair: ids 10 and 36 are 25 degrees apart on the golden-angle
+  // sequence (two greens); seen together they must not be.
+  fail_unless(pose::hue_distance(pose::hue_degrees(pose::id_colour(10)),
+                                 pose::hue_degrees(pose::id_colour(36))) < 30);
+  pose::IdColours colours;
+  std::vector<pose::RenderPerson> frame = {person(10), person(36)};
+  colours.assign(frame);
+  const double h10 = hue(frame[0]), h36 = hue(frame[1]);
+  fail_unless(pose::hue_distance(h10, h36) >= pose::IdColours::kMinHueGap,
+              "ids 10 and 36 in view together: hues %.1f and %.1f", h10, h36);
+  // The first id seen keeps its golden-angle colour.
+  fail_unless(pose::hue_distance(h10, pose::hue_degrees(pose::id_colour(10))) < 1);
+  // Later frames, in another order, with others: the same colours.
+  std::vector<pose::RenderPerson> later = {person(5), person(36), person(-1), person(10)};
+  colours.assign(later);
+  fail_unless(pose::hue_distance(hue(later[1]), h36) < 1 &&
+              pose::hue_distance(hue(later[3]), h10) < 1);
+  fail_unless(!later[2].colour.has_value());  // untracked: part colours
+
+  // A crowd arriving one per frame, all in view at the end (ids that come
+  // close on the golden-angle sequence among them): every pair at least
+  // 180 / 7 degrees apart (8 people: the gap that can always be had).
+  pose::IdColours crowd_colours;
+  const int ids[] = {10, 36, 23, 49, 2, 31, 57, 15};
+  std::vector<pose::RenderPerson> crowd;
+  for (int id : ids) {
+    crowd.push_back(person(id));
+    crowd_colours.assign(crowd);
+  }
+  for (size_t i = 0; i < crowd.size(); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      const double d = pose::hue_distance(hue(crowd[i]), hue(crowd[j]));
+      fail_unless(d >= 180.0 / 7 - 0.5, "ids %d and %d in view together: %.1f degrees apart",
+                  crowd[i].id, crowd[j].id, d);
+    }
+  // Memory is bounded.
+  for (int id = 0; id < 5000; ++id) {
+    std::vector<pose::RenderPerson> one = {person(1000 + id)};
+    crowd_colours.assign(one);
+  }
+  fail_unless(crowd_colours.remembered() <= pose::IdColours::kRemembered);
+}
+GST_END_TEST;
+
+namespace {
+
+// The id label's box and text primitives of a single person.
+void label_primitives(const std::vector<pose::Primitive> &prims, pose::Primitive &box,
+                      pose::Primitive &text) {
+  bool found = false;
+  for (size_t i = 0; i + 1 < prims.size(); ++i)
+    if (prims[i].kind == pose::Primitive::Kind::kRect && prims[i].thickness < 0 &&
+        prims[i + 1].kind == pose::Primitive::Kind::kText) {
+      box = prims[i];
+      text = prims[i + 1];
+      found = true;
+    }
+  fail_unless(found, "no label (filled box, then text) among the primitives");
+}
+
+struct LabelPixels {
+  cv::Rect box;
+  int box_pixels = 0, text_pixels = 0, other_pixels = 0;
+  int text_rows = 0;  // rows from the first to the last with text pixels
+  pose::Rgb box_colour{0, 0, 0}, text_colour{0, 0, 0};
+};
+
+// Draws one person with the id label on a grey RGB frame and classifies the
+// pixels inside the label's box.
+LabelPixels draw_label(const pose::RenderPerson &p, int w, int h,
+                       const pose::RenderParams &params) {
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar::all(128));
+  pose::Canvas canvas = pose::Canvas::packed(img, 0, 1, 2);  // RGB
+  const auto &coco = pose::model_def(pose::ModelType::kCoco18);
+  const auto prims = pose::build_primitives(coco, {p}, w, h, params);
+  fail_unless(pose::draw_primitives(canvas, prims, 1.0).ok());
+  pose::Primitive box, text;
+  label_primitives(prims, box, text);
+  LabelPixels out;
+  out.box = cv::Rect(cv::Point(int(box.a.x), int(box.a.y)),
+                     cv::Point(int(box.b.x) + 1, int(box.b.y) + 1));
+  out.box_colour = box.colour;
+  out.text_colour = text.colour;
+  fail_unless((out.box & cv::Rect(0, 0, w, h)) == out.box, "label box outside the frame");
+  int first = -1, last = -1;
+  for (int y = out.box.y; y < out.box.br().y; ++y)
+    for (int x = out.box.x; x < out.box.br().x; ++x) {
+      const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+      if (v[0] == box.colour.r && v[1] == box.colour.g && v[2] == box.colour.b) {
+        ++out.box_pixels;
+      } else if (v[0] == text.colour.r && v[1] == text.colour.g && v[2] == text.colour.b) {
+        ++out.text_pixels;
+        if (first < 0) first = y;
+        last = y;
+      } else {
+        ++out.other_pixels;
+      }
+    }
+  out.text_rows = first < 0 ? 0 : last - first + 1;
+  return out;
+}
+
+}  // namespace
+
+// Labels: two colours only, text against box at a WCAG contrast of 4.5 or
+// more, for light and dark person colours.
+GST_START_TEST(test_render_id_label_contrast) {
+  pose::RenderParams params;
+  params.draw_ids = true;
+  params.colour_by = pose::ColourBy::kId;
+  // Ids whose golden-angle colours run from dark (blue) to light (yellow, cyan).
+  for (int id = 0; id < 12; ++id) {
+    pose::RenderPerson p = two_point_person(120, 100, 160, 260);
+    p.id = id;
+    const LabelPixels l = draw_label(p, 320, 320, params);
+    const pose::Rgb want = pose::id_colour(id);
+    fail_unless(l.box_colour.r == want.r && l.box_colour.g == want.g && l.box_colour.b == want.b,
+                "id %d: the label box is not the person's colour", id);
+    fail_unless_equals_int(l.other_pixels, 0);
+    const double contrast = pose::contrast_ratio(l.box_colour, l.text_colour);
+    fail_unless(contrast >= pose::kMinLabelContrast, "id %d: label contrast %.2f", id, contrast);
+    const int area = l.box.area();
+    fail_unless(l.text_pixels >= area / 12 && l.box_pixels >= area / 3,
+                "id %d: %d text and %d box pixels of %d", id, l.text_pixels, l.box_pixels, area);
+  }
+  // The far people ("32", "44"): 40 px tall on 1280x720, still a
+  // legible label (digits at least 14 px tall) with the promised contrast.
+  pose::RenderPerson far_person = two_point_person(600, 300, 610, 340);
+  far_person.id = 44;
+  const LabelPixels far = draw_label(far_person, 1280, 720, params);
+  fail_unless(far.text_rows >= pose::kMinLabelHeight, "far label text %d rows", far.text_rows);
+  fail_unless(pose::contrast_ratio(far.box_colour, far.text_colour) >= pose::kMinLabelContrast);
+  // In part colours too (the box takes the person's box colour).
+  params.colour_by = pose::ColourBy::kPart;
+  const LabelPixels part = draw_label(far_person, 1280, 720, params);
+  fail_unless(pose::contrast_ratio(part.box_colour, part.text_colour) >= pose::kMinLabelContrast);
+}
+GST_END_TEST;
+
+// Labels grow with the person; near the top edge they stay inside the frame.
+GST_START_TEST(test_render_id_label_scales_with_person) {
+  pose::RenderParams params;
+  params.draw_ids = true;
+  pose::RenderPerson small = two_point_person(300, 200, 310, 260);  // 60 px tall
+  pose::RenderPerson tall = two_point_person(300, 60, 320, 460);    // 400 px tall
+  small.id = tall.id = 32;
+  const LabelPixels s = draw_label(small, 640, 480, params);
+  const LabelPixels t = draw_label(tall, 640, 480, params);
+  fail_unless(s.text_rows >= pose::kMinLabelHeight, "small person's label: %d rows", s.text_rows);
+  // 12 % of 400 px: 48 px digits, against the 14 px minimum of the small one.
+  fail_unless(t.text_rows >= 44 && t.text_rows >= 3 * s.text_rows - 4,
+              "label rows: %d for 400 px, %d for 60 px", t.text_rows, s.text_rows);
+  fail_unless(t.box.height >= 3 * s.box.height - 6);
+  // Touching the top: the label is moved down into the frame, whole.
+  pose::RenderPerson top = two_point_person(5, 0, 15, 60);
+  top.id = 7;
+  const LabelPixels tp = draw_label(top, 640, 480, params);
+  fail_unless(tp.box.y >= 0 && tp.box.x >= 0 && tp.text_pixels > 0);
 }
 GST_END_TEST;
 
@@ -482,6 +669,54 @@ GST_START_TEST(test_element_color_by_id) {
 }
 GST_END_TEST;
 
+// The element remembers ids across frames: two people in view together get
+// hues far apart (on the pixels), and each keeps its colour on the next frame.
+GST_START_TEST(test_element_color_by_id_people_in_view) {
+  GstHarness *h = gst_harness_new("poseoverlay");
+  g_object_set(h->element, "line-thickness", 3, "point-radius", 1, NULL);
+  gst_util_set_object_arg(G_OBJECT(h->element), "color-by", "id");
+  gst_harness_set_src_caps_str(h, "video/x-raw,format=RGB,width=160,height=120,framerate=30/1");
+  GstVideoInfo info;
+  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_RGB, kW, kH);
+  std::vector<int> first[2];
+  for (int frame_no = 0; frame_no < 2; ++frame_no) {
+    GstBuffer *in = black_frame(&info);
+    GstPoseMeta *meta = gst_buffer_add_pose_meta_from_name(in, "coco-18", kW, kH);
+    // Two adjacent people, ids 10 and 36 (the same green on the golden-angle
+    // sequence alone); on the second frame listed the other way round.
+    const int ids[2] = {frame_no == 0 ? 10 : 36, frame_no == 0 ? 36 : 10};
+    for (int i = 0; i < 2; ++i) {
+      const float y = ids[i] == 10 ? 40.f : 80.f;
+      const guint p = gst_pose_meta_add_person(meta, 0, 1.f);
+      GstPoseKeypoint a = {20, y, 0.9f, TRUE}, b = {140, y, 0.9f, TRUE};
+      fail_unless(gst_pose_meta_set_keypoint(meta, p, kNeck, &a));
+      fail_unless(gst_pose_meta_set_keypoint(meta, p, kRShoulder, &b));
+      gst_pose_meta_set_person_id(meta, p, ids[i]);
+    }
+    fail_unless_equals_int(gst_harness_push(h, in), GST_FLOW_OK);
+    GstBuffer *out = gst_harness_pull(h);
+    GstVideoFrame frame;
+    fail_unless(gst_video_frame_map(&frame, &info, out, GST_MAP_READ));
+    const std::vector<int> p10 = pixel(&frame, 80, 40), p36 = pixel(&frame, 80, 80);
+    gst_video_frame_unmap(&frame);
+    gst_buffer_unref(out);
+    const auto rgb = [](const std::vector<int> &v) {
+      return pose::Rgb{uint8_t(v[0]), uint8_t(v[1]), uint8_t(v[2])};
+    };
+    const double d = pose::hue_distance(pose::hue_degrees(rgb(p10)), pose::hue_degrees(rgb(p36)));
+    fail_unless(d >= pose::IdColours::kMinHueGap, "frame %d: ids 10 and 36 %.1f degrees apart",
+                frame_no, d);
+    if (frame_no == 0) {
+      first[0] = p10;
+      first[1] = p36;
+    } else {
+      fail_unless(p10 == first[0] && p36 == first[1], "an id changed colour between frames");
+    }
+  }
+  gst_harness_teardown(h);
+}
+GST_END_TEST;
+
 GST_START_TEST(test_element_meta_size_rescaled) {
   // The meta refers to a 80x60 frame: coordinates are scaled to 160x120.
   GstHarness *h = gst_harness_new("poseoverlay");
@@ -569,6 +804,10 @@ static Suite *poseoverlay_suite(void) {
   tcase_add_test(core, test_render_ids_and_boxes);
   tcase_add_test(core, test_render_yuv_colours);
   tcase_add_test(core, test_render_colour_by_id);
+  tcase_add_test(core, test_render_id_hues_golden_angle);
+  tcase_add_test(core, test_render_id_colours_in_view);
+  tcase_add_test(core, test_render_id_label_contrast);
+  tcase_add_test(core, test_render_id_label_scales_with_person);
   tcase_add_test(core, test_render_bad_canvas);
   tcase_add_test(core, test_render_channel_view);
   suite_add_tcase(s, core);
@@ -579,6 +818,7 @@ static Suite *poseoverlay_suite(void) {
   tcase_add_test(el, test_element_render_threshold_property);
   tcase_add_test(el, test_element_meta_size_rescaled);
   tcase_add_test(el, test_element_color_by_id);
+  tcase_add_test(el, test_element_color_by_id_people_in_view);
   tcase_add_test(el, test_element_show_channel);
   tcase_add_test(el, test_element_show_channel_out_of_range);
   suite_add_tcase(s, el);
