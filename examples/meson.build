@@ -31,3 +31,17 @@ if mosquitto_dep.found() and is_variable('test_env') and get_option('b_sanitize'
     timeout : 300,
     is_parallel : false)
 endif
+
+# Every example-program command that README.md, docs/USAGE.md, examples/*.md
+# and the examples' own comments show, run as written from the source root in
+# a clean environment (tests/examples/test_doc_commands.py). Not in a sanitizer
+# build: Python and meson devenv cannot load an ASan-built plugin.
+if rtsp_server_dep.found() and get_option('b_sanitize') == 'none' and get_option('tests').allowed()
+  test('test_doc_commands', find_program('/usr/bin/python3'),
+    args : [files('../tests/examples/test_doc_commands.py'), meson.project_build_root(),
+            meson.project_source_root()],
+    depends : [gstpose_plugin],
+    timeout : 300,
+    is_parallel : false,
+    suite : ['launch-lines'])
+endif
