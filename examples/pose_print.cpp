@@ -1,7 +1,8 @@
 // pose_print: runs pose estimation on a video and prints the people of each
 // frame, read from the GstPoseMeta in a pad probe.
 //
-//   pose_print [VIDEO] [MAX_FRAMES]     (MAX_FRAMES 0 or none: every frame)
+//   build/examples/pose_print [VIDEO] [MAX_FRAMES]
+//     (MAX_FRAMES: at most that many frames; 0 or none: every frame)
 //
 // The pipeline is filesrc ! decodebin ! videoconvert ! posepaf ! poseparse !
 // fakesink; the probe sits on the fakesink's sink pad, so it sees every frame

@@ -2,7 +2,7 @@
 // a live camera would: every frame it processes is sent at once, re-timestamped
 // with the time it entered the pipeline.
 //
-//   rtsp_serve_pose [--address ADDR] [--port PORT] [--loop] [VIDEO] [PORT]
+//   build/examples/rtsp_serve_pose [--address ADDR] [--port PORT] [--loop] [VIDEO] [PORT]
 //     (defaults: 127.0.0.1, 8554, play once, the shared video; the port may be
 //     given either way)
 //   then: gst-launch-1.0 rtspsrc location=rtsp://127.0.0.1:8554/pose latency=200 ! decodebin ! autovideosink
