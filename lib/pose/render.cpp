@@ -152,8 +152,8 @@ void IdColours::assign(std::vector<RenderPerson> &people) {
     }
     // Its own golden-angle hue if that is clear of everyone in view, else the
     // golden-angle step farthest from them. n hues in view leave a gap of
-    // 360 / n at least, whose middle is 180 / n from both ends: the 64 steps
-    // (about 6 degrees apart) come within a few degrees of that.
+    // 360 / n at least, whose middle is 180 / n from both ends: 64 golden-angle
+    // steps leave no gap wider than about 9 degrees, so one is near it.
     constexpr int kSteps = 64;
     double best = golden_hue(p.id), best_gap = gap_to_view(best);
     for (int k = 1; k < kSteps && best_gap < kMinHueGap; ++k) {
