@@ -31,8 +31,10 @@
  * live camera however slow the network is; `qos=false` processes every frame.
  * LATENCY queries get upstream's latency plus the measured inference time
  * (the median of the last 15 frames that ran the network, nothing before the
- * first), and a LATENCY message is posted when it moves by more than a
- * quarter, so that the application recalculates the pipeline latency.
+ * first), and a LATENCY message is posted when it changes enough to matter,
+ * with hysteresis (the first estimate; then up by 25 % and 2 ms, or down to
+ * 60 %, for 5 frames in a row, at most once per 30 frames), so that the
+ * application recalculates the pipeline latency without doing it all the time.
  * docs/USAGE.md has the RTSP recipe (leaky queue, rtspsrc latency).
  *
  * Frames in parallel: with #GstPosePaf:parallel-frames N > 1 (auto: 2 for
@@ -79,6 +81,7 @@
 #include "pose/model_presets.h"
 #include "pose/models.h"
 #include "pose/net_runner.h"
+#include "pose/run_stats.h"
 #include "pose_parse_defaults.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
@@ -333,6 +336,8 @@ enum {
   PROP_OUTPUT_CHANNELS,
   PROP_ACTIVE_MODEL_TYPE,
   PROP_INFERENCE_TIME,
+  PROP_INSTANCE,
+  PROP_STATS,
 };
 
 #define DEFAULT_MODEL GST_POSE_PAF_MODEL_DEFAULT
@@ -377,6 +382,7 @@ struct Settings {
   guint inference_interval = DEFAULT_INFERENCE_INTERVAL;
   GstPosePafResizeMode resize_mode = DEFAULT_RESIZE_MODE;
   GstPosePafPixelScaling pixel_scaling = DEFAULT_PIXEL_SCALING;
+  std::string instance;  // empty: this element's own network
 };
 
 // A preset measured at its own size (model=accurate) runs at it unless the
@@ -493,6 +499,27 @@ struct GstPosePafPrivate {
     clear_last();
     ran_any = false;
   }
+  // Leaves the network: a shared instance's stream is closed (its waiting
+  // frames cancelled) and the instance freed if this was its last element.
+  void release_network() {
+    if (pool && stream) pool->close_stream(stream);
+    stream = 0;
+    live = false;
+    pool.reset();
+    shared.reset();
+    instance_creator.clear();
+    runner.reset();
+  }
+  // Under `lock`.
+  void count_processed() {
+    std::lock_guard<std::mutex> g(lock);
+    ++frames_processed;
+  }
+  void reset_counters() {
+    frames_in = frames_processed = frames_inferred = dropped_qos = dropped_deadline = 0;
+    networks_loaded = 0;
+    forward_ms.clear();
+  }
   // The network in use (the pool's first when frames run in parallel).
   const pose::NetRunner *active_runner() const { return pool ? &pool->runner() : runner.get(); }
 
@@ -502,9 +529,19 @@ struct GstPosePafPrivate {
   GstPoseModelType active_model_type = GST_POSE_MODEL_TYPE_COCO_18;
   double inference_ms = 0.0;
   LatencyEstimate latency;
-  GstClockTime reported_latency = 0;  // last answered to a LATENCY query, or announced
+  GstClockTime reported_latency = 0;         // last answered to a LATENCY query, or announced
+  pose::LatencyHysteresis latency_announce;  // when a LATENCY message is worth posting
   // Between a successful start() and stop(): READY-only settings are refused.
   bool running = false;
+  // The counters of the `stats` property (docs/ELEMENTS.md), since start().
+  guint64 frames_in = 0;         // buffers that reached posepaf
+  guint64 frames_processed = 0;  // pushed on with a tensor (run or stale)
+  guint64 frames_inferred = 0;   // ran the network
+  guint64 dropped_qos = 0;       // late at a sink (QoS events)
+  guint64 dropped_deadline = 0;  // shared instance, live: replaced or past the deadline
+  guint networks_loaded = 0;     // 1 when this start() loaded a network
+  std::shared_ptr<pose::InferencePool> stats_pool;  // the pool in use, for `stats`
+  pose::RecentDurations forward_ms;                 // the forward alone, last 128 frames
 
   // Streaming-thread state (start/stop/set_caps/transform_ip only).
   std::unique_ptr<pose::NetRunner> runner;  // parallel-frames 1
@@ -523,7 +560,13 @@ struct GstPosePafPrivate {
   // Frames in parallel (parallel-frames > 1): the upstream thread submits
   // frames to the pool, the output task (on the source pad) waits for each in
   // order and pushes it. Guarded by out_lock; out_cond signals every change.
-  std::unique_ptr<pose::InferencePool> pool;
+  // With `instance` the pool is the shared network's (kept alive by `shared`),
+  // fed through this element's own stream.
+  std::shared_ptr<pose::InferencePool> pool;
+  std::shared_ptr<pose::SharedNetwork> shared;
+  std::string instance_creator;              // who made the shared network
+  pose::InferencePool::StreamId stream = 0;  // 0: the pool's own queue (parallel-frames)
+  bool live = false;                         // upstream is live (asked at the first frame)
   std::mutex out_lock;
   std::condition_variable out_cond;
   std::deque<std::unique_ptr<PendingFrame>> pending;  // in frame order
@@ -807,16 +850,141 @@ static void discard_pending(GstPosePaf *self);
 
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
+// What start() loads: one runner (one frame at a time), or a pool of them
+// (frames in parallel, or always for a shared instance).
+struct LoadedNetwork {
+  std::unique_ptr<pose::NetRunner> runner;
+  std::unique_ptr<pose::InferencePool> pool;
+  int channels = 0;
+};
+
+// Loads the network, probes it and, for frames in parallel (or
+// `always_pool`), makes the workers; element errors say what failed.
+static bool load_network(GstPosePaf *self, const Settings &s, const pose::RunnerConfig &cfg,
+                         const pose::LoadOptions &load, bool always_pool, LoadedNetwork *out) {
+  // Frames in parallel: each worker gets its share of the cores.
+  const guint frames = parallel_frames_of(s);
+  pose::RunnerConfig worker_cfg = cfg;
+  if (frames > 1 && cfg.threads == 0)
+    worker_cfg.threads = std::max(1, static_cast<int>(g_get_num_processors() / frames));
+  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, worker_cfg, load);
+  if (!runner) return false;
+  int channels = 0;
+  const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
+  if (!type) return false;
+  log_network(self, s, cfg, *runner, channels, *type);
+  // auto: frames in parallel on oneDNN only (auto may have fallen back to OpenCV DNN).
+  const bool parallel =
+      frames > 1 && (s.parallel_frames > 1 || runner->engine_name() == std::string("onednn"));
+  if (parallel || always_pool) {
+    std::vector<std::unique_ptr<pose::NetRunner>> runners;
+    runners.push_back(std::move(runner));
+    // The others share the first one's graph and build their engines on
+    // their first frame (each in its own thread, beside the others).
+    for (guint i = 1; parallel && i < frames; ++i) {
+      std::string error;
+      std::unique_ptr<pose::NetRunner> more = runners.front()->another(&error);
+      if (!more) {
+        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"),
+                          ("parallel-frames=%u: %s", frames, error.c_str()));
+        return false;
+      }
+      runners.push_back(std::move(more));
+    }
+    out->pool = std::make_unique<pose::InferencePool>(std::move(runners));
+  } else {
+    out->runner = std::move(runner);
+  }
+  GST_INFO_OBJECT(self, "%u frame(s) in parallel, %d thread(s) each", parallel ? frames : 1u,
+                  parallel ? worker_cfg.threads : cfg.threads);
+  out->channels = channels;
+  return true;
+}
+
+static std::string enum_nick(GType type, int value) {
+  GEnumValue *v = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(type)), value);
+  return v ? v->value_nick : std::to_string(value);
+}
+
+// The settings that make a network what it is (everything start() turns into
+// the runner and its workers), as the user names them: a shared instance
+// takes them from its first element and refuses an element that differs.
+static pose::InstanceSettings instance_settings_of(const Settings &s) {
+  char gap[G_ASCII_DTOSTR_BUF_SIZE];
+  g_ascii_dtostr(gap, sizeof gap, s.scale_gap);
+  return {
+      {"model-file", s.model_file},
+      {"model-config", s.model_config},
+      {"engine", enum_nick(gst_pose_paf_engine_get_type(), s.engine)},
+      {"precision", enum_nick(gst_pose_paf_precision_get_type(), s.precision)},
+      {"net-width", std::to_string(s.net_width)},
+      {"net-height", std::to_string(s.net_height)},
+      {"scale-number", std::to_string(s.scale_number)},
+      {"scale-gap", gap},
+      {"device", enum_nick(gst_pose_paf_device_get_type(), s.device)},
+      {"threads", std::to_string(s.threads)},
+      {"parallel-frames", std::to_string(s.parallel_frames)},
+      {"resize-mode", enum_nick(gst_pose_paf_resize_mode_get_type(), s.resize_mode)},
+      {"pixel-scaling", enum_nick(gst_pose_paf_pixel_scaling_get_type(), s.pixel_scaling)},
+      {"input-quantization",
+       enum_nick(gst_pose_paf_input_quantization_get_type(), s.input_quantization)},
+      {"model-type", enum_nick(gst_pose_paf_model_type_get_type(), s.model_type)},
+  };
+}
+
+// `instance` set: the process's network of that name, loaded now by this
+// element if it is the first (its settings then define it), else shared when
+// the settings agree, else an element error naming both settings.
+static bool join_instance(GstPosePaf *self, const Settings &s, const pose::RunnerConfig &cfg,
+                          const pose::LoadOptions &load, int *channels) {
+  GstPosePafPrivate *priv = self->priv;
+  gchar *name = gst_object_get_name(GST_OBJECT(self));
+  const std::string who = name ? name : "posepaf";
+  g_free(name);
+  std::string error;
+  auto make = [&](std::string *) -> std::shared_ptr<pose::SharedNetwork> {
+    LoadedNetwork net;
+    if (!load_network(self, s, cfg, load, true, &net)) return nullptr;  // error posted
+    auto shared = std::make_shared<pose::SharedNetwork>();
+    shared->pool = std::move(net.pool);
+    shared->output_channels = net.channels;
+    return shared;
+  };
+  pose::InstanceRegistry<pose::SharedNetwork>::Lease lease =
+      pose::shared_networks().acquire(s.instance, who, instance_settings_of(s), make, &error);
+  if (!lease.object) {
+    if (!error.empty())
+      GST_ELEMENT_ERROR(
+          self, RESOURCE, SETTINGS,
+          ("posepaf instance \"%s\" already runs other network settings", s.instance.c_str()),
+          ("%s; give this element the same settings or another instance name", error.c_str()));
+    return false;
+  }
+  priv->shared = lease.object;
+  // Aliasing: the pool lives as long as the shared network does.
+  priv->pool = std::shared_ptr<pose::InferencePool>(priv->shared, priv->shared->pool.get());
+  priv->instance_creator = lease.creator;
+  priv->networks_loaded = lease.created ? 1 : 0;
+  *channels = priv->shared->output_channels;
+  GST_INFO_OBJECT(self, "instance '%s' (%s by %s): %zu worker(s)", s.instance.c_str(),
+                  lease.created ? "loaded" : "shared, loaded", lease.creator.c_str(),
+                  priv->pool->workers());
+  return true;
+}
+
 static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   GstPosePaf *self = GST_POSE_PAF(trans);
   GstPosePafPrivate *priv = self->priv;
   Settings s = priv->snapshot();
   apply_preset_size(&s);
-  priv->pool.reset();
-  priv->runner.reset();
+  priv->release_network();
   priv->forget_last();
   priv->frame_index = 0;
   set_flushing(self, false);
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    priv->reset_counters();
+  }
 
   const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
   if (!check_model_file_set(self, s, preset)) return FALSE;
@@ -830,49 +998,34 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->parse_defaults = network ? network->parse : pose::PresetParseThresholds();
   priv->parse_defaults_sent = false;
   apply_process_settings(cfg);
-  // Frames in parallel: each worker gets its share of the cores.
-  const guint frames = parallel_frames_of(s);
-  pose::RunnerConfig worker_cfg = cfg;
-  if (frames > 1 && cfg.threads == 0)
-    worker_cfg.threads = std::max(1, static_cast<int>(g_get_num_processors() / frames));
   const pose::LoadOptions load = load_options_of(s, preset, network);
-  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, worker_cfg, load);
-  if (!runner) return FALSE;
   int channels = 0;
-  const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
-  if (!type) return FALSE;
-  log_network(self, s, cfg, *runner, channels, *type);
-  // auto: frames in parallel on oneDNN only (auto may have fallen back to OpenCV DNN).
-  const bool parallel =
-      frames > 1 && (s.parallel_frames > 1 || runner->engine_name() == std::string("onednn"));
-  if (parallel) {
-    std::vector<std::unique_ptr<pose::NetRunner>> runners;
-    runners.push_back(std::move(runner));
-    // The others share the first one's graph and build their engines on
-    // their first frame (each in its own thread, beside the others).
-    for (guint i = 1; i < frames; ++i) {
-      std::string error;
-      std::unique_ptr<pose::NetRunner> more = runners.front()->another(&error);
-      if (!more) {
-        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Could not set up the pose network"),
-                          ("parallel-frames=%u: %s", frames, error.c_str()));
-        return FALSE;
-      }
-      runners.push_back(std::move(more));
-    }
-    priv->pool = std::make_unique<pose::InferencePool>(std::move(runners));
+  if (s.instance.empty()) {
+    LoadedNetwork net;
+    if (!load_network(self, s, cfg, load, false, &net)) return FALSE;
+    priv->pool = std::move(net.pool);
+    priv->runner = std::move(net.runner);
+    priv->networks_loaded = 1;
+    channels = net.channels;
+  } else if (!join_instance(self, s, cfg, load, &channels)) {
+    return FALSE;
   }
-  GST_INFO_OBJECT(self, "%u frame(s) in parallel, %d thread(s) each", parallel ? frames : 1u,
-                  parallel ? worker_cfg.threads : cfg.threads);
+  // Probed already by whoever loaded the network: the same answer here.
+  const std::optional<pose::ModelType> type = skeleton_of(self, s, channels);
+  if (!type) {
+    priv->release_network();
+    return FALSE;
+  }
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->output_channels = static_cast<guint>(channels);
     priv->active_model_type = static_cast<GstPoseModelType>(*type);
     priv->latency.reset();
     priv->reported_latency = 0;
+    priv->latency_announce.reset();
     priv->running = true;
+    priv->stats_pool = priv->pool;
   }
-  if (!parallel) priv->runner = std::move(runner);
   return TRUE;
 }
 
@@ -925,11 +1078,15 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
       // flush reach downstream (its push returns FLUSHING), then wait for
       // the task to stop.
       set_flushing(self, true);
+      // This stream's frames waiting in a shared instance go now (the output
+      // task may be waiting for one of them).
+      if (priv->stream) priv->pool->cancel_waiting(priv->stream);
       const gboolean ok = parent->sink_event(trans, event);
       gst_pad_pause_task(GST_BASE_TRANSFORM_SRC_PAD(trans));
       return ok;
     }
     if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) {
+      if (priv->stream) priv->pool->cancel_waiting(priv->stream);
       discard_pending(self);
       set_flushing(self, false);
     } else if (GST_EVENT_IS_SERIALIZED(event)) {
@@ -978,6 +1135,7 @@ static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection dire
   {
     std::lock_guard<std::mutex> g(priv->lock);
     own = priv->reported_latency = priv->latency.value();
+    priv->latency_announce.reported(static_cast<double>(own) / GST_MSECOND);
   }
   GST_DEBUG_OBJECT(trans,
                    "latency: upstream min %" GST_TIME_FORMAT " + inference %" GST_TIME_FORMAT,
@@ -986,10 +1144,12 @@ static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection dire
   return TRUE;
 }
 
-// After an inference: the estimate takes the frame; when it has moved a
-// quarter away from the value last reported (or announced), a LATENCY message
-// asks the pipeline to query again (not on every frame: each query
-// redistributes the latency, and an application may not answer at all).
+// After an inference: the estimate takes the frame; when it has left the
+// band around the value last reported (or announced) for long enough
+// (pose::LatencyHysteresis: up 25 % and 2 ms, or down to 60 %, for 5 frames
+// in a row, at most once per 30 frames), a LATENCY message asks the pipeline
+// to query again. Not more often: each query redistributes the latency of a
+// live pipeline, and an application may not answer at all.
 static void update_latency(GstPosePaf *self, GstClockTime frame_time) {
   GstPosePafPrivate *priv = self->priv;
   bool changed = false;
@@ -997,8 +1157,7 @@ static void update_latency(GstPosePaf *self, GstClockTime frame_time) {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->latency.add(frame_time);
     const GstClockTime now = priv->latency.value();
-    const double told = static_cast<double>(priv->reported_latency);
-    changed = now > 1.25 * told || now < 0.75 * told;
+    changed = priv->latency_announce.update(static_cast<double>(now) / GST_MSECOND);
     if (changed) priv->reported_latency = now;
   }
   if (changed)
@@ -1048,7 +1207,7 @@ static GstFlowReturn map_frame(GstPosePaf *self, GstBuffer *buf, GstVideoFrame *
 }
 
 static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64 index,
-                        GstClockTime took);
+                        GstClockTime took, GstClockTime forward);
 
 // Runs the network on the frame and keeps its tensor as the last one.
 static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
@@ -1072,14 +1231,15 @@ static GstFlowReturn infer(GstPosePaf *self, GstBuffer *buf, guint64 index) {
                       ("%s", error.c_str()));
     return GST_FLOW_ERROR;
   }
-  keep_result(self, result, index, elapsed_since(t0));
+  const GstClockTime took = elapsed_since(t0);
+  keep_result(self, result, index, took, took);
   return GST_FLOW_OK;
 }
 
 // The tensor of frame `index` becomes the last one (what the frames that do
 // not run carry), and its time goes into the latency estimate.
 static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64 index,
-                        GstClockTime took) {
+                        GstClockTime took, GstClockTime forward) {
   GstPosePafPrivate *priv = self->priv;
   // The GBytes owns a header of the result matrix, so the tensor is shared
   // by every meta that refers to it without another copy.
@@ -1094,6 +1254,8 @@ static void keep_result(GstPosePaf *self, const pose::RunResult &result, guint64
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->inference_ms = static_cast<double>(took) / GST_MSECOND;
+    ++priv->frames_inferred;
+    priv->forward_ms.add(static_cast<double>(forward) / GST_MSECOND);
   }
   update_latency(self, took);
 }
@@ -1159,6 +1321,24 @@ static GstFlowReturn prepare_frame(GstPosePaf *self, guint *interval, GstPoseMod
   return GST_FLOW_OK;
 }
 
+// Counts the frames that reach posepaf, and those the base class drops as
+// late (QoS) before anything else sees them.
+static GstFlowReturn gst_pose_paf_submit_input_buffer(GstBaseTransform *trans, gboolean discont,
+                                                      GstBuffer *input) {
+  GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    ++priv->frames_in;
+  }
+  const GstFlowReturn ret = GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)
+                                ->submit_input_buffer(trans, discont, input);
+  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED || (ret == GST_FLOW_OK && !trans->queued_buf)) {
+    std::lock_guard<std::mutex> g(priv->lock);
+    ++priv->dropped_qos;
+  }
+  return ret;
+}
+
 static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
   GstPosePaf *self = GST_POSE_PAF(trans);
   GstPosePafPrivate *priv = self->priv;
@@ -1172,7 +1352,9 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
     const GstFlowReturn ret = infer(self, buf, index);
     if (ret != GST_FLOW_OK) return ret;
   }
-  return attach_meta(self, buf, type, !run);
+  const GstFlowReturn ret = attach_meta(self, buf, type, !run);
+  if (ret == GST_FLOW_OK) priv->count_processed();
+  return ret;
 }
 
 /* --- Frames in parallel (parallel-frames > 1) ----------------------------
@@ -1186,6 +1368,38 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
  * overtakes a frame; a flush drops the frames in flight. */
 
 static void output_loop(gpointer data);
+
+// A live frame in a shared instance is dropped when a newer frame of its
+// stream arrives before a worker took it, or when it has waited this long.
+static constexpr auto kLiveMaxWait = std::chrono::seconds(1);
+
+// Shared instance: this element's stream, opened at its first frame, when
+// it is known whether upstream is live (a live stream keeps one frame waiting:
+// the newest).
+static void open_stream(GstPosePaf *self) {
+  GstPosePafPrivate *priv = self->priv;
+  if (!priv->shared || priv->stream) return;
+  GstQuery *q = gst_query_new_latency();
+  gboolean live = FALSE;
+  if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(GST_BASE_TRANSFORM(self)), q))
+    gst_query_parse_latency(q, &live, nullptr, nullptr);
+  gst_query_unref(q);
+  priv->live = live;
+  pose::InferencePool::StreamOptions options;
+  options.max_waiting = live ? 1 : 0;
+  priv->stream = priv->pool->open_stream(options);
+  GST_INFO_OBJECT(self, "stream %" G_GUINT64_FORMAT " of instance '%s' (%s)",
+                  static_cast<guint64>(priv->stream), priv->snapshot().instance.c_str(),
+                  live ? "live: the newest frame waits, older ones are dropped" : "not live");
+}
+
+// Frames this element may have between submit and push before the upstream
+// thread waits: one per worker; a live stream in a shared instance gets room
+// for the frames its queue drops (they are dropped, not waited for).
+static size_t frames_in_flight(GstPosePafPrivate *priv) {
+  const size_t workers = priv->pool->workers();
+  return priv->stream && priv->live ? 2 * workers + 2 : workers;
+}
 
 static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBuffer **outbuf) {
   GstPosePaf *self = GST_POSE_PAF(trans);
@@ -1203,14 +1417,15 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     gst_buffer_unref(in);
     return prepared;
   }
+  open_stream(self);
   {
     // Room for one more. With every worker taken the upstream thread waits
     // here, so frames back up upstream (where a leaky queue drops them), not
     // in posepaf.
     std::unique_lock<std::mutex> l(priv->out_lock);
-    priv->out_cond.wait(l, [priv] {
-      return priv->flushing || priv->out_ret != GST_FLOW_OK ||
-             priv->pending.size() < priv->pool->workers();
+    const size_t room = frames_in_flight(priv);
+    priv->out_cond.wait(l, [priv, room] {
+      return priv->flushing || priv->out_ret != GST_FLOW_OK || priv->pending.size() < room;
     });
     if (priv->flushing || priv->out_ret != GST_FLOW_OK) {
       gst_buffer_unref(in);
@@ -1226,7 +1441,13 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     const GstFlowReturn mapped = map_frame(self, p->buffer, &p->frame, &view);
     if (mapped != GST_FLOW_OK) return mapped;
     p->mapped = true;
-    p->job = priv->pool->submit(view);
+    if (!priv->stream)
+      p->job = priv->pool->submit(view);
+    else if (priv->live)
+      p->job =
+          priv->pool->submit(priv->stream, view, pose::InferencePool::Clock::now() + kLiveMaxWait);
+    else
+      p->job = priv->pool->submit(priv->stream, view);
   }
   {
     std::lock_guard<std::mutex> l(priv->out_lock);
@@ -1243,19 +1464,49 @@ static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
   GstPosePafPrivate *priv = self->priv;
   if (p->job) {
     const pose::InferencePool::Outcome &o = p->job->wait();
+    if (o.cancelled) return GST_FLOW_FLUSHING;  // a flush or stop took it
+    if (o.dropped) {
+      GST_DEBUG_OBJECT(self, "frame %" G_GUINT64_FORMAT " %s", p->index, o.error.c_str());
+      return GST_BASE_TRANSFORM_FLOW_DROPPED;
+    }
     if (!o.ok) {
       GST_ELEMENT_ERROR(self, STREAM, FAILED, ("Pose network failed on a frame"),
                         ("%s", o.error.c_str()));
       return GST_FLOW_ERROR;
     }
-    keep_result(self, o.result, p->index, static_cast<GstClockTime>(o.took.count()));
+    keep_result(self, o.result, p->index, static_cast<GstClockTime>(o.took.count()),
+                static_cast<GstClockTime>(o.forward.count()));
   }
+  // A frame skipped by inference-interval after a dropped one, with no
+  // tensor before it: dropped too.
+  if (!priv->last_bytes && priv->stream) return GST_BASE_TRANSFORM_FLOW_DROPPED;
   if (!priv->last_bytes) {  // cannot happen: the first frame of a stretch runs
     GST_ELEMENT_ERROR(self, STREAM, FAILED, ("No pose tensor for a frame"), (nullptr));
     return GST_FLOW_ERROR;
   }
   p->unmap();
   return attach_meta(self, p->buffer, p->type, !p->job);
+}
+
+// A frame the shared instance dropped (live: replaced by a newer one, or past
+// its deadline): counted, and a QoS message as for a frame late at a sink.
+static void post_dropped(GstPosePaf *self, GstBuffer *buf) {
+  GstPosePafPrivate *priv = self->priv;
+  GstBaseTransform *trans = GST_BASE_TRANSFORM(self);
+  guint64 processed, dropped;
+  {
+    std::lock_guard<std::mutex> g(priv->lock);
+    ++priv->dropped_deadline;
+    processed = priv->frames_processed;
+    dropped = priv->dropped_deadline + priv->dropped_qos;
+  }
+  const GstClockTime ts = GST_BUFFER_PTS(buf);
+  const GstClockTime running = gst_segment_to_running_time(&trans->segment, GST_FORMAT_TIME, ts);
+  const GstClockTime stream_time = gst_segment_to_stream_time(&trans->segment, GST_FORMAT_TIME, ts);
+  GstMessage *m = gst_message_new_qos(GST_OBJECT(self), priv->live, running, stream_time, ts,
+                                      GST_BUFFER_DURATION(buf));
+  gst_message_set_qos_stats(m, GST_FORMAT_BUFFERS, processed, dropped);
+  gst_element_post_message(GST_ELEMENT(self), m);
 }
 
 // The output task: one frame per iteration, in order. Pauses itself when
@@ -1280,7 +1531,13 @@ static void output_loop(gpointer data) {
   }
   priv->out_cond.notify_all();  // room for the next frame
   GstFlowReturn ret = finish_frame(self, p.get());
-  if (ret == GST_FLOW_OK) ret = gst_pad_push(srcpad, p->take_buffer());
+  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED) {
+    post_dropped(self, p->buffer);
+    ret = GST_FLOW_OK;
+  } else if (ret == GST_FLOW_OK) {
+    priv->count_processed();
+    ret = gst_pad_push(srcpad, p->take_buffer());
+  }
   p.reset();
   {
     std::lock_guard<std::mutex> l(priv->out_lock);
@@ -1343,14 +1600,17 @@ static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
 
 static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
+  // A shared instance's other streams go on: only this element's frames are
+  // cancelled, and the network is freed with its last element.
+  if (priv->pool && priv->stream) priv->pool->cancel_waiting(priv->stream);
   discard_pending(GST_POSE_PAF(trans));
-  priv->pool.reset();
-  priv->runner.reset();
+  priv->release_network();
   priv->forget_last();
   priv->last = pose::RunResult();
   priv->have_info = false;
   std::lock_guard<std::mutex> g(priv->lock);
   priv->running = false;
+  priv->stats_pool.reset();
   return TRUE;
 }
 
@@ -1439,10 +1699,36 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
     case PROP_PIXEL_SCALING:
       s.pixel_scaling = static_cast<GstPosePafPixelScaling>(g_value_get_enum(value));
       break;
+    case PROP_INSTANCE: {
+      const gchar *v = g_value_get_string(value);
+      s.instance = v ? v : "";
+      break;
+    }
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
       break;
   }
+}
+
+// The `stats` property (docs/ELEMENTS.md, "posepaf statistics"). Under priv->lock.
+static GstStructure *stats_of(GstPosePafPrivate *priv) {
+  const pose::InferencePool *pool = priv->stats_pool.get();
+  const guint workers = pool ? static_cast<guint>(pool->workers()) : (priv->running ? 1 : 0);
+  const guint streams =
+      priv->stats_pool && !priv->settings.instance.empty() ? priv->stats_pool->streams() : 0;
+  return gst_structure_new(
+      "application/x-posepaf-stats", "frames-in", G_TYPE_UINT64, priv->frames_in,
+      "frames-processed", G_TYPE_UINT64, priv->frames_processed, "frames-inferred", G_TYPE_UINT64,
+      priv->frames_inferred, "frames-dropped", G_TYPE_UINT64,
+      priv->dropped_qos + priv->dropped_deadline, "frames-dropped-qos", G_TYPE_UINT64,
+      priv->dropped_qos, "frames-dropped-deadline", G_TYPE_UINT64, priv->dropped_deadline,
+      "inference-time-last", G_TYPE_DOUBLE, priv->inference_ms, "inference-time-p50", G_TYPE_DOUBLE,
+      priv->forward_ms.quantile(0.5), "inference-time-p95", G_TYPE_DOUBLE,
+      priv->forward_ms.quantile(0.95), "networks-loaded", G_TYPE_UINT, priv->networks_loaded,
+      "workers", G_TYPE_UINT, workers, "instance", G_TYPE_STRING, priv->settings.instance.c_str(),
+      "instance-creator", G_TYPE_STRING, priv->instance_creator.c_str(), "instance-streams",
+      G_TYPE_UINT, streams, "instance-networks-made", G_TYPE_UINT,
+      static_cast<guint>(pose::shared_networks().made()), nullptr);
 }
 
 static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *value,
@@ -1510,6 +1796,12 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
       break;
     case PROP_INFERENCE_TIME:
       g_value_set_double(value, priv->inference_ms);
+      break;
+    case PROP_INSTANCE:
+      g_value_set_string(value, s.instance.c_str());
+      break;
+    case PROP_STATS:
+      g_value_take_boxed(value, stats_of(priv));
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -1690,6 +1982,26 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
                           "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
                           G_MAXDOUBLE, 0.0, ro));
 
+  g_object_class_install_property(
+      gobject_class, PROP_INSTANCE,
+      g_param_spec_string(
+          "instance", "Instance",
+          "Share one loaded network and one inference pool with every posepaf of the process "
+          "that has the same name (empty: this element's own). The first element's model "
+          "settings define it; an element whose settings differ fails to start, naming both. "
+          "Frames of the elements are taken in turn; a live stream's frame waits at most 1 s "
+          "and only its newest frame waits (older ones are dropped, counted and posted as QoS)",
+          "", ready));
+  g_object_class_install_property(
+      gobject_class, PROP_STATS,
+      g_param_spec_boxed(
+          "stats", "Statistics",
+          "Counters since start: frames-in, frames-processed, frames-inferred, frames-dropped "
+          "(-qos, -deadline), inference-time-last/-p50/-p95 (ms, the forward alone, last 128 "
+          "frames), networks-loaded (1 if this element loaded its network), workers, instance, "
+          "instance-creator, instance-streams, instance-networks-made (docs/ELEMENTS.md)",
+          GST_TYPE_STRUCTURE, ro));
+
   gst_element_class_set_static_metadata(
       element_class, "PAF pose network", "Filter/Analyzer/Video",
       "Runs an OpenPose-style Part Affinity Field network and attaches its output tensor",
@@ -1702,6 +2014,7 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_paf_sink_event);
   trans_class->query = GST_DEBUG_FUNCPTR(gst_pose_paf_query);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_paf_transform_ip);
+  trans_class->submit_input_buffer = GST_DEBUG_FUNCPTR(gst_pose_paf_submit_input_buffer);
   trans_class->generate_output = GST_DEBUG_FUNCPTR(gst_pose_paf_generate_output);
   element_class->change_state = GST_DEBUG_FUNCPTR(gst_pose_paf_change_state);
   trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_paf_stop);

@@ -3,7 +3,7 @@ pose_core_sources = []
 foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
                 'tflite_import', 'tflite_reader', 'render', 'opencl_postprocess', 'model_presets',
-                'inference_pool',
+                'inference_pool', 'shared_instance',
                 'json_scan']
   pose_core_sources += files(name + '.cpp')
 endforeach

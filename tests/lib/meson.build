@@ -8,7 +8,7 @@ pose_field_renderer_dep = declare_dependency(link_with : pose_field_renderer,
   dependencies : [pose_core_dep])
 
 foreach t : ['test_models', 'test_geometry', 'test_peaks', 'test_limbs',
-             'test_association', 'test_parse', 'test_track']
+             'test_association', 'test_parse', 'test_track', 'test_shared_instance']
   exe = executable(t, t + '.cpp',
     dependencies : [pose_field_renderer_dep, gtest_dep])
   test(t, exe, env : test_env, suite : 'core')
