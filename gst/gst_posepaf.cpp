@@ -482,7 +482,10 @@ struct PendingFrame {
 // The element's C++ state (docs/ARCHITECTURE.md, "Element private state"):
 // created in _init, deleted in finalize, so constructors and destructors run.
 struct GstPosePafPrivate {
-  ~GstPosePafPrivate() { clear_last(); }
+  ~GstPosePafPrivate() {
+    clear_last();
+    gst_caps_replace(&refused_caps, nullptr);
+  }
 
   Settings snapshot() {
     std::lock_guard<std::mutex> g(lock);
@@ -547,6 +550,7 @@ struct GstPosePafPrivate {
   std::unique_ptr<pose::NetRunner> runner;  // parallel-frames 1
   GstVideoInfo info;
   bool have_info = false;
+  GstCaps *refused_caps = nullptr;  // the last caps set_caps refused (its error posted)
   guint64 frame_index = 0;
   // Which frames run the network (inference-interval), decided on arrival.
   bool ran_any = false;
@@ -980,6 +984,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->release_network();
   priv->forget_last();
   priv->frame_index = 0;
+  gst_caps_replace(&priv->refused_caps, nullptr);
   set_flushing(self, false);
   {
     std::lock_guard<std::mutex> g(priv->lock);
@@ -1034,28 +1039,41 @@ static gboolean gst_pose_paf_set_caps(GstBaseTransform *trans, GstCaps *incaps,
   GstPosePaf *self = GST_POSE_PAF(trans);
   GstPosePafPrivate *priv = self->priv;
   GstVideoInfo info;
-  if (!gst_video_info_from_caps(&info, incaps)) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Unsupported video caps"),
-                      ("cannot parse caps %" GST_PTR_FORMAT, incaps));
-    return FALSE;
-  }
-  if (GST_VIDEO_INFO_WIDTH(&info) <= 0 || GST_VIDEO_INFO_HEIGHT(&info) <= 0) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("Video frames have no size"),
-                      ("caps %" GST_PTR_FORMAT " give a zero-sized frame", incaps));
-    return FALSE;
-  }
-  // The network size follows from the frame size with net-width=-1: a size
-  // the runner would refuse (or could not allocate) fails negotiation, with the
-  // reason, rather than the first frame.
+  std::string refused, why;
   std::string size_error;
-  if (priv->active_runner() &&
-      !pose::net_input_size(priv->active_runner()->config(),
-                            {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)},
-                            &size_error)) {
-    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The frame size does not fit the network settings"),
-                      ("%s", size_error.c_str()));
+  if (!gst_video_info_from_caps(&info, incaps)) {
+    refused = "Unsupported video caps";
+    gchar *c = gst_caps_to_string(incaps);
+    why = std::string("cannot parse caps ") + c;
+    g_free(c);
+  } else if (GST_VIDEO_INFO_WIDTH(&info) <= 0 || GST_VIDEO_INFO_HEIGHT(&info) <= 0) {
+    refused = "Video frames have no size";
+    gchar *c = gst_caps_to_string(incaps);
+    why = std::string("caps ") + c + " give a zero-sized frame";
+    g_free(c);
+  } else if (priv->active_runner() &&
+             !pose::net_input_size(priv->active_runner()->config(),
+                                   {GST_VIDEO_INFO_WIDTH(&info), GST_VIDEO_INFO_HEIGHT(&info)},
+                                   &size_error)) {
+    // The network size follows from the frame size with net-width=-1: a size
+    // the runner would refuse (or could not allocate) fails negotiation, with
+    // the reason, rather than the first frame.
+    refused = "The frame size does not fit the network settings";
+    why = size_error;
+  }
+  if (!refused.empty()) {
+    // Upstream may offer the same caps again and again (a source retries
+    // negotiation while its pad is marked for reconfiguration: 2 to 8 times
+    // measured with videotestsrc): the error is posted once per caps.
+    if (priv->refused_caps && gst_caps_is_equal(priv->refused_caps, incaps)) {
+      GST_DEBUG_OBJECT(self, "caps refused again (error already posted): %" GST_PTR_FORMAT, incaps);
+      return FALSE;
+    }
+    gst_caps_replace(&priv->refused_caps, incaps);
+    GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("%s", refused.c_str()), ("%s", why.c_str()));
     return FALSE;
   }
+  gst_caps_replace(&priv->refused_caps, nullptr);
   priv->info = info;
   priv->have_info = true;
   // A tensor of the old geometry must not be carried onto new frames.

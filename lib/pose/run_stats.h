@@ -72,8 +72,7 @@ class LatencyHysteresis {
       if (estimate_ms <= 0) return false;
       return announce(estimate_ms);
     }
-    const bool rise =
-        estimate_ms > reported_ms_ * kRise && estimate_ms - reported_ms_ > kRiseMinMs;
+    const bool rise = estimate_ms > reported_ms_ * kRise && estimate_ms - reported_ms_ > kRiseMinMs;
     const bool fall = estimate_ms < reported_ms_ * kFall;
     outside_ = rise || fall ? outside_ + 1 : 0;
     if (outside_ >= kSustain && since_last_ >= kMinSpacing) return announce(estimate_ms);

@@ -6,7 +6,8 @@ check_deps = [gstcheck_dep, gst_dep, gstbase_dep, gstvideo_dep, gstapp_dep, gstp
 foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_poseparse',
              'test_poseparse_device', 'test_posemeta', 'test_poseoverlay', 'test_pipeline',
              'test_launch_lines', 'test_rtsp', 'test_payloaders', 'test_posetrack',
-             'test_openpose_export', 'test_hostile_input', 'test_state_cycles']
+             'test_openpose_export', 'test_hostile_input', 'test_state_cycles',
+             'test_posepaf_instance']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : check_deps + (t in ['test_rtsp', 'test_launch_lines'] ? [dependency('gstreamer-rtsp-server-1.0')] : []))

@@ -243,13 +243,14 @@ TEST(InstanceRegistry, ConcurrentUsersMakeOneObject) {
     threads.emplace_back([&, i] {
       std::string error;
       got[i] = registry
-                   .acquire("cams", "posepaf" + std::to_string(i), settings("a.xml", "368"),
-                            [&](std::string *) {
-                              ++made;
-                              std::this_thread::sleep_for(std::chrono::milliseconds(20));
-                              return std::make_shared<Network>(&alive);
-                            },
-                            &error)
+                   .acquire(
+                       "cams", "posepaf" + std::to_string(i), settings("a.xml", "368"),
+                       [&](std::string *) {
+                         ++made;
+                         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                         return std::make_shared<Network>(&alive);
+                       },
+                       &error)
                    .object;
     });
   for (auto &t : threads) t.join();
