@@ -46,10 +46,19 @@
  * frame more of latency; parallel-frames=1 processes one frame at a time in
  * the upstream thread.
  *
+ * One network for many streams: every posepaf of the process with the same
+ * #GstPosePaf:instance shares one loaded network and inference pool; the first
+ * element's settings define it, an element whose settings differ fails to
+ * start naming both. Frames are taken round-robin among the elements; a live
+ * stream keeps only its newest frame waiting (at most 1 s), older ones are
+ * dropped, counted and posted as QoS messages. #GstPosePaf:stats counts frames
+ * in, processed, inferred and dropped, and the inference time (docs/ELEMENTS.md).
+ *
  * Metadata written: #GstPoseTensorMeta (one per buffer; `stale` is %TRUE on the
  * frames in between when #GstPosePaf:inference-interval > 1). Read: none.
- * Bus messages: none besides errors (missing/corrupt model, bad net size, a
- * model whose output fits no known skeleton).
+ * Bus messages: errors (missing/corrupt model, bad net size, a model whose
+ * output fits no known skeleton, a conflicting instance; a refused frame size
+ * once per caps), LATENCY (see above), QOS for each frame dropped.
  *
  * ## Example launch lines
  * |[

@@ -19,3 +19,10 @@ benchmark('bench_track', bench_track_exe, env : test_env, timeout : 300)
 bench_engines_exe = executable('bench_engines', 'bench_engines.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_core_dep, benchmark_dep])
+
+# bench_batch: batching frames of several streams into one forward against
+# forwards side by side (docs/PERFORMANCE.md, "Batching across streams").
+# A measurement program, not a test (each case loads the default model).
+executable('bench_batch', 'bench_batch.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, benchmark_dep])

@@ -67,7 +67,8 @@ std::vector<cv::Mat> test_frames() {
   out.push_back(g_p3);
   out.push_back(flipped);
   cv::Mat moved = cv::Mat::zeros(g_p3.size(), g_p3.type());
-  g_p3(cv::Rect(0, 0, g_p3.cols - 40, g_p3.rows)).copyTo(moved(cv::Rect(40, 0, g_p3.cols - 40, g_p3.rows)));
+  g_p3(cv::Rect(0, 0, g_p3.cols - 40, g_p3.rows))
+      .copyTo(moved(cv::Rect(40, 0, g_p3.cols - 40, g_p3.rows)));
   out.push_back(moved);
   return out;
 }
@@ -81,7 +82,8 @@ std::vector<float> tensor_of(GstBuffer *out) {
 double max_abs_diff(const std::vector<float> &a, const std::vector<float> &b) {
   if (a.size() != b.size()) return 1e9;
   double d = 0;
-  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, static_cast<double>(std::fabs(a[i] - b[i])));
+  for (size_t i = 0; i < a.size(); ++i)
+    d = std::max(d, static_cast<double>(std::fabs(a[i] - b[i])));
   return d;
 }
 
@@ -202,7 +204,8 @@ GST_START_TEST(test_conflicting_settings_are_an_error_naming_both) {
       nullptr);
   fail_unless(pipe != nullptr);
   GstStateChangeReturn r = gst_element_set_state(pipe, GST_STATE_PAUSED);
-  if (r == GST_STATE_CHANGE_ASYNC) r = gst_element_get_state(pipe, nullptr, nullptr, 30 * GST_SECOND);
+  if (r == GST_STATE_CHANGE_ASYNC)
+    r = gst_element_get_state(pipe, nullptr, nullptr, 30 * GST_SECOND);
   fail_unless_equals_int(r, GST_STATE_CHANGE_FAILURE);
   GstBus *bus = gst_element_get_bus(pipe);
   GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
@@ -313,7 +316,8 @@ GST_START_TEST(test_steady_run_posts_few_latency_messages) {
     gst_element_set_bus(paf, bus);
     cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
     const int kFrames = 150;
-    for (int i = 0; i < kFrames; ++i) gst_buffer_unref(gst_harness_push_and_pull(h, bgr_buffer(frame)));
+    for (int i = 0; i < kFrames; ++i)
+      gst_buffer_unref(gst_harness_push_and_pull(h, bgr_buffer(frame)));
     guint messages = 0;
     while (GstMessage *m = gst_bus_pop_filtered(bus, GST_MESSAGE_LATENCY)) {
       ++messages;
