@@ -20,6 +20,13 @@ bench_engines_exe = executable('bench_engines', 'bench_engines.cpp',
   include_directories : [config_inc, test_common_inc],
   dependencies : [pose_core_dep, benchmark_dep])
 
+# bench_batch: batching frames of several streams into one forward against
+# forwards side by side (docs/PERFORMANCE.md, "Batching across streams").
+# A measurement program, not a test (each case loads the default model).
+executable('bench_batch', 'bench_batch.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep, benchmark_dep])
+
 # bench_landmarks: one hand and one face (crop, MediaPipe network, mapping)
 # per engine (docs/HANDS_FACES.md). Needs models/mediapipe-tfjs.
 bench_landmarks_exe = executable('bench_landmarks', 'bench_landmarks.cpp',
