@@ -9,6 +9,8 @@
 #    pixels and in hand sizes.
 # Usage: bash scripts/measure-landmarks.sh [frames] (default 100), from the
 # repository root after `ninja -C build` and scripts/fetch-model.sh.
+# HAND_PROPS and FACE_PROPS add properties to posehand and poseface
+# (e.g. HAND_PROPS=max-people=2).
 set -euo pipefail
 frames=${1:-100}
 video=../shared/data/video/video.avi
@@ -24,7 +26,7 @@ run() {  # name, middle
   python3 -c "print('$1: %d frames in %.1f s, %.2f fps' % ($frames, $end - $start, $frames / ($end - $start)))"
 }
 run body ""
-run hands-faces "! posehand ! poseface"
+run hands-faces "! posehand ${HAND_PROPS:-} ! poseface ${FACE_PROPS:-}"
 python3 - out/landmarks-hands-faces.jsonl <<'PY'
 import json, math, statistics, sys
 frames = [json.loads(l) for l in open(sys.argv[1])]
