@@ -48,6 +48,7 @@ declare -A target_srcs=(
   [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/json_scan.cpp"
   [fuzz_tf_graph_patch]="lib/pose/tf_graph_patch.cpp"
   [fuzz_tflite_import]="lib/pose/tflite_import.cpp lib/pose/tflite_reader.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
+  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/json_scan.cpp"
 )
 if [[ -f lib/pose/net/openvino_ir.h && -f tests/fuzz/fuzz_openvino_ir.cpp ]]; then
   target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp"
