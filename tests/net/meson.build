@@ -33,6 +33,10 @@ test_inference_pool = executable('test_inference_pool', 'test_inference_pool.cpp
 test('test_inference_pool', test_inference_pool, env : test_env, suite : 'net', timeout : 300)
 
 if benchmark_dep.found()
+  # The TF.js landmark models' bare forward on each engine (docs/TFJS.md).
+  bench_tfjs = executable('bench_tfjs', 'bench_tfjs.cpp',
+    include_directories : [config_inc, test_common_inc],
+    dependencies : [benchmark_dep, pose_core_dep])
   bench_net = executable('bench_net', 'bench_net.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : [benchmark_dep, pose_core_dep, gstpose_dep, gst_dep, gstvideo_dep, gstapp_dep])

@@ -793,6 +793,42 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
     return r;
   };
 
+  // Activation `a` of tensor `src` (of `c` channels) as a step of its own:
+  // a prelu primitive, or an eltwise one. Returns the output tensor.
+  auto activation_step = [&](int src, const Activation &a, int c) {
+    if (a.kind == ActivationKind::kPrelu) {
+      memory slopes = prelu_slopes(eng, a, c);
+      const memory::desc w_md = slopes.get_desc();
+      dnnl::prelu_forward::desc d(dnnl::prop_kind::forward_inference, tensors[src].md, w_md);
+      dnnl::prelu_forward::primitive_desc pd(d, base_attr, eng);
+      note_scratch(pd.scratchpad_desc());
+      memory w = slopes;
+      if (!(pd.weights_desc() == w_md)) {
+        w = memory(pd.weights_desc(), eng);
+        dnnl::reorder(slopes, w).execute(strm, slopes, w);
+        strm.wait();
+      }
+      const int dst = add_tensor(pd.dst_desc());
+      Step &s = add_step(dnnl::prelu_forward(pd), "prelu");
+      use(s, DNNL_ARG_SRC, src, false);
+      s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
+      use(s, DNNL_ARG_DST, dst, true);
+      return dst;
+    }
+    dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
+    float alpha, beta;
+    eltwise_of(a, &alg, &alpha, &beta);
+    dnnl::eltwise_forward::desc d(dnnl::prop_kind::forward_inference, alg, tensors[src].md, alpha,
+                                  beta);
+    dnnl::eltwise_forward::primitive_desc pd(d, base_attr, eng);
+    note_scratch(pd.scratchpad_desc());
+    const int dst = add_tensor(pd.dst_desc());
+    Step &s = add_step(dnnl::eltwise_forward(pd), "activation");
+    use(s, DNNL_ARG_SRC, src, false);
+    use(s, DNNL_ARG_DST, dst, true);
+    return dst;
+  };
+
   int current = g.output;
   try {
     for (size_t oi = 0; oi < ops.size(); ++oi) {
@@ -942,35 +978,56 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
                   out_range = nullptr;
           }
           const bool per_channel_out = out_range && !out_range->channel_lo.empty();
-          dnnl::primitive_attr attr = fresh_attr();
-          if (u8_conv) {
-            std::vector<float> sc = out_scales;
-            if (out_range)
-              for (int o = 0; o < oc; ++o) sc[o] /= out_steps[o];
-            attr.set_output_scales(1 << 1, sc);
-            if (src_zero_point > 0) attr.set_zero_points(DNNL_ARG_SRC, 0, {src_zero_point});
-          }
-          dnnl::post_ops po;
+          // The convolution with the post-ops op.post[0, n_post).
           std::vector<std::pair<int, memory> > post_args;  // PReLU slopes
-          for (const PostOp &p : op.post) {
-            if (p.sum) {
-              po.append_sum(1.f);
-            } else if (out_range && p.act.kind == ActivationKind::kClip) {
-              if (!per_channel_out)
-                append_eltwise(po,
-                               Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
-            } else {
-              append_eltwise(po, p.act, &eng, oc, &post_args);
-            }
-          }
-          attr.set_post_ops(po);
           const memory::desc dst_final =
               out_range ? memory::desc(dims4(oc, oh, ow), dt::u8, tag::nhwc) : dst_md;
-          dnnl::convolution_forward::desc d(dnnl::prop_kind::forward_inference,
-                                            dnnl::algorithm::convolution_direct, src_md, w_any,
-                                            bias_md, dst_final, {n.stride_h, n.stride_w},
-                                            {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
-          dnnl::convolution_forward::primitive_desc pd(d, attr, eng);
+          auto conv_pd = [&](size_t n_post) {
+            dnnl::primitive_attr attr = fresh_attr();
+            if (u8_conv) {
+              std::vector<float> sc = out_scales;
+              if (out_range)
+                for (int o = 0; o < oc; ++o) sc[o] /= out_steps[o];
+              attr.set_output_scales(1 << 1, sc);
+              if (src_zero_point > 0) attr.set_zero_points(DNNL_ARG_SRC, 0, {src_zero_point});
+            }
+            dnnl::post_ops po;
+            post_args.clear();
+            for (size_t k = 0; k < n_post; ++k) {
+              const PostOp &p = op.post[k];
+              if (p.sum) {
+                po.append_sum(1.f);
+              } else if (out_range && p.act.kind == ActivationKind::kClip) {
+                if (!per_channel_out)
+                  append_eltwise(
+                      po, Activation::clip(p.act.lo / out_steps[0], p.act.hi / out_steps[0]));
+              } else {
+                append_eltwise(po, p.act, &eng, oc, &post_args);
+              }
+            }
+            attr.set_post_ops(po);
+            dnnl::convolution_forward::desc d(dnnl::prop_kind::forward_inference,
+                                              dnnl::algorithm::convolution_direct, src_md, w_any,
+                                              bias_md, dst_final, {n.stride_h, n.stride_w},
+                                              {n.dilation_h - 1, n.dilation_w - 1}, {t, l}, {b, r});
+            return dnnl::convolution_forward::primitive_desc(d, attr, eng);
+          };
+          size_t n_post = op.post.size();
+          dnnl::convolution_forward::primitive_desc pd = conv_pd(n_post);
+          // oneDNN 2.6's jit convolutions take no PReLU post-op: with one, its
+          // reference convolution runs (facemesh: 164 of 168 ms of CPU per
+          // forward, one thread). The PReLU and what follows it then run as
+          // steps of their own (a sum never follows it: see add_of_conv).
+          const auto first_prelu = std::find_if(
+              op.post.begin(), op.post.end(),
+              [](const PostOp &p) { return !p.sum && p.act.kind == ActivationKind::kPrelu; });
+          if (first_prelu != op.post.end() &&
+              std::string(pd.impl_info_str()).rfind("ref", 0) == 0) {
+            n_post = static_cast<size_t>(first_prelu - op.post.begin());
+            for (size_t k = n_post; k < op.post.size(); ++k)
+              if (op.post[k].sum) throw std::runtime_error("a residual sum after a PReLU");
+            pd = conv_pd(n_post);
+          }
           note_scratch(pd.scratchpad_desc());
           // Weights: reordered once into the layout the kernel wants.
           memory w_src(w_user, eng, u8_conv ? static_cast<void *>(wq.data()) : op.weights.data());
@@ -1008,7 +1065,10 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           s.const_args.emplace_back(DNNL_ARG_BIAS, bm);
           for (auto &a : post_args) s.const_args.push_back(a);
           use(s, DNNL_ARG_DST, dst, true);
-          tensor_of_op[oi] = dst;
+          int out_value = dst;
+          for (size_t k = n_post; k < op.post.size(); ++k)
+            out_value = activation_step(out_value, op.post[k].act, oc);
+          tensor_of_op[oi] = out_value;
           break;
         }
         case OpKind::kChannelAffine:
@@ -1353,39 +1413,7 @@ bool OneDnnEngine::Impl::build(const Graph &g, int in_w, int in_h, std::string *
           break;
         }
         case OpKind::kActivation: {
-          const int src = value(n.inputs[0]);
-          if (n.activation.kind == ActivationKind::kPrelu) {
-            memory slopes = prelu_slopes(eng, n.activation, oc);
-            const memory::desc w_md = slopes.get_desc();
-            dnnl::prelu_forward::desc d(dnnl::prop_kind::forward_inference, tensors[src].md, w_md);
-            dnnl::prelu_forward::primitive_desc pd(d, base_attr, eng);
-            note_scratch(pd.scratchpad_desc());
-            memory w = slopes;
-            if (!(pd.weights_desc() == w_md)) {
-              w = memory(pd.weights_desc(), eng);
-              dnnl::reorder(slopes, w).execute(strm, slopes, w);
-              strm.wait();
-            }
-            const int dst = add_tensor(pd.dst_desc());
-            Step &s = add_step(dnnl::prelu_forward(pd), "prelu");
-            use(s, DNNL_ARG_SRC, src, false);
-            s.const_args.emplace_back(DNNL_ARG_WEIGHTS, w);
-            use(s, DNNL_ARG_DST, dst, true);
-            tensor_of_op[oi] = dst;
-            break;
-          }
-          dnnl::algorithm alg = dnnl::algorithm::eltwise_linear;
-          float alpha, beta;
-          eltwise_of(n.activation, &alg, &alpha, &beta);
-          dnnl::eltwise_forward::desc d(dnnl::prop_kind::forward_inference, alg, tensors[src].md,
-                                        alpha, beta);
-          dnnl::eltwise_forward::primitive_desc pd(d, base_attr, eng);
-          note_scratch(pd.scratchpad_desc());
-          const int dst = add_tensor(pd.dst_desc());
-          Step &s = add_step(dnnl::eltwise_forward(pd), "activation");
-          use(s, DNNL_ARG_SRC, src, false);
-          use(s, DNNL_ARG_DST, dst, true);
-          tensor_of_op[oi] = dst;
+          tensor_of_op[oi] = activation_step(value(n.inputs[0]), n.activation, oc);
           break;
         }
       }
