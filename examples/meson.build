@@ -15,19 +15,37 @@ if rtsp_server_dep.found()
   executable('rtsp_serve_pose', 'rtsp_serve_pose.cpp',
     cpp_args : example_args,
     dependencies : [gst_dep, gstapp_dep, rtsp_server_dep])
+  # A plain looping camera (no pose processing) for tests and benchmarks.
+  rtsp_camera_exe = executable('rtsp_camera', 'rtsp_camera.cpp',
+    cpp_args : example_args,
+    dependencies : [gst_dep, gstapp_dep, rtsp_server_dep])
 endif
 
-# Many cameras, one broker: the consumer side of examples/many_cameras.sh.
+# Many cameras, one broker: the consumer side of gst-pose-run --mqtt.
 if mosquitto_dep.found()
   pose_mqtt_consumer = executable('pose_mqtt_consumer', 'pose_mqtt_consumer.cpp',
     dependencies : [mosquitto_dep, jsonglib_dep, dependency('glib-2.0'), thread_dep])
 endif
-# Not in a sanitizer build: gst-launch-1.0 cannot load an ASan-built plugin.
-if mosquitto_dep.found() and is_variable('test_env') and get_option('b_sanitize') == 'none'
-  test('test_many_cameras', find_program('/usr/bin/python3'),
-    args : [files('../tests/examples/test_many_cameras.py'), pose_mqtt_consumer],
-    depends : [gstpose_plugin],
-    env : test_env,
-    timeout : 300,
-    is_parallel : false)
+
+# gst-pose-run with the real parts (tests/run/): a real gst-rtsp-server per
+# camera (rtsp_camera), a camera's server killed and restarted, mosquitto
+# restarted, /metrics scraped, SIGTERM and the recordings, bad configurations.
+# Not in a sanitizer build (the runner loads the plugin; rtsp_camera is plain).
+if is_variable('gst_pose_run_exe') and is_variable('rtsp_camera_exe') and is_variable('test_env') and get_option('b_sanitize') == 'none'
+  test('test_run_config', find_program('/usr/bin/python3'),
+    args : [files('../tests/run/test_run_config.py'), gst_pose_run_exe],
+    depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
+  test('test_run_cameras', find_program('/usr/bin/python3'),
+    args : [files('../tests/run/test_run_cameras.py'), gst_pose_run_exe, rtsp_camera_exe],
+    depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
+  if mosquitto_dep.found()
+    # docs/USAGE.md's broker, consumer and runner commands.
+    test('test_pose_mqtt_consumer', find_program('/usr/bin/python3'),
+      args : [files('../tests/examples/test_pose_mqtt_consumer.py'), pose_mqtt_consumer,
+              gst_pose_run_exe],
+      depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
+    test('test_run_mqtt', find_program('/usr/bin/python3'),
+      args : [files('../tests/run/test_run_mqtt.py'), gst_pose_run_exe, rtsp_camera_exe],
+      depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
+  endif
 endif

@@ -178,6 +178,8 @@ enum {
   PROP_MQTT_FIRST,  // qos ... auth-failure (posemeta_mqtt.h)
   PROP_KEYPOINT_SCALE = PROP_MQTT_FIRST + kPoseMetaMqttPropertyCount,
   PROP_PART_CANDIDATES,
+  PROP_SOURCE_FRAMES,
+  PROP_APPEND,
 };
 
 #define DEFAULT_MODE GST_POSE_META_MODE_EXPORT
@@ -188,6 +190,8 @@ enum {
 #define DEFAULT_SOURCE nullptr
 #define DEFAULT_KEYPOINT_SCALE GST_POSE_KEYPOINT_SCALE_PIXELS
 #define DEFAULT_PART_CANDIDATES FALSE
+#define DEFAULT_SOURCE_FRAMES FALSE
+#define DEFAULT_APPEND FALSE
 
 namespace {
 
@@ -205,6 +209,9 @@ struct Settings {
   // format=openpose export
   GstPoseKeypointScale keypoint_scale = DEFAULT_KEYPOINT_SCALE;
   bool part_candidates = DEFAULT_PART_CANDIDATES;
+  // The buffer offset is the source's frame counter: write source_frame and dropped.
+  bool source_frames = DEFAULT_SOURCE_FRAMES;
+  bool append = DEFAULT_APPEND;  // format=json file: add to its end instead of replacing it
 };
 
 }  // namespace
@@ -218,6 +225,9 @@ struct GstPoseMetaElementPrivate {
   FILE *file = nullptr;
   bool file_is_stdout = false;
   guint64 frame = 0;
+  // source-frames: the previous message's source frame, for "dropped".
+  bool have_source_frame = false;
+  guint64 last_source_frame = 0;
   GstVideoInfo info;
   bool have_info = false;
   // Imported frames: a holder buffer per frame index carrying the meta.
@@ -443,7 +453,7 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
     priv->file_is_stdout = true;
     return true;
   }
-  priv->file = g_fopen(s.location.c_str(), "wb");
+  priv->file = g_fopen(s.location.c_str(), s.append ? "ab" : "wb");
   if (!priv->file) {
     GST_ELEMENT_ERROR(
         self, RESOURCE, OPEN_WRITE,
@@ -639,6 +649,7 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
     priv->active = priv->settings;
   }
   priv->frame = 0;
+  priv->have_source_frame = false;
   priv->have_info = false;
   priv->input_known = false;
   priv->input_path.clear();
@@ -740,6 +751,26 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
                                                          priv->active.layout.c_str(), width, height,
                                                          priv->source.c_str(), g_get_real_time())
                          : nullptr;
+  if (json_line && priv->active.source_frames && GST_BUFFER_OFFSET_IS_VALID(buf)) {
+    // Members added at the end of the object (gst-pose/1 only gains members):
+    // the source's own counter, and how many of its frames never reached this
+    // element since the previous message (0 for the first message).
+    const guint64 source_frame = GST_BUFFER_OFFSET(buf);
+    const guint64 dropped = priv->have_source_frame && source_frame > priv->last_source_frame
+                                ? source_frame - priv->last_source_frame - 1
+                                : 0;
+    priv->have_source_frame = true;
+    priv->last_source_frame = source_frame;
+    const size_t n = strlen(json_line);
+    if (n > 0 && json_line[n - 1] == '}') {
+      json_line[n - 1] = '\0';
+      gchar *longer = g_strdup_printf("%s,\"source_frame\":%" G_GUINT64_FORMAT
+                                      ",\"dropped\":%" G_GUINT64_FORMAT "}",
+                                      json_line, source_frame, dropped);
+      g_free(json_line);
+      json_line = longer;
+    }
+  }
   GstFlowReturn ret = GST_FLOW_OK;
   if (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
       priv->active.format == GST_POSE_META_FORMAT_OPENPOSE && !priv->active.location.empty())
@@ -816,6 +847,12 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
     case PROP_PART_CANDIDATES:
       s.part_candidates = g_value_get_boolean(value);
       break;
+    case PROP_SOURCE_FRAMES:
+      s.source_frames = g_value_get_boolean(value);
+      break;
+    case PROP_APPEND:
+      s.append = g_value_get_boolean(value);
+      break;
     default:
       if (prop_id < PROP_MQTT_FIRST ||
           !posemeta_mqtt_set_property(&s.mqtt, prop_id - PROP_MQTT_FIRST, value))
@@ -852,6 +889,12 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
       break;
     case PROP_PART_CANDIDATES:
       g_value_set_boolean(value, s.part_candidates);
+      break;
+    case PROP_SOURCE_FRAMES:
+      g_value_set_boolean(value, s.source_frames);
+      break;
+    case PROP_APPEND:
+      g_value_set_boolean(value, s.append);
       break;
     default:
       if (prop_id < PROP_MQTT_FIRST ||
@@ -946,6 +989,20 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
                            "format=openpose: also write every heatmap peak per part "
                            "(OpenPose's --part_candidates), from posepaf's tensor",
                            DEFAULT_PART_CANDIDATES, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_SOURCE_FRAMES,
+      g_param_spec_boolean("source-frames", "Source frames",
+                           "The buffer offset is the source's own frame counter (v4l2src, "
+                           "videotestsrc and gst-pose-run set one): each message also gets "
+                           "source_frame and dropped, the source's frames that never reached "
+                           "posemeta since the previous message",
+                           DEFAULT_SOURCE_FRAMES, ready));
+  g_object_class_install_property(
+      gobject_class, PROP_APPEND,
+      g_param_spec_boolean("append", "Append",
+                           "format=json to a file: add the lines to the end of the file instead of "
+                           "replacing it (a camera rebuilt after a drop keeps one file)",
+                           DEFAULT_APPEND, ready));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose metadata export/import", "Filter/Metadata/Video",

@@ -34,3 +34,17 @@ install_data(files('../scripts/fetch-model.sh', '../scripts/model-catalogue.txt'
 install_emptydir(get_option('datadir') / 'gst-pose' / 'models')
 install_data(files('../COPYING', '../MODELS-LICENCES.md'),
   install_dir : get_option('datadir') / 'doc' / 'gst-pose')
+
+# gst-pose-run: many cameras in one process (docs/USAGE.md, Cameras). Its
+# logic is lib/pose/run/; /metrics is served with libsoup 3, the re-stream with
+# gst-rtsp-server, the state published with libmosquitto.
+soup_dep = dependency('libsoup-3.0', required : false)
+rtsp_server_tool_dep = dependency('gstreamer-rtsp-server-1.0', required : false)
+if soup_dep.found() and rtsp_server_tool_dep.found() and mosquitto_dep.found()
+  gst_pose_run_exe = executable('gst-pose-run', 'gst_pose_run.cpp',
+    dependencies : [pose_run_dep, pose_core_dep, gst_dep, gstpose_dep, soup_dep,
+                    rtsp_server_tool_dep] + pose_mqtt_deps,
+    install : true)
+else
+  message('gst-pose-run: not built (needs libsoup-3.0-dev, libgstrtspserver-1.0-dev, libmosquitto-dev)')
+endif

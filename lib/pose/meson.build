@@ -107,3 +107,13 @@ if mosquitto_dep.found()
 else
   message('MQTT publishing: not built (no libmosquitto; install libmosquitto-dev)')
 endif
+
+# gst-pose-run's logic (lib/pose/run/): camera configuration and its checks,
+# reconnection backoff, per-camera health with its Prometheus and table forms.
+# No GStreamer or GLib types: tools/gst_pose_run.cpp is the glue.
+pose_run_lib = static_library('pose-run',
+  files('run/camera_config.cpp', 'run/backoff.cpp', 'run/metrics.cpp'),
+  include_directories : [pose_core_inc],
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+pose_run_dep = declare_dependency(link_with : pose_run_lib, include_directories : pose_core_inc)

@@ -200,6 +200,10 @@ mosquitto *Publisher::create_client(std::string *error) {
   if (!u.user.empty())
     rc = mosquitto_username_pw_set(mosq, u.user.c_str(),
                                    u.has_password ? u.password.c_str() : nullptr);
+  if (rc == MOSQ_ERR_SUCCESS && !config_.will_topic.empty())
+    rc = mosquitto_will_set(mosq, config_.will_topic.c_str(),
+                            static_cast<int>(config_.will_payload.size()),
+                            config_.will_payload.data(), config_.qos, config_.will_retain);
   const bool tls = u.tls || !config_.ca_file.empty() || !config_.cert_file.empty();
   if (rc == MOSQ_ERR_SUCCESS && tls) {
     // No CA file: the system's certificates verify the broker.

@@ -61,6 +61,12 @@ struct Config {
   // but drops incoming QoS 2 messages beyond it (measured: 7224 of 20000 reached
   // a subscriber with a window of 100).
   size_t max_in_flight = 20;
+  // Last will: what the broker publishes (at qos, retained when will_retain)
+  // when this client goes away without a DISCONNECT (a crash, a lost
+  // network); stop() disconnects cleanly, so it is not sent then. Empty
+  // will_topic: no will.
+  std::string will_topic, will_payload;
+  bool will_retain = true;
 };
 
 // What the network thread reports (from that thread).

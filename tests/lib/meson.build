@@ -27,3 +27,8 @@ if mosquitto_dep.found()
     dependencies : pose_mqtt_deps + [gtest_dep])
   test('test_mqtt_publisher', exe, env : test_env, suite : 'core', timeout : 60)
 endif
+
+# gst-pose-run's configuration checks, backoff and metrics (lib/pose/run/).
+exe = executable('test_run_core', 'test_run_core.cpp',
+  dependencies : [pose_run_dep, gtest_dep])
+test('test_run_core', exe, env : test_env, suite : 'core')

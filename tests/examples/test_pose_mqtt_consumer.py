@@ -1,10 +1,11 @@
 #!/usr/bin/python3
-"""examples/many_cameras.sh and examples/pose_mqtt_consumer end to end: a
-mosquitto broker on a free loopback port (own config, stopped at the end), the
-consumer subscribed to gst-pose/+/poses, two cameras running the real model on
-tfpose-p3.jpg (3 people) for 3 frames each. The consumer must report both
-cameras, 3 messages each, 3 people per frame, in order. Skips (77) without
-mosquitto, the model or the shared images."""
+"""docs/USAGE.md's "Many machines, one broker" commands end to end: a mosquitto
+broker on a free loopback port (own config, stopped at the end),
+examples/pose_mqtt_consumer subscribed to gst-pose/+/poses, and gst-pose-run
+--mqtt with two cameras on tfpose-p3.jpg (3 people, one frame each). The
+consumer must report both cameras, one message each with 3 people, and the
+runner must exit 0 once both files have ended. Skips (77) without mosquitto,
+the model or the shared images."""
 import os
 import shutil
 import socket
@@ -15,7 +16,7 @@ import time
 
 SKIP = 77
 root = os.environ.get("GST_POSE_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "..", ".."))
-consumer = sys.argv[1]
+consumer, runner = sys.argv[1], sys.argv[2]
 broker_bin = shutil.which("mosquitto") or ("/usr/sbin/mosquitto" if os.path.exists("/usr/sbin/mosquitto") else None)
 image = os.path.join(root, "..", "shared", "data", "images", "tfpose-p3.jpg")
 models = os.path.join(root, "models")
@@ -53,32 +54,32 @@ with tempfile.TemporaryDirectory() as tmp:
     try:
         if not wait_port(port, 5):
             sys.exit("FAIL: mosquitto did not start")
-        cons = subprocess.Popen([consumer, "-p", str(port), "-c", "6", "-w", "90"],
+        cons = subprocess.Popen([consumer, "-h", "127.0.0.1", "-p", str(port), "-t", "gst-pose/+/poses",
+                                 "-c", "2", "-w", "90"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # Wait for the subscription before the cameras publish.
         line = cons.stderr.readline()
         if "subscribed" not in line:
             sys.exit("FAIL: consumer did not subscribe: " + line)
-        cams = subprocess.run(["bash", os.path.join(root, "examples", "many_cameras.sh"),
-                               "-b", f"127.0.0.1:{port}", "-p", "cam", "-n", "3", image, image],
-                              capture_output=True, text=True, timeout=240)
+        cams = subprocess.run([runner, "--mqtt", f"mqtt://127.0.0.1:{port}", "--table-interval", "0",
+                               image, image], capture_output=True, text=True, timeout=240)
         if cams.returncode != 0:
             cons.kill()
-            sys.exit("FAIL: many_cameras.sh failed:\n" + cams.stderr)
+            sys.exit("FAIL: gst-pose-run failed:\n" + cams.stderr)
         out, err = cons.communicate(timeout=60)
     finally:
         broker.terminate()
         broker.wait(timeout=10)
     print(out)
     failures = []
-    for want in ["summary: 2 cameras, 6 messages",
-                 "cam0: 3 messages, 3.00 people per frame, last frame 2, 0 out of order",
-                 "cam1: 3 messages, 3.00 people per frame, last frame 2, 0 out of order"]:
+    for want in ["summary: 2 cameras, 2 messages",
+                 "cam0: 1 messages, 3.00 people per frame, last frame 0, 0 out of order",
+                 "cam1: 1 messages, 3.00 people per frame, last frame 0, 0 out of order"]:
         if want not in out:
             failures.append(f"missing '{want}'")
-    if "cam0" not in out.split("summary")[0] or "3 people, scores" not in out:
+    if "3 people, scores" not in out:
         failures.append("no per-message lines")
     if failures:
         print("\n".join("FAIL: " + f for f in failures))
         sys.exit(1)
-print("two cameras, six messages, three people each")
+print("two cameras, two messages, three people each")
