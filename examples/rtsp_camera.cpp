@@ -140,7 +140,8 @@ int main(int argc, char **argv) {
       {"height", 0, 0, G_OPTION_ARG_INT, &height, "Frame height (default: the file's)", "H"},
       {"fps", 0, 0, G_OPTION_ARG_INT, &fps, "Frames per second (default 25)", "F"},
       {nullptr, 0, 0, G_OPTION_ARG_NONE, nullptr, nullptr, nullptr}};
-  GOptionContext *context = g_option_context_new("[VIDEO] - serve a video as a looping RTSP camera");
+  GOptionContext *context =
+      g_option_context_new("[VIDEO] - serve a video as a looping RTSP camera");
   g_option_context_add_main_entries(context, entries, nullptr);
   g_option_context_add_group(context, gst_init_get_option_group());
   GError *err = nullptr;

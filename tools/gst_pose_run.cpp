@@ -68,13 +68,13 @@ struct Camera {
   // Shared with the streaming threads.
   std::mutex lock;
   CameraHealth health;
-  guint64 next_source_frame = 0;        // the runner's frame counter, across rebuilds
+  guint64 next_source_frame = 0;         // the runner's frame counter, across rebuilds
   std::map<guint64, gint64> entered_us;  // source frame -> when it was decoded
   bool have_previous = false;            // at the outputs, in this build
   guint64 previous_frame = 0;
-  gint64 last_frame_us = 0;  // monotonic, last frame decoded (0: none in this build)
-  gint64 last_done_us = 0;   // monotonic, last frame processed
-  std::atomic<int> online_build{-1};     // build whose first frame was announced
+  gint64 last_frame_us = 0;           // monotonic, last frame decoded (0: none in this build)
+  gint64 last_done_us = 0;            // monotonic, last frame processed
+  std::atomic<int> online_build{-1};  // build whose first frame was announced
   uint64_t processed_at_last_table = 0;
 };
 
@@ -112,8 +112,8 @@ std::string status_topic(const Camera &cam) { return "gst-pose/" + cam.cfg.name 
 
 std::string status_payload(const std::string &camera, const char *state, const std::string &reason,
                            uint64_t reconnects) {
-  return "{\"schema\":\"gst-pose-status/1\",\"camera\":" + json_string(camera) +
-         ",\"state\":\"" + state + "\",\"reason\":" + json_string(reason) +
+  return "{\"schema\":\"gst-pose-status/1\",\"camera\":" + json_string(camera) + ",\"state\":\"" +
+         state + "\",\"reason\":" + json_string(reason) +
          ",\"reconnects\":" + std::to_string(reconnects) + ",\"timestamp\":\"" + now_iso() + "\"}";
 }
 
@@ -129,9 +129,9 @@ void set_state(Camera *cam, CameraState state, const std::string &reason) {
   g_printerr("gst-pose-run: %s: %s%s%s\n", cam->cfg.name.c_str(), pose::run::state_name(state),
              reason.empty() ? "" : ": ", reason.c_str());
   if (cam->status)
-    cam->status->publish(status_topic(*cam), status_payload(cam->cfg.name,
-                                                            pose::run::state_name(state), reason,
-                                                            reconnects));
+    cam->status->publish(
+        status_topic(*cam),
+        status_payload(cam->cfg.name, pose::run::state_name(state), reason, reconnects));
 }
 
 // --- the camera's pipeline ----------------------------------------------------
@@ -151,13 +151,14 @@ bool is_model_file(const std::string &model) {
 
 std::string describe_pipeline(const Camera &cam, const Options &opts, bool have_instance) {
   const CameraConfig &c = cam.cfg;
-  std::string d = "uridecodebin name=src uri=" + quoted(c.uri) +
-                  " caps=video/x-raw expose-all-streams=false ";
+  // Only the video is linked (a camera's audio pad stays unlinked, which
+  // decodebin accepts while another stream is linked).
+  std::string d = "uridecodebin name=src uri=" + quoted(c.uri) + " src. ! video/x-raw ";
   // A live camera never waits: while the network is busy its older frames are
   // dropped (and counted), so latency stays bounded. A file waits.
-  d += c.live ? "src. ! queue name=entry leaky=downstream max-size-buffers=1 max-size-bytes=0 "
+  d += c.live ? "! queue name=entry leaky=downstream max-size-buffers=1 max-size-bytes=0 "
                 "max-size-time=0 "
-              : "src. ! queue name=entry max-size-buffers=4 max-size-bytes=0 max-size-time=0 ";
+              : "! queue name=entry max-size-buffers=4 max-size-bytes=0 max-size-time=0 ";
   d += "! videoconvert ! posepaf name=paf ";
   d += is_model_file(c.model) ? "model-file=" + quoted(c.model) : "model=" + c.model;
   d += " inference-interval=" + std::to_string(c.inference_interval);
@@ -183,14 +184,15 @@ std::string describe_pipeline(const Camera &cam, const Options &opts, bool have_
     gchar *stamp = g_date_time_format(t, "%Y%m%d-%H%M%S");
     g_date_time_unref(t);
     // One name per build: a camera rebuilt after a drop never overwrites a segment.
-    const std::string pattern = c.record_dir + "/" + c.name + "-" + stamp + "-" +
-                                std::to_string(cam.build) + "-%05d.mp4";
+    const std::string pattern =
+        c.record_dir + "/" + c.name + "-" + stamp + "-" + std::to_string(cam.build) + "-%05d.mp4";
     g_free(stamp);
     d += "t. ! queue leaky=downstream max-size-buffers=16 max-size-bytes=0 max-size-time=0 ! "
          "videoconvert ! x264enc tune=zerolatency speed-preset=superfast key-int-max=50 ! "
          "h264parse ! splitmuxsink name=record muxer-factory=mp4mux location=" +
-         quoted(pattern) + " max-size-time=" +
-         std::to_string(static_cast<guint64>(c.segment_seconds) * GST_SECOND) + " ";
+         quoted(pattern) +
+         " max-size-time=" + std::to_string(static_cast<guint64>(c.segment_seconds) * GST_SECOND) +
+         " ";
   }
   if (c.restream)
     d += "t. ! queue leaky=downstream max-size-buffers=2 max-size-bytes=0 max-size-time=0 ! "
@@ -276,8 +278,8 @@ GstPadProbeReturn on_frame_done(GstPad *, GstPadProbeInfo *info, gpointer data) 
   return GST_PAD_PROBE_OK;
 }
 
-void add_probe(GstElement *pipeline, const char *element, const char *pad,
-               GstPadProbeCallback cb, Camera *cam) {
+void add_probe(GstElement *pipeline, const char *element, const char *pad, GstPadProbeCallback cb,
+               Camera *cam) {
   GstElement *e = gst_bin_get_by_name(GST_BIN(pipeline), element);
   if (!e) return;
   GstPad *p = gst_element_get_static_pad(e, pad);
@@ -290,7 +292,8 @@ void on_source_setup(GstElement *, GstElement *source, gpointer) {
   // rtspsrc: a short jitter buffer (a camera's frames are wanted now), and a
   // quick TEARDOWN when the camera is rebuilt.
   GObjectClass *klass = G_OBJECT_GET_CLASS(source);
-  if (g_object_class_find_property(klass, "latency")) g_object_set(source, "latency", 200u, nullptr);
+  if (g_object_class_find_property(klass, "latency"))
+    g_object_set(source, "latency", 200u, nullptr);
   if (g_object_class_find_property(klass, "drop-on-latency"))
     g_object_set(source, "drop-on-latency", TRUE, nullptr);
   if (g_object_class_find_property(klass, "teardown-timeout"))
@@ -366,8 +369,8 @@ void start_camera(Camera *cam) {
   }
   const std::string desc = describe_pipeline(*cam, r->opts, have_instance);
   GError *err = nullptr;
-  GstElement *pipeline = gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS,
-                                               &err);
+  GstElement *pipeline =
+      gst_parse_launch_full(desc.c_str(), nullptr, GST_PARSE_FLAG_FATAL_ERRORS, &err);
   if (!pipeline) {
     finish(cam, CameraState::Offline,
            std::string("cannot build the pipeline: ") + (err ? err->message : "?"), true);
@@ -399,8 +402,7 @@ void start_camera(Camera *cam) {
 gboolean on_bus(GstBus *, GstMessage *msg, gpointer data) {
   auto *cam = static_cast<Camera *>(data);
   Runner *r = cam->runner;
-  if (GST_MESSAGE_SRC(msg) == GST_OBJECT(cam->pipeline) &&
-      GST_MESSAGE_TYPE(msg) != GST_MESSAGE_EOS)
+  if (GST_MESSAGE_SRC(msg) == GST_OBJECT(cam->pipeline) && GST_MESSAGE_TYPE(msg) != GST_MESSAGE_EOS)
     return G_SOURCE_CONTINUE;
   switch (GST_MESSAGE_TYPE(msg)) {
     case GST_MESSAGE_ERROR: {
@@ -482,15 +484,20 @@ gboolean on_tick(gpointer data) {
     for (auto &cam : r->cameras) {
       if (!cam->pipeline || !cam->cfg.live) continue;
       gint64 last;
+      bool started;
       {
         std::lock_guard<std::mutex> guard(cam->lock);
-        last = cam->last_frame_us ? cam->last_frame_us : cam->built_us;
+        started = cam->last_frame_us != 0;
+        last = started ? cam->last_frame_us : cam->built_us;
       }
       const double idle_s = static_cast<double>(now - last) / 1e6;
-      if (idle_s > cam->cfg.stall_timeout_s) {
-        char reason[96];
-        g_snprintf(reason, sizeof reason, "no frame for %.1f s (stall-timeout %.1f s)", idle_s,
-                   cam->cfg.stall_timeout_s);
+      const double limit_s = started ? cam->cfg.stall_timeout_s : cam->cfg.start_timeout_s;
+      if (idle_s > limit_s) {
+        char reason[112];
+        g_snprintf(reason, sizeof reason,
+                   started ? "no frame for %.1f s (stall-timeout %.1f s)"
+                           : "no first frame in %.1f s (start-timeout %.1f s)",
+                   idle_s, limit_s);
         reconnect(cam.get(), reason);
       }
     }
@@ -554,12 +561,12 @@ bool dir_usable(const std::string &path) {
 }
 
 std::string model_problem(const std::string &model) {
-  if (is_model_file(model))
-    return file_exists(model) ? "" : "model file '" + model + "' not found";
+  if (is_model_file(model)) return file_exists(model) ? "" : "model file '" + model + "' not found";
   const auto preset = pose::find_model_preset(model);
   if (!preset) {
     std::string names;
-    for (const auto &p : pose::model_presets()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+    for (const auto &p : pose::model_presets())
+      names += (names.empty() ? "" : ", ") + std::string(p.name);
     for (auto a : pose::model_alias_names()) names += ", " + std::string(a);
     return "unknown model '" + model + "' (one of " + names + ", or a model file)";
   }
@@ -690,8 +697,9 @@ int main(int argc, char **argv) {
     std::string why;
     if (!pose::mqtt::parse_url(opts.mqtt + "/check", &url, &why) ||
         opts.mqtt.find('/', opts.mqtt.find("://") + 3) != std::string::npos) {
-      g_printerr("gst-pose-run: --mqtt '%s': %s\n", opts.mqtt.c_str(),
-                 why.empty() ? "write mqtt://[user[:password]@]host[:port] (no topic)" : why.c_str());
+      g_printerr(
+          "gst-pose-run: --mqtt '%s': %s\n", opts.mqtt.c_str(),
+          why.empty() ? "write mqtt://[user[:password]@]host[:port] (no topic)" : why.c_str());
       return 2;
     }
   }
@@ -727,9 +735,10 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (!gst_element_factory_find("posepaf")) {
-    g_printerr("gst-pose-run: the pose plugin is not found (GST_PLUGIN_PATH; a plugin that "
-               "failed to load once is blacklisted until its registry is deleted: "
-               "gst-inspect-1.0 -b)\n");
+    g_printerr(
+        "gst-pose-run: the pose plugin is not found (GST_PLUGIN_PATH; a plugin that "
+        "failed to load once is blacklisted until its registry is deleted: "
+        "gst-inspect-1.0 -b)\n");
     return 1;
   }
 
@@ -749,8 +758,8 @@ int main(int argc, char **argv) {
       pose::mqtt::Config mc;
       std::string why;
       pose::mqtt::parse_url(opts.mqtt + "/status", &mc.url, &why);
-      mc.client_id = std::string("gst-pose-run-") + host + "-" + std::to_string(getpid()) + "-" +
-                     c.name;
+      mc.client_id =
+          std::string("gst-pose-run-") + host + "-" + std::to_string(getpid()) + "-" + c.name;
       mc.retain = true;
       mc.will_topic = "gst-pose/" + c.name + "/status";
       mc.will_payload = status_payload(c.name, "offline", "gst-pose-run went away", 0);
@@ -791,10 +800,10 @@ int main(int argc, char **argv) {
       if (!cam->cfg.restream) continue;
       // intervideosrc repeats the last frame (then black) while the camera is
       // away, so a viewer stays connected through a reconnect.
-      const std::string launch = "( intervideosrc channel=" +
-                                 quoted("gst-pose-run-" + cam->cfg.name) +
-                                 " ! videoconvert ! x264enc tune=zerolatency speed-preset=superfast "
-                                 "key-int-max=50 ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
+      const std::string launch =
+          "( intervideosrc channel=" + quoted("gst-pose-run-" + cam->cfg.name) +
+          " ! videoconvert ! x264enc tune=zerolatency speed-preset=superfast "
+          "key-int-max=50 ! rtph264pay name=pay0 pt=96 config-interval=-1 )";
       GstRTSPMediaFactory *factory = gst_rtsp_media_factory_new();
       gst_rtsp_media_factory_set_launch(factory, launch.c_str());
       gst_rtsp_media_factory_set_shared(factory, TRUE);
@@ -826,8 +835,7 @@ int main(int argc, char **argv) {
     if (cam->failed) runner.exit_status = 1;
     if (cam->status) {
       if (!cam->status->flush(std::chrono::seconds(5)))
-        g_printerr("gst-pose-run: %s: status not delivered to the broker\n",
-                   cam->cfg.name.c_str());
+        g_printerr("gst-pose-run: %s: status not delivered to the broker\n", cam->cfg.name.c_str());
       cam->status->stop();
     }
   }

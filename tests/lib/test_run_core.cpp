@@ -84,8 +84,8 @@ TEST(RunConfig, CameraGroupBecomesCamera) {
 }
 
 TEST(RunConfig, ErrorsNameFileGroupAndKey) {
-  EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}, {"fps", "5"}})}).rfind(
-                "cams.conf: [door] key 'fps': unknown key (a camera has: uri, ", 0),
+  EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}, {"fps", "5"}})})
+                .rfind("cams.conf: [door] key 'fps': unknown key (a camera has: uri, ", 0),
             0u);
   const std::string bad_uri = build_error({group("door", {{"uri", "ftp://h/s"}})});
   EXPECT_NE(bad_uri.find("cams.conf: [door] key 'uri': 'ftp://h/s' is not a camera URI"),
@@ -95,8 +95,9 @@ TEST(RunConfig, ErrorsNameFileGroupAndKey) {
             std::string::npos);
   EXPECT_EQ(build_error({group("door", {{"uri", "file:///videos/missing.mp4"}})}),
             "cams.conf: [door] key 'uri': 'file:///videos/missing.mp4': no such file");
-  EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}, {"model", "huge"}})}),
-            "cams.conf: [door] key 'model': model 'huge' is not installed (scripts/fetch-model.sh)");
+  EXPECT_EQ(
+      build_error({group("door", {{"uri", "rtsp://h/s"}, {"model", "huge"}})}),
+      "cams.conf: [door] key 'model': model 'huge' is not installed (scripts/fetch-model.sh)");
   EXPECT_EQ(build_error({group("door", {{"model", "fast"}})}),
             "cams.conf: [door] key 'uri': missing (every camera needs a uri)");
   EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}, {"inference-interval", "0"}})}),
@@ -105,9 +106,8 @@ TEST(RunConfig, ErrorsNameFileGroupAndKey) {
             "cams.conf: [door] key 'tracking': 'maybe' is not true or false");
   EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}, {"record", "missing/dir"}})}),
             "cams.conf: [door] key 'record': 'missing/dir' is not a usable folder");
-  EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"},
-                                        {"backoff-min", "10"},
-                                        {"backoff-max", "2"}})}),
+  EXPECT_EQ(build_error({group(
+                "door", {{"uri", "rtsp://h/s"}, {"backoff-min", "10"}, {"backoff-max", "2"}})}),
             "cams.conf: [door] key 'backoff-min': is larger than backoff-max");
   EXPECT_EQ(build_error({group("door", {{"uri", "rtsp://h/s"}}, 3),
                          group("door", {{"uri", "rtsp://h/t"}}, 7)}),
@@ -119,8 +119,8 @@ TEST(RunConfig, ErrorsNameFileGroupAndKey) {
 TEST(RunConfig, UrisAreNamedInOrderAndClassified) {
   std::vector<CameraConfig> cams;
   std::string error;
-  ASSERT_TRUE(cameras_from_uris({"rtsp://127.0.0.1:8554/camera", "file:///v.avi", "v4l2:///dev/video0",
-                                 "http://cam.lan/mjpg"},
+  ASSERT_TRUE(cameras_from_uris({"rtsp://127.0.0.1:8554/camera", "file:///v.avi",
+                                 "v4l2:///dev/video0", "http://cam.lan/mjpg"},
                                 0, {}, test_env(), &cams, &error))
       << error;
   ASSERT_EQ(cams.size(), 4u);

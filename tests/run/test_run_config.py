@@ -37,7 +37,7 @@ with tempfile.TemporaryDirectory() as tmp:
         r = subprocess.run([runner_exe, "--config", conf], capture_output=True, text=True, timeout=60)
         if r.returncode != 2:
             failures.append(f"{what}: exit status {r.returncode}, not 2")
-        if conf + ": " not in r.stderr or want not in r.stderr:
+        if conf + ":" not in r.stderr or want not in r.stderr:
             failures.append(f"{what}: the error does not name file, group and key ('{want}'): {r.stderr.strip()}")
         if "<-" in r.stderr:
             failures.append(f"{what}: a camera started")

@@ -6,7 +6,9 @@
 namespace pose::run {
 
 Backoff::Backoff(double min_s, double max_s, double jitter, uint32_t seed)
-    : min_s_(min_s), max_s_(std::max(min_s, max_s)), jitter_(std::clamp(jitter, 0.0, 1.0)),
+    : min_s_(min_s),
+      max_s_(std::max(min_s, max_s)),
+      jitter_(std::clamp(jitter, 0.0, 1.0)),
       rng_(seed) {}
 
 double Backoff::ceiling() const {

@@ -64,8 +64,7 @@ CameraConfig defaults_for(const std::string &name, const RunDefaults &d) {
 // The checks that need the outside world, after the keys were read.
 bool check_camera(const std::string &file, const CameraConfig &c, const std::string &uri_key,
                   const Environment &env, std::string *error) {
-  if (c.uri.rfind("file://", 0) == 0 && env.file_exists &&
-      !env.file_exists(file_path_of(c.uri))) {
+  if (c.uri.rfind("file://", 0) == 0 && env.file_exists && !env.file_exists(file_path_of(c.uri))) {
     *error = where(file, c.name, uri_key) + "'" + c.uri + "': no such file";
     return false;
   }
@@ -90,10 +89,14 @@ bool check_camera(const std::string &file, const CameraConfig &c, const std::str
 }  // namespace
 
 const std::vector<std::string> &camera_keys() {
-  static const std::vector<std::string> keys = {
-      "uri",        "live",     "model",           "inference-interval", "tracking",
-      "overlay",    "mqtt-topic", "json",          "record",             "segment-seconds",
-      "restream",   "stall-timeout", "backoff-min", "backoff-max",       "max-queued"};
+  static const std::vector<std::string> keys = {"uri",           "live",
+                                                "model",         "inference-interval",
+                                                "tracking",      "overlay",
+                                                "mqtt-topic",    "json",
+                                                "record",        "segment-seconds",
+                                                "restream",      "stall-timeout",
+                                                "start-timeout", "backoff-min",
+                                                "backoff-max",   "max-queued"};
   return keys;
 }
 
@@ -141,8 +144,8 @@ bool classify_uri(const std::string &uri, bool *live, std::string *why) {
     *live = true;
     return true;
   }
-  *why = "'" + uri + "' is not a camera URI (scheme '" + scheme + "'; use one of " + kUriSchemes +
-         ")";
+  *why =
+      "'" + uri + "' is not a camera URI (scheme '" + scheme + "'; use one of " + kUriSchemes + ")";
   return false;
 }
 
@@ -222,7 +225,9 @@ bool build_cameras(const std::string &file, const std::vector<RawGroup> &groups,
           return false;
         }
       } else if (key == "tracking" || key == "overlay" || key == "restream") {
-        bool *target = key == "tracking" ? &c.tracking : key == "overlay" ? &c.overlay : &c.restream;
+        bool *target = key == "tracking"  ? &c.tracking
+                       : key == "overlay" ? &c.overlay
+                                          : &c.restream;
         if (!parse_bool(value, target)) {
           *error = bad + "is not true or false";
           return false;
@@ -238,10 +243,12 @@ bool build_cameras(const std::string &file, const std::vector<RawGroup> &groups,
           *error = bad + "is not a whole number of seconds from 1 to 86400";
           return false;
         }
-      } else if (key == "stall-timeout" || key == "backoff-min" || key == "backoff-max") {
-        double *target = key == "stall-timeout" ? &c.stall_timeout_s
-                         : key == "backoff-min" ? &c.backoff_min_s
-                                                : &c.backoff_max_s;
+      } else if (key == "stall-timeout" || key == "start-timeout" || key == "backoff-min" ||
+                 key == "backoff-max") {
+        double *target = key == "stall-timeout"   ? &c.stall_timeout_s
+                         : key == "start-timeout" ? &c.start_timeout_s
+                         : key == "backoff-min"   ? &c.backoff_min_s
+                                                  : &c.backoff_max_s;
         if (!parse_seconds(value, 0.05, 86400.0, target)) {
           *error = bad + "is not a number of seconds from 0.05 to 86400";
           return false;

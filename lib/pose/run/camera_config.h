@@ -19,21 +19,24 @@ struct RawGroup {
 };
 
 struct CameraConfig {
-  std::string name;   // the group name, or cam0, cam1, ... for command-line URIs
-  std::string uri;    // file://, rtsp://, rtsps://, v4l2://, http://, https://
-  bool live = false;  // rtsp, v4l2, http: reconnected when it ends or stalls
+  std::string name;               // the group name, or cam0, cam1, ... for command-line URIs
+  std::string uri;                // file://, rtsp://, rtsps://, v4l2://, http://, https://
+  bool live = false;              // rtsp, v4l2, http: reconnected when it ends or stalls
   std::string model = "default";  // a model name (posepaf's model) or a file
   int inference_interval = 1;
   bool tracking = true;
   bool overlay = false;  // draw the skeletons on what is recorded and re-streamed
   // Outputs. Empty: none.
-  std::string mqtt_topic;   // "gst-pose/{camera}/poses" by default when --mqtt is given
-  std::string json_file;    // appended to, across reconnects
-  std::string record_dir;   // MP4 segments (splitmuxsink) written into this folder
+  std::string mqtt_topic;  // "gst-pose/{camera}/poses" by default when --mqtt is given
+  std::string json_file;   // appended to, across reconnects
+  std::string record_dir;  // MP4 segments (splitmuxsink) written into this folder
   int segment_seconds = 60;
-  bool restream = false;    // re-stream (overlaid when overlay) at rtsp://HOST:PORT/<name>
+  bool restream = false;  // re-stream (overlaid when overlay) at rtsp://HOST:PORT/<name>
   // Reconnection.
   double stall_timeout_s = 10.0;  // no frame for this long: torn down and rebuilt
+  // The first frame of a build may take longer (the model loads, the camera
+  // answers RTSP, the first key frame): no frame within this, rebuilt too.
+  double start_timeout_s = 30.0;
   double backoff_min_s = 1.0;
   double backoff_max_s = 30.0;
   int max_queued = 1000;  // MQTT messages kept while the broker is away

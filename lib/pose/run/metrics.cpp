@@ -88,8 +88,8 @@ void family(std::string *out, const std::vector<CameraHealth> &cameras, const ch
             const char *type, const char *help, F value) {
   header(out, name, type, help);
   for (const CameraHealth &c : cameras)
-    *out += std::string(name) + "{camera=\"" + escape_label(c.name) + "\"} " + number(value(c)) +
-            "\n";
+    *out +=
+        std::string(name) + "{camera=\"" + escape_label(c.name) + "\"} " + number(value(c)) + "\n";
 }
 
 void summary(std::string *out, const std::vector<CameraHealth> &cameras, const char *name,
@@ -131,12 +131,9 @@ std::string render_prometheus(const std::vector<CameraHealth> &cameras) {
          [](const CameraHealth &c) { return c.last_frame_age_s < 0 ? NAN : c.last_frame_age_s; });
   family(&out, cameras, "gst_pose_people_per_frame", "gauge",
          "Mean number of people over the camera's recent processed frames.",
-         [](const CameraHealth &c) {
-return c.people_per_frame.mean();
-         });
+         [](const CameraHealth &c) { return c.people_per_frame.mean(); });
   summary(&out, cameras, "gst_pose_inference_seconds",
-          "Network time per processed frame (preprocess and forward).",
-          &CameraHealth::inference_s);
+          "Network time per processed frame (preprocess and forward).", &CameraHealth::inference_s);
   summary(&out, cameras, "gst_pose_latency_seconds",
           "From the decoded frame to its message being published.", &CameraHealth::latency_s);
   return out;
@@ -159,13 +156,12 @@ std::string render_table(const std::vector<CameraHealth> &cameras) {
       std::snprintf(age, sizeof age, "-");
     else
       std::snprintf(age, sizeof age, "%.1f", c.last_frame_age_s);
-    std::snprintf(line, sizeof line, "%-12s %-12s %6.1f %8llu %8llu %8llu %11s %11s %6.1f %5llu %7s\n",
-                  c.name.c_str(), state_name(c.state), c.fps,
-                  static_cast<unsigned long long>(c.frames_in),
+    std::snprintf(line, sizeof line,
+                  "%-12s %-12s %6.1f %8llu %8llu %8llu %11s %11s %6.1f %5llu %7s\n", c.name.c_str(),
+                  state_name(c.state), c.fps, static_cast<unsigned long long>(c.frames_in),
                   static_cast<unsigned long long>(c.frames_processed),
                   static_cast<unsigned long long>(c.frames_dropped), infer, lat,
-                  c.people_per_frame.mean(),
-                  static_cast<unsigned long long>(c.reconnects), age);
+                  c.people_per_frame.mean(), static_cast<unsigned long long>(c.reconnects), age);
     out += line;
   }
   return out;

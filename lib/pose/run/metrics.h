@@ -40,15 +40,15 @@ const char *state_name(CameraState s);  // "starting", "online", ...
 struct CameraHealth {
   std::string name;
   CameraState state = CameraState::Starting;
-  std::string reason;           // why it is in that state ("" when online)
-  uint64_t frames_in = 0;       // decoded frames that entered processing
-  uint64_t frames_processed = 0;  // messages written (every output had the frame)
-  uint64_t frames_dropped = 0;  // source frames that never reached the outputs
-  uint64_t reconnects = 0;      // rebuilds after a failure
-  uint64_t people = 0;          // people summed over processed frames
+  std::string reason;              // why it is in that state ("" when online)
+  uint64_t frames_in = 0;          // decoded frames that entered processing
+  uint64_t frames_processed = 0;   // messages written (every output had the frame)
+  uint64_t frames_dropped = 0;     // source frames that never reached the outputs
+  uint64_t reconnects = 0;         // rebuilds after a failure
+  uint64_t people = 0;             // people summed over processed frames
   double last_frame_age_s = -1.0;  // since the last processed frame; < 0: none yet
-  Window inference_s;  // network time per processed frame
-  Window latency_s;    // from decoded to published
+  Window inference_s;              // network time per processed frame
+  Window latency_s;                // from decoded to published
   Window people_per_frame{64};
   // Processed frames per second over the last table interval (the tool sets it).
   double fps = 0.0;
