@@ -35,6 +35,9 @@ if is_variable('gst_pose_run_exe') and is_variable('rtsp_camera_exe') and is_var
   test('test_run_config', find_program('/usr/bin/python3'),
     args : [files('../tests/run/test_run_config.py'), gst_pose_run_exe],
     depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
+  test('test_run_docs', find_program('/usr/bin/python3'),
+    args : [files('../tests/run/test_run_docs.py'), gst_pose_run_exe, rtsp_camera_exe],
+    depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
   test('test_run_cameras', find_program('/usr/bin/python3'),
     args : [files('../tests/run/test_run_cameras.py'), gst_pose_run_exe, rtsp_camera_exe],
     depends : [gstpose_plugin], env : test_env, timeout : 300, is_parallel : false)
