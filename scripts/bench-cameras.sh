@@ -72,7 +72,7 @@ def wait_port(port, seconds=15):
 
 
 def scrape(port):
-    with urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=10) as r:
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=60) as r:
         text = r.read().decode()
     out = {}
     for m in re.finditer(r'^([a-z_]+)\{camera="([^"]*)"(?:,quantile="([^"]*)")?\} (\S+)$', text, re.M):

@@ -9,12 +9,14 @@
 // loop that rebuilds cameras, serves /metrics (libsoup 3), re-streams over
 // RTSP (gst-rtsp-server) and publishes each camera's state (libmosquitto).
 #include <glib-unix.h>
+#include <glib/gstdio.h>
 #include <gst/gst.h>
 #include <gst/pose/pose_meta.h>
 #include <gst/rtsp-server/rtsp-server.h>
 #include <libsoup/soup.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -22,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pose/model_presets.h"
@@ -64,6 +67,8 @@ struct Camera {
   bool failed = false;
   gint64 built_us = 0;
   std::unique_ptr<pose::mqtt::Publisher> status;
+  std::string open_segment;   // the MP4 segment splitmuxsink is writing, "" if none
+  std::string record_prefix;  // this build's segment names start with it
 
   // Shared with the streaming threads.
   std::mutex lock;
@@ -149,7 +154,7 @@ bool is_model_file(const std::string &model) {
   return model.find('/') != std::string::npos || model.find('.') != std::string::npos;
 }
 
-std::string describe_pipeline(const Camera &cam, const Options &opts, bool have_instance) {
+std::string describe_pipeline(Camera &cam, const Options &opts, bool have_instance) {
   const CameraConfig &c = cam.cfg;
   // Only the video is linked (a camera's audio pad stays unlinked, which
   // decodebin accepts while another stream is linked).
@@ -184,12 +189,15 @@ std::string describe_pipeline(const Camera &cam, const Options &opts, bool have_
     gchar *stamp = g_date_time_format(t, "%Y%m%d-%H%M%S");
     g_date_time_unref(t);
     // One name per build: a camera rebuilt after a drop never overwrites a segment.
-    const std::string pattern =
-        c.record_dir + "/" + c.name + "-" + stamp + "-" + std::to_string(cam.build) + "-%05d.mp4";
+    cam.record_prefix =
+        c.record_dir + "/" + c.name + "-" + stamp + "-" + std::to_string(cam.build) + "-";
+    const std::string pattern = cam.record_prefix + "%05d.mp4";
     g_free(stamp);
-    d += "t. ! queue leaky=downstream max-size-buffers=16 max-size-bytes=0 max-size-time=0 ! "
+    d += "t. ! queue name=recordq leaky=downstream max-size-buffers=16 max-size-bytes=0 "
+         "max-size-time=0 ! "
          "videoconvert ! x264enc tune=zerolatency speed-preset=superfast key-int-max=50 ! "
-         "h264parse ! splitmuxsink name=record muxer-factory=mp4mux location=" +
+         "h264parse ! splitmuxsink name=record muxer-factory=mp4mux send-keyframe-requests=true "
+         "location=" +
          quoted(pattern) +
          " max-size-time=" + std::to_string(static_cast<guint64>(c.segment_seconds) * GST_SECOND) +
          " ";
@@ -312,11 +320,70 @@ void teardown(Camera *cam) {
     gst_element_set_state(cam->pipeline, GST_STATE_NULL);
     gst_object_unref(cam->pipeline);
     cam->pipeline = nullptr;
+    bool had_frames;
+    {
+      std::lock_guard<std::mutex> guard(cam->lock);
+      had_frames = cam->last_frame_us != 0;
+    }
+    // A build that never had a frame (the camera did not answer) leaves an
+    // empty segment that no player opens: it goes.
+    if (!had_frames && !cam->record_prefix.empty()) {
+      const std::string dir = cam->cfg.record_dir;
+      if (GDir *d = g_dir_open(dir.c_str(), 0, nullptr)) {
+        const std::string base = cam->record_prefix.substr(dir.size() + 1);
+        while (const gchar *name = g_dir_read_name(d))
+          if (g_str_has_prefix(name, base.c_str())) g_remove((dir + "/" + name).c_str());
+        g_dir_close(d);
+      }
+    }
   }
   if (cam->paf) {
     gst_object_unref(cam->paf);
     cam->paf = nullptr;
   }
+}
+
+// A camera that fails mid-recording: end-of-stream into the recording branch
+// (its own thread still runs), so that the segment being written is
+// finalised and plays, then wait a little for splitmuxsink to close it.
+void finish_recording(Camera *cam) {
+  if (!cam->pipeline || cam->cfg.record_dir.empty()) return;
+  {
+    std::lock_guard<std::mutex> guard(cam->lock);
+    if (cam->last_frame_us == 0) return;  // nothing was recorded in this build
+  }
+  GstElement *queue = gst_bin_get_by_name(GST_BIN(cam->pipeline), "recordq");
+  if (!queue) return;
+  GstPad *pad = gst_element_get_static_pad(queue, "sink");
+  gst_pad_send_event(pad, gst_event_new_eos());
+  gst_object_unref(pad);
+  gst_object_unref(queue);
+  GstBus *bus = gst_element_get_bus(cam->pipeline);
+  gint64 deadline = g_get_monotonic_time() + 5 * G_USEC_PER_SEC;
+  // Done when the segment open now is closed (on_bus follows what opened),
+  // and no next one opened just after (a split under way when the EOS came).
+  bool closed = false;
+  for (gint64 now; (now = g_get_monotonic_time()) < deadline;) {
+    GstMessage *msg =
+        gst_bus_timed_pop_filtered(bus, (deadline - now) * GST_USECOND, GST_MESSAGE_ELEMENT);
+    if (!msg) break;
+    const GstStructure *s = gst_message_get_structure(msg);
+    const gchar *location = s ? gst_structure_get_string(s, "location") : nullptr;
+    if (location && gst_structure_has_name(s, "splitmuxsink-fragment-opened")) {
+      cam->open_segment = location;
+      if (closed) deadline = g_get_monotonic_time() + 5 * G_USEC_PER_SEC;
+      closed = false;
+    } else if (location && gst_structure_has_name(s, "splitmuxsink-fragment-closed") &&
+               (cam->open_segment.empty() || cam->open_segment == location)) {
+      closed = true;
+      deadline = std::min(deadline, g_get_monotonic_time() + G_USEC_PER_SEC / 2);
+    }
+    gst_message_unref(msg);
+  }
+  cam->open_segment.clear();
+  gst_object_unref(bus);
+  g_printerr("gst-pose-run: %s: recording %s\n", cam->cfg.name.c_str(),
+             closed ? "segment finalised" : "segment not finalised within 5 s");
 }
 
 void check_all_finished(Runner *r) {
@@ -326,6 +393,7 @@ void check_all_finished(Runner *r) {
 }
 
 void finish(Camera *cam, CameraState state, const std::string &reason, bool failed) {
+  if (failed) finish_recording(cam);
   teardown(cam);
   cam->finished = true;
   cam->failed = failed;
@@ -342,6 +410,7 @@ gboolean retry_camera(gpointer data) {
 
 // The camera alone is torn down and tried again after its backoff.
 void reconnect(Camera *cam, const std::string &reason) {
+  finish_recording(cam);
   teardown(cam);
   set_state(cam, CameraState::Offline, reason);
   const double delay = cam->backoff->next();
@@ -394,9 +463,15 @@ void start_camera(Camera *cam) {
   cam->bus_watch = gst_bus_add_watch(bus, on_bus, cam);
   gst_object_unref(bus);
   cam->built_us = g_get_monotonic_time();
-  if (gst_element_set_state(pipeline, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE) {
-    // The bus has the error; on_bus handles it.
-  }
+  // Going to PLAYING loads the model (seconds): off the main loop, which keeps
+  // serving /metrics, signals and the other cameras meanwhile. A failure is
+  // posted on the bus, which on_bus handles; a teardown meanwhile waits for it
+  // (GStreamer serialises state changes).
+  gst_object_ref(pipeline);
+  std::thread([pipeline] {
+    gst_element_set_state(pipeline, GST_STATE_PLAYING);
+    gst_object_unref(pipeline);
+  }).detach();
 }
 
 gboolean on_bus(GstBus *, GstMessage *msg, gpointer data) {
@@ -433,6 +508,16 @@ gboolean on_bus(GstBus *, GstMessage *msg, gpointer data) {
       else
         finish(cam, CameraState::Ended, "end of file", false);
       return G_SOURCE_REMOVE;
+    case GST_MESSAGE_ELEMENT: {
+      const GstStructure *s = gst_message_get_structure(msg);
+      const gchar *location = s ? gst_structure_get_string(s, "location") : nullptr;
+      if (location && gst_structure_has_name(s, "splitmuxsink-fragment-opened"))
+        cam->open_segment = location;
+      else if (location && gst_structure_has_name(s, "splitmuxsink-fragment-closed") &&
+               cam->open_segment == location)
+        cam->open_segment.clear();
+      break;
+    }
     case GST_MESSAGE_WARNING: {
       GError *err = nullptr;
       gst_message_parse_warning(msg, &err, nullptr);

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """gst-pose-run with three real RTSP cameras (examples/rtsp_camera, a real
-gst-rtsp-server on loopback), cam0 also recorded in 2 s MP4 segments.
+gst-rtsp-server on loopback), cam0 and cam1 also recorded in 2 s MP4 segments.
 
 - cam1's server is killed mid-stream, then started again on the same port:
   cam1 goes offline, then comes back online within its backoff, its JSON file
@@ -9,7 +9,8 @@ gst-rtsp-server on loopback), cam0 also recorded in 2 s MP4 segments.
   counters rise during the outage and their JSON lines have no gap in time;
 - /metrics is scraped and parsed: processed and dropped agree with the JSON
   lines (sum of "dropped" over the first `processed` lines);
-- SIGTERM: exit status 0, every MP4 segment of cam0 decodes to frames.
+- SIGTERM: exit status 0, every MP4 segment decodes to frames: cam0's, and
+  cam1's from before its drop (finalised when it failed) and after it.
 Skips (77) without the shared video or the models."""
 import calendar
 import os
@@ -46,17 +47,21 @@ with tempfile.TemporaryDirectory() as tmp:
     conf = os.path.join(tmp, "cameras.conf")
     with open(conf, "w") as f:
         for i, c in enumerate(cams):
-            f.write(f"[cam{i}]\nuri={c.uri}\nmodel=fast\nstall-timeout=3\nbackoff-min=0.5\n"
+            f.write(f"[cam{i}]\nuri={c.uri}\nmodel=fast\nstall-timeout=10\nbackoff-min=0.5\n"
                     f"backoff-max=2\n")
-            if i == 0:
+            if i < 2:
                 f.write(f"record={rec}\nsegment-seconds=2\noverlay=true\n")
     runner = Runner(runner_exe, ["--config", conf, "--json-dir", jdir, "--metrics-port", "0",
                                  "--table-interval", "2"], tmp)
     try:
         port = runner.metrics_port()
-        if not wait_for(lambda: all(online(scrape(port), f"cam{i}") for i in range(3)), 90):
+        if not wait_for(lambda: all(online(scrape(port), f"cam{i}") for i in range(3)), 120):
             sys.exit("FAIL: the three cameras did not come online:\n" + runner.stderr())
-        time.sleep(4)
+        # Every camera has output (and cam1 a recording under way) before the drop.
+        if not wait_for(lambda: all(len(read_jsonl(os.path.join(jdir, f"cam{i}.jsonl"))) >= 10
+                                    for i in range(3)), 90):
+            sys.exit("FAIL: the cameras wrote no JSON lines:\n" + runner.stderr())
+        time.sleep(2)
         before = scrape(port)
         cam1_lines_before = len(read_jsonl(os.path.join(jdir, "cam1.jsonl")))
         cams[1].kill()
@@ -73,7 +78,9 @@ with tempfile.TemporaryDirectory() as tmp:
             took = time.monotonic() - restarted
             # backoff-max=2 s, plus the RTSP set-up and the first decoded frame on a loaded machine.
             check(took < 15, f"cam1 took {took:.1f} s to come back (backoff-max 2 s)")
-        time.sleep(3)
+        # cam1 runs on after its return (its new recording gets frames).
+        check(wait_for(lambda: len(read_jsonl(os.path.join(jdir, "cam1.jsonl"))) >= cam1_lines_before + 10, 90),
+              "cam1 wrote fewer than 10 lines after its return")
         after = scrape(port)
         for cam in ("cam0", "cam2"):
             key = ("gst_pose_frames_processed_total", cam, None)
@@ -114,7 +121,10 @@ with tempfile.TemporaryDirectory() as tmp:
         log = runner.stderr()
         check("cam1: offline" in log and "cam1: reconnecting" in log, "no offline/reconnecting lines in the log")
         segments = sorted(f for f in os.listdir(rec) if f.endswith(".mp4")) if os.path.isdir(rec) else []
-        check(len(segments) >= 2, f"cam0 recorded {len(segments)} segments")
+        check(len([s for s in segments if s.startswith("cam0-")]) >= 2, f"cam0 recorded {segments}")
+        # cam1's recording of before the drop was finalised when it failed, and a new one begun.
+        check(len({s.rsplit("-", 1)[0] for s in segments if s.startswith("cam1-")}) >= 2,
+              f"cam1 has no recording from both sides of its drop: {segments}")
         for seg in segments:
             r = subprocess.run(["gst-launch-1.0", "-q", "filesrc", f"location={os.path.join(rec, seg)}", "!",
                                 "qtdemux", "!", "h264parse", "!", "avdec_h264", "!", "fakesink"],
