@@ -167,7 +167,8 @@ std::string describe_pipeline(Camera &cam, const Options &opts, bool have_instan
   d += "! videoconvert ! posepaf name=paf ";
   d += is_model_file(c.model) ? "model-file=" + quoted(c.model) : "model=" + c.model;
   d += " inference-interval=" + std::to_string(c.inference_interval);
-  if (have_instance) d += " instance=gst-pose-run";
+  // One network per model for all the cameras that use it (posepaf instance).
+  if (have_instance) d += " instance=" + quoted("gst-pose-run:" + c.model);
   d += " ! poseparse ";
   if (c.tracking) d += "! posetrack ";
   const std::string common = " source=" + quoted(c.name) + " source-frames=true ";
