@@ -45,6 +45,7 @@ if soup_dep.found() and rtsp_server_tool_dep.found() and mosquitto_dep.found()
   gst_pose_run_exe = executable('gst-pose-run', 'gst_pose_run.cpp',
     dependencies : [pose_run_dep, pose_core_dep, gst_dep, gstpose_dep, soup_dep,
                     rtsp_server_tool_dep] + pose_mqtt_deps,
+    install_rpath : pose_bin_rpath,
     install : true)
 else
   message('gst-pose-run: not built (needs libsoup-3.0-dev, libgstrtspserver-1.0-dev, libmosquitto-dev)')

@@ -21,15 +21,16 @@ HOME only, a fresh GStreamer registry, no GST_PLUGIN_PATH, GST_POSE_MODEL_DIR,
 GI_TYPELIB_PATH or LD_LIBRARY_PATH, so a command that needs a setting the docs
 leave out fails here as it would for a user. Then:
   - pose_print / pose_print.py VIDEO N: exit 0 and exactly N frames printed;
-  - rtsp_serve_pose: a server, so it runs until it prints the rtsp:// URL it
+  - rtsp_serve_pose, rtsp_camera: a server (a trailing & as the docs start
+    it in the background), so it runs until it prints the rtsp:// URL it
     serves, which must carry the port the command asks for (the second
     argument or --port; 8554 by default), answers an RTSP DESCRIBE with a
     video stream there, and is then stopped;
   - anything else: exit 0 within 120 s.
 Not run here: a docstring's commands for an installed prefix (after a
 paragraph that starts with "Installed": tests/install/test_install.sh runs
-them from one), examples/many_cameras.sh and build/examples/pose_mqtt_consumer
-(a broker and cameras: tests/examples/test_many_cameras.py runs them).
+them from one), and build/examples/pose_mqtt_consumer (a broker and cameras:
+tests/examples/test_pose_mqtt_consumer.py runs it with gst-pose-run).
 Exit 77 (skipped) without ../shared/data or the default model.
 """
 import glob
@@ -44,7 +45,8 @@ import tempfile
 import time
 
 SKIP = 77
-NOT_HERE = ("examples/many_cameras.sh", "build/examples/pose_mqtt_consumer")
+NOT_HERE = ("build/examples/pose_mqtt_consumer",)
+SERVERS = ("rtsp_serve_pose", "rtsp_camera")
 PROGRAM = re.compile(r"^(?:/usr/bin/python3\s+)?(?:build/examples/|examples/)\S+")
 ASSIGN = re.compile(r"^[A-Z_][A-Z0-9_]*=\S*$")
 
@@ -210,14 +212,15 @@ def rtsp_describe(host, port, path, timeout=60):
 
 
 def run_server(words, command, cwd, env):
-    """rtsp_serve_pose: the URL it prints carries the asked port and serves video."""
-    args = words[1:]
+    """rtsp_serve_pose, rtsp_camera: the URL it prints carries the asked port and serves video."""
+    command = command.rstrip().rstrip("&").rstrip()
+    args = [w for w in words[1:] if w != "&"]
     port = 8554
     positional = [a for i, a in enumerate(args) if not a.startswith("-")
                   and (i == 0 or args[i - 1] not in ("--port", "--address"))]
     if "--port" in args:
         port = int(args[args.index("--port") + 1])
-    if len(positional) > 1:
+    if len(positional) > 1 and os.path.basename(words[0]) == "rtsp_serve_pose":
         port = int(positional[1])
     if not port_free(port):
         return None, f"port {port} is in use here: not run"
@@ -275,13 +278,13 @@ def main():
                       "(tests/install/test_install.sh runs it there)")
                 continue
             if any(w.startswith(n) for w in words[:2] for n in NOT_HERE):
-                print(f"{where}\n  not run here (tests/examples/test_many_cameras.py runs it)")
+                print(f"{where}\n  not run here (tests/examples/test_pose_mqtt_consumer.py runs it)")
                 continue
             here = as_run_here(command, build)
             here_words = program_words(here) or words
             print(f"{where}\n  as: {here}", flush=True)
             ran += 1
-            if os.path.basename(words[0]) == "rtsp_serve_pose":
+            if os.path.basename(words[0]) in SERVERS:
                 why, ok = run_server(here_words, here, root, env)
                 if why is None:
                     print(f"  note: {ok}")
