@@ -628,7 +628,14 @@ gboolean on_signal(gpointer data) {
       g_source_remove(cam->retry_source);
       cam->retry_source = 0;
     }
-    if (cam->pipeline)
+    bool had_frames;
+    {
+      std::lock_guard<std::mutex> guard(cam->lock);
+      had_frames = cam->last_frame_us != 0;
+    }
+    // A camera still connecting (no frame yet) has nothing to finish, and an
+    // end-of-stream sent before it plays could be lost: it is stopped at once.
+    if (cam->pipeline && had_frames)
       gst_element_send_event(cam->pipeline, gst_event_new_eos());
     else if (!cam->finished)
       finish(cam.get(), CameraState::Ended, "stopped", false);
