@@ -81,6 +81,7 @@ enum {
   PROP_MAX_PEOPLE,
   PROP_MAX_PEAKS,
   PROP_REFINE_RADIUS,
+  PROP_DISTANCE_PRIOR,
   PROP_DROP_TENSOR,
   PROP_DEVICE,
 };
@@ -95,6 +96,7 @@ enum {
 #define DEFAULT_MAX_PEOPLE (pose::ParseParams().max_people)
 #define DEFAULT_MAX_PEAKS -1
 #define DEFAULT_REFINE_RADIUS -1
+#define DEFAULT_DISTANCE_PRIOR (pose::ParseParams().distance_prior)
 #define DEFAULT_DROP_TENSOR FALSE
 #define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_CPU
 
@@ -138,6 +140,7 @@ struct Settings {
   int max_people = DEFAULT_MAX_PEOPLE;
   int max_peaks = DEFAULT_MAX_PEAKS;
   int refine_radius = DEFAULT_REFINE_RADIUS;
+  float distance_prior = DEFAULT_DISTANCE_PRIOR;
   bool drop_tensor = DEFAULT_DROP_TENSOR;
   GstPoseParseDevice device = DEFAULT_DEVICE;
 
@@ -163,6 +166,7 @@ struct Settings {
     else if (max_peaks > 0)
       p.max_peaks_per_part = max_peaks;
     if (refine_radius >= 0) p.refine_radius = refine_radius;
+    p.distance_prior = distance_prior;
     return p;
   }
 };
@@ -434,6 +438,9 @@ static void gst_pose_parse_set_property(GObject *object, guint prop_id, const GV
     case PROP_REFINE_RADIUS:
       s.refine_radius = g_value_get_int(value);
       break;
+    case PROP_DISTANCE_PRIOR:
+      s.distance_prior = g_value_get_float(value);
+      break;
     case PROP_DROP_TENSOR:
       s.drop_tensor = g_value_get_boolean(value);
       break;
@@ -474,6 +481,9 @@ static void gst_pose_parse_get_property(GObject *object, guint prop_id, GValue *
       break;
     case PROP_REFINE_RADIUS:
       g_value_set_int(value, s.refine_radius);
+      break;
+    case PROP_DISTANCE_PRIOR:
+      g_value_set_float(value, s.distance_prior);
       break;
     case PROP_DROP_TENSOR:
       g_value_set_boolean(value, s.drop_tensor);
@@ -574,6 +584,14 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                                                  "(0 = integer cells",
                                                  &pose::ParseDefaults::refine_radius),
                        -1, pose::kMaxRefineRadius, DEFAULT_REFINE_RADIUS, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_DISTANCE_PRIOR,
+      g_param_spec_float("distance-prior", "Distance prior",
+                         "c of the limb distance prior of the paper's code and tf-pose: a limb "
+                         "candidate's score becomes score + min(c * map height / length - 1, "
+                         "0) and must stay above 0, so only limbs longer than c map heights "
+                         "are penalised (0 = off, as OpenPose; they use 0.5; docs/ALGORITHM.md)",
+                         0.f, G_MAXFLOAT, DEFAULT_DISTANCE_PRIOR, playing));
   g_object_class_install_property(
       gobject_class, PROP_DROP_TENSOR,
       g_param_spec_boolean("drop-tensor", "Drop tensor",

@@ -84,6 +84,26 @@ double close_peak_distance(int height, int width, float stride) {
   return std::sqrt(net_w * net_h) / kClosePeakDivisor;
 }
 
+void apply_limb_priors(const ModelDef &model, const std::vector<std::vector<Peak>> &peaks,
+                       const ParseParams &params, int height, int width, float stride,
+                       std::vector<Connection> *candidates) {
+  if (!(params.distance_prior > 0.f)) return;
+  const double close = close_peak_distance(height, width, stride);
+  auto rejected = [&](Connection &c) {
+    const LimbDef &l = model.limbs[static_cast<size_t>(c.limb)];
+    const Peak &a = peaks[static_cast<size_t>(l.part_a)][static_cast<size_t>(c.peak_a)];
+    const Peak &b = peaks[static_cast<size_t>(l.part_b)][static_cast<size_t>(c.peak_b)];
+    const float len = std::hypot(b.x - a.x, b.y - a.y);  // cells
+    // The close-peak rescue has no PAF evidence to judge, and is short.
+    if (len * stride < close) return false;
+    // Lengths in cells on both sides: the ratio is the same in any unit.
+    c.score += std::min(params.distance_prior * static_cast<float>(height) / len - 1.f, 0.f);
+    return !(c.score > 0.f);
+  };
+  candidates->erase(std::remove_if(candidates->begin(), candidates->end(), rejected),
+                    candidates->end());
+}
+
 std::vector<Connection> score_all_candidates(const ModelDef &model, const TensorView &t,
                                              const std::vector<std::vector<Peak>> &peaks,
                                              const ParseParams &params, float stride) {

@@ -12,7 +12,7 @@ pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvin
                              'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/import.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
-                            'track/optical_flow.cpp')
+                            'track/optical_flow.cpp', 'track/appearance.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a

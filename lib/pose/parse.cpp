@@ -41,6 +41,9 @@ std::string check_params(const ParseParams &p, float stride) {
   if (p.refine_radius < 0 || p.refine_radius > kMaxRefineRadius)
     return "refine-radius must be in [0, " + std::to_string(kMaxRefineRadius) + "], got " +
            std::to_string(p.refine_radius);
+  if (!(p.distance_prior >= 0.f && std::isfinite(p.distance_prior)))
+    return "distance-prior must be a finite number >= 0 (0 = off), got " +
+           std::to_string(p.distance_prior);
   if (!(std::isfinite(stride) && stride > 0.f))
     return "stride must be > 0, got " + std::to_string(stride);
   return {};

@@ -79,6 +79,13 @@ std::vector<Connection> collect_candidates(const ModelDef &model,
   return out;
 }
 
+// ParseParams::distance_prior on the candidates of both backends: the
+// penalised scores, and the candidates they leave at or below 0 dropped.
+// The map is height x width cells.
+void apply_limb_priors(const ModelDef &model, const std::vector<std::vector<Peak>> &peaks,
+                       const ParseParams &params, int height, int width, float stride,
+                       std::vector<Connection> *candidates);
+
 // ---- The chain --------------------------------------------------------------
 
 // find_peaks on every part heatmap of the tensor (the CPU step).
@@ -101,6 +108,7 @@ ParseResult run_chain(const ModelDef &model, const TensorView &tensor,
   if (!result.ok()) return result;
   const std::vector<std::vector<Peak>> peaks = find_peaks_step();
   std::vector<Connection> candidates = score_step(peaks);
+  apply_limb_priors(model, peaks, params, tensor.height, tensor.width, stride, &candidates);
   result.people = associate(model, peaks, std::move(candidates), params);
   map_people_to_frame(transform, &result.people);
   return result;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -28,13 +29,16 @@
 #include <opencv2/videoio.hpp>
 
 #include "pose/models.h"
+#include "pose/track/appearance.h"
 #include "pose/track/tracker.h"
 
 namespace {
 
 struct Frame {
   double t = 0;
+  int width = 0, height = 0;
   std::vector<pose::Person> people;
+  std::vector<pose::track::Appearance> appearances;  // from the video, when given
 };
 
 bool read_frames(const char *path, std::vector<Frame> *frames, std::string *error) {
@@ -62,6 +66,8 @@ bool read_frames(const char *path, std::vector<Frame> *frames, std::string *erro
     Frame f;
     f.t = GST_CLOCK_TIME_IS_VALID(pts) ? static_cast<double>(pts) / GST_SECOND
                                        : frames->size() / 30.0;
+    f.width = static_cast<int>(gst_pose_meta_get_width(meta));
+    f.height = static_cast<int>(gst_pose_meta_get_height(meta));
     for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
       pose::Person person;
       guint nk = 0;
@@ -127,13 +133,87 @@ Jitter jitter_of(const std::vector<std::vector<pose::track::TrackedPerson>> &out
 
 std::vector<std::vector<pose::track::TrackedPerson>> run(const std::vector<Frame> &frames,
                                                          const pose::track::TrackerParams &params,
-                                                         int interval) {
+                                                         int interval, bool appearance = false) {
   pose::track::Tracker tracker(pose::model_def(pose::ModelType::kCoco18), params);
   std::vector<std::vector<pose::track::TrackedPerson>> out;
-  for (size_t f = 0; f < frames.size(); ++f)
-    out.push_back(f % interval == 0 ? tracker.update(frames[f].people, frames[f].t)
-                                    : tracker.predict(frames[f].t));
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const bool seen = appearance && frames[f].appearances.size() == frames[f].people.size();
+    out.push_back(f % interval == 0
+                      ? tracker.update(frames[f].people, frames[f].t,
+                                       seen ? &frames[f].appearances : nullptr)
+                      : tracker.predict(frames[f].t));
+  }
   return out;
+}
+
+// Box of a tracked person (of its output keypoints).
+struct Box {
+  float x, y, w, h;
+};
+float iou(const Box &a, const Box &b) {
+  const float ix = std::max(0.f, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
+  const float iy = std::max(0.f, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
+  const float u = a.w * a.h + b.w * b.h - ix * iy;
+  return u > 0 ? ix * iy / u : 0.f;
+}
+
+// The id figures: the people of consecutive frames paired greedily by
+// box IoU above 0.6, and the share of those pairs whose ids differ; the
+// distinct ids, and new ids per 100 frames.
+struct IdFigures {
+  long pairs = 0, switches = 0;
+  size_t ids = 0, max_people = 0, frames = 0;
+  double mean_people = 0;
+};
+IdFigures id_figures(const std::vector<std::vector<pose::track::TrackedPerson>> &out) {
+  IdFigures r;
+  std::set<int> ids;
+  size_t total = 0;
+  for (size_t f = 0; f < out.size(); ++f) {
+    r.max_people = std::max(r.max_people, out[f].size());
+    total += out[f].size();
+    for (const auto &x : out[f])
+      if (x.id >= 0) ids.insert(x.id);
+    if (f == 0) continue;
+    std::vector<std::tuple<float, size_t, size_t>> pairs;
+    for (size_t i = 0; i < out[f - 1].size(); ++i)
+      for (size_t j = 0; j < out[f].size(); ++j) {
+        const auto &a = out[f - 1][i], &b = out[f][j];
+        const float o = iou({a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h},
+                            {b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h});
+        if (o > 0.6f) pairs.emplace_back(o, i, j);
+      }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const auto &a, const auto &b) { return std::get<0>(a) > std::get<0>(b); });
+    std::vector<bool> iu(out[f - 1].size()), ju(out[f].size());
+    for (const auto &[o, i, j] : pairs) {
+      if (iu[i] || ju[j]) continue;
+      iu[i] = ju[j] = true;
+      // A tentative person (id -1, min_hits) has no id to switch yet.
+      if (out[f - 1][i].id < 0 || out[f][j].id < 0) continue;
+      ++r.pairs;
+      if (out[f - 1][i].id != out[f][j].id) {
+        ++r.switches;
+        if (getenv("TRACK_DEBUG")) {
+          const auto &a = out[f - 1][i], &b = out[f][j];
+          std::printf("    switch f%zu: %d -> %d box %.0f,%.0f %.0fx%.0f -> %.0f,%.0f %.0fx%.0f iou %.2f\n", f, a.id, b.id, a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h, b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h, o);
+        }
+      }
+    }
+  }
+  r.ids = ids.size();
+  r.frames = out.size();
+  r.mean_people = out.empty() ? 0 : static_cast<double>(total) / out.size();
+  return r;
+}
+
+void print_ids(const char *name, const IdFigures &r) {
+  std::printf(
+      "  %-34s: id switches %ld of %ld IoU>0.6 pairs (%.2f%%), %zu distinct ids for at most %zu "
+      "people (%.2fx), %.1f new ids per 100 frames, %.2f people per frame\n",
+      name, r.switches, r.pairs, 100.0 * r.switches / std::max(1L, r.pairs), r.ids, r.max_people,
+      static_cast<double>(r.ids) / std::max<size_t>(1, r.max_people),
+      100.0 * r.ids / std::max<size_t>(1, r.frames), r.mean_people);
 }
 
 // Greedy OKS pairing of `poses` with the network's people of a frame: the
@@ -202,6 +282,63 @@ int main(int argc, char **argv) {
         ids.size() / (static_cast<double>(total_people) / frames.size()));
   }
 
+  // The video's frames: grey for Lucas-Kanade, and each person's colour
+  // histogram. JSON lines of a lower rate (posepaf behind videorate) take
+  // every step-th decoded frame; other sizes are resized to the JSON's.
+  std::vector<cv::Mat> gray;
+  if (argc >= 3) {
+    cv::VideoCapture capture(argv[2]);
+    std::vector<cv::Mat> bgr;
+    cv::Mat frame;
+    while (capture.read(frame)) bgr.push_back(frame.clone());
+    const size_t step = std::max<size_t>(
+        1, static_cast<size_t>(std::lround(static_cast<double>(bgr.size()) / frames.size())));
+    for (size_t f = 0; f < frames.size() && f * step < bgr.size(); ++f) {
+      cv::Mat img = bgr[f * step];
+      if (frames[f].width > 0 && (img.cols != frames[f].width || img.rows != frames[f].height))
+        cv::resize(img, img, cv::Size(frames[f].width, frames[f].height), 0, 0, cv::INTER_AREA);
+      for (const pose::Person &p : frames[f].people)
+        frames[f].appearances.push_back(pose::track::person_appearance(img, p));
+      cv::Mat g;
+      cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
+      gray.push_back(g);
+    }
+  }
+
+  // The id figures (docs/ACCURACY.md "Tracking"), at the file's rate
+  // and at half of it (every second frame: 50 -> 25 fps on the shared video).
+  std::printf("\nid figures (network on every frame of the rate):\n");
+  for (int step : {1, 2}) {
+    std::vector<Frame> sub;
+    for (size_t f = 0; f < frames.size(); f += static_cast<size_t>(step)) sub.push_back(frames[f]);
+    const double fps = sub.size() > 1 ? (sub.size() - 1) / (sub.back().t - sub.front().t) : 0;
+    char name[64];
+    std::snprintf(name, sizeof name, "defaults, %.0f fps", fps);
+    pose::track::TrackerParams tp;
+    if (getenv("MH")) tp.min_hits = atoi(getenv("MH"));
+    if (getenv("ML")) tp.max_lost_frames = atoi(getenv("ML"));
+    if (getenv("MS")) tp.min_similarity = atof(getenv("MS"));
+    if (getenv("RF")) tp.recent_first = atoi(getenv("RF"));
+    if (getenv("MA")) tp.min_appearance = atof(getenv("MA"));
+    if (getenv("RD")) tp.relink_distance = atof(getenv("RD"));
+    if (getenv("MO")) tp.max_new_overlap = atof(getenv("MO"));
+    if (getenv("OH")) tp.overlap_min_hits = atoi(getenv("OH"));
+    if (getenv("PA")) tp.min_pair_appearance = atof(getenv("PA"));
+    if (getenv("RS")) tp.relink_speed = atof(getenv("RS"));
+    const auto o = run(sub, tp, 1, !gray.empty());
+    print_ids(name, id_figures(o));
+    if (getenv("LIFE")) {
+      std::map<int, std::pair<int, int>> life;  // id -> first, count
+      for (size_t f = 0; f < o.size(); ++f)
+        for (const auto &x : o[f]) {
+          auto it = life.find(x.id);
+          if (it == life.end()) life[x.id] = {static_cast<int>(f), 1};
+          else ++it->second.second;
+        }
+      for (const auto &[id, l] : life) std::printf("    id %d first %d frames %d\n", id, l.first, l.second);
+    }
+  }
+
   // Jitter, and how far smoothing moves keypoints from the detections.
   std::printf(
       "\nsmoothing (min-cutoff Hz, beta): jitter px, jitter in sizes, mean |out - raw| in sizes, "
@@ -267,16 +404,6 @@ int main(int argc, char **argv) {
 
   // Lucas-Kanade: the keypoints of the last inferred frame followed through
   // the pixels to the skipped frame (a keypoint LK loses is left out).
-  std::vector<cv::Mat> gray;
-  {
-    cv::VideoCapture capture(argv[2]);
-    cv::Mat frame;
-    while (capture.read(frame)) {
-      cv::Mat g;
-      cv::cvtColor(frame, g, cv::COLOR_BGR2GRAY);
-      gray.push_back(g);
-    }
-  }
   if (gray.size() != frames.size()) {
     std::fprintf(stderr, "%s: %zu frames decoded, the JSON lines have %zu\n", argv[2], gray.size(),
                  frames.size());

@@ -47,6 +47,9 @@ std::string TrackerParams::validate() const {
   if (max_lost_frames < 0)
     return "max_lost_frames " + std::to_string(max_lost_frames) + " is negative";
   if (min_hits < 1) return "min_hits " + std::to_string(min_hits) + " must be at least 1";
+  if (overlap_min_hits < 1)
+    return "overlap_min_hits " + std::to_string(overlap_min_hits) + " must be at least 1";
+  if (!(max_new_overlap >= 0.f)) return "max_new_overlap must be >= 0 (> 1 = off)";
   if (!(smoothing.min_cutoff > 0.f))
     return "smoothing min_cutoff " + std::to_string(smoothing.min_cutoff) + " must be > 0 Hz";
   if (!(smoothing.beta >= 0.f))
@@ -55,6 +58,12 @@ std::string TrackerParams::validate() const {
     return "smoothing derivative_cutoff " + std::to_string(smoothing.derivative_cutoff) +
            " must be > 0 Hz";
   if (!(measurement_noise > 0.f) || !(acceleration_noise > 0.f)) return "motion noise must be > 0";
+  if (!(min_appearance >= 0.f)) return "min_appearance must be >= 0 (> 1 = off)";
+  if (!(relink_distance >= 0.f) || !(relink_speed >= 0.f))
+    return "relink_distance and relink_speed must be >= 0";
+  if (!(relink_size >= 1.f)) return "relink_size must be >= 1";
+  if (!(appearance_rate > 0.f && appearance_rate <= 1.f))
+    return "appearance_rate must be in (0, 1]";
   if (!(max_extrapolation >= 0.0))
     return "max_extrapolation " + std::to_string(max_extrapolation) + " is negative";
   return {};
@@ -172,6 +181,7 @@ float Tracker::similarity(const Track &track, const std::vector<Keypoint> &predi
 void Tracker::start_track(Track &track, const Person &person, double t) {
   track.keypoints.assign(sigmas_.size(), KeypointTrack{});
   track.hits = 0;
+  if (track.needed_hits < params_.min_hits) track.needed_hits = params_.min_hits;
   apply_detection(track, person, t);
 }
 
@@ -210,7 +220,8 @@ void Tracker::apply_detection(Track &track, const Person &person, double t) {
   track.box[1] = person.bbox_y;
   track.box[2] = person.bbox_w;
   track.box[3] = person.bbox_h;
-  if (track.id < 0 && track.hits >= params_.min_hits) track.id = next_id_++;
+  if (track.id < 0 && track.hits >= std::max(params_.min_hits, track.needed_hits))
+    track.id = next_id_++;
 }
 
 TrackedPerson Tracker::output(Track &track, std::vector<Keypoint> keypoints, double t,
@@ -241,43 +252,126 @@ TrackedPerson Tracker::output(Track &track, std::vector<Keypoint> keypoints, dou
   return out;
 }
 
-std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, double t) {
+void Tracker::update_appearance(Track &track, const Appearance &seen) const {
+  if (seen.empty()) return;
+  if (track.appearance.size() != seen.size()) {
+    track.appearance = seen;
+    return;
+  }
+  const float w = params_.appearance_rate;
+  for (size_t i = 0; i < seen.size(); ++i)
+    track.appearance[i] = (1.f - w) * track.appearance[i] + w * seen[i];
+}
+
+bool Tracker::within_relink_gate(const Track &track, const Person &person, double t) const {
+  const float size = person_size(person.bbox_w, person.bbox_h);
+  const float ratio = size / track.size;
+  if (ratio > params_.relink_size || ratio * params_.relink_size < 1.f) return false;
+  const float dx = (person.bbox_x + 0.5f * person.bbox_w) - (track.box[0] + 0.5f * track.box[2]);
+  const float dy = (person.bbox_y + 0.5f * person.bbox_h) - (track.box[1] + 0.5f * track.box[3]);
+  const float unseen = static_cast<float>(std::max(0.0, t - track.last_matched_time));
+  const float reach = track.size * (params_.relink_distance + params_.relink_speed * unseen);
+  return dx * dx + dy * dy <= reach * reach;
+}
+
+std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, double t,
+                                           const std::vector<Appearance> *appearances) {
+  const int64_t previous_update = last_update_frame_;
   ++frame_;
   last_update_frame_ = frame_;
 
-  // Every (similarity, track, detection) pair that passes, best first.
-  std::vector<std::tuple<float, size_t, size_t>> pairs;
+  // Every (tier, similarity, track, detection) pair that passes. The tracks
+  // matched on the previous update come first (tier 0), the lost ones after
+  // (tier 1; DeepSORT's matching cascade): a lost duplicate of a person, or
+  // a lost neighbour whose predicted pose drifted onto them, can then never
+  // take a person from the track that had them a frame ago.
+  if (appearances && appearances->size() != people.size()) appearances = nullptr;
+  std::vector<std::tuple<int, float, size_t, size_t>> pairs;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     std::vector<float> variance;
     const std::vector<Keypoint> predicted = predicted_pose(tracks_[i], t, &variance);
+    const int tier = params_.recent_first && tracks_[i].last_matched_frame != previous_update;
     for (size_t j = 0; j < people.size(); ++j) {
       const float s = similarity(tracks_[i], predicted, variance, people[j]);
-      if (s >= params_.min_similarity && s > 0.f) pairs.emplace_back(s, i, j);
+      if (!(s >= params_.min_similarity && s > 0.f)) continue;
+      if (appearances && params_.min_pair_appearance > 0.f && !tracks_[i].appearance.empty() &&
+          !(*appearances)[j].empty() &&
+          appearance_similarity(tracks_[i].appearance, (*appearances)[j]) <
+              params_.min_pair_appearance)
+        continue;
+      pairs.emplace_back(tier, s, i, j);
     }
   }
   // Ties (equal similarity) go to the older track, then the earlier
   // detection, so the result does not depend on the sort's whims.
   std::sort(pairs.begin(), pairs.end(), [](const auto &a, const auto &b) {
-    if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
-    if (std::get<1>(a) != std::get<1>(b)) return std::get<1>(a) < std::get<1>(b);
-    return std::get<2>(a) < std::get<2>(b);
+    if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) < std::get<0>(b);
+    if (std::get<1>(a) != std::get<1>(b)) return std::get<1>(a) > std::get<1>(b);
+    if (std::get<2>(a) != std::get<2>(b)) return std::get<2>(a) < std::get<2>(b);
+    return std::get<3>(a) < std::get<3>(b);
   });
   std::vector<int> track_of(people.size(), -1);
   std::vector<bool> track_used(tracks_.size(), false);
-  for (const auto &[s, i, j] : pairs) {
+  for (const auto &[tier, s, i, j] : pairs) {
     if (track_used[i] || track_of[j] >= 0) continue;
     track_used[i] = true;
     track_of[j] = static_cast<int>(i);
   }
 
+  // What the poses left: a person back from behind someone, or whose pose
+  // changed too much, is given back their track by appearance, near where
+  // it was last seen.
+  if (appearances && params_.min_appearance <= 1.f) {
+    std::vector<std::tuple<float, size_t, size_t>> relinks;
+    for (size_t i = 0; i < tracks_.size(); ++i) {
+      const Track &track = tracks_[i];
+      if (track_used[i] || track.id < 0 || track.appearance.empty()) continue;
+      for (size_t j = 0; j < people.size(); ++j) {
+        if (track_of[j] >= 0 || !within_relink_gate(track, people[j], t)) continue;
+        const float a = appearance_similarity(track.appearance, (*appearances)[j]);
+        if (a >= params_.min_appearance) relinks.emplace_back(a, i, j);
+      }
+    }
+    std::sort(relinks.begin(), relinks.end(), [](const auto &a, const auto &b) {
+      if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
+      if (std::get<1>(a) != std::get<1>(b)) return std::get<1>(a) < std::get<1>(b);
+      return std::get<2>(a) < std::get<2>(b);
+    });
+    for (const auto &[a, i, j] : relinks) {
+      if (track_used[i] || track_of[j] >= 0) continue;
+      track_used[i] = true;
+      track_of[j] = static_cast<int>(i);
+    }
+  }
+
   std::vector<TrackedPerson> out(people.size());
   for (size_t j = 0; j < people.size(); ++j) {
     if (track_of[j] >= 0) {
-      apply_detection(tracks_[static_cast<size_t>(track_of[j])], people[j], t);
+      Track &track = tracks_[static_cast<size_t>(track_of[j])];
+      apply_detection(track, people[j], t);
+      if (appearances) update_appearance(track, (*appearances)[j]);
       continue;
     }
     Track track;
+    // Inside someone already tracked on this frame: a fragment of them more
+    // often than a new person, so it must prove itself before taking an id.
+    const float area = people[j].bbox_w * people[j].bbox_h;
+    for (size_t k = 0; k < people.size() && params_.max_new_overlap <= 1.f; ++k) {
+      if (k == j || track_of[k] < 0 || tracks_[static_cast<size_t>(track_of[k])].id < 0) continue;
+      const Person &other = people[k];
+      const float ix = std::max(0.f, std::min(people[j].bbox_x + people[j].bbox_w,
+                                              other.bbox_x + other.bbox_w) -
+                                         std::max(people[j].bbox_x, other.bbox_x));
+      const float iy = std::max(0.f, std::min(people[j].bbox_y + people[j].bbox_h,
+                                              other.bbox_y + other.bbox_h) -
+                                         std::max(people[j].bbox_y, other.bbox_y));
+      if (area > 0.f && ix * iy > params_.max_new_overlap * area) {
+        track.needed_hits = params_.overlap_min_hits;
+        break;
+      }
+    }
     start_track(track, people[j], t);
+    if (appearances) update_appearance(track, (*appearances)[j]);
     tracks_.push_back(std::move(track));
     track_used.push_back(true);
     track_of[j] = static_cast<int>(tracks_.size() - 1);

@@ -24,6 +24,7 @@
 
 #include "pose/models.h"
 #include "pose/parse.h"
+#include "pose/track/appearance.h"
 #include "pose/track/motion.h"
 #include "pose/track/one_euro.h"
 
@@ -34,10 +35,34 @@ struct TrackerParams {
   float min_similarity = 0.2f;
   // Frames (calls of update() or predict()) a track may go unmatched before
   // it is dropped; within them it can be re-identified.
-  int max_lost_frames = 30;
+  int max_lost_frames = 150;
   // Matched frames before a track gets an id; until then its person has id -1
   // (1 = an id at once).
   int min_hits = 1;
+  // A new person whose box lies more than this share of its area inside the
+  // box of a person a track has on the same frame (a fragment or a
+  // duplicate of them, or someone half hidden behind them) needs
+  // overlap_min_hits matched frames before an id; > 1 = off.
+  float max_new_overlap = 0.1f;
+  int overlap_min_hits = 5;
+  // Tracks matched on the previous update are paired before the lost ones
+  // (DeepSORT's matching cascade); false: one greedy pass over all.
+  bool recent_first = true;
+  // Re-linking by appearance (update() given appearances): a detection that
+  // no track took by pose goes to an unmatched track with an id whose colour
+  // histogram is at least this similar (Bhattacharyya coefficient, 0..1; > 1
+  // = off), when its box centre is within relink_distance sizes of the
+  // track's last box centre plus relink_speed sizes per second unseen, and
+  // its size is within a factor relink_size of the track's.
+  float min_appearance = 0.6f;
+  float relink_distance = 3.0f;
+  float relink_speed = 2.0f;
+  float relink_size = 1.5f;
+  // A pose pair whose histograms are less similar than this is refused (a
+  // neighbour's detection taking a track whose person was missed); 0 = off.
+  float min_pair_appearance = 0.6f;
+  // Weight of a new match's histogram in the track's (a running mean).
+  float appearance_rate = 0.3f;
   // Keypoint smoothing (One Euro). Off: the output keypoints are the
   // detections'.
   bool smooth = false;
@@ -96,7 +121,10 @@ class Tracker {
 
   // A frame the network ran on, at time t (seconds). Returns one entry per
   // person of `people`, in their order.
-  std::vector<TrackedPerson> update(const std::vector<Person> &people, double t);
+  // appearances (optional): one per person (person_appearance(); empty
+  // where unknown), for re-linking a lost track by appearance.
+  std::vector<TrackedPerson> update(const std::vector<Person> &people, double t,
+                                    const std::vector<Appearance> *appearances = nullptr);
   // A frame without detections: the pose of every track that was matched on
   // the last update(), at time t, marked predicted. Tracks that are lost are
   // not shown.
@@ -130,6 +158,7 @@ class Tracker {
   struct Track {
     int id = -1;
     int hits = 0;
+    int needed_hits = 1;  // matched frames before it gets an id
     int64_t last_matched_frame = 0;
     double last_matched_time = 0;
     float size = 1;  // sqrt of the box area at the last match, pixels
@@ -137,6 +166,7 @@ class Tracker {
     float box[4] = {0, 0, 0, 0};
     std::vector<KeypointTrack> keypoints;
     std::vector<Keypoint> last_detection;  // the keypoints of its last match
+    Appearance appearance;                 // running mean of its matches' histograms
   };
 
   std::vector<Keypoint> predicted_pose(const Track &track, double t,
@@ -145,6 +175,8 @@ class Tracker {
                    const std::vector<float> &variance, const Person &person) const;
   void start_track(Track &track, const Person &person, double t);
   void apply_detection(Track &track, const Person &person, double t);
+  void update_appearance(Track &track, const Appearance &seen) const;
+  bool within_relink_gate(const Track &track, const Person &person, double t) const;
   TrackedPerson output(Track &track, std::vector<Keypoint> keypoints, double t, bool predicted);
   MotionNoise noise_for(const Track &track) const;
 
