@@ -58,9 +58,12 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
+#include "pose/track/appearance.h"
 #include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
 
@@ -78,6 +81,7 @@ enum {
   PROP_KEEP_RAW,
   PROP_PREDICT,
   PROP_PREDICT_WITH,
+  PROP_APPEARANCE,
 };
 
 // The tracker's own defaults (pose::track::TrackerParams, measured:
@@ -91,6 +95,7 @@ enum {
 #define DEFAULT_KEEP_RAW FALSE
 #define DEFAULT_PREDICT TRUE
 #define DEFAULT_PREDICT_WITH GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW
+#define DEFAULT_APPEARANCE TRUE
 
 /**
  * GstPoseTrackPredictWith:
@@ -134,6 +139,7 @@ struct Settings {
   bool keep_raw = DEFAULT_KEEP_RAW;
   bool predict = DEFAULT_PREDICT;
   GstPoseTrackPredictWith predict_with = DEFAULT_PREDICT_WITH;
+  bool appearance = DEFAULT_APPEARANCE;
 
   pose::track::TrackerParams tracker_params() const {
     pose::track::TrackerParams p;
@@ -167,6 +173,7 @@ struct GstPoseTrackPrivate {
   bool have_info = false;
   cv::Mat last_grey;  // the last inferred frame, for optical flow
   bool warned_no_grey = false;
+  bool warned_no_colour = false;
   // Grey images are kept only once a skipped frame was seen, so a stream
   // with the network on every frame pays nothing for the flow.
   bool seen_skipped = false;
@@ -273,6 +280,72 @@ static bool grey_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *gr
           out[x] = static_cast<uint8_t>((77 * row[r] + 150 * row[g] + 29 * row[b]) >> 8);
       }
     }
+  }
+  gst_video_frame_unmap(&frame);
+  return ok;
+}
+
+// The frame as a BGR image (a copy) for the appearance histograms: packed
+// 8-bit RGB orders with cv::cvtColor, I420, YV12, NV12 and NV21 through a
+// contiguous copy of their planes. False for other formats (grey has no
+// colour) or memory that cannot be mapped.
+static bool bgr_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *bgr) {
+  GstVideoFrame frame;
+  if (!gst_video_frame_map(
+          &frame, info, buf,
+          static_cast<GstMapFlags>(GST_MAP_READ | GST_VIDEO_FRAME_MAP_FLAG_NO_REF)))
+    return false;
+  const int w = GST_VIDEO_FRAME_WIDTH(&frame), h = GST_VIDEO_FRAME_HEIGHT(&frame);
+  auto plane = [&](int p, int rows, int cols, int type) {
+    return cv::Mat(rows, cols, type, GST_VIDEO_FRAME_PLANE_DATA(&frame, p),
+                   static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&frame, p)));
+  };
+  bool ok = true;
+  const GstVideoFormat format = GST_VIDEO_FRAME_FORMAT(&frame);
+  switch (format) {
+    case GST_VIDEO_FORMAT_RGB:
+      cv::cvtColor(plane(0, h, w, CV_8UC3), *bgr, cv::COLOR_RGB2BGR);
+      break;
+    case GST_VIDEO_FORMAT_BGR:
+      plane(0, h, w, CV_8UC3).copyTo(*bgr);
+      break;
+    case GST_VIDEO_FORMAT_RGBx:
+    case GST_VIDEO_FORMAT_RGBA:
+      cv::cvtColor(plane(0, h, w, CV_8UC4), *bgr, cv::COLOR_RGBA2BGR);
+      break;
+    case GST_VIDEO_FORMAT_BGRx:
+    case GST_VIDEO_FORMAT_BGRA:
+      cv::cvtColor(plane(0, h, w, CV_8UC4), *bgr, cv::COLOR_BGRA2BGR);
+      break;
+    case GST_VIDEO_FORMAT_I420:
+    case GST_VIDEO_FORMAT_YV12:
+    case GST_VIDEO_FORMAT_NV12:
+    case GST_VIDEO_FORMAT_NV21: {
+      if (w % 2 || h % 2) {
+        ok = false;
+        break;
+      }
+      // OpenCV reads these as one (h * 3/2) x w image: the planes, packed.
+      cv::Mat packed(h * 3 / 2, w, CV_8UC1);
+      plane(0, h, w, CV_8UC1).copyTo(packed.rowRange(0, h));
+      const bool semi = format == GST_VIDEO_FORMAT_NV12 || format == GST_VIDEO_FORMAT_NV21;
+      if (semi) {
+        plane(1, h / 2, w, CV_8UC1).copyTo(packed.rowRange(h, h * 3 / 2));
+      } else {
+        // Each chroma plane is (h/2) x (w/2), i.e. h/4 rows of w in the packing.
+        for (int p = 1; p <= 2; ++p)
+          plane(p, h / 2, w / 2, CV_8UC1)
+              .copyTo(cv::Mat(h / 2, w / 2, CV_8UC1, packed.ptr(h + (p - 1) * h / 4)));
+      }
+      const int code = format == GST_VIDEO_FORMAT_I420   ? cv::COLOR_YUV2BGR_I420
+                       : format == GST_VIDEO_FORMAT_YV12 ? cv::COLOR_YUV2BGR_YV12
+                       : format == GST_VIDEO_FORMAT_NV12 ? cv::COLOR_YUV2BGR_NV12
+                                                         : cv::COLOR_YUV2BGR_NV21;
+      cv::cvtColor(packed, *bgr, code);
+      break;
+    }
+    default:
+      ok = false;
   }
   gst_video_frame_unmap(&frame);
   return ok;
@@ -450,7 +523,29 @@ static GstFlowReturn gst_pose_track_transform_ip(GstBaseTransform *trans, GstBuf
     return GST_FLOW_OK;
   }
 
-  const std::vector<pose::track::TrackedPerson> tracked = priv->tracker->update(people_of(meta), t);
+  const std::vector<pose::Person> people = people_of(meta);
+  // Colour histograms for re-linking by appearance, in the meta's
+  // coordinates (the frame resized to them if the two sizes differ).
+  std::vector<pose::track::Appearance> appearances;
+  if (s.appearance && priv->have_info && !people.empty()) {
+    cv::Mat bgr;
+    if (bgr_of_buffer(&priv->info, buf, &bgr)) {
+      const int mw = static_cast<int>(gst_pose_meta_get_width(meta));
+      const int mh = static_cast<int>(gst_pose_meta_get_height(meta));
+      if (mw > 0 && mh > 0 && (mw != bgr.cols || mh != bgr.rows))
+        cv::resize(bgr, bgr, cv::Size(mw, mh), 0, 0, cv::INTER_AREA);
+      for (const pose::Person &p : people)
+        appearances.push_back(pose::track::person_appearance(bgr, p));
+    } else if (!priv->warned_no_colour) {
+      priv->warned_no_colour = true;
+      GST_INFO_OBJECT(self,
+                      "no colour image from %s frames: tracks are not re-linked by "
+                      "appearance",
+                      gst_video_format_to_string(GST_VIDEO_INFO_FORMAT(&priv->info)));
+    }
+  }
+  const std::vector<pose::track::TrackedPerson> tracked =
+      priv->tracker->update(people, t, appearances.empty() ? nullptr : &appearances);
   // The grey image of an inferred frame is where the next skipped frames'
   // flow starts (only kept when posepaf marks frames, i.e. a tensor meta).
   priv->last_grey = grey;
@@ -509,6 +604,9 @@ static void gst_pose_track_set_property(GObject *object, guint prop_id, const GV
     case PROP_PREDICT_WITH:
       s.predict_with = static_cast<GstPoseTrackPredictWith>(g_value_get_enum(value));
       break;
+    case PROP_APPEARANCE:
+      s.appearance = g_value_get_boolean(value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
   }
@@ -546,6 +644,9 @@ static void gst_pose_track_get_property(GObject *object, guint prop_id, GValue *
       break;
     case PROP_PREDICT_WITH:
       g_value_set_enum(value, s.predict_with);
+      break;
+    case PROP_APPEARANCE:
+      g_value_set_boolean(value, s.appearance);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
@@ -638,6 +739,14 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
                         "network's poses, docs/TRACKING.md) or motion (the tracks' "
                         "constant-velocity model, no pixels needed)",
                         gst_pose_track_predict_with_get_type(), DEFAULT_PREDICT_WITH, playing));
+  g_object_class_install_property(
+      gobject_class, PROP_APPEARANCE,
+      g_param_spec_boolean("appearance", "Appearance",
+                           "Re-link a person no track took by pose to a lost track whose colour "
+                           "histogram matches, near where it was last seen, and refuse pose "
+                           "pairs whose colours differ (needs RGB, BGR, RGBx, BGRx, RGBA, BGRA, "
+                           "I420, YV12, NV12 or NV21 frames; docs/TRACKING.md)",
+                           DEFAULT_APPEARANCE, playing));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose tracker", "Filter/Analyzer/Video",

@@ -138,10 +138,9 @@ std::vector<std::vector<pose::track::TrackedPerson>> run(const std::vector<Frame
   std::vector<std::vector<pose::track::TrackedPerson>> out;
   for (size_t f = 0; f < frames.size(); ++f) {
     const bool seen = appearance && frames[f].appearances.size() == frames[f].people.size();
-    out.push_back(f % interval == 0
-                      ? tracker.update(frames[f].people, frames[f].t,
-                                       seen ? &frames[f].appearances : nullptr)
-                      : tracker.predict(frames[f].t));
+    out.push_back(f % interval == 0 ? tracker.update(frames[f].people, frames[f].t,
+                                                     seen ? &frames[f].appearances : nullptr)
+                                    : tracker.predict(frames[f].t));
   }
   return out;
 }
@@ -179,8 +178,8 @@ IdFigures id_figures(const std::vector<std::vector<pose::track::TrackedPerson>> 
     for (size_t i = 0; i < out[f - 1].size(); ++i)
       for (size_t j = 0; j < out[f].size(); ++j) {
         const auto &a = out[f - 1][i], &b = out[f][j];
-        const float o = iou({a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h},
-                            {b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h});
+        const float o =
+            iou({a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h}, {b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h});
         if (o > 0.6f) pairs.emplace_back(o, i, j);
       }
     std::sort(pairs.begin(), pairs.end(),
@@ -196,7 +195,10 @@ IdFigures id_figures(const std::vector<std::vector<pose::track::TrackedPerson>> 
         ++r.switches;
         if (getenv("TRACK_DEBUG")) {
           const auto &a = out[f - 1][i], &b = out[f][j];
-          std::printf("    switch f%zu: %d -> %d box %.0f,%.0f %.0fx%.0f -> %.0f,%.0f %.0fx%.0f iou %.2f\n", f, a.id, b.id, a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h, b.bbox_x, b.bbox_y, b.bbox_w, b.bbox_h, o);
+          std::printf(
+              "    switch f%zu: %d -> %d box %.0f,%.0f %.0fx%.0f -> %.0f,%.0f %.0fx%.0f iou %.2f\n",
+              f, a.id, b.id, a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h, b.bbox_x, b.bbox_y, b.bbox_w,
+              b.bbox_h, o);
         }
       }
     }
@@ -332,10 +334,13 @@ int main(int argc, char **argv) {
       for (size_t f = 0; f < o.size(); ++f)
         for (const auto &x : o[f]) {
           auto it = life.find(x.id);
-          if (it == life.end()) life[x.id] = {static_cast<int>(f), 1};
-          else ++it->second.second;
+          if (it == life.end())
+            life[x.id] = {static_cast<int>(f), 1};
+          else
+            ++it->second.second;
         }
-      for (const auto &[id, l] : life) std::printf("    id %d first %d frames %d\n", id, l.first, l.second);
+      for (const auto &[id, l] : life)
+        std::printf("    id %d first %d frames %d\n", id, l.first, l.second);
     }
   }
 

@@ -13,6 +13,7 @@
 #include <gst/pose/pose_meta.h>
 #include <gst/pose/pose_tensor_meta.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -415,6 +416,102 @@ GST_START_TEST(test_real_images) {
 }
 GST_END_TEST;
 
+// The people of the shared video's frame at 4.0 s (1280x720; the default
+// model at -1x368), poseparse with `parse_props`: the pipeline is paused,
+// seeked there (accurate) and played for one frame.
+static GstPoseMeta *people_at_4s(const std::string &parse_props, GstSample **sample) {
+  const std::string launch = "filesrc location=\"" + pose_test_shared_data_dir() +
+                             "/video/video.avi\" ! qtdemux ! h264parse ! avdec_h264 ! "
+                             "videoconvert ! posepaf ! poseparse " +
+                             parse_props + " ! appsink name=sink sync=false";
+  GError *err = nullptr;
+  GstElement *pipe = gst_parse_launch(launch.c_str(), &err);
+  fail_unless(pipe != nullptr && err == nullptr, "%s", err ? err->message : launch.c_str());
+  GstElement *sink = gst_bin_get_by_name(GST_BIN(pipe), "sink");
+  fail_unless(gst_element_set_state(pipe, GST_STATE_PAUSED) != GST_STATE_CHANGE_FAILURE);
+  fail_unless(gst_element_get_state(pipe, nullptr, nullptr, 120 * GST_SECOND) ==
+              GST_STATE_CHANGE_SUCCESS);
+  fail_unless(gst_element_seek_simple(
+      pipe, GST_FORMAT_TIME,
+      static_cast<GstSeekFlags>(GST_SEEK_FLAG_FLUSH | GST_SEEK_FLAG_ACCURATE), 4 * GST_SECOND));
+  fail_unless(gst_element_set_state(pipe, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE);
+  *sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 120 * GST_SECOND);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(sink);
+  gst_object_unref(pipe);
+  fail_unless(*sample != nullptr, "no frame at 4 s");
+  GstBuffer *buf = gst_sample_get_buffer(*sample);
+  // The first frame at or after 4 s (50 fps).
+  fail_unless(GST_BUFFER_PTS(buf) >= 4 * GST_SECOND && GST_BUFFER_PTS(buf) < 4100 * GST_MSECOND,
+              "frame at %" GST_TIME_FORMAT, GST_TIME_ARGS(GST_BUFFER_PTS(buf)));
+  GstPoseMeta *meta = gst_buffer_get_pose_meta(buf);
+  fail_unless(meta != nullptr);
+  return meta;
+}
+
+// The longest Neck-shoulder limb of any person (COCO-18: Neck 1, shoulders 2
+// and 5), and the parts of the person whose neck is nearest (x, y).
+static void neck_shoulder_figures(GstPoseMeta *meta, float x, float y, float *longest,
+                                  int *parts_near, float *width_near) {
+  *longest = 0;
+  float best = G_MAXFLOAT;
+  for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
+    guint n = 0;
+    const GstPoseKeypoint *k = gst_pose_meta_get_keypoints(meta, p, &n);
+    fail_unless(n == 18);
+    if (!k[1].visible) continue;
+    for (int s : {2, 5})
+      if (k[s].visible) *longest = std::max(*longest, std::hypot(k[s].x - k[1].x, k[s].y - k[1].y));
+    const float d = std::hypot(k[1].x - x, k[1].y - y);
+    if (d < best) {
+      best = d;
+      *parts_near = 0;
+      for (guint i = 0; i < n; ++i) *parts_near += k[i].visible ? 1 : 0;
+      float bx, by, bw, bh;
+      gst_pose_meta_get_person_bbox(meta, p, &bx, &by, &bw, &bh);
+      *width_near = bw;
+    }
+  }
+  fail_unless(best < 15, "no person with a neck near (%.0f, %.0f)", x, y);
+}
+
+// Issue 23, item 7: at 4 s a false person joins a background man (neck at
+// about (541, 173)) to a shoulder 142 px away across the walking man
+// (neck at about (475, 160)): a box 192 px wide. Its Neck-RShoulder
+// candidate has 18 of 19 PAF samples above threshold (the walking man's own
+// shoulder field lies along it), so Lightweight OpenPose's
+// min-above-fraction 0.75 keeps it and OpenPose's 0.95 rejects it; the
+// distance prior does not reach it (docs/ALGORITHM.md, "Distance prior").
+GST_START_TEST(test_wrong_limb_at_4s) {
+  GstSample *sample = nullptr;
+  float longest = 0, width = 0;
+  int parts = 0;
+  // min-above-fraction=0.95: the limb is absent, the background man is a
+  // narrow person of his own and the walking man is whole.
+  GstPoseMeta *meta = people_at_4s("min-above-fraction=0.95", &sample);
+  neck_shoulder_figures(meta, 541, 173, &longest, &parts, &width);
+  fail_unless(longest < 60, "a neck-shoulder limb of %.0f px", longest);
+  fail_unless(width < 40, "the background man's box is %.0f px wide", width);
+  neck_shoulder_figures(meta, 475, 160, &longest, &parts, &width);
+  fail_unless(parts >= 16, "the walking man has %d parts", parts);
+  gst_sample_unref(sample);
+  // The defaults (the preset's 0.75, pooled AP 0.364 against 0.361 with
+  // 0.95, docs/ACCURACY.md): the limb is there. If a change removes it,
+  // docs/ALGORITHM.md and ACCURACY.md must say so.
+  meta = people_at_4s("", &sample);
+  neck_shoulder_figures(meta, 541, 173, &longest, &parts, &width);
+  fail_unless(longest > 120, "the longest neck-shoulder limb is %.0f px", longest);
+  fail_unless(width > 150, "the false person's box is %.0f px wide", width);
+  gst_sample_unref(sample);
+  // The distance prior as the paper's code and tf-pose use it keeps it too.
+  meta = people_at_4s("distance-prior=0.5", &sample);
+  neck_shoulder_figures(meta, 541, 173, &longest, &parts, &width);
+  fail_unless(longest > 120, "distance-prior=0.5: the longest neck-shoulder limb is %.0f px",
+              longest);
+  gst_sample_unref(sample);
+}
+GST_END_TEST;
+
 static bool g_real_data = false;
 
 static Suite *poseparse_suite() {
@@ -434,6 +531,7 @@ static Suite *poseparse_suite() {
     tcase_set_timeout(real, 300);
     suite_add_tcase(s, real);
     tcase_add_test(real, test_real_images);
+    tcase_add_test(real, test_wrong_limb_at_4s);
   }
   return s;
 }

@@ -440,8 +440,10 @@ GST_START_TEST(test_real_video_interval_2) {
     bool any_predicted = false;
     for (guint p = 0; p < n; ++p) {
       const gint id = gst_pose_meta_get_person_id(meta, p);
-      if (id < 0) ++untracked;
-      ids.insert(id);
+      if (id < 0)
+        ++untracked;
+      else
+        ids.insert(id);
       any_predicted |= gst_pose_meta_get_person_predicted(meta, p) != FALSE;
       ++people;
     }
@@ -458,12 +460,21 @@ GST_START_TEST(test_real_video_interval_2) {
   // identity's eos-after lets the frames already in flight through.
   fail_unless(frames >= 60 && frames <= 64, "%d frames", frames);
   fail_unless(people > frames, "only %d people in %d frames", people, frames);
-  fail_unless_equals_int(untracked, 0);
+  // Only people inside someone else's box wait for an id (overlap_min_hits
+  // frames: fragments and duplicates, docs/TRACKING.md); everyone else has
+  // one at once.
+  fail_unless(untracked * 10 <= people, "%d of %d people without an id", untracked, people);
+  g_print(
+      "posetrack on 60 frames at 640x360: %zu ids for at most %zu people, %d of %d people "
+      "without an id\n",
+      ids.size(), max_people, untracked, people);
   fail_unless(predicted_frames >= 25, "%d predicted frames", predicted_frames);
   // Ids per person: the video shows a handful of people; a tracker that
   // lost them often would need many more ids.
-  fail_unless(ids.size() <= 2 * max_people + 2, "%zu ids for at most %zu people a frame",
-              ids.size(), max_people);
+  // (The bound, docs/ACCURACY.md "Tracking": at most 2 ids per
+  // person of the most crowded frame.)
+  fail_unless(ids.size() <= 2 * max_people, "%zu ids for at most %zu people a frame", ids.size(),
+              max_people);
 }
 GST_END_TEST;
 

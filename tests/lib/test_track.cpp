@@ -11,6 +11,7 @@
 #include <set>
 
 #include "track_scenes.h"
+#include "pose/track/appearance.h"
 #include "pose/track/motion.h"
 #include "pose/track/one_euro.h"
 #include "pose/track/optical_flow.h"
@@ -287,6 +288,145 @@ TEST(Tracker, SmoothingCutsJitterKeepsRaw) {
     out_var += std::pow(out[0].keypoints[4].x - 120.f, 2);
   }
   EXPECT_LT(out_var, 0.3 * raw_var);
+}
+
+// ---- Appearance ----------------------------------------------------------------
+
+// A 640x360 grey street with each person's box filled in their colour (BGR).
+cv::Mat street(const std::vector<std::pair<Person, cv::Scalar>> &people) {
+  cv::Mat img(360, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  for (const auto &[p, colour] : people)
+    cv::rectangle(img,
+                  cv::Rect(static_cast<int>(p.bbox_x), static_cast<int>(p.bbox_y),
+                           static_cast<int>(p.bbox_w), static_cast<int>(p.bbox_h)),
+                  colour, cv::FILLED);
+  return img;
+}
+
+const cv::Scalar kRed(30, 30, 200), kBlue(200, 60, 20);
+
+TEST(Appearance, SamePersonSimilarOthersNot) {
+  const Person a = grid_person(100, 100), b = grid_person(300, 120);
+  const cv::Mat img = street({{a, kRed}, {b, kBlue}});
+  const pose::track::Appearance ha = pose::track::person_appearance(img, a);
+  const pose::track::Appearance hb = pose::track::person_appearance(img, b);
+  ASSERT_FALSE(ha.empty());
+  float sum = 0;
+  for (float v : ha) sum += v;
+  EXPECT_NEAR(sum, 1.f, 1e-4f);
+  // The same red person elsewhere on another frame.
+  const Person a2 = grid_person(420, 200);
+  const cv::Mat img2 = street({{a2, kRed}});
+  EXPECT_GT(pose::track::appearance_similarity(ha, pose::track::person_appearance(img2, a2)), 0.9f);
+  EXPECT_LT(pose::track::appearance_similarity(ha, hb), 0.3f);
+  EXPECT_NEAR(pose::track::appearance_similarity(ha, ha), 1.f, 1e-4f);
+  // Unknown: a box under 4x4 pixels, a grey image, an empty histogram.
+  Person dot = a;
+  dot.bbox_w = dot.bbox_h = 2;
+  EXPECT_TRUE(pose::track::person_appearance(img, dot).empty());
+  EXPECT_TRUE(pose::track::person_appearance(cv::Mat(360, 640, CV_8UC1), a).empty());
+  EXPECT_EQ(pose::track::appearance_similarity(ha, {}), 0.f);
+}
+
+// Runs a sequence of frames (people with their colours) through a tracker,
+// with appearances or without; the ids per frame.
+std::vector<std::vector<int>> track_colours(
+    const std::vector<std::vector<std::pair<Person, cv::Scalar>>> &frames, bool appearance,
+    TrackerParams p = {}) {
+  Tracker tracker(coco(), p);
+  std::vector<std::vector<int>> ids;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    std::vector<Person> people;
+    std::vector<pose::track::Appearance> looks;
+    const cv::Mat img = street(frames[f]);
+    for (const auto &[person, colour] : frames[f]) {
+      people.push_back(person);
+      looks.push_back(pose::track::person_appearance(img, person));
+    }
+    const auto out = tracker.update(people, f / 30.0, appearance ? &looks : nullptr);
+    ids.emplace_back();
+    for (const auto &x : out) ids.back().push_back(x.id);
+  }
+  return ids;
+}
+
+TEST(Appearance, OccludedPersonComesBackWithTheirId) {
+  // Walks right for 10 frames, hidden for k frames, back 2 sizes behind where
+  // they were last seen (they turned round behind the obstacle): too far from
+  // the motion model's prediction for the pose to match, within the
+  // re-link gate. A blue bystander stays in view throughout.
+  for (int hidden : {5, 20, 60}) {
+    std::vector<std::vector<std::pair<Person, cv::Scalar>>> frames;
+    const Person bystander = grid_person(500, 200);
+    for (int f = 0; f < 10; ++f)
+      frames.push_back({{grid_person(100 + 4.f * f, 100), kRed}, {bystander, kBlue}});
+    for (int f = 0; f < hidden; ++f) frames.push_back({{bystander, kBlue}});
+    for (int f = 0; f < 5; ++f)
+      frames.push_back({{grid_person(10 - 4.f * f, 100), kRed}, {bystander, kBlue}});
+    const auto with = track_colours(frames, true);
+    const auto without = track_colours(frames, false);
+    for (size_t f = frames.size() - 5; f < frames.size(); ++f) {
+      EXPECT_EQ(with[f][0], with[0][0]) << "hidden " << hidden << " frame " << f;
+      EXPECT_EQ(with[f][1], with[0][1]) << "hidden " << hidden << " frame " << f;
+    }
+    // Without appearance the pose alone cannot tell: a new id (this is what
+    // the test exercises).
+    EXPECT_NE(without.back()[0], without[0][0]) << "hidden " << hidden;
+  }
+}
+
+TEST(Appearance, PeopleWhoCrossAndTurnBackKeepTheirIds) {
+  // Red walks right, blue left; they meet, blue is hidden behind red for 4
+  // frames, and both turn back. The motion model carries each track on
+  // through the other person; colours do not let it.
+  std::vector<std::vector<std::pair<Person, cv::Scalar>>> frames;
+  float xr = 100, xb = 300;
+  for (int f = 0; f < 40; ++f) {
+    const float v = f < 20 ? 5.f : -5.f;
+    xr += v;
+    xb -= v;
+    std::vector<std::pair<Person, cv::Scalar>> frame;
+    frame.push_back({grid_person(xr, 100), kRed});
+    if (!(f >= 18 && f < 22)) frame.push_back({grid_person(xb, 100), kBlue});
+    frames.push_back(frame);
+  }
+  const auto ids = track_colours(frames, true);
+  ASSERT_EQ(ids[0].size(), 2u);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    EXPECT_EQ(ids[f][0], ids[0][0]) << "frame " << f;
+    if (ids[f].size() > 1) EXPECT_EQ(ids[f][1], ids[0][1]) << "frame " << f;
+  }
+}
+
+TEST(Tracker, RecentTracksArePairedFirst) {
+  // A person seen twice at once (a duplicate detection) leaves a second
+  // track; when that one is lost and predicted onto the person, the track
+  // that had them on the previous frame keeps them.
+  Tracker tracker(coco());
+  std::vector<int> ids;
+  for (int f = 0; f < 30; ++f) {
+    std::vector<Person> people{grid_person(100 + 2.f * f, 100)};
+    if (f == 5) people.push_back(grid_person(100 + 2.f * f + 6, 104));  // the duplicate
+    ids.push_back(tracker.update(people, f / 30.0)[0].id);
+  }
+  for (size_t f = 0; f < ids.size(); ++f) EXPECT_EQ(ids[f], ids[0]) << "frame " << f;
+}
+
+TEST(Tracker, NewPersonInsideATrackedOneWaitsForAnId) {
+  Tracker tracker(coco());
+  const Person big = grid_person(100, 100);
+  Person fragment = grid_person(110, 130);
+  fragment.bbox_w = 20;
+  fragment.bbox_h = 40;
+  tracker.update({big}, 0.0);
+  std::vector<int> frag_ids;
+  for (int f = 1; f <= TrackerParams().overlap_min_hits; ++f)
+    frag_ids.push_back(tracker.update({big, fragment}, f / 30.0)[1].id);
+  // min_hits = 1 for people on their own; overlap_min_hits for this one.
+  for (int i = 0; i + 1 < TrackerParams().overlap_min_hits; ++i) EXPECT_EQ(frag_ids[i], -1);
+  EXPECT_EQ(frag_ids.back(), 1);
+  // Someone alone gets an id at once.
+  EXPECT_EQ(tracker.update({big, fragment, grid_person(500, 100)}, 1.0)[2].id, 2);
 }
 
 // The synthetic sequences: figures printed for docs/TRACKING.md, and the

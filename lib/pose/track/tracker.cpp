@@ -359,12 +359,12 @@ std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, do
     for (size_t k = 0; k < people.size() && params_.max_new_overlap <= 1.f; ++k) {
       if (k == j || track_of[k] < 0 || tracks_[static_cast<size_t>(track_of[k])].id < 0) continue;
       const Person &other = people[k];
-      const float ix = std::max(0.f, std::min(people[j].bbox_x + people[j].bbox_w,
-                                              other.bbox_x + other.bbox_w) -
-                                         std::max(people[j].bbox_x, other.bbox_x));
-      const float iy = std::max(0.f, std::min(people[j].bbox_y + people[j].bbox_h,
-                                              other.bbox_y + other.bbox_h) -
-                                         std::max(people[j].bbox_y, other.bbox_y));
+      const float ix =
+          std::max(0.f, std::min(people[j].bbox_x + people[j].bbox_w, other.bbox_x + other.bbox_w) -
+                            std::max(people[j].bbox_x, other.bbox_x));
+      const float iy =
+          std::max(0.f, std::min(people[j].bbox_y + people[j].bbox_h, other.bbox_y + other.bbox_h) -
+                            std::max(people[j].bbox_y, other.bbox_y));
       if (area > 0.f && ix * iy > params_.max_new_overlap * area) {
         track.needed_hits = params_.overlap_min_hits;
         break;
