@@ -8,7 +8,11 @@
 # optical flow, against keeping the stale poses. It then runs the element
 # itself with posepaf inference-interval=2 ! posetrack (POSETRACK_ARGS adds
 # properties, e.g. "predict-with=motion") and compares its predicted poses
-# with the network's on the same frames.
+# with the network's on the same frames. The id figures of docs/ACCURACY.md
+# "Tracking" (id switches between consecutive frames among IoU > 0.6 pairs,
+# distinct ids) come from track_video_figures on the 1280x720 run (50 fps
+# and every second frame, 25 fps) and on a second network run at 640x360,
+# 25 fps (videoscale ! videorate, as a live camera would give).
 #
 #   scripts/measure-tracking.sh [VIDEO] [OUTDIR]   (defaults: shared video, out/tracking)
 set -euo pipefail
@@ -25,6 +29,15 @@ if [[ ! -s "$out/raw.jsonl" ]]; then
   gst-launch-1.0 -q $decode ! posepaf ! poseparse ! posemeta location="$out/raw.jsonl" ! fakesink
 fi
 "$build/tests/bench/track_video_figures" "$out/raw.jsonl" "$video"
+
+# The same video as a 640x360, 25 fps stream.
+if [[ ! -s "$out/raw-640x360-25.jsonl" ]]; then
+  gst-launch-1.0 -q $decode ! videoscale ! videorate ! video/x-raw,width=640,height=360,framerate=25/1 ! \
+    posepaf ! poseparse ! posemeta location="$out/raw-640x360-25.jsonl" ! fakesink
+fi
+echo
+echo "640x360, 25 fps:"
+"$build/tests/bench/track_video_figures" "$out/raw-640x360-25.jsonl" "$video" | sed -n '/^id figures/,/^$/p'
 
 # The element: every second frame inferred, the others predicted.
 gst-launch-1.0 -q $decode ! posepaf inference-interval=2 ! poseparse ! posetrack ${POSETRACK_ARGS:-} ! \

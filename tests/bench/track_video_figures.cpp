@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -191,16 +190,7 @@ IdFigures id_figures(const std::vector<std::vector<pose::track::TrackedPerson>> 
       // A tentative person (id -1, min_hits) has no id to switch yet.
       if (out[f - 1][i].id < 0 || out[f][j].id < 0) continue;
       ++r.pairs;
-      if (out[f - 1][i].id != out[f][j].id) {
-        ++r.switches;
-        if (getenv("TRACK_DEBUG")) {
-          const auto &a = out[f - 1][i], &b = out[f][j];
-          std::printf(
-              "    switch f%zu: %d -> %d box %.0f,%.0f %.0fx%.0f -> %.0f,%.0f %.0fx%.0f iou %.2f\n",
-              f, a.id, b.id, a.bbox_x, a.bbox_y, a.bbox_w, a.bbox_h, b.bbox_x, b.bbox_y, b.bbox_w,
-              b.bbox_h, o);
-        }
-      }
+      if (out[f - 1][i].id != out[f][j].id) ++r.switches;
     }
   }
   r.ids = ids.size();
@@ -314,33 +304,23 @@ int main(int argc, char **argv) {
     std::vector<Frame> sub;
     for (size_t f = 0; f < frames.size(); f += static_cast<size_t>(step)) sub.push_back(frames[f]);
     const double fps = sub.size() > 1 ? (sub.size() - 1) / (sub.back().t - sub.front().t) : 0;
-    char name[64];
-    std::snprintf(name, sizeof name, "defaults, %.0f fps", fps);
-    pose::track::TrackerParams tp;
-    if (getenv("MH")) tp.min_hits = atoi(getenv("MH"));
-    if (getenv("ML")) tp.max_lost_frames = atoi(getenv("ML"));
-    if (getenv("MS")) tp.min_similarity = atof(getenv("MS"));
-    if (getenv("RF")) tp.recent_first = atoi(getenv("RF"));
-    if (getenv("MA")) tp.min_appearance = atof(getenv("MA"));
-    if (getenv("RD")) tp.relink_distance = atof(getenv("RD"));
-    if (getenv("MO")) tp.max_new_overlap = atof(getenv("MO"));
-    if (getenv("OH")) tp.overlap_min_hits = atoi(getenv("OH"));
-    if (getenv("PA")) tp.min_pair_appearance = atof(getenv("PA"));
-    if (getenv("RS")) tp.relink_speed = atof(getenv("RS"));
-    const auto o = run(sub, tp, 1, !gray.empty());
-    print_ids(name, id_figures(o));
-    if (getenv("LIFE")) {
-      std::map<int, std::pair<int, int>> life;  // id -> first, count
-      for (size_t f = 0; f < o.size(); ++f)
-        for (const auto &x : o[f]) {
-          auto it = life.find(x.id);
-          if (it == life.end())
-            life[x.id] = {static_cast<int>(f), 1};
-          else
-            ++it->second.second;
-        }
-      for (const auto &[id, l] : life)
-        std::printf("    id %d first %d frames %d\n", id, l.first, l.second);
+    // Today's defaults, then the tracker before issue 23 (one greedy pass,
+    // no appearance, 30 frames of lifetime, every newcomer an id at once).
+    pose::track::TrackerParams before;
+    before.recent_first = false;
+    before.min_appearance = 2.f;
+    before.min_pair_appearance = 0.f;
+    before.max_lost_frames = 30;
+    before.max_new_overlap = 2.f;
+    pose::track::TrackerParams no_appearance;
+    no_appearance.min_appearance = 2.f;
+    no_appearance.min_pair_appearance = 0.f;
+    const std::pair<const char *, pose::track::TrackerParams> settings[] = {
+        {"defaults", {}}, {"defaults without appearance", no_appearance}, {"before", before}};
+    for (const auto &[label, tp] : settings) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%s, %.0f fps", label, fps);
+      print_ids(name, id_figures(run(sub, tp, 1, !gray.empty())));
     }
   }
 
