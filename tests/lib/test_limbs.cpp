@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pose/parse.h"
+#include "pose/parse_steps.h"
 
 namespace pose {
 namespace {
@@ -121,6 +122,44 @@ TEST(Limbs, ClosePeaksRescue) {
   EXPECT_FALSE(s.valid);
   // Coincident peaks have no direction: no limb.
   EXPECT_FALSE(score_limb(f.view(), 0, 1, pk(5, 5), pk(5, 5), 8.f, params).valid);
+}
+
+// The distance prior: score + min(c * H / length - 1, 0), lengths in cells,
+// on the candidates of a 46-cell-high map (a 368-pixel net).
+TEST(Limbs, DistancePriorPenalisesOnlyLongLimbs) {
+  const ModelDef &m = model_def(ModelType::kCoco18);
+  // Limb 0 joins parts 1 (Neck) and 2 (RShoulder) in COCO-18.
+  ASSERT_EQ(m.limbs[0].part_a, 1);
+  ASSERT_EQ(m.limbs[0].part_b, 2);
+  std::vector<std::vector<Peak>> peaks(static_cast<size_t>(m.num_parts()));
+  peaks[1] = {pk(10, 10)};
+  peaks[2] = {pk(15, 10), pk(40, 10), pk(10, 10.1f)};  // 5, 30 and 0.1 cells away
+  for (size_t i = 0; i < peaks[2].size(); ++i) peaks[2][i].id = static_cast<int>(i);
+  const std::vector<Connection> all = {{0, 0, 0, 0.6f}, {0, 0, 1, 0.6f}, {0, 0, 2, 0.05f}};
+  ParseParams p;
+  std::vector<Connection> c = all;
+  steps::apply_limb_priors(m, peaks, p, 46, 54, 8.f, &c);
+  EXPECT_EQ(c.size(), 3u) << "0 = off: nothing changes";
+  p.distance_prior = 0.5f;  // limbs over 23 cells are penalised
+  c = all;
+  steps::apply_limb_priors(m, peaks, p, 46, 54, 8.f, &c);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_FLOAT_EQ(c[0].score, 0.6f);
+  EXPECT_NEAR(c[1].score, 0.6f + (0.5f * 46 / 30 - 1), 1e-5f);  // 0.367
+  EXPECT_FLOAT_EQ(c[2].score, 0.05f);                           // the close-peak rescue is exempt
+  p.distance_prior = 0.2f;  // 0.6 + (0.307 - 1) < 0: dropped; 5 cells: 0.6 + (1.84 - 1) ok
+  c = all;
+  steps::apply_limb_priors(m, peaks, p, 46, 54, 8.f, &c);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].peak_b, 0);
+  EXPECT_EQ(c[1].peak_b, 2);
+  // A negative or non-finite value is refused by parse().
+  p.distance_prior = -1.f;
+  const std::vector<float> data(static_cast<size_t>(m.layout.num_channels) * 4 * 4, 0.f);
+  const ParseResult r =
+      parse(m, TensorView::chw(data.data(), m.layout.num_channels, 4, 4), CellTransform{}, p);
+  EXPECT_EQ(r.status, ParseStatus::kBadParams);
+  EXPECT_NE(r.error.find("distance-prior"), std::string::npos) << r.error;
 }
 
 }  // namespace
