@@ -396,20 +396,38 @@ TEST(Appearance, PeopleWhoCrossAndTurnBackKeepTheirIds) {
     EXPECT_EQ(ids[f][0], ids[0][0]) << "frame " << f;
     if (ids[f].size() > 1) EXPECT_EQ(ids[f][1], ids[0][1]) << "frame " << f;
   }
+  // By pose alone the tracks follow the motion through each other: the ids
+  // end up swapped or new (what the test exercises).
+  const auto blind = track_colours(frames, false);
+  EXPECT_FALSE(blind.back()[0] == blind[0][0] && blind.back()[1] == blind[0][1]);
 }
 
 TEST(Tracker, RecentTracksArePairedFirst) {
   // A person seen twice at once (a duplicate detection) leaves a second
   // track; when that one is lost and predicted onto the person, the track
   // that had them on the previous frame keeps them.
-  Tracker tracker(coco());
-  std::vector<int> ids;
-  for (int f = 0; f < 30; ++f) {
-    std::vector<Person> people{grid_person(100 + 2.f * f, 100)};
-    if (f == 5) people.push_back(grid_person(100 + 2.f * f + 6, 104));  // the duplicate
-    ids.push_back(tracker.update(people, f / 30.0)[0].id);
-  }
-  for (size_t f = 0; f < ids.size(); ++f) EXPECT_EQ(ids[f], ids[0]) << "frame " << f;
+  auto run = [](bool recent_first) {
+    TrackerParams p;
+    p.recent_first = recent_first;
+    Tracker tracker(coco(), p);
+    std::vector<int> ids;
+    for (int f = 0; f < 30; ++f) {
+      // The network's jitter: 3 px either way.
+      const float x = 100 + 2.f * f + (f % 2 ? 3.f : -3.f);
+      std::vector<Person> people{grid_person(x, 100)};
+      if (f == 5) people.push_back(grid_person(x + 2, 101));  // the duplicate
+      ids.push_back(tracker.update(people, f / 30.0)[0].id);
+    }
+    return ids;
+  };
+  // On the duplicate's frame either detection may keep the id; after it, the
+  // id the person had.
+  const std::vector<int> ids = run(true);
+  for (size_t f = 0; f < ids.size(); ++f)
+    if (f != 5) EXPECT_EQ(ids[f], ids[0]) << "frame " << f;
+  const std::vector<int> one_pass = run(false);
+  EXPECT_NE(std::set<int>(one_pass.begin() + 6, one_pass.end()).size(), 1u)
+      << "one greedy pass: the tracks take the person in turn (what the test exercises)";
 }
 
 TEST(Tracker, NewPersonInsideATrackedOneWaitsForAnId) {

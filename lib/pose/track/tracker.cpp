@@ -281,16 +281,18 @@ std::vector<TrackedPerson> Tracker::update(const std::vector<Person> &people, do
   last_update_frame_ = frame_;
 
   // Every (tier, similarity, track, detection) pair that passes. The tracks
-  // matched on the previous update come first (tier 0), the lost ones after
-  // (tier 1; DeepSORT's matching cascade): a lost duplicate of a person, or
-  // a lost neighbour whose predicted pose drifted onto them, can then never
-  // take a person from the track that had them a frame ago.
+  // matched on the previous update come first, those with an id (tier 0)
+  // before the tentative ones (1), the lost ones last (2; DeepSORT's matching
+  // cascade): a lost duplicate of a person, or a lost neighbour whose
+  // predicted pose drifted onto them, can then never take a person from the
+  // track that had them a frame ago, nor a newcomer from an established id.
   if (appearances && appearances->size() != people.size()) appearances = nullptr;
   std::vector<std::tuple<int, float, size_t, size_t>> pairs;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     std::vector<float> variance;
     const std::vector<Keypoint> predicted = predicted_pose(tracks_[i], t, &variance);
-    const int tier = params_.recent_first && tracks_[i].last_matched_frame != previous_update;
+    const bool lost = tracks_[i].last_matched_frame != previous_update;
+    const int tier = !params_.recent_first ? 0 : lost ? 2 : tracks_[i].id < 0 ? 1 : 0;
     for (size_t j = 0; j < people.size(); ++j) {
       const float s = similarity(tracks_[i], predicted, variance, people[j]);
       if (!(s >= params_.min_similarity && s > 0.f)) continue;

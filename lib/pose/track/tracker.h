@@ -45,8 +45,9 @@ struct TrackerParams {
   // overlap_min_hits matched frames before an id; > 1 = off.
   float max_new_overlap = 0.1f;
   int overlap_min_hits = 5;
-  // Tracks matched on the previous update are paired before the lost ones
-  // (DeepSORT's matching cascade); false: one greedy pass over all.
+  // Tracks matched on the previous update are paired before the lost ones,
+  // those with an id before tentative ones (DeepSORT's matching cascade);
+  // false: one greedy pass over all.
   bool recent_first = true;
   // Re-linking by appearance (update() given appearances): a detection that
   // no track took by pose goes to an unmatched track with an id whose colour
