@@ -1,7 +1,7 @@
 // The model tables: keypoints, limbs with their PAF channels, render pairs and
 // colours, output layout and default thresholds, for COCO-18, BODY_25 and
 // MPI-15. Facts from OpenPose's poseParameters.cpp / poseParametersRender.hpp
-// and tf-pose-estimation's common.py (see /work/shared/docs/ALGORITHM.md §1, §7,
+// and tf-pose-estimation's common.py (see ../shared/docs/ALGORITHM.md §1, §7,
 // §8.1); the tables are written out here, not copied code.
 #include "pose/models.h"
 

@@ -11,8 +11,8 @@
 // batch 1), so batching would also mean leaving the default engine: the
 // comparison that decides is BM_OpenCvBatch against BM_DefaultSideBySide.
 // Default model, the shared p3 image, 488x368 (a 4:3 frame at net-height 368).
-//   GST_POSE_MODEL_DIR=models build/tests/bench/bench_batch --benchmark_repetitions=5 \
-//     --benchmark_report_aggregates_only=true
+//   GST_POSE_MODEL_DIR=models build/tests/bench/bench_batch --benchmark_repetitions=5
+//     --benchmark_report_aggregates_only=true  (one command line)
 #include <benchmark/benchmark.h>
 
 #include <memory>
