@@ -99,6 +99,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/parse.h"
+#include "pose/regular_file.h"
 #include "pose_tensor_glue.h"
 #include "posemeta_mqtt.h"
 
@@ -175,7 +176,7 @@ enum {
   PROP_POST_MESSAGES,
   PROP_LAYOUT,
   PROP_SOURCE,
-  PROP_MQTT_FIRST,  // qos ... auth-failure (posemeta_mqtt.h)
+  PROP_MQTT_FIRST,  // qos ... undelivered (posemeta_mqtt.h)
   PROP_KEYPOINT_SCALE = PROP_MQTT_FIRST + kPoseMetaMqttPropertyCount,
   PROP_PART_CANDIDATES,
 };
@@ -265,17 +266,20 @@ static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
 
 static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
   GstPoseMetaElementPrivate *priv = self->priv;
-  gchar *contents = nullptr;
-  gsize length = 0;
-  GError *err = nullptr;
-  if (!g_file_get_contents(s.location.c_str(), &contents, &length, &err)) {
-    GST_ELEMENT_ERROR(
-        self, RESOURCE, OPEN_READ,
-        ("Could not read pose metadata file \"%s\": %s", s.location.c_str(), err->message),
-        (nullptr));
-    g_error_free(err);
+  // Only a regular file, opened without blocking: a FIFO at location would
+  // hold start() (and the state change) forever.
+  std::string text, why;
+  if (!pose::read_regular_file(s.location, &text, &why)) {
+    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
+                      ("Could not read pose metadata file: %s", why.c_str()),
+                      ("posemeta mode=import reads a JSON-lines file that mode=export wrote"));
     return false;
   }
+  const gsize length = text.size();
+  gchar *contents = static_cast<gchar *>(g_malloc(length + 1));
+  std::memcpy(contents, text.data(), length);
+  contents[length] = '\0';
+  GError *err = nullptr;
   // Not a text file at all (a video given by mistake): say so, with the line
   // of the first NUL byte, instead of reading up to it.
   if (const void *nul = std::memchr(contents, '\0', length)) {
@@ -374,7 +378,9 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
   // export count as frames 0, 1, ... in name order (OpenPose's image_dir order).
   std::vector<std::pair<guint64, std::string>> files;
   std::vector<std::string> unnumbered;
+  guint n_entries = 0;
   while (const gchar *name = g_dir_read_name(dir)) {
+    ++n_entries;
     guint64 frame = 0;
     if (openpose_frame_of(name, &frame))
       files.emplace_back(frame, name);
@@ -386,14 +392,33 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
     std::sort(unnumbered.begin(), unnumbered.end());
     for (size_t i = 0; i < unnumbered.size(); ++i) files.emplace_back(i, unnumbered[i]);
   }
+  // Nothing to import is an error, as an empty JSON-lines file is: a run that
+  // attaches no people because of a wrong folder must not look like success.
+  if (files.empty()) {
+    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND,
+                      ("No OpenPose keypoint files in \"%s\"", s.location.c_str()),
+                      ("the folder %s; posemeta format=openpose mode=import reads the "
+                       "*_keypoints.json files that OpenPose --write_json (or posemeta "
+                       "format=openpose mode=export) writes",
+                       n_entries == 0 ? "is empty" : "holds no file named *_keypoints.json"));
+    return false;
+  }
   bool ok = true;
   for (const auto &[frame, name] : files) {
     gchar *path = g_build_filename(s.location.c_str(), name.c_str(), nullptr);
-    gchar *contents = nullptr;
+    std::string contents, why;
     GstBuffer *holder = gst_buffer_new();
-    // Width and height 0: filled in from the video when attached.
-    if (!g_file_get_contents(path, &contents, nullptr, &err) ||
-        !gst_buffer_add_pose_meta_from_openpose_json(holder, contents, nullptr, 0, 0, &err)) {
+    // Only regular files, opened without blocking: a FIFO named like a
+    // keypoints file would hold start() forever. Width and height 0: filled
+    // in from the video when attached.
+    if (!pose::read_regular_file(path, &contents, &why)) {
+      GST_ELEMENT_ERROR(
+          self, RESOURCE, OPEN_READ, ("Could not read OpenPose JSON file: %s", why.c_str()),
+          ("every *_keypoints.json in \"%s\" must be a regular file", s.location.c_str()));
+      gst_buffer_unref(holder);
+      ok = false;
+    } else if (!gst_buffer_add_pose_meta_from_openpose_json(holder, contents.c_str(), nullptr, 0, 0,
+                                                            &err)) {
       GST_ELEMENT_ERROR(self, STREAM, DECODE,
                         ("Could not read OpenPose JSON file \"%s\": %s", path, err->message),
                         (nullptr));
@@ -405,7 +430,6 @@ static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
       if (it != priv->imported.end()) gst_buffer_unref(it->second);
       priv->imported[frame] = holder;
     }
-    g_free(contents);
     g_free(path);
     if (!ok) break;
   }

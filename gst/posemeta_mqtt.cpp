@@ -28,6 +28,7 @@ enum {
   MQTT_PROP_QUEUE_FULL,
   MQTT_PROP_FLUSH_TIMEOUT,
   MQTT_PROP_AUTH_FAILURE,
+  MQTT_PROP_UNDELIVERED,
   MQTT_PROP_COUNT,
 };
 static_assert(MQTT_PROP_COUNT == kPoseMetaMqttPropertyCount, "the header's count");
@@ -63,6 +64,17 @@ GType gst_pose_meta_auth_failure_get_type(void) {
   return static_cast<GType>(id);
 }
 
+GType gst_pose_meta_undelivered_get_type(void) {
+  static gsize id = 0;
+  static const GEnumValue values[] = {
+      {GST_POSE_META_UNDELIVERED_ERROR, "Post an error: the run fails", "error"},
+      {GST_POSE_META_UNDELIVERED_WARNING, "Post a warning and let EOS go on", "warning"},
+      {0, nullptr, nullptr}};
+  if (g_once_init_enter(&id))
+    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaUndelivered", values));
+  return static_cast<GType>(id);
+}
+
 PoseMetaMqttSettings::PoseMetaMqttSettings() {
   const pose::mqtt::Config core;
   qos = core.qos;
@@ -76,6 +88,8 @@ PoseMetaMqttSettings::PoseMetaMqttSettings() {
   auth_failure = core.auth_failure == pose::mqtt::AuthFailure::Fatal
                      ? GST_POSE_META_AUTH_FAILURE_ERROR
                      : GST_POSE_META_AUTH_FAILURE_WARNING;
+  // A batch job must not lose data and report success.
+  undelivered = GST_POSE_META_UNDELIVERED_ERROR;
 }
 
 void posemeta_mqtt_install_properties(GObjectClass *klass, guint first_id, GParamFlags flags) {
@@ -147,6 +161,14 @@ void posemeta_mqtt_install_properties(GObjectClass *klass, guint first_id, GPara
                         "When the broker refuses user/password: error stops the pipeline, warning "
                         "keeps it running and retries",
                         gst_pose_meta_auth_failure_get_type(), d.auth_failure, flags));
+  g_object_class_install_property(
+      klass, first_id + MQTT_PROP_UNDELIVERED,
+      g_param_spec_enum("undelivered", "Undelivered",
+                        "At EOS, messages the broker has not acknowledged within flush-timeout: "
+                        "error fails the run, warning only warns and lets EOS go on",
+                        gst_pose_meta_undelivered_get_type(), d.undelivered, flags));
+  gst_type_mark_as_plugin_api(gst_pose_meta_undelivered_get_type(),
+                              static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_queue_full_get_type(),
                               static_cast<GstPluginAPIFlags>(0));
   gst_type_mark_as_plugin_api(gst_pose_meta_auth_failure_get_type(),
@@ -188,6 +210,9 @@ bool posemeta_mqtt_set_property(PoseMetaMqttSettings *s, guint index, const GVal
     case MQTT_PROP_AUTH_FAILURE:
       s->auth_failure = static_cast<GstPoseMetaAuthFailure>(g_value_get_enum(value));
       break;
+    case MQTT_PROP_UNDELIVERED:
+      s->undelivered = static_cast<GstPoseMetaUndelivered>(g_value_get_enum(value));
+      break;
     default:
       return false;
   }
@@ -228,6 +253,9 @@ bool posemeta_mqtt_get_property(const PoseMetaMqttSettings &s, guint index, GVal
       break;
     case MQTT_PROP_AUTH_FAILURE:
       g_value_set_enum(value, s.auth_failure);
+      break;
+    case MQTT_PROP_UNDELIVERED:
+      g_value_set_enum(value, s.undelivered);
       break;
     default:
       return false;
@@ -359,11 +387,22 @@ void PoseMetaMqtt::flush() {
   Impl *p = impl_.get();
   if (!p->publisher) return;
   const auto timeout = std::chrono::milliseconds(p->settings.flush_timeout_ms);
-  if (!p->publisher->flush(timeout) && !p->publisher->failed())
+  if (p->publisher->flush(timeout) || p->publisher->failed()) return;
+  // Data lost at the end of a run fails it by default: a batch job that
+  // exits 0 with only a warning would lose the messages unnoticed.
+  const size_t pending = p->publisher->pending();
+  if (p->settings.undelivered == GST_POSE_META_UNDELIVERED_ERROR)
+    GST_ELEMENT_ERROR(element_, RESOURCE, WRITE,
+                      ("%zu MQTT messages not delivered to %s within flush-timeout=%u ms", pending,
+                       p->broker.c_str(), p->settings.flush_timeout_ms),
+                      ("the broker is slow or unreachable; raise flush-timeout to wait longer, or "
+                       "set undelivered=warning to let the run succeed without them"));
+  else
     GST_ELEMENT_WARNING(element_, RESOURCE, WRITE,
                         ("%zu MQTT messages not delivered to %s within flush-timeout=%u ms",
-                         p->publisher->pending(), p->broker.c_str(), p->settings.flush_timeout_ms),
-                        ("the broker is slow or unreachable; raise flush-timeout to wait longer"));
+                         pending, p->broker.c_str(), p->settings.flush_timeout_ms),
+                        ("the broker is slow or unreachable; raise flush-timeout to wait longer "
+                         "(undelivered=warning: the run goes on without them)"));
 }
 
 void PoseMetaMqtt::set_cancelled(bool cancelled) {

@@ -31,7 +31,21 @@ typedef enum {
   GST_POSE_META_AUTH_FAILURE_WARNING = 1,
 } GstPoseMetaAuthFailure;
 
+/**
+ * GstPoseMetaUndelivered:
+ * @GST_POSE_META_UNDELIVERED_ERROR: post an error (the run fails)
+ * @GST_POSE_META_UNDELIVERED_WARNING: post a warning and let EOS go on
+ *
+ * What messages the broker has not acknowledged when flush-timeout ends at
+ * EOS become.
+ */
+typedef enum {
+  GST_POSE_META_UNDELIVERED_ERROR = 0,
+  GST_POSE_META_UNDELIVERED_WARNING = 1,
+} GstPoseMetaUndelivered;
+
 GType gst_pose_meta_queue_full_get_type(void);
+GType gst_pose_meta_undelivered_get_type(void);
 GType gst_pose_meta_auth_failure_get_type(void);
 
 // The MQTT properties' values (defaults: pose::mqtt::Config's).
@@ -45,12 +59,13 @@ struct PoseMetaMqttSettings {
   GstPoseMetaQueueFull queue_full;
   guint flush_timeout_ms;
   GstPoseMetaAuthFailure auth_failure;
+  GstPoseMetaUndelivered undelivered;
 };
 
 // qos, retain, client-id, keep-alive, tls-ca-file, tls-cert-file,
-// tls-key-file, max-queued, queue-full, flush-timeout, auth-failure: property
-// ids first_id .. first_id + kPoseMetaMqttPropertyCount - 1.
-inline constexpr guint kPoseMetaMqttPropertyCount = 11;
+// tls-key-file, max-queued, queue-full, flush-timeout, auth-failure,
+// undelivered: property ids first_id .. first_id + kPoseMetaMqttPropertyCount - 1.
+inline constexpr guint kPoseMetaMqttPropertyCount = 12;
 void posemeta_mqtt_install_properties(GObjectClass *klass, guint first_id, GParamFlags flags);
 // Set or get property first_id + index; false if index is not one of them.
 bool posemeta_mqtt_set_property(PoseMetaMqttSettings *s, guint index, const GValue *value);
@@ -77,7 +92,8 @@ class PoseMetaMqtt {
   // publisher failed (the error is on the bus already).
   bool publish(const char *payload);
   // Waits up to flush-timeout for the broker to have every queued message;
-  // a warning if it does not.
+  // what is left is an error (the run fails) or, with undelivered=warning, a
+  // warning.
   void flush();
   // Lets a publish() waiting for room go (flushing seek, going down).
   void set_cancelled(bool cancelled);

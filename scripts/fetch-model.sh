@@ -26,12 +26,19 @@ prog="${GST_POSE_FETCH_MODEL_NAME:-fetch-model}"
 usage() {
   sed -n 's/^#   fetch-model.sh/  '"$prog"'/p' "${BASH_SOURCE[0]}"
 }
+# An option that takes a value: say so by name when the value is missing
+# (set -u would stop with bash's own "unbound variable").
+value_of() {
+  if [ "$3" -lt 2 ]; then
+    echo "$prog: $1 needs a value: $1 $2" >&2; usage >&2; exit 2
+  fi
+}
 while [ $# -gt 0 ]; do
   case "$1" in
-    --models-dir) models="$2"; shift 2 ;;
-    --from) from="$2"; shift 2 ;;
+    --models-dir) value_of "$1" DIR $#; models="$2"; shift 2 ;;
+    --from) value_of "$1" DIR $#; from="$2"; shift 2 ;;
     --copy) copy=1; shift ;;
-    --catalogue) catalogue="$2"; shift 2 ;;
+    --catalogue) value_of "$1" FILE $#; catalogue="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "$prog: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -53,6 +60,10 @@ while read -r rel sha url flag; do
     echo "model: $rel (sha256 ok)"
     continue
   fi
+  if [ -e "$dest" ] || [ -L "$dest" ]; then
+    # There, but not the catalogued bytes (damaged, cut short, another file).
+    echo "model: $dest has the wrong sha256 (or is not a readable file); replacing it"
+  fi
   rm -f "$dest"
   if [ -n "$from" ] && good "$from/$rel" "$sha"; then
     src="$(cd "$(dirname "$from/$rel")" && pwd)/$(basename "$rel")"
@@ -65,7 +76,11 @@ while read -r rel sha url flag; do
     fi
     continue
   fi
-  echo "model: ${from:+$from/$rel not found; }downloading $rel from upstream"
+  if [ -n "$from" ] && [ -e "$from/$rel" ]; then
+    echo "model: $from/$rel has the wrong sha256; downloading $rel from upstream"
+  else
+    echo "model: ${from:+$from/$rel not found; }downloading $rel from upstream"
+  fi
   if curl -fsL --retry 2 -o "$dest.part" "$url" && good "$dest.part" "$sha"; then
     mv "$dest.part" "$dest"
     echo "model: downloaded $dest (sha256 ok)"

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "pose/json_scan.h"
+#include "pose/regular_file.h"
 
 namespace pose::eval {
 
@@ -130,12 +131,11 @@ Expected<ParserPtr> parse_json(std::string_view text) {
 }
 
 Expected<std::string> read_file(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Expected<std::string>::failure("cannot open '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Expected<std::string>::failure("cannot read '" + path + "'");
-  return Expected<std::string>::success(ss.str());
+  // Only a regular file, opened without blocking: a FIFO given as the
+  // annotations would wait for a writer forever.
+  std::string text, error;
+  if (!pose::read_regular_file(path, &text, &error)) return Expected<std::string>::failure(error);
+  return Expected<std::string>::success(std::move(text));
 }
 
 template <typename T>

@@ -31,8 +31,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
+// After <cstdio>: jpeglib.h uses FILE without including it.
+#include <jpeglib.h>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +43,7 @@
 #include "coco_eval.h"
 #include "coco_mapping.h"
 #include "gst_pose_config.h"
+#include "pose/regular_file.h"
 
 namespace {
 
@@ -180,12 +184,15 @@ bool decoder_for(const std::string &path, const char **decoder, const char **cap
   return ok;
 }
 
-// A cheap check that an image file is whole before it is decoded: jpegdec
+std::string check_jpeg_decodes(const guint8 *data, gsize size);
+
+// A check that an image file is whole before it is decoded: jpegdec
 // decodes a truncated JPEG into a grey-filled frame with only a warning, and
 // drops a text file named .jpg with a warning (no frame at all). A JPEG starts
 // with SOI (FF D8 FF) and ends with EOI (FF D9, possibly followed by padding
-// bytes some writers add); a PNG starts with its 8-byte signature and ends
-// with the IEND chunk. Returns an empty string if whole, else why not.
+// bytes some writers add), and then libjpeg must decode every scanline without
+// a warning (check_jpeg_decodes); a PNG starts with its 8-byte signature and
+// ends with the IEND chunk. Returns an empty string if whole, else why not.
 std::string check_image_bytes(const std::string &decoder, const guint8 *data, gsize size) {
   if (decoder == "jpegdec") {
     if (size < 4 || data[0] != 0xFF || data[1] != 0xD8 || data[2] != 0xFF)
@@ -197,7 +204,9 @@ std::string check_image_bytes(const std::string &decoder, const guint8 *data, gs
       --end;
     if (data[end - 2] != 0xFF || data[end - 1] != 0xD9)
       return "truncated JPEG (no end-of-image marker at the end of the file)";
-    return {};
+    // The markers are only the start: the decoder says whether the data
+    // between them is whole.
+    return check_jpeg_decodes(data, size);
   }
   static const guint8 kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   static const guint8 kPngIend[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
@@ -205,6 +214,72 @@ std::string check_image_bytes(const std::string &decoder, const guint8 *data, gs
     return "not a PNG file (no PNG signature)";
   if (std::memcmp(data + size - 8, kPngIend, 8) != 0)
     return "truncated PNG (no IEND chunk at the end of the file)";
+  return {};
+}
+
+// libjpeg's error manager that records instead of printing: an error jumps
+// back (libjpeg's default exits the process), a warning is kept with its text.
+struct JpegErrors {
+  jpeg_error_mgr mgr;
+  std::jmp_buf jump;
+  char first_warning[JMSG_LENGTH_MAX];
+  char error[JMSG_LENGTH_MAX];
+};
+
+void jpeg_on_error(j_common_ptr cinfo) {
+  auto *e = reinterpret_cast<JpegErrors *>(cinfo->err);
+  (*cinfo->err->format_message)(cinfo, e->error);
+  std::longjmp(e->jump, 1);
+}
+
+void jpeg_on_message(j_common_ptr cinfo, int level) {
+  auto *e = reinterpret_cast<JpegErrors *>(cinfo->err);
+  if (level >= 0) return;  // trace messages
+  // Corrupt data ("Premature end of JPEG file", "Corrupt JPEG data: ...")
+  // is a warning to libjpeg, which decodes on and fills the rest in.
+  if (e->mgr.num_warnings++ == 0) (*cinfo->err->format_message)(cinfo, e->first_warning);
+}
+
+// Decodes a JPEG with libjpeg, the library jpegdec uses, and judges it by the
+// decoder's own result: every scanline decoded, no error and no warning.
+// jpegdec itself shows none of this: a file cut in half with FF D9 appended
+// decodes, half grey, with no message. Empty if whole, else why not.
+std::string check_jpeg_decodes(const guint8 *data, gsize size) {
+  jpeg_decompress_struct cinfo;
+  JpegErrors errors;
+  std::memset(&errors, 0, sizeof errors);
+  cinfo.err = jpeg_std_error(&errors.mgr);
+  errors.mgr.error_exit = &jpeg_on_error;
+  errors.mgr.emit_message = &jpeg_on_message;
+  // Decoded rows go here; allocated by libjpeg's pool, freed with cinfo.
+  if (setjmp(errors.jump)) {
+    jpeg_destroy_decompress(&cinfo);
+    return std::string("corrupt JPEG: the decoder failed: ") + errors.error;
+  }
+  jpeg_create_decompress(&cinfo);
+  jpeg_mem_src(&cinfo, data, static_cast<unsigned long>(size));
+  jpeg_read_header(&cinfo, TRUE);
+  // The scan is what is checked, not the pixels: the smallest output will do.
+  cinfo.scale_num = 1;
+  cinfo.scale_denom = 8;
+  cinfo.dct_method = JDCT_IFAST;
+  jpeg_start_decompress(&cinfo);
+  const JDIMENSION rows = cinfo.output_height;
+  JSAMPARRAY row = (*cinfo.mem->alloc_sarray)(reinterpret_cast<j_common_ptr>(&cinfo), JPOOL_IMAGE,
+                                              cinfo.output_width * cinfo.output_components, 1);
+  while (cinfo.output_scanline < rows) {
+    if (jpeg_read_scanlines(&cinfo, row, 1) != 1) break;
+  }
+  const JDIMENSION done = cinfo.output_scanline;
+  if (done == rows) jpeg_finish_decompress(&cinfo);
+  const long warnings = errors.mgr.num_warnings;
+  jpeg_destroy_decompress(&cinfo);
+  if (done < rows)
+    return "corrupt JPEG: the decoder stopped at row " + std::to_string(done) + " of " +
+           std::to_string(rows);
+  if (warnings > 0)
+    return std::string("corrupt JPEG: the decoder reports \"") + errors.first_warning + "\"" +
+           (warnings > 1 ? " (and " + std::to_string(warnings - 1) + " more warnings)" : "");
   return {};
 }
 
@@ -635,13 +710,15 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < images.size(); ++i) {
     const auto t = std::chrono::steady_clock::now();
     const std::string path = join_path(o.images, images[i]->file_name);
-    gchar *contents = nullptr;
-    gsize length = 0;
-    if (!g_file_get_contents(path.c_str(), &contents, &length, &err)) {
-      g_printerr("gst-pose-eval: cannot read image '%s': %s\n", path.c_str(), err->message);
-      g_clear_error(&err);
+    // Only a regular file, opened without blocking (a FIFO named like an
+    // image would wait forever).
+    std::string bytes, why;
+    if (!pose::read_regular_file(path, &bytes, &why)) {
+      g_printerr("gst-pose-eval: cannot read image: %s\n", why.c_str());
       return kExitBadInput;
     }
+    const gsize length = bytes.size();
+    auto *contents = static_cast<gchar *>(g_memdup2(bytes.data(), length));
     const std::string damage =
         check_image_bytes(decoder, reinterpret_cast<const guint8 *>(contents), length);
     if (!damage.empty()) {

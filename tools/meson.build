@@ -10,9 +10,12 @@ pose_eval_dep = declare_dependency(link_with : pose_eval_lib,
   include_directories : include_directories('.'),
   dependencies : [pose_core_dep])
 
+# libjpeg (jpegdec's library): gst-pose-eval judges each JPEG by its decoder's
+# own result before the pipeline sees it.
 gst_pose_eval_exe = executable('gst-pose-eval', 'gst_pose_eval.cpp',
   include_directories : [config_inc],
-  dependencies : [pose_eval_dep, gst_dep, gstapp_dep, gstvideo_dep, gstpose_dep, jsonglib_dep],
+  dependencies : [pose_eval_dep, gst_dep, gstapp_dep, gstvideo_dep, gstpose_dep, jsonglib_dep,
+                  dependency('libjpeg')],
   install : true)
 
 # gst-pose-fetch-model: scripts/fetch-model.sh with the installed catalogue and

@@ -6,9 +6,17 @@
 //  - exactly one value: only whitespace after it (json-glib would keep the
 //    first of two objects on one line and drop the second without a word);
 //  - no NUL byte (binary data read as text);
-//  - brackets that close what they opened.
-// It does not validate the grammar inside the value (strings, numbers,
-// commas): the parser that follows does. No GLib or GStreamer types here.
+//  - brackets that close what they opened;
+//  - the tokens json-glib reads more loosely than RFC 8259: numbers follow its
+//    grammar ("0x10", "00", "+1", ".5" are refused), bare words are only true,
+//    false and null (no comments), strings hold no raw control character and
+//    only JSON's escapes;
+//  - integers fit in 64 bits signed (json-glib saturates larger ones, so the
+//    readers' range checks would see the wrong value): the error names the
+//    literal;
+//  - no UTF-8 byte order mark at the start (named as one).
+// The rest of the grammar (commas, colons, member names) is the parser's. No
+// GLib or GStreamer types here.
 #pragma once
 
 #include <cstddef>

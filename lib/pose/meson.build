@@ -4,7 +4,7 @@ foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
                 'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
                 'tflite_import', 'tflite_reader', 'render', 'opencl_postprocess', 'model_presets',
                 'inference_pool',
-                'json_scan']
+                'json_scan', 'regular_file']
   pose_core_sources += files(name + '.cpp')
 endforeach
 # The network graph shared by the importers and the engines (lib/pose/net/).
@@ -75,6 +75,16 @@ if pose_have_onednn
   pose_core_extra_deps += [dnnl_dep.partial_dependency(links : true), openmp_dep]
 endif
 
+# The model catalogue's sha256 sums (scripts/model-catalogue.txt), checked when
+# a catalogued file loads (model_presets.cpp), with OpenSSL's libcrypto.
+pose_core_sources += custom_target('pose-model-catalogue',
+  input : files('../../scripts/model-catalogue.txt'),
+  output : 'model_catalogue.h',
+  depend_files : files('embed_catalogue.py'),
+  command : [find_program('python3'), files('embed_catalogue.py'), '@OUTPUT@', '@INPUT@'])
+libcrypto_dep = dependency('libcrypto')
+pose_core_extra_deps += libcrypto_dep
+
 pose_core_inc = include_directories('..')
 pose_core_lib = static_library('pose-core', pose_core_sources,
   include_directories : [pose_core_inc, config_inc],
@@ -96,13 +106,13 @@ pose_mqtt_deps = []
 if mosquitto_dep.found()
   pose_mqtt_lib = static_library('pose-mqtt', files('mqtt_publisher.cpp'),
     include_directories : [pose_core_inc],
-    dependencies : [mosquitto_dep, thread_dep],
+    dependencies : [mosquitto_dep, thread_dep, dependency('openssl'), pose_core_dep],
     gnu_symbol_visibility : 'hidden',
     pic : true)
   pose_mqtt_deps = [declare_dependency(link_with : pose_mqtt_lib,
     include_directories : pose_core_inc,
     compile_args : ['-DGST_POSE_HAVE_MQTT=1'],
-    dependencies : [mosquitto_dep, thread_dep])]
+    dependencies : [mosquitto_dep, thread_dep, dependency('openssl'), pose_core_dep])]
   message('MQTT publishing: built (libmosquitto ' + mosquitto_dep.version() + ')')
 else
   message('MQTT publishing: not built (no libmosquitto; install libmosquitto-dev)')

@@ -1,11 +1,21 @@
 #include "pose/model_presets.h"
 
+#include <openssl/evp.h>
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <tuple>
 
 #include "gst_pose_config.h"
+#include "pose/model_catalogue.h"
 #include "pose/parse.h"
+#include "pose/regular_file.h"
 
 namespace fs = std::filesystem;
 
@@ -208,5 +218,114 @@ std::string find_model_file(std::string_view relative_path) {
 }
 
 std::string default_model_path() { return find_model_file(default_model_preset().relative_path); }
+
+std::string_view catalogued_sha256(std::string_view relative_path) {
+  for (const CatalogueEntry &e : kModelCatalogue)
+    if (relative_path == e.relative_path) return e.sha256;
+  return {};
+}
+
+std::string file_sha256(const std::string &path, std::string *error) {
+  std::string why;
+  if (!check_regular_file(path, &why)) {
+    *error = why;
+    return {};
+  }
+  FILE *f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    *error = "cannot open \"" + path + "\": " + std::strerror(errno);
+    return {};
+  }
+  EVP_MD_CTX *md = EVP_MD_CTX_new();
+  bool ok = md && EVP_DigestInit_ex(md, EVP_sha256(), nullptr) == 1;
+  unsigned char buf[1 << 16];
+  size_t got = 0;
+  while (ok && (got = std::fread(buf, 1, sizeof buf, f)) > 0)
+    ok = EVP_DigestUpdate(md, buf, got) == 1;
+  ok = ok && !std::ferror(f);
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  ok = ok && EVP_DigestFinal_ex(md, digest, &len) == 1;
+  EVP_MD_CTX_free(md);
+  std::fclose(f);
+  if (!ok) {
+    *error = "cannot read \"" + path + "\"";
+    return {};
+  }
+  std::string hex;
+  char two[3];
+  for (unsigned int i = 0; i < len; ++i) {
+    std::snprintf(two, sizeof two, "%02x", digest[i]);
+    hex += two;
+  }
+  return hex;
+}
+
+namespace {
+
+// The catalogue entry whose relative path `path` ends with (at a '/').
+const CatalogueEntry *catalogue_entry_for(std::string_view path) {
+  for (const CatalogueEntry &e : kModelCatalogue) {
+    const std::string_view rel = e.relative_path;
+    if (path.size() >= rel.size() && path.substr(path.size() - rel.size()) == rel &&
+        (path.size() == rel.size() || path[path.size() - rel.size() - 1] == '/'))
+      return &e;
+  }
+  return nullptr;
+}
+
+struct CheckedFile {
+  off_t size;
+  time_t mtime_s;
+  long mtime_ns;
+  bool operator==(const CheckedFile &o) const {
+    return std::tie(size, mtime_s, mtime_ns) == std::tie(o.size, o.mtime_s, o.mtime_ns);
+  }
+};
+std::mutex g_checked_lock;
+std::map<std::string, CheckedFile> g_checked;  // files whose sum matched, as they were then
+
+bool verify_one(const std::string &path, std::string *error) {
+  const CatalogueEntry *e = catalogue_entry_for(path);
+  if (!e) return true;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return true;  // missing: the loader says so
+  const CheckedFile now{st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec};
+  {
+    std::lock_guard<std::mutex> g(g_checked_lock);
+    auto it = g_checked.find(path);
+    if (it != g_checked.end() && it->second == now) return true;
+  }
+  std::string why;
+  const std::string sum = file_sha256(path, &why);
+  if (sum.empty()) {
+    *error = "cannot check model file: " + why;
+    return false;
+  }
+  if (sum != e->sha256) {
+    *error = "model file \"" + path + "\" is damaged or not the catalogued " + e->relative_path +
+             ": its sha256 is " + sum + ", the model catalogue's is " + e->sha256 +
+             ". Install it again: scripts/fetch-model.sh in the source tree, or "
+             "gst-pose-fetch-model for an installed gst-pose (both check the sum)";
+    return false;
+  }
+  std::lock_guard<std::mutex> g(g_checked_lock);
+  g_checked[path] = now;
+  return true;
+}
+
+}  // namespace
+
+bool verify_catalogued_model(const std::string &model_file, const std::string &model_config,
+                             std::string *error) {
+  if (!verify_one(model_file, error)) return false;
+  if (!model_config.empty()) return verify_one(model_config, error);
+  // OpenVINO IR: the weights sit next to the .xml with the same stem.
+  const std::string xml = ".xml";
+  if (model_file.size() > xml.size() &&
+      model_file.compare(model_file.size() - xml.size(), xml.size(), xml) == 0)
+    return verify_one(model_file.substr(0, model_file.size() - xml.size()) + ".bin", error);
+  return true;
+}
 
 }  // namespace pose

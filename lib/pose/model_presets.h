@@ -83,4 +83,20 @@ std::string find_model_file(std::string_view relative_path);
 // configuration; empty if it is not installed.
 std::string default_model_path();
 
+// For a file the model catalogue names (scripts/model-catalogue.txt: its path
+// ends with a catalogued relative path, as every preset's file does), checks
+// its sha256 against the catalogue's, and for an OpenVINO .xml its weights too
+// (model_config, or the .bin next to it). A damaged or replaced file would
+// otherwise load and quietly find nobody. False with *error naming the file
+// and what to run (scripts/fetch-model.sh, gst-pose-fetch-model). Files the
+// catalogue does not name pass unchecked. Results are cached by path, size and
+// modification time, so a second load of the same file costs a stat().
+bool verify_catalogued_model(const std::string &model_file, const std::string &model_config,
+                             std::string *error);
+// The catalogue's sha256 of a relative path ("tf-pose-mobilenet-v2-small/graph_opt.pb"),
+// empty if it names no such file.
+std::string_view catalogued_sha256(std::string_view relative_path);
+// The file's sha256 as 64 lower-case hex digits; empty with *error if unreadable.
+std::string file_sha256(const std::string &path, std::string *error);
+
 }  // namespace pose

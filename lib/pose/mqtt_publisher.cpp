@@ -7,13 +7,18 @@
 // whose PUBACK was lost comes twice: MQTT's "at least once").
 #include "pose/mqtt_publisher.h"
 
+#include "pose/regular_file.h"
+
 #include <mosquitto.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
+#include <openssl/x509.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
+#include <cstdio>
 #include <vector>
 
 namespace pose::mqtt {
@@ -39,7 +44,74 @@ bool percent_decode(const std::string &in, std::string *out) {
   return true;
 }
 
-bool readable(const std::string &path) { return std::ifstream(path).good(); }
+// OpenSSL's most recent error, as a phrase ("no certificate or crl found").
+std::string openssl_reason() {
+  const unsigned long e = ERR_peek_last_error();
+  const char *reason = e ? ERR_reason_error_string(e) : nullptr;
+  std::string out = reason ? reason : "unknown reason";
+  ERR_clear_error();
+  return out;
+}
+
+// An encrypted key would make OpenSSL ask for its passphrase on the terminal
+// (and wait there); refusing here makes it a clear error instead.
+int no_passphrase(char *, int, int, void *) { return 0; }
+
+// Loads the TLS files with OpenSSL, the library libmosquitto hands them to
+// when it connects, exactly as it will (CA file into the verify store, the
+// certificate as a chain, the key as PEM, the key against the certificate), so
+// what would fail only at the first connection, over and over, fails at start.
+// libmosquitto's own mosquitto_tls_set() only checks that the files open.
+bool check_tls_material(const Config &c, std::string *error) {
+  for (const auto &[property, path] :
+       {std::pair<const char *, const std::string &>{"tls-ca-file", c.ca_file},
+        {"tls-cert-file", c.cert_file},
+        {"tls-key-file", c.key_file}}) {
+    std::string why;
+    if (!path.empty() && !check_regular_file(path, &why)) {
+      *error = std::string(property) + ": " + why;
+      return false;
+    }
+  }
+  if (c.ca_file.empty() && c.cert_file.empty()) return true;
+  SSL_CTX *ctx = SSL_CTX_new(TLS_client_method());
+  if (!ctx) {
+    *error = "OpenSSL cannot make a TLS context: " + openssl_reason();
+    return false;
+  }
+  SSL_CTX_set_default_passwd_cb(ctx, &no_passphrase);
+  bool ok = true;
+  if (!c.ca_file.empty() && SSL_CTX_load_verify_locations(ctx, c.ca_file.c_str(), nullptr) != 1) {
+    *error = "tls-ca-file \"" + c.ca_file + "\" holds no CA certificate OpenSSL can load (" +
+             openssl_reason() +
+             "): give the PEM file of the CA that signed the broker's certificate";
+    ok = false;
+  }
+  if (ok && !c.cert_file.empty() &&
+      SSL_CTX_use_certificate_chain_file(ctx, c.cert_file.c_str()) != 1) {
+    *error = "tls-cert-file \"" + c.cert_file + "\" holds no certificate OpenSSL can load (" +
+             openssl_reason() + "): give the client certificate as PEM";
+    ok = false;
+  }
+  if (ok && !c.key_file.empty() &&
+      SSL_CTX_use_PrivateKey_file(ctx, c.key_file.c_str(), SSL_FILETYPE_PEM) != 1) {
+    // OpenSSL checks the key against the loaded certificate here already.
+    if (ERR_GET_REASON(ERR_peek_last_error()) == X509_R_KEY_VALUES_MISMATCH)
+      *error = "tls-key-file \"" + c.key_file + "\" is not the key of tls-cert-file \"" +
+               c.cert_file + "\" (" + openssl_reason() + ")";
+    else
+      *error = "tls-key-file \"" + c.key_file + "\" holds no private key OpenSSL can load (" +
+               openssl_reason() + "): give the certificate's key as unencrypted PEM";
+    ok = false;
+  }
+  if (ok && !c.cert_file.empty() && !c.key_file.empty() && SSL_CTX_check_private_key(ctx) != 1) {
+    *error = "tls-key-file \"" + c.key_file + "\" is not the key of tls-cert-file \"" +
+             c.cert_file + "\" (" + openssl_reason() + ")";
+    ok = false;
+  }
+  SSL_CTX_free(ctx);
+  return ok;
+}
 
 std::string describe(int rc) {
   if (rc == MOSQ_ERR_ERRNO) return std::strerror(errno);
@@ -116,9 +188,12 @@ bool parse_url(const std::string &location, Url *url, std::string *error) {
   }
   u.host = host;
   if (!port.empty() || authority.back() == ':') {
-    char *end = nullptr;
-    const long p = std::strtol(port.c_str(), &end, 10);
-    if (port.empty() || *end || p < 1 || p > 65535) {
+    // Digits only: strtol alone would take " 1883" or "+1883".
+    const bool digits =
+        !port.empty() && port.size() <= 5 &&
+        std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const long p = digits ? std::strtol(port.c_str(), nullptr, 10) : 0;
+    if (!digits || p < 1 || p > 65535) {
       *error = "\"" + location + "\": port \"" + port + "\" is not a number in 1..65535";
       return false;
     }
@@ -151,20 +226,13 @@ bool Publisher::start(std::string *error) {
     *error = "QoS " + std::to_string(config_.qos) + " is not 0, 1 or 2";
     return false;
   }
-  for (const auto &[what, path] :
-       {std::pair<const char *, const std::string &>{"CA", config_.ca_file},
-        {"certificate", config_.cert_file},
-        {"key", config_.key_file}}) {
-    if (!path.empty() && !readable(path)) {
-      *error = std::string("cannot read the TLS ") + what + " file \"" + path +
-               "\": " + std::strerror(errno);
-      return false;
-    }
-  }
   if (config_.cert_file.empty() != config_.key_file.empty()) {
     *error = "a TLS client certificate needs both tls-cert-file and tls-key-file";
     return false;
   }
+  if (!check_tls_material(config_, error)) return false;
+  if (!check_topic(config_.url.topic, error)) return false;
+  if (!check_client_id(config_.client_id, error)) return false;
   // A client made once here catches option errors (bad TLS files) at start-up;
   // the network thread makes its own.
   mosquitto *probe = create_client(error);
@@ -179,9 +247,66 @@ bool Publisher::start(std::string *error) {
   return true;
 }
 
+namespace {
+
+// A string for a message: control characters as \xNN, at most 80 bytes.
+std::string printable(const std::string &s) {
+  std::string out;
+  for (size_t i = 0; i < s.size() && i < 80; ++i) {
+    const auto u = static_cast<unsigned char>(s[i]);
+    if (u < 0x20 || u == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    } else {
+      out += s[i];
+    }
+  }
+  if (s.size() > 80) out += "... (" + std::to_string(s.size()) + " bytes)";
+  return out;
+}
+
+}  // namespace
+
 bool Publisher::check_topic(const std::string &topic, std::string *error) {
-  if (topic.empty() || mosquitto_pub_topic_check(topic.c_str()) != MOSQ_ERR_SUCCESS) {
-    *error = "\"" + topic + "\" is not a valid MQTT topic to publish to (no '+' or '#', not empty)";
+  // The checks mosquitto_publish() makes (MQTT 3.1.1 section 4.7 and 1.5.3),
+  // with libmosquitto's own functions: a topic they refuse would make every
+  // message count as dropped.
+  const std::string shown = "\"" + printable(topic) + "\"";
+  if (topic.empty()) {
+    *error = "the MQTT topic is empty";
+    return false;
+  }
+  if (topic.size() > 65535) {
+    *error = "the MQTT topic is " + std::to_string(topic.size()) +
+             " bytes long; MQTT allows at most 65535";
+    return false;
+  }
+  if (mosquitto_validate_utf8(topic.c_str(), static_cast<int>(topic.size())) != MOSQ_ERR_SUCCESS) {
+    *error = "MQTT topic " + shown +
+             " is not valid MQTT UTF-8: it holds a byte sequence that is not UTF-8, a NUL, a "
+             "control character (U+0001..U+001F, U+007F..U+009F) or a Unicode non-character "
+             "(U+FFFE, U+FFFF, ...), which MQTT forbids";
+    return false;
+  }
+  if (mosquitto_pub_topic_check2(topic.c_str(), topic.size()) != MOSQ_ERR_SUCCESS) {
+    *error = "MQTT topic " + shown + " holds '+' or '#', which only subscriptions may use";
+    return false;
+  }
+  return true;
+}
+
+bool Publisher::check_client_id(const std::string &client_id, std::string *error) {
+  if (client_id.empty()) return true;  // libmosquitto makes a random one
+  if (client_id.size() > 65535) {
+    *error = "client-id is " + std::to_string(client_id.size()) +
+             " bytes long; MQTT allows at most 65535 (brokers often only 23)";
+    return false;
+  }
+  if (mosquitto_validate_utf8(client_id.c_str(), static_cast<int>(client_id.size())) !=
+      MOSQ_ERR_SUCCESS) {
+    *error = "client-id \"" + printable(client_id) +
+             "\" is not valid MQTT UTF-8 (no control characters or non-characters)";
     return false;
   }
   return true;

@@ -86,8 +86,10 @@ class Publisher {
   Publisher(const Publisher &) = delete;
   Publisher &operator=(const Publisher &) = delete;
 
-  // Checks the TLS files, creates the client and starts the network thread.
-  // Never waits for the broker. False with *error on a configuration error.
+  // Checks the configuration (topic, client id, and the TLS files loaded
+  // with OpenSSL as libmosquitto will load them), creates the client and
+  // starts the network thread. Never waits for the broker. False with *error
+  // on a configuration error.
   bool start(std::string *error);
 
   // Queues one message. Returns immediately with DropOldest; with Block waits
@@ -107,8 +109,14 @@ class Publisher {
   // Messages still queued are discarded; call flush() before to deliver them.
   void stop();
 
-  // False with *error when libmosquitto would refuse to publish to topic.
+  // False with *error when libmosquitto would refuse to publish to topic:
+  // empty, over 65535 bytes, not MQTT UTF-8 (mosquitto_validate_utf8: no
+  // control characters, no non-characters) or holding '+' or '#'
+  // (mosquitto_pub_topic_check2).
   static bool check_topic(const std::string &topic, std::string *error);
+  // False with *error for a client id MQTT refuses (over 65535 bytes, not MQTT
+  // UTF-8); empty is fine (a random one).
+  static bool check_client_id(const std::string &client_id, std::string *error);
 
   bool failed() const;  // fatal authentication failure
   Stats stats() const;

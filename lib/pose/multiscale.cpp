@@ -25,9 +25,21 @@ std::vector<ScaleLevel> scale_levels(int base_w, int base_h, int scale_number, d
     l.net_width = i == 0 ? base_w : static_cast<int>(std::floor(base_w * s / 16.0)) * 16;
     l.net_height = i == 0 ? base_h : static_cast<int>(std::floor(base_h * s / 16.0)) * 16;
     if (s <= 0.0 || l.net_width < 16 || l.net_height < 16) {
-      if (error)
-        *error = "scale " + std::to_string(i) + " (" + std::to_string(s) +
-                 ") gives a network input under 16 pixels; lower scale-number or scale-gap";
+      if (error) {
+        const std::string base = std::to_string(base_w) + "x" + std::to_string(base_h);
+        *error = "scale " + std::to_string(i) + " (" + std::to_string(s) + ") of the " + base +
+                 " network input gives " + std::to_string(l.net_width) + "x" +
+                 std::to_string(l.net_height) + ", under 16 pixels; ";
+        // A base input at the 16-pixel minimum comes from the frame's shape
+        // (net-width -1 on a very narrow or flat frame), not from the scales.
+        if (std::min(base_w, base_h) < 32)
+          *error +=
+              "the base input is that small because of the frame's aspect ratio (with "
+              "net-width -1 it follows the frame): set net-width to a multiple of 16 (the "
+              "frame is then letterboxed), or scale-number=1";
+        else
+          *error += "lower scale-number or scale-gap";
+      }
       levels.clear();
       return levels;
     }

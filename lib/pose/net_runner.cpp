@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gst_pose_config.h"
+#include "pose/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/tf_graph_patch.h"
@@ -428,6 +429,16 @@ std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
                                              const std::string &model_config,
                                              const RunnerConfig &config, std::string *error,
                                              const LoadOptions &options, CreateFailure *failure) {
+  // A catalogued model (every preset's file) must be the catalogued bytes:
+  // a damaged one loads and finds nobody without a word. Settings first, as
+  // create_with_fallback reports them.
+  std::string local_error;
+  if (!error) error = &local_error;
+  if (check_runner_config(config, error) &&
+      !verify_catalogued_model(model_file, model_config, error)) {
+    if (failure) *failure = CreateFailure::kLoadFailed;
+    return nullptr;
+  }
   return create_with_fallback(
       config,
       [&](std::string *why) {

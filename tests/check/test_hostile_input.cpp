@@ -12,10 +12,15 @@
 #include <vector>
 
 #include "pose/json_scan.h"
+#include "pose/model_presets.h"
+#include "pose/multiscale.h"
 #include "pose/parse.h"
+#include "pose/regular_file.h"
 #include "pose/preprocess.h"
 #include "pose_test_paths.h"
 #include "pose_test_tempdir.h"
+
+#include <sys/stat.h>
 
 #include <glib/gstdio.h>
 #include <gst/app/gstappsink.h>
@@ -513,6 +518,234 @@ GST_START_TEST(test_poseparse_ranges_match_the_core) {
 }
 GST_END_TEST;
 
+// ---- issue 26: the number grammar, integer ranges, BOM, special files ------
+
+// RFC 8259's number grammar, in every reader: json-glib read "0x10" as 16 and
+// "00" as 0. Each class member is tried where a frame, an id and a keypoint
+// are read, so a sibling of one case is found too.
+GST_START_TEST(test_json_number_grammar) {
+  const char *not_numbers[] = {"0x10", "00", "01",  "-01", "+1",  ".5",  "1.",   "1.e3", "1e",
+                               "1e+",  "-",  "--1", "0x",  "1_0", "0b1", "1e3x", "1.5.2"};
+  for (const char *n : not_numbers) {
+    std::string frame = frame_with_x("5");
+    frame.replace(frame.find("\"frame\":0"), 9, std::string("\"frame\":") + n);
+    expect_contains(json_error(frame), std::string("\"") + n + "\" is not a JSON number");
+    expect_contains(json_error(frame_with_x(n)), std::string("\"") + n + "\" is not a JSON number");
+    expect_contains(openpose_error(openpose_person(n)), "is not a JSON number");
+  }
+  // Bare words, comments and single quotes are not JSON either.
+  for (const char *v : {"Infinity", "NaN", "nul", "True", "'a'", "/*c*/1", "#1"})
+    expect_contains(json_error(frame_with_x(v)), "is not a JSON value");
+  // What RFC 8259 allows still reads, with its value.
+  for (const char *x : {"0", "-0", "5", "-3.5", "1e2", "1E+2", "2.5e-1", "0.0"}) {
+    const std::string e = json_error(frame_with_x(x));
+    fail_unless(e.empty(), "%s: %s", x, e.c_str());
+  }
+  // Inside strings: raw control characters and escapes JSON does not have.
+  expect_contains(json_error(frame_with_x("5", ",\"source\":\"a\tb\"")),
+                  "control character 9 inside a string");
+  expect_contains(json_error(frame_with_x("5", ",\"source\":\"a\\qb\"")),
+                  "'\\q' is not a JSON escape");
+  expect_contains(json_error(frame_with_x("5", ",\"source\":\"\\u12\"")),
+                  "\\u must be followed by four hex digits");
+}
+GST_END_TEST;
+
+// Integers beyond 64 bits: json-glib saturated them (an image id of 2^63 came
+// out as -2^63, frame 2^64+5 as -1). The error names the literal, and each
+// member's own range names the real value.
+GST_START_TEST(test_json_integer_ranges) {
+  const char *huge[] = {"9223372036854775808", "-9223372036854775809", "18446744073709551621",
+                        "100000000000000000000000000000"};
+  for (const char *n : huge) {
+    for (const char *member : {"\"frame\":0", "\"pts\":null", "\"width\":64"}) {
+      std::string frame = frame_with_x("5");
+      const std::string key = std::string(member).substr(0, std::string(member).find(':') + 1);
+      frame.replace(frame.find(member), std::strlen(member), key + n);
+      const std::string e = json_error(frame);
+      expect_contains(e, std::string("integer \"") + n + "\" is out of range");
+    }
+    std::string id = frame_with_x("5");
+    id.replace(id.find("\"id\":0"), 6, std::string("\"id\":") + n);
+    expect_contains(json_error(id), std::string("integer \"") + n + "\" is out of range");
+    expect_contains(openpose_error(openpose_person(n)),
+                    std::string("integer \"") + n + "\" is out of range");
+  }
+  // Within 64 bits, each member's range as what it becomes: the id is a gint.
+  std::string id = frame_with_x("5");
+  id.replace(id.find("\"id\":0"), 6, "\"id\":2147483648");
+  expect_contains(json_error(id), "\"id\" is 2147483648, out of range [-2147483648, 2147483647]");
+  std::string frame = frame_with_x("5");
+  frame.replace(frame.find("\"frame\":0"), 9, "\"frame\":-1");
+  expect_contains(json_error(frame), "\"frame\" is -1, out of range [0, 9223372036854775807]");
+  frame = frame_with_x("5");
+  frame.replace(frame.find("\"frame\":0"), 9, "\"frame\":9223372036854775807");
+  {
+    const std::string e = json_error(frame);
+    fail_unless(e.empty(), "the largest frame was refused: %s", e.c_str());
+  }
+  // A custom layout's pair index names its value too.
+  std::string custom =
+      "{\"frame\":0,\"width\":8,\"height\":8,\"layout\":\"two\",\"keypoint_names\":"
+      "[\"a\",\"b\"],\"pairs\":[[0,7]],\"people\":[]}";
+  expect_contains(json_error(custom), "\"pairs\" index 7 is out of range [0, 1]");
+}
+GST_END_TEST;
+
+GST_START_TEST(test_json_bom_is_named) {
+  const std::string bom = "\xEF\xBB\xBF";
+  expect_contains(json_error(bom + frame_with_x("5")), "UTF-8 byte order mark");
+  expect_contains(openpose_error(bom + openpose_person("1")), "UTF-8 byte order mark");
+  auto r = pose::scan_json_structure(bom + "{}");
+  fail_if(r.ok);
+  expect_contains(r.error, "line 1, column 1: the text starts with a UTF-8 byte order mark");
+}
+GST_END_TEST;
+
+namespace {
+
+// A file of each kind that is not a regular file, made in dir: what a user
+// may name by mistake, and what reading must refuse by name at once.
+struct SpecialFiles {
+  std::string fifo, directory, device = "/dev/null";
+  explicit SpecialFiles(PoseTestTempDir &dir) : fifo(dir.file("fifo")), directory(dir.file("d")) {
+    fail_unless(mkfifo(fifo.c_str(), 0600) == 0);
+    fail_unless(g_mkdir(directory.c_str(), 0755) == 0);
+  }
+};
+
+}  // namespace
+
+// Reading what a user names: never blocks, refuses what is not a regular file
+// and says what it is. (A FIFO held posemeta's start() forever.)
+GST_START_TEST(test_special_files_refused_by_name) {
+  PoseTestTempDir dir;
+  SpecialFiles special(dir);
+  std::string text, error;
+  fail_if(pose::read_regular_file(special.fifo, &text, &error));
+  expect_contains(error, "\"" + special.fifo + "\" is a FIFO (named pipe), not a regular file");
+  fail_if(pose::read_regular_file(special.directory, &text, &error));
+  expect_contains(error, "is a directory, not a regular file");
+  fail_if(pose::read_regular_file(special.device, &text, &error));
+  expect_contains(error, "\"/dev/null\" is a character device, not a regular file");
+  fail_if(pose::read_regular_file(dir.file("missing"), &text, &error));
+  expect_contains(error, "No such file or directory");
+  fail_if(pose::check_regular_file(special.fifo, &error));
+  expect_contains(error, "FIFO");
+
+  // posemeta mode=import, JSON lines: each kind is an error naming it.
+  for (const std::string &path : {special.fifo, special.directory, special.device}) {
+    ImportRun r = run_import("location=" + path, 1);
+    fail_unless(r.error, "%s was imported", path.c_str());
+    expect_contains(r.error_text, "\"" + path + "\" is ");
+    expect_contains(r.error_text, "not a regular file");
+  }
+  // OpenPose import: a FIFO, or a folder, named like a keypoints file.
+  const std::string op = dir.file("op");
+  fail_unless(g_mkdir(op.c_str(), 0755) == 0);
+  write_file(op + "/000000000000_keypoints.json", openpose_person("1"));
+  const std::string fifo_entry = op + "/000000000001_keypoints.json";
+  fail_unless(mkfifo(fifo_entry.c_str(), 0600) == 0);
+  ImportRun r = run_import("format=openpose location=" + op, 2);
+  fail_unless(r.error, "a FIFO in the OpenPose folder was read");
+  expect_contains(r.error_text, "\"" + fifo_entry + "\" is a FIFO (named pipe)");
+  g_unlink(fifo_entry.c_str());
+  fail_unless(g_mkdir(fifo_entry.c_str(), 0755) == 0);
+  r = run_import("format=openpose location=" + op, 2);
+  fail_unless(r.error, "a folder named like a keypoints file was read");
+  expect_contains(r.error_text, "\"" + fifo_entry + "\" is a directory");
+}
+GST_END_TEST;
+
+// An OpenPose folder with nothing to import was a success with no people.
+GST_START_TEST(test_openpose_folder_without_keypoint_files) {
+  PoseTestTempDir dir;
+  const std::string op = dir.file("op");
+  fail_unless(g_mkdir(op.c_str(), 0755) == 0);
+  ImportRun r = run_import("format=openpose location=" + op, 1);
+  fail_unless(r.error, "an empty folder was imported");
+  expect_contains(r.error_text, "No OpenPose keypoint files in \"" + op + "\"");
+  expect_contains(r.error_text, "the folder is empty");
+  write_file(op + "/notes.txt", "x");
+  write_file(op + "/000000000000.json", openpose_person("1"));
+  r = run_import("format=openpose location=" + op, 1);
+  fail_unless(r.error, "a folder of other files was imported");
+  expect_contains(r.error_text, "holds no file named *_keypoints.json");
+  // One keypoints file: imported, its person attached.
+  write_file(op + "/000000000000_keypoints.json", openpose_person("1"));
+  r = run_import("format=openpose location=" + op, 1);
+  fail_if(r.error, "%s", r.error_text.c_str());
+  fail_unless(r.people.size() == 1 && r.people[0] == 1);
+}
+GST_END_TEST;
+
+// A catalogued model file whose bytes differ from the catalogue's sha256 (2000
+// bytes changed in the installed .bin gave rc 0 and no people) is refused,
+// naming the file and what to run; the real files pass, and pass again from
+// the cache.
+GST_START_TEST(test_catalogued_model_checksum) {
+  const std::string xml = pose::find_model_file(pose::default_model_preset().relative_path);
+  if (xml.empty()) return;  // no models here: nothing to compare
+  std::string error;
+  fail_unless(pose::verify_catalogued_model(xml, "", &error), "%s", error.c_str());
+  fail_unless(pose::verify_catalogued_model(xml, "", &error), "(cached) %s", error.c_str());
+  PoseTestTempDir dir;
+  const std::string rel = std::string(pose::default_model_preset().relative_path);
+  const std::string copy_xml = dir.file(rel.c_str());
+  const std::string copy_bin = copy_xml.substr(0, copy_xml.size() - 4) + ".bin";
+  g_mkdir_with_parents(std::filesystem::path(copy_xml).parent_path().c_str(), 0755);
+  std::string bytes;
+  fail_unless(pose::read_regular_file(xml, &bytes, &error));
+  write_file(copy_xml, bytes);
+  fail_unless(pose::read_regular_file(xml.substr(0, xml.size() - 4) + ".bin", &bytes, &error));
+  for (size_t i = 100000; i < 102000 && i < bytes.size(); ++i) bytes[i] = '\0';
+  write_file(copy_bin, bytes);
+  fail_if(pose::verify_catalogued_model(copy_xml, "", &error), "a damaged .bin passed");
+  expect_contains(error, "model file \"" + copy_bin + "\" is damaged");
+  expect_contains(error, "scripts/fetch-model.sh");
+  expect_contains(error, "gst-pose-fetch-model");
+  // A file the catalogue does not name is not checked.
+  const std::string other = dir.file("mine.xml");
+  write_file(other, "x");
+  fail_unless(pose::verify_catalogued_model(other, "", &error));
+  // The element: model=default from a models folder holding the damaged copy.
+  const char *saved = g_getenv("GST_POSE_MODEL_DIR");
+  const std::string saved_dir = saved ? saved : "";
+  g_setenv("GST_POSE_MODEL_DIR", dir.path, TRUE);
+  GstElement *pipe = gst_parse_launch("videotestsrc num-buffers=1 ! posepaf ! fakesink", nullptr);
+  g_setenv("GST_POSE_MODEL_DIR", saved_dir.c_str(), TRUE);
+  fail_unless(pipe != nullptr);
+  fail_unless(gst_element_set_state(pipe, GST_STATE_PAUSED) == GST_STATE_CHANGE_FAILURE);
+  GstBus *bus = gst_element_get_bus(pipe);
+  GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+  fail_unless(msg != nullptr, "no error on the bus");
+  GError *e = nullptr;
+  gchar *dbg = nullptr;
+  gst_message_parse_error(msg, &e, &dbg);
+  expect_contains(dbg ? dbg : "", "is damaged or not the catalogued");
+  expect_contains(dbg ? dbg : "", copy_bin);
+  g_error_free(e);
+  g_free(dbg);
+  gst_message_unref(msg);
+  gst_object_unref(bus);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(pipe);
+}
+GST_END_TEST;
+
+// Weak messages: a scale under 16 pixels because the frame is 1 pixel wide
+// named scale-number and scale-gap, which were not the cause.
+GST_START_TEST(test_narrow_frame_scale_message) {
+  std::string error;
+  fail_unless(pose::scale_levels(16, 368, 2, 0.25, &error).empty());
+  expect_contains(error, "because of the frame's aspect ratio");
+  expect_contains(error, "set net-width");
+  fail_unless(error.find("lower scale-number") == std::string::npos, "%s", error.c_str());
+  fail_unless(pose::scale_levels(432, 368, 30, 0.1, &error).empty());
+  expect_contains(error, "lower scale-number or scale-gap");
+}
+GST_END_TEST;
+
 static Suite *hostile_suite() {
   Suite *s = suite_create("hostile-input");
   TCase *json = tcase_create("json");
@@ -527,6 +760,13 @@ static Suite *hostile_suite() {
   tcase_add_test(json, test_import_of_files_that_are_not_json);
   tcase_add_test(json, test_import_truncated_last_line);
   tcase_add_test(json, test_poseparse_ranges_match_the_core);
+  tcase_add_test(json, test_json_number_grammar);
+  tcase_add_test(json, test_json_integer_ranges);
+  tcase_add_test(json, test_json_bom_is_named);
+  tcase_add_test(json, test_special_files_refused_by_name);
+  tcase_add_test(json, test_openpose_folder_without_keypoint_files);
+  tcase_add_test(json, test_catalogued_model_checksum);
+  tcase_add_test(json, test_narrow_frame_scale_message);
   if (!g_model.empty()) {
     TCase *net = tcase_create("network");
     tcase_set_timeout(net, 1200);

@@ -19,6 +19,7 @@
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -496,13 +497,31 @@ GST_START_TEST(test_tls_ca_verified) {
           dir.file("other-ca.pem") + " location=" + location(broker.port(), "tls/poses") +
           " ! fakesink",
       20);
-  fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
-  bool refused = false, undelivered = false;
-  for (const auto &w : log.warnings) {
-    refused |= w.find("unreachable") != std::string::npos;
-    undelivered |= w.find("3 MQTT messages not delivered") != std::string::npos;
-  }
-  fail_unless(refused && undelivered, "warnings:\n%s", joined(log.warnings).c_str());
+  // What was not delivered fails the run (undelivered=error, the default).
+  fail_unless(log.errors.size() == 1 &&
+                  log.errors[0].find("3 MQTT messages not delivered") != std::string::npos,
+              "errors:\n%s", joined(log.errors).c_str());
+  bool refused = false;
+  for (const auto &w : log.warnings) refused |= w.find("unreachable") != std::string::npos;
+  fail_unless(refused, "warnings:\n%s", joined(log.warnings).c_str());
+
+  // The CA loads at start: a key as the CA, or a client key that is not the
+  // certificate's, is an error then, not a warning at each connection.
+  log = run_pipeline("videotestsrc num-buffers=3 ! posemeta tls-ca-file=" + dir.file("ca.key") +
+                         " location=" + location(broker.port(), "tls/poses") + " ! fakesink",
+                     20);
+  fail_unless(
+      log.errors.size() == 1 &&
+          log.errors[0].find("holds no CA certificate OpenSSL can load") != std::string::npos,
+      "errors:\n%s", joined(log.errors).c_str());
+  log =
+      run_pipeline("videotestsrc num-buffers=3 ! posemeta tls-cert-file=" + dir.file("server.pem") +
+                       " tls-key-file=" + dir.file("ca.key") +
+                       " location=" + location(broker.port(), "tls/poses") + " ! fakesink",
+                   20);
+  fail_unless(log.errors.size() == 1 &&
+                  log.errors[0].find("is not the key of tls-cert-file") != std::string::npos,
+              "errors:\n%s", joined(log.errors).c_str());
   g_usleep(200000);
   fail_unless_equals_int(sub.wait_for(6, 0).size(), 5);
 
@@ -544,9 +563,10 @@ GST_START_TEST(test_wrong_password) {
                   log.errors[0].find("password") != std::string::npos,
               "error: %s", log.errors[0].c_str());
 
-  log = run_pipeline(src + "posemeta auth-failure=warning flush-timeout=200 location=" +
-                         location(broker.port(), "auth/poses", "camera:wrong") + " ! fakesink",
-                     20);
+  log = run_pipeline(
+      src + "posemeta auth-failure=warning undelivered=warning flush-timeout=200 location=" +
+          location(broker.port(), "auth/poses", "camera:wrong") + " ! fakesink",
+      20);
   fail_unless(log.eos && log.errors.empty(), "auth-failure=warning must reach EOS:\n%s",
               joined(log.errors).c_str());
   bool refused = false;
@@ -563,7 +583,7 @@ GST_START_TEST(test_unreachable_never_blocks) {
   const int port = free_port();
   BusLog log = run_pipeline(
       "videotestsrc num-buffers=2000 ! video/x-raw,width=16,height=16 ! "
-      "posemeta max-queued=50 flush-timeout=200 location=" +
+      "posemeta max-queued=50 flush-timeout=200 undelivered=warning location=" +
           location(port, "nowhere/poses") + " ! fakesink",
       20);
   fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
@@ -578,7 +598,7 @@ GST_START_TEST(test_unreachable_never_blocks) {
   log = run_pipeline(
       "videotestsrc is-live=true num-buffers=50 ! "
       "video/x-raw,width=16,height=16,framerate=50/1 ! posemeta flush-timeout=200 "
-      "location=" +
+      "undelivered=warning location=" +
           location(port, "nowhere/poses") + " ! fakesink",
       20);
   fail_unless(log.eos && log.errors.empty());
@@ -595,7 +615,7 @@ GST_START_TEST(test_stalled_broker_never_blocks) {
   broker.signal(SIGSTOP);
   const BusLog log = run_pipeline(
       "videotestsrc num-buffers=3000 ! video/x-raw,width=16,height=16 ! "
-      "posemeta max-queued=100 flush-timeout=300 location=" +
+      "posemeta max-queued=100 flush-timeout=300 undelivered=warning location=" +
           location(broker.port(), "stalled/poses") + " ! fakesink",
       20);
   broker.signal(SIGCONT);
@@ -656,12 +676,121 @@ GST_END_TEST;
 
 // A location that cannot be a broker URL is an error at start-up.
 GST_START_TEST(test_bad_location) {
-  for (const char *loc :
-       {"mqtt://127.0.0.1:99999/t", "mqtt://127.0.0.1:1883", "mqtt://host/a/+/b"}) {
+  for (const char *loc : {"mqtt://127.0.0.1:99999/t", "mqtt://127.0.0.1:1883", "mqtt://host/a/+/b",
+                          "mqtt://127.0.0.1:%201883/t", "mqtt://127.0.0.1:+1883/t"}) {
     const BusLog log = run_pipeline(
         std::string("videotestsrc num-buffers=1 ! posemeta location=") + loc + " ! fakesink", 10);
     fail_unless(log.errors.size() == 1, "%s: errors:\n%s", loc, joined(log.errors).c_str());
   }
+}
+GST_END_TEST;
+
+// A run whose messages the broker never acknowledged fails (issue 23 item 5:
+// it exited 0 with a warning and the data was lost): an error by default, a
+// warning with undelivered=warning. Nothing listens on the port.
+GST_START_TEST(test_undelivered_fails_the_run) {
+  const int port = free_port();
+  const std::string src = "videotestsrc num-buffers=4 ! video/x-raw,width=16,height=16 ! ";
+  BusLog log = run_pipeline(
+      src + "posemeta flush-timeout=200 location=" + location(port, "lost/poses") + " ! fakesink",
+      20);
+  fail_unless(log.errors.size() == 1, "errors:\n%s", joined(log.errors).c_str());
+  fail_unless(
+      log.errors[0].find("4 MQTT messages not delivered to 127.0.0.1:" + std::to_string(port) +
+                         " within flush-timeout=200 ms") != std::string::npos,
+      "%s", log.errors[0].c_str());
+  log = run_pipeline(src + "posemeta flush-timeout=200 undelivered=warning location=" +
+                         location(port, "lost/poses") + " ! fakesink",
+                     20);
+  fail_unless(log.eos && log.errors.empty(), "errors:\n%s", joined(log.errors).c_str());
+  bool undelivered = false;
+  for (const auto &w : log.warnings)
+    undelivered |= w.find("4 MQTT messages not delivered") != std::string::npos;
+  fail_unless(undelivered, "warnings:\n%s", joined(log.warnings).c_str());
+}
+GST_END_TEST;
+
+// Settings libmosquitto refuses are refused at start with a message naming
+// them (issue 26): topics with a control character or a non-character, from
+// location or from source, a client id over MQTT's length, and TLS files that
+// are garbage, empty, a folder or a FIFO. Before, the pipeline ran and every
+// message was dropped, or the TLS set-up failed at each connection.
+namespace {
+
+// The one error of starting videotestsrc ! posemeta ! fakesink with these
+// string properties, set with g_object_set (any byte, no launch-line quoting).
+std::string start_error(const std::vector<std::pair<std::string, std::string>> &props) {
+  GstElement *pipe =
+      gst_parse_launch("videotestsrc num-buffers=1 ! posemeta name=m ! fakesink", nullptr);
+  fail_unless(pipe != nullptr);
+  GstElement *m = gst_bin_get_by_name(GST_BIN(pipe), "m");
+  for (const auto &[name, value] : props) g_object_set(m, name.c_str(), value.c_str(), nullptr);
+  gst_object_unref(m);
+  // Refused in start(): the state change fails at once, with the error posted.
+  fail_unless(gst_element_set_state(pipe, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE);
+  GstBus *bus = gst_element_get_bus(pipe);
+  std::string text;
+  int errors = 0;
+  while (GstMessage *msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
+    GError *e = nullptr;
+    gchar *dbg = nullptr;
+    gst_message_parse_error(msg, &e, &dbg);
+    if (errors++ == 0) text = e->message;
+    g_error_free(e);
+    g_free(dbg);
+    gst_message_unref(msg);
+  }
+  fail_unless_equals_int(errors, 1);
+  gst_object_unref(bus);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(pipe);
+  return text;
+}
+
+}  // namespace
+
+// Settings libmosquitto refuses are refused at start with a message naming
+// them (issue 26): topics with a control character or a non-character, from
+// location or from source, a client id over MQTT's length, and TLS files that
+// are garbage, empty, a folder or a FIFO. Before, the pipeline ran and every
+// message was dropped, or the TLS set-up failed at each connection.
+GST_START_TEST(test_refused_settings_at_start) {
+  PoseTestTempDir dir;
+  const std::string to = "mqtt://127.0.0.1:" + std::to_string(free_port()) + "/";
+  // Control characters (C0, DEL, C1), non-characters (U+FFFE, U+10FFFF), a
+  // surrogate and bytes that are not UTF-8.
+  for (const char *level :
+       {"\x01", "\x1f", "\x7f", "\xc2\x80", "\xc2\x9f", "\xef\xbf\xbe", "\xef\xb7\x90",
+        "\xf4\x8f\xbf\xbf", "\xed\xa0\x80", "\xff", "\xc0\xaf"}) {
+    const std::string e = start_error({{"location", to + "a/" + level + "/b"}});
+    fail_unless(e.find("is not valid MQTT UTF-8") != std::string::npos, "%s", e.c_str());
+  }
+  const std::string from_source =
+      start_error({{"source", "cam\x01"}, {"location", to + "x/{source}/poses"}});
+  fail_unless(from_source.find("x/cam\\x01/poses") != std::string::npos, "%s", from_source.c_str());
+  const std::string long_id =
+      start_error({{"client-id", std::string(70000, 'c')}, {"location", to + "t"}});
+  fail_unless(long_id.find("client-id is 70000 bytes long") != std::string::npos, "%s",
+              long_id.c_str());
+  write_file(dir.file("garbage.pem"), "not a certificate\n");
+  write_file(dir.file("empty.pem"), "");
+  const std::string fifo = dir.file("fifo.pem");
+  fail_unless(mkfifo(fifo.c_str(), 0600) == 0);
+  for (const std::string &ca : {dir.file("garbage.pem"), dir.file("empty.pem")}) {
+    const std::string e = start_error({{"tls-ca-file", ca}, {"location", to + "t"}});
+    fail_unless(e.find("holds no CA certificate OpenSSL can load") != std::string::npos, "%s",
+                e.c_str());
+  }
+  std::string e = start_error({{"tls-ca-file", dir.file("")}, {"location", to + "t"}});
+  fail_unless(e.find("is a directory, not a regular file") != std::string::npos, "%s", e.c_str());
+  e = start_error({{"tls-ca-file", fifo}, {"location", to + "t"}});
+  fail_unless(e.find("is a FIFO (named pipe)") != std::string::npos, "%s", e.c_str());
+  e = start_error({{"tls-cert-file", dir.file("garbage.pem")},
+                   {"tls-key-file", dir.file("garbage.pem")},
+                   {"location", to + "t"}});
+  fail_unless(e.find("tls-cert-file") != std::string::npos &&
+                  e.find("holds no certificate OpenSSL can load") != std::string::npos,
+              "%s", e.c_str());
 }
 GST_END_TEST;
 
@@ -670,6 +799,8 @@ static Suite *mqtt_suite(void) {
   TCase *tc = tcase_create("broker");
   tcase_set_timeout(tc, 120);
   tcase_add_test(tc, test_bad_location);
+  tcase_add_test(tc, test_undelivered_fails_the_run);
+  tcase_add_test(tc, test_refused_settings_at_start);
   tcase_add_test(tc, test_in_order_with_content);
   tcase_add_test(tc, test_unreachable_never_blocks);
   tcase_add_test(tc, test_stalled_broker_never_blocks);

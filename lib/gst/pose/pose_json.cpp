@@ -286,7 +286,9 @@ LayoutPtr read_layout(const Reader &rd, JsonObject *root) {
       for (guint j = 0; j < 2; ++j) {
         const gint64 v = json_array_get_int_element(pa, j);
         if (v < 0 || v >= static_cast<gint64>(name_ptrs.size())) {
-          rd.fail(GST_POSE_JSON_ERROR_SCHEMA, "\"pairs\" index out of range");
+          rd.fail(GST_POSE_JSON_ERROR_SCHEMA,
+                  "\"pairs\" index " + std::to_string(v) + " is out of range [0, " +
+                      std::to_string(static_cast<gint64>(name_ptrs.size()) - 1) + "]");
           return nullptr;
         }
         pairs.push_back(static_cast<guint>(v));

@@ -90,7 +90,10 @@ std::string text_of(xmlNode *n) {
   return s;
 }
 
-bool parse_int64(const std::string &s, std::int64_t *out) {
+// *out_of_range (optional): the text is an integer, only too large for 64
+// bits, so a message can say that rather than "not an integer".
+bool parse_int64(const std::string &s, std::int64_t *out, bool *out_of_range = nullptr) {
+  if (out_of_range) *out_of_range = false;
   size_t b = s.find_first_not_of(" \t\n\r");
   size_t e = s.find_last_not_of(" \t\n\r");
   if (b == std::string::npos) return false;
@@ -98,7 +101,12 @@ bool parse_int64(const std::string &s, std::int64_t *out) {
   errno = 0;
   char *end = nullptr;
   const long long v = std::strtoll(t.c_str(), &end, 10);
-  if (errno || end != t.c_str() + t.size()) return false;
+  if (end != t.c_str() + t.size()) return false;
+  if (errno == ERANGE) {
+    if (out_of_range) *out_of_range = true;
+    return false;
+  }
+  if (errno) return false;
   *out = v;
   return true;
 }
@@ -215,9 +223,16 @@ std::vector<std::int64_t> Reader::ints(const Layer &l, const std::string &key,
   while (true) {
     const size_t comma = s.find(',', start);
     std::int64_t v;
-    if (!parse_int64(
-            s.substr(start, comma == std::string::npos ? std::string::npos : comma - start), &v))
+    bool too_large = false;
+    const std::string item =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!parse_int64(item, &v, &too_large)) {
+      if (too_large)
+        fail(l, "the attribute " + key + "=\"" + s + "\" holds " + item +
+                    ", beyond the 64-bit integer range (at most 9223372036854775807 in "
+                    "magnitude)");
       fail(l, "the attribute " + key + "=\"" + s + "\" is not a list of integers");
+    }
     out.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
