@@ -670,9 +670,15 @@ int main(int argc, char **argv) {
       return kExitBadInput;
     }
     const std::string path = join_path(o.images, im.file_name);
-    if (!g_file_test(path.c_str(), G_FILE_TEST_IS_REGULAR)) {
+    if (!g_file_test(path.c_str(), G_FILE_TEST_EXISTS)) {
       g_printerr("gst-pose-eval: image '%s' (id %" G_GINT64_FORMAT ") not found in '%s'\n",
                  im.file_name.c_str(), static_cast<gint64>(im.id), o.images);
+      return kExitBadInput;
+    }
+    // There but not a regular file (a FIFO, a folder): named as what it is.
+    if (std::string why; !pose::check_regular_file(path, &why)) {
+      g_printerr("gst-pose-eval: image (id %" G_GINT64_FORMAT "): %s\n", static_cast<gint64>(im.id),
+                 why.c_str());
       return kExitBadInput;
     }
     const char *d = nullptr, *c = nullptr;

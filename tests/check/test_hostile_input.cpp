@@ -14,6 +14,8 @@
 #include "pose/json_scan.h"
 #include "pose/model_presets.h"
 #include "pose/multiscale.h"
+#include "pose/net/graph.h"
+#include "pose/net/openvino_ir.h"
 #include "pose/parse.h"
 #include "pose/regular_file.h"
 #include "pose/preprocess.h"
@@ -746,6 +748,23 @@ GST_START_TEST(test_narrow_frame_scale_message) {
 }
 GST_END_TEST;
 
+// An IR offset beyond 64 bits was reported as "not a list of integers".
+GST_START_TEST(test_ir_offset_beyond_64_bits) {
+  const std::string xml_path = pose::find_model_file(pose::default_model_preset().relative_path);
+  if (xml_path.empty()) return;
+  std::string xml, error;
+  fail_unless(pose::read_regular_file(xml_path, &xml, &error));
+  const size_t at = xml.find("offset=\"");
+  fail_unless(at != std::string::npos);
+  const size_t value = at + std::strlen("offset=\"");
+  xml.replace(value, xml.find('"', value) - value, "18446744073709551615");
+  pose::net::Graph graph;
+  fail_if(pose::net::read_openvino_ir_from_memory(xml, std::vector<std::uint8_t>(16), "ir.xml",
+                                                  "ir.bin", &graph, &error));
+  expect_contains(error, "holds 18446744073709551615, beyond the 64-bit integer range");
+}
+GST_END_TEST;
+
 static Suite *hostile_suite() {
   Suite *s = suite_create("hostile-input");
   TCase *json = tcase_create("json");
@@ -767,6 +786,7 @@ static Suite *hostile_suite() {
   tcase_add_test(json, test_openpose_folder_without_keypoint_files);
   tcase_add_test(json, test_catalogued_model_checksum);
   tcase_add_test(json, test_narrow_frame_scale_message);
+  tcase_add_test(json, test_ir_offset_beyond_64_bits);
   if (!g_model.empty()) {
     TCase *net = tcase_create("network");
     tcase_set_timeout(net, 1200);

@@ -11,6 +11,7 @@
 #include <glib.h>
 #include <glib/gstdio.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <sys/wait.h>
 
@@ -257,6 +258,41 @@ TEST(GstPoseEval, ImagesThatDoNotDecodeAreRejected) {
   r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("cannot be used: truncated JPEG"), std::string::npos) << r.err;
+  // Cut in half with FF D9 appended (issue 26): the markers pass, jpegdec
+  // decodes it half grey without a word; libjpeg's own result says corrupt.
+  ann = one_image_set(dir, real.substr(0, real.size() / 2) + "\xFF\xD9");
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot be used: corrupt JPEG: the decoder reports"), std::string::npos)
+      << r.err;
+  // The whole file still passes the check (and is evaluated).
+  ann = one_image_set(dir, real);
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.err.find("cannot be used"), std::string::npos) << r.err;
+  // A FIFO named like the image: refused by name, never waited on.
+  g_unlink((dir + "/000000000785.jpg").c_str());
+  ASSERT_EQ(mkfifo((dir + "/000000000785.jpg").c_str(), 0600), 0);
+  r = run_tool({"--annotations", ann, "--images", dir, "--results", path_in_tmp("x.json")});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("000000000785.jpg\" is a FIFO (named pipe), not a regular file"),
+            std::string::npos)
+      << r.err;
+  g_unlink((dir + "/000000000785.jpg").c_str());
+}
+
+// Integers beyond 64 bits (an image id of 2^63 became -2^63 in the results)
+// and numbers that are not JSON ("0x10" read as 16) in the annotation file
+// are errors naming the literal (issue 26).
+TEST(GstPoseEval, AnnotationNumbersOutsideJsonAreRejected) {
+  const std::string ann = path_in_tmp("numbers.json");
+  for (const std::string id : {"9223372036854775808", "18446744073709551621", "0x10", "00"}) {
+    write_file(ann, "{\"images\": [{\"id\": " + id +
+                        ", \"file_name\": \"a.jpg\"}], \"categories\": [], \"annotations\": []}");
+    RunResult r =
+        run_tool({"--annotations", ann, "--results", path_in_tmp("x.json"), "--evaluate-only"});
+    EXPECT_EQ(r.status, 2) << id;
+    EXPECT_NE(r.err.find("\"" + id + "\""), std::string::npos) << r.err;
+  }
 }
 
 TEST(GstPoseEval, InvalidImageIdsAndSizesAreRejected) {

@@ -9,6 +9,10 @@
 #include <chrono>
 #include <thread>
 
+#include <mosquitto.h>
+
+#include <string>
+
 #include "pose/mqtt_publisher.h"
 
 namespace {
@@ -155,6 +159,83 @@ TEST(MqttPublisher, ConfigurationErrorsAtStart) {
   c.qos = 3;
   EXPECT_FALSE(pose::mqtt::Publisher(c, nullptr).start(&error));
   EXPECT_NE(error.find("QoS 3"), std::string::npos) << error;
+}
+
+// The UTF-8 bytes of a code point (surrogates encoded too: they must be refused).
+std::string utf8(unsigned cp) {
+  std::string s;
+  if (cp < 0x80) {
+    s += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    s += static_cast<char>(0xC0 | (cp >> 6));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    s += static_cast<char>(0xE0 | (cp >> 12));
+    s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    s += static_cast<char>(0xF0 | (cp >> 18));
+    s += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+  return s;
+}
+
+// check_topic agrees with libmosquitto's own mosquitto_publish() on every
+// code point (issue 26: control characters and non-characters passed the old
+// check, and the library then refused every message). mosquitto_publish on a
+// client that never connected validates the topic first, then answers
+// MOSQ_ERR_NO_CONN for a topic it would send.
+TEST(MqttTopic, CheckAgreesWithLibmosquittoOnEveryCodePoint) {
+  mosquitto_lib_init();
+  mosquitto *mosq = mosquitto_new(nullptr, true, nullptr);
+  ASSERT_NE(mosq, nullptr);
+  auto library_accepts = [&](const std::string &topic) {
+    const int rc = mosquitto_publish(mosq, nullptr, topic.c_str(), 1, "x", 0, false);
+    return rc != MOSQ_ERR_INVAL && rc != MOSQ_ERR_MALFORMED_UTF8;
+  };
+  int refused = 0;
+  for (unsigned cp = 1; cp <= 0x10FFFF; ++cp) {
+    const std::string topic = "a/" + utf8(cp) + "/b";
+    std::string error;
+    const bool ours = pose::mqtt::Publisher::check_topic(topic, &error);
+    ASSERT_EQ(ours, library_accepts(topic)) << "U+" << std::hex << cp << ": " << error;
+    refused += !ours;
+  }
+  // C0 controls, DEL..C1, '#', '+', the surrogates and the non-characters.
+  EXPECT_GT(refused, 2048 + 32 + 66);
+  // Bytes that are not UTF-8 at all, a lone continuation, an overlong '/'.
+  for (const std::string bad :
+       {"a/\xff", "a/\x80", "a/\xc0\xaf", "a/\xe0\x80\x80", "a\xf5\x80\x80\x80"}) {
+    std::string error;
+    EXPECT_FALSE(pose::mqtt::Publisher::check_topic(bad, &error));
+    EXPECT_FALSE(library_accepts(bad)) << bad;
+  }
+  mosquitto_destroy(mosq);
+  mosquitto_lib_cleanup();
+}
+
+TEST(MqttUrl, PortIsDigitsOnly) {
+  pose::mqtt::Url url;
+  std::string error;
+  for (const char *loc : {"mqtt://h: 1883/t", "mqtt://h:+1883/t", "mqtt://h:1883 /t",
+                          "mqtt://h:0x50/t", "mqtt://h:000001883/t"}) {
+    EXPECT_FALSE(pose::mqtt::parse_url(loc, &url, &error)) << loc;
+    EXPECT_NE(error.find("is not a number in 1..65535"), std::string::npos) << error;
+  }
+  ASSERT_TRUE(pose::mqtt::parse_url("mqtt://h:1883/t", &url, &error)) << error;
+  EXPECT_EQ(url.port, 1883);
+}
+
+TEST(MqttClientId, LengthAndUtf8AsMqtt) {
+  std::string error;
+  EXPECT_TRUE(pose::mqtt::Publisher::check_client_id("", &error));
+  EXPECT_TRUE(pose::mqtt::Publisher::check_client_id(std::string(65535, 'c'), &error));
+  EXPECT_FALSE(pose::mqtt::Publisher::check_client_id(std::string(70000, 'c'), &error));
+  EXPECT_NE(error.find("client-id is 70000 bytes long"), std::string::npos) << error;
+  EXPECT_FALSE(pose::mqtt::Publisher::check_client_id("cam\x01", &error));
+  EXPECT_NE(error.find("not valid MQTT UTF-8"), std::string::npos) << error;
 }
 
 }  // namespace
