@@ -45,10 +45,14 @@ json_srcs=(lib/gst/pose/pose_json.cpp lib/gst/pose/pose_meta.cpp lib/gst/pose/po
 declare -A target_srcs=(
   [fuzz_json_lines]="${json_srcs[*]}"
   [fuzz_openpose_json]="${json_srcs[*]}"
-  [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/json_scan.cpp"
+  [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/json_scan.cpp lib/pose/regular_file.cpp"
   [fuzz_tf_graph_patch]="lib/pose/tf_graph_patch.cpp"
   [fuzz_tflite_import]="lib/pose/tflite_import.cpp lib/pose/tflite_reader.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
 )
+# MQTT settings against libmosquitto's own checks (needs libmosquitto-dev, libssl-dev).
+if pkg-config --exists libmosquitto openssl; then
+  target_srcs[fuzz_mqtt_topic]="lib/pose/mqtt_publisher.cpp lib/pose/regular_file.cpp"
+fi
 if [[ -f lib/pose/net/openvino_ir.h && -f tests/fuzz/fuzz_openvino_ir.cpp ]]; then
   target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp"
 fi
@@ -58,6 +62,7 @@ for target in "${!target_srcs[@]}"; do
   for src in ${target_srcs[$target]}; do objs+=("$(compile "$src")"); done
   # shellcheck disable=SC2086
   "$CXX" "${common[@]}" -fsanitize=fuzzer $cflags "tests/fuzz/$target.cpp" "${objs[@]}" $libs \
-    $( [[ $target == fuzz_openvino_ir ]] && pkg-config --libs libxml-2.0 ) -o "$out/$target"
+    $( [[ $target == fuzz_openvino_ir ]] && pkg-config --libs libxml-2.0 ) \
+    $( [[ $target == fuzz_mqtt_topic ]] && pkg-config --libs libmosquitto openssl ) -o "$out/$target"
   echo "$out/$target"
 done

@@ -36,7 +36,7 @@ fi
 seeds=$out/seeds
 # Regenerated each run, never removed: two runs may share it.
 mkdir -p "$seeds"
-for t in json_lines openpose_json tf_graph_patch coco_json tflite_import openvino_ir; do
+for t in json_lines openpose_json tf_graph_patch coco_json tflite_import openvino_ir mqtt_topic; do
   mkdir -p "$seeds/fuzz_$t"
   [[ -d tests/fuzz/seeds/$t ]] && cp tests/fuzz/seeds/$t/* "$seeds/fuzz_$t/"
 done

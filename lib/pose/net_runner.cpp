@@ -253,6 +253,11 @@ std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size fram
   if (!resolve_net_size(config.net_width, config.net_height, frame.width, frame.height, &w, &h,
                         error, config.size_multiple))
     return std::nullopt;
+  // Every scale must be a usable input too: a 1x1280 frame with net-width -1
+  // gives a 16-pixel base whose second scale is empty. Checked here, so that
+  // posepaf's caps check (which calls this) fails negotiation, not the first
+  // frame.
+  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return std::nullopt;
   return cv::Size(w, h);
 }
 

@@ -111,7 +111,8 @@ inline const cv::Size kStandInFrame{640, 480};
 // config.net_width x config.net_height, or with net_width == -1 the frame's
 // aspect ratio at net_height, the width rounded to config.size_multiple
 // (resolve_net_size()). Returns nullopt and sets *error for sizes that are not
-// multiples of it or over kMaxNetSide.
+// multiples of it or over kMaxNetSide, and for a size whose scale levels
+// (scale_number, scale_gap) would not all be usable inputs (scale_levels()).
 std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size frame,
                                        std::string *error);
 

@@ -23,6 +23,7 @@
 #include "pose_test_tempdir.h"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <glib/gstdio.h>
 #include <gst/app/gstappsink.h>
@@ -411,6 +412,14 @@ GST_START_TEST(test_derived_net_size_is_bounded) {
   expect_contains(msg, "The frame size does not fit the network settings");
   expect_contains(msg, "net-width -1 on a 1280x1 frame gives a network width of 471040");
   expect_contains(msg, "over the limit of 4096");
+  // A 1x1280 frame at two scales: the base is 16 wide and its second scale
+  // empty. It failed only at the first frame, blaming scale-number and
+  // scale-gap; now negotiation fails naming the frame's shape (issue 26).
+  const std::string narrow = pipeline_error(
+      "videotestsrc num-buffers=1 ! video/x-raw,format=BGR,width=1,height=1280 ! posepaf "
+      "net-width=-1 scale-number=2 scale-gap=0.25 ! fakesink");
+  expect_contains(narrow, "The frame size does not fit the network settings");
+  expect_contains(narrow, "because of the frame's aspect ratio");
   // The core's rule, at its edges.
   int w = 0, h = 0;
   std::string e;
@@ -765,6 +774,58 @@ GST_START_TEST(test_ir_offset_beyond_64_bits) {
 }
 GST_END_TEST;
 
+namespace {
+
+struct ScriptRun {
+  int status = -1;
+  std::string out;  // stdout and stderr
+};
+
+ScriptRun run_fetch_model(const std::vector<std::string> &args) {
+  std::vector<const char *> argv = {"bash", GST_POSE_SOURCE_ROOT "/scripts/fetch-model.sh"};
+  for (const std::string &a : args) argv.push_back(a.c_str());
+  argv.push_back(nullptr);
+  ScriptRun r;
+  gchar *out = nullptr, *err = nullptr;
+  gint status = 0;
+  fail_unless(g_spawn_sync(nullptr, const_cast<gchar **>(argv.data()), nullptr, G_SPAWN_SEARCH_PATH,
+                           nullptr, nullptr, &out, &err, &status, nullptr));
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = std::string(out ? out : "") + (err ? err : "");
+  g_free(out);
+  g_free(err);
+  return r;
+}
+
+}  // namespace
+
+// fetch-model's messages: an option without its value gave bash's "unbound
+// variable"; a file with the wrong sha256 was "not found; downloading".
+GST_START_TEST(test_fetch_model_messages) {
+  for (const char *opt : {"--from", "--models-dir", "--catalogue"}) {
+    const ScriptRun r = run_fetch_model({opt});
+    fail_unless_equals_int(r.status, 2);
+    expect_contains(r.out, std::string(opt) + " needs a value");
+    fail_unless(r.out.find("unbound variable") == std::string::npos, "%s", r.out.c_str());
+  }
+  PoseTestTempDir dir;
+  const std::string from = dir.file("from"), models = dir.file("models");
+  g_mkdir_with_parents((from + "/m").c_str(), 0755);
+  g_mkdir_with_parents((models + "/m").c_str(), 0755);
+  write_file(from + "/m/a.bin", "not the catalogued bytes");
+  write_file(models + "/m/a.bin", "damaged");
+  // An optional file whose upstream cannot be fetched (no network needed).
+  write_file(dir.file("catalogue.txt"),
+             "m/a.bin " + std::string(64, '0') + " file:///nonexistent/a.bin\n");
+  const ScriptRun r = run_fetch_model(
+      {"--catalogue", dir.file("catalogue.txt"), "--from", from, "--models-dir", models});
+  fail_unless_equals_int(r.status, 0);
+  expect_contains(r.out, models + "/m/a.bin has the wrong sha256");
+  expect_contains(r.out, from + "/m/a.bin has the wrong sha256; downloading");
+  fail_unless(r.out.find("not found") == std::string::npos, "%s", r.out.c_str());
+}
+GST_END_TEST;
+
 static Suite *hostile_suite() {
   Suite *s = suite_create("hostile-input");
   TCase *json = tcase_create("json");
@@ -787,6 +848,7 @@ static Suite *hostile_suite() {
   tcase_add_test(json, test_catalogued_model_checksum);
   tcase_add_test(json, test_narrow_frame_scale_message);
   tcase_add_test(json, test_ir_offset_beyond_64_bits);
+  tcase_add_test(json, test_fetch_model_messages);
   if (!g_model.empty()) {
     TCase *net = tcase_create("network");
     tcase_set_timeout(net, 1200);

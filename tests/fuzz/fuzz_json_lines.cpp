@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "json_strict.h"
+
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   gst_init(nullptr, nullptr);
   // GLib creates its quarks, types and caches lazily, on the first reads;
@@ -45,6 +47,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     GstPoseMeta *meta =
         gst_buffer_add_pose_meta_from_json(buf, one.c_str(), line, &frame, &pts, &err);
     if (meta) {
+      // What the reader accepts is RFC 8259 JSON (numbers, strings, 64-bit
+      // integers): the reader's view of the line ends at its first NUL.
+      if (!pose_fuzz::is_strict_json(one.c_str())) abort();
       if (gst_pose_meta_get_width(meta) == 0 || gst_pose_meta_get_height(meta) == 0) abort();
       for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
         guint n = 0;

@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "json_strict.h"
+
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   gst_init(nullptr, nullptr);
   // GLib creates its quarks, types and caches lazily, on the first reads;
@@ -37,6 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   GstPoseMeta *meta =
       gst_buffer_add_pose_meta_from_openpose_json(buf, text.c_str(), layout, 640, 480, &err);
   if (meta) {
+    if (!pose_fuzz::is_strict_json(text.c_str())) abort();  // accepted means JSON
     for (guint p = 0; p < gst_pose_meta_get_n_people(meta); ++p) {
       guint n = 0;
       const GstPoseKeypoint *kps = gst_pose_meta_get_keypoints(meta, p, &n);
