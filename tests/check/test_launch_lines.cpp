@@ -20,13 +20,20 @@
 //   - gst-launch options (-e, -v, -q, ...) and leading VAR=value are dropped.
 //   - rtsp:// URLs point at a gst-rtsp-server that this test runs on
 //     127.0.0.1 (a free port), serving the 8-frame clip (test_rtsp measures
-//     the live recipe's latency against a live server).
+//     the live recipe's latency against a live server);
+//   - mqtt:// URLs point at a mosquitto that this test runs on 127.0.0.1 (a
+//     free port): undelivered messages fail a run, so a line needs a broker.
 // Exit 77 when the model or the shared data are absent.
 #include <glib/gstdio.h>
 #include <gst/gst.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <gst/rtsp-server/rtsp-server.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -161,7 +168,62 @@ std::string replace_all(std::string s, const std::string &from, const std::strin
 
 struct Subst {
   std::string data_dir, out_dir, model_dir, short_video;
-  std::string rtsp_url;  // the test's server
+  std::string rtsp_url;        // the test's server
+  std::string mqtt_authority;  // "127.0.0.1:PORT", the test's broker
+};
+
+// A mosquitto on 127.0.0.1 at a free port, for the mqtt:// lines (posemeta
+// fails a run whose messages no broker took).
+struct MqttBroker {
+  GPid pid = 0;
+  int port = 0;
+  std::string conf;
+
+  bool start(const std::string &dir) {
+    gchar *exe = g_find_program_in_path("mosquitto");
+    if (!exe && g_file_test("/usr/sbin/mosquitto", G_FILE_TEST_IS_EXECUTABLE))
+      exe = g_strdup("/usr/sbin/mosquitto");
+    if (!exe) return false;
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (fd < 0 || bind(fd, reinterpret_cast<sockaddr *>(&a), sizeof a) != 0 ||
+        getsockname(fd, reinterpret_cast<sockaddr *>(&a), &len) != 0) {
+      if (fd >= 0) close(fd);
+      g_free(exe);
+      return false;
+    }
+    port = ntohs(a.sin_port);
+    close(fd);
+    conf = dir + "/mosquitto.conf";
+    std::ofstream(conf) << "listener " << port << " 127.0.0.1\nallow_anonymous true\n";
+    const gchar *argv[] = {exe, "-c", conf.c_str(), nullptr};
+    const bool spawned = g_spawn_async(
+        nullptr, const_cast<gchar **>(argv), nullptr,
+        static_cast<GSpawnFlags>(G_SPAWN_DO_NOT_REAP_CHILD | G_SPAWN_STDOUT_TO_DEV_NULL |
+                                 G_SPAWN_STDERR_TO_DEV_NULL),
+        nullptr, nullptr, &pid, nullptr);
+    g_free(exe);
+    if (!spawned) return false;
+    // Ready when it accepts a connection (at most 5 s).
+    for (int i = 0; i < 100; ++i) {
+      const int c = socket(AF_INET, SOCK_STREAM, 0);
+      const bool up = connect(c, reinterpret_cast<sockaddr *>(&a), sizeof a) == 0;
+      close(c);
+      if (up) return true;
+      g_usleep(50000);
+    }
+    return false;
+  }
+  ~MqttBroker() {
+    if (pid > 0) {
+      kill(pid, SIGTERM);
+      waitpid(pid, nullptr, 0);
+      g_spawn_close_pid(pid);
+    }
+  }
 };
 
 // An RTSP server on its own main context and thread, serving `video` (an MP4
@@ -211,6 +273,9 @@ std::string adapt(std::string l, const Subst &s, bool element_doc) {
   l = std::regex_replace(l, std::regex(R"(^(\s*-[a-zA-Z-]+\s+)+)"), "");
   l = replace_all(l, "../shared/data/video/video.avi", s.short_video);
   l = std::regex_replace(l, std::regex(R"(rtsp://[^\s"]+)"), s.rtsp_url);
+  if (!s.mqtt_authority.empty())
+    l = std::regex_replace(l, std::regex(R"(mqtt://[^/\s"]+/)"),
+                           "mqtt://" + s.mqtt_authority + "/");
   l = replace_all(l, "../shared/data/", s.data_dir + "/");
   // Bare shared file names (element docs only).
   std::smatch m;
@@ -382,6 +447,11 @@ int main(int argc, char **argv) {
     return 1;
   }
   s.rtsp_url = "rtsp://127.0.0.1:" + std::to_string(rtsp.port) + "/stream";
+  MqttBroker broker;
+  if (broker.start(tmp))
+    s.mqtt_authority = "127.0.0.1:" + std::to_string(broker.port);
+  else
+    std::printf("note: no mosquitto could start: the mqtt:// lines will fail\n");
 
   int ran = 0;
   for (const DocLine &d : lines) {
