@@ -522,6 +522,18 @@ GST_START_TEST(test_tls_ca_verified) {
   fail_unless(log.errors.size() == 1 &&
                   log.errors[0].find("is not the key of tls-cert-file") != std::string::npos,
               "errors:\n%s", joined(log.errors).c_str());
+  // An encrypted key: refused at start (OpenSSL is never left asking for
+  // its passphrase on a terminal).
+  run_or_fail({ossl, "pkey", "-in", dir.file("server.key"), "-aes256", "-passout", "pass:secret",
+               "-out", dir.file("encrypted.key")});
+  log =
+      run_pipeline("videotestsrc num-buffers=3 ! posemeta tls-cert-file=" + dir.file("server.pem") +
+                       " tls-key-file=" + dir.file("encrypted.key") +
+                       " location=" + location(broker.port(), "tls/poses") + " ! fakesink",
+                   20);
+  fail_unless(log.errors.size() == 1 &&
+                  log.errors[0].find("holds no private key OpenSSL can load") != std::string::npos,
+              "errors:\n%s", joined(log.errors).c_str());
   g_usleep(200000);
   fail_unless_equals_int(sub.wait_for(6, 0).size(), 5);
 
