@@ -12,7 +12,7 @@ pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvin
                              'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/import.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
-                            'track/optical_flow.cpp')
+                            'track/optical_flow.cpp', 'track/appearance.cpp')
 
 # OpenCL post-processing (opencl_postprocess.cpp, kernels/*.cl): the kernels are
 # embedded into a generated header; without OpenCL the same API is built as a
@@ -117,3 +117,13 @@ if mosquitto_dep.found()
 else
   message('MQTT publishing: not built (no libmosquitto; install libmosquitto-dev)')
 endif
+
+# gst-pose-run's logic (lib/pose/run/): camera configuration and its checks,
+# reconnection backoff, per-camera health with its Prometheus and table forms.
+# No GStreamer or GLib types: tools/gst_pose_run.cpp is the glue.
+pose_run_lib = static_library('pose-run',
+  files('run/camera_config.cpp', 'run/backoff.cpp', 'run/metrics.cpp'),
+  include_directories : [pose_core_inc],
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+pose_run_dep = declare_dependency(link_with : pose_run_lib, include_directories : pose_core_inc)
