@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gst_pose_config.h"
+#include "pose/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/tf_graph_patch.h"
@@ -252,6 +253,11 @@ std::optional<cv::Size> net_input_size(const RunnerConfig &config, cv::Size fram
   if (!resolve_net_size(config.net_width, config.net_height, frame.width, frame.height, &w, &h,
                         error, config.size_multiple))
     return std::nullopt;
+  // Every scale must be a usable input too: a 1x1280 frame with net-width -1
+  // gives a 16-pixel base whose second scale is empty. Checked here, so that
+  // posepaf's caps check (which calls this) fails negotiation, not the first
+  // frame.
+  if (scale_levels(w, h, config.scale_number, config.scale_gap, error).empty()) return std::nullopt;
   return cv::Size(w, h);
 }
 
@@ -428,6 +434,16 @@ std::unique_ptr<NetRunner> NetRunner::create(const std::string &model_file,
                                              const std::string &model_config,
                                              const RunnerConfig &config, std::string *error,
                                              const LoadOptions &options, CreateFailure *failure) {
+  // A catalogued model (every preset's file) must be the catalogued bytes:
+  // a damaged one loads and finds nobody without a word. Settings first, as
+  // create_with_fallback reports them.
+  std::string local_error;
+  if (!error) error = &local_error;
+  if (check_runner_config(config, error) &&
+      !verify_catalogued_model(model_file, model_config, error)) {
+    if (failure) *failure = CreateFailure::kLoadFailed;
+    return nullptr;
+  }
   return create_with_fallback(
       config,
       [&](std::string *why) {
