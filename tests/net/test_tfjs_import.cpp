@@ -245,6 +245,10 @@ TEST(TfjsImport, EveryWeightEncodingAndTheLandmarkOps) {
   ASSERT_TRUE(import(m, &g, &e)) << e;
   EXPECT_EQ(g.output_names, (std::vector<std::string>{"Identity", "Identity_1", "Identity_10"}));
   EXPECT_EQ(g.output_channels, (std::vector<int>{5, 1, 1}));
+  EXPECT_EQ(output_offset(g, "Identity"), 0);
+  EXPECT_EQ(output_offset(g, "Identity_1"), 5);
+  EXPECT_EQ(output_offset(g, "Identity_10"), 6);
+  EXPECT_EQ(output_offset(g, "dense"), -1);
   EXPECT_EQ(g.native_height, 8);
   EXPECT_EQ(g.native_width, 8);
   EXPECT_EQ(g.output_stride, 0);  // pooled: no grid
@@ -524,6 +528,18 @@ TEST(TfjsImport, RealModelsAgreeWithTensorFlowJs) {
       }
       std::printf("\n");
       offset += it->second.size();
+    }
+    // What the crops are, read from gst-pose's own output: the raised right
+    // hand of the man in the middle (upright: the wrist below the middle
+    // fingertip), and his face.
+    const float *out = dnnl_out.empty() ? cv_out.ptr<float>() : dnnl_out.data();
+    const int presence = output_offset(g, "Identity_1");
+    ASSERT_GE(presence, 0);
+    EXPECT_GT(out[presence], 0.9f) << r.model << ": presence";
+    if (r.model != "facemesh") {
+      EXPECT_GT(out[output_offset(g, "Identity_2")], 0.5f) << r.model << ": a right hand";
+      const float *points = out + output_offset(g, "Identity");
+      EXPECT_GT(points[0 * 3 + 1], points[12 * 3 + 1] + 50) << r.model << ": wrist below fingertip";
     }
     ++ran;
   }

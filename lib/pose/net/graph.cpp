@@ -280,4 +280,14 @@ std::int64_t count_macs(const Graph &graph, int in_h, int in_w) {
   return macs;
 }
 
+int output_offset(const Graph &graph, const std::string &name) {
+  if (graph.output_channels.size() != graph.output_names.size()) return -1;
+  int offset = 0;
+  for (size_t k = 0; k < graph.output_names.size(); ++k) {
+    if (graph.output_names[k] == name) return offset;
+    offset += graph.output_channels[k];
+  }
+  return -1;
+}
+
 }  // namespace pose::net

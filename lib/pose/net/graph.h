@@ -207,6 +207,11 @@ bool infer_sizes(const Graph &graph, int in_h, int in_w, std::vector<int> *heigh
 // figures (2 FLOP per multiply-add).
 std::int64_t count_macs(const Graph &graph, int in_h, int in_w);
 
+// The first channel of output `name` (one of Graph::output_names) in the
+// graph's output, from Graph::output_channels; -1 when there is no such output
+// or the importer did not give the channels.
+int output_offset(const Graph &graph, const std::string &name);
+
 // Resolves a node's padding for an input of in_h x in_w (PadMode rules above).
 void resolve_padding(const Node &node, int in_h, int in_w, int *top, int *left, int *bottom,
                      int *right);
