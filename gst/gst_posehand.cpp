@@ -392,8 +392,8 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_ENGINE,
       g_param_spec_enum("engine", "Engine",
-                        "Which engine runs the network: opencv (OpenCV DNN, measured faster on "
-                        "these small networks) or onednn",
+                        "Which engine runs the network: opencv (OpenCV DNN) or onednn (faster per "
+                        "crop on an idle machine; docs/HANDS_FACES.md)",
                         gst_pose_landmark_engine_get_type(), DEFAULT_ENGINE, flags));
   g_object_class_install_property(
       gobject_class, PROP_MIN_SIZE,
