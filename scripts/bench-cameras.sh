@@ -2,7 +2,11 @@
 # Many live cameras: one process per camera against one gst-pose-run for all,
 # interleaved in one run (docs/PERFORMANCE.md, "Cameras").
 #
-#   scripts/bench-cameras.sh [-d SECONDS] [-w WARMUP] [-n "1 2 4 8"] [-s WxH] [-f FPS] [BUILD_DIR]
+#   scripts/bench-cameras.sh [-d SECONDS] [-w WARMUP] [-n "1 2 4 8"] [-s WxH] [-f FPS] [-1] [BUILD_DIR]
+#
+# -1: one camera server for all cameras (its stream encoded once and sent to every
+#     client as its own RTSP session), so that the servers' H.264 encoders (one per
+#     camera otherwise, on the same cores) do not take the CPU being measured.
 #
 # Serves the shared video as max(N) looping live cameras on loopback
 # (examples/rtsp_camera: 1280x720 at 25 fps, H.264, no pose processing), then
@@ -23,14 +27,16 @@ warmup=15
 counts="1 2 4 8"
 size=1280x720
 fps=25
-while getopts "d:w:n:s:f:" opt; do
+servers=0  # 0: one server per camera
+while getopts "d:w:n:s:f:1" opt; do
   case $opt in
     d) duration=$OPTARG ;;
     w) warmup=$OPTARG ;;
     n) counts=$OPTARG ;;
     s) size=$OPTARG ;;
     f) fps=$OPTARG ;;
-    *) sed -n '2,22p' "$0"; exit 2 ;;
+    1) servers=1 ;;
+    *) sed -n '2,27p' "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -45,10 +51,10 @@ done
 export GST_PLUGIN_PATH="$build/gst${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 export GST_POSE_MODEL_DIR="${GST_POSE_MODEL_DIR:+$GST_POSE_MODEL_DIR:}$root/models"
 
-exec python3 - "$runner" "$camera" "$video" "$duration" "$warmup" "$counts" "$size" "$fps" <<'EOF'
+exec python3 - "$runner" "$camera" "$video" "$duration" "$warmup" "$counts" "$size" "$fps" "$servers" <<'EOF'
 import os, re, signal, socket, subprocess, sys, tempfile, time, urllib.request
 
-runner, camera, video, duration, warmup, counts, size, fps = sys.argv[1:]
+runner, camera, video, duration, warmup, counts, size, fps, server_count = sys.argv[1:]
 duration, warmup, fps = float(duration), float(warmup), int(fps)
 counts = [int(n) for n in counts.split()]
 width, height = size.split("x")
@@ -96,7 +102,7 @@ def rss_mib(pid):
 
 servers = []
 ports = []
-for i in range(max(counts)):
+for i in range(int(server_count) or max(counts)):
     port = free_port()
     p = subprocess.Popen([camera, "--port", str(port), "--width", width, "--height", height,
                           "--fps", str(fps), video], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -104,7 +110,7 @@ for i in range(max(counts)):
         sys.exit("bench-cameras: rtsp_camera did not start")
     servers.append(p)
     ports.append(port)
-uris = [f"rtsp://127.0.0.1:{p}/camera" for p in ports]
+uris = [f"rtsp://127.0.0.1:{ports[i % len(ports)]}/camera" for i in range(max(counts))]
 
 
 def start(uri_list, tmp, tag):
