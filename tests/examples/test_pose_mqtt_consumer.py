@@ -8,14 +8,15 @@ runner must exit 0 once both files have ended. Skips (77) without mosquitto,
 the model or the shared images."""
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
-import time
 
 SKIP = 77
 root = os.environ.get("GST_POSE_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "..", ".."))
+# Ports as the gst-pose-run tests find them (tests/run/run_helpers.py).
+sys.path.insert(0, os.path.join(root, "tests", "run"))
+from run_helpers import free_port, wait_port  # noqa: E402
 consumer, runner = sys.argv[1], sys.argv[2]
 broker_bin = shutil.which("mosquitto") or ("/usr/sbin/mosquitto" if os.path.exists("/usr/sbin/mosquitto") else None)
 image = os.path.join(root, "..", "shared", "data", "images", "tfpose-p3.jpg")
@@ -26,22 +27,6 @@ if not broker_bin:
 if not os.path.exists(image) or not os.path.isdir(models) or not os.listdir(models):
     print("skipping: the shared images or the model (scripts/fetch-model.sh) are absent")
     sys.exit(SKIP)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_port(port, seconds):
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                return True
-        time.sleep(0.02)
-    return False
 
 
 with tempfile.TemporaryDirectory() as tmp:
