@@ -33,6 +33,7 @@
 #include <gst/pose/pose_meta.h>
 #include <gst/pose/pose_tensor_meta.h>
 #include <gst/video/video.h>
+#include "pose_test_buffers.h"  // after gstcheck.h, whose macros other headers must not see
 
 namespace {
 
@@ -376,18 +377,6 @@ std::string pipeline_error(const std::string &desc, GstClockTime wait = 60 * GST
 
 cv::Mat g_p3;  // three people (tfpose-p3.jpg)
 
-GstBuffer *bgr_buffer(const cv::Mat &bgr) {
-  GstVideoInfo info;
-  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_BGR, bgr.cols, bgr.rows);
-  GstBuffer *buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&info), nullptr);
-  GstVideoFrame f;
-  fail_unless(gst_video_frame_map(&f, &info, buf, GST_MAP_WRITE));
-  bgr.copyTo(cv::Mat(bgr.rows, bgr.cols, CV_8UC3, GST_VIDEO_FRAME_PLANE_DATA(&f, 0),
-                     GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0)));
-  gst_video_frame_unmap(&f);
-  return buf;
-}
-
 // A harness around `launch` (one element: that element itself) fed BGR
 // frames of tfpose-p3.jpg's size.
 GstHarness *p3_harness(const char *launch) {
@@ -438,7 +427,7 @@ GST_START_TEST(test_flush_resets_inference_interval) {
   GstHarness *h = p3_harness("posepaf inference-interval=100 ! poseparse");
   const cv::Mat empty_scene(g_p3.rows, g_p3.cols, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int i = 0; i < 2; ++i) {
-    GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
+    GstBuffer *out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3));
     GstPoseMeta *m = gst_buffer_get_pose_meta(out);
     fail_unless(m != nullptr);
     fail_unless_equals_int(gst_pose_meta_get_n_people(m), 3);
@@ -450,7 +439,7 @@ GST_START_TEST(test_flush_resets_inference_interval) {
   GstSegment seg;
   gst_segment_init(&seg, GST_FORMAT_TIME);
   fail_unless(gst_harness_push_event(h, gst_event_new_segment(&seg)));
-  GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(empty_scene));
+  GstBuffer *out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(empty_scene));
   GstPoseTensorMeta *t = gst_buffer_get_pose_tensor_meta(out);
   GstPoseMeta *m = gst_buffer_get_pose_meta(out);
   fail_unless(m != nullptr);
@@ -458,7 +447,7 @@ GST_START_TEST(test_flush_resets_inference_interval) {
   fail_unless_equals_int(gst_pose_meta_get_n_people(m), 0);
   gst_buffer_unref(out);
   // Within the new segment the interval applies again: stale, same people.
-  out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
+  out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3));
   fail_unless_equals_int(gst_pose_meta_get_n_people(gst_buffer_get_pose_meta(out)), 0);
   gst_buffer_unref(out);
   gst_harness_teardown(h);
@@ -468,7 +457,7 @@ GST_END_TEST;
 GST_START_TEST(test_ready_only_property_in_playing) {
   fail_unless(!g_model.empty());
   GstHarness *h = p3_harness("posepaf");
-  GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
+  GstBuffer *out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3));
   const guint net_h = gst_buffer_get_pose_tensor_meta(out)->net_height;
   gst_buffer_unref(out);
   // net-height read back the new value while the network kept the old one.
@@ -485,7 +474,7 @@ GST_START_TEST(test_ready_only_property_in_playing) {
   expect_contains(e->message, "\"net-height\" cannot change while the element is running");
   g_error_free(e);
   gst_message_unref(msg);
-  out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
+  out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3));
   fail_unless_equals_int(gst_buffer_get_pose_tensor_meta(out)->net_height, net_h);
   gst_buffer_unref(out);
   // The flag says so, and a mutable-in-PLAYING property still changes.
@@ -519,7 +508,7 @@ GST_START_TEST(test_poseparse_ranges_match_the_core) {
   // max-peaks=0 (no limit) and refine-radius at the top of its range run on a
   // frame (9..16 passed the property system and failed the first frame).
   GstHarness *h = p3_harness("posepaf ! poseparse max-peaks=0 refine-radius=8");
-  GstBuffer *out = gst_harness_push_and_pull(h, bgr_buffer(g_p3));
+  GstBuffer *out = gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3));
   fail_unless(out != nullptr);
   GstPoseMeta *m = gst_buffer_get_pose_meta(out);
   fail_unless(m != nullptr);

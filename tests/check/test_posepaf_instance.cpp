@@ -31,6 +31,7 @@
 #include <gst/check/gstcheck.h>
 #include <gst/check/gstharness.h>
 #include <gst/video/video.h>
+#include "pose_test_buffers.h"  // after gstcheck.h, whose macros other headers must not see
 
 #include "gst/pose/pose_tensor_meta.h"
 
@@ -38,18 +39,6 @@ namespace {
 
 std::string g_tmp;
 cv::Mat g_p3;  // BGR 600x471
-
-GstBuffer *bgr_buffer(const cv::Mat &bgr) {
-  GstVideoInfo info;
-  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_BGR, bgr.cols, bgr.rows);
-  GstBuffer *buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&info), nullptr);
-  GstVideoFrame f;
-  fail_unless(gst_video_frame_map(&f, &info, buf, GST_MAP_WRITE));
-  bgr.copyTo(cv::Mat(bgr.rows, bgr.cols, CV_8UC3, GST_VIDEO_FRAME_PLANE_DATA(&f, 0),
-                     GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0)));
-  gst_video_frame_unmap(&f);
-  return buf;
-}
 
 GstHarness *harness(const std::string &launch, int w, int h) {
   GstHarness *hr = gst_harness_new_parse(launch.c_str());
@@ -147,7 +136,7 @@ GST_START_TEST(test_shared_instance_matches_an_unshared_element) {
   {
     GstHarness *own = harness("posepaf", g_p3.cols, g_p3.rows);
     for (const cv::Mat &f : frames) {
-      GstBuffer *out = gst_harness_push_and_pull(own, bgr_buffer(f));
+      GstBuffer *out = gst_harness_push_and_pull(own, pose_test_bgr_buffer(f));
       want.push_back(tensor_of(out));
       gst_buffer_unref(out);
     }
@@ -163,8 +152,8 @@ GST_START_TEST(test_shared_instance_matches_an_unshared_element) {
   // a gets the frames in order, b in reverse order, interleaved.
   for (size_t i = 0; i < frames.size(); ++i) {
     const size_t j = frames.size() - 1 - i;
-    gst_harness_push(a, bgr_buffer(frames[i]));
-    gst_harness_push(b, bgr_buffer(frames[j]));
+    gst_harness_push(a, pose_test_bgr_buffer(frames[i]));
+    gst_harness_push(b, pose_test_bgr_buffer(frames[j]));
     GstBuffer *out_a = gst_harness_pull(a);
     GstBuffer *out_b = gst_harness_pull(b);
     fail_unless(out_a && out_b);
@@ -197,7 +186,7 @@ GST_END_TEST;
 // instance, both elements and both values.
 GST_START_TEST(test_conflicting_settings_are_an_error_naming_both) {
   GstHarness *a = harness("posepaf instance=conflict name=first", g_p3.cols, g_p3.rows);
-  gst_buffer_unref(gst_harness_push_and_pull(a, bgr_buffer(g_p3)));
+  gst_buffer_unref(gst_harness_push_and_pull(a, pose_test_bgr_buffer(g_p3)));
   GstElement *pipe = gst_parse_launch(
       "videotestsrc num-buffers=1 ! posepaf instance=conflict name=second net-height=256 "
       "precision=fp32 ! fakesink",
@@ -222,7 +211,7 @@ GST_START_TEST(test_conflicting_settings_are_an_error_naming_both) {
   gst_element_set_state(pipe, GST_STATE_NULL);
   gst_object_unref(pipe);
   // The first element was not disturbed.
-  GstBuffer *out = gst_harness_push_and_pull(a, bgr_buffer(g_p3));
+  GstBuffer *out = gst_harness_push_and_pull(a, pose_test_bgr_buffer(g_p3));
   fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr);
   gst_buffer_unref(out);
   gst_harness_teardown(a);
@@ -235,16 +224,16 @@ GST_START_TEST(test_leaving_the_instance_and_the_last_one_out) {
   GstHarness *a = harness("posepaf instance=leave", g_p3.cols, g_p3.rows);
   GstHarness *b = harness("posepaf instance=leave", g_p3.cols, g_p3.rows);
   GstElement *pa = paf_of(a);
-  gst_buffer_unref(gst_harness_push_and_pull(a, bgr_buffer(g_p3)));
-  gst_buffer_unref(gst_harness_push_and_pull(b, bgr_buffer(g_p3)));
+  gst_buffer_unref(gst_harness_push_and_pull(a, pose_test_bgr_buffer(g_p3)));
+  gst_buffer_unref(gst_harness_push_and_pull(b, pose_test_bgr_buffer(g_p3)));
   const guint64 made = stat_u64(pa, "instance-networks-made");
   gst_harness_teardown(b);  // b leaves
   fail_unless_equals_uint64(stat_u64(pa, "instance-streams"), 1);
-  GstBuffer *out = gst_harness_push_and_pull(a, bgr_buffer(g_p3));
+  GstBuffer *out = gst_harness_push_and_pull(a, pose_test_bgr_buffer(g_p3));
   fail_unless(gst_buffer_get_pose_tensor_meta(out) != nullptr, "a stopped with b");
   gst_buffer_unref(out);
   GstHarness *c = harness("posepaf instance=leave", g_p3.cols, g_p3.rows);
-  gst_buffer_unref(gst_harness_push_and_pull(c, bgr_buffer(g_p3)));
+  gst_buffer_unref(gst_harness_push_and_pull(c, pose_test_bgr_buffer(g_p3)));
   GstElement *pc = paf_of(c);
   fail_unless_equals_uint64(stat_u64(pc, "networks-loaded"), 0);
   fail_unless_equals_uint64(stat_u64(pc, "instance-networks-made"), made);
@@ -254,7 +243,7 @@ GST_START_TEST(test_leaving_the_instance_and_the_last_one_out) {
   gst_harness_teardown(c);
   // Everyone left: the next element loads a new network.
   GstHarness *d = harness("posepaf instance=leave", g_p3.cols, g_p3.rows);
-  gst_buffer_unref(gst_harness_push_and_pull(d, bgr_buffer(g_p3)));
+  gst_buffer_unref(gst_harness_push_and_pull(d, pose_test_bgr_buffer(g_p3)));
   GstElement *pd = paf_of(d);
   fail_unless_equals_uint64(stat_u64(pd, "networks-loaded"), 1);
   fail_unless_equals_uint64(stat_u64(pd, "instance-networks-made"), made + 1);
@@ -271,10 +260,10 @@ GST_START_TEST(test_live_stream_drops_frames_instead_of_queueing) {
   GstElement *paf = paf_of(h);
   GstBus *bus = gst_bus_new();
   gst_element_set_bus(paf, bus);
-  gst_buffer_unref(gst_harness_push_and_pull(h, bgr_buffer(g_p3)));  // warm
+  gst_buffer_unref(gst_harness_push_and_pull(h, pose_test_bgr_buffer(g_p3)));  // warm
   const int kFrames = 30;
   for (int i = 0; i < kFrames; ++i) {
-    GstBuffer *b = bgr_buffer(g_p3);
+    GstBuffer *b = pose_test_bgr_buffer(g_p3);
     GST_BUFFER_PTS(b) = (i + 1) * 40 * GST_MSECOND;
     GST_BUFFER_DURATION(b) = 40 * GST_MSECOND;
     fail_unless_equals_int(gst_harness_push(h, b), GST_FLOW_OK);
@@ -317,7 +306,7 @@ GST_START_TEST(test_steady_run_posts_few_latency_messages) {
     cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 100, 50));
     const int kFrames = 150;
     for (int i = 0; i < kFrames; ++i)
-      gst_buffer_unref(gst_harness_push_and_pull(h, bgr_buffer(frame)));
+      gst_buffer_unref(gst_harness_push_and_pull(h, pose_test_bgr_buffer(frame)));
     guint messages = 0;
     while (GstMessage *m = gst_bus_pop_filtered(bus, GST_MESSAGE_LATENCY)) {
       ++messages;
