@@ -41,7 +41,7 @@ gnome = import('gnome')
 plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
 pose_datadir = get_option('prefix') / get_option('datadir') / 'gst-pose'
 
-# Where models are looked for, in order (lib/pose/model_presets.cpp): the
+# Where models are looked for, in order (lib/pose/net/model_presets.cpp): the
 # folders of $GST_POSE_MODEL_DIR, the installed models folder next to the
 # plugin (found from the plugin's own file name, so a prefix moved elsewhere or
 # staged with DESTDIR works), the configured <prefix>/share/gst-pose/models.

@@ -98,8 +98,8 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
-#include "pose/parse.h"
-#include "pose/regular_file.h"
+#include "pose/parse/parse.h"
+#include "pose/io/regular_file.h"
 #include "pose_tensor_glue.h"
 #include "posemeta_mqtt.h"
 

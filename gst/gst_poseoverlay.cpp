@@ -65,7 +65,7 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
-#include "pose/render.h"
+#include "pose/render/render.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);

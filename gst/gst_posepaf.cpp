@@ -86,11 +86,11 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst/pose/pose_types.h"
 #include "gst_pose_config.h"
-#include "pose/inference_pool.h"
-#include "pose/model_presets.h"
+#include "pose/net/inference_pool.h"
+#include "pose/net/model_presets.h"
 #include "pose/models.h"
-#include "pose/net_runner.h"
-#include "pose/run_stats.h"
+#include "pose/net/net_runner.h"
+#include "pose/net/run_stats.h"
 #include "pose_parse_defaults.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);

@@ -63,8 +63,8 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
-#include "pose/opencl_postprocess.h"
-#include "pose/parse.h"
+#include "pose/parse/opencl_postprocess.h"
+#include "pose/parse/parse.h"
 #include "pose_parse_defaults.h"
 #include "pose_tensor_glue.h"
 

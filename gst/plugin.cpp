@@ -2,7 +2,7 @@
 #include <gst/gst.h>
 
 #include "gst_pose_config.h"
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 
 GST_ELEMENT_REGISTER_DECLARE(posepaf);
 GST_ELEMENT_REGISTER_DECLARE(poseparse);

@@ -17,7 +17,7 @@
 #include "gst/pose/pose_meta.h"
 #include "pose/landmarks/crops.h"
 #include "pose/landmarks/landmark_net.h"
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 
 // The formats both elements take (posepaf's), as caps.
 #define POSE_LANDMARK_CAPS GST_VIDEO_CAPS_MAKE("{ BGR, BGRx, RGB, RGBx, RGBA, BGRA, I420, NV12 }")

@@ -14,7 +14,7 @@
 
 #include <gst/gst.h>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 
 #define GST_POSE_PARSE_DEFAULTS_EVENT_NAME "GstPoseParseDefaults"
 

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <string>
 
-#include "pose/mqtt_publisher.h"
+#include "pose/io/mqtt_publisher.h"
 
 GST_DEBUG_CATEGORY_EXTERN(gst_pose_meta_element_debug);
 #define GST_CAT_DEFAULT gst_pose_meta_element_debug

@@ -17,7 +17,7 @@ mkdir -p "$out/obj" "$out/gen"
 CXX=${CXX:-clang++-14}
 command -v "$CXX" >/dev/null || { echo "build-fuzz: $CXX not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 1; }
 
-flatc --cpp -o "$out/gen" lib/pose/tflite_schema.fbs
+flatc --cpp -o "$out/gen" lib/pose/net/tflite_schema.fbs
 
 pkgs="gstreamer-1.0 gstreamer-video-1.0 json-glib-1.0 opencv4 libxml-2.0"
 # shellcheck disable=SC2086
@@ -41,18 +41,18 @@ compile() {
 }
 
 json_srcs=(lib/gst/pose/pose_json.cpp lib/gst/pose/pose_meta.cpp lib/gst/pose/pose_types.cpp
-           lib/gst/pose/pose_tensor_meta.cpp lib/pose/json_scan.cpp lib/pose/models.cpp)
+           lib/gst/pose/pose_tensor_meta.cpp lib/pose/io/json_scan.cpp lib/pose/models.cpp)
 declare -A target_srcs=(
   [fuzz_json_lines]="${json_srcs[*]}"
   [fuzz_openpose_json]="${json_srcs[*]}"
-  [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/json_scan.cpp lib/pose/regular_file.cpp"
-  [fuzz_tf_graph_patch]="lib/pose/tf_graph_patch.cpp"
-  [fuzz_tflite_import]="lib/pose/tflite_import.cpp lib/pose/tflite_reader.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
-  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/json_scan.cpp"
+  [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
+  [fuzz_tf_graph_patch]="lib/pose/net/tf_graph_patch.cpp"
+  [fuzz_tflite_import]="lib/pose/net/tflite_import.cpp lib/pose/net/tflite_reader.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
+  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/json_scan.cpp"
 )
 # MQTT settings against libmosquitto's own checks (needs libmosquitto-dev, libssl-dev).
 if pkg-config --exists libmosquitto openssl; then
-  target_srcs[fuzz_mqtt_topic]="lib/pose/mqtt_publisher.cpp lib/pose/regular_file.cpp"
+  target_srcs[fuzz_mqtt_topic]="lib/pose/io/mqtt_publisher.cpp lib/pose/io/regular_file.cpp"
 fi
 if [[ -f lib/pose/net/openvino_ir.h && -f tests/fuzz/fuzz_openvino_ir.cpp ]]; then
   target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp"

@@ -17,8 +17,8 @@
 #include <set>
 #include <sstream>
 
-#include "pose/json_scan.h"
-#include "pose/regular_file.h"
+#include "pose/io/json_scan.h"
+#include "pose/io/regular_file.h"
 
 namespace pose::eval {
 

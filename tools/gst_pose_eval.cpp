@@ -43,7 +43,7 @@
 #include "coco_eval.h"
 #include "coco_mapping.h"
 #include "gst_pose_config.h"
-#include "pose/regular_file.h"
+#include "pose/io/regular_file.h"
 
 namespace {
 

@@ -27,8 +27,8 @@
 #include <thread>
 #include <vector>
 
-#include "pose/model_presets.h"
-#include "pose/mqtt_publisher.h"
+#include "pose/net/model_presets.h"
+#include "pose/io/mqtt_publisher.h"
 #include "pose/run/backoff.h"
 #include "pose/run/camera_config.h"
 #include "pose/run/metrics.h"

@@ -1,13 +1,20 @@
-# Each algorithm step in its own file.
-pose_core_sources = []
-foreach name : ['models', 'geometry', 'peaks', 'limbs', 'association', 'parse',
-                'tf_graph_patch', 'net_runner', 'preprocess', 'multiscale',
-                'tflite_import', 'tflite_reader', 'render', 'opencl_postprocess', 'model_presets',
-                'inference_pool', 'shared_instance',
-                'json_scan', 'regular_file']
-  pose_core_sources += files(name + '.cpp')
-endforeach
-# The network graph shared by the importers and the engines (lib/pose/net/).
+# lib/pose is in rooms, one folder a layer (docs/ARCHITECTURE.md, "Rooms"):
+# the top folder holds the skeleton tables and geometry that every room uses;
+# io/ reads and writes files and brokers; parse/ turns maps into people; net/
+# turns a model file into an engine and runs it; track/, landmarks/, render/
+# and run/ build on those. tests/check/test_layering.py keeps the includes
+# running down only.
+pose_core_sources = files('models.cpp', 'geometry.cpp')
+pose_core_sources += files('io/json_scan.cpp', 'io/regular_file.cpp')
+pose_core_sources += files('parse/peaks.cpp', 'parse/limbs.cpp', 'parse/association.cpp',
+                            'parse/parse.cpp', 'parse/opencl_postprocess.cpp')
+pose_core_sources += files('render/render.cpp')
+# The network layer (lib/pose/net/): readers into one Graph, the engines, the
+# runner, its pool and the shared instances, presets and preprocessing.
+pose_core_sources += files('net/net_runner.cpp', 'net/tf_graph_patch.cpp', 'net/preprocess.cpp',
+                            'net/multiscale.cpp', 'net/tflite_import.cpp', 'net/tflite_reader.cpp',
+                            'net/model_presets.cpp', 'net/inference_pool.cpp',
+                            'net/shared_instance.cpp')
 pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
                              'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/tfjs_graph.cpp',
                              'net/import.cpp')
@@ -26,12 +33,12 @@ pose_core_extra_deps = []
 pose_core_cpp_args = []
 pose_have_opencl = false
 if get_option('opencl').allowed() and opencl_dep.found()
-  pose_cl_kernels = files('kernels/common.cl', 'kernels/peaks.cl', 'kernels/limbs.cl')
+  pose_cl_kernels = files('parse/kernels/common.cl', 'parse/kernels/peaks.cl', 'parse/kernels/limbs.cl')
   pose_core_sources += custom_target('pose-opencl-kernels',
     input : pose_cl_kernels,
     output : 'opencl_kernels.h',
-    depend_files : files('embed_cl.py'),
-    command : [find_program('python3'), files('embed_cl.py'), '@OUTPUT@', '@INPUT@'])
+    depend_files : files('parse/embed_cl.py'),
+    command : [find_program('python3'), files('parse/embed_cl.py'), '@OUTPUT@', '@INPUT@'])
   pose_core_extra_deps += opencl_dep
   pose_core_cpp_args += '-DPOSE_HAVE_OPENCL=1'
   pose_have_opencl = true
@@ -51,7 +58,7 @@ endif
 # small models with it too, through pose_tflite_schema_h).
 pose_flatbuffers_dep = dependency('flatbuffers').partial_dependency(compile_args : true, includes : true)
 pose_tflite_schema_h = custom_target('pose-tflite-schema',
-  input : 'tflite_schema.fbs',
+  input : 'net/tflite_schema.fbs',
   output : 'tflite_schema_generated.h',
   command : [find_program('flatc'), '--cpp', '-o', '@OUTDIR@', '@INPUT@'])
 pose_core_sources += pose_tflite_schema_h
@@ -85,8 +92,8 @@ endif
 pose_core_sources += custom_target('pose-model-catalogue',
   input : files('../../scripts/model-catalogue.txt'),
   output : 'model_catalogue.h',
-  depend_files : files('embed_catalogue.py'),
-  command : [find_program('python3'), files('embed_catalogue.py'), '@OUTPUT@', '@INPUT@'])
+  depend_files : files('net/embed_catalogue.py'),
+  command : [find_program('python3'), files('net/embed_catalogue.py'), '@OUTPUT@', '@INPUT@'])
 libcrypto_dep = dependency('libcrypto')
 pose_core_extra_deps += libcrypto_dep
 
@@ -109,7 +116,7 @@ pose_core_dep = declare_dependency(link_with : [pose_core_lib, pose_onednn_lib],
 mosquitto_dep = dependency('libmosquitto', required : false)
 pose_mqtt_deps = []
 if mosquitto_dep.found()
-  pose_mqtt_lib = static_library('pose-mqtt', files('mqtt_publisher.cpp'),
+  pose_mqtt_lib = static_library('pose-mqtt', files('io/mqtt_publisher.cpp'),
     include_directories : [pose_core_inc],
     dependencies : [mosquitto_dep, thread_dep, dependency('openssl'), pose_core_dep],
     gnu_symbol_visibility : 'hidden',

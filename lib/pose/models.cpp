@@ -53,7 +53,7 @@ ModelDef make_coco18() {
   // evaluation set (docs/ACCURACY.md, "The defaults, and why"). Likely reason:
   // the small network's PAFs are weak, so OpenPose's 95 % rule splits real
   // limbs; and sub-cell precision counts at the AP75 end. Networks that differ
-  // carry their own thresholds in their preset (pose/model_presets.cpp).
+  // carry their own thresholds in their preset (pose/net/model_presets.cpp).
   m.defaults = {0.02f, 0.01f, 0.75f, 3, 0.4f, 2};
   fill_render_tables(m);
   return m;

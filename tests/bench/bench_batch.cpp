@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
 

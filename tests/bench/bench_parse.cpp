@@ -15,9 +15,9 @@
 
 #include "field_renderer.h"
 #include "gst_pose_config.h"
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace {
 

@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "pose/json_scan.h"
-#include "pose/model_presets.h"
-#include "pose/multiscale.h"
+#include "pose/io/json_scan.h"
+#include "pose/net/model_presets.h"
+#include "pose/net/multiscale.h"
 #include "pose/net/graph.h"
 #include "pose/net/openvino_ir.h"
-#include "pose/parse.h"
-#include "pose/regular_file.h"
-#include "pose/preprocess.h"
+#include "pose/parse/parse.h"
+#include "pose/io/regular_file.h"
+#include "pose/net/preprocess.h"
 #include "pose_test_paths.h"
 #include "pose_test_tempdir.h"
 

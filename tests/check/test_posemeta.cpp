@@ -1,7 +1,7 @@
 // posemeta: export of N frames gives N JSON lines, import -> export round
 // trip, OpenPose directory round trip, bus messages, and clear errors for an
 // unwritable location and malformed JSON (with the line number).
-#include "pose/mqtt_publisher.h"
+#include "pose/io/mqtt_publisher.h"
 #include "pose_test_properties.h"
 #include "pose_test_tempdir.h"
 #include <gst/app/gstappsink.h>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pose/models.h"
-#include "pose/render.h"
+#include "pose/render/render.h"
 
 #include <gst/check/gstcheck.h>
 #include <gst/check/gstharness.h>

@@ -21,7 +21,7 @@
 
 #include "gst_pose_config.h"
 #include "pose/models.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace {
 

@@ -17,7 +17,7 @@
 
 #include "gst/pose/pose_meta.h"
 #include "gst_pose_config.h"
-#include "pose/opencl_postprocess.h"
+#include "pose/parse/opencl_postprocess.h"
 
 static std::string g_image;
 

@@ -4,3 +4,8 @@ ci_python = find_program('python3')
 test('test_rerun_lsan_crashes', ci_python,
   args : [files('test_rerun_lsan_crashes.py')],
   timeout : 60)
+
+# lib/pose's rooms: includes run down only (scripts/check-layering.py).
+test('test_layering', ci_python,
+  args : [files('test_layering.py')],
+  timeout : 60)

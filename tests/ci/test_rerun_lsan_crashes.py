@@ -48,7 +48,7 @@ class Classify(unittest.TestCase):
         leak = ("==1==ERROR: LeakSanitizer: detected memory leaks\n"
                 "Direct leak of 40 byte(s) in 1 object(s) allocated from:\n")
         asan = "==1==ERROR: AddressSanitizer: heap-use-after-free on address 0x6020\n"
-        ubsan = "pose/parse.cpp:10:5: runtime error: signed integer overflow\n"
+        ubsan = "pose/parse/parse.cpp:10:5: runtime error: signed integer overflow\n"
         check_fail = ("test_posepaf.cpp:88:F:posepaf:test_x:0: Assertion 'n == 3' failed\n"
                       "92%: Checks: 14, Failures: 1, Errors: 0\n")
         check_error = "92%: Checks: 14, Failures: 0, Errors: 1\n"

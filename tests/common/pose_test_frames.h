@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "pose/preprocess.h"
+#include "pose/net/preprocess.h"
 
 inline pose::FrameView pose_test_bgr_view(const cv::Mat &bgr) {
   pose::FrameView v;

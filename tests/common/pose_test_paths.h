@@ -10,7 +10,7 @@
 #include <string>
 
 #include "gst_pose_config.h"
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 
 // The build tree's test and benchmark programs are not installed: they also
 // search the source tree's models/ (scripts/fetch-model.sh), after what

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "pose/mqtt_publisher.h"
+#include "pose/io/mqtt_publisher.h"
 
 namespace {
 mosquitto *g_client = nullptr;  // never connected: publish validates, then says NO_CONN

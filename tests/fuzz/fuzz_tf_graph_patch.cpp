@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "pose/tf_graph_patch.h"
+#include "pose/net/tf_graph_patch.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const std::string_view text(reinterpret_cast<const char *>(data), size);

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "pose/tflite_import.h"
+#include "pose/net/tflite_import.h"
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);

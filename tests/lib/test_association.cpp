@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

@@ -12,7 +12,7 @@
 #include "pose/landmarks/crops.h"
 #include "pose/landmarks/face_layout.h"
 #include "pose/models.h"
-#include "pose/render.h"
+#include "pose/render/render.h"
 
 namespace pose::landmarks {
 namespace {

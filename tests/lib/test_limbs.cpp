@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "pose/parse.h"
-#include "pose/parse_steps.h"
+#include "pose/parse/parse.h"
+#include "pose/parse/parse_steps.h"
 
 namespace pose {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <set>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/models.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

@@ -13,7 +13,7 @@
 
 #include <string>
 
-#include "pose/mqtt_publisher.h"
+#include "pose/io/mqtt_publisher.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "field_renderer.h"
 #include "pose/geometry.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

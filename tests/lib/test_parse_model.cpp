@@ -11,8 +11,8 @@
 
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
-#include "pose/net_runner.h"
-#include "pose/parse.h"
+#include "pose/net/net_runner.h"
+#include "pose/parse/parse.h"
 
 namespace {
 

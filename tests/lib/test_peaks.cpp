@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

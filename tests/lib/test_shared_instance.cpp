@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "pose/fair_scheduler.h"
-#include "pose/run_stats.h"
-#include "pose/shared_instance.h"
+#include "pose/net/fair_scheduler.h"
+#include "pose/net/run_stats.h"
+#include "pose/net/shared_instance.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "field_renderer.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 #include "pose/track/tracker.h"
 
 namespace pose::testing {

@@ -20,7 +20,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 
 namespace {
 

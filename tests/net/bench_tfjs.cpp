@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"

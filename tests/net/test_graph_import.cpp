@@ -10,10 +10,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "graph_reference.h"
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 
 namespace {

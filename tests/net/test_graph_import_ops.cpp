@@ -15,7 +15,7 @@
 #include "pose/net/import.h"
 #include "pose/net/tf_graph.h"
 #include "pose/net/tflite_graph.h"
-#include "pose/tflite_import.h"
+#include "pose/net/tflite_import.h"
 #include "tflite_builder.h"
 
 namespace {

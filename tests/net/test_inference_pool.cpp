@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "pose/inference_pool.h"
-#include "pose/net_runner.h"
+#include "pose/net/inference_pool.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
 #include "pose_test_tempdir.h"

@@ -12,10 +12,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pose/models.h"
-#include "pose/multiscale.h"
-#include "pose/net_runner.h"
-#include "pose/preprocess.h"
-#include "pose/tf_graph_patch.h"
+#include "pose/net/multiscale.h"
+#include "pose/net/net_runner.h"
+#include "pose/net/preprocess.h"
+#include "pose/net/tf_graph_patch.h"
 #include "tiny_models.h"
 
 namespace {

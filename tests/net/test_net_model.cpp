@@ -13,8 +13,8 @@
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
 #include "pose/models.h"
-#include "pose/multiscale.h"
-#include "pose/net_runner.h"
+#include "pose/net/multiscale.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 
 namespace {

@@ -11,7 +11,7 @@
 #include "pose/net/graph.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 
 namespace {

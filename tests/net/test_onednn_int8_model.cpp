@@ -12,13 +12,13 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/models.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
-#include "pose/net_runner.h"
-#include "pose/parse.h"
+#include "pose/net/net_runner.h"
+#include "pose/parse/parse.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
 

@@ -11,10 +11,10 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
-#include "pose/net_runner.h"
+#include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 
 namespace {

@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/models.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/net/openvino_ir.h"
-#include "pose/net_runner.h"
-#include "pose/parse.h"
+#include "pose/net/net_runner.h"
+#include "pose/parse/parse.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
 

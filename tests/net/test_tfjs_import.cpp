@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "graph_reference.h"
-#include "pose/model_presets.h"
+#include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"

@@ -29,10 +29,10 @@
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
 #include "pose/geometry.h"
-#include "pose/net_runner.h"
-#include "pose/opencl_postprocess.h"
-#include "pose/parse.h"
-#include "pose/parse_steps.h"
+#include "pose/net/net_runner.h"
+#include "pose/parse/opencl_postprocess.h"
+#include "pose/parse/parse.h"
+#include "pose/parse/parse_steps.h"
 
 namespace pose {
 namespace {

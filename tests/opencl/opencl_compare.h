@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "pose/opencl_postprocess.h"
-#include "pose/parse.h"
-#include "pose/parse_steps.h"
+#include "pose/parse/opencl_postprocess.h"
+#include "pose/parse/parse.h"
+#include "pose/parse/parse_steps.h"
 
 namespace pose::testing {
 

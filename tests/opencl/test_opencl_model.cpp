@@ -14,9 +14,9 @@
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
 #include "opencl_compare.h"
-#include "pose/net_runner.h"
-#include "pose/opencl_postprocess.h"
-#include "pose/parse.h"
+#include "pose/net/net_runner.h"
+#include "pose/parse/opencl_postprocess.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

@@ -16,8 +16,8 @@
 #include "field_renderer.h"
 #include "opencl_compare.h"
 #include "pose/geometry.h"
-#include "pose/opencl_postprocess.h"
-#include "pose/parse.h"
+#include "pose/parse/opencl_postprocess.h"
+#include "pose/parse/parse.h"
 
 namespace pose {
 namespace {

@@ -17,8 +17,8 @@
 
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
-#include "pose/tf_graph_patch.h"
-#include "pose/tflite_import.h"
+#include "pose/net/tf_graph_patch.h"
+#include "pose/net/tflite_import.h"
 
 namespace {
 

@@ -17,7 +17,7 @@
 
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
-#include "pose/tflite_import.h"
+#include "pose/net/tflite_import.h"
 #include "tflite_builder.h"
 
 using pose_test::Quant;

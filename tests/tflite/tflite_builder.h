@@ -1,5 +1,5 @@
 // Builds small TensorFlow Lite flatbuffers for the importer tests, with the
-// flatc-generated builder of lib/pose/tflite_schema.fbs.
+// flatc-generated builder of lib/pose/net/tflite_schema.fbs.
 #pragma once
 
 #include <cstdint>

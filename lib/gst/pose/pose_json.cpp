@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "pose/json_scan.h"
+#include "pose/io/json_scan.h"
 
 G_DEFINE_QUARK(gst - pose - json - error - quark, gst_pose_json_error)
 

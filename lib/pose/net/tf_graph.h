@@ -21,7 +21,7 @@
 // reader), ConcatV2 along channels, MaxPool/AvgPool, ResizeBilinear and
 // ResizeNearestNeighbor with a constant size or the run-time size
 // StridedSlice(Shape(t), [1], [3]) of another tensor (a zoom: the ratio of the
-// two tensors' strides, as pose/tf_graph_patch.h does for OpenCV DNN).
+// two tensors' strides, as pose/net/tf_graph_patch.h does for OpenCV DNN).
 //
 // For the TensorFlow.js landmark models (tfjs_graph.h, which feeds its JSON
 // GraphDef through the same mapping: tf_nodes.h) also _FusedConv2D and

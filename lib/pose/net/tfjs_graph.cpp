@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "pose/json_scan.h"
+#include "pose/io/json_scan.h"
 #include "pose/net/tf_nodes.h"
 
 namespace pose::net {

@@ -14,7 +14,7 @@
 //   value = min + q * scale (int32 weights rounded to the nearest integer).
 //
 // The JSON is read with json-glib, after a structural pre-scan (depth at most
-// 64, one value, no NUL: pose/json_scan.h); files are read with bounds (16 MiB
+// 64, one value, no NUL: pose/io/json_scan.h); files are read with bounds (16 MiB
 // of JSON, 64 MiB of weights), every shape is checked for overflow and every
 // shard's size against what the manifest says its weights take. Shard paths
 // are plain file names (no directory part). The GraphDef then goes through the

@@ -7,7 +7,7 @@
 #include <map>
 #include <set>
 
-#include "pose/tflite_reader.h"
+#include "pose/net/tflite_reader.h"
 
 namespace pose::net {
 namespace {

@@ -1,6 +1,6 @@
 // TensorFlow Lite flatbuffer -> pose::net::Graph.
 //
-// The file reading (pose/tflite_reader.h) into the engine-neutral Graph;
+// The file reading (pose/net/tflite_reader.h) into the engine-neutral Graph;
 // read_tflite_net() is this Graph built by build_opencv_net(). The Graph holds:
 // - weights OHWI / 1HWC(depthwise) -> OIHW, 8-bit and float16 weights folded to
 //   float (weights_were_quantized set for 8-bit filters);
@@ -23,7 +23,7 @@
 #include <string>
 
 #include "pose/net/graph.h"
-#include "pose/tflite_import.h"
+#include "pose/net/tflite_import.h"
 
 namespace pose::net {
 

@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 
 namespace pose::track {
 

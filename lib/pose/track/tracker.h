@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "pose/models.h"
-#include "pose/parse.h"
+#include "pose/parse/parse.h"
 #include "pose/track/appearance.h"
 #include "pose/track/motion.h"
 #include "pose/track/one_euro.h"
