@@ -373,7 +373,9 @@ namespace {
 // GstPosePafPrivate::lock).
 struct Settings {
   int model = DEFAULT_MODEL;  // a GstPosePafModel value
-  std::string model_file;     // the preset's file when model is not custom
+  // What `model` stands for, resolved once when it is set (nullopt: custom).
+  std::optional<pose::ModelPreset> preset = preset_of_model_value(DEFAULT_MODEL);
+  std::string model_file;  // the preset's file when model is not custom
   std::string model_config = DEFAULT_MODEL_CONFIG;
   GstPosePafInputQuantization input_quantization = DEFAULT_INPUT_QUANTIZATION;
   GstPosePafModelType model_type = DEFAULT_MODEL_TYPE;
@@ -385,7 +387,7 @@ struct Settings {
   double scale_gap = DEFAULT_SCALE_GAP;
   GstPosePafDevice device = DEFAULT_DEVICE;
   int threads = DEFAULT_THREADS;
-  guint parallel_frames = DEFAULT_PARALLEL_FRAMES;  // 0: auto (parallel_frames_of)
+  guint parallel_frames = DEFAULT_PARALLEL_FRAMES;  // 0: auto (decided by the engine)
   GstPosePafEngine engine = DEFAULT_ENGINE;
   GstPosePafPrecision precision = DEFAULT_PRECISION;
   guint inference_interval = DEFAULT_INFERENCE_INTERVAL;
@@ -397,7 +399,7 @@ struct Settings {
 // A preset measured at its own size (model=accurate) runs at it unless the
 // user set net-height / scale-number.
 void apply_preset_size(Settings *s) {
-  const std::optional<pose::ModelPreset> preset = preset_of_model_value(s->model);
+  const std::optional<pose::ModelPreset> &preset = s->preset;
   if (!preset) return;
   if (preset->net_height > 0 && !s->net_height_set) s->net_height = preset->net_height;
   if (preset->scale_number > 0 && !s->scale_number_set)
@@ -664,17 +666,22 @@ static bool check_model_file_set(GstPosePaf *self, const Settings &s,
   return false;
 }
 
-// The properties as the core's runner configuration.
-static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat format) {
-  pose::RunnerConfig cfg;
+// The properties as the core's runner configuration: the model file (its
+// format read once, by runner_config_for), how it is read (`network` is the
+// preset of the model, or the one whose file model-file is), and the settings.
+static pose::RunnerConfig runner_config_of(const Settings &s,
+                                           const std::optional<pose::ModelPreset> &network) {
+  pose::RunnerConfig cfg = pose::runner_config_for(s.model_file, s.model_config);
+  cfg.load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
+                               (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO &&
+                                s.preset && s.preset->tflite_real_input);
+  cfg.load.emulate_quantization = network && network->emulate_quantization;
   cfg.net_width = s.net_width;
   cfg.net_height = s.net_height;
   cfg.scale_number = static_cast<int>(s.scale_number);
   cfg.scale_gap = s.scale_gap;
   cfg.device =
       s.device == GST_POSE_PAF_DEVICE_OPENCL ? pose::DnnDevice::kOpenCL : pose::DnnDevice::kCpu;
-  cfg.size_multiple = pose::net_size_multiple(format);
-  cfg.input = pose::default_input_spec(format);
   if (s.pixel_scaling == GST_POSE_PAF_SCALING_RAW) {
     cfg.input.scale = 1.0;
     cfg.input.offset = 0.0;
@@ -696,6 +703,8 @@ static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat 
       break;
   }
   cfg.threads = s.threads;
+  cfg.parallel_frames = static_cast<int>(s.parallel_frames);
+  cfg.cores = static_cast<int>(g_get_num_processors());
   cfg.engine = s.engine == GST_POSE_PAF_ENGINE_OPENCV   ? pose::EngineChoice::kOpenCv
                : s.engine == GST_POSE_PAF_ENGINE_ONEDNN ? pose::EngineChoice::kOneDnn
                                                         : pose::EngineChoice::kAuto;
@@ -716,37 +725,6 @@ static pose::RunnerConfig runner_config_of(const Settings &s, pose::ModelFormat 
   return cfg;
 }
 
-// How the file is read: the preset's choices (`network` is the preset of the
-// model, or the one whose file model-file is).
-static pose::LoadOptions load_options_of(const Settings &s,
-                                         const std::optional<pose::ModelPreset> &preset,
-                                         const std::optional<pose::ModelPreset> &network) {
-  pose::LoadOptions load;
-  load.tflite_real_input = s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE ||
-                           (s.input_quantization == GST_POSE_PAF_INPUT_QUANTIZATION_AUTO &&
-                            preset && preset->tflite_real_input);
-  load.emulate_quantization = network && network->emulate_quantization;
-  return load;
-}
-
-// Settings problems are the user's, reported as such before anything loads;
-// then the file must exist.
-static bool check_settings_and_file(GstPosePaf *self, const Settings &s,
-                                    const pose::RunnerConfig &cfg) {
-  std::string error;
-  if (!pose::check_runner_config(cfg, &error)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"),
-                      ("%s", error.c_str()));
-    return false;
-  }
-  if (!g_file_test(s.model_file.c_str(), G_FILE_TEST_EXISTS)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not load pose model"),
-                      ("model-file '%s' does not exist", s.model_file.c_str()));
-    return false;
-  }
-  return true;
-}
-
 // What OpenCV reads from the process rather than from the runner: its thread
 // count (process-global, documented on the property) and, for device=opencl,
 // the variables a CPU-only OpenCL device needs (never overriding the user's).
@@ -758,16 +736,19 @@ static void apply_process_settings(const pose::RunnerConfig &cfg) {
 }
 
 // The runner (engine picked by the core), or an element error by failure kind.
-static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self, const Settings &s,
-                                                      const pose::RunnerConfig &cfg,
-                                                      const pose::LoadOptions &load) {
+static std::unique_ptr<pose::NetRunner> create_runner(GstPosePaf *self,
+                                                      const pose::RunnerConfig &cfg) {
   std::string error;
   pose::CreateFailure failure = pose::CreateFailure::kNone;
-  auto runner = pose::NetRunner::create(s.model_file, s.model_config, cfg, &error, load, &failure);
+  auto runner = pose::NetRunner::create(cfg, &error, &failure);
   if (runner) return runner;
   switch (failure) {
     case pose::CreateFailure::kInvalidSettings:
       GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("Invalid network input size"),
+                        ("%s", error.c_str()));
+      break;
+    case pose::CreateFailure::kNotFound:
+      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not load pose model"),
                         ("%s", error.c_str()));
       break;
     case pose::CreateFailure::kOneDnnUnavailable:
@@ -844,18 +825,6 @@ static void log_network(GstPosePaf *self, const Settings &s, const pose::RunnerC
                   runner.engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
 }
 
-// parallel-frames resolved: auto is 2 where two single-threaded forwards
-// beat one forward on every core (docs/PERFORMANCE.md, "Frames in
-// parallel"): the CPU, 2 or more cores, threads left to the element, and an
-// engine that may be oneDNN (start() keeps 1 when auto ends on OpenCV DNN,
-// whose threads are process-global).
-static guint parallel_frames_of(const Settings &s) {
-  if (s.parallel_frames > 0) return s.parallel_frames;
-  const bool cpu_onednn =
-      s.device == GST_POSE_PAF_DEVICE_CPU && s.engine != GST_POSE_PAF_ENGINE_OPENCV;
-  return cpu_onednn && s.threads == 0 && g_get_num_processors() >= 2 ? 2 : 1;
-}
-
 // Frames in parallel (below the vfuncs).
 static void set_flushing(GstPosePaf *self, bool flushing);
 static GstFlowReturn drain_pending(GstPosePaf *self);
@@ -874,21 +843,18 @@ struct LoadedNetwork {
 // Loads the network, probes it and, for frames in parallel (or
 // `always_pool`), makes the workers; element errors say what failed.
 static bool load_network(GstPosePaf *self, const Settings &s, const pose::RunnerConfig &cfg,
-                         const pose::LoadOptions &load, bool always_pool, LoadedNetwork *out) {
-  // Frames in parallel: each worker gets its share of the cores.
-  const guint frames = parallel_frames_of(s);
-  pose::RunnerConfig worker_cfg = cfg;
-  if (frames > 1 && cfg.threads == 0)
-    worker_cfg.threads = std::max(1, static_cast<int>(g_get_num_processors() / frames));
-  std::unique_ptr<pose::NetRunner> runner = create_runner(self, s, worker_cfg, load);
+                         bool always_pool, LoadedNetwork *out) {
+  std::unique_ptr<pose::NetRunner> runner = create_runner(self, cfg);
   if (!runner) return false;
   int channels = 0;
   const std::optional<pose::ModelType> type = probe_skeleton(self, s, *runner, &channels);
   if (!type) return false;
   log_network(self, s, cfg, *runner, channels, *type);
-  // auto: frames in parallel on oneDNN only (auto may have fallen back to OpenCV DNN).
-  const bool parallel =
-      frames > 1 && (s.parallel_frames > 1 || runner->engine_name() == std::string("onednn"));
+  // parallel-frames, or what the chosen engine wants (NetRunner::parallel_frames,
+  // docs/PERFORMANCE.md "Frames in parallel"): each worker gets its share of the cores.
+  const guint frames = static_cast<guint>(runner->parallel_frames());
+  const int threads = runner->threads();
+  const bool parallel = frames > 1;
   if (parallel || always_pool) {
     std::vector<std::unique_ptr<pose::NetRunner>> runners;
     runners.push_back(std::move(runner));
@@ -908,8 +874,7 @@ static bool load_network(GstPosePaf *self, const Settings &s, const pose::Runner
   } else {
     out->runner = std::move(runner);
   }
-  GST_INFO_OBJECT(self, "%u frame(s) in parallel, %d thread(s) each", parallel ? frames : 1u,
-                  parallel ? worker_cfg.threads : cfg.threads);
+  GST_INFO_OBJECT(self, "%u frame(s) in parallel, %d thread(s) each", frames, threads);
   out->channels = channels;
   return true;
 }
@@ -949,7 +914,7 @@ static pose::InstanceSettings instance_settings_of(const Settings &s) {
 // element if it is the first (its settings then define it), else shared when
 // the settings agree, else an element error naming both settings.
 static bool join_instance(GstPosePaf *self, const Settings &s, const pose::RunnerConfig &cfg,
-                          const pose::LoadOptions &load, int *channels) {
+                          int *channels) {
   GstPosePafPrivate *priv = self->priv;
   gchar *name = gst_object_get_name(GST_OBJECT(self));
   const std::string who = name ? name : "posepaf";
@@ -957,7 +922,7 @@ static bool join_instance(GstPosePaf *self, const Settings &s, const pose::Runne
   std::string error;
   auto make = [&](std::string *) -> std::shared_ptr<pose::SharedNetwork> {
     LoadedNetwork net;
-    if (!load_network(self, s, cfg, load, true, &net)) return nullptr;  // error posted
+    if (!load_network(self, s, cfg, true, &net)) return nullptr;  // error posted
     auto shared = std::make_shared<pose::SharedNetwork>();
     shared->pool = std::move(net.pool);
     shared->output_channels = net.channels;
@@ -1000,28 +965,24 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
     priv->reset_counters();
   }
 
-  const std::optional<pose::ModelPreset> preset = preset_of_model_value(s.model);
-  if (!check_model_file_set(self, s, preset)) return FALSE;
-  const pose::RunnerConfig cfg =
-      runner_config_of(s, pose::model_format_from_path(s.model_file, s.model_config));
-  if (!check_settings_and_file(self, s, cfg)) return FALSE;
-  // The network's own thresholds: its preset's, or those of the preset whose
-  // file model-file is.
+  if (!check_model_file_set(self, s, s.preset)) return FALSE;
+  // The network's own settings and thresholds: its preset's, or those of the
+  // preset whose file model-file is.
   const std::optional<pose::ModelPreset> network =
-      preset ? preset : pose::find_model_preset_for_file(s.model_file);
+      s.preset ? s.preset : pose::find_model_preset_for_file(s.model_file);
+  const pose::RunnerConfig cfg = runner_config_of(s, network);
   priv->parse_defaults = network ? network->parse : pose::PresetParseThresholds();
   priv->parse_defaults_sent = false;
   apply_process_settings(cfg);
-  const pose::LoadOptions load = load_options_of(s, preset, network);
   int channels = 0;
   if (s.instance.empty()) {
     LoadedNetwork net;
-    if (!load_network(self, s, cfg, load, false, &net)) return FALSE;
+    if (!load_network(self, s, cfg, false, &net)) return FALSE;
     priv->pool = std::move(net.pool);
     priv->runner = std::move(net.runner);
     priv->networks_loaded = 1;
     channels = net.channels;
-  } else if (!join_instance(self, s, cfg, load, &channels)) {
+  } else if (!join_instance(self, s, cfg, &channels)) {
     return FALSE;
   }
   // Probed already by whoever loaded the network: the same answer here.
@@ -1663,9 +1624,10 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
   switch (prop_id) {
     case PROP_MODEL: {
       s.model = g_value_get_enum(value);
-      if (const auto preset = preset_of_model_value(s.model)) {
+      s.preset = preset_of_model_value(s.model);
+      if (s.preset) {
         // Empty when not installed: start() then says which file is missing.
-        s.model_file = pose::find_model_file(preset->relative_path);
+        s.model_file = pose::find_model_file(s.preset->relative_path);
         s.model_config.clear();
       }
       break;
@@ -1674,12 +1636,16 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
       const gchar *v = g_value_get_string(value);
       s.model_file = v ? v : "";
       s.model = GST_POSE_PAF_MODEL_CUSTOM;
+      s.preset.reset();
       break;
     }
     case PROP_MODEL_CONFIG: {
       const gchar *v = g_value_get_string(value);
       s.model_config = v ? v : "";
-      if (!s.model_config.empty()) s.model = GST_POSE_PAF_MODEL_CUSTOM;
+      if (!s.model_config.empty()) {
+        s.model = GST_POSE_PAF_MODEL_CUSTOM;
+        s.preset.reset();
+      }
       break;
     }
     case PROP_INPUT_QUANTIZATION:

@@ -17,7 +17,7 @@ pose_core_sources += files('net/net_runner.cpp', 'net/tf_graph_patch.cpp', 'net/
                             'net/shared_instance.cpp')
 pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
                              'net/tflite_graph.cpp', 'net/tf_graph.cpp', 'net/tfjs_graph.cpp',
-                             'net/import.cpp')
+                             'net/import.cpp', 'net/engine.cpp')
 # Tracking (lib/pose/track/): the tracker, its motion model and smoothing.
 pose_core_sources += files('track/tracker.cpp', 'track/motion.cpp', 'track/one_euro.cpp',
                             'track/optical_flow.cpp', 'track/appearance.cpp')

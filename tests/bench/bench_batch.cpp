@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
@@ -41,7 +42,7 @@ cv::Mat frame() {
 cv::dnn::Net opencv_net(std::string *error) {
   pose::LoadOptions load;
   load.emulate_quantization = true;  // what the INT8 IR computes
-  return pose::load_network(pose_test_default_model(), "", error, load);
+  return pose_test::load_network(pose_test_default_model(), "", error, load);
 }
 
 void BM_OpenCvBatch(benchmark::State &state) {
@@ -103,7 +104,7 @@ std::unique_ptr<pose::NetRunner> default_runner(int threads, std::string *error)
   cfg.threads = threads;
   pose::LoadOptions load;
   load.emulate_quantization = true;
-  return pose::NetRunner::create(pose_test_default_model(), "", cfg, error, load);
+  return pose_test::make_runner(pose_test_default_model(), cfg, error, load);
 }
 
 void BM_DefaultOneFrame(benchmark::State &state) {

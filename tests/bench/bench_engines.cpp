@@ -31,6 +31,7 @@
 #include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 
@@ -132,7 +133,7 @@ void BM_Forward(benchmark::State &state, const Model *model, int engine, int w, 
     pose::LoadOptions load;
     load.tflite_real_input = model->real_input;
     load.emulate_quantization = model->emulate;
-    net = pose::load_network(model->path, "", &error, load);
+    net = pose_test::load_network(model->path, "", &error, load);
     if (net.empty()) {
       state.SkipWithError(error.c_str());
       return;

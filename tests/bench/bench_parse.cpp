@@ -15,6 +15,7 @@
 
 #include "field_renderer.h"
 #include "gst_pose_config.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 #include "pose/parse/parse.h"
@@ -80,7 +81,7 @@ bool real_output(const std::string &path, cv::Mat *tensor, pose::CellTransform *
   const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
   if (model.empty() || img.empty()) return false;
   std::string error;
-  auto runner = pose::NetRunner::create(model, "", pose::RunnerConfig{}, &error);
+  auto runner = pose_test::make_runner(model, pose::RunnerConfig{}, &error);
   if (!runner) return false;
   pose::FrameView v;
   v.format = pose::PixelFormat::kBgr;

@@ -11,6 +11,7 @@
 
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose/parse/parse.h"
 
@@ -25,7 +26,7 @@ pose::ParseResult parse_image(const std::string &name) {
   const cv::Mat img = cv::imread(g_data_dir + "/images/" + name, cv::IMREAD_COLOR);
   EXPECT_FALSE(img.empty()) << name;
   std::string error;
-  auto runner = pose::NetRunner::create(g_model, "", pose::RunnerConfig{}, &error);
+  auto runner = pose_test::make_runner(g_model, pose::RunnerConfig{}, &error);
   EXPECT_TRUE(runner) << error;
   if (!runner || img.empty()) return {};
   pose::FrameView v;

@@ -20,6 +20,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 
 namespace {
@@ -85,7 +86,7 @@ std::unique_ptr<pose::NetRunner> make_runner(benchmark::State &state) {
   cfg.net_width = static_cast<int>(state.range(1));
   cv::setNumThreads(static_cast<int>(state.range(2)));
   std::string e;
-  auto r = pose::NetRunner::create(pose::default_model_path(), "", cfg, &e);
+  auto r = pose_test::make_runner(pose::default_model_path(), cfg, &e);
   if (!r) state.SkipWithError(e.c_str());
   return r;
 }
@@ -124,7 +125,7 @@ void BM_Forward(benchmark::State &state) {
   cv::Mat out;
   std::string e;
   for (auto _ : state) {
-    if (!r->forward_last_blob(&out, &e)) state.SkipWithError(e.c_str());
+    if (!pose::NetRunnerTestAccess::forward_last_blob(*r, &out, &e)) state.SkipWithError(e.c_str());
     benchmark::DoNotOptimize(out.data);
   }
 }
@@ -155,7 +156,7 @@ void BM_Overhead(benchmark::State &state) {
     const auto t0 = clock::now();
     element_step(*r, g_frames[i++ % g_frames.size()], buf);
     const auto t1 = clock::now();
-    r->forward_last_blob(&out, &e);
+    pose::NetRunnerTestAccess::forward_last_blob(*r, &out, &e);
     const auto t2 = clock::now();
     t_element += std::chrono::duration<double, std::milli>(t1 - t0).count();
     t_forward += std::chrono::duration<double, std::milli>(t2 - t1).count();

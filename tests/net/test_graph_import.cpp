@@ -13,6 +13,7 @@
 #include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/opencv_graph.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 
@@ -121,7 +122,7 @@ TEST_P(ShippedModelGraph, MatchesTodaysLoaderOnARealFrame) {
   pose::LoadOptions load;
   load.tflite_real_input = real_input;
   std::string error;
-  cv::dnn::Net net = pose::load_network(path, "", &error, load);
+  cv::dnn::Net net = pose_test::load_network(path, "", &error, load);
   ASSERT_FALSE(net.empty()) << error;
   net.setInput(blob);
   const cv::Mat want = net.forward().clone();
@@ -168,7 +169,7 @@ TEST_P(ShippedModelGraph, OpenCvNetOfTheGraphMatchesTodaysLoader) {
     if (size.width != 432 && !is_default) continue;
     const cv::Mat blob = frame_blob(size.width, size.height);
     ASSERT_FALSE(blob.empty());
-    cv::dnn::Net want_net = pose::load_network(path, "", &error, load);
+    cv::dnn::Net want_net = pose_test::load_network(path, "", &error, load);
     ASSERT_FALSE(want_net.empty()) << error;
     want_net.setInput(blob);
     const cv::Mat want = want_net.forward().clone();

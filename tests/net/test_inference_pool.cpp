@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pose/net/inference_pool.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 #include "pose_test_paths.h"
@@ -46,7 +47,7 @@ double max_abs_diff(const cv::Mat &a, const cv::Mat &b) {
 
 std::unique_ptr<pose::NetRunner> make(const std::string &model, const pose::RunnerConfig &cfg) {
   std::string error;
-  auto r = pose::NetRunner::create(model, "", cfg, &error);
+  auto r = pose_test::make_runner(model, cfg, &error);
   EXPECT_TRUE(r) << error;
   return r;
 }

@@ -13,6 +13,7 @@
 
 #include "pose/models.h"
 #include "pose/net/multiscale.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose/net/preprocess.h"
 #include "pose/net/tf_graph_patch.h"
@@ -334,13 +335,16 @@ TEST_P(TinyNet, LoadsDetectsLayoutAndUsesOpenPoseInput) {
     ASSERT_TRUE(tiny::write_onnx(model, tc.channels));
   }
   std::string e;
-  cv::dnn::Net net = pose::load_network(model, "", &e);
-  ASSERT_FALSE(net.empty()) << e;
-  pose::RunnerConfig cfg;
-  cfg.input = pose::default_input_spec(pose::model_format_from_path(model, ""));
+  // The format read from the file name gives OpenPose's preprocessing.
+  const pose::RunnerConfig cfg = pose::runner_config_for(model);
   EXPECT_EQ(cfg.input.mode, pose::ResizeMode::kLetterboxTopLeft);
-  auto runner = pose::NetRunner::create(std::move(net), cfg, &e);
+  auto runner = pose::NetRunner::create(cfg, &e);
   ASSERT_TRUE(runner) << e;
+  // Caffe and ONNX have no Graph: engine auto runs them on OpenCV DNN and says why.
+  EXPECT_EQ(runner->engine_kind(), pose::net::EngineKind::kOpenCv);
+  EXPECT_NE(runner->engine_note().find("OpenCV DNN only"), std::string::npos)
+      << runner->engine_note();
+  EXPECT_EQ(runner->parallel_frames(), 1);
   auto ch = runner->probe(640, 480, &e);
   ASSERT_TRUE(ch) << e;
   EXPECT_EQ(*ch, tc.channels);
@@ -372,47 +376,55 @@ INSTANTIATE_TEST_SUITE_P(Formats, TinyNet,
 TEST(LoadNetwork, ClearErrorsForBadFiles) {
   std::string e;
   const std::string dir = temp_dir();
-  EXPECT_TRUE(pose::load_network("/nonexistent/model.pb", "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network("/nonexistent/model.pb", "", &e).empty());
   EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
 
-  EXPECT_TRUE(pose::load_network(dir + "/x.weights", "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(dir + "/x.weights", "", &e).empty());
   EXPECT_NE(e.find("unknown extension"), std::string::npos) << e;
 
   const std::string garbage = dir + "/garbage.pb";
   ASSERT_TRUE(tiny::write_file(garbage, std::string(1000, '\x07') + "not a graph"));
-  EXPECT_TRUE(pose::load_network(garbage, "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(garbage, "", &e).empty());
   EXPECT_NE(e.find("garbage.pb"), std::string::npos) << e;
 
   const std::string onnx = dir + "/garbage.onnx";
   ASSERT_TRUE(tiny::write_file(onnx, "\xff\xff\xff\xff garbage"));
-  EXPECT_TRUE(pose::load_network(onnx, "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(onnx, "", &e).empty());
   EXPECT_NE(e.find("garbage.onnx"), std::string::npos) << e;
 
   // A Caffe model without any prototxt next to it.
   const std::string lonely_dir = temp_dir();
   ASSERT_TRUE(tiny::write_caffe(lonely_dir, "m", 78));
   std::remove((lonely_dir + "/m.prototxt").c_str());
-  EXPECT_TRUE(pose::load_network(lonely_dir + "/m.caffemodel", "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(lonely_dir + "/m.caffemodel", "", &e).empty());
   EXPECT_NE(e.find("model-config"), std::string::npos) << e;
 
   // Weights that do not match the prototxt: fail at load or at the probe.
   ASSERT_TRUE(tiny::write_caffe(dir, "mismatch", 78, 44));
   cv::dnn::Net net =
-      pose::load_network(dir + "/mismatch.caffemodel", dir + "/mismatch.prototxt", &e);
+      pose_test::load_network(dir + "/mismatch.caffemodel", dir + "/mismatch.prototxt", &e);
   bool failed = net.empty();
   if (!failed) {
-    auto r = pose::NetRunner::create(std::move(net), pose::RunnerConfig(), &e);
+    auto r = pose::NetRunner::create(
+        pose::runner_config_for(dir + "/mismatch.caffemodel", dir + "/mismatch.prototxt"), &e);
     failed = !r || !r->probe(640, 480, &e);
   }
   EXPECT_TRUE(failed);
   EXPECT_FALSE(e.empty());
+
+  // Through the runner, a missing file is told apart (posepaf: RESOURCE NOT_FOUND).
+  pose::CreateFailure failure = pose::CreateFailure::kNone;
+  EXPECT_FALSE(
+      pose::NetRunner::create(pose::runner_config_for("/nonexistent/model.pb"), &e, &failure));
+  EXPECT_EQ(failure, pose::CreateFailure::kNotFound);
+  EXPECT_NE(e.find("/nonexistent/model.pb"), std::string::npos) << e;
 }
 
 TEST(LoadNetwork, TfliteDispatch) {
   const std::string path = temp_dir() + "/bad.tflite";
   ASSERT_TRUE(tiny::write_file(path, "not a flatbuffer"));
   std::string e;
-  EXPECT_TRUE(pose::load_network(path, "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(path, "", &e).empty());
   EXPECT_NE(e.find("bad.tflite"), std::string::npos) << e;
 }
 
@@ -420,15 +432,25 @@ TEST(NetRunner, RejectsBadSettings) {
   const std::string dir = temp_dir();
   ASSERT_TRUE(tiny::write_caffe(dir, "tiny78b", 78));
   std::string e;
-  auto load = [&] { return pose::load_network(dir + "/tiny78b.caffemodel", "", &e); };
-  pose::RunnerConfig cfg;
+  const std::string model = dir + "/tiny78b.caffemodel";
+  pose::CreateFailure failure = pose::CreateFailure::kNone;
+  pose::RunnerConfig cfg = pose::runner_config_for(model);
   cfg.net_width = 100;
-  EXPECT_FALSE(pose::NetRunner::create(load(), cfg, &e));
+  EXPECT_FALSE(pose::NetRunner::create(cfg, &e, &failure));
   EXPECT_NE(e.find("multiple of 16"), std::string::npos);
-  cfg = pose::RunnerConfig();
+  EXPECT_EQ(failure, pose::CreateFailure::kInvalidSettings);
+  cfg = pose::runner_config_for(model);
   cfg.scale_number = 6;
-  EXPECT_FALSE(pose::NetRunner::create(load(), cfg, &e));
-  EXPECT_FALSE(pose::NetRunner::create(cv::dnn::Net(), pose::RunnerConfig(), &e));
+  EXPECT_FALSE(pose::NetRunner::create(cfg, &e, &failure));
+  EXPECT_EQ(failure, pose::CreateFailure::kInvalidSettings);
+  // The settings are checked before the model: a bad size with no file is a settings error.
+  cfg = pose::RunnerConfig();
+  cfg.net_width = 100;
+  EXPECT_FALSE(pose::NetRunner::create(cfg, &e, &failure));
+  EXPECT_EQ(failure, pose::CreateFailure::kInvalidSettings);
+  EXPECT_FALSE(pose::NetRunner::create(pose::RunnerConfig(), &e, &failure));
+  EXPECT_EQ(failure, pose::CreateFailure::kNotFound);
+  EXPECT_NE(e.find("no model file"), std::string::npos) << e;
 }
 
 }  // namespace

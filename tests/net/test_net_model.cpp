@@ -14,6 +14,7 @@
 #include "pose_test_paths.h"
 #include "pose/models.h"
 #include "pose/net/multiscale.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 
@@ -52,7 +53,7 @@ std::vector<Peak> peaks(const pose::RunResult &r, int channel, float threshold) 
 
 std::unique_ptr<pose::NetRunner> make_runner(const pose::RunnerConfig &cfg) {
   std::string e;
-  auto r = pose::NetRunner::create(g_model, "", cfg, &e);
+  auto r = pose_test::make_runner(g_model, cfg, &e);
   EXPECT_TRUE(r) << e;
   return r;
 }
@@ -96,7 +97,7 @@ TEST(TfModel, GraphPatchLoadsAndGives57x46x54) {
   EXPECT_NEAR(res.transform.to_frame_x(0), 4.0 * 600 / 432 - 0.5, 1e-9);
   // A bare forward of the same blob gives the same tensor (no hidden changes).
   cv::Mat bare;
-  ASSERT_TRUE(r->forward_last_blob(&bare, &e)) << e;
+  ASSERT_TRUE(pose::NetRunnerTestAccess::forward_last_blob(*r, &bare, &e)) << e;
   EXPECT_EQ(bare.total(), res.tensor.total());
   cv::Mat flat(1, static_cast<int>(bare.total()), CV_32F, bare.ptr<float>());
   cv::Mat flat2(1, static_cast<int>(res.tensor.total()), CV_32F, res.tensor.ptr<float>());
@@ -138,7 +139,7 @@ TEST(TfModel, TruncatedGraphIsAClearError) {
     out.write(data.data(), in.gcount());
   }
   std::string e;
-  EXPECT_TRUE(pose::load_network(path, "", &e).empty());
+  EXPECT_TRUE(pose_test::load_network(path, "", &e).empty());
   EXPECT_NE(e.find("gst-pose-truncated.pb"), std::string::npos) << e;
   std::remove(path.c_str());
 }

@@ -11,6 +11,7 @@
 #include "pose/net/graph.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_frames.h"
 
@@ -522,11 +523,11 @@ TEST(OneDnnEngine, NetRunnerEnginesAgree) {
   cfg.threads = 1;
   std::string e;
   cfg.engine = pose::EngineChoice::kOpenCv;
-  auto cv_runner = pose::NetRunner::create(g, cfg, &e);
+  auto cv_runner = pose_test::make_runner(g, cfg, &e);
   ASSERT_TRUE(cv_runner) << e;
   EXPECT_STREQ(cv_runner->engine_name(), "opencv");
   cfg.engine = pose::EngineChoice::kAuto;
-  auto dnn_runner = pose::NetRunner::create(g, cfg, &e);
+  auto dnn_runner = pose_test::make_runner(g, cfg, &e);
   ASSERT_TRUE(dnn_runner) << e;
   EXPECT_STREQ(dnn_runner->engine_name(), "onednn") << dnn_runner->engine_note();
   EXPECT_EQ(dnn_runner->precision(), Precision::kFp32);
@@ -542,15 +543,40 @@ TEST(OneDnnEngine, NetRunnerEnginesAgree) {
             1e-4);
   // A second frame size (net-width=-1 follows the frame): another oneDNN instance.
   cfg.net_width = -1;
-  auto follow = pose::NetRunner::create(g, cfg, &e);
+  auto follow = pose_test::make_runner(g, cfg, &e);
   ASSERT_TRUE(follow) << e;
   ASSERT_TRUE(follow->run(view, &b, &e)) << e;
   EXPECT_EQ(b.geometry.net_width, 64);
   cfg.net_width = 64;
   cfg.engine = pose::EngineChoice::kOpenCv;
   cfg.precision = Precision::kBf16;
-  EXPECT_FALSE(pose::NetRunner::create(g, cfg, &e));
+  EXPECT_FALSE(pose_test::make_runner(g, cfg, &e));
   EXPECT_NE(e.find("needs engine=onednn"), std::string::npos) << e;
+
+  // Frames in parallel follow the chosen engine: oneDNN (threads per calling
+  // thread), its threads left to it, shares the cores between two frames;
+  // OpenCV DNN (one process-global pool) runs one; an explicit count is kept.
+  cfg.precision = Precision::kAuto;
+  cfg.threads = 0;
+  cfg.cores = 4;
+  cfg.engine = pose::EngineChoice::kAuto;
+  auto parallel = pose_test::make_runner(g, cfg, &e);
+  ASSERT_TRUE(parallel) << e;
+  EXPECT_EQ(parallel->engine_kind(), pose::net::EngineKind::kOneDnn);
+  EXPECT_EQ(parallel->parallel_frames(), 2);
+  EXPECT_EQ(parallel->threads(), 2);
+  EXPECT_NE(parallel->engine_description().find("2 threads"), std::string::npos)
+      << parallel->engine_description();
+  cfg.engine = pose::EngineChoice::kOpenCv;
+  auto single = pose_test::make_runner(g, cfg, &e);
+  ASSERT_TRUE(single) << e;
+  EXPECT_EQ(single->parallel_frames(), 1);
+  EXPECT_EQ(single->threads(), 0);
+  cfg.parallel_frames = 3;
+  auto asked = pose_test::make_runner(g, cfg, &e);
+  ASSERT_TRUE(asked) << e;
+  EXPECT_EQ(asked->parallel_frames(), 3);
+  EXPECT_EQ(asked->threads(), 1);  // 4 cores / 3 frames
 }
 
 TEST(OneDnnEngine, BadInputIsAClearError) {

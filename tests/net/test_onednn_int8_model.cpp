@@ -17,6 +17,7 @@
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
 #include "pose/net/opencv_graph.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose/parse/parse.h"
 #include "pose_test_frames.h"
@@ -130,7 +131,7 @@ pose::ParseResult parse_image(const std::string &name) {
   pose::LoadOptions load;
   load.emulate_quantization = true;
   std::string error;
-  auto runner = pose::NetRunner::create(g_model, "", config, &error, load);
+  auto runner = pose_test::make_runner(g_model, config, &error, load);
   EXPECT_TRUE(runner) << error;
   if (!runner || img.empty()) return {};
   EXPECT_STREQ(runner->engine_name(), "onednn");

@@ -14,6 +14,7 @@
 #include "pose/net/model_presets.h"
 #include "pose/net/import.h"
 #include "pose/net/onednn_engine.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose_test_paths.h"
 
@@ -69,7 +70,7 @@ TEST_P(ShippedModelOneDnn, MatchesOpenCvDnnOnARealFrame) {
   pose::LoadOptions load;
   load.tflite_real_input = preset->tflite_real_input;
   std::string error;
-  cv::dnn::Net net = pose::load_network(path, "", &error, load);
+  cv::dnn::Net net = pose_test::load_network(path, "", &error, load);
   ASSERT_FALSE(net.empty()) << error;
   net.setInput(blob);
   const cv::Mat want = net.forward().clone();
@@ -106,7 +107,7 @@ TEST_P(ShippedModelOneDnn, AutoEngineIsOneDnn) {
   pose::LoadOptions load;
   load.tflite_real_input = preset->tflite_real_input;
   std::string error;
-  auto r = pose::NetRunner::create(path, "", cfg, &error, load);
+  auto r = pose_test::make_runner(path, cfg, &error, load);
   ASSERT_TRUE(r) << error;
   EXPECT_STREQ(r->engine_name(), "onednn") << r->engine_note();
   EXPECT_NE(r->engine_description().find("1 threads"), std::string::npos)

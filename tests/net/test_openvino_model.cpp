@@ -13,6 +13,7 @@
 #include "pose/models.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/net/openvino_ir.h"
+#include "net_test_hooks.h"
 #include "pose/net/net_runner.h"
 #include "pose/parse/parse.h"
 #include "pose_test_frames.h"
@@ -39,7 +40,7 @@ bool run_image(const std::string &name, const pose::RunnerConfig &config, pose::
   std::string error;
   pose::LoadOptions load;
   load.emulate_quantization = emulate;
-  auto runner = pose::NetRunner::create(g_model, "", config, &error, load);
+  auto runner = pose_test::make_runner(g_model, config, &error, load);
   EXPECT_TRUE(runner) << error;
   if (!runner || img.empty()) return false;
   const pose::FrameView v = pose_test_bgr_view(img);

@@ -212,14 +212,14 @@ std::unique_ptr<NetRunner> make_runner(DnnDevice device, std::string *error) {
     *error = "default model not found (scripts/fetch-model.sh)";
     return nullptr;
   }
-  cv::dnn::Net net = load_network(model, "", error);
-  if (net.empty()) return nullptr;
   RunnerConfig config;
+  config.model_file = model;
+  config.engine = EngineChoice::kOpenCv;  // the OpenCV DNN targets are what this compares
   config.device = device;
   // What posepaf device=opencl sets: PoCL's CPU device is the only one here.
   if (device == DnnDevice::kOpenCL)
     for (const auto &e : opencl_environment_defaults()) setenv(e.name, e.value, 0);
-  return NetRunner::create(net, config, error);
+  return NetRunner::create(config, error);
 }
 
 bool load_frame(const std::string &name, cv::Mat *image, FrameView *frame) {

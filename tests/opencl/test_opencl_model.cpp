@@ -34,10 +34,10 @@ Output run_model(const std::string &name) {
   std::string error;
   static std::unique_ptr<NetRunner> runner = [] {
     std::string e;
-    cv::dnn::Net net = load_network(default_model_path(), "", &e);
-    if (net.empty()) ADD_FAILURE() << e;
-    RunnerConfig config;  // 432x368, CPU target, tf-pose input
-    auto r = NetRunner::create(net, config, &e);
+    RunnerConfig config;  // 432x368, CPU target, tf-pose input, OpenCV DNN
+    config.model_file = default_model_path();
+    config.engine = EngineChoice::kOpenCv;
+    auto r = NetRunner::create(config, &e);
     if (!r) ADD_FAILURE() << e;
     return r;
   }();

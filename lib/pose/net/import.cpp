@@ -21,40 +21,58 @@ std::string lower_extension(const std::string &path) {
 
 }  // namespace
 
-bool can_import_graph(const std::string &model_file) {
+ModelFormat model_format(const std::string &model_file, const std::string &model_config) {
   const std::string e = lower_extension(model_file);
-  return e == ".tflite" || e == ".pb" || e == ".xml" || e == ".json";
+  if (e == ".pb") return ModelFormat::kTensorflow;
+  if (e == ".caffemodel" || e == ".prototxt") return ModelFormat::kCaffe;
+  if (e == ".onnx") return ModelFormat::kOnnx;
+  if (e == ".tflite") return ModelFormat::kTflite;
+  if (e == ".xml") return ModelFormat::kOpenVino;
+  if (e == ".json") return ModelFormat::kTfjs;
+  if (lower_extension(model_config) == ".prototxt") return ModelFormat::kCaffe;
+  return ModelFormat::kUnknown;
+}
+
+const char *model_extensions() {
+  return ".pb, .caffemodel, .prototxt, .onnx, .tflite, .xml or .json";
+}
+
+bool can_import_graph(ModelFormat format) {
+  return format == ModelFormat::kTflite || format == ModelFormat::kTensorflow ||
+         format == ModelFormat::kOpenVino || format == ModelFormat::kTfjs;
 }
 
 bool import_graph(const std::string &model_file, const std::string &model_config,
                   const ImportOptions &options, Graph *graph, std::string *error) {
   std::string ignored;
   if (!error) error = &ignored;
-  const std::string e = lower_extension(model_file);
-  if (e == ".xml") {
+  const ModelFormat format = model_format(model_file, "");
+  if (format == ModelFormat::kOpenVino) {
     if (!read_openvino_ir(model_file, model_config, graph, error)) return false;
     graph->emulate_quantization = options.emulate_quantization;
     return true;
+  }
+  if (!can_import_graph(format)) {
+    *error = "model '" + model_file + "' has no graph importer for its extension (expected " +
+             ".tflite, .pb, .xml or .json)";
+    return false;
   }
   if (!model_config.empty()) {
     *error = "model '" + model_file + "': the graph importers take no model config ('" +
              model_config + "')";
     return false;
   }
-  if (e == ".tflite") {
-    TfliteImportOptions tflite;
-    if (options.tflite_real_input) tflite.input_mode = TfliteInputMode::kReal;
-    return read_tflite_graph(model_file, tflite, graph, error);
+  switch (format) {
+    case ModelFormat::kTflite: {
+      TfliteImportOptions tflite;
+      if (options.tflite_real_input) tflite.input_mode = TfliteInputMode::kReal;
+      return read_tflite_graph(model_file, tflite, graph, error);
+    }
+    case ModelFormat::kTensorflow:
+      return read_tf_graph(model_file, graph, error);
+    default:
+      return read_tfjs_graph(model_file, graph, error);
   }
-  if (e == ".pb") {
-    TfGraphOptions tf;
-    tf.tensorflow_training_batch_norm = options.tf_tensorflow_batch_norm;
-    return read_tf_graph(model_file, graph, error, tf);
-  }
-  if (e == ".json") return read_tfjs_graph(model_file, graph, error);
-  *error = "model '" + model_file + "' has no graph importer for its extension (expected " +
-           ".tflite, .pb, .xml or .json)";
-  return false;
 }
 
 }  // namespace pose::net
