@@ -12,7 +12,7 @@ pose_core_sources += files('render/render.cpp')
 # The network layer (lib/pose/net/): readers into one Graph, the engines, the
 # runner, its pool and the shared instances, presets and preprocessing.
 pose_core_sources += files('net/net_runner.cpp', 'net/tf_graph_patch.cpp', 'net/preprocess.cpp',
-                            'net/multiscale.cpp', 'net/tflite_import.cpp', 'net/tflite_reader.cpp',
+                            'net/multiscale.cpp', 'net/tflite_reader.cpp',
                             'net/model_presets.cpp', 'net/inference_pool.cpp',
                             'net/shared_instance.cpp')
 pose_core_sources += files('net/graph.cpp', 'net/opencv_graph.cpp', 'net/openvino_ir.cpp',
@@ -53,7 +53,7 @@ else
   message('OpenCL post-processing: not built (no OpenCL headers/loader found)')
 endif
 
-# TensorFlow Lite import (tflite_import.cpp): flatc compiles our subset of
+# TensorFlow Lite import (net/tflite_reader.cpp, net/tflite_graph.cpp): flatc compiles our subset of
 # TensorFlow Lite's schema into a header-only reader/builder (the tests build
 # small models with it too, through pose_tflite_schema_h).
 pose_flatbuffers_dep = dependency('flatbuffers').partial_dependency(compile_args : true, includes : true)

@@ -1,6 +1,6 @@
 // The graph importers on small generated files: each TensorFlow Lite operator
-// against read_tflite_net() (whose own tests check it against hand-computed
-// values), each GraphDef operator against TensorFlow's definitions written as
+// against the OpenCV DNN build of its Graph (tests/common/tflite_test_net.h;
+// test_tflite_import checks that against hand-computed values), each GraphDef operator against TensorFlow's definitions written as
 // plain NHWC loops here, the structure each produces (padding modes, fused
 // activations, quantisation ranges, resize coordinates), and every kind of bad
 // file as a clear error: truncations at every length and random corruption
@@ -15,7 +15,7 @@
 #include "pose/net/import.h"
 #include "pose/net/tf_graph.h"
 #include "pose/net/tflite_graph.h"
-#include "pose/net/tflite_import.h"
+#include "tflite_test_net.h"
 #include "tflite_builder.h"
 
 namespace {
@@ -80,13 +80,13 @@ std::string tflite_error(const std::vector<std::uint8_t> &model) {
   return error;
 }
 
-// The Graph (reference executor) against read_tflite_net's net on the same
+// The Graph (reference executor) against its OpenCV DNN net on the same
 // NCHW input, to 1e-5.
 void expect_graph_equals_net(const std::vector<std::uint8_t> &model, const RefTensor &in,
                              const pose::TfliteImportOptions &options = {}) {
   std::string error;
   cv::dnn::Net net =
-      pose::read_tflite_net_from_buffer(model.data(), model.size(), nullptr, &error, options);
+      pose_test::tflite_net_from_buffer(model.data(), model.size(), nullptr, &error, options);
   ASSERT_FALSE(net.empty()) << error;
   const int sizes[] = {1, in.c, in.h, in.w};
   cv::Mat blob(4, sizes, CV_32F, const_cast<float *>(in.data.data()));

@@ -18,7 +18,7 @@
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
 #include "pose/net/tf_graph_patch.h"
-#include "pose/net/tflite_import.h"
+#include "tflite_test_net.h"
 
 namespace {
 
@@ -60,7 +60,7 @@ void forward(benchmark::State &state, const char *file, bool real_input) {
   pose::TfliteImportOptions opt;
   if (real_input) opt.input_mode = pose::TfliteInputMode::kReal;
   std::string error;
-  cv::dnn::Net net = file ? pose::read_tflite_net(dir + "/models/pinto-mobilenetv2-pose/" + file,
+  cv::dnn::Net net = file ? pose_test::tflite_net(dir + "/models/pinto-mobilenetv2-pose/" + file,
                                                   nullptr, &error, opt)
                           : load_default_tf(dir, &error);
   cv::Mat img = cv::imread(dir + "/data/images/tfpose-p3.jpg");

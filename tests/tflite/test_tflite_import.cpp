@@ -17,7 +17,7 @@
 
 #include "gst_pose_config.h"
 #include "pose_test_paths.h"
-#include "pose/net/tflite_import.h"
+#include "tflite_test_net.h"
 #include "tflite_builder.h"
 
 using pose_test::Quant;
@@ -34,7 +34,7 @@ cv::Mat run(const std::vector<std::uint8_t> &model, const std::vector<int> &nhwc
             const pose::TfliteImportOptions &options = {}) {
   std::string error;
   pose::TfliteModelInfo local;
-  cv::dnn::Net net = pose::read_tflite_net_from_buffer(model.data(), model.size(),
+  cv::dnn::Net net = pose_test::tflite_net_from_buffer(model.data(), model.size(),
                                                        info ? info : &local, &error, options);
   EXPECT_FALSE(net.empty()) << error;
   if (net.empty()) return cv::Mat();
@@ -145,7 +145,7 @@ std::vector<std::uint8_t> conv_model(const ConvSpec &s, const std::vector<float>
 
 std::string read_error(const std::vector<std::uint8_t> &model) {
   std::string error;
-  cv::dnn::Net net = pose::read_tflite_net_from_buffer(model.data(), model.size(), nullptr, &error);
+  cv::dnn::Net net = pose_test::tflite_net_from_buffer(model.data(), model.size(), nullptr, &error);
   EXPECT_TRUE(net.empty());
   return error;
 }
@@ -496,7 +496,7 @@ TEST(TfliteErrors, CorruptAndTruncatedFiles) {
   EXPECT_NE(e.find("too small"), std::string::npos) << e;
   // Missing file.
   std::string error;
-  EXPECT_TRUE(pose::read_tflite_net("/nonexistent/model.tflite", &error).empty());
+  EXPECT_TRUE(pose_test::tflite_net("/nonexistent/model.tflite", &error).empty());
   EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 }
 
@@ -569,7 +569,7 @@ TEST(TfliteErrors, ErrorNamesTheFile) {
     f << "0000TFL3 this is not a flatbuffer at all";
   }
   std::string error;
-  EXPECT_TRUE(pose::read_tflite_net(path, &error).empty());
+  EXPECT_TRUE(pose_test::tflite_net(path, &error).empty());
   EXPECT_NE(error.find(path), std::string::npos) << error;
   EXPECT_NE(error.find("corrupt or truncated"), std::string::npos) << error;
   std::remove(path.c_str());
@@ -633,7 +633,7 @@ TEST_P(SharedModelTest, LoadsAndFindsTheThreeNecks) {
   if (m.real_input) opt.input_mode = pose::TfliteInputMode::kReal;
   pose::TfliteModelInfo info;
   std::string error;
-  cv::dnn::Net net = pose::read_tflite_net(path, &info, &error, opt);
+  cv::dnn::Net net = pose_test::tflite_net(path, &info, &error, opt);
   ASSERT_FALSE(net.empty()) << error;
   EXPECT_EQ(info.kind, m.kind);
   EXPECT_EQ(info.input.name, "image");
@@ -709,7 +709,7 @@ TEST(TflitePinto, FileTypeInputOfThe14Uint8ModelMissesThePeople) {
   const std::string path = pinto_dir() + "/mobilenet_v2_1.4_224_uint8.tflite";
   pose::TfliteModelInfo info;
   std::string error;
-  cv::dnn::Net net = pose::read_tflite_net(path, &info, &error);
+  cv::dnn::Net net = pose_test::tflite_net(path, &info, &error);
   ASSERT_FALSE(net.empty()) << error;
   EXPECT_TRUE(info.input_dequantized_in_net);
   EXPECT_NEAR(info.input.scale, 1.0 / 128, 1e-5);
@@ -728,7 +728,7 @@ TEST(TflitePinto, OtherInputSizesWork) {
   // imported as a zoom factor, so a 16:9 input (656x368) runs too.
   if (pinto_dir().empty()) GTEST_SKIP() << "shared data not found";
   std::string error;
-  cv::dnn::Net net = pose::read_tflite_net(
+  cv::dnn::Net net = pose_test::tflite_net(
       pinto_dir() + "/mobilenet_v2_pose_dm05_368_432_weight_quant.tflite", &error);
   ASSERT_FALSE(net.empty()) << error;
   cv::Mat img = cv::imread(shared_data_dir() + "/images/tfpose-p3.jpg");

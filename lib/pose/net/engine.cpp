@@ -49,8 +49,8 @@ class OpenCvEngine : public Engine {
   EngineKind kind() const override { return EngineKind::kOpenCv; }
   std::string describe() const override {
     return std::string("OpenCV DNN ") + CV_VERSION + " fp32, " +
-           (opencl_ ? "OpenCL target" : "CPU target") + ", " +
-           std::to_string(cv::getNumThreads()) + " threads";
+           (opencl_ ? "OpenCL target" : "CPU target") + ", " + std::to_string(cv::getNumThreads()) +
+           " threads";
   }
   bool forward(const cv::Mat &blob, cv::Mat *out, std::string *error) override;
 
@@ -220,8 +220,7 @@ std::optional<std::string> read_all(const std::string &path) {
 // resizes patched (tf_graph_patch.h), the binary weights read with the
 // patched structure. Kept beside the Graph path because the two differ in the
 // last bits (engine.h).
-cv::dnn::Net read_tensorflow(const std::string &pb, const std::string &config,
-                             std::string *error) {
+cv::dnn::Net read_tensorflow(const std::string &pb, const std::string &config, std::string *error) {
   if (!config.empty()) {
     if (!check_readable(config, "model config", error)) return {};
     return cv::dnn::readNetFromTensorflow(pb, config);
@@ -367,8 +366,7 @@ void share_cores(EngineKind kind, const EngineRequest &request, SelectedEngine *
   if (frames <= 0)
     frames = engine_wants_parallel_frames(kind) && request.threads == 0 && cores >= 2 ? 2 : 1;
   out->parallel_frames = frames;
-  out->threads =
-      frames > 1 && request.threads == 0 ? std::max(1, cores / frames) : request.threads;
+  out->threads = frames > 1 && request.threads == 0 ? std::max(1, cores / frames) : request.threads;
 }
 
 // The oneDNN engine for the first size, or nullptr with *why.
@@ -409,7 +407,8 @@ bool select_engine(const ModelSource &model, const EngineRequest &request, Selec
   if (failure) *failure = EngineFailure::kNone;
   *out = SelectedEngine();
   const bool from_file = !model.graph;
-  const ModelFormat format = from_file ? model_format(model.file, model.config) : ModelFormat::kUnknown;
+  const ModelFormat format =
+      from_file ? model_format(model.file, model.config) : ModelFormat::kUnknown;
   if (from_file) {
     std::error_code ec;
     if (model.file.empty()) {
@@ -527,8 +526,8 @@ bool select_engine(const ModelSource &model, const EngineRequest &request, Selec
 }
 
 cv::dnn::Net read_opencv_net(const ModelSource &model, std::string *error) {
-  const ModelFormat format = model.graph ? ModelFormat::kUnknown
-                                         : model_format(model.file, model.config);
+  const ModelFormat format =
+      model.graph ? ModelFormat::kUnknown : model_format(model.file, model.config);
   if (!model.graph && format == ModelFormat::kUnknown) {
     if (error)
       *error = "model file '" + model.file + "' has an unknown extension (expected " +

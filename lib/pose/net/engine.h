@@ -84,7 +84,7 @@ struct EngineRequest {
   // Frames in parallel: 0 decides from the engine (engine_wants_parallel_frames:
   // 2 on 2 or more cores when threads is 0, else 1).
   int parallel_frames = 0;
-  int cores = 0;  // cores to share between parallel frames; 0: the machine's
+  int cores = 0;              // cores to share between parallel frames; 0: the machine's
   int width = 0, height = 0;  // the first engine's input size
 };
 

@@ -1,5 +1,5 @@
-// TensorFlow Lite -> pose::net::Graph (tflite_graph.h). The file is read with
-// the reader read_tflite_net() uses; this file only maps operators to nodes.
+// TensorFlow Lite -> pose::net::Graph (tflite_graph.h). The file is read by
+// tflite_reader.h; this file only maps operators to nodes.
 #include "pose/net/tflite_graph.h"
 
 #include <algorithm>
@@ -385,8 +385,7 @@ void GraphBuilder::run(Graph *graph, TfliteModelInfo *info) {
     if (file_.shape_of(o).size() != 4)
       fail("the output " + file_.tensor_label(o) + " must be 4-D NHWC");
   }
-  // Several outputs (heatmaps and PAFs split): joined, fewer channels first,
-  // as read_tflite_net() does.
+  // Several outputs (heatmaps and PAFs split): joined, fewer channels first.
   std::stable_sort(outs.begin(), outs.end(),
                    [&](int a, int b) { return file_.shape_of(a)[3] < file_.shape_of(b)[3]; });
   mi.output_channels = 0;

@@ -602,3 +602,29 @@ void TfliteFile::describe(TfliteModelInfo *info) const {
 }
 
 }  // namespace pose::tflite_detail
+
+namespace pose {
+
+const char *tflite_model_kind_name(TfliteModelKind kind) {
+  switch (kind) {
+    case TfliteModelKind::kFloat:
+      return "float";
+    case TfliteModelKind::kWeightQuantized:
+      return "weight-quantized";
+    case TfliteModelKind::kFullyQuantized:
+      return "fully-quantized";
+  }
+  return "unknown";
+}
+
+std::string tflite_operator_name(int builtin_code) {
+  const auto code = static_cast<tflite::BuiltinOperator>(builtin_code);
+  const char *name =
+      flatbuffers::IsOutRange(code, tflite::BuiltinOperator_MIN, tflite::BuiltinOperator_MAX)
+          ? ""
+          : tflite::EnumNameBuiltinOperator(code);
+  if (name && *name) return name;
+  return "BUILTIN_" + std::to_string(builtin_code);
+}
+
+}  // namespace pose

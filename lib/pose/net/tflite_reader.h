@@ -16,7 +16,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "pose/net/tflite_import.h"
+#include "pose/net/tflite_graph.h"
 #include "tflite_schema_generated.h"
 
 namespace pose::tflite_detail {
