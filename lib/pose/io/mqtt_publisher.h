@@ -58,8 +58,8 @@ struct Config {
   std::chrono::milliseconds reconnect_min{250}, reconnect_max{8000};
   // QoS 1/2 messages sent and awaiting the broker's acknowledgement at once.
   // 20 is mosquitto's max_inflight_messages default; mosquitto 2.0 acknowledges
-  // but drops incoming QoS 2 messages beyond it (measured: 7224 of 20000 reached
-  // a subscriber with a window of 100).
+  // but drops incoming QoS 2 messages beyond it with a larger window
+  // (docs/PERFORMANCE.md, "MQTT publishing").
   size_t max_in_flight = 20;
   // Last will: what the broker publishes (at qos, retained when will_retain)
   // when this client goes away without a DISCONNECT (a crash, a lost
