@@ -52,8 +52,7 @@ inline cv::dnn::Net tflite_net_from_buffer(const void *data, std::size_t size,
 
 // From a .tflite file; *error names the file on failure.
 inline cv::dnn::Net tflite_net(const std::string &path, pose::TfliteModelInfo *info,
-                               std::string *error,
-                               const pose::TfliteImportOptions &options = {}) {
+                               std::string *error, const pose::TfliteImportOptions &options = {}) {
   std::string local;
   if (!error) error = &local;
   auto graph = std::make_shared<pose::net::Graph>();

@@ -560,6 +560,11 @@ TEST(OneDnnEngine, NetRunnerEnginesAgree) {
   cfg.threads = 0;
   cfg.cores = 4;
   cfg.engine = pose::EngineChoice::kAuto;
+  auto one = pose_test::make_runner(g, cfg, &e);  // parallel_frames 1: one frame, every core
+  ASSERT_TRUE(one) << e;
+  EXPECT_EQ(one->parallel_frames(), 1);
+  EXPECT_EQ(one->threads(), 0);
+  cfg.parallel_frames = 0;  // auto, as posepaf's parallel-frames=0
   auto parallel = pose_test::make_runner(g, cfg, &e);
   ASSERT_TRUE(parallel) << e;
   EXPECT_EQ(parallel->engine_kind(), pose::net::EngineKind::kOneDnn);

@@ -81,9 +81,9 @@ struct EngineRequest {
   Precision precision = Precision::kAuto;  // bf16/int8 need oneDNN
   bool opencl = false;  // OpenCV DNN's OpenCL target (oneDNN runs on the CPU only)
   int threads = 0;      // per engine; 0: the engine's default (every core)
-  // Frames in parallel: 0 decides from the engine (engine_wants_parallel_frames:
-  // 2 on 2 or more cores when threads is 0, else 1).
-  int parallel_frames = 0;
+  // Frames in parallel: 1 one at a time; 0 decides from the engine
+  // (engine_wants_parallel_frames: 2 on 2 or more cores when threads is 0, else 1).
+  int parallel_frames = 1;
   int cores = 0;              // cores to share between parallel frames; 0: the machine's
   int width = 0, height = 0;  // the first engine's input size
 };

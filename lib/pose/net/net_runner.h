@@ -70,9 +70,11 @@ struct RunnerConfig {
   // the default (one per core, or the cores shared between parallel frames).
   // OpenCV DNN's count is process-global (cv::setNumThreads, set by the caller).
   int threads = 0;
-  // Frames in parallel (NetRunner::parallel_frames(), InferencePool): 0
-  // decides from the chosen engine (net::engine_wants_parallel_frames).
-  int parallel_frames = 0;
+  // Frames in parallel (NetRunner::parallel_frames(), InferencePool): 1, one
+  // frame at a time on every core (threads); 0 decides from the chosen engine
+  // (net::engine_wants_parallel_frames: posepaf's parallel-frames=0); more
+  // shares the cores between that many workers when threads is 0.
+  int parallel_frames = 1;
   int cores = 0;  // shared between parallel frames; 0: the machine's
 };
 
