@@ -74,8 +74,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -92,8 +90,10 @@
 #include "pose/net/net_runner.h"
 #include "pose/net/run_stats.h"
 #include "pose_parse_defaults.h"
+#include "posepaf_frame_queue.h"
 
-GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
+// Not static: posepaf_frame_queue.cpp logs in it too.
+GST_DEBUG_CATEGORY(gst_pose_paf_debug);
 #define GST_CAT_DEFAULT gst_pose_paf_debug
 
 /* --- enums of this element ---------------------------------------------- */
@@ -454,43 +454,11 @@ GstClockTime elapsed_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-// A frame between submit and push when frames run in parallel
-// (parallel-frames > 1): its buffer, mapped for the worker that reads it, and
-// its job (none for a frame that inference-interval skips: it carries the
-// tensor of the frame before it, known once that one is done).
-struct PendingFrame {
-  PendingFrame() = default;
-  PendingFrame(const PendingFrame &) = delete;
-  PendingFrame &operator=(const PendingFrame &) = delete;
-  ~PendingFrame() {
-    unmap();  // waits for the worker first
-    if (buffer) gst_buffer_unref(buffer);
-  }
-  // The worker is done with the pixels once its job is.
-  void unmap() {
-    if (!mapped) return;
-    if (job) job->wait();
-    gst_video_frame_unmap(&frame);
-    mapped = false;
-  }
-  GstBuffer *take_buffer() {
-    unmap();
-    GstBuffer *b = buffer;
-    buffer = nullptr;
-    return b;
-  }
-
-  GstBuffer *buffer = nullptr;  // owned, writable
-  GstVideoFrame frame;
-  bool mapped = false;
-  std::shared_ptr<pose::InferencePool::Job> job;
-  guint64 index = 0;
-  GstPoseModelType type = GST_POSE_MODEL_TYPE_COCO_18;
-};
-
 // The element's C++ state (docs/ARCHITECTURE.md, "Element private state"):
 // created in _init, deleted in finalize, so constructors and destructors run.
 struct GstPosePafPrivate {
+  GstPosePafPrivate(GstPad *srcpad, PosePafFrameQueue::Finish finish)
+      : frames(srcpad, std::move(finish)) {}
   ~GstPosePafPrivate() {
     clear_last();
     gst_caps_replace(&refused_caps, nullptr);
@@ -571,8 +539,7 @@ struct GstPosePafPrivate {
   guint64 last_source_frame = 0;
 
   // Frames in parallel (parallel-frames > 1): the upstream thread submits
-  // frames to the pool, the output task (on the source pad) waits for each in
-  // order and pushes it. Guarded by out_lock; out_cond signals every change.
+  // frames to the pool, `frames` (posepaf_frame_queue.h) pushes them in order.
   // With `instance` the pool is the shared network's (kept alive by `shared`),
   // fed through this element's own stream.
   std::shared_ptr<pose::InferencePool> pool;
@@ -580,12 +547,8 @@ struct GstPosePafPrivate {
   std::string instance_creator;              // who made the shared network
   pose::InferencePool::StreamId stream = 0;  // 0: the pool's own queue (parallel-frames)
   bool live = false;                         // upstream is live (asked at the first frame)
-  std::mutex out_lock;
-  std::condition_variable out_cond;
-  std::deque<std::unique_ptr<PendingFrame>> pending;  // in frame order
-  bool pushing = false;                 // the output task holds a frame it took from pending
-  bool flushing = false;                // flush or stop: nothing is submitted or pushed
-  GstFlowReturn out_ret = GST_FLOW_OK;  // the output task's last push
+  // The frames between submit and push, and the output task that pushes them.
+  PosePafFrameQueue frames;
   // The network's parser thresholds (its preset's), sent downstream once per start.
   pose::PresetParseThresholds parse_defaults;
   bool parse_defaults_sent = false;
@@ -856,11 +819,6 @@ static guint parallel_frames_of(const Settings &s) {
   return cpu_onednn && s.threads == 0 && g_get_num_processors() >= 2 ? 2 : 1;
 }
 
-// Frames in parallel (below the vfuncs).
-static void set_flushing(GstPosePaf *self, bool flushing);
-static GstFlowReturn drain_pending(GstPosePaf *self);
-static void discard_pending(GstPosePaf *self);
-
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
 // What start() loads: one runner (one frame at a time), or a pool of them
@@ -994,7 +952,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->forget_last();
   priv->frame_index = 0;
   gst_caps_replace(&priv->refused_caps, nullptr);
-  set_flushing(self, false);
+  priv->frames.end_flush();
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->reset_counters();
@@ -1104,21 +1062,21 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
       // Out of band: wake the upstream thread and the output task, let the
       // flush reach downstream (its push returns FLUSHING), then wait for
       // the task to stop.
-      set_flushing(self, true);
+      priv->frames.begin_flush();
       // This stream's frames waiting in a shared instance go now (the output
       // task may be waiting for one of them).
       if (priv->stream) priv->pool->cancel_waiting(priv->stream);
       const gboolean ok = parent->sink_event(trans, event);
-      gst_pad_pause_task(GST_BASE_TRANSFORM_SRC_PAD(trans));
+      priv->frames.pause_output();
       return ok;
     }
     if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) {
       if (priv->stream) priv->pool->cancel_waiting(priv->stream);
-      discard_pending(self);
-      set_flushing(self, false);
+      priv->frames.discard();
+      priv->frames.end_flush();
     } else if (GST_EVENT_IS_SERIALIZED(event)) {
       // In order: after every frame that came before it.
-      const GstFlowReturn ret = drain_pending(self);
+      const GstFlowReturn ret = priv->frames.drain();
       if (GST_EVENT_TYPE(event) == GST_EVENT_EOS &&
           (ret == GST_FLOW_NOT_LINKED || ret < GST_FLOW_EOS))
         // Upstream learns a push's result from its next frame; after the last
@@ -1150,7 +1108,7 @@ static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection dire
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
   // A decoder's DRAIN query (before it reuses its buffers): every frame out.
   if (direction == GST_PAD_SINK && GST_QUERY_TYPE(query) == GST_QUERY_DRAIN && priv->pool)
-    drain_pending(GST_POSE_PAF(trans));
+    priv->frames.drain();
   if (direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY)
     return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query);
   if (!GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query))
@@ -1387,14 +1345,9 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
 /* --- Frames in parallel (parallel-frames > 1) ----------------------------
  *
  * The upstream thread maps each frame and hands it to the pool
- * (generate_output, at most parallel-frames of them waiting), the output task
- * on the source pad waits for the oldest, attaches its tensor and pushes it,
- * so frames leave in order while the next ones run, and everything downstream
- * runs beside the network. Serialized events and the DRAIN query wait until
- * every frame before them has been pushed (drain_pending), so nothing
- * overtakes a frame; a flush drops the frames in flight. */
-
-static void output_loop(gpointer data);
+ * (generate_output, at most frames_in_flight of them waiting); priv->frames
+ * (posepaf_frame_queue.h) pushes them in order from the source pad's task,
+ * finishing each with finish_output_frame. */
 
 // A live frame in a shared instance is dropped when a newer frame of its
 // stream arrives before a worker took it, or when it has waited this long.
@@ -1445,21 +1398,13 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     return prepared;
   }
   open_stream(self);
-  {
-    // Room for one more. With every worker taken the upstream thread waits
-    // here, so frames back up upstream (where a leaky queue drops them), not
-    // in posepaf.
-    std::unique_lock<std::mutex> l(priv->out_lock);
-    const size_t room = frames_in_flight(priv);
-    priv->out_cond.wait(l, [priv, room] {
-      return priv->flushing || priv->out_ret != GST_FLOW_OK || priv->pending.size() < room;
-    });
-    if (priv->flushing || priv->out_ret != GST_FLOW_OK) {
-      gst_buffer_unref(in);
-      return priv->flushing ? GST_FLOW_FLUSHING : priv->out_ret;
-    }
+  // Room for one more: with every worker taken the upstream thread waits here.
+  const GstFlowReturn room = priv->frames.wait_for_room(frames_in_flight(priv));
+  if (room != GST_FLOW_OK) {
+    gst_buffer_unref(in);
+    return room;
   }
-  auto p = std::make_unique<PendingFrame>();
+  auto p = std::make_unique<PosePafPendingFrame>();
   p->buffer = gst_buffer_make_writable(in);
   p->index = priv->frame_index++;
   p->type = type;
@@ -1476,18 +1421,13 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     else
       p->job = priv->pool->submit(priv->stream, view);
   }
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->pending.push_back(std::move(p));
-  }
-  priv->out_cond.notify_all();
-  gst_pad_start_task(GST_BASE_TRANSFORM_SRC_PAD(trans), output_loop, self, nullptr);
+  priv->frames.add(std::move(p));
   return GST_FLOW_OK;
 }
 
 // The frame's tensor (its own once its job is done, else the last one) as
 // its meta, the buffer ready to push; an inference error is an element error.
-static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
+static GstFlowReturn finish_frame(GstPosePaf *self, PosePafPendingFrame *p) {
   GstPosePafPrivate *priv = self->priv;
   if (p->job) {
     const pose::InferencePool::Outcome &o = p->job->wait();
@@ -1536,81 +1476,15 @@ static void post_dropped(GstPosePaf *self, GstBuffer *buf) {
   gst_element_post_message(GST_ELEMENT(self), m);
 }
 
-// The output task: one frame per iteration, in order. Pauses itself when
-// flushing or when downstream returned anything but OK (the upstream thread
-// returns that on its next frame).
-static void output_loop(gpointer data) {
-  GstPosePaf *self = GST_POSE_PAF(data);
-  GstPosePafPrivate *priv = self->priv;
-  GstPad *srcpad = GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self));
-  std::unique_ptr<PendingFrame> p;
-  {
-    std::unique_lock<std::mutex> l(priv->out_lock);
-    priv->out_cond.wait(l, [priv] { return priv->flushing || !priv->pending.empty(); });
-    if (priv->flushing) {
-      l.unlock();
-      gst_pad_pause_task(srcpad);
-      return;
-    }
-    p = std::move(priv->pending.front());
-    priv->pending.pop_front();
-    priv->pushing = true;
-  }
-  priv->out_cond.notify_all();  // room for the next frame
-  GstFlowReturn ret = finish_frame(self, p.get());
-  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED) {
+// What the output task does with each frame (PosePafFrameQueue::Finish):
+// finished and counted, ready to push; a dropped one posted as QoS.
+static GstFlowReturn finish_output_frame(GstPosePaf *self, PosePafPendingFrame *p) {
+  const GstFlowReturn ret = finish_frame(self, p);
+  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED)
     post_dropped(self, p->buffer);
-    ret = GST_FLOW_OK;
-  } else if (ret == GST_FLOW_OK) {
-    priv->count_processed();
-    ret = gst_pad_push(srcpad, p->take_buffer());
-  }
-  p.reset();
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->pushing = false;
-    if (ret != GST_FLOW_OK && priv->out_ret == GST_FLOW_OK) priv->out_ret = ret;
-  }
-  priv->out_cond.notify_all();
-  if (ret != GST_FLOW_OK) {
-    GST_DEBUG_OBJECT(self, "output task pausing: %s", gst_flow_get_name(ret));
-    gst_pad_pause_task(srcpad);
-  }
-}
-
-// Until every frame submitted has been pushed, or pushing stopped (flush, or
-// a flow error, whose frames are dropped). Returns the output task's flow.
-static GstFlowReturn drain_pending(GstPosePaf *self) {
-  GstPosePafPrivate *priv = self->priv;
-  std::unique_lock<std::mutex> l(priv->out_lock);
-  priv->out_cond.wait(l, [priv] {
-    return priv->flushing || priv->out_ret != GST_FLOW_OK ||
-           (priv->pending.empty() && !priv->pushing);
-  });
-  return priv->out_ret;
-}
-
-// Drops the frames not pushed (each after its worker is done with it).
-static void discard_pending(GstPosePaf *self) {
-  GstPosePafPrivate *priv = self->priv;
-  std::deque<std::unique_ptr<PendingFrame>> dropped;
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    dropped.swap(priv->pending);
-  }
-  priv->out_cond.notify_all();
-}
-
-// Flushing on (FLUSH_START, PAUSED -> READY): waiting threads wake, the
-// output task stops taking frames.
-static void set_flushing(GstPosePaf *self, bool flushing) {
-  GstPosePafPrivate *priv = self->priv;
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->flushing = flushing;
-    if (!flushing) priv->out_ret = GST_FLOW_OK;
-  }
-  priv->out_cond.notify_all();
+  else if (ret == GST_FLOW_OK)
+    self->priv->count_processed();
+  return ret;
 }
 
 static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
@@ -1619,8 +1493,7 @@ static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
   if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) {
     // Before the pads deactivate: the output task must not be waiting for
     // frames while its pad's stream lock is taken.
-    set_flushing(self, true);
-    gst_pad_stop_task(GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)));
+    self->priv->frames.stop_output();
   }
   return GST_ELEMENT_CLASS(gst_pose_paf_parent_class)->change_state(element, transition);
 }
@@ -1630,7 +1503,7 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   // A shared instance's other streams go on: only this element's frames are
   // cancelled, and the network is freed with its last element.
   if (priv->pool && priv->stream) priv->pool->cancel_waiting(priv->stream);
-  discard_pending(GST_POSE_PAF(trans));
+  priv->frames.discard();
   priv->release_network();
   priv->forget_last();
   priv->last = pose::RunResult();
@@ -1837,7 +1710,9 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
 }
 
 static void gst_pose_paf_init(GstPosePaf *self) {
-  self->priv = new GstPosePafPrivate();
+  self->priv = new GstPosePafPrivate(
+      GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)),
+      [self](PosePafPendingFrame *p) { return finish_output_frame(self, p); });
   self->priv->settings.model_file = pose::default_model_path();
   gst_video_info_init(&self->priv->info);
   // In place and never passthrough: the buffer must be writable to carry the
