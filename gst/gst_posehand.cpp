@@ -49,35 +49,12 @@
 
 #include "gst/pose/pose_meta.h"
 #include "pose_landmark_glue.h"
+#include "pose_enum_types.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_hand_debug);
 #define GST_CAT_DEFAULT gst_pose_hand_debug
 
-/**
- * GstPoseHandModel:
- * @GST_POSE_HAND_MODEL_FULL: MediaPipe's full hand landmark model (about 61 M multiply-adds)
- * @GST_POSE_HAND_MODEL_LITE: MediaPipe's lite hand landmark model (about 46 M multiply-adds)
- *
- * Which hand landmark network posehand runs.
- */
-typedef enum {
-  GST_POSE_HAND_MODEL_FULL = 0,
-  GST_POSE_HAND_MODEL_LITE = 1,
-} GstPoseHandModel;
-
-static GType gst_pose_hand_model_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_HAND_MODEL_FULL, "MediaPipe hand landmark, full", "full"},
-      {GST_POSE_HAND_MODEL_LITE, "MediaPipe hand landmark, lite", "lite"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseHandModel", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
-
+// GstPoseHandModel and GstPoseLandmarkEngine: pose_enums.h.
 enum {
   PROP_0,
   PROP_MODEL,

@@ -66,6 +66,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/render/render.h"
+#include "pose_enum_types.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);
@@ -107,31 +108,6 @@ static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
     "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
     "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
-
-/**
- * GstPoseOverlayColorBy:
- * @GST_POSE_OVERLAY_COLOR_BY_PART: OpenPose's colour per keypoint and limb
- * @GST_POSE_OVERLAY_COLOR_BY_ID: one colour per person id, the same for the
- *   same id on every frame (put posetrack before; untracked people, id -1,
- *   keep the part colours)
- */
-typedef enum {
-  GST_POSE_OVERLAY_COLOR_BY_PART = 0,
-  GST_POSE_OVERLAY_COLOR_BY_ID = 1,
-} GstPoseOverlayColorBy;
-
-static GType gst_pose_overlay_color_by_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_OVERLAY_COLOR_BY_PART, "Per keypoint and limb (OpenPose)", "part"},
-      {GST_POSE_OVERLAY_COLOR_BY_ID, "Per person id", "id"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseOverlayColorBy", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 

@@ -90,148 +90,15 @@
 #include "pose/net/net_runner.h"
 #include "pose/net/run_stats.h"
 #include "pose_parse_defaults.h"
+#include "pose_enum_types.h"
 #include "posepaf_frame_queue.h"
 
 // Not static: posepaf_frame_queue.cpp logs in it too.
 GST_DEBUG_CATEGORY(gst_pose_paf_debug);
 #define GST_CAT_DEFAULT gst_pose_paf_debug
 
-/* --- enums of this element ---------------------------------------------- */
-
-/**
- * GstPosePafModelType:
- * @GST_POSE_PAF_MODEL_TYPE_AUTO: infer from the output channel count (57, 78, 44)
- * @GST_POSE_PAF_MODEL_TYPE_COCO_18: COCO 18 keypoints
- * @GST_POSE_PAF_MODEL_TYPE_BODY_25: OpenPose BODY_25
- * @GST_POSE_PAF_MODEL_TYPE_MPI_15: MPI 15 keypoints
- */
-typedef enum {
-  GST_POSE_PAF_MODEL_TYPE_AUTO = -1,
-  GST_POSE_PAF_MODEL_TYPE_COCO_18 = GST_POSE_MODEL_TYPE_COCO_18,
-  GST_POSE_PAF_MODEL_TYPE_BODY_25 = GST_POSE_MODEL_TYPE_BODY_25,
-  GST_POSE_PAF_MODEL_TYPE_MPI_15 = GST_POSE_MODEL_TYPE_MPI_15,
-} GstPosePafModelType;
-
-static GType gst_pose_paf_model_type_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_MODEL_TYPE_AUTO, "Infer from the output channels", "auto"},
-      {GST_POSE_PAF_MODEL_TYPE_COCO_18, "COCO 18 keypoints", "coco-18"},
-      {GST_POSE_PAF_MODEL_TYPE_BODY_25, "OpenPose BODY_25", "body-25"},
-      {GST_POSE_PAF_MODEL_TYPE_MPI_15, "MPI 15 keypoints", "mpi-15"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafModelType", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_DEVICE_CPU = 0,
-  GST_POSE_PAF_DEVICE_OPENCL = 1,
-} GstPosePafDevice;
-
-static GType gst_pose_paf_device_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_DEVICE_CPU, "OpenCV DNN CPU target", "cpu"},
-      {GST_POSE_PAF_DEVICE_OPENCL, "OpenCV DNN OpenCL target (PoCL CPU device if nothing else)",
-       "opencl"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
-  return static_cast<GType>(id);
-}
-
-/**
- * GstPosePafEngine:
- * @GST_POSE_PAF_ENGINE_AUTO: oneDNN when it can run the model, else OpenCV DNN
- * @GST_POSE_PAF_ENGINE_OPENCV: OpenCV DNN (the only engine for Caffe and ONNX)
- * @GST_POSE_PAF_ENGINE_ONEDNN: the oneDNN engine, or an error at start saying why not
- */
-typedef enum {
-  GST_POSE_PAF_ENGINE_AUTO = 0,
-  GST_POSE_PAF_ENGINE_OPENCV = 1,
-  GST_POSE_PAF_ENGINE_ONEDNN = 2,
-} GstPosePafEngine;
-
-static GType gst_pose_paf_engine_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_ENGINE_AUTO, "oneDNN when it can run the model, else OpenCV DNN", "auto"},
-      {GST_POSE_PAF_ENGINE_OPENCV, "OpenCV DNN", "opencv"},
-      {GST_POSE_PAF_ENGINE_ONEDNN, "oneDNN (CPU; TensorFlow, TFLite and OpenVINO IR models)",
-       "onednn"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafEngine", values));
-  return static_cast<GType>(id);
-}
-
-/**
- * GstPosePafPrecision:
- * @GST_POSE_PAF_PRECISION_AUTO: int8 on oneDNN for a model whose quantisation is its
- *   arithmetic (model=lightweight-openpose, CPUs with AVX512-VNNI), fp32 otherwise
- * @GST_POSE_PAF_PRECISION_FP32: 32-bit float
- * @GST_POSE_PAF_PRECISION_BF16: bfloat16 (oneDNN, CPUs with AVX512-BF16)
- * @GST_POSE_PAF_PRECISION_INT8: 8-bit integer with the model's quantisation ranges (oneDNN, VNNI)
- */
-typedef enum {
-  GST_POSE_PAF_PRECISION_AUTO = 0,
-  GST_POSE_PAF_PRECISION_FP32 = 1,
-  GST_POSE_PAF_PRECISION_BF16 = 2,
-  GST_POSE_PAF_PRECISION_INT8 = 3,
-} GstPosePafPrecision;
-
-static GType gst_pose_paf_precision_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_PRECISION_AUTO, "What the model was quantized for, else fp32", "auto"},
-      {GST_POSE_PAF_PRECISION_FP32, "32-bit float", "fp32"},
-      {GST_POSE_PAF_PRECISION_BF16, "bfloat16 (oneDNN, AVX512-BF16)", "bf16"},
-      {GST_POSE_PAF_PRECISION_INT8, "8-bit integer with the model's ranges (oneDNN, VNNI)", "int8"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafPrecision", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_RESIZE_AUTO = 0,
-  GST_POSE_PAF_RESIZE_STRETCH = 1,
-  GST_POSE_PAF_RESIZE_LETTERBOX = 2,
-  GST_POSE_PAF_RESIZE_LETTERBOX_CENTER = 3,
-} GstPosePafResizeMode;
-
-static GType gst_pose_paf_resize_mode_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_RESIZE_AUTO, "What the model family was trained with", "auto"},
-      {GST_POSE_PAF_RESIZE_STRETCH, "Stretch to the net size (tf-pose)", "stretch"},
-      {GST_POSE_PAF_RESIZE_LETTERBOX, "Keep aspect, pad right/bottom (OpenPose)", "letterbox"},
-      {GST_POSE_PAF_RESIZE_LETTERBOX_CENTER, "Keep aspect, pad evenly", "letterbox-center"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafResizeMode", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_SCALING_AUTO = 0,
-  GST_POSE_PAF_SCALING_RAW = 1,
-  GST_POSE_PAF_SCALING_OPENPOSE = 2,
-} GstPosePafPixelScaling;
-
-static GType gst_pose_paf_pixel_scaling_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_SCALING_AUTO, "What the model family was trained with", "auto"},
-      {GST_POSE_PAF_SCALING_RAW, "BGR 0..255 (tf-pose)", "raw"},
-      {GST_POSE_PAF_SCALING_OPENPOSE, "BGR x/256 - 0.5 (OpenPose Caffe)", "openpose"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafPixelScaling", values));
-  return static_cast<GType>(id);
-}
+/* --- enums of this element ----------------------------------------------
+ * The static ones are in pose_enums.h (registrations generated). */
 
 /**
  * GstPosePafModel:
@@ -284,38 +151,6 @@ static std::optional<pose::ModelPreset> preset_of_model_value(int value) {
   const size_t i = static_cast<size_t>(value - first);
   if (value >= first && i < pose::model_presets().size()) return pose::model_presets()[i];
   return std::nullopt;
-}
-
-/**
- * GstPosePafInputQuantization:
- * @GST_POSE_PAF_INPUT_QUANTIZATION_AUTO: what the model preset says; apply for a custom model-file
- * @GST_POSE_PAF_INPUT_QUANTIZATION_APPLY: feed the file's uint8/int8 input type, dequantised with
- *   its scale and zero point (what a TensorFlow Lite runtime computes)
- * @GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE: feed the real pixel values straight to the float
- *   network, for files whose input quantisation does not match their training
- *
- * Only TensorFlow Lite models with a quantized input are affected.
- */
-typedef enum {
-  GST_POSE_PAF_INPUT_QUANTIZATION_AUTO = 0,
-  GST_POSE_PAF_INPUT_QUANTIZATION_APPLY = 1,
-  GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE = 2,
-} GstPosePafInputQuantization;
-
-static GType gst_pose_paf_input_quantization_get_type() {
-  static gsize type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_INPUT_QUANTIZATION_AUTO, "The model preset's choice; apply for model-file",
-       "auto"},
-      {GST_POSE_PAF_INPUT_QUANTIZATION_APPLY, "The file's input scale and zero point", "apply"},
-      {GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE, "Real pixel values into the float network",
-       "ignore"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPosePafInputQuantization", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
 }
 
 /* --- instance ----------------------------------------------------------- */

@@ -65,6 +65,7 @@
 #include "pose/models.h"
 #include "pose/parse/opencl_postprocess.h"
 #include "pose/parse/parse.h"
+#include "pose_enum_types.h"
 #include "pose_parse_defaults.h"
 #include "pose_tensor_glue.h"
 
@@ -99,33 +100,6 @@ enum {
 #define DEFAULT_DISTANCE_PRIOR (pose::ParseParams().distance_prior)
 #define DEFAULT_DROP_TENSOR FALSE
 #define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_CPU
-
-/**
- * GstPoseParseDevice:
- * @GST_POSE_PARSE_DEVICE_CPU: the CPU path of the core library
- * @GST_POSE_PARSE_DEVICE_OPENCL: the OpenCL kernels (error at start-up without a device)
- * @GST_POSE_PARSE_DEVICE_AUTO: OpenCL on an OpenCL GPU, else the CPU (on CPU devices
- *   such as PoCL the CPU path is measured faster, see docs/OPENCL.md)
- */
-typedef enum {
-  GST_POSE_PARSE_DEVICE_CPU = 0,
-  GST_POSE_PARSE_DEVICE_OPENCL = 1,
-  GST_POSE_PARSE_DEVICE_AUTO = 2,
-} GstPoseParseDevice;
-
-static GType gst_pose_parse_device_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PARSE_DEVICE_CPU, "CPU", "cpu"},
-      {GST_POSE_PARSE_DEVICE_OPENCL, "OpenCL", "opencl"},
-      {GST_POSE_PARSE_DEVICE_AUTO, "OpenCL on a GPU, else CPU", "auto"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseParseDevice", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 

@@ -63,6 +63,7 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
+#include "pose_enum_types.h"
 #include "pose/track/appearance.h"
 #include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
@@ -96,34 +97,6 @@ enum {
 #define DEFAULT_PREDICT TRUE
 #define DEFAULT_PREDICT_WITH GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW
 #define DEFAULT_APPEARANCE TRUE
-
-/**
- * GstPoseTrackPredictWith:
- * @GST_POSE_TRACK_PREDICT_WITH_MOTION: the tracks' constant-velocity motion model
- * @GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW: the last detected keypoints carried to the frame
- *   by Lucas-Kanade optical flow on the pixels (a keypoint the flow loses, and frames whose
- *   format gives no grey image, use the motion model)
- *
- * How posetrack places people on frames the network skipped.
- */
-typedef enum {
-  GST_POSE_TRACK_PREDICT_WITH_MOTION = 0,
-  GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW = 1,
-} GstPoseTrackPredictWith;
-
-static GType gst_pose_track_predict_with_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_TRACK_PREDICT_WITH_MOTION, "Constant-velocity motion model", "motion"},
-      {GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW, "Lucas-Kanade optical flow on the frames",
-       "optical-flow"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseTrackPredictWith", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 

@@ -18,36 +18,10 @@
 #include "pose/landmarks/crops.h"
 #include "pose/landmarks/landmark_net.h"
 #include "pose/net/model_presets.h"
+#include "pose_enum_types.h"
 
 // The formats both elements take (posepaf's), as caps.
 #define POSE_LANDMARK_CAPS GST_VIDEO_CAPS_MAKE("{ BGR, BGRx, RGB, RGBx, RGBA, BGRA, I420, NV12 }")
-
-/**
- * GstPoseLandmarkEngine:
- * @GST_POSE_LANDMARK_ENGINE_OPENCV: OpenCV DNN (the default: measured faster on these small
- *   networks, docs/HANDS_FACES.md)
- * @GST_POSE_LANDMARK_ENGINE_ONEDNN: the oneDNN engine
- *
- * Which engine runs posehand's and poseface's network.
- */
-typedef enum {
-  GST_POSE_LANDMARK_ENGINE_OPENCV = 0,
-  GST_POSE_LANDMARK_ENGINE_ONEDNN = 1,
-} GstPoseLandmarkEngine;
-
-// Registered once for both elements (each file includes this header).
-inline GType gst_pose_landmark_engine_get_type(void) {
-  static gsize type = 0;
-  static const GEnumValue values[] = {{GST_POSE_LANDMARK_ENGINE_OPENCV, "OpenCV DNN", "opencv"},
-                                      {GST_POSE_LANDMARK_ENGINE_ONEDNN, "oneDNN", "onednn"},
-                                      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_type_from_name("GstPoseLandmarkEngine");
-    if (!t) t = g_enum_register_static("GstPoseLandmarkEngine", values);
-    g_once_init_leave(&type, t);
-  }
-  return static_cast<GType>(type);
-}
 
 namespace pose_landmark_glue {
 

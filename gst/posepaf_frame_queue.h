@@ -97,7 +97,7 @@ class PosePafFrameQueue {
   std::mutex lock_;
   std::condition_variable changed_;
   std::deque<std::unique_ptr<PosePafPendingFrame>> pending_;  // in frame order
-  bool pushing_ = false;                // the task holds a frame it took from pending_
-  bool flushing_ = false;               // flush or stop: nothing is added or pushed
+  bool pushing_ = false;                 // the task holds a frame it took from pending_
+  bool flushing_ = false;                // flush or stop: nothing is added or pushed
   GstFlowReturn out_ret_ = GST_FLOW_OK;  // the task's last push
 };
