@@ -51,34 +51,14 @@
 GST_DEBUG_CATEGORY_STATIC(gst_pose_face_debug);
 #define GST_CAT_DEFAULT gst_pose_face_debug
 
-enum {
-  PROP_0,
-  PROP_MODEL_FILE,
-  PROP_MIN_BODY_CONFIDENCE,
-  PROP_MIN_PRESENCE,
-  PROP_MAX_PEOPLE,
-  PROP_THREADS,
-  PROP_ENGINE,
-  PROP_MIN_SIZE,
-};
+// Its properties are those both landmark elements have (pose_landmark_glue.h).
 
-#define DEFAULT_MIN_BODY_CONFIDENCE 0.1f
-#define DEFAULT_MIN_PRESENCE 0.5f
-#define DEFAULT_MAX_PEOPLE 4
-#define DEFAULT_THREADS 0
-#define DEFAULT_ENGINE GST_POSE_LANDMARK_ENGINE_OPENCV
 #define DEFAULT_MIN_SIZE 40
 
 namespace {
 
-struct Settings {
-  std::string model_file;
-  float min_body_confidence = DEFAULT_MIN_BODY_CONFIDENCE;
-  float min_presence = DEFAULT_MIN_PRESENCE;
-  int max_people = DEFAULT_MAX_PEOPLE;
-  int threads = DEFAULT_THREADS;
-  GstPoseLandmarkEngine engine = DEFAULT_ENGINE;
-  int min_size = DEFAULT_MIN_SIZE;
+struct Settings : pose_landmark_glue::LandmarkSettings {
+  Settings() { min_size = DEFAULT_MIN_SIZE; }
 };
 
 }  // namespace
@@ -115,18 +95,11 @@ static gboolean gst_pose_face_start(GstBaseTransform *trans) {
     std::lock_guard<std::mutex> guard(priv->lock);
     s = priv->settings;
   }
-  const char *relative = "mediapipe-tfjs/facemesh.json";
-  const std::string path =
-      pose_landmark_glue::find_model(GST_ELEMENT(trans), s.model_file, relative, "face mesh");
-  if (path.empty()) return FALSE;
-  std::string error;
-  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kFace, "auto",
-                                                 s.threads, &error);
-  if (!priv->net) {
-    GST_ELEMENT_ERROR(trans, RESOURCE, FAILED, ("Could not load the face mesh model"),
-                      ("%s", error.c_str()));
-    return FALSE;
-  }
+  std::string path;
+  priv->net =
+      pose_landmark_glue::load_net(GST_ELEMENT(trans), s, "mediapipe-tfjs/facemesh.json",
+                                   pose::landmarks::LandmarkKind::kFace, "face mesh", &path);
+  if (!priv->net) return FALSE;
   GST_INFO_OBJECT(trans, "face mesh from %s on %s", path.c_str(), priv->net->describe().c_str());
   priv->warned_format = false;
   return TRUE;
@@ -223,66 +196,16 @@ static void gst_pose_face_set_property(GObject *object, guint prop_id, const GVa
                                        GParamSpec *pspec) {
   GstPoseFacePrivate *priv = GST_POSE_FACE(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
-  Settings &s = priv->settings;
-  switch (prop_id) {
-    case PROP_MODEL_FILE: {
-      const gchar *v = g_value_get_string(value);
-      s.model_file = v ? v : "";
-      break;
-    }
-    case PROP_MIN_BODY_CONFIDENCE:
-      s.min_body_confidence = g_value_get_float(value);
-      break;
-    case PROP_MIN_PRESENCE:
-      s.min_presence = g_value_get_float(value);
-      break;
-    case PROP_MAX_PEOPLE:
-      s.max_people = g_value_get_int(value);
-      break;
-    case PROP_THREADS:
-      s.threads = g_value_get_int(value);
-      break;
-    case PROP_ENGINE:
-      s.engine = static_cast<GstPoseLandmarkEngine>(g_value_get_enum(value));
-      break;
-    case PROP_MIN_SIZE:
-      s.min_size = g_value_get_int(value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-  }
+  if (!pose_landmark_glue::set_shared_property(&priv->settings, prop_id, value))
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
 }
 
 static void gst_pose_face_get_property(GObject *object, guint prop_id, GValue *value,
                                        GParamSpec *pspec) {
   GstPoseFacePrivate *priv = GST_POSE_FACE(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
-  const Settings &s = priv->settings;
-  switch (prop_id) {
-    case PROP_MODEL_FILE:
-      g_value_set_string(value, s.model_file.c_str());
-      break;
-    case PROP_MIN_BODY_CONFIDENCE:
-      g_value_set_float(value, s.min_body_confidence);
-      break;
-    case PROP_MIN_PRESENCE:
-      g_value_set_float(value, s.min_presence);
-      break;
-    case PROP_MAX_PEOPLE:
-      g_value_set_int(value, s.max_people);
-      break;
-    case PROP_THREADS:
-      g_value_set_int(value, s.threads);
-      break;
-    case PROP_ENGINE:
-      g_value_set_enum(value, s.engine);
-      break;
-    case PROP_MIN_SIZE:
-      g_value_set_int(value, s.min_size);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-  }
+  if (!pose_landmark_glue::get_shared_property(priv->settings, prop_id, value))
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
 }
 
 static void gst_pose_face_finalize(GObject *object) {
@@ -297,57 +220,28 @@ static void gst_pose_face_class_init(GstPoseFaceClass *klass) {
   gobject_class->set_property = gst_pose_face_set_property;
   gobject_class->get_property = gst_pose_face_get_property;
   gobject_class->finalize = gst_pose_face_finalize;
-  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                              GST_PARAM_MUTABLE_READY);
-  const auto live = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                             GST_PARAM_MUTABLE_PLAYING);
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_FILE,
-      g_param_spec_string("model-file", "Model file",
-                          "A face mesh model.json (TensorFlow.js graph model, its .bin next to "
-                          "it) instead of models/mediapipe-tfjs/facemesh.json",
-                          "", flags));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_BODY_CONFIDENCE,
-      g_param_spec_float("min-body-confidence", "Minimum body confidence",
-                         "A body part counts for the face crop (nose, neck, eyes, ears) only "
-                         "above this confidence",
-                         0.f, 1.f, DEFAULT_MIN_BODY_CONFIDENCE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_PRESENCE,
-      g_param_spec_float("min-presence", "Minimum presence",
-                         "Faces whose presence (the network's probability that the crop holds "
-                         "a face) is below this are dropped",
-                         0.f, 1.f, DEFAULT_MIN_PRESENCE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_MAX_PEOPLE,
-      g_param_spec_int("max-people", "Maximum people",
-                       "Faces are looked for on at most this many people per frame, those "
-                       "with the highest scores (0: all)",
-                       0, G_MAXINT, DEFAULT_MAX_PEOPLE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_THREADS,
-      g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
-                       1024, DEFAULT_THREADS, flags));
-  g_object_class_install_property(
-      gobject_class, PROP_ENGINE,
-      g_param_spec_enum("engine", "Engine",
-                        "Which engine runs the network: opencv (OpenCV DNN) or onednn (faster per "
-                        "crop on an idle machine; docs/HANDS_FACES.md)",
-                        gst_pose_landmark_engine_get_type(), DEFAULT_ENGINE, flags));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_SIZE,
-      g_param_spec_int("min-size", "Minimum size",
-                       "Face crops smaller than this many pixels a side are not looked at (too "
-                       "few pixels for the network; saves its cost on distant people)",
-                       0, G_MAXINT, DEFAULT_MIN_SIZE, live));
+  pose_landmark_glue::LandmarkBlurbs blurbs;
+  blurbs.model_file =
+      "A face mesh model.json (TensorFlow.js graph model, its .bin next to "
+      "it) instead of models/mediapipe-tfjs/facemesh.json";
+  blurbs.min_body_confidence =
+      "A body part counts for the face crop (nose, neck, eyes, ears) only "
+      "above this confidence";
+  blurbs.min_presence =
+      "Faces whose presence (the network's probability that the crop holds "
+      "a face) is below this are dropped";
+  blurbs.max_people =
+      "Faces are looked for on at most this many people per frame, those "
+      "with the highest scores (0: all)";
+  blurbs.min_size =
+      "Face crops smaller than this many pixels a side are not looked at (too "
+      "few pixels for the network; saves its cost on distant people)";
+  pose_landmark_glue::install_shared_properties(gobject_class, blurbs, Settings());
   gst_element_class_set_static_metadata(
       element_class, "Pose face keypoints", "Filter/Analyzer/Video",
       "OpenPose's 70 face keypoints from crops placed by the body keypoints (MediaPipe face "
       "mesh), into the GstPoseMeta",
       "gst-pose");
-  gst_type_mark_as_plugin_api(gst_pose_landmark_engine_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_face_start);

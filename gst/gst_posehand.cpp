@@ -55,37 +55,15 @@ GST_DEBUG_CATEGORY_STATIC(gst_pose_hand_debug);
 #define GST_CAT_DEFAULT gst_pose_hand_debug
 
 // GstPoseHandModel and GstPoseLandmarkEngine: pose_enums.h.
-enum {
-  PROP_0,
-  PROP_MODEL,
-  PROP_MODEL_FILE,
-  PROP_MIN_BODY_CONFIDENCE,
-  PROP_MIN_PRESENCE,
-  PROP_MAX_PEOPLE,
-  PROP_THREADS,
-  PROP_ENGINE,
-  PROP_MIN_SIZE,
-};
+// After the properties both landmark elements have (pose_landmark_glue.h).
+enum { PROP_MODEL = pose_landmark_glue::kLandmarkPropEnd };
 
 #define DEFAULT_MODEL GST_POSE_HAND_MODEL_LITE
-#define DEFAULT_MIN_BODY_CONFIDENCE 0.1f
-#define DEFAULT_MIN_PRESENCE 0.5f
-#define DEFAULT_MAX_PEOPLE 4
-#define DEFAULT_THREADS 0
-#define DEFAULT_ENGINE GST_POSE_LANDMARK_ENGINE_OPENCV
-#define DEFAULT_MIN_SIZE 32
 
 namespace {
 
-struct Settings {
+struct Settings : pose_landmark_glue::LandmarkSettings {
   GstPoseHandModel model = DEFAULT_MODEL;
-  std::string model_file;
-  float min_body_confidence = DEFAULT_MIN_BODY_CONFIDENCE;
-  float min_presence = DEFAULT_MIN_PRESENCE;
-  int max_people = DEFAULT_MAX_PEOPLE;
-  int threads = DEFAULT_THREADS;
-  GstPoseLandmarkEngine engine = DEFAULT_ENGINE;
-  int min_size = DEFAULT_MIN_SIZE;
 };
 
 }  // namespace
@@ -125,17 +103,11 @@ static gboolean gst_pose_hand_start(GstBaseTransform *trans) {
   const char *relative = s.model == GST_POSE_HAND_MODEL_FULL
                              ? "mediapipe-tfjs/handlandmark-full.json"
                              : "mediapipe-tfjs/handlandmark-lite.json";
-  const std::string path =
-      pose_landmark_glue::find_model(GST_ELEMENT(trans), s.model_file, relative, "hand landmark");
-  if (path.empty()) return FALSE;
-  std::string error;
-  priv->net = pose::landmarks::LandmarkNet::load(path, pose::landmarks::LandmarkKind::kHand, "auto",
-                                                 s.threads, &error);
-  if (!priv->net) {
-    GST_ELEMENT_ERROR(trans, RESOURCE, FAILED, ("Could not load the hand landmark model"),
-                      ("%s", error.c_str()));
-    return FALSE;
-  }
+  std::string path;
+  priv->net =
+      pose_landmark_glue::load_net(GST_ELEMENT(trans), s, relative,
+                                   pose::landmarks::LandmarkKind::kHand, "hand landmark", &path);
+  if (!priv->net) return FALSE;
   GST_INFO_OBJECT(trans, "hand landmarks from %s on %s", path.c_str(),
                   priv->net->describe().c_str());
   priv->warned_format = false;
@@ -249,36 +221,11 @@ static void gst_pose_hand_set_property(GObject *object, guint prop_id, const GVa
   GstPoseHandPrivate *priv = GST_POSE_HAND(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
   Settings &s = priv->settings;
-  switch (prop_id) {
-    case PROP_MODEL:
-      s.model = static_cast<GstPoseHandModel>(g_value_get_enum(value));
-      break;
-    case PROP_MODEL_FILE: {
-      const gchar *v = g_value_get_string(value);
-      s.model_file = v ? v : "";
-      break;
-    }
-    case PROP_MIN_BODY_CONFIDENCE:
-      s.min_body_confidence = g_value_get_float(value);
-      break;
-    case PROP_MIN_PRESENCE:
-      s.min_presence = g_value_get_float(value);
-      break;
-    case PROP_MAX_PEOPLE:
-      s.max_people = g_value_get_int(value);
-      break;
-    case PROP_THREADS:
-      s.threads = g_value_get_int(value);
-      break;
-    case PROP_ENGINE:
-      s.engine = static_cast<GstPoseLandmarkEngine>(g_value_get_enum(value));
-      break;
-    case PROP_MIN_SIZE:
-      s.min_size = g_value_get_int(value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-  }
+  if (pose_landmark_glue::set_shared_property(&s, prop_id, value)) return;
+  if (prop_id == PROP_MODEL)
+    s.model = static_cast<GstPoseHandModel>(g_value_get_enum(value));
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
 }
 
 static void gst_pose_hand_get_property(GObject *object, guint prop_id, GValue *value,
@@ -286,34 +233,11 @@ static void gst_pose_hand_get_property(GObject *object, guint prop_id, GValue *v
   GstPoseHandPrivate *priv = GST_POSE_HAND(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
   const Settings &s = priv->settings;
-  switch (prop_id) {
-    case PROP_MODEL:
-      g_value_set_enum(value, s.model);
-      break;
-    case PROP_MODEL_FILE:
-      g_value_set_string(value, s.model_file.c_str());
-      break;
-    case PROP_MIN_BODY_CONFIDENCE:
-      g_value_set_float(value, s.min_body_confidence);
-      break;
-    case PROP_MIN_PRESENCE:
-      g_value_set_float(value, s.min_presence);
-      break;
-    case PROP_MAX_PEOPLE:
-      g_value_set_int(value, s.max_people);
-      break;
-    case PROP_THREADS:
-      g_value_set_int(value, s.threads);
-      break;
-    case PROP_ENGINE:
-      g_value_set_enum(value, s.engine);
-      break;
-    case PROP_MIN_SIZE:
-      g_value_set_int(value, s.min_size);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
-  }
+  if (pose_landmark_glue::get_shared_property(s, prop_id, value)) return;
+  if (prop_id == PROP_MODEL)
+    g_value_set_enum(value, s.model);
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID(object, prop_id, pspec);
 }
 
 static void gst_pose_hand_finalize(GObject *object) {
@@ -328,63 +252,34 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
   gobject_class->set_property = gst_pose_hand_set_property;
   gobject_class->get_property = gst_pose_hand_get_property;
   gobject_class->finalize = gst_pose_hand_finalize;
-  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                              GST_PARAM_MUTABLE_READY);
-  const auto live = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                             GST_PARAM_MUTABLE_PLAYING);
   g_object_class_install_property(
       gobject_class, PROP_MODEL,
       g_param_spec_enum("model", "Model",
                         "Which hand landmark network: full or lite (MediaPipe's; "
                         "models/mediapipe-tfjs/handlandmark-*.json)",
-                        gst_pose_hand_model_get_type(), DEFAULT_MODEL, flags));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_FILE,
-      g_param_spec_string("model-file", "Model file",
-                          "A hand landmark model.json (TensorFlow.js graph model, its .bin next "
-                          "to it) instead of the model property's",
-                          "", flags));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_BODY_CONFIDENCE,
-      g_param_spec_float("min-body-confidence", "Minimum body confidence",
-                         "A hand is looked for only where wrist, elbow and shoulder all have "
-                         "more than this confidence",
-                         0.f, 1.f, DEFAULT_MIN_BODY_CONFIDENCE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_PRESENCE,
-      g_param_spec_float("min-presence", "Minimum presence",
-                         "Hands whose presence (the network's probability that the crop holds "
-                         "a hand) is below this are dropped",
-                         0.f, 1.f, DEFAULT_MIN_PRESENCE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_MAX_PEOPLE,
-      g_param_spec_int("max-people", "Maximum people",
-                       "Hands are looked for on at most this many people per frame, those "
-                       "with the highest scores (0: all)",
-                       0, G_MAXINT, DEFAULT_MAX_PEOPLE, live));
-  g_object_class_install_property(
-      gobject_class, PROP_THREADS,
-      g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
-                       1024, DEFAULT_THREADS, flags));
-  g_object_class_install_property(
-      gobject_class, PROP_ENGINE,
-      g_param_spec_enum("engine", "Engine",
-                        "Which engine runs the network: opencv (OpenCV DNN) or onednn (faster per "
-                        "crop on an idle machine; docs/HANDS_FACES.md)",
-                        gst_pose_landmark_engine_get_type(), DEFAULT_ENGINE, flags));
-  g_object_class_install_property(
-      gobject_class, PROP_MIN_SIZE,
-      g_param_spec_int("min-size", "Minimum size",
-                       "Hand crops smaller than this many pixels a side are not looked at (too "
-                       "few pixels for the network; saves its cost on distant people)",
-                       0, G_MAXINT, DEFAULT_MIN_SIZE, live));
+                        gst_pose_hand_model_get_type(), DEFAULT_MODEL, pose_property_glue::kReady));
+  pose_landmark_glue::LandmarkBlurbs blurbs;
+  blurbs.model_file =
+      "A hand landmark model.json (TensorFlow.js graph model, its .bin next "
+      "to it) instead of the model property's";
+  blurbs.min_body_confidence =
+      "A hand is looked for only where wrist, elbow and shoulder all have "
+      "more than this confidence";
+  blurbs.min_presence =
+      "Hands whose presence (the network's probability that the crop holds "
+      "a hand) is below this are dropped";
+  blurbs.max_people =
+      "Hands are looked for on at most this many people per frame, those "
+      "with the highest scores (0: all)";
+  blurbs.min_size =
+      "Hand crops smaller than this many pixels a side are not looked at (too "
+      "few pixels for the network; saves its cost on distant people)";
+  pose_landmark_glue::install_shared_properties(gobject_class, blurbs, Settings());
   gst_element_class_set_static_metadata(
       element_class, "Pose hand keypoints", "Filter/Analyzer/Video",
       "21 keypoints per hand from crops placed by the body keypoints (MediaPipe hand landmark "
       "network), into the GstPoseMeta",
       "gst-pose");
-  gst_type_mark_as_plugin_api(gst_pose_landmark_engine_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
   trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_hand_start);
@@ -392,7 +287,7 @@ static void gst_pose_hand_class_init(GstPoseHandClass *klass) {
   trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_hand_set_caps);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_hand_transform_ip);
   trans_class->passthrough_on_same_caps = FALSE;
-  gst_type_mark_as_plugin_api(gst_pose_hand_model_get_type(), static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_hand_model_get_type()});
   GST_DEBUG_CATEGORY_INIT(gst_pose_hand_debug, "posehand", 0, "gst-pose hand keypoints");
 }
 

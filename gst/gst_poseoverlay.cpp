@@ -67,6 +67,7 @@
 #include "pose/models.h"
 #include "pose/render/render.h"
 #include "pose_enum_types.h"
+#include "pose_property_glue.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);
@@ -463,8 +464,7 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   gobject_class->get_property = gst_pose_overlay_get_property;
   gobject_class->finalize = gst_pose_overlay_finalize;
 
-  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                              GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags flags = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_RENDER_THRESHOLD,
       g_param_spec_float("render-threshold", "Render threshold",
@@ -526,8 +526,7 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
   GST_BASE_TRANSFORM_CLASS(klass)->stop = GST_DEBUG_FUNCPTR(gst_pose_overlay_stop);
 
-  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_overlay_color_by_get_type()});
 
   GST_DEBUG_CATEGORY_INIT(gst_pose_overlay_debug, "poseoverlay", 0, "pose skeleton overlay");
 }

@@ -90,6 +90,7 @@
 #include "pose/net/net_runner.h"
 #include "pose/net/run_stats.h"
 #include "pose_parse_defaults.h"
+#include "pose_property_glue.h"
 #include "pose_enum_types.h"
 #include "posepaf_frame_queue.h"
 
@@ -116,6 +117,9 @@ static int first_named_model_value() {
   return GST_POSE_PAF_MODEL_DEFAULT + static_cast<int>(pose::model_alias_names().size());
 }
 
+// Registered by hand, not from pose_enums.h: the values are the preset
+// catalogue's (pose::model_presets(), pose::model_alias_names()), known at
+// run time only.
 static GType gst_pose_paf_model_get_type() {
   static gsize type = 0;
   if (g_once_init_enter(&type)) {
@@ -707,10 +711,7 @@ static bool load_network(GstPosePaf *self, const Settings &s, const pose::Runner
   return true;
 }
 
-static std::string enum_nick(GType type, int value) {
-  GEnumValue *v = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(type)), value);
-  return v ? v->value_nick : std::to_string(value);
-}
+using pose_property_glue::enum_nick;
 
 // The settings that make a network what it is (everything start() turns into
 // the runner and its workers), as the user names them: a shared instance
@@ -1356,17 +1357,8 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
   GstPosePaf *self = GST_POSE_PAF(object);
   GstPosePafPrivate *priv = self->priv;
   std::unique_lock<std::mutex> lock(priv->lock);
-  // READY-only settings are read in start(); one changed while streaming would
-  // read back a value the network does not use, so it is refused instead.
-  if ((pspec->flags & GST_PARAM_MUTABLE_READY) && priv->running) {
-    lock.unlock();
-    GST_ELEMENT_WARNING(self, LIBRARY, SETTINGS,
-                        ("Property \"%s\" cannot change while the element is running", pspec->name),
-                        ("%s is applied when the element starts; set it in the NULL or READY "
-                         "state (the change is ignored)",
-                         pspec->name));
+  if (pose_property_glue::refuse_while_running(GST_ELEMENT(self), pspec, priv->running, &lock))
     return;
-  }
   Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODEL: {
@@ -1568,6 +1560,175 @@ static void gst_pose_paf_finalize(GObject *object) {
   G_OBJECT_CLASS(gst_pose_paf_parent_class)->finalize(object);
 }
 
+// What is loaded: the model by name or file, and how the file is read.
+static void install_model_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL,
+      g_param_spec_enum(
+          "model", "Model",
+          "A model by name, resolved to a file that set-up installs (see model-file); "
+          "custom = model-file as set",
+          gst_pose_paf_model_get_type(), DEFAULT_MODEL, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_INPUT_QUANTIZATION,
+      g_param_spec_enum(
+          "input-quantization", "Input quantization",
+          "TensorFlow Lite models with a uint8/int8 input: apply the file's input quantization, "
+          "or ignore it and feed real pixel values (auto: the model preset's choice, else apply)",
+          gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION,
+          pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_FILE,
+      g_param_spec_string(
+          "model-file", "Model file",
+          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
+          "OpenVINO IR .xml "
+          "(default: the file of model=default; setting it makes model custom)",
+          nullptr, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_CONFIG,
+      g_param_spec_string(
+          "model-config", "Model config",
+          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
+          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
+          "if unset)",
+          DEFAULT_MODEL_CONFIG, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_TYPE,
+      g_param_spec_enum("model-type", "Model type",
+                        "Skeleton of the output channels; auto infers it from the channel count",
+                        gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE,
+                        pose_property_glue::kReady));
+}
+
+// How the network runs: its input, target, engine, threads and frame rate.
+static void install_network_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_NET_WIDTH,
+      g_param_spec_int(
+          "net-width", "Network width",
+          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio", -1,
+          pose::kMaxNetSide, DEFAULT_NET_WIDTH, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_NET_HEIGHT,
+      g_param_spec_int(
+          "net-height", "Network height",
+          "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
+          "its own 544 unless this is set",
+          16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_NUMBER,
+      g_param_spec_uint(
+          "scale-number", "Scale number",
+          "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
+          "model=accurate runs 2 unless this is set",
+          1, 8, DEFAULT_SCALE_NUMBER, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_GAP,
+      g_param_spec_double("scale-gap", "Scale gap",
+                          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
+                          DEFAULT_SCALE_GAP, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_DEVICE,
+      g_param_spec_enum(
+          "device", "Device",
+          "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
+          "CPU OpenCL device such as PoCL it is several times slower than cpu)",
+          gst_pose_paf_device_get_type(), DEFAULT_DEVICE, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_THREADS,
+      g_param_spec_int(
+          "threads", "Threads",
+          "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
+          "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
+          0, 256, DEFAULT_THREADS, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PARALLEL_FRAMES,
+      g_param_spec_uint(
+          "parallel-frames", "Parallel frames",
+          "Frames the network runs on at once, each on its own network instance and thread(s) "
+          "(threads each; with threads=0 the cores are shared out), pushed in order from "
+          "posepaf's own streaming thread. More throughput on a few cores, at one frame "
+          "more of latency. 1: one frame at a time, in the upstream thread. 0 (auto): 2 for "
+          "oneDNN on the CPU with 2 or more cores and threads=0, else 1",
+          0, MAX_PARALLEL_FRAMES, DEFAULT_PARALLEL_FRAMES, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_ENGINE,
+      g_param_spec_enum(
+          "engine", "Engine",
+          "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
+          "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
+          "(GST_DEBUG=posepaf:4)",
+          gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PRECISION,
+      g_param_spec_enum(
+          "precision", "Precision",
+          "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
+          "OpenCV DNN runs fp32)",
+          gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_INTERVAL,
+      g_param_spec_uint(
+          "inference-interval", "Inference interval",
+          "Run the network on every N-th frame; frames in between carry the last tensor marked "
+          "stale",
+          1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, pose_property_glue::kPlaying));
+  g_object_class_install_property(
+      gobject_class, PROP_RESIZE_MODE,
+      g_param_spec_enum(
+          "resize-mode", "Resize mode",
+          "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
+          "top-left letterbox for Caffe/ONNX)",
+          gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PIXEL_SCALING,
+      g_param_spec_enum(
+          "pixel-scaling", "Pixel scaling",
+          "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
+          gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING,
+          pose_property_glue::kReady));
+}
+
+// What the element reports, and the shared instance.
+static void install_status_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_OUTPUT_CHANNELS,
+      g_param_spec_uint("output-channels", "Output channels",
+                        "Channels of the loaded model's output (0 before it is loaded)", 0,
+                        G_MAXUINT, 0, pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_ACTIVE_MODEL_TYPE,
+      g_param_spec_enum("active-model-type", "Active model type",
+                        "The skeleton in use (model-type, or what auto inferred)",
+                        GST_POSE_TYPE_MODEL_TYPE, GST_POSE_MODEL_TYPE_COCO_18,
+                        pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_TIME,
+      g_param_spec_double("inference-time", "Inference time",
+                          "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
+                          G_MAXDOUBLE, 0.0, pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_INSTANCE,
+      g_param_spec_string(
+          "instance", "Instance",
+          "Share one loaded network and one inference pool with every posepaf of the process "
+          "that has the same name (empty: this element's own). The first element's model "
+          "settings define it; an element whose settings differ fails to start, naming both. "
+          "Frames of the elements are taken in turn; a live stream's frame waits at most 1 s "
+          "and only its newest frame waits (older ones are dropped, counted and posted as QoS)",
+          "", pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_STATS,
+      g_param_spec_boxed(
+          "stats", "Statistics",
+          "Counters since start: frames-in, frames-processed, frames-inferred, frames-dropped "
+          "(-qos, -deadline), inference-time-last/-p50/-p95 (ms, the forward alone, last 128 "
+          "frames), networks-loaded (1 if this element loaded its network), workers, instance, "
+          "instance-creator, instance-streams, instance-networks-made (docs/ELEMENTS.md)",
+          GST_TYPE_STRUCTURE, pose_property_glue::kReadOnly));
+}
+
 static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
   GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
@@ -1579,165 +1740,9 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   gobject_class->get_property = gst_pose_paf_get_property;
   gobject_class->finalize = gst_pose_paf_finalize;
 
-  const auto rw = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS);
-  const auto ready = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_READY);
-  const auto playing = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_PLAYING);
-  const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
-
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL,
-      g_param_spec_enum(
-          "model", "Model",
-          "A model by name, resolved to a file that set-up installs (see model-file); "
-          "custom = model-file as set",
-          gst_pose_paf_model_get_type(), DEFAULT_MODEL, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_INPUT_QUANTIZATION,
-      g_param_spec_enum(
-          "input-quantization", "Input quantization",
-          "TensorFlow Lite models with a uint8/int8 input: apply the file's input quantization, "
-          "or ignore it and feed real pixel values (auto: the model preset's choice, else apply)",
-          gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_FILE,
-      g_param_spec_string(
-          "model-file", "Model file",
-          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
-          "OpenVINO IR .xml "
-          "(default: the file of model=default; setting it makes model custom)",
-          nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_CONFIG,
-      g_param_spec_string(
-          "model-config", "Model config",
-          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
-          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
-          "if unset)",
-          DEFAULT_MODEL_CONFIG, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_TYPE,
-      g_param_spec_enum("model-type", "Model type",
-                        "Skeleton of the output channels; auto infers it from the channel count",
-                        gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_NET_WIDTH,
-      g_param_spec_int(
-          "net-width", "Network width",
-          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio", -1,
-          pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_NET_HEIGHT,
-      g_param_spec_int(
-          "net-height", "Network height",
-          "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
-          "its own 544 unless this is set",
-          16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_SCALE_NUMBER,
-      g_param_spec_uint(
-          "scale-number", "Scale number",
-          "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
-          "model=accurate runs 2 unless this is set",
-          1, 8, DEFAULT_SCALE_NUMBER, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_SCALE_GAP,
-      g_param_spec_double("scale-gap", "Scale gap",
-                          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
-                          DEFAULT_SCALE_GAP, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_DEVICE,
-      g_param_spec_enum(
-          "device", "Device",
-          "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
-          "CPU OpenCL device such as PoCL it is several times slower than cpu)",
-          gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_THREADS,
-      g_param_spec_int(
-          "threads", "Threads",
-          "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
-          "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
-          0, 256, DEFAULT_THREADS, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PARALLEL_FRAMES,
-      g_param_spec_uint(
-          "parallel-frames", "Parallel frames",
-          "Frames the network runs on at once, each on its own network instance and thread(s) "
-          "(threads each; with threads=0 the cores are shared out), pushed in order from "
-          "posepaf's own streaming thread. More throughput on a few cores, at one frame "
-          "more of latency. 1: one frame at a time, in the upstream thread. 0 (auto): 2 for "
-          "oneDNN on the CPU with 2 or more cores and threads=0, else 1",
-          0, MAX_PARALLEL_FRAMES, DEFAULT_PARALLEL_FRAMES, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_ENGINE,
-      g_param_spec_enum(
-          "engine", "Engine",
-          "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
-          "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
-          "(GST_DEBUG=posepaf:4)",
-          gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PRECISION,
-      g_param_spec_enum(
-          "precision", "Precision",
-          "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
-          "OpenCV DNN runs fp32)",
-          gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_INFERENCE_INTERVAL,
-      g_param_spec_uint(
-          "inference-interval", "Inference interval",
-          "Run the network on every N-th frame; frames in between carry the last tensor marked "
-          "stale",
-          1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, playing));
-  g_object_class_install_property(
-      gobject_class, PROP_RESIZE_MODE,
-      g_param_spec_enum(
-          "resize-mode", "Resize mode",
-          "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
-          "top-left letterbox for Caffe/ONNX)",
-          gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PIXEL_SCALING,
-      g_param_spec_enum(
-          "pixel-scaling", "Pixel scaling",
-          "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
-          gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_OUTPUT_CHANNELS,
-      g_param_spec_uint("output-channels", "Output channels",
-                        "Channels of the loaded model's output (0 before it is loaded)", 0,
-                        G_MAXUINT, 0, ro));
-  g_object_class_install_property(
-      gobject_class, PROP_ACTIVE_MODEL_TYPE,
-      g_param_spec_enum("active-model-type", "Active model type",
-                        "The skeleton in use (model-type, or what auto inferred)",
-                        GST_POSE_TYPE_MODEL_TYPE, GST_POSE_MODEL_TYPE_COCO_18, ro));
-  g_object_class_install_property(
-      gobject_class, PROP_INFERENCE_TIME,
-      g_param_spec_double("inference-time", "Inference time",
-                          "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
-                          G_MAXDOUBLE, 0.0, ro));
-
-  g_object_class_install_property(
-      gobject_class, PROP_INSTANCE,
-      g_param_spec_string(
-          "instance", "Instance",
-          "Share one loaded network and one inference pool with every posepaf of the process "
-          "that has the same name (empty: this element's own). The first element's model "
-          "settings define it; an element whose settings differ fails to start, naming both. "
-          "Frames of the elements are taken in turn; a live stream's frame waits at most 1 s "
-          "and only its newest frame waits (older ones are dropped, counted and posted as QoS)",
-          "", ready));
-  g_object_class_install_property(
-      gobject_class, PROP_STATS,
-      g_param_spec_boxed(
-          "stats", "Statistics",
-          "Counters since start: frames-in, frames-processed, frames-inferred, frames-dropped "
-          "(-qos, -deadline), inference-time-last/-p50/-p95 (ms, the forward alone, last 128 "
-          "frames), networks-loaded (1 if this element loaded its network), workers, instance, "
-          "instance-creator, instance-streams, instance-networks-made (docs/ELEMENTS.md)",
-          GST_TYPE_STRUCTURE, ro));
+  install_model_properties(gobject_class);
+  install_network_properties(gobject_class);
+  install_status_properties(gobject_class);
 
   gst_element_class_set_static_metadata(
       element_class, "PAF pose network", "Filter/Analyzer/Video",
@@ -1758,14 +1763,8 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->passthrough_on_same_caps = FALSE;
   trans_class->transform_ip_on_passthrough = FALSE;
 
-  gst_type_mark_as_plugin_api(gst_pose_paf_model_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_input_quantization_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_model_type_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_device_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_resize_mode_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_pixel_scaling_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api(
+      {gst_pose_paf_model_get_type(), gst_pose_paf_input_quantization_get_type(),
+       gst_pose_paf_model_type_get_type(), gst_pose_paf_device_get_type(),
+       gst_pose_paf_resize_mode_get_type(), gst_pose_paf_pixel_scaling_get_type()});
 }

@@ -67,6 +67,7 @@
 #include "pose/parse/parse.h"
 #include "pose_enum_types.h"
 #include "pose_parse_defaults.h"
+#include "pose_property_glue.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
@@ -496,8 +497,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   gobject_class->get_property = gst_pose_parse_get_property;
   gobject_class->finalize = gst_pose_parse_finalize;
 
-  const auto playing = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags playing = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_PEAK_THRESHOLD,
       g_param_spec_float("peak-threshold", "Peak threshold",
@@ -580,8 +580,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                         "(OpenCL only on a GPU: on CPU devices the CPU path is faster; "
                         "probing loads the OpenCL drivers)",
                         gst_pose_parse_device_get_type(), DEFAULT_DEVICE,
-                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                 GST_PARAM_MUTABLE_READY)));
+                        pose_property_glue::kReady));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose PAF parser", "Filter/Analyzer/Video",
@@ -596,5 +595,5 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_parse_sink_event);
 
-  gst_type_mark_as_plugin_api(gst_pose_parse_device_get_type(), static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_parse_device_get_type()});
 }

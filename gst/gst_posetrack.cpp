@@ -64,6 +64,7 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose_enum_types.h"
+#include "pose_property_glue.h"
 #include "pose/track/appearance.h"
 #include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
@@ -652,8 +653,7 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   gobject_class->get_property = gst_pose_track_get_property;
   gobject_class->finalize = gst_pose_track_finalize;
 
-  const auto playing = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags playing = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_MAX_LOST_FRAMES,
       g_param_spec_int("max-lost-frames", "Maximum lost frames",
@@ -735,6 +735,5 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_track_sink_event);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_track_transform_ip);
 
-  gst_type_mark_as_plugin_api(gst_pose_track_predict_with_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_track_predict_with_get_type()});
 }

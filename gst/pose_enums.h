@@ -31,7 +31,7 @@
  * @GST_POSE_PAF_MODEL_TYPE_MPI_15: MPI 15 keypoints
  */
 typedef enum {
-  GST_POSE_PAF_MODEL_TYPE_AUTO = -1,                               /*< nick=auto >*/
+  GST_POSE_PAF_MODEL_TYPE_AUTO = -1,                             /*< nick=auto >*/
   GST_POSE_PAF_MODEL_TYPE_COCO_18 = GST_POSE_MODEL_TYPE_COCO_18, /*< nick=coco-18 >*/
   GST_POSE_PAF_MODEL_TYPE_BODY_25 = GST_POSE_MODEL_TYPE_BODY_25, /*< nick=body-25 >*/
   GST_POSE_PAF_MODEL_TYPE_MPI_15 = GST_POSE_MODEL_TYPE_MPI_15,   /*< nick=mpi-15 >*/

@@ -1,6 +1,6 @@
-/* What posehand and poseface share: finding and loading a landmark model, the
- * frame as a cv::Mat, and the body keypoints of a GstPoseMeta in frame
- * pixels. Header-only glue between GStreamer and pose::landmarks.
+/* What posehand and poseface share: their common properties, finding and
+ * loading a landmark model, the frame as a cv::Mat, and the body keypoints of
+ * a GstPoseMeta in frame pixels. Header-only glue between GStreamer and pose::landmarks.
  */
 #pragma once
 
@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "pose/landmarks/landmark_net.h"
 #include "pose/net/model_presets.h"
 #include "pose_enum_types.h"
+#include "pose_property_glue.h"
 
 // The formats both elements take (posepaf's), as caps.
 #define POSE_LANDMARK_CAPS GST_VIDEO_CAPS_MAKE("{ BGR, BGRx, RGB, RGBx, RGBA, BGRA, I420, NV12 }")
@@ -156,6 +158,155 @@ inline std::vector<GstPoseKeypoint> to_meta(const std::vector<cv::Point2d> &poin
     out[k] = {static_cast<gfloat>(points[k].x / sx), static_cast<gfloat>(points[k].y / sy),
               confidence, TRUE};
   return out;
+}
+
+/* --- the properties and start-up both elements have --------------------- */
+
+// What posehand and poseface both have (posehand adds its `model`).
+struct LandmarkSettings {
+  std::string model_file;
+  float min_body_confidence = 0.1f;
+  float min_presence = 0.5f;
+  int max_people = 4;
+  int threads = 0;
+  GstPoseLandmarkEngine engine = GST_POSE_LANDMARK_ENGINE_OPENCV;
+  int min_size = 32;  // poseface: 40
+};
+
+// Their property ids; an element's own ones start at kLandmarkPropEnd.
+enum LandmarkProp : guint {
+  kLandmarkPropModelFile = 1,
+  kLandmarkPropMinBodyConfidence,
+  kLandmarkPropMinPresence,
+  kLandmarkPropMaxPeople,
+  kLandmarkPropThreads,
+  kLandmarkPropEngine,
+  kLandmarkPropMinSize,
+  kLandmarkPropEnd,
+};
+
+// The blurbs that name the element's part (static strings).
+struct LandmarkBlurbs {
+  const char *model_file;
+  const char *min_body_confidence;
+  const char *min_presence;
+  const char *max_people;
+  const char *min_size;
+};
+
+// Installs the shared properties, in the order gst-inspect has always shown,
+// with the element's defaults `d`.
+inline void install_shared_properties(GObjectClass *klass, const LandmarkBlurbs &b,
+                                      const LandmarkSettings &d) {
+  const GParamFlags ready = pose_property_glue::kReady, live = pose_property_glue::kPlaying;
+  g_object_class_install_property(
+      klass, kLandmarkPropModelFile,
+      g_param_spec_string("model-file", "Model file", b.model_file, "", ready));
+  g_object_class_install_property(
+      klass, kLandmarkPropMinBodyConfidence,
+      g_param_spec_float("min-body-confidence", "Minimum body confidence", b.min_body_confidence,
+                         0.f, 1.f, d.min_body_confidence, live));
+  g_object_class_install_property(
+      klass, kLandmarkPropMinPresence,
+      g_param_spec_float("min-presence", "Minimum presence", b.min_presence, 0.f, 1.f,
+                         d.min_presence, live));
+  g_object_class_install_property(klass, kLandmarkPropMaxPeople,
+                                  g_param_spec_int("max-people", "Maximum people", b.max_people, 0,
+                                                   G_MAXINT, d.max_people, live));
+  g_object_class_install_property(
+      klass, kLandmarkPropThreads,
+      g_param_spec_int("threads", "Threads", "Threads of the oneDNN engine (0: one per core)", 0,
+                       1024, d.threads, ready));
+  g_object_class_install_property(
+      klass, kLandmarkPropEngine,
+      g_param_spec_enum("engine", "Engine",
+                        "Which engine runs the network: opencv (OpenCV DNN) or onednn (faster per "
+                        "crop on an idle machine; docs/HANDS_FACES.md)",
+                        gst_pose_landmark_engine_get_type(), d.engine, ready));
+  g_object_class_install_property(
+      klass, kLandmarkPropMinSize,
+      g_param_spec_int("min-size", "Minimum size", b.min_size, 0, G_MAXINT, d.min_size, live));
+  pose_property_glue::mark_plugin_api({gst_pose_landmark_engine_get_type()});
+}
+
+// set_property for the shared ids; false for any other (the element's own).
+inline bool set_shared_property(LandmarkSettings *s, guint prop_id, const GValue *value) {
+  switch (prop_id) {
+    case kLandmarkPropModelFile: {
+      const gchar *v = g_value_get_string(value);
+      s->model_file = v ? v : "";
+      return true;
+    }
+    case kLandmarkPropMinBodyConfidence:
+      s->min_body_confidence = g_value_get_float(value);
+      return true;
+    case kLandmarkPropMinPresence:
+      s->min_presence = g_value_get_float(value);
+      return true;
+    case kLandmarkPropMaxPeople:
+      s->max_people = g_value_get_int(value);
+      return true;
+    case kLandmarkPropThreads:
+      s->threads = g_value_get_int(value);
+      return true;
+    case kLandmarkPropEngine:
+      s->engine = static_cast<GstPoseLandmarkEngine>(g_value_get_enum(value));
+      return true;
+    case kLandmarkPropMinSize:
+      s->min_size = g_value_get_int(value);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// get_property for the shared ids; false for any other.
+inline bool get_shared_property(const LandmarkSettings &s, guint prop_id, GValue *value) {
+  switch (prop_id) {
+    case kLandmarkPropModelFile:
+      g_value_set_string(value, s.model_file.c_str());
+      return true;
+    case kLandmarkPropMinBodyConfidence:
+      g_value_set_float(value, s.min_body_confidence);
+      return true;
+    case kLandmarkPropMinPresence:
+      g_value_set_float(value, s.min_presence);
+      return true;
+    case kLandmarkPropMaxPeople:
+      g_value_set_int(value, s.max_people);
+      return true;
+    case kLandmarkPropThreads:
+      g_value_set_int(value, s.threads);
+      return true;
+    case kLandmarkPropEngine:
+      g_value_set_enum(value, s.engine);
+      return true;
+    case kLandmarkPropMinSize:
+      g_value_set_int(value, s.min_size);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// start(): the model found (find_model) and loaded, or an element error that
+// says which and why; *path is the file loaded. The net is asked for the
+// "auto" engine (oneDNN where it is built, else OpenCV DNN), as both elements
+// always did: `engine` is not passed on here, which changes the engine a
+// default pipeline runs, and so is left to a change of its own.
+inline std::unique_ptr<pose::landmarks::LandmarkNet> load_net(GstElement *element,
+                                                              const LandmarkSettings &s,
+                                                              const char *relative,
+                                                              pose::landmarks::LandmarkKind kind,
+                                                              const char *what, std::string *path) {
+  *path = find_model(element, s.model_file, relative, what);
+  if (path->empty()) return nullptr;
+  std::string error;
+  auto net = pose::landmarks::LandmarkNet::load(*path, kind, "auto", s.threads, &error);
+  if (!net)
+    GST_ELEMENT_ERROR(element, RESOURCE, FAILED, ("Could not load the %s model", what),
+                      ("%s", error.c_str()));
+  return net;
 }
 
 }  // namespace pose_landmark_glue
