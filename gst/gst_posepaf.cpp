@@ -173,7 +173,8 @@ enum {
   PROP_NET_HEIGHT,
   PROP_SCALE_NUMBER,
   PROP_SCALE_GAP,
-  PROP_DEVICE,
+  PROP_DNN_TARGET,
+  PROP_DEVICE,  // the deprecated name of dnn-target
   PROP_THREADS,
   PROP_PARALLEL_FRAMES,
   PROP_ENGINE,
@@ -222,7 +223,7 @@ struct Settings {
   // Set by the user: then a preset's own net size / scale count is not used.
   bool net_height_set = false, scale_number_set = false;
   double scale_gap = DEFAULT_SCALE_GAP;
-  GstPosePafDevice device = DEFAULT_DEVICE;
+  GstPosePafDevice device = DEFAULT_DEVICE;  // dnn-target (or its old name, device)
   int threads = DEFAULT_THREADS;
   guint parallel_frames = DEFAULT_PARALLEL_FRAMES;  // 0: auto (parallel_frames_of)
   GstPosePafEngine engine = DEFAULT_ENGINE;
@@ -391,6 +392,8 @@ struct GstPosePafPrivate {
   // The network's parser thresholds (its preset's), sent downstream once per start.
   pose::PresetParseThresholds parse_defaults;
   bool parse_defaults_sent = false;
+  // The deprecated `device` was set (and said so in the log), under `lock`.
+  bool warned_device_alias = false;
 };
 
 struct _GstPosePaf {
@@ -550,7 +553,7 @@ static bool check_settings_and_file(GstPosePaf *self, const Settings &s,
 }
 
 // What OpenCV reads from the process rather than from the runner: its thread
-// count (process-global, documented on the property) and, for device=opencl,
+// count (process-global, documented on the property) and, for dnn-target=opencl,
 // the variables a CPU-only OpenCL device needs (never overriding the user's).
 static void apply_process_settings(const pose::RunnerConfig &cfg) {
   if (cfg.threads > 0) cv::setNumThreads(cfg.threads);
@@ -728,7 +731,7 @@ static pose::InstanceSettings instance_settings_of(const Settings &s) {
       {"net-height", std::to_string(s.net_height)},
       {"scale-number", std::to_string(s.scale_number)},
       {"scale-gap", gap},
-      {"device", enum_nick(gst_pose_paf_device_get_type(), s.device)},
+      {"dnn-target", enum_nick(gst_pose_paf_device_get_type(), s.device)},
       {"threads", std::to_string(s.threads)},
       {"parallel-frames", std::to_string(s.parallel_frames)},
       {"resize-mode", enum_nick(gst_pose_paf_resize_mode_get_type(), s.resize_mode)},
@@ -1403,6 +1406,14 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
       s.scale_gap = g_value_get_double(value);
       break;
     case PROP_DEVICE:
+      if (!priv->warned_device_alias) {
+        priv->warned_device_alias = true;
+        GST_WARNING_OBJECT(self,
+                           "property \"device\" is deprecated (one release): it is "
+                           "dnn-target now, which takes the same values");
+      }
+      [[fallthrough]];
+    case PROP_DNN_TARGET:
       s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value));
       break;
     case PROP_THREADS:
@@ -1491,6 +1502,7 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
     case PROP_SCALE_GAP:
       g_value_set_double(value, s.scale_gap);
       break;
+    case PROP_DNN_TARGET:
     case PROP_DEVICE:
       g_value_set_enum(value, s.device);
       break;
@@ -1629,12 +1641,21 @@ static void install_network_properties(GObjectClass *gobject_class) {
                           "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
                           DEFAULT_SCALE_GAP, pose_property_glue::kReady));
   g_object_class_install_property(
-      gobject_class, PROP_DEVICE,
+      gobject_class, PROP_DNN_TARGET,
       g_param_spec_enum(
-          "device", "Device",
+          "dnn-target", "DNN target",
           "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
           "CPU OpenCL device such as PoCL it is several times slower than cpu)",
           gst_pose_paf_device_get_type(), DEFAULT_DEVICE, pose_property_glue::kReady));
+  // The old name, for one release: poseparse's `device` is another thing (where
+  // the parse runs), so posepaf's OpenCV target has a name of its own.
+  g_object_class_install_property(
+      gobject_class, PROP_DEVICE,
+      g_param_spec_enum(
+          "device", "Device (deprecated)",
+          "Deprecated alias of dnn-target (the same value), kept for one release: use dnn-target",
+          gst_pose_paf_device_get_type(), DEFAULT_DEVICE,
+          static_cast<GParamFlags>(pose_property_glue::kReady | G_PARAM_DEPRECATED)));
   g_object_class_install_property(
       gobject_class, PROP_THREADS,
       g_param_spec_int(

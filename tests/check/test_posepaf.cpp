@@ -707,14 +707,14 @@ GST_START_TEST(test_opencl_device) {
   // must refuse to start with a clear error instead.
   setenv("OPENCV_OPENCL_DEVICE", ":CPU:0", 0);
   if (!cv::ocl::haveOpenCL()) {
-    expect_contains(expect_start_error(paf_with("device", "opencl")), "OpenCL");
+    expect_contains(expect_start_error(paf_with("dnn-target", "opencl")), "OpenCL");
     return;
   }
   // On the mobilenet (float on both): the default model runs INT8 on the CPU
   // (oneDNN) but its FakeQuantize emulated in float on OpenCL, which differ by
   // design, and the emulation is slow on a CPU OpenCL device.
-  GstHarness *h = harness("posepaf model=mobilenet-v2-small device=opencl", GST_VIDEO_FORMAT_BGR,
-                          g_p3.cols, g_p3.rows);
+  GstHarness *h = harness("posepaf model=mobilenet-v2-small dnn-target=opencl",
+                          GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstHarness *ref =
       harness("posepaf model=mobilenet-v2-small", GST_VIDEO_FORMAT_BGR, g_p3.cols, g_p3.rows);
   GstBuffer *out = gst_harness_push_and_pull(h, frame_buffer(g_p3, GST_VIDEO_FORMAT_BGR));
@@ -867,6 +867,78 @@ GST_START_TEST(test_qos_drops_late_frames) {
 }
 GST_END_TEST;
 
+// dnn-target is the OpenCV DNN target; device, its old name, is a deprecated
+// alias for one release: both names read and write the same value, the old
+// one is flagged deprecated, and a launch line that uses it still runs.
+GST_START_TEST(test_dnn_target_and_deprecated_device_alias) {
+  GstElement *paf = gst_element_factory_make("posepaf", nullptr);
+  GParamSpec *target = g_object_class_find_property(G_OBJECT_GET_CLASS(paf), "dnn-target");
+  GParamSpec *device = g_object_class_find_property(G_OBJECT_GET_CLASS(paf), "device");
+  fail_unless(target && device);
+  fail_unless(!(target->flags & G_PARAM_DEPRECATED));
+  fail_unless(device->flags & G_PARAM_DEPRECATED);
+  fail_unless_equals_int(device->value_type, target->value_type);
+  auto nick_of = [paf](const char *prop) {
+    gint v = -1;
+    g_object_get(paf, prop, &v, nullptr);
+    GEnumClass *k = G_ENUM_CLASS(
+        g_type_class_peek(g_object_class_find_property(G_OBJECT_GET_CLASS(paf), prop)->value_type));
+    GEnumValue *e = g_enum_get_value(k, v);
+    return std::string(e ? e->value_nick : "?");
+  };
+  fail_unless_equals_string(nick_of("dnn-target").c_str(), "cpu");
+  gst_util_set_object_arg(G_OBJECT(paf), "dnn-target", "opencl");
+  fail_unless_equals_string(nick_of("device").c_str(), "opencl");
+  gst_util_set_object_arg(G_OBJECT(paf), "device", "cpu");
+  fail_unless_equals_string(nick_of("dnn-target").c_str(), "cpu");
+  gst_util_set_object_arg(G_OBJECT(paf), "device", "opencl");
+  fail_unless_equals_string(nick_of("dnn-target").c_str(), "opencl");
+  gst_object_unref(paf);
+
+  // The old name in a launch line: parsed onto dnn-target, and the pipeline
+  // runs (cpu, so that no OpenCL device is needed) with a tensor on each frame.
+  const std::string line =
+      "videotestsrc num-buffers=2 ! video/x-raw,width=64,height=48 ! "
+      "posepaf name=p model-file=" +
+      tiny_caffe() + " device=cpu ! fakesink name=s signal-handoffs=true";
+  GError *err = nullptr;
+  GstElement *pipe = gst_parse_launch(line.c_str(), &err);
+  fail_unless(pipe && !err, "%s", err ? err->message : line.c_str());
+  GstElement *p = gst_bin_get_by_name(GST_BIN(pipe), "p");
+  GstElement *sink = gst_bin_get_by_name(GST_BIN(pipe), "s");
+  guint with_tensor = 0;
+  g_signal_connect(sink, "handoff",
+                   G_CALLBACK(+[](GstElement *, GstBuffer *b, GstPad *, gpointer n) {
+                     if (gst_buffer_get_pose_tensor_meta(b)) ++*static_cast<guint *>(n);
+                   }),
+                   &with_tensor);
+  gint target_value = -1;
+  g_object_get(p, "dnn-target", &target_value, nullptr);
+  fail_unless_equals_int(target_value, 0);  // cpu
+  fail_unless_equals_int(gst_element_set_state(pipe, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE,
+                         FALSE);
+  GstBus *bus = gst_element_get_bus(pipe);
+  GstMessage *msg = gst_bus_timed_pop_filtered(
+      bus, 60 * GST_SECOND, static_cast<GstMessageType>(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  fail_unless(msg && GST_MESSAGE_TYPE(msg) == GST_MESSAGE_EOS, "no EOS for '%s'", line.c_str());
+  fail_unless_equals_int(with_tensor, 2);
+  gst_message_unref(msg);
+  gst_object_unref(bus);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(p);
+  gst_object_unref(sink);
+  gst_object_unref(pipe);
+
+  // A launch line with the old name and opencl reads back opencl on the new one.
+  GstElement *parsed = gst_parse_launch("posepaf device=opencl", &err);
+  fail_unless(parsed && !err);
+  gint v = -1;
+  g_object_get(parsed, "dnn-target", &v, nullptr);
+  fail_unless_equals_int(v, 1);  // opencl
+  gst_object_unref(parsed);
+}
+GST_END_TEST;
+
 // The cases that need neither the model nor ../shared/data.
 static void add_tiny_cases(Suite *s) {
   TCase *tc = tcase_create("tiny");
@@ -876,6 +948,7 @@ static void add_tiny_cases(Suite *s) {
   tcase_add_test(tc, test_errors_fail_the_state_change);
   tcase_add_test(tc, test_latency_query_adds_inference_time);
   tcase_add_test(tc, test_short_buffer_is_an_error);
+  tcase_add_test(tc, test_dnn_target_and_deprecated_device_alias);
 }
 
 // The cases on the default model and the shared images.
