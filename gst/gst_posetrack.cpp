@@ -243,16 +243,21 @@ static bool grey_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *gr
       const int r = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_R);
       const int g = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_G);
       const int b = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_B);
-      grey->create(h, w, CV_8UC1);
-      const auto *data = static_cast<const uint8_t *>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0));
-      const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
-      for (int y = 0; y < h; ++y) {
-        const uint8_t *row = data + static_cast<ptrdiff_t>(y) * stride;
-        uint8_t *out = grey->ptr<uint8_t>(y);
-        // BT.601 luma weights in 1/256.
-        for (int x = 0; x < w; ++x, row += pstride)
-          out[x] = static_cast<uint8_t>((77 * row[r] + 150 * row[g] + 29 * row[b]) >> 8);
-      }
+      const cv::Mat packed(h, w, CV_8UC(pstride), GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+                           static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0)));
+      // BT.601 luma in 1/256 (77 R + 150 G + 29 B) >> 8, by cv::transform: the
+      // weight of each colour at its byte (0 for padding, so every packed
+      // order converts in one call) and an offset that turns transform's
+      // rounding into that truncation, so the grey image (and the flow on it)
+      // is the same, bit for bit, as this element's own loop gave.
+      // cv::cvtColor rounds (its weights differ in the last bit): on BGRx
+      // video that moved predicted keypoints on about half the skipped frames.
+      cv::Mat weights = cv::Mat::zeros(1, pstride + 1, CV_32F);
+      weights.at<float>(0, r) = 77.f / 256.f;
+      weights.at<float>(0, g) = 150.f / 256.f;
+      weights.at<float>(0, b) = 29.f / 256.f;
+      weights.at<float>(0, pstride) = -0.5f + 1.f / 512.f;
+      cv::transform(packed, *grey, weights);
     }
   }
   gst_video_frame_unmap(&frame);

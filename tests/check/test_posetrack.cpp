@@ -14,6 +14,7 @@
 #include <glib/gstdio.h>
 #include <gst/check/gstcheck.h>
 #include <gst/check/gstharness.h>
+#include <gst/video/video.h>
 #include <gst/pose/pose_json.h>
 #include <gst/pose/pose_meta.h>
 #include <gst/pose/pose_tensor_meta.h>
@@ -155,12 +156,10 @@ GST_START_TEST(test_predicted_frames) {
 }
 GST_END_TEST;
 
-// Optical flow on skipped frames: a textured frame whose texture moves right
-// for the inferred frames and then back on the skipped one. The motion model
-// carries the person on (wrong here), the flow follows the pixels.
-GST_START_TEST(test_optical_flow_follows_pixels) {
-  // Smoothed noise, wider than the frame; frame f shows it from offset(f).
-  const int kTexW = kWidth + 64;
+// Smoothed noise, 64 px wider than the frame (texture_width() columns).
+int texture_width() { return kWidth + 64; }
+std::vector<guint8> smoothed_texture() {
+  const int kTexW = texture_width();
   std::vector<guint8> texture(static_cast<size_t>(kTexW) * kHeight);
   guint32 state = 12345;
   for (guint8 &v : texture) v = static_cast<guint8>((state = state * 1664525u + 1013904223u) >> 24);
@@ -181,39 +180,88 @@ GST_START_TEST(test_optical_flow_follows_pixels) {
       }
     texture.swap(out);
   }
-  // Content moves right 4 px a frame on frames 0..4, then back 8 px on frame 5.
+  return texture;
+}
+
+// The texture moving right 4 px a frame on frames 0..4, then back 8 px on
+// frame 5, with one person detected on the even frames (odd ones stale), in
+// `format`: GRAY8, or a packed 8-bit RGB order of `bpp` bytes whose colour
+// bytes all hold the texture value (its grey under any luma weights summing
+// to 1) and whose padding is 0. Returns keypoint 0's x on frame 5 as
+// posetrack predict-with=`with` places it.
+float frame5_x(const char *format, int bpp, const char *with) {
+  const std::vector<guint8> texture = smoothed_texture();
+  const int kTexW = texture_width();
   auto shift = [](int f) { return f <= 4 ? 4 * f : 16 - 8 * (f - 4); };
+  GstVideoInfo info;
+  gst_video_info_set_format(&info, gst_video_format_from_string(format), kWidth, kHeight);
   auto frame = [&](int f, bool stale) {
     const int detected_at = f - f % 2;
     GstBuffer *buf = make_buffer(f, {{100.f + shift(detected_at), 100}}, true, stale);
-    GstMapInfo map;
-    fail_unless(gst_buffer_map(buf, &map, GST_MAP_WRITE));
+    gst_buffer_replace_all_memory(buf, gst_allocator_alloc(nullptr, info.size, nullptr));
+    GstVideoFrame vf;
+    fail_unless(gst_video_frame_map(&vf, &info, buf, GST_MAP_WRITE));
+    auto *data = static_cast<guint8 *>(GST_VIDEO_FRAME_PLANE_DATA(&vf, 0));
+    const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&vf, 0);
+    const bool grey = GST_VIDEO_FRAME_N_COMPONENTS(&vf) == 1;
+    const int offsets[] = {GST_VIDEO_FRAME_COMP_OFFSET(&vf, GST_VIDEO_COMP_R),
+                           GST_VIDEO_FRAME_COMP_OFFSET(&vf, GST_VIDEO_COMP_G),
+                           GST_VIDEO_FRAME_COMP_OFFSET(&vf, GST_VIDEO_COMP_B)};
     // Pixel x of the frame shows texture column x - shift + 32.
-    for (int y = 0; y < kHeight; ++y)
-      for (int x = 0; x < kWidth; ++x)
-        map.data[static_cast<size_t>(y) * kWidth + x] =
-            texture[static_cast<size_t>(y) * kTexW + (x - shift(f) + 32)];
-    gst_buffer_unmap(buf, &map);
+    for (int y = 0; y < kHeight; ++y) {
+      guint8 *row = data + static_cast<ptrdiff_t>(y) * stride;
+      memset(row, 0, static_cast<size_t>(kWidth) * bpp);
+      for (int x = 0; x < kWidth; ++x) {
+        const guint8 v = texture[static_cast<size_t>(y) * kTexW + (x - shift(f) + 32)];
+        if (grey)
+          row[x] = v;
+        else
+          for (int c : offsets) row[x * bpp + c] = v;
+      }
+    }
+    gst_video_frame_unmap(&vf);
     return buf;
   };
-  for (const char *with : {"optical-flow", "motion"}) {
-    GstHarness *h = new_harness((std::string("predict-with=") + with).c_str());
-    float x5 = 0;
-    for (int f = 0; f <= 5; ++f) {
-      GstBuffer *out = gst_harness_push_and_pull(h, frame(f, f % 2 == 1));
-      GstPoseMeta *meta = gst_buffer_get_pose_meta(out);
-      fail_unless_equals_int(gst_pose_meta_get_n_people(meta), 1);
-      GstPoseKeypoint kp;
-      gst_pose_meta_get_keypoint(meta, 0, 0, &kp);
-      if (f == 5) x5 = kp.x;
-      gst_buffer_unref(out);
-    }
-    // Frame 5: detected at 116 on frame 4, the content is at 108 now.
-    if (std::string(with) == "optical-flow")
-      fail_unless(std::fabs(x5 - 108.f) < 1.f, "optical flow: x %f", x5);
-    else
-      fail_unless(x5 > 116.f, "motion model: x %f", x5);
-    gst_harness_teardown(h);
+  GstHarness *h = gst_harness_new_parse((std::string("posetrack predict-with=") + with).c_str());
+  const std::string caps = std::string("video/x-raw,format=") + format +
+                           ",width=" + std::to_string(kWidth) +
+                           ",height=" + std::to_string(kHeight) + ",framerate=30/1";
+  gst_harness_set_src_caps_str(h, caps.c_str());
+  float x5 = 0;
+  for (int f = 0; f <= 5; ++f) {
+    GstBuffer *out = gst_harness_push_and_pull(h, frame(f, f % 2 == 1));
+    GstPoseMeta *meta = gst_buffer_get_pose_meta(out);
+    fail_unless_equals_int(gst_pose_meta_get_n_people(meta), 1);
+    GstPoseKeypoint kp;
+    gst_pose_meta_get_keypoint(meta, 0, 0, &kp);
+    if (f == 5) x5 = kp.x;
+    gst_buffer_unref(out);
+  }
+  gst_harness_teardown(h);
+  return x5;
+}
+
+// Optical flow on skipped frames: a textured frame whose texture moves right
+// for the inferred frames and then back on the skipped one. The motion model
+// carries the person on (wrong here), the flow follows the pixels.
+GST_START_TEST(test_optical_flow_follows_pixels) {
+  // Frame 5: detected at 116 on frame 4, the content is at 108 now.
+  const float flow = frame5_x("GRAY8", 1, "optical-flow");
+  fail_unless(std::fabs(flow - 108.f) < 1.f, "optical flow: x %f", flow);
+  const float motion = frame5_x("GRAY8", 1, "motion");
+  fail_unless(motion > 116.f, "motion model: x %f", motion);
+}
+GST_END_TEST;
+
+// The flow on packed RGB frames (posetrack's grey image by cv::cvtColor, or
+// reordered first for xRGB) gives what it gives on the same grey frame.
+GST_START_TEST(test_optical_flow_on_packed_rgb) {
+  const float on_grey = frame5_x("GRAY8", 1, "optical-flow");
+  for (const auto &f :
+       {std::make_pair("RGB", 3), std::make_pair("BGRx", 4), std::make_pair("xRGB", 4)}) {
+    const float x = frame5_x(f.first, f.second, "optical-flow");
+    fail_unless(std::fabs(x - 108.f) < 1.f, "%s: optical flow x %f", f.first, x);
+    fail_unless(std::fabs(x - on_grey) < 1e-3f, "%s: x %f, on GRAY8 %f", f.first, x, on_grey);
   }
 }
 GST_END_TEST;
@@ -488,6 +536,7 @@ static Suite *posetrack_suite(bool real) {
   tcase_add_test(tc, test_new_people_new_ids_never_reused);
   tcase_add_test(tc, test_predicted_frames);
   tcase_add_test(tc, test_optical_flow_follows_pixels);
+  tcase_add_test(tc, test_optical_flow_on_packed_rgb);
   tcase_add_test(tc, test_predict_off_keeps_stale_poses);
   tcase_add_test(tc, test_smoothing_keeps_raw);
   tcase_add_test(tc, test_tentative_tracks_untracked);
