@@ -1342,6 +1342,9 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   // A shared instance's other streams go on: only this element's frames are
   // cancelled, and the network is freed with its last element.
   if (priv->pool && priv->stream) priv->pool->cancel_waiting(priv->stream);
+  // change_state stopped the output task already; stopped again here in case
+  // a frame that was being submitted then started it anew.
+  priv->frames.stop_output();
   priv->frames.discard();
   priv->release_network();
   priv->forget_last();

@@ -30,9 +30,16 @@ GstBuffer *PosePafPendingFrame::take_buffer() {
 }
 
 PosePafFrameQueue::PosePafFrameQueue(GstPad *srcpad, Finish finish)
-    : srcpad_(srcpad), finish_(std::move(finish)) {}
+    : srcpad_(GST_PAD(gst_object_ref(srcpad))), finish_(std::move(finish)) {}
 
-PosePafFrameQueue::~PosePafFrameQueue() { discard(); }
+// No task may outlive the queue it reads: stopped (and joined) here too, on
+// the pad this queue holds a reference to (the element's pads are gone by
+// finalize).
+PosePafFrameQueue::~PosePafFrameQueue() {
+  stop_output();
+  discard();
+  gst_object_unref(srcpad_);
+}
 
 GstFlowReturn PosePafFrameQueue::wait_for_room(size_t room) {
   std::unique_lock<std::mutex> l(lock_);

@@ -55,7 +55,7 @@ class PosePafFrameQueue {
   // callback said why), anything else pauses the task with that flow.
   using Finish = std::function<GstFlowReturn(PosePafPendingFrame *)>;
 
-  // `srcpad` (not owned) outlives the queue: the element's source pad.
+  // `srcpad`: the element's source pad (a reference is kept).
   PosePafFrameQueue(GstPad *srcpad, Finish finish);
   ~PosePafFrameQueue();
   PosePafFrameQueue(const PosePafFrameQueue &) = delete;
