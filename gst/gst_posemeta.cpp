@@ -1,22 +1,23 @@
-/* gst-pose: posemeta, exports and imports GstPoseMeta as JSON.
+/* gst-pose: posemeta, writes each frame's GstPoseMeta somewhere.
  * SPDX-License-Identifier: LGPL-2.1-or-later
  */
 /**
  * SECTION:element-posemeta
  * @title: posemeta
  *
- * Writes the #GstPoseMeta of each frame as JSON, posts it on the bus, or reads
- * saved keypoints back onto the frames. Video passes through untouched.
+ * Writes the #GstPoseMeta of each frame as JSON (a file, OpenPose files, an
+ * MQTT broker) and posts it on the bus. Video passes through untouched. Reading
+ * saved keypoints back onto frames is the poseimport element's job.
  *
- * #GstPoseMetaElement:mode=export (default) writes one JSON object per frame
- * to #GstPoseMetaElement:location: with format=json one line per frame into a
+ * posemeta writes one JSON object per frame
+ * to #GstPosemeta:location: with format=json one line per frame into a
  * file (`-` is stdout), the gst-pose schema of docs/METADATA.md; with
  * format=openpose one OpenPose `--write_json` file per frame into the
  * directory `location` (created if missing), named as OpenPose names them:
  * `<image>_keypoints.json` for a still image, `<video>_<12-digit
  * frame>_keypoints.json` for a video file, `<12-digit frame>_keypoints.json`
- * for a stream (#GstPoseMetaElement:keypoint-scale and
- * #GstPoseMetaElement:part-candidates are OpenPose's --keypoint_scale and
+ * for a stream (#GstPosemeta:keypoint-scale and
+ * #GstPosemeta:part-candidates are OpenPose's --keypoint_scale and
  * --part_candidates). A frame without a #GstPoseMeta is written with an empty people
  * list. Without a location nothing is written (useful with post-messages).
  * The file is opened in start() (an unwritable location fails the state
@@ -24,32 +25,25 @@
  *
  * With a location `mqtt://[user[:password]@]host[:port]/topic` (`mqtts://` for
  * TLS) each frame's message is published to an MQTT broker instead (the topic's
- * `{source}` is #GstPoseMetaElement:source), from a network thread that never
- * holds up the stream: a bounded queue (#GstPoseMetaElement:max-queued,
- * #GstPoseMetaElement:queue-full), reconnection with backoff, QoS 1 messages
+ * `{source}` is #GstPosemeta:source), from a network thread that never
+ * holds up the stream: a bounded queue (#GstPosemeta:max-queued,
+ * #GstPosemeta:queue-full), reconnection with backoff, QoS 1 messages
  * resent until acknowledged, EOS held until the queue is delivered (at most
- * #GstPoseMetaElement:flush-timeout). docs/METADATA.md, section MQTT.
+ * #GstPosemeta:flush-timeout). docs/METADATA.md, section MQTT.
  *
  * Every message (file line, MQTT payload, bus `json`) is the same gst-pose/1
  * object: `schema`, `source`, wall-clock `timestamp`, then the frame.
  *
- * #GstPoseMetaElement:mode=import reads such a JSON-lines file (the whole file
- * in start(), so a malformed line fails at once, with its line number; a
- * binary or empty file is an error too, and a last line cut off without a
- * newline is a warning, the frames before it still attach), or a
- * directory of OpenPose files (any `*_keypoints.json` whose name ends in a
- * 12-digit frame number), and attaches a #GstPoseMeta to the frame with the
- * same index, counted from 0 at the first buffer after start. A meta already on
- * the buffer is replaced. Coordinates are rescaled when the stored frame size
- * differs from the video's; OpenPose files carry no size, so theirs are taken
- * to be in the video's pixels.
+ * #GstPosemeta:mode=import is deprecated and goes in the next release: it
+ * still reads keypoints back as poseimport does (with a warning naming
+ * poseimport), for launch lines written before poseimport existed.
  *
  * Frames are counted from 0 at the first buffer after start(); seeks and
  * flushes do not reset the count.
  *
  * ## Bus messages
- * With #GstPoseMetaElement:post-messages=true, an element message named
- * `pose` per frame (both modes; in import mode it describes what was attached)
+ * With #GstPosemeta:post-messages=true, an element message named
+ * `pose` per frame (put after poseimport, it describes what was attached)
  * with the fields:
  *
  * - `frame` (guint64): the frame index
@@ -65,7 +59,7 @@
  *   pose posetrack predicted on a frame the network skipped) and `keypoints` (GstValueArray of gfloat: x, y, confidence per layout
  *   keypoint, 0, 0, 0 for a missing one)
  *
- * Metadata read: #GstPoseMeta (export). Written: #GstPoseMeta (import).
+ * Metadata read: #GstPoseMeta.
  *
  * ## Example launch lines
  * |[
@@ -84,11 +78,9 @@
 
 #include <glib/gstdio.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -99,13 +91,13 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/parse/parse.h"
-#include "pose/io/regular_file.h"
 #include "pose_tensor_glue.h"
+#include "pose_import_frames.h"
 #include "posemeta_mqtt.h"
 
 // Shared with posemeta_mqtt.cpp.
-GST_DEBUG_CATEGORY(gst_pose_meta_element_debug);
-#define GST_CAT_DEFAULT gst_pose_meta_element_debug
+GST_DEBUG_CATEGORY(gst_pose_meta_export_debug);
+#define GST_CAT_DEFAULT gst_pose_meta_export_debug
 
 /* --- enums --------------------------------------------------------------- */
 
@@ -113,21 +105,12 @@ GST_DEBUG_CATEGORY(gst_pose_meta_element_debug);
  * GstPoseMetaMode:
  * @GST_POSE_META_MODE_EXPORT: write each frame's meta (file, directory, bus)
  * @GST_POSE_META_MODE_IMPORT: read keypoints and attach them to the frames
+ *   (deprecated: the poseimport element)
  */
 typedef enum {
   GST_POSE_META_MODE_EXPORT = 0,
   GST_POSE_META_MODE_IMPORT = 1,
 } GstPoseMetaMode;
-
-/**
- * GstPoseMetaFormat:
- * @GST_POSE_META_FORMAT_JSON: gst-pose JSON lines, one object per frame
- * @GST_POSE_META_FORMAT_OPENPOSE: OpenPose --write_json, one file per frame
- */
-typedef enum {
-  GST_POSE_META_FORMAT_JSON = 0,
-  GST_POSE_META_FORMAT_OPENPOSE = 1,
-} GstPoseMetaFormat;
 
 static GType gst_pose_meta_keypoint_scale_get_type(void) {
   static gsize id = 0;
@@ -152,17 +135,6 @@ static GType gst_pose_meta_mode_get_type(void) {
       {0, nullptr, nullptr}};
   if (g_once_init_enter(&id))
     g_once_init_leave(&id, g_enum_register_static("GstPoseMetaMode", values));
-  return static_cast<GType>(id);
-}
-
-static GType gst_pose_meta_format_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_FORMAT_JSON, "gst-pose JSON lines (one object per frame)", "json"},
-      {GST_POSE_META_FORMAT_OPENPOSE, "OpenPose --write_json (one file per frame)", "openpose"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaFormat", values));
   return static_cast<GType>(id);
 }
 
@@ -196,9 +168,6 @@ enum {
 
 namespace {
 
-constexpr const char *kKeypointsSuffix = "_keypoints.json";
-constexpr size_t kFrameDigits = 12;
-
 struct Settings {
   GstPoseMetaMode mode = DEFAULT_MODE;
   GstPoseMetaFormat format = DEFAULT_FORMAT;
@@ -217,7 +186,7 @@ struct Settings {
 
 }  // namespace
 
-struct GstPoseMetaElementPrivate {
+struct GstPoseMetaExportPrivate {
   std::mutex lock;  // guards settings
   Settings settings;
 
@@ -231,8 +200,8 @@ struct GstPoseMetaElementPrivate {
   guint64 last_source_frame = 0;
   GstVideoInfo info;
   bool have_info = false;
-  // Imported frames: a holder buffer per frame index carrying the meta.
-  std::map<guint64, GstBuffer *> imported;
+  // mode=import (deprecated, poseimport's job): the frames read in start().
+  PoseImportFrames imported{gst_pose_meta_export_debug};
   std::string source;  // resolved in start()
   // OpenPose export names: the input file (upstream URI query), once per stream.
   bool input_known = false;
@@ -241,217 +210,58 @@ struct GstPoseMetaElementPrivate {
   bool warned_no_tensor = false;
   std::unique_ptr<PoseMetaMqtt> mqtt;  // location mqtt://...
 
-  explicit GstPoseMetaElementPrivate(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
+  explicit GstPoseMetaExportPrivate(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
     gst_video_info_init(&info);
   }
-  ~GstPoseMetaElementPrivate() { clear_imported(); }
-  void clear_imported() {
-    for (auto &kv : imported) gst_buffer_unref(kv.second);
-    imported.clear();
-  }
 };
 
-G_DECLARE_FINAL_TYPE(GstPoseMetaElement, gst_pose_meta_element, GST, POSE_META_ELEMENT,
+G_DECLARE_FINAL_TYPE(GstPoseMetaExport, gst_pose_meta_export, GST, POSE_META_EXPORT,
                      GstBaseTransform)
 
-struct _GstPoseMetaElement {
+struct _GstPoseMetaExport {
   GstBaseTransform parent;
-  GstPoseMetaElementPrivate *priv;
+  GstPoseMetaExportPrivate *priv;
 };
-// The GType is named "GstPosemeta" (not "GstPoseMetaElement", nor
-// "GstPoseMeta", which gst_meta_register() already took for the meta) so that
-// GStreamer's default instance names are posemeta0, posemeta1, ... like the
-// factory name; the C names stay as they are.
-typedef GstPoseMetaElement GstPosemeta;
-typedef GstPoseMetaElementClass GstPosemetaClass;
-G_DEFINE_TYPE(GstPosemeta, gst_pose_meta_element, GST_TYPE_BASE_TRANSFORM)
-GST_ELEMENT_REGISTER_DEFINE(posemeta, "posemeta", GST_RANK_NONE, gst_pose_meta_element_get_type());
+// The GType is named "GstPosemeta", after the factory, not after the C type:
+// GstObject derives default instance names from the type name, so they stay
+// posemeta0, posemeta1, ... and the default "source" stays
+// "<pipeline>.posemeta0". ("GstPoseMeta" is the meta's, and G_DEFINE_TYPE
+// would take the C name, hence the registration by hand.)
+static gpointer gst_pose_meta_export_parent_class = nullptr;
+static void gst_pose_meta_export_init(GstPoseMetaExport *self);
+static void gst_pose_meta_export_class_init(GstPoseMetaExportClass *klass);
+
+static void gst_pose_meta_export_class_intern_init(gpointer klass, gpointer /*data*/) {
+  gst_pose_meta_export_parent_class = g_type_class_peek_parent(klass);
+  gst_pose_meta_export_class_init(static_cast<GstPoseMetaExportClass *>(klass));
+}
+
+static void gst_pose_meta_export_instance_init(GTypeInstance *instance, gpointer /*klass*/) {
+  gst_pose_meta_export_init(reinterpret_cast<GstPoseMetaExport *>(instance));
+}
+
+GType gst_pose_meta_export_get_type(void) {
+  static gsize id = 0;
+  if (g_once_init_enter(&id)) {
+    const GType type = g_type_register_static_simple(
+        GST_TYPE_BASE_TRANSFORM, g_intern_static_string("GstPosemeta"),
+        sizeof(GstPoseMetaExportClass), gst_pose_meta_export_class_intern_init,
+        sizeof(GstPoseMetaExport), gst_pose_meta_export_instance_init, static_cast<GTypeFlags>(0));
+    g_once_init_leave(&id, type);
+  }
+  return static_cast<GType>(id);
+}
+GST_ELEMENT_REGISTER_DEFINE(posemeta, "posemeta", GST_RANK_NONE, gst_pose_meta_export_get_type());
 
 static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
     "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
     "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS("video/x-raw(ANY)"));
 
-/* --- import --------------------------------------------------------------- */
-
-static bool import_json_lines(GstPoseMetaElement *self, const Settings &s) {
-  GstPoseMetaElementPrivate *priv = self->priv;
-  // Only a regular file, opened without blocking: a FIFO at location would
-  // hold start() (and the state change) forever.
-  std::string text, why;
-  if (!pose::read_regular_file(s.location, &text, &why)) {
-    GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ,
-                      ("Could not read pose metadata file: %s", why.c_str()),
-                      ("posemeta mode=import reads a JSON-lines file that mode=export wrote"));
-    return false;
-  }
-  const gsize length = text.size();
-  gchar *contents = static_cast<gchar *>(g_malloc(length + 1));
-  std::memcpy(contents, text.data(), length);
-  contents[length] = '\0';
-  GError *err = nullptr;
-  // Not a text file at all (a video given by mistake): say so, with the line
-  // of the first NUL byte, instead of reading up to it.
-  if (const void *nul = std::memchr(contents, '\0', length)) {
-    const gchar *end = static_cast<const gchar *>(nul);
-    guint line_of_nul = 1;
-    for (const gchar *c = contents; c < end; ++c) line_of_nul += *c == '\n';
-    GST_ELEMENT_ERROR(self, STREAM, WRONG_TYPE,
-                      ("\"%s\" is not a JSON-lines file", s.location.c_str()),
-                      ("line %u holds a NUL byte (binary data); posemeta mode=import reads the "
-                       "JSON lines that mode=export writes",
-                       line_of_nul));
-    g_free(contents);
-    return false;
-  }
-  // A file that ends without a newline may have been cut mid-line (the writer
-  // killed, the disk full): that last line is reported and skipped, the frames
-  // before it still attach.
-  const bool ends_mid_line = length > 0 && contents[length - 1] != '\n';
-  gchar **lines = g_strsplit(contents, "\n", -1);
-  g_free(contents);
-  const guint n_lines = g_strv_length(lines);
-  bool ok = true, cut_off = false;
-  for (guint i = 0; lines[i] && ok; ++i) {
-    const gchar *line = g_strstrip(lines[i]);
-    if (!*line) continue;  // blank lines (and the final newline) are fine
-    GstBuffer *holder = gst_buffer_new();
-    guint64 frame = 0;
-    if (!gst_buffer_add_pose_meta_from_json(holder, line, i + 1, &frame, nullptr, &err)) {
-      gst_buffer_unref(holder);
-      if (ends_mid_line && i + 1 == n_lines && err->code == GST_POSE_JSON_ERROR_SYNTAX) {
-        GST_ELEMENT_WARNING(
-            self, STREAM, DECODE,
-            ("The last line of \"%s\" is cut off; it is skipped", s.location.c_str()),
-            ("%s (the file ends without a newline); the %zu frames before it "
-             "are attached",
-             err->message, priv->imported.size()));
-        g_clear_error(&err);
-        cut_off = true;
-        break;
-      }
-      GST_ELEMENT_ERROR(self, STREAM, DECODE,
-                        ("Malformed pose JSON in \"%s\": %s", s.location.c_str(), err->message),
-                        (nullptr));
-      g_clear_error(&err);
-      ok = false;
-      break;
-    }
-    auto it = priv->imported.find(frame);
-    if (it != priv->imported.end()) {
-      GST_WARNING_OBJECT(self, "line %u: frame %" G_GUINT64_FORMAT " repeated, keeping the last",
-                         i + 1, frame);
-      gst_buffer_unref(it->second);
-    }
-    priv->imported[frame] = holder;
-  }
-  if (ok && priv->imported.empty()) {
-    GST_ELEMENT_ERROR(self, STREAM, DECODE, ("\"%s\" holds no pose frames", s.location.c_str()),
-                      ("the file is %s; posemeta mode=import reads the JSON lines (one frame per "
-                       "line) that mode=export writes",
-                       length == 0 ? "empty"
-                       : cut_off   ? "one line, cut off"
-                                   : "blank"));
-    ok = false;
-  }
-  g_strfreev(lines);
-  GST_INFO_OBJECT(self, "read %zu frames from %s", priv->imported.size(), s.location.c_str());
-  return ok;
-}
-
-// Frame index of an OpenPose file name "<anything><12 digits>_keypoints.json".
-static bool openpose_frame_of(const char *name, guint64 *frame) {
-  const size_t len = std::strlen(name), suffix = std::strlen(kKeypointsSuffix);
-  if (len < suffix + kFrameDigits || std::strcmp(name + len - suffix, kKeypointsSuffix) != 0)
-    return false;
-  const char *digits = name + len - suffix - kFrameDigits;
-  for (size_t i = 0; i < kFrameDigits; ++i)
-    if (!g_ascii_isdigit(digits[i])) return false;
-  *frame = g_ascii_strtoull(std::string(digits, kFrameDigits).c_str(), nullptr, 10);
-  return true;
-}
-
-static bool import_openpose_dir(GstPoseMetaElement *self, const Settings &s) {
-  GstPoseMetaElementPrivate *priv = self->priv;
-  GError *err = nullptr;
-  GDir *dir = g_dir_open(s.location.c_str(), 0, &err);
-  if (!dir) {
-    GST_ELEMENT_ERROR(
-        self, RESOURCE, OPEN_READ,
-        ("Could not open OpenPose JSON directory \"%s\": %s", s.location.c_str(), err->message),
-        (nullptr));
-    g_error_free(err);
-    return false;
-  }
-  // Names with a frame number ("[video_]000000000042_keypoints.json") give
-  // their frame; without any, the "<image>_keypoints.json" files of an image
-  // export count as frames 0, 1, ... in name order (OpenPose's image_dir order).
-  std::vector<std::pair<guint64, std::string>> files;
-  std::vector<std::string> unnumbered;
-  guint n_entries = 0;
-  while (const gchar *name = g_dir_read_name(dir)) {
-    ++n_entries;
-    guint64 frame = 0;
-    if (openpose_frame_of(name, &frame))
-      files.emplace_back(frame, name);
-    else if (g_str_has_suffix(name, kKeypointsSuffix))
-      unnumbered.emplace_back(name);
-  }
-  g_dir_close(dir);
-  if (files.empty()) {
-    std::sort(unnumbered.begin(), unnumbered.end());
-    for (size_t i = 0; i < unnumbered.size(); ++i) files.emplace_back(i, unnumbered[i]);
-  }
-  // Nothing to import is an error, as an empty JSON-lines file is: a run that
-  // attaches no people because of a wrong folder must not look like success.
-  if (files.empty()) {
-    GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND,
-                      ("No OpenPose keypoint files in \"%s\"", s.location.c_str()),
-                      ("the folder %s; posemeta format=openpose mode=import reads the "
-                       "*_keypoints.json files that OpenPose --write_json (or posemeta "
-                       "format=openpose mode=export) writes",
-                       n_entries == 0 ? "is empty" : "holds no file named *_keypoints.json"));
-    return false;
-  }
-  bool ok = true;
-  for (const auto &[frame, name] : files) {
-    gchar *path = g_build_filename(s.location.c_str(), name.c_str(), nullptr);
-    std::string contents, why;
-    GstBuffer *holder = gst_buffer_new();
-    // Only regular files, opened without blocking: a FIFO named like a
-    // keypoints file would hold start() forever. Width and height 0: filled
-    // in from the video when attached.
-    if (!pose::read_regular_file(path, &contents, &why)) {
-      GST_ELEMENT_ERROR(
-          self, RESOURCE, OPEN_READ, ("Could not read OpenPose JSON file: %s", why.c_str()),
-          ("every *_keypoints.json in \"%s\" must be a regular file", s.location.c_str()));
-      gst_buffer_unref(holder);
-      ok = false;
-    } else if (!gst_buffer_add_pose_meta_from_openpose_json(holder, contents.c_str(), nullptr, 0, 0,
-                                                            &err)) {
-      GST_ELEMENT_ERROR(self, STREAM, DECODE,
-                        ("Could not read OpenPose JSON file \"%s\": %s", path, err->message),
-                        (nullptr));
-      g_clear_error(&err);
-      gst_buffer_unref(holder);
-      ok = false;
-    } else {
-      auto it = priv->imported.find(frame);
-      if (it != priv->imported.end()) gst_buffer_unref(it->second);
-      priv->imported[frame] = holder;
-    }
-    g_free(path);
-    if (!ok) break;
-  }
-  GST_INFO_OBJECT(self, "read %zu OpenPose files from %s", priv->imported.size(),
-                  s.location.c_str());
-  return ok;
-}
-
 /* --- export --------------------------------------------------------------- */
 
-static bool open_export(GstPoseMetaElement *self, const Settings &s) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+static bool open_export(GstPoseMetaExport *self, const Settings &s) {
+  GstPoseMetaExportPrivate *priv = self->priv;
   if (s.location.empty()) return true;
   if (posemeta_is_mqtt_location(s.location)) {
     if (s.format != GST_POSE_META_FORMAT_JSON) {
@@ -488,8 +298,8 @@ static bool open_export(GstPoseMetaElement *self, const Settings &s) {
   return true;
 }
 
-static bool flush_export(GstPoseMetaElement *self) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+static bool flush_export(GstPoseMetaExport *self) {
+  GstPoseMetaExportPrivate *priv = self->priv;
   if (priv->file && fflush(priv->file) != 0) {
     GST_ELEMENT_ERROR(
         self, RESOURCE, WRITE,
@@ -503,9 +313,9 @@ static bool flush_export(GstPoseMetaElement *self) {
 // OpenPose's --part_candidates: every heatmap peak of each part, from the
 // tensor meta posepaf attached (poseparse keeps it unless drop-tensor=true),
 // found as poseparse finds them with the model's default threshold.
-static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
+static void part_candidates_of(GstPoseMetaExport *self, GstBuffer *buf,
                                std::vector<gfloat> *candidates, std::vector<guint> *counts) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+  GstPoseMetaExportPrivate *priv = self->priv;
   GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
   const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
   if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
@@ -540,8 +350,8 @@ static void part_candidates_of(GstPoseMetaElement *self, GstBuffer *buf,
 }
 
 // The input file of the stream, as OpenPose names its output after it.
-static void find_input(GstPoseMetaElement *self) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+static void find_input(GstPoseMetaExport *self) {
+  GstPoseMetaExportPrivate *priv = self->priv;
   if (priv->input_known) return;
   priv->input_known = true;
   GstQuery *query = gst_query_new_uri();
@@ -564,9 +374,9 @@ static void find_input(GstPoseMetaElement *self) {
                   priv->input_is_image ? "image" : "video");
 }
 
-static bool write_frame(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
+static bool write_frame(GstPoseMetaExport *self, GstBuffer *buf, const GstPoseMeta *meta,
                         const gchar *json_line) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+  GstPoseMetaExportPrivate *priv = self->priv;
   const Settings &s = priv->active;
   if (s.location.empty()) return true;
   if (priv->mqtt->is_open()) return priv->mqtt->publish(json_line);
@@ -634,10 +444,10 @@ static GstStructure *person_structure(const GstPoseMeta *meta, guint person) {
   return s;
 }
 
-static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const GstPoseMeta *meta,
+static void post_pose_message(GstPoseMetaExport *self, GstBuffer *buf, const GstPoseMeta *meta,
                               const gchar *json_line, const gchar *layout, guint width,
                               guint height) {
-  GstPoseMetaElementPrivate *priv = self->priv;
+  GstPoseMetaExportPrivate *priv = self->priv;
   GstBaseTransform *bt = GST_BASE_TRANSFORM(self);
   const GstClockTime pts = GST_BUFFER_PTS(buf);
   const GstClockTime rt = GST_CLOCK_TIME_IS_VALID(pts)
@@ -663,11 +473,27 @@ static void post_pose_message(GstPoseMetaElement *self, GstBuffer *buf, const Gs
   gst_element_post_message(GST_ELEMENT(self), gst_message_new_element(GST_OBJECT(self), s));
 }
 
+// Stable across runs of the same launch line: "<pipeline>.<element>".
+static std::string default_source(GstPoseMetaExport *self) {
+  auto *top = static_cast<GstObject *>(gst_object_ref(self));
+  while (GstObject *parent = gst_object_get_parent(top)) {
+    gst_object_unref(top);
+    top = parent;
+  }
+  gchar *top_name = gst_object_get_name(top);
+  gchar *own = gst_object_get_name(GST_OBJECT(self));
+  std::string source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
+  g_free(own);
+  g_free(top_name);
+  gst_object_unref(top);
+  return source;
+}
+
 /* --- GstBaseTransform vfuncs, in pipeline order ------------------------------ */
 
-static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
-  auto *self = GST_POSE_META_ELEMENT(trans);
-  GstPoseMetaElementPrivate *priv = self->priv;
+static gboolean gst_pose_meta_export_start(GstBaseTransform *trans) {
+  auto *self = GST_POSE_META_EXPORT(trans);
+  GstPoseMetaExportPrivate *priv = self->priv;
   {
     std::lock_guard<std::mutex> guard(priv->lock);
     priv->active = priv->settings;
@@ -678,51 +504,38 @@ static gboolean gst_pose_meta_element_start(GstBaseTransform *trans) {
   priv->input_known = false;
   priv->input_path.clear();
   priv->warned_no_tensor = false;
-  priv->clear_imported();
+  priv->imported.clear();
   const Settings &s = priv->active;
-  priv->source = s.source;
-  if (priv->source.empty()) {
-    // Stable across runs of the same launch line: "<pipeline>.<element>".
-    auto *top = static_cast<GstObject *>(gst_object_ref(self));
-    while (GstObject *parent = gst_object_get_parent(top)) {
-      gst_object_unref(top);
-      top = parent;
-    }
-    gchar *top_name = gst_object_get_name(top);
-    gchar *own = gst_object_get_name(GST_OBJECT(self));
-    priv->source = top == GST_OBJECT(self) ? own : std::string(top_name) + "." + own;
-    g_free(own);
-    g_free(top_name);
-    gst_object_unref(top);
-  }
+  priv->source = s.source.empty() ? default_source(self) : s.source;
   if (s.mode == GST_POSE_META_MODE_IMPORT) {
+    // Deprecated: poseimport does this now. It still works for one release,
+    // with a warning that says what to write instead.
+    GST_ELEMENT_WARNING(
+        self, LIBRARY, SETTINGS, ("posemeta mode=import is deprecated: use the poseimport element"),
+        ("write \"poseimport location=%s%s\" (and posemeta after it for bus "
+         "messages or export); mode goes away in the next release",
+         s.location.c_str(), s.format == GST_POSE_META_FORMAT_OPENPOSE ? " format=openpose" : ""));
     // Import writes metas, so buffers must be writable: no passthrough.
     gst_base_transform_set_passthrough(trans, FALSE);
-    if (s.location.empty()) {
-      GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No location set for posemeta mode=import"),
-                        ("set location to a JSON-lines file or an OpenPose JSON directory"));
-      return FALSE;
-    }
-    return s.format == GST_POSE_META_FORMAT_OPENPOSE ? import_openpose_dir(self, s)
-                                                     : import_json_lines(self, s);
+    return priv->imported.load(GST_ELEMENT(self), s.format, s.location);
   }
   gst_base_transform_set_passthrough(trans, TRUE);
   return open_export(self, s);
 }
 
-static gboolean gst_pose_meta_element_set_caps(GstBaseTransform *trans, GstCaps *incaps,
-                                               GstCaps * /*outcaps*/) {
-  auto *self = GST_POSE_META_ELEMENT(trans);
-  GstPoseMetaElementPrivate *priv = self->priv;
+static gboolean gst_pose_meta_export_set_caps(GstBaseTransform *trans, GstCaps *incaps,
+                                              GstCaps * /*outcaps*/) {
+  auto *self = GST_POSE_META_EXPORT(trans);
+  GstPoseMetaExportPrivate *priv = self->priv;
   priv->have_info = gst_video_info_from_caps(&priv->info, incaps);
   if (!priv->have_info)
     GST_WARNING_OBJECT(self, "caps without a frame size: %" GST_PTR_FORMAT, incaps);
   return TRUE;
 }
 
-static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEvent *event) {
-  auto *self = GST_POSE_META_ELEMENT(trans);
-  GstPoseMetaElementPrivate *priv = self->priv;
+static gboolean gst_pose_meta_export_sink_event(GstBaseTransform *trans, GstEvent *event) {
+  auto *self = GST_POSE_META_EXPORT(trans);
+  GstPoseMetaExportPrivate *priv = self->priv;
   // Everything written is on disk (or at the broker) before EOS travels on
   // (and reaches the application).
   if (GST_EVENT_TYPE(event) == GST_EVENT_EOS) {
@@ -732,12 +545,12 @@ static gboolean gst_pose_meta_element_sink_event(GstBaseTransform *trans, GstEve
   // A publish() waiting for room (queue-full=block) lets go on a flushing seek.
   if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_START) priv->mqtt->set_cancelled(true);
   if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) priv->mqtt->set_cancelled(false);
-  return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_element_parent_class)->sink_event(trans, event);
+  return GST_BASE_TRANSFORM_CLASS(gst_pose_meta_export_parent_class)->sink_event(trans, event);
 }
 
-static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
-  auto *self = GST_POSE_META_ELEMENT(trans);
-  GstPoseMetaElementPrivate *priv = self->priv;
+static GstFlowReturn gst_pose_meta_export_transform_ip(GstBaseTransform *trans, GstBuffer *buf) {
+  auto *self = GST_POSE_META_EXPORT(trans);
+  GstPoseMetaExportPrivate *priv = self->priv;
   bool post;
   {
     std::lock_guard<std::mutex> guard(priv->lock);
@@ -747,24 +560,10 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
   const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
   GstPoseMeta *meta = nullptr;
 
-  if (priv->active.mode == GST_POSE_META_MODE_IMPORT) {
-    auto it = priv->imported.find(priv->frame);
-    if (it != priv->imported.end()) {
-      // One meta per buffer: the imported one replaces what was there.
-      while (GstPoseMeta *old = gst_buffer_get_pose_meta(buf))
-        gst_buffer_remove_meta(buf, reinterpret_cast<GstMeta *>(old));
-      gst_buffer_copy_into(buf, it->second, GST_BUFFER_COPY_META, 0, static_cast<gsize>(-1));
-      meta = gst_buffer_get_pose_meta(buf);
-      if (meta && width > 0 && height > 0) {
-        if (gst_pose_meta_get_width(meta) == 0 || gst_pose_meta_get_height(meta) == 0)
-          gst_pose_meta_set_frame_size(meta, width, height);
-        else if (gst_pose_meta_get_width(meta) != width || gst_pose_meta_get_height(meta) != height)
-          gst_pose_meta_scale(meta, width, height);
-      }
-    }
-  } else {
+  if (priv->active.mode == GST_POSE_META_MODE_IMPORT)
+    meta = priv->imported.attach(buf, priv->frame, width, height);
+  else
     meta = gst_buffer_get_pose_meta(buf);
-  }
 
   const bool need_json =
       post || (priv->active.mode == GST_POSE_META_MODE_EXPORT && !priv->active.location.empty() &&
@@ -808,9 +607,9 @@ static GstFlowReturn gst_pose_meta_element_transform_ip(GstBaseTransform *trans,
   return ret;
 }
 
-static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
-  auto *self = GST_POSE_META_ELEMENT(trans);
-  GstPoseMetaElementPrivate *priv = self->priv;
+static gboolean gst_pose_meta_export_stop(GstBaseTransform *trans) {
+  auto *self = GST_POSE_META_EXPORT(trans);
+  GstPoseMetaExportPrivate *priv = self->priv;
   bool ok = flush_export(self);
   if (priv->file && !priv->file_is_stdout && fclose(priv->file) != 0 && ok) {
     GST_ELEMENT_ERROR(
@@ -821,25 +620,25 @@ static gboolean gst_pose_meta_element_stop(GstBaseTransform *trans) {
   }
   priv->file = nullptr;
   priv->file_is_stdout = false;
-  priv->clear_imported();
+  priv->imported.clear();
   priv->mqtt->stop();
   return ok;
 }
 
-static GstStateChangeReturn gst_pose_meta_element_change_state(GstElement *element,
-                                                               GstStateChange transition) {
-  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(element)->priv;
+static GstStateChangeReturn gst_pose_meta_export_change_state(GstElement *element,
+                                                              GstStateChange transition) {
+  GstPoseMetaExportPrivate *priv = GST_POSE_META_EXPORT(element)->priv;
   // Going down: release a streaming thread waiting for queue room, or the
   // pads could not be deactivated.
   if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) priv->mqtt->set_cancelled(true);
-  return GST_ELEMENT_CLASS(gst_pose_meta_element_parent_class)->change_state(element, transition);
+  return GST_ELEMENT_CLASS(gst_pose_meta_export_parent_class)->change_state(element, transition);
 }
 
 /* --- GObject --------------------------------------------------------------- */
 
-static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, const GValue *value,
-                                               GParamSpec *pspec) {
-  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+static void gst_pose_meta_export_set_property(GObject *object, guint prop_id, const GValue *value,
+                                              GParamSpec *pspec) {
+  GstPoseMetaExportPrivate *priv = GST_POSE_META_EXPORT(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
   Settings &s = priv->settings;
   switch (prop_id) {
@@ -884,9 +683,9 @@ static void gst_pose_meta_element_set_property(GObject *object, guint prop_id, c
   }
 }
 
-static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, GValue *value,
-                                               GParamSpec *pspec) {
-  GstPoseMetaElementPrivate *priv = GST_POSE_META_ELEMENT(object)->priv;
+static void gst_pose_meta_export_get_property(GObject *object, guint prop_id, GValue *value,
+                                              GParamSpec *pspec) {
+  GstPoseMetaExportPrivate *priv = GST_POSE_META_EXPORT(object)->priv;
   std::lock_guard<std::mutex> guard(priv->lock);
   const Settings &s = priv->settings;
   switch (prop_id) {
@@ -927,38 +726,39 @@ static void gst_pose_meta_element_get_property(GObject *object, guint prop_id, G
   }
 }
 
-static void gst_pose_meta_element_init(GstPoseMetaElement *self) {
-  self->priv = new GstPoseMetaElementPrivate(GST_ELEMENT(self));
+static void gst_pose_meta_export_init(GstPoseMetaExport *self) {
+  self->priv = new GstPoseMetaExportPrivate(GST_ELEMENT(self));
   gst_base_transform_set_in_place(GST_BASE_TRANSFORM(self), TRUE);
   gst_base_transform_set_passthrough(GST_BASE_TRANSFORM(self), TRUE);
 }
 
-static void gst_pose_meta_element_finalize(GObject *object) {
-  auto *self = GST_POSE_META_ELEMENT(object);
+static void gst_pose_meta_export_finalize(GObject *object) {
+  auto *self = GST_POSE_META_EXPORT(object);
   delete self->priv;
   self->priv = nullptr;
-  G_OBJECT_CLASS(gst_pose_meta_element_parent_class)->finalize(object);
+  G_OBJECT_CLASS(gst_pose_meta_export_parent_class)->finalize(object);
 }
 
-static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
+static void gst_pose_meta_export_class_init(GstPoseMetaExportClass *klass) {
   GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
   GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
   GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS(klass);
 
-  GST_DEBUG_CATEGORY_INIT(gst_pose_meta_element_debug, "posemeta", 0,
-                          "gst-pose metadata export/import");
+  GST_DEBUG_CATEGORY_INIT(gst_pose_meta_export_debug, "posemeta", 0, "gst-pose metadata export");
 
-  gobject_class->set_property = gst_pose_meta_element_set_property;
-  gobject_class->get_property = gst_pose_meta_element_get_property;
-  gobject_class->finalize = gst_pose_meta_element_finalize;
+  gobject_class->set_property = gst_pose_meta_export_set_property;
+  gobject_class->get_property = gst_pose_meta_export_get_property;
+  gobject_class->finalize = gst_pose_meta_export_finalize;
 
   g_object_class_install_property(
       gobject_class, PROP_MODE,
       g_param_spec_enum("mode", "Mode",
-                        "Export the metadata of each frame, or import it from location",
+                        "Deprecated, goes in the next release: import is the poseimport element "
+                        "now (mode=import still works, with a warning). Export the metadata of "
+                        "each frame, or import it from location",
                         gst_pose_meta_mode_get_type(), DEFAULT_MODE,
                         static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                 GST_PARAM_MUTABLE_READY)));
+                                                 GST_PARAM_MUTABLE_READY | G_PARAM_DEPRECATED)));
   g_object_class_install_property(
       gobject_class, PROP_FORMAT,
       g_param_spec_enum(
@@ -971,10 +771,10 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   g_object_class_install_property(
       gobject_class, PROP_LOCATION,
       g_param_spec_string("location", "Location",
-                          "File (format=json; '-' is stdout on export), directory "
-                          "(format=openpose), or on export an MQTT broker and topic "
-                          "mqtt://[user[:password]@]host[:port]/topic ({source} in the topic is "
-                          "the source property); none: export writes nothing",
+                          "File (format=json; '-' is stdout), directory (format=openpose), or an "
+                          "MQTT broker and topic mqtt://[user[:password]@]host[:port]/topic "
+                          "({source} in the topic is the source property); none: nothing is "
+                          "written. With the deprecated mode=import: the file or folder to read",
                           DEFAULT_LOCATION,
                           static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
                                                    GST_PARAM_MUTABLE_READY)));
@@ -1036,12 +836,12 @@ static void gst_pose_meta_element_class_init(GstPoseMetaElementClass *klass) {
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
 
-  element_class->change_state = GST_DEBUG_FUNCPTR(gst_pose_meta_element_change_state);
-  trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_meta_element_start);
-  trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_meta_element_set_caps);
-  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_meta_element_sink_event);
-  trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_meta_element_transform_ip);
-  trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_meta_element_stop);
+  element_class->change_state = GST_DEBUG_FUNCPTR(gst_pose_meta_export_change_state);
+  trans_class->start = GST_DEBUG_FUNCPTR(gst_pose_meta_export_start);
+  trans_class->set_caps = GST_DEBUG_FUNCPTR(gst_pose_meta_export_set_caps);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_meta_export_sink_event);
+  trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_meta_export_transform_ip);
+  trans_class->stop = GST_DEBUG_FUNCPTR(gst_pose_meta_export_stop);
   trans_class->transform_ip_on_passthrough = TRUE;
 
   gst_type_mark_as_plugin_api(gst_pose_meta_mode_get_type(), static_cast<GstPluginAPIFlags>(0));

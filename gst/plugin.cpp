@@ -8,6 +8,7 @@ GST_ELEMENT_REGISTER_DECLARE(posepaf);
 GST_ELEMENT_REGISTER_DECLARE(poseparse);
 GST_ELEMENT_REGISTER_DECLARE(poseoverlay);
 GST_ELEMENT_REGISTER_DECLARE(posemeta);
+GST_ELEMENT_REGISTER_DECLARE(poseimport);
 GST_ELEMENT_REGISTER_DECLARE(posetrack);
 GST_ELEMENT_REGISTER_DECLARE(posehand);
 GST_ELEMENT_REGISTER_DECLARE(poseface);
@@ -35,6 +36,7 @@ static gboolean plugin_init(GstPlugin *plugin) {
   ok &= GST_ELEMENT_REGISTER(poseparse, plugin);
   ok &= GST_ELEMENT_REGISTER(poseoverlay, plugin);
   ok &= GST_ELEMENT_REGISTER(posemeta, plugin);
+  ok &= GST_ELEMENT_REGISTER(poseimport, plugin);
   ok &= GST_ELEMENT_REGISTER(posetrack, plugin);
   ok &= GST_ELEMENT_REGISTER(posehand, plugin);
   ok &= GST_ELEMENT_REGISTER(poseface, plugin);

@@ -8,8 +8,8 @@
 
 #include "pose/io/mqtt_publisher.h"
 
-GST_DEBUG_CATEGORY_EXTERN(gst_pose_meta_element_debug);
-#define GST_CAT_DEFAULT gst_pose_meta_element_debug
+GST_DEBUG_CATEGORY_EXTERN(gst_pose_meta_export_debug);
+#define GST_CAT_DEFAULT gst_pose_meta_export_debug
 
 namespace {
 

@@ -7,7 +7,8 @@ foreach t : ['test_pose_meta_api', 'test_pose_json', 'test_posepaf', 'test_posep
              'test_poseparse_device', 'test_posemeta', 'test_poseoverlay', 'test_pipeline',
              'test_launch_lines', 'test_rtsp', 'test_payloaders', 'test_posetrack',
              'test_openpose_export', 'test_hostile_input', 'test_state_cycles',
-             'test_posepaf_instance', 'test_hand_face_meta', 'test_posehand_poseface']
+             'test_posepaf_instance', 'test_hand_face_meta', 'test_posehand_poseface',
+             'test_poseimport']
   exe = executable(t, t + '.cpp',
     include_directories : [config_inc, test_common_inc],
     dependencies : check_deps + (t in ['test_rtsp', 'test_launch_lines'] ? [dependency('gstreamer-rtsp-server-1.0')] : []))

@@ -1,7 +1,7 @@
 // Hostile input (issue 17, issue 15 item 6): one test per cause that a probe
 // found crashing, hanging or giving a silent wrong result, so each stays
 // fixed. JSON readers (deep nesting, trailing content, numbers out of range),
-// posemeta import of files that are not JSON lines, posepaf's derived network
+// poseimport of files that are not JSON lines, posepaf's derived network
 // size, flushing seeks with inference-interval and READY-only properties in
 // PLAYING, and poseparse's property ranges.
 // C++ and OpenCV headers first: gstcheck.h defines fail(), which std::ios has.
@@ -196,7 +196,7 @@ GST_START_TEST(test_openpose_values_checked) {
 }
 GST_END_TEST;
 
-// ---- posemeta mode=import ----------------------------------------------------
+// ---- poseimport -------------------------------------------------------------
 
 namespace {
 
@@ -207,11 +207,11 @@ struct ImportRun {
   std::vector<guint> people;  // per output frame, -1u for no meta
 };
 
-// videotestsrc num-buffers=n ! posemeta mode=import <props> ! appsink
+// videotestsrc num-buffers=n ! poseimport <props> ! appsink
 ImportRun run_import(const std::string &props, int n) {
   const std::string desc = "videotestsrc num-buffers=" + std::to_string(n) +
                            " ! video/x-raw,format=RGBA,width=64,height=48,framerate=10/1 ! "
-                           "posemeta mode=import " +
+                           "poseimport " +
                            props + " ! appsink name=sink sync=false";
   GError *err = nullptr;
   GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
@@ -633,7 +633,7 @@ GST_START_TEST(test_special_files_refused_by_name) {
   fail_if(pose::check_regular_file(special.fifo, &error));
   expect_contains(error, "FIFO");
 
-  // posemeta mode=import, JSON lines: each kind is an error naming it.
+  // poseimport, JSON lines: each kind is an error naming it.
   for (const std::string &path : {special.fifo, special.directory, special.device}) {
     ImportRun r = run_import("location=" + path, 1);
     fail_unless(r.error, "%s was imported", path.c_str());

@@ -130,7 +130,7 @@ GST_START_TEST(test_image_name_and_candidates) {
   // Back in: the unnumbered image file is frame 0.
   const std::string jsonl = tmp.file("back.jsonl");
   run("filesrc location=" + image() +
-      " ! jpegdec ! videoconvert ! posemeta mode=import format=openpose location=" + dir +
+      " ! jpegdec ! videoconvert ! poseimport format=openpose location=" + dir +
       " ! posemeta location=" + jsonl + " ! fakesink");
   gchar *text = nullptr;
   fail_unless(g_file_get_contents(jsonl.c_str(), &text, nullptr, nullptr));

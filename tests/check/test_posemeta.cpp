@@ -1,6 +1,8 @@
-// posemeta: export of N frames gives N JSON lines, import -> export round
-// trip, OpenPose directory round trip, bus messages, and clear errors for an
-// unwritable location and malformed JSON (with the line number).
+// posemeta: export of N frames gives N JSON lines, poseimport -> posemeta
+// round trip, OpenPose directory round trip, bus messages, clear errors for an
+// unwritable location and malformed JSON (with the line number), and the
+// deprecated mode=import (still attaching, with a warning naming poseimport).
+// poseimport's own tests are in test_poseimport.cpp.
 #include "pose/io/mqtt_publisher.h"
 #include "pose_test_properties.h"
 #include "pose_test_tempdir.h"
@@ -58,18 +60,19 @@ struct RunResult {
   std::string error_text;  // message and debug of the first ERROR
   std::vector<GstBuffer *> out;
   std::vector<GstStructure *> messages;  // copies of the "pose" messages
+  std::vector<std::string> warnings;     // message | debug of each WARNING
   ~RunResult() {
     for (GstBuffer *b : out) gst_buffer_unref(b);
     for (GstStructure *s : messages) gst_structure_free(s);
   }
 };
 
-// appsrc (RGBA 64x48) ! <posemeta props> ! appsink; pushes n frames from
+// appsrc (RGBA 64x48) ! <chain> ! appsink; pushes n frames from
 // make_frame() (or bare frames if !with_meta), collects output and messages.
-void run(const std::string &props, int n, bool with_meta, RunResult *r) {
+void run_chain(const std::string &chain, int n, bool with_meta, RunResult *r) {
   std::string desc =
       "appsrc name=src format=time caps=video/x-raw,format=RGBA,width=" + std::to_string(kWidth) +
-      ",height=" + std::to_string(kHeight) + ",framerate=10/1 ! posemeta name=pm " + props +
+      ",height=" + std::to_string(kHeight) + ",framerate=10/1 ! " + chain +
       " ! appsink name=sink sync=false";
   GError *err = nullptr;
   GstElement *pipe = gst_parse_launch(desc.c_str(), &err);
@@ -102,15 +105,23 @@ void run(const std::string &props, int n, bool with_meta, RunResult *r) {
     if (type == GST_MESSAGE_ELEMENT && gst_message_has_name(msg, "pose"))
       r->messages.push_back(gst_structure_copy(gst_message_get_structure(msg)));
     bool done = false;
-    if (type == GST_MESSAGE_ERROR) {
+    if (type == GST_MESSAGE_ERROR || type == GST_MESSAGE_WARNING) {
       GError *e = nullptr;
       gchar *dbg = nullptr;
-      gst_message_parse_error(msg, &e, &dbg);
-      r->error = true;
-      r->error_text = std::string(e->message) + " | " + (dbg ? dbg : "");
+      if (type == GST_MESSAGE_ERROR)
+        gst_message_parse_error(msg, &e, &dbg);
+      else
+        gst_message_parse_warning(msg, &e, &dbg);
+      const std::string text = std::string(e->message) + " | " + (dbg ? dbg : "");
+      if (type == GST_MESSAGE_WARNING) {
+        r->warnings.push_back(text);
+      } else {
+        r->error = true;
+        r->error_text = text;
+        done = true;
+      }
       g_error_free(e);
       g_free(dbg);
-      done = true;
     }
     if (type == GST_MESSAGE_EOS) done = true;
     gst_message_unref(msg);
@@ -125,6 +136,11 @@ void run(const std::string &props, int n, bool with_meta, RunResult *r) {
   gst_object_unref(src);
   gst_object_unref(sink);
   gst_object_unref(pipe);
+}
+
+// appsrc ! posemeta name=pm <props> ! appsink
+void run(const std::string &props, int n, bool with_meta, RunResult *r) {
+  run_chain("posemeta name=pm " + props, n, with_meta, r);
 }
 
 }  // namespace
@@ -168,7 +184,7 @@ GST_START_TEST(test_import_export_round_trip) {
   }
   // Import onto bare frames, check the attached metas, and export again.
   RunResult r;
-  run("mode=import location=" + first, 8, false, &r);
+  run_chain("poseimport location=" + first, 8, false, &r);
   fail_if(r.error, "%s", r.error_text.c_str());
   fail_unless_equals_int(r.out.size(), 8);
   for (int i = 0; i < 8; ++i) {
@@ -182,8 +198,7 @@ GST_START_TEST(test_import_export_round_trip) {
   }
   // Chain import ! export in one pipeline: the same text comes out.
   RunResult r2;
-  std::string chain = "mode=import location=" + first + " ! posemeta location=" + second;
-  run(chain, 8, false, &r2);
+  run_chain("poseimport location=" + first + " ! posemeta location=" + second, 8, false, &r2);
   fail_if(r2.error, "%s", r2.error_text.c_str());
   std::vector<std::string> a = read_lines(first), b = read_lines(second);
   fail_unless_equals_int(a.size(), b.size());
@@ -219,7 +234,7 @@ GST_START_TEST(test_openpose_directory_round_trip) {
     g_free(name);
   }
   RunResult r;
-  run("mode=import format=openpose location=" + out, 4, false, &r);
+  run_chain("poseimport format=openpose location=" + out, 4, false, &r);
   fail_if(r.error, "%s", r.error_text.c_str());
   fail_unless_equals_int(r.out.size(), 4);
   GstPoseMeta *m = gst_buffer_get_pose_meta(r.out[2]);
@@ -334,7 +349,7 @@ GST_START_TEST(test_malformed_import) {
   g_free(good1);
   fail_unless(g_file_set_contents(path.c_str(), text.c_str(), -1, nullptr));
   RunResult r;
-  run("mode=import location=" + path, 3, false, &r);
+  run_chain("poseimport location=" + path, 3, false, &r);
   fail_unless(r.error, "malformed JSON was accepted");
   fail_unless(r.error_text.find("line 4") != std::string::npos, "no line number: %s",
               r.error_text.c_str());
@@ -342,9 +357,53 @@ GST_START_TEST(test_malformed_import) {
               r.error_text.c_str());
 
   RunResult missing;
-  run("mode=import location=" + dir.file("nothing.jsonl"), 1, false, &missing);
+  run_chain("poseimport location=" + dir.file("nothing.jsonl"), 1, false, &missing);
   fail_unless(missing.error);
   fail_unless(missing.error_text.find("nothing.jsonl") != std::string::npos);
+}
+GST_END_TEST;
+
+// posemeta mode=import, deprecated for poseimport, still attaches what was
+// saved (the same people as poseimport attaches), posts a warning that says
+// what to write instead, and its property is flagged deprecated.
+GST_START_TEST(test_deprecated_mode_import) {
+  PoseTestTempDir dir;
+  const std::string saved = dir.file("saved.jsonl");
+  {
+    RunResult r;
+    run("location=" + saved, 5, true, &r);
+    fail_if(r.error, "%s", r.error_text.c_str());
+  }
+  RunResult old_way, new_way;
+  run("mode=import post-messages=true location=" + saved, 5, false, &old_way);
+  run_chain("poseimport location=" + saved, 5, false, &new_way);
+  fail_if(old_way.error, "%s", old_way.error_text.c_str());
+  fail_if(new_way.error, "%s", new_way.error_text.c_str());
+  fail_unless_equals_int(old_way.warnings.size(), 1);
+  const std::string &w = old_way.warnings[0];
+  fail_unless(
+      w.find("posemeta mode=import is deprecated: use the poseimport element") != std::string::npos,
+      "%s", w.c_str());
+  fail_unless(w.find("poseimport location=" + saved) != std::string::npos, "%s", w.c_str());
+  fail_unless(new_way.warnings.empty(), "poseimport warned: %s", new_way.warnings[0].c_str());
+  fail_unless_equals_int(old_way.out.size(), 5);
+  fail_unless_equals_int(new_way.out.size(), 5);
+  fail_unless_equals_int(old_way.messages.size(), 5);
+  for (int i = 0; i < 5; ++i) {
+    gchar *a = gst_pose_meta_to_json(gst_buffer_get_pose_meta(old_way.out[i]), i, 0, "coco-18",
+                                     kWidth, kHeight);
+    gchar *b = gst_pose_meta_to_json(gst_buffer_get_pose_meta(new_way.out[i]), i, 0, "coco-18",
+                                     kWidth, kHeight);
+    fail_unless_equals_string(a, b);
+    guint n = 99;
+    fail_unless(gst_structure_get_uint(old_way.messages[i], "n-people", &n) && n == guint(i % 3));
+    g_free(a);
+    g_free(b);
+  }
+  GstElement *e = gst_element_factory_make("posemeta", nullptr);
+  GParamSpec *mode = pose_test_property_spec(e, "mode");
+  fail_unless(mode->flags & G_PARAM_DEPRECATED, "mode is not flagged deprecated");
+  gst_object_unref(e);
 }
 GST_END_TEST;
 
@@ -392,6 +451,7 @@ static Suite *posemeta_suite() {
   tcase_add_test(tc, test_message_envelope);
   tcase_add_test(tc, test_unwritable_location);
   tcase_add_test(tc, test_malformed_import);
+  tcase_add_test(tc, test_deprecated_mode_import);
   return s;
 }
 

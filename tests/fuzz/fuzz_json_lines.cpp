@@ -1,4 +1,4 @@
-// libFuzzer target: the gst-pose JSON-lines reader, as posemeta mode=import
+// libFuzzer target: the gst-pose JSON-lines reader, as poseimport
 // uses it: the input is split into lines and each non-blank line is read as
 // one frame. Any input must give a meta or a GError, never a crash, a hang or
 // a sanitizer finding; an accepted line must hold only finite keypoints.

@@ -1,4 +1,4 @@
-// libFuzzer target: the OpenPose --write_json reader (posemeta mode=import
+// libFuzzer target: the OpenPose --write_json reader (poseimport
 // format=openpose reads one such file per frame). Any input gives a meta or a
 // GError; never a crash, a hang or a sanitizer finding.
 #include <gst/gst.h>

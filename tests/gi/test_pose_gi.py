@@ -86,7 +86,7 @@ def main():
             f.write(LINE + "\n")
         pipe = Gst.parse_launch(
             "videotestsrc num-buffers=1 ! video/x-raw,width=320,height=240 ! "
-            f"posemeta name=pm mode=import location={path} ! appsink name=sink")
+            f"poseimport name=pm location={path} ! appsink name=sink")
         probed = []
 
         def probe(pad, info):
