@@ -169,8 +169,8 @@ static void gst_pose_import_get_property(GObject *object, guint prop_id, GValue 
   std::lock_guard<std::mutex> guard(priv->lock);
   switch (prop_id) {
     case PROP_LOCATION:
-      g_value_set_string(value,
-                         priv->settings.location.empty() ? nullptr : priv->settings.location.c_str());
+      g_value_set_string(
+          value, priv->settings.location.empty() ? nullptr : priv->settings.location.c_str());
       break;
     case PROP_FORMAT:
       g_value_set_enum(value, priv->settings.format);

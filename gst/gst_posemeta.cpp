@@ -84,16 +84,12 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include <vector>
 
 #include "gst/pose/pose_json.h"
 #include "gst/pose/pose_meta.h"
-#include "gst/pose/pose_tensor_meta.h"
-#include "pose/models.h"
-#include "pose/parse/parse.h"
-#include "pose_tensor_glue.h"
 #include "pose_import_frames.h"
 #include "posemeta_mqtt.h"
+#include "posemeta_openpose.h"
 
 // Shared with posemeta_mqtt.cpp.
 GST_DEBUG_CATEGORY(gst_pose_meta_export_debug);
@@ -202,15 +198,12 @@ struct GstPoseMetaExportPrivate {
   bool have_info = false;
   // mode=import (deprecated, poseimport's job): the frames read in start().
   PoseImportFrames imported{gst_pose_meta_export_debug};
-  std::string source;  // resolved in start()
-  // OpenPose export names: the input file (upstream URI query), once per stream.
-  bool input_known = false;
-  std::string input_path;  // empty: a stream
-  bool input_is_image = false;
-  bool warned_no_tensor = false;
+  std::string source;                  // resolved in start()
+  PoseMetaOpenPose openpose;           // format=openpose
   std::unique_ptr<PoseMetaMqtt> mqtt;  // location mqtt://...
 
-  explicit GstPoseMetaExportPrivate(GstElement *element) : mqtt(new PoseMetaMqtt(element)) {
+  explicit GstPoseMetaExportPrivate(GstElement *element)
+      : openpose(element), mqtt(new PoseMetaMqtt(element)) {
     gst_video_info_init(&info);
   }
 };
@@ -271,17 +264,8 @@ static bool open_export(GstPoseMetaExport *self, const Settings &s) {
     }
     return priv->mqtt->open(s.location, priv->source, s.mqtt);
   }
-  if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    if (g_mkdir_with_parents(s.location.c_str(), 0755) != 0 ||
-        g_access(s.location.c_str(), W_OK) != 0) {
-      GST_ELEMENT_ERROR(self, RESOURCE, OPEN_WRITE,
-                        ("Could not create or write to directory \"%s\": %s", s.location.c_str(),
-                         g_strerror(errno)),
-                        (nullptr));
-      return false;
-    }
-    return true;
-  }
+  if (s.format == GST_POSE_META_FORMAT_OPENPOSE)
+    return priv->openpose.open(s.location, s.keypoint_scale, s.part_candidates);
   if (s.location == "-") {
     priv->file = stdout;
     priv->file_is_stdout = true;
@@ -310,103 +294,15 @@ static bool flush_export(GstPoseMetaExport *self) {
   return true;
 }
 
-// OpenPose's --part_candidates: every heatmap peak of each part, from the
-// tensor meta posepaf attached (poseparse keeps it unless drop-tensor=true),
-// found as poseparse finds them with the model's default threshold.
-static void part_candidates_of(GstPoseMetaExport *self, GstBuffer *buf,
-                               std::vector<gfloat> *candidates, std::vector<guint> *counts) {
-  GstPoseMetaExportPrivate *priv = self->priv;
-  GstPoseTensorMeta *tm = gst_buffer_get_pose_tensor_meta(buf);
-  const int model_index = tm ? static_cast<int>(tm->model_type) : -1;
-  if (model_index < 0 || model_index >= static_cast<int>(pose::all_models().size())) {
-    if (!priv->warned_no_tensor) {
-      priv->warned_no_tensor = true;
-      GST_ELEMENT_WARNING(self, STREAM, FORMAT,
-                          ("part-candidates needs the pose tensor of posepaf on the buffers"),
-                          ("no GstPoseTensorMeta: keep posepaf upstream and poseparse "
-                           "drop-tensor=false; the files get empty part candidates"));
-    }
-    return;
-  }
-  const auto model = static_cast<pose::ModelType>(model_index);
-  const pose::ModelDef &def = pose::model_def(model);
-  const pose::ParseParams params = pose::ParseParams::defaults_for(model);
-  const pose::TensorView view = gst_pose_tensor_view(tm);
-  const pose::CellTransform to_frame = gst_pose_tensor_cell_transform(tm);
-  for (int part = 0; part < def.num_parts(); ++part) {
-    const int channel = def.layout.heatmap_offset + part;
-    std::vector<pose::Peak> peaks;
-    if (channel < view.channels)
-      peaks = pose::find_peaks(view.channel(channel), view.height, view.width, view.row_stride,
-                               view.col_stride, params.peak_threshold, params.max_peaks_per_part,
-                               params.refine_radius);
-    for (const pose::Peak &pk : peaks) {
-      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_x(pk.x)));
-      candidates->push_back(static_cast<gfloat>(to_frame.to_frame_y(pk.y)));
-      candidates->push_back(pk.score);
-    }
-    counts->push_back(static_cast<guint>(peaks.size()));
-  }
-}
-
-// The input file of the stream, as OpenPose names its output after it.
-static void find_input(GstPoseMetaExport *self) {
-  GstPoseMetaExportPrivate *priv = self->priv;
-  if (priv->input_known) return;
-  priv->input_known = true;
-  GstQuery *query = gst_query_new_uri();
-  if (gst_pad_peer_query(GST_BASE_TRANSFORM_SINK_PAD(self), query)) {
-    gchar *uri = nullptr;
-    gst_query_parse_uri(query, &uri);
-    if (uri && g_str_has_prefix(uri, "file:")) {
-      gchar *path = g_filename_from_uri(uri, nullptr, nullptr);
-      if (path) priv->input_path = path;
-      g_free(path);
-    }
-    g_free(uri);
-  }
-  gst_query_unref(query);
-  // A decoded still image has frame rate 0/1.
-  priv->input_is_image =
-      !priv->input_path.empty() && priv->have_info && GST_VIDEO_INFO_FPS_N(&priv->info) == 0;
-  GST_INFO_OBJECT(self, "OpenPose file names from %s (%s)",
-                  priv->input_path.empty() ? "a stream" : priv->input_path.c_str(),
-                  priv->input_is_image ? "image" : "video");
-}
-
 static bool write_frame(GstPoseMetaExport *self, GstBuffer *buf, const GstPoseMeta *meta,
                         const gchar *json_line) {
   GstPoseMetaExportPrivate *priv = self->priv;
   const Settings &s = priv->active;
   if (s.location.empty()) return true;
   if (priv->mqtt->is_open()) return priv->mqtt->publish(json_line);
-  if (s.format == GST_POSE_META_FORMAT_OPENPOSE) {
-    const guint width = priv->have_info ? GST_VIDEO_INFO_WIDTH(&priv->info) : 0;
-    const guint height = priv->have_info ? GST_VIDEO_INFO_HEIGHT(&priv->info) : 0;
-    std::vector<gfloat> candidates;
-    std::vector<guint> counts;
-    if (s.part_candidates) part_candidates_of(self, buf, &candidates, &counts);
-    gchar *text = gst_pose_meta_to_openpose_json_full(meta, s.keypoint_scale, width, height,
-                                                      candidates.data(), counts.data(),
-                                                      static_cast<guint>(counts.size()));
-    // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
-    // with a still-image frame rate get the video form).
-    gchar *name = gst_pose_openpose_json_filename_for_input(
-        priv->input_path.empty() ? nullptr : priv->input_path.c_str(),
-        priv->input_is_image && priv->frame == 0, priv->frame);
-    gchar *path = g_build_filename(s.location.c_str(), name, nullptr);
-    GError *err = nullptr;
-    const bool ok = g_file_set_contents(path, text, -1, &err);
-    if (!ok) {
-      GST_ELEMENT_ERROR(self, RESOURCE, WRITE, ("Could not write \"%s\": %s", path, err->message),
-                        (nullptr));
-      g_error_free(err);
-    }
-    g_free(path);
-    g_free(name);
-    g_free(text);
-    return ok;
-  }
+  if (s.format == GST_POSE_META_FORMAT_OPENPOSE)
+    return priv->openpose.write(GST_BASE_TRANSFORM_SINK_PAD(self), buf, meta, priv->frame,
+                                priv->have_info ? &priv->info : nullptr);
   if (fputs(json_line, priv->file) < 0 || fputc('\n', priv->file) == EOF) {
     GST_ELEMENT_ERROR(self, RESOURCE, WRITE,
                       ("Could not write to \"%s\": %s", s.location.c_str(), g_strerror(errno)),
@@ -501,9 +397,6 @@ static gboolean gst_pose_meta_export_start(GstBaseTransform *trans) {
   priv->frame = 0;
   priv->have_source_frame = false;
   priv->have_info = false;
-  priv->input_known = false;
-  priv->input_path.clear();
-  priv->warned_no_tensor = false;
   priv->imported.clear();
   const Settings &s = priv->active;
   priv->source = s.source.empty() ? default_source(self) : s.source;
@@ -595,9 +488,6 @@ static GstFlowReturn gst_pose_meta_export_transform_ip(GstBaseTransform *trans, 
     }
   }
   GstFlowReturn ret = GST_FLOW_OK;
-  if (priv->active.mode == GST_POSE_META_MODE_EXPORT &&
-      priv->active.format == GST_POSE_META_FORMAT_OPENPOSE && !priv->active.location.empty())
-    find_input(self);
   if (priv->active.mode == GST_POSE_META_MODE_EXPORT && !write_frame(self, buf, meta, json_line))
     ret = GST_FLOW_ERROR;
   if (ret == GST_FLOW_OK && post)

@@ -1,6 +1,7 @@
 # The GStreamer plugin "pose": one file per element, registered in plugin.cpp.
 plugin_sources = files('plugin.cpp', 'gst_posepaf.cpp', 'gst_poseparse.cpp',
                        'gst_poseoverlay.cpp', 'gst_posemeta.cpp', 'posemeta_mqtt.cpp',
+                       'posemeta_openpose.cpp',
                        'gst_poseimport.cpp', 'pose_import_frames.cpp',
                        'gst_posetrack.cpp', 'gst_posehand.cpp', 'gst_poseface.cpp')
 

@@ -79,8 +79,7 @@ bool PoseImportFrames::load(GstElement *element, GstPoseMetaFormat format,
   }
   const bool ok = format == GST_POSE_META_FORMAT_OPENPOSE ? load_openpose_dir(element, location)
                                                           : load_json_lines(element, location);
-  GST_INFO_OBJECT(element, "read %zu frames from %s", frames_.size(),
-                      location.c_str());
+  GST_INFO_OBJECT(element, "read %zu frames from %s", frames_.size(), location.c_str());
   return ok;
 }
 
@@ -205,8 +204,8 @@ bool PoseImportFrames::load_openpose_dir(GstElement *element, const std::string 
       GST_ELEMENT_ERROR(
           element, RESOURCE, OPEN_READ, ("Could not read OpenPose JSON file: %s", why.c_str()),
           ("every *_keypoints.json in \"%s\" must be a regular file", location.c_str()));
-    } else if (!gst_buffer_add_pose_meta_from_openpose_json(holder, contents.c_str(), nullptr, 0,
-                                                            0, &err)) {
+    } else if (!gst_buffer_add_pose_meta_from_openpose_json(holder, contents.c_str(), nullptr, 0, 0,
+                                                            &err)) {
       GST_ELEMENT_ERROR(element, STREAM, DECODE,
                         ("Could not read OpenPose JSON file \"%s\": %s", path, err->message),
                         (nullptr));
