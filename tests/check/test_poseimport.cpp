@@ -155,8 +155,8 @@ void expect_same_people(const GstPoseMeta *want, const GstPoseMeta *got, float s
       gst_pose_meta_get_person_bbox(want, p, &wb[0], &wb[1], &wb[2], &wb[3]);
       gst_pose_meta_get_person_bbox(got, p, &gb[0], &gb[1], &gb[2], &gb[3]);
       for (int i = 0; i < 4; ++i)
-        fail_unless(gb[i] == wb[i] * scale, "%s: person %u box[%d] %g, want %g", what, p, i,
-                    gb[i], wb[i] * scale);
+        fail_unless(gb[i] == wb[i] * scale, "%s: person %u box[%d] %g, want %g", what, p, i, gb[i],
+                    wb[i] * scale);
       fail_unless_equals_int(gst_pose_meta_get_person_predicted(got, p),
                              gst_pose_meta_get_person_predicted(want, p));
     }
@@ -180,8 +180,8 @@ void expect_same_people(const GstPoseMeta *want, const GstPoseMeta *got, float s
 GST_START_TEST(test_element_registered) {
   GstElementFactory *f = gst_element_factory_find("poseimport");
   fail_unless(f != nullptr, "no poseimport element");
-  fail_unless_equals_string(
-      gst_element_factory_get_metadata(f, GST_ELEMENT_METADATA_KLASS), "Filter/Metadata/Video");
+  fail_unless_equals_string(gst_element_factory_get_metadata(f, GST_ELEMENT_METADATA_KLASS),
+                            "Filter/Metadata/Video");
   gst_object_unref(f);
   GstElement *imp = gst_element_factory_make("poseimport", nullptr);
   GstElement *meta = gst_element_factory_make("posemeta", nullptr);
@@ -239,8 +239,8 @@ GST_START_TEST(test_openpose_round_trip_and_rescale) {
   PoseTestTempDir dir;
   const std::string folder = dir.file("openpose"), path = dir.file("saved.jsonl");
   RunResult exported;
-  run(appsrc(kWidth, kHeight) + "tee name=t ! queue ! posemeta format=openpose location=" +
-          folder + " ! fakesink t. ! queue ! posemeta location=" + path + kSink,
+  run(appsrc(kWidth, kHeight) + "tee name=t ! queue ! posemeta format=openpose location=" + folder +
+          " ! fakesink t. ! queue ! posemeta location=" + path + kSink,
       frames(4, kWidth, kHeight, true), &exported);
   fail_unless(exported.error.empty(), "%s", exported.error.c_str());
   fail_unless_equals_int(exported.out.size(), 4);
@@ -324,8 +324,8 @@ GST_START_TEST(test_bad_input_errors) {
   };
   const std::string bad = dir.file("bad.jsonl"), empty_dir = dir.file("empty");
   gchar *good = gst_pose_meta_to_json(nullptr, 0, 0, "coco-18", kWidth, kHeight);
-  fail_unless(g_file_set_contents(bad.c_str(), (std::string(good) + "\n\n{\"frame\": 1,]\n").c_str(),
-                                  -1, nullptr));
+  fail_unless(g_file_set_contents(
+      bad.c_str(), (std::string(good) + "\n\n{\"frame\": 1,]\n").c_str(), -1, nullptr));
   g_free(good);
   fail_unless(g_mkdir(empty_dir.c_str(), 0755) == 0);
   const std::vector<Case> cases = {
