@@ -103,9 +103,9 @@ bool PoseMetaOpenPose::write(GstPad *sinkpad, GstBuffer *buf, const GstPoseMeta 
   std::vector<gfloat> candidates;
   std::vector<guint> counts;
   if (part_candidates_) part_candidates_of(buf, &candidates, &counts);
-  gchar *text = gst_pose_meta_to_openpose_json_full(meta, scale_, width, height,
-                                                    candidates.data(), counts.data(),
-                                                    static_cast<guint>(counts.size()));
+  gchar *text =
+      gst_pose_meta_to_openpose_json_full(meta, scale_, width, height, candidates.data(),
+                                          counts.data(), static_cast<guint>(counts.size()));
   // An image gives "<image>_keypoints.json", only frame 0 of it (more frames
   // with a still-image frame rate get the video form).
   gchar *name = gst_pose_openpose_json_filename_for_input(
