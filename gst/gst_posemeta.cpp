@@ -719,9 +719,9 @@ static void gst_pose_meta_export_class_init(GstPoseMetaExportClass *klass) {
                            DEFAULT_APPEND, ready));
 
   gst_element_class_set_static_metadata(
-      element_class, "Pose metadata export/import", "Filter/Metadata/Video",
-      "Writes GstPoseMeta as JSON lines or OpenPose JSON files and bus messages, or attaches "
-      "keypoints read from them",
+      element_class, "Pose metadata export", "Filter/Metadata/Video",
+      "Writes GstPoseMeta as JSON lines, OpenPose JSON files, MQTT messages and bus messages "
+      "(poseimport reads them back)",
       "gst-pose developers");
   gst_element_class_add_static_pad_template(element_class, &sink_template);
   gst_element_class_add_static_pad_template(element_class, &src_template);
