@@ -83,8 +83,6 @@ bool PoseImportFrames::load(GstElement *element, GstPoseMetaFormat format,
   return ok;
 }
 
-// Not split further: the checks (binary, cut off, malformed, empty) share the
-// line loop's state, and each posts its own specific error.
 bool PoseImportFrames::load_json_lines(GstElement *element, const std::string &location) {
   // Only a regular file, opened without blocking: a FIFO at location would
   // hold start() (and the state change) forever.
