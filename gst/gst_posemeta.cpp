@@ -9,9 +9,9 @@
  * MQTT broker) and posts it on the bus. Video passes through untouched. Reading
  * saved keypoints back onto frames is the poseimport element's job.
  *
- * posemeta writes one JSON object per frame
- * to #GstPosemeta:location: with format=json one line per frame into a
- * file (`-` is stdout), the gst-pose schema of docs/METADATA.md; with
+ * It writes one JSON object per frame to #GstPosemeta:location: with
+ * format=json one line per frame into a file (`-` is stdout), the gst-pose
+ * schema of docs/METADATA.md; with
  * format=openpose one OpenPose `--write_json` file per frame into the
  * directory `location` (created if missing), named as OpenPose names them:
  * `<image>_keypoints.json` for a still image, `<video>_<12-digit
