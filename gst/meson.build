@@ -10,7 +10,9 @@ pose_enum_types = gnome.mkenums('pose_enum_types',
 
 plugin_sources = files('plugin.cpp', 'gst_posepaf.cpp', 'gst_poseparse.cpp',
                        'gst_poseoverlay.cpp', 'gst_posemeta.cpp', 'posemeta_mqtt.cpp',
-                       'posepaf_frame_queue.cpp', 'gst_posetrack.cpp', 'gst_posehand.cpp', 'gst_poseface.cpp')
+                       'posemeta_openpose.cpp', 'posepaf_frame_queue.cpp',
+                       'gst_poseimport.cpp', 'pose_import_frames.cpp',
+                       'gst_posetrack.cpp', 'gst_posehand.cpp', 'gst_poseface.cpp')
 
 gstpose_plugin = library('gstpose', plugin_sources, pose_enum_types,
   include_directories : [config_inc],
