@@ -289,11 +289,8 @@ inline bool get_shared_property(const LandmarkSettings &s, guint prop_id, GValue
   }
 }
 
-// start(): the model found (find_model) and loaded, or an element error that
-// says which and why; *path is the file loaded. The net is asked for the
-// "auto" engine (oneDNN where it is built, else OpenCV DNN), as both elements
-// always did: `engine` is not passed on here, which changes the engine a
-// default pipeline runs, and so is left to a change of its own.
+// start(): the model found (find_model) and loaded on the `engine` the user
+// chose, or an element error that says which and why; *path is the file loaded.
 inline std::unique_ptr<pose::landmarks::LandmarkNet> load_net(GstElement *element,
                                                               const LandmarkSettings &s,
                                                               const char *relative,
@@ -302,7 +299,8 @@ inline std::unique_ptr<pose::landmarks::LandmarkNet> load_net(GstElement *elemen
   *path = find_model(element, s.model_file, relative, what);
   if (path->empty()) return nullptr;
   std::string error;
-  auto net = pose::landmarks::LandmarkNet::load(*path, kind, "auto", s.threads, &error);
+  auto net =
+      pose::landmarks::LandmarkNet::load(*path, kind, engine_name(s.engine), s.threads, &error);
   if (!net)
     GST_ELEMENT_ERROR(element, RESOURCE, FAILED, ("Could not load the %s model", what),
                       ("%s", error.c_str()));

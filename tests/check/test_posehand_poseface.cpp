@@ -8,6 +8,7 @@
 // model and ../shared/data; those cases exit 77 (skipped) without them.
 // C++ and OpenCV headers before gstcheck.h, whose check macros clash with
 // the standard library's.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -254,6 +255,60 @@ GST_START_TEST(test_openpose_export_lengths) {
 }
 GST_END_TEST;
 
+// Every hand and face value of the OpenPose export of tfpose-handsup1.jpg with
+// `props` on both posehand and poseface.
+std::vector<double> landmark_values(const std::string &props) {
+  PoseTestTempDir dir;
+  const std::string launch = "filesrc location=\"" + pose_test_shared_data_dir() +
+                             "/images/tfpose-handsup1.jpg\" ! jpegdec ! videoconvert ! posepaf ! "
+                             "poseparse ! posehand " +
+                             props + " ! poseface " + props +
+                             " ! posemeta format=openpose location=" + std::string(dir.path) +
+                             " ! fakesink";
+  gchar *debug = nullptr;
+  GError *err = run_to_error(launch, &debug);
+  fail_unless(err == nullptr, "%s: %s", err ? err->message : "", debug ? debug : "");
+  g_free(debug);
+  gchar *text = nullptr;
+  fail_unless(g_file_get_contents(dir.file("tfpose-handsup1_keypoints.json").c_str(), &text,
+                                  nullptr, nullptr));
+  JsonParser *parser = json_parser_new();
+  fail_unless(json_parser_load_from_data(parser, text, -1, nullptr));
+  JsonArray *people =
+      json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
+  std::vector<double> values;
+  for (guint p = 0; p < json_array_get_length(people); ++p)
+    for (const char *member :
+         {"hand_left_keypoints_2d", "hand_right_keypoints_2d", "face_keypoints_2d"}) {
+      JsonArray *a = json_object_get_array_member(json_array_get_object_element(people, p), member);
+      for (guint i = 0; i < json_array_get_length(a); ++i)
+        values.push_back(json_array_get_double_element(a, i));
+    }
+  g_object_unref(parser);
+  g_free(text);
+  return values;
+}
+
+// `engine` reaches the network: OpenCV DNN and oneDNN find the same hands and
+// faces to well under a pixel, and not to the bit (two engines sum in other
+// orders), so an element that ran one engine whatever `engine` said fails here.
+GST_START_TEST(test_engine_property_is_honoured) {
+  const std::vector<double> cv = landmark_values("engine=opencv");
+  const std::vector<double> dnnl = landmark_values("engine=onednn");
+  fail_unless_equals_int(static_cast<int>(cv.size()), static_cast<int>(dnnl.size()));
+  fail_unless(cv.size() >= 21 * 3, "no hand or face values");
+  double worst = 0.0;
+  size_t differing = 0;
+  for (size_t i = 0; i < cv.size(); ++i) {
+    worst = std::max(worst, std::fabs(cv[i] - dnnl[i]));
+    differing += cv[i] != dnnl[i];
+  }
+  fail_unless(worst < 0.5, "engines disagree by %.3f", worst);
+  fail_unless(differing > 0,
+              "engine=opencv and engine=onednn gave identical values: one engine ran");
+}
+GST_END_TEST;
+
 }  // namespace
 
 static Suite *posehand_poseface_suite(bool with_models) {
@@ -266,6 +321,7 @@ static Suite *posehand_poseface_suite(bool with_models) {
     tcase_add_test(tc, test_real_images);
     tcase_add_test(tc, test_full_model);
     tcase_add_test(tc, test_openpose_export_lengths);
+    tcase_add_test(tc, test_engine_property_is_honoured);
   }
   return s;
 }
