@@ -68,7 +68,7 @@ dnnl_dep = dependency('dnnl', method : 'cmake', modules : ['DNNL::dnnl'],
 openmp_dep = dependency('openmp', required : get_option('onednn'))
 pose_have_onednn = dnnl_dep.found() and openmp_dep.found() and get_option('onednn').allowed()
 pose_onednn_args = pose_have_onednn ? ['-DPOSE_HAVE_ONEDNN=1'] : []
-pose_onednn_lib = static_library('pose-onednn', 'net/onednn_engine.cpp',
+pose_onednn_lib = static_library('pose-onednn', 'net/onednn_engine.cpp', 'net/onednn_fusion.cpp', 'net/onednn_int8.cpp', 'net/onednn_kernels.cpp', 'net/onednn_builders.cpp',
   include_directories : [include_directories('..'), config_inc],
   dependencies : pose_have_onednn ? [dnnl_dep, openmp_dep] : [],
   cpp_args : pose_onednn_args,
