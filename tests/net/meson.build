@@ -63,3 +63,12 @@ test_tfjs_import = executable('test_tfjs_import', 'test_tfjs_import.cpp',
   cpp_args : ['-DPOSE_TEST_SOURCE_DIR="' + meson.current_source_dir() + '"'],
   dependencies : [gtest_dep, pose_core_dep, jsonglib_dep])
 test('test_tfjs_import', test_tfjs_import, env : test_env, suite : 'net', timeout : 300)
+
+# The oneDNN engine's fusion plan, INT8 algebra and hand kernels, without a
+# network (lib/pose/net/onednn_fusion.h, onednn_int8.h, onednn_kernels.h).
+# (The kernels' cases only where oneDNN is built: pose_onednn_args.)
+test_onednn_fusion = executable('test_onednn_fusion', 'test_onednn_fusion.cpp',
+  include_directories : [config_inc, test_common_inc],
+  cpp_args : pose_onednn_args,
+  dependencies : [gtest_dep, pose_core_dep])
+test('test_onednn_fusion', test_onednn_fusion, env : test_env, suite : 'net', timeout : 60)
