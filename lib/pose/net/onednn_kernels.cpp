@@ -92,41 +92,51 @@ QuantizeKernel::QuantizeKernel(const QuantRange &range, int c, int h, int w, boo
   tail_ = (pixels % group) * c;
 }
 
-void QuantizeKernel::run(const float *x_in, void *out_ptr) const {
-  const float *__restrict x = x_in;
-  const float *__restrict l = lo_.data(), *__restrict iv = inv_step_.data(),
-                          *__restrict sp = step_.data();
+namespace {
+
+// One run of n values: the clamp, +0.5 and truncation vectorise when every
+// pointer and bound is a plain argument (read through `this` or the OpenMP
+// region's shared data, they are reloaded after each u8 store, which may
+// alias them, and the loop is not vectorised).
+void quantize_run_u8(const float *__restrict row, const float *__restrict l,
+                     const float *__restrict iv, float top, int n, std::uint8_t *__restrict o) {
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
+    o[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
+  }
+}
+
+void quantize_run_f32(const float *__restrict row, const float *__restrict l,
+                      const float *__restrict iv, const float *__restrict sp, float top, int n,
+                      float *__restrict o) {
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
+    o[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
+  }
+}
+
+}  // namespace
+
+void QuantizeKernel::run(const float *x, void *out_ptr) const {
+  const float *l = lo_.data(), *iv = inv_step_.data(), *sp = step_.data();
   const float top = top_;
   const int run = run_;
   const std::size_t runs = runs_, tail = tail_;
-  // Two loops, so that each inner loop vectorises (clamp, +0.5, truncate).
   // Runs of `run` values (c channels x group pixels), then the tail.
   if (to_u8_) {
-    std::uint8_t *__restrict out = static_cast<std::uint8_t *>(out_ptr);
+    std::uint8_t *out = static_cast<std::uint8_t *>(out_ptr);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i <= runs; ++i) {
-      const float *__restrict row = x + i * run;
-      std::uint8_t *__restrict o = out + i * run;
-      const int n = i < runs ? run : static_cast<int>(tail);
-#pragma omp simd
-      for (int k = 0; k < n; ++k) {
-        const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
-        o[k] = static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
-      }
-    }
+    for (std::size_t i = 0; i <= runs; ++i)
+      quantize_run_u8(x + i * run, l, iv, top, i < runs ? run : static_cast<int>(tail),
+                      out + i * run);
   } else {
-    float *__restrict out = static_cast<float *>(out_ptr);
+    float *out = static_cast<float *>(out_ptr);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i <= runs; ++i) {
-      const float *__restrict row = x + i * run;
-      float *__restrict o = out + i * run;
-      const int n = i < runs ? run : static_cast<int>(tail);
-#pragma omp simd
-      for (int k = 0; k < n; ++k) {
-        const float v = std::min(std::max((row[k] - l[k]) * iv[k], 0.f), top);
-        o[k] = l[k] + sp[k] * static_cast<float>(static_cast<int>(v + 0.5f));
-      }
-    }
+    for (std::size_t i = 0; i <= runs; ++i)
+      quantize_run_f32(x + i * run, l, iv, sp, top, i < runs ? run : static_cast<int>(tail),
+                       out + i * run);
   }
 }
 
