@@ -487,8 +487,8 @@ int OneDnnEngine::Impl::build_pad(BuildContext &ctx, int oi) {
 // Our own loop (MeanVarianceNormKernel): oneDNN 2.6's batch normalisation
 // with the frame's statistics was measured much less accurate than OpenCV DNN
 // against a double-precision reference on the default model (docs/PERFORMANCE.md,
-// "Engines": where the time goes), which the
-// per-frame normalisation of every backbone layer amplifies. It runs in the
+// "Where the time goes"), which the per-frame normalisation of every backbone
+// layer amplifies. It runs in the
 // producer's layout when that is NHWC (what oneDNN's AVX-512 f32 convolutions
 // pick here), else NCHW.
 int OneDnnEngine::Impl::build_mean_variance_norm(BuildContext &ctx, int oi) {

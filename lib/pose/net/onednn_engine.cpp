@@ -454,8 +454,8 @@ std::string OneDnnEngine::describe() const {
   // set. Its default spins at every barrier, and with 2 threads on 2 cores
   // shared with a decoder and an encoder (or other processes) the spinning
   // thread takes the core its partner needs, several times the CPU per forward
-  // on a loaded machine (docs/PERFORMANCE.md, "Engines": OpenMP's wait
-  // policy). Say so where it matters.
+  // on a loaded machine (docs/PERFORMANCE.md, "1 and 2 threads, and OpenMP's
+  // wait policy"). Say so where it matters.
   const int threads = impl_->options.threads > 0 ? impl_->options.threads : omp_get_max_threads();
   const char *policy = std::getenv("OMP_WAIT_POLICY");
   if (threads > 1 && (!policy || std::string(policy) != "passive"))

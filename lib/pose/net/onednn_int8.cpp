@@ -31,7 +31,7 @@ Int8Conv plan_int8_conv(const QuantRange &range, bool int8, int in_channels, boo
   // The zero point only on a per-tensor range, and not for the first
   // convolution (few input channels, a small part of the work): its weights
   // requantised to s8 moved the output more than its f32 run does
-  // (test_onednn_int8_model; docs/PERFORMANCE.md, "Engines": INT8).
+  // (test_onednn_int8_model; docs/PERFORMANCE.md, "INT8 Lightweight OpenPose").
   if (in_channels > 4 && c.quantize && !zero_based && padded && range.channel_lo.empty() &&
       range.hi > range.lo && range.levels <= 256) {
     const float zp = std::nearbyint(-range.lo * (range.levels - 1) / (range.hi - range.lo));

@@ -12,9 +12,9 @@
 // cannot run padded with zp = 0 (oneDNN pads q with 0, which means lo, not 0):
 // with a per-tensor range such a convolution takes zp = round(-lo / step), so
 // that the padding is a real 0 up to delta = lo + step * zp (|delta| <= step / 2;
-// the IR's ranges put 0 close to the grid: docs/PERFORMANCE.md, "Engines",
-// INT8), exact inside the image; otherwise
-// it runs in f32 on the input rounded to the grid.
+// the IR's ranges put 0 close to the grid), exact inside the image (the gain:
+// docs/PERFORMANCE.md, "INT8 Lightweight OpenPose"); otherwise it runs in f32
+// on the input rounded to the grid.
 #pragma once
 
 #include <cstdint>

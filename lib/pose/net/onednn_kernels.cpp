@@ -79,8 +79,8 @@ QuantizeKernel::QuantizeKernel(const QuantRange &range, int c, int h, int w, boo
   quantisation_factors(range, c, &lo_, &inv_step_, &step_);
   // Few channels (the 3 of the first convolution's input): the per-channel
   // factors repeated over 16 pixels, so that the inner loop runs over 16 x c
-  // contiguous values and vectorises (a 3-value inner loop does not, and
-  // costs more than the convolution it feeds: docs/PERFORMANCE.md, "Engines").
+  // contiguous values and vectorises (a 3-value inner loop does not; measured
+  // with BM_Layers: docs/PERFORMANCE.md, "INT8 Lightweight OpenPose").
   const int group = c < 16 ? 16 : 1;
   run_ = c * group;
   for (auto *v : {&lo_, &inv_step_, &step_}) {
