@@ -72,3 +72,9 @@ test_onednn_fusion = executable('test_onednn_fusion', 'test_onednn_fusion.cpp',
   cpp_args : pose_onednn_args,
   dependencies : [gtest_dep, pose_core_dep])
 test('test_onednn_fusion', test_onednn_fusion, env : test_env, suite : 'net', timeout : 60)
+
+# Not a test: the oneDNN engine's outputs as fingerprints, to diff two builds
+# before and after a refactor that must not change a bit (see its header).
+onednn_fingerprint = executable('onednn_fingerprint', 'onednn_fingerprint.cpp',
+  include_directories : [config_inc, test_common_inc],
+  dependencies : [pose_core_dep])
