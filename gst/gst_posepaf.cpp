@@ -74,8 +74,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -92,146 +90,16 @@
 #include "pose/net/net_runner.h"
 #include "pose/net/run_stats.h"
 #include "pose_parse_defaults.h"
+#include "pose_property_glue.h"
+#include "pose_enum_types.h"
+#include "posepaf_frame_queue.h"
 
-GST_DEBUG_CATEGORY_STATIC(gst_pose_paf_debug);
+// Not static: posepaf_frame_queue.cpp logs in it too.
+GST_DEBUG_CATEGORY(gst_pose_paf_debug);
 #define GST_CAT_DEFAULT gst_pose_paf_debug
 
-/* --- enums of this element ---------------------------------------------- */
-
-/**
- * GstPosePafModelType:
- * @GST_POSE_PAF_MODEL_TYPE_AUTO: infer from the output channel count (57, 78, 44)
- * @GST_POSE_PAF_MODEL_TYPE_COCO_18: COCO 18 keypoints
- * @GST_POSE_PAF_MODEL_TYPE_BODY_25: OpenPose BODY_25
- * @GST_POSE_PAF_MODEL_TYPE_MPI_15: MPI 15 keypoints
- */
-typedef enum {
-  GST_POSE_PAF_MODEL_TYPE_AUTO = -1,
-  GST_POSE_PAF_MODEL_TYPE_COCO_18 = GST_POSE_MODEL_TYPE_COCO_18,
-  GST_POSE_PAF_MODEL_TYPE_BODY_25 = GST_POSE_MODEL_TYPE_BODY_25,
-  GST_POSE_PAF_MODEL_TYPE_MPI_15 = GST_POSE_MODEL_TYPE_MPI_15,
-} GstPosePafModelType;
-
-static GType gst_pose_paf_model_type_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_MODEL_TYPE_AUTO, "Infer from the output channels", "auto"},
-      {GST_POSE_PAF_MODEL_TYPE_COCO_18, "COCO 18 keypoints", "coco-18"},
-      {GST_POSE_PAF_MODEL_TYPE_BODY_25, "OpenPose BODY_25", "body-25"},
-      {GST_POSE_PAF_MODEL_TYPE_MPI_15, "MPI 15 keypoints", "mpi-15"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafModelType", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_DEVICE_CPU = 0,
-  GST_POSE_PAF_DEVICE_OPENCL = 1,
-} GstPosePafDevice;
-
-static GType gst_pose_paf_device_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_DEVICE_CPU, "OpenCV DNN CPU target", "cpu"},
-      {GST_POSE_PAF_DEVICE_OPENCL, "OpenCV DNN OpenCL target (PoCL CPU device if nothing else)",
-       "opencl"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafDevice", values));
-  return static_cast<GType>(id);
-}
-
-/**
- * GstPosePafEngine:
- * @GST_POSE_PAF_ENGINE_AUTO: oneDNN when it can run the model, else OpenCV DNN
- * @GST_POSE_PAF_ENGINE_OPENCV: OpenCV DNN (the only engine for Caffe and ONNX)
- * @GST_POSE_PAF_ENGINE_ONEDNN: the oneDNN engine, or an error at start saying why not
- */
-typedef enum {
-  GST_POSE_PAF_ENGINE_AUTO = 0,
-  GST_POSE_PAF_ENGINE_OPENCV = 1,
-  GST_POSE_PAF_ENGINE_ONEDNN = 2,
-} GstPosePafEngine;
-
-static GType gst_pose_paf_engine_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_ENGINE_AUTO, "oneDNN when it can run the model, else OpenCV DNN", "auto"},
-      {GST_POSE_PAF_ENGINE_OPENCV, "OpenCV DNN", "opencv"},
-      {GST_POSE_PAF_ENGINE_ONEDNN, "oneDNN (CPU; TensorFlow, TFLite and OpenVINO IR models)",
-       "onednn"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafEngine", values));
-  return static_cast<GType>(id);
-}
-
-/**
- * GstPosePafPrecision:
- * @GST_POSE_PAF_PRECISION_AUTO: int8 on oneDNN for a model whose quantisation is its
- *   arithmetic (model=lightweight-openpose, CPUs with AVX512-VNNI), fp32 otherwise
- * @GST_POSE_PAF_PRECISION_FP32: 32-bit float
- * @GST_POSE_PAF_PRECISION_BF16: bfloat16 (oneDNN, CPUs with AVX512-BF16)
- * @GST_POSE_PAF_PRECISION_INT8: 8-bit integer with the model's quantisation ranges (oneDNN, VNNI)
- */
-typedef enum {
-  GST_POSE_PAF_PRECISION_AUTO = 0,
-  GST_POSE_PAF_PRECISION_FP32 = 1,
-  GST_POSE_PAF_PRECISION_BF16 = 2,
-  GST_POSE_PAF_PRECISION_INT8 = 3,
-} GstPosePafPrecision;
-
-static GType gst_pose_paf_precision_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_PRECISION_AUTO, "What the model was quantized for, else fp32", "auto"},
-      {GST_POSE_PAF_PRECISION_FP32, "32-bit float", "fp32"},
-      {GST_POSE_PAF_PRECISION_BF16, "bfloat16 (oneDNN, AVX512-BF16)", "bf16"},
-      {GST_POSE_PAF_PRECISION_INT8, "8-bit integer with the model's ranges (oneDNN, VNNI)", "int8"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafPrecision", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_RESIZE_AUTO = 0,
-  GST_POSE_PAF_RESIZE_STRETCH = 1,
-  GST_POSE_PAF_RESIZE_LETTERBOX = 2,
-  GST_POSE_PAF_RESIZE_LETTERBOX_CENTER = 3,
-} GstPosePafResizeMode;
-
-static GType gst_pose_paf_resize_mode_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_RESIZE_AUTO, "What the model family was trained with", "auto"},
-      {GST_POSE_PAF_RESIZE_STRETCH, "Stretch to the net size (tf-pose)", "stretch"},
-      {GST_POSE_PAF_RESIZE_LETTERBOX, "Keep aspect, pad right/bottom (OpenPose)", "letterbox"},
-      {GST_POSE_PAF_RESIZE_LETTERBOX_CENTER, "Keep aspect, pad evenly", "letterbox-center"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafResizeMode", values));
-  return static_cast<GType>(id);
-}
-
-typedef enum {
-  GST_POSE_PAF_SCALING_AUTO = 0,
-  GST_POSE_PAF_SCALING_RAW = 1,
-  GST_POSE_PAF_SCALING_OPENPOSE = 2,
-} GstPosePafPixelScaling;
-
-static GType gst_pose_paf_pixel_scaling_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_SCALING_AUTO, "What the model family was trained with", "auto"},
-      {GST_POSE_PAF_SCALING_RAW, "BGR 0..255 (tf-pose)", "raw"},
-      {GST_POSE_PAF_SCALING_OPENPOSE, "BGR x/256 - 0.5 (OpenPose Caffe)", "openpose"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPosePafPixelScaling", values));
-  return static_cast<GType>(id);
-}
+/* --- enums of this element ----------------------------------------------
+ * The static ones are in pose_enums.h (registrations generated). */
 
 /**
  * GstPosePafModel:
@@ -249,6 +117,9 @@ static int first_named_model_value() {
   return GST_POSE_PAF_MODEL_DEFAULT + static_cast<int>(pose::model_alias_names().size());
 }
 
+// Registered by hand, not from pose_enums.h: the values are the preset
+// catalogue's (pose::model_presets(), pose::model_alias_names()), known at
+// run time only.
 static GType gst_pose_paf_model_get_type() {
   static gsize type = 0;
   if (g_once_init_enter(&type)) {
@@ -286,38 +157,6 @@ static std::optional<pose::ModelPreset> preset_of_model_value(int value) {
   return std::nullopt;
 }
 
-/**
- * GstPosePafInputQuantization:
- * @GST_POSE_PAF_INPUT_QUANTIZATION_AUTO: what the model preset says; apply for a custom model-file
- * @GST_POSE_PAF_INPUT_QUANTIZATION_APPLY: feed the file's uint8/int8 input type, dequantised with
- *   its scale and zero point (what a TensorFlow Lite runtime computes)
- * @GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE: feed the real pixel values straight to the float
- *   network, for files whose input quantisation does not match their training
- *
- * Only TensorFlow Lite models with a quantized input are affected.
- */
-typedef enum {
-  GST_POSE_PAF_INPUT_QUANTIZATION_AUTO = 0,
-  GST_POSE_PAF_INPUT_QUANTIZATION_APPLY = 1,
-  GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE = 2,
-} GstPosePafInputQuantization;
-
-static GType gst_pose_paf_input_quantization_get_type() {
-  static gsize type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PAF_INPUT_QUANTIZATION_AUTO, "The model preset's choice; apply for model-file",
-       "auto"},
-      {GST_POSE_PAF_INPUT_QUANTIZATION_APPLY, "The file's input scale and zero point", "apply"},
-      {GST_POSE_PAF_INPUT_QUANTIZATION_IGNORE, "Real pixel values into the float network",
-       "ignore"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPosePafInputQuantization", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
-
 /* --- instance ----------------------------------------------------------- */
 
 #define GST_TYPE_POSE_PAF (gst_pose_paf_get_type())
@@ -334,7 +173,8 @@ enum {
   PROP_NET_HEIGHT,
   PROP_SCALE_NUMBER,
   PROP_SCALE_GAP,
-  PROP_DEVICE,
+  PROP_DNN_TARGET,
+  PROP_DEVICE,  // the deprecated name of dnn-target
   PROP_THREADS,
   PROP_PARALLEL_FRAMES,
   PROP_ENGINE,
@@ -385,7 +225,7 @@ struct Settings {
   // Set by the user: then a preset's own net size / scale count is not used.
   bool net_height_set = false, scale_number_set = false;
   double scale_gap = DEFAULT_SCALE_GAP;
-  GstPosePafDevice device = DEFAULT_DEVICE;
+  GstPosePafDevice device = DEFAULT_DEVICE;  // dnn-target (or its old name, device)
   int threads = DEFAULT_THREADS;
   guint parallel_frames = DEFAULT_PARALLEL_FRAMES;  // 0: auto (decided by the engine)
   GstPosePafEngine engine = DEFAULT_ENGINE;
@@ -456,43 +296,11 @@ GstClockTime elapsed_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-// A frame between submit and push when frames run in parallel
-// (parallel-frames > 1): its buffer, mapped for the worker that reads it, and
-// its job (none for a frame that inference-interval skips: it carries the
-// tensor of the frame before it, known once that one is done).
-struct PendingFrame {
-  PendingFrame() = default;
-  PendingFrame(const PendingFrame &) = delete;
-  PendingFrame &operator=(const PendingFrame &) = delete;
-  ~PendingFrame() {
-    unmap();  // waits for the worker first
-    if (buffer) gst_buffer_unref(buffer);
-  }
-  // The worker is done with the pixels once its job is.
-  void unmap() {
-    if (!mapped) return;
-    if (job) job->wait();
-    gst_video_frame_unmap(&frame);
-    mapped = false;
-  }
-  GstBuffer *take_buffer() {
-    unmap();
-    GstBuffer *b = buffer;
-    buffer = nullptr;
-    return b;
-  }
-
-  GstBuffer *buffer = nullptr;  // owned, writable
-  GstVideoFrame frame;
-  bool mapped = false;
-  std::shared_ptr<pose::InferencePool::Job> job;
-  guint64 index = 0;
-  GstPoseModelType type = GST_POSE_MODEL_TYPE_COCO_18;
-};
-
 // The element's C++ state (docs/ARCHITECTURE.md, "Element private state"):
 // created in _init, deleted in finalize, so constructors and destructors run.
 struct GstPosePafPrivate {
+  GstPosePafPrivate(GstPad *srcpad, PosePafFrameQueue::Finish finish)
+      : frames(srcpad, std::move(finish)) {}
   ~GstPosePafPrivate() {
     clear_last();
     gst_caps_replace(&refused_caps, nullptr);
@@ -573,8 +381,7 @@ struct GstPosePafPrivate {
   guint64 last_source_frame = 0;
 
   // Frames in parallel (parallel-frames > 1): the upstream thread submits
-  // frames to the pool, the output task (on the source pad) waits for each in
-  // order and pushes it. Guarded by out_lock; out_cond signals every change.
+  // frames to the pool, `frames` (posepaf_frame_queue.h) pushes them in order.
   // With `instance` the pool is the shared network's (kept alive by `shared`),
   // fed through this element's own stream.
   std::shared_ptr<pose::InferencePool> pool;
@@ -582,15 +389,13 @@ struct GstPosePafPrivate {
   std::string instance_creator;              // who made the shared network
   pose::InferencePool::StreamId stream = 0;  // 0: the pool's own queue (parallel-frames)
   bool live = false;                         // upstream is live (asked at the first frame)
-  std::mutex out_lock;
-  std::condition_variable out_cond;
-  std::deque<std::unique_ptr<PendingFrame>> pending;  // in frame order
-  bool pushing = false;                 // the output task holds a frame it took from pending
-  bool flushing = false;                // flush or stop: nothing is submitted or pushed
-  GstFlowReturn out_ret = GST_FLOW_OK;  // the output task's last push
+  // The frames between submit and push, and the output task that pushes them.
+  PosePafFrameQueue frames;
   // The network's parser thresholds (its preset's), sent downstream once per start.
   pose::PresetParseThresholds parse_defaults;
   bool parse_defaults_sent = false;
+  // The deprecated `device` was set (and said so in the log), under `lock`.
+  bool warned_device_alias = false;
 };
 
 struct _GstPosePaf {
@@ -726,7 +531,7 @@ static pose::RunnerConfig runner_config_of(const Settings &s,
 }
 
 // What OpenCV reads from the process rather than from the runner: its thread
-// count (process-global, documented on the property) and, for device=opencl,
+// count (process-global, documented on the property) and, for dnn-target=opencl,
 // the variables a CPU-only OpenCL device needs (never overriding the user's).
 static void apply_process_settings(const pose::RunnerConfig &cfg) {
   if (cfg.threads > 0) cv::setNumThreads(cfg.threads);
@@ -825,10 +630,6 @@ static void log_network(GstPosePaf *self, const Settings &s, const pose::RunnerC
                   runner.engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
 }
 
-// Frames in parallel (below the vfuncs).
-static void set_flushing(GstPosePaf *self, bool flushing);
-static GstFlowReturn drain_pending(GstPosePaf *self);
-static void discard_pending(GstPosePaf *self);
 
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
@@ -879,10 +680,7 @@ static bool load_network(GstPosePaf *self, const Settings &s, const pose::Runner
   return true;
 }
 
-static std::string enum_nick(GType type, int value) {
-  GEnumValue *v = g_enum_get_value(G_ENUM_CLASS(g_type_class_peek(type)), value);
-  return v ? v->value_nick : std::to_string(value);
-}
+using pose_property_glue::enum_nick;
 
 // The settings that make a network what it is (everything start() turns into
 // the runner and its workers), as the user names them: a shared instance
@@ -899,7 +697,7 @@ static pose::InstanceSettings instance_settings_of(const Settings &s) {
       {"net-height", std::to_string(s.net_height)},
       {"scale-number", std::to_string(s.scale_number)},
       {"scale-gap", gap},
-      {"device", enum_nick(gst_pose_paf_device_get_type(), s.device)},
+      {"dnn-target", enum_nick(gst_pose_paf_device_get_type(), s.device)},
       {"threads", std::to_string(s.threads)},
       {"parallel-frames", std::to_string(s.parallel_frames)},
       {"resize-mode", enum_nick(gst_pose_paf_resize_mode_get_type(), s.resize_mode)},
@@ -959,7 +757,7 @@ static gboolean gst_pose_paf_start(GstBaseTransform *trans) {
   priv->forget_last();
   priv->frame_index = 0;
   gst_caps_replace(&priv->refused_caps, nullptr);
-  set_flushing(self, false);
+  priv->frames.end_flush();
   {
     std::lock_guard<std::mutex> g(priv->lock);
     priv->reset_counters();
@@ -1065,21 +863,21 @@ static gboolean gst_pose_paf_sink_event(GstBaseTransform *trans, GstEvent *event
       // Out of band: wake the upstream thread and the output task, let the
       // flush reach downstream (its push returns FLUSHING), then wait for
       // the task to stop.
-      set_flushing(self, true);
+      priv->frames.begin_flush();
       // This stream's frames waiting in a shared instance go now (the output
       // task may be waiting for one of them).
       if (priv->stream) priv->pool->cancel_waiting(priv->stream);
       const gboolean ok = parent->sink_event(trans, event);
-      gst_pad_pause_task(GST_BASE_TRANSFORM_SRC_PAD(trans));
+      priv->frames.pause_output();
       return ok;
     }
     if (GST_EVENT_TYPE(event) == GST_EVENT_FLUSH_STOP) {
       if (priv->stream) priv->pool->cancel_waiting(priv->stream);
-      discard_pending(self);
-      set_flushing(self, false);
+      priv->frames.discard();
+      priv->frames.end_flush();
     } else if (GST_EVENT_IS_SERIALIZED(event)) {
       // In order: after every frame that came before it.
-      const GstFlowReturn ret = drain_pending(self);
+      const GstFlowReturn ret = priv->frames.drain();
       if (GST_EVENT_TYPE(event) == GST_EVENT_EOS &&
           (ret == GST_FLOW_NOT_LINKED || ret < GST_FLOW_EOS))
         // Upstream learns a push's result from its next frame; after the last
@@ -1111,7 +909,7 @@ static gboolean gst_pose_paf_query(GstBaseTransform *trans, GstPadDirection dire
   GstPosePafPrivate *priv = GST_POSE_PAF(trans)->priv;
   // A decoder's DRAIN query (before it reuses its buffers): every frame out.
   if (direction == GST_PAD_SINK && GST_QUERY_TYPE(query) == GST_QUERY_DRAIN && priv->pool)
-    drain_pending(GST_POSE_PAF(trans));
+    priv->frames.drain();
   if (direction != GST_PAD_SRC || GST_QUERY_TYPE(query) != GST_QUERY_LATENCY)
     return GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query);
   if (!GST_BASE_TRANSFORM_CLASS(gst_pose_paf_parent_class)->query(trans, direction, query))
@@ -1348,14 +1146,9 @@ static GstFlowReturn gst_pose_paf_transform_ip(GstBaseTransform *trans, GstBuffe
 /* --- Frames in parallel (parallel-frames > 1) ----------------------------
  *
  * The upstream thread maps each frame and hands it to the pool
- * (generate_output, at most parallel-frames of them waiting), the output task
- * on the source pad waits for the oldest, attaches its tensor and pushes it,
- * so frames leave in order while the next ones run, and everything downstream
- * runs beside the network. Serialized events and the DRAIN query wait until
- * every frame before them has been pushed (drain_pending), so nothing
- * overtakes a frame; a flush drops the frames in flight. */
-
-static void output_loop(gpointer data);
+ * (generate_output, at most frames_in_flight of them waiting); priv->frames
+ * (posepaf_frame_queue.h) pushes them in order from the source pad's task,
+ * finishing each with finish_output_frame. */
 
 // A live frame in a shared instance is dropped when a newer frame of its
 // stream arrives before a worker took it, or when it has waited this long.
@@ -1406,21 +1199,13 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     return prepared;
   }
   open_stream(self);
-  {
-    // Room for one more. With every worker taken the upstream thread waits
-    // here, so frames back up upstream (where a leaky queue drops them), not
-    // in posepaf.
-    std::unique_lock<std::mutex> l(priv->out_lock);
-    const size_t room = frames_in_flight(priv);
-    priv->out_cond.wait(l, [priv, room] {
-      return priv->flushing || priv->out_ret != GST_FLOW_OK || priv->pending.size() < room;
-    });
-    if (priv->flushing || priv->out_ret != GST_FLOW_OK) {
-      gst_buffer_unref(in);
-      return priv->flushing ? GST_FLOW_FLUSHING : priv->out_ret;
-    }
+  // Room for one more: with every worker taken the upstream thread waits here.
+  const GstFlowReturn room = priv->frames.wait_for_room(frames_in_flight(priv));
+  if (room != GST_FLOW_OK) {
+    gst_buffer_unref(in);
+    return room;
   }
-  auto p = std::make_unique<PendingFrame>();
+  auto p = std::make_unique<PosePafPendingFrame>();
   p->buffer = gst_buffer_make_writable(in);
   p->index = priv->frame_index++;
   p->type = type;
@@ -1437,18 +1222,13 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
     else
       p->job = priv->pool->submit(priv->stream, view);
   }
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->pending.push_back(std::move(p));
-  }
-  priv->out_cond.notify_all();
-  gst_pad_start_task(GST_BASE_TRANSFORM_SRC_PAD(trans), output_loop, self, nullptr);
+  priv->frames.add(std::move(p));
   return GST_FLOW_OK;
 }
 
 // The frame's tensor (its own once its job is done, else the last one) as
 // its meta, the buffer ready to push; an inference error is an element error.
-static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
+static GstFlowReturn finish_frame(GstPosePaf *self, PosePafPendingFrame *p) {
   GstPosePafPrivate *priv = self->priv;
   if (p->job) {
     const pose::InferencePool::Outcome &o = p->job->wait();
@@ -1497,81 +1277,15 @@ static void post_dropped(GstPosePaf *self, GstBuffer *buf) {
   gst_element_post_message(GST_ELEMENT(self), m);
 }
 
-// The output task: one frame per iteration, in order. Pauses itself when
-// flushing or when downstream returned anything but OK (the upstream thread
-// returns that on its next frame).
-static void output_loop(gpointer data) {
-  GstPosePaf *self = GST_POSE_PAF(data);
-  GstPosePafPrivate *priv = self->priv;
-  GstPad *srcpad = GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self));
-  std::unique_ptr<PendingFrame> p;
-  {
-    std::unique_lock<std::mutex> l(priv->out_lock);
-    priv->out_cond.wait(l, [priv] { return priv->flushing || !priv->pending.empty(); });
-    if (priv->flushing) {
-      l.unlock();
-      gst_pad_pause_task(srcpad);
-      return;
-    }
-    p = std::move(priv->pending.front());
-    priv->pending.pop_front();
-    priv->pushing = true;
-  }
-  priv->out_cond.notify_all();  // room for the next frame
-  GstFlowReturn ret = finish_frame(self, p.get());
-  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED) {
+// What the output task does with each frame (PosePafFrameQueue::Finish):
+// finished and counted, ready to push; a dropped one posted as QoS.
+static GstFlowReturn finish_output_frame(GstPosePaf *self, PosePafPendingFrame *p) {
+  const GstFlowReturn ret = finish_frame(self, p);
+  if (ret == GST_BASE_TRANSFORM_FLOW_DROPPED)
     post_dropped(self, p->buffer);
-    ret = GST_FLOW_OK;
-  } else if (ret == GST_FLOW_OK) {
-    priv->count_processed();
-    ret = gst_pad_push(srcpad, p->take_buffer());
-  }
-  p.reset();
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->pushing = false;
-    if (ret != GST_FLOW_OK && priv->out_ret == GST_FLOW_OK) priv->out_ret = ret;
-  }
-  priv->out_cond.notify_all();
-  if (ret != GST_FLOW_OK) {
-    GST_DEBUG_OBJECT(self, "output task pausing: %s", gst_flow_get_name(ret));
-    gst_pad_pause_task(srcpad);
-  }
-}
-
-// Until every frame submitted has been pushed, or pushing stopped (flush, or
-// a flow error, whose frames are dropped). Returns the output task's flow.
-static GstFlowReturn drain_pending(GstPosePaf *self) {
-  GstPosePafPrivate *priv = self->priv;
-  std::unique_lock<std::mutex> l(priv->out_lock);
-  priv->out_cond.wait(l, [priv] {
-    return priv->flushing || priv->out_ret != GST_FLOW_OK ||
-           (priv->pending.empty() && !priv->pushing);
-  });
-  return priv->out_ret;
-}
-
-// Drops the frames not pushed (each after its worker is done with it).
-static void discard_pending(GstPosePaf *self) {
-  GstPosePafPrivate *priv = self->priv;
-  std::deque<std::unique_ptr<PendingFrame>> dropped;
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    dropped.swap(priv->pending);
-  }
-  priv->out_cond.notify_all();
-}
-
-// Flushing on (FLUSH_START, PAUSED -> READY): waiting threads wake, the
-// output task stops taking frames.
-static void set_flushing(GstPosePaf *self, bool flushing) {
-  GstPosePafPrivate *priv = self->priv;
-  {
-    std::lock_guard<std::mutex> l(priv->out_lock);
-    priv->flushing = flushing;
-    if (!flushing) priv->out_ret = GST_FLOW_OK;
-  }
-  priv->out_cond.notify_all();
+  else if (ret == GST_FLOW_OK)
+    self->priv->count_processed();
+  return ret;
 }
 
 static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
@@ -1580,8 +1294,7 @@ static GstStateChangeReturn gst_pose_paf_change_state(GstElement *element,
   if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) {
     // Before the pads deactivate: the output task must not be waiting for
     // frames while its pad's stream lock is taken.
-    set_flushing(self, true);
-    gst_pad_stop_task(GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)));
+    self->priv->frames.stop_output();
   }
   return GST_ELEMENT_CLASS(gst_pose_paf_parent_class)->change_state(element, transition);
 }
@@ -1591,7 +1304,10 @@ static gboolean gst_pose_paf_stop(GstBaseTransform *trans) {
   // A shared instance's other streams go on: only this element's frames are
   // cancelled, and the network is freed with its last element.
   if (priv->pool && priv->stream) priv->pool->cancel_waiting(priv->stream);
-  discard_pending(GST_POSE_PAF(trans));
+  // change_state stopped the output task already; stopped again here in case
+  // a frame that was being submitted then started it anew.
+  priv->frames.stop_output();
+  priv->frames.discard();
   priv->release_network();
   priv->forget_last();
   priv->last = pose::RunResult();
@@ -1609,17 +1325,8 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
   GstPosePaf *self = GST_POSE_PAF(object);
   GstPosePafPrivate *priv = self->priv;
   std::unique_lock<std::mutex> lock(priv->lock);
-  // READY-only settings are read in start(); one changed while streaming would
-  // read back a value the network does not use, so it is refused instead.
-  if ((pspec->flags & GST_PARAM_MUTABLE_READY) && priv->running) {
-    lock.unlock();
-    GST_ELEMENT_WARNING(self, LIBRARY, SETTINGS,
-                        ("Property \"%s\" cannot change while the element is running", pspec->name),
-                        ("%s is applied when the element starts; set it in the NULL or READY "
-                         "state (the change is ignored)",
-                         pspec->name));
+  if (pose_property_glue::refuse_while_running(GST_ELEMENT(self), pspec, priv->running, &lock))
     return;
-  }
   Settings &s = priv->settings;
   switch (prop_id) {
     case PROP_MODEL: {
@@ -1669,6 +1376,14 @@ static void gst_pose_paf_set_property(GObject *object, guint prop_id, const GVal
       s.scale_gap = g_value_get_double(value);
       break;
     case PROP_DEVICE:
+      if (!priv->warned_device_alias) {
+        priv->warned_device_alias = true;
+        GST_WARNING_OBJECT(self,
+                           "property \"device\" is deprecated (one release): it is "
+                           "dnn-target now, which takes the same values");
+      }
+      [[fallthrough]];
+    case PROP_DNN_TARGET:
       s.device = static_cast<GstPosePafDevice>(g_value_get_enum(value));
       break;
     case PROP_THREADS:
@@ -1757,6 +1472,7 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
     case PROP_SCALE_GAP:
       g_value_set_double(value, s.scale_gap);
       break;
+    case PROP_DNN_TARGET:
     case PROP_DEVICE:
       g_value_set_enum(value, s.device);
       break;
@@ -1803,7 +1519,9 @@ static void gst_pose_paf_get_property(GObject *object, guint prop_id, GValue *va
 }
 
 static void gst_pose_paf_init(GstPosePaf *self) {
-  self->priv = new GstPosePafPrivate();
+  self->priv = new GstPosePafPrivate(
+      GST_BASE_TRANSFORM_SRC_PAD(GST_BASE_TRANSFORM(self)),
+      [self](PosePafPendingFrame *p) { return finish_output_frame(self, p); });
   self->priv->settings.model_file = pose::default_model_path();
   gst_video_info_init(&self->priv->info);
   // In place and never passthrough: the buffer must be writable to carry the
@@ -1824,6 +1542,184 @@ static void gst_pose_paf_finalize(GObject *object) {
   G_OBJECT_CLASS(gst_pose_paf_parent_class)->finalize(object);
 }
 
+// What is loaded: the model by name or file, and how the file is read.
+static void install_model_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL,
+      g_param_spec_enum(
+          "model", "Model",
+          "A model by name, resolved to a file that set-up installs (see model-file); "
+          "custom = model-file as set",
+          gst_pose_paf_model_get_type(), DEFAULT_MODEL, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_INPUT_QUANTIZATION,
+      g_param_spec_enum(
+          "input-quantization", "Input quantization",
+          "TensorFlow Lite models with a uint8/int8 input: apply the file's input quantization, "
+          "or ignore it and feed real pixel values (auto: the model preset's choice, else apply)",
+          gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION,
+          pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_FILE,
+      g_param_spec_string(
+          "model-file", "Model file",
+          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
+          "OpenVINO IR .xml "
+          "(default: the file of model=default; setting it makes model custom)",
+          nullptr, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_CONFIG,
+      g_param_spec_string(
+          "model-config", "Model config",
+          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
+          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
+          "if unset)",
+          DEFAULT_MODEL_CONFIG, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_MODEL_TYPE,
+      g_param_spec_enum("model-type", "Model type",
+                        "Skeleton of the output channels; auto infers it from the channel count",
+                        gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE,
+                        pose_property_glue::kReady));
+}
+
+// How the network runs: its input, target, engine, threads and frame rate.
+static void install_network_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_NET_WIDTH,
+      g_param_spec_int(
+          "net-width", "Network width",
+          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio", -1,
+          pose::kMaxNetSide, DEFAULT_NET_WIDTH, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_NET_HEIGHT,
+      g_param_spec_int(
+          "net-height", "Network height",
+          "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
+          "its own 544 unless this is set",
+          16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_NUMBER,
+      g_param_spec_uint(
+          "scale-number", "Scale number",
+          "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
+          "model=accurate runs 2 unless this is set",
+          1, 8, DEFAULT_SCALE_NUMBER, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_SCALE_GAP,
+      g_param_spec_double("scale-gap", "Scale gap",
+                          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
+                          DEFAULT_SCALE_GAP, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_DNN_TARGET,
+      g_param_spec_enum(
+          "dnn-target", "DNN target",
+          "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
+          "CPU OpenCL device such as PoCL it is several times slower than cpu)",
+          gst_pose_paf_device_get_type(), DEFAULT_DEVICE, pose_property_glue::kReady));
+  // The old name, for one release: poseparse's `device` is another thing (where
+  // the parse runs), so posepaf's OpenCV target has a name of its own.
+  g_object_class_install_property(
+      gobject_class, PROP_DEVICE,
+      g_param_spec_enum(
+          "device", "Device (deprecated)",
+          "Deprecated alias of dnn-target (the same value), kept for one release: use dnn-target",
+          gst_pose_paf_device_get_type(), DEFAULT_DEVICE,
+          static_cast<GParamFlags>(pose_property_glue::kReady | G_PARAM_DEPRECATED)));
+  g_object_class_install_property(
+      gobject_class, PROP_THREADS,
+      g_param_spec_int(
+          "threads", "Threads",
+          "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
+          "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
+          0, 256, DEFAULT_THREADS, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PARALLEL_FRAMES,
+      g_param_spec_uint(
+          "parallel-frames", "Parallel frames",
+          "Frames the network runs on at once, each on its own network instance and thread(s) "
+          "(threads each; with threads=0 the cores are shared out), pushed in order from "
+          "posepaf's own streaming thread. More throughput on a few cores, at one frame "
+          "more of latency. 1: one frame at a time, in the upstream thread. 0 (auto): 2 for "
+          "oneDNN on the CPU with 2 or more cores and threads=0, else 1",
+          0, MAX_PARALLEL_FRAMES, DEFAULT_PARALLEL_FRAMES, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_ENGINE,
+      g_param_spec_enum(
+          "engine", "Engine",
+          "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
+          "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
+          "(GST_DEBUG=posepaf:4)",
+          gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PRECISION,
+      g_param_spec_enum(
+          "precision", "Precision",
+          "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
+          "OpenCV DNN runs fp32)",
+          gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_INTERVAL,
+      g_param_spec_uint(
+          "inference-interval", "Inference interval",
+          "Run the network on every N-th frame; frames in between carry the last tensor marked "
+          "stale",
+          1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, pose_property_glue::kPlaying));
+  g_object_class_install_property(
+      gobject_class, PROP_RESIZE_MODE,
+      g_param_spec_enum(
+          "resize-mode", "Resize mode",
+          "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
+          "top-left letterbox for Caffe/ONNX)",
+          gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_PIXEL_SCALING,
+      g_param_spec_enum(
+          "pixel-scaling", "Pixel scaling",
+          "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
+          gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING,
+          pose_property_glue::kReady));
+}
+
+// What the element reports, and the shared instance.
+static void install_status_properties(GObjectClass *gobject_class) {
+  g_object_class_install_property(
+      gobject_class, PROP_OUTPUT_CHANNELS,
+      g_param_spec_uint("output-channels", "Output channels",
+                        "Channels of the loaded model's output (0 before it is loaded)", 0,
+                        G_MAXUINT, 0, pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_ACTIVE_MODEL_TYPE,
+      g_param_spec_enum("active-model-type", "Active model type",
+                        "The skeleton in use (model-type, or what auto inferred)",
+                        GST_POSE_TYPE_MODEL_TYPE, GST_POSE_MODEL_TYPE_COCO_18,
+                        pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_INFERENCE_TIME,
+      g_param_spec_double("inference-time", "Inference time",
+                          "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
+                          G_MAXDOUBLE, 0.0, pose_property_glue::kReadOnly));
+  g_object_class_install_property(
+      gobject_class, PROP_INSTANCE,
+      g_param_spec_string(
+          "instance", "Instance",
+          "Share one loaded network and one inference pool with every posepaf of the process "
+          "that has the same name (empty: this element's own). The first element's model "
+          "settings define it; an element whose settings differ fails to start, naming both. "
+          "Frames of the elements are taken in turn; a live stream's frame waits at most 1 s "
+          "and only its newest frame waits (older ones are dropped, counted and posted as QoS)",
+          "", pose_property_glue::kReady));
+  g_object_class_install_property(
+      gobject_class, PROP_STATS,
+      g_param_spec_boxed(
+          "stats", "Statistics",
+          "Counters since start: frames-in, frames-processed, frames-inferred, frames-dropped "
+          "(-qos, -deadline), inference-time-last/-p50/-p95 (ms, the forward alone, last 128 "
+          "frames), networks-loaded (1 if this element loaded its network), workers, instance, "
+          "instance-creator, instance-streams, instance-networks-made (docs/ELEMENTS.md)",
+          GST_TYPE_STRUCTURE, pose_property_glue::kReadOnly));
+}
+
 static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   GObjectClass *gobject_class = G_OBJECT_CLASS(klass);
   GstElementClass *element_class = GST_ELEMENT_CLASS(klass);
@@ -1835,165 +1731,9 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   gobject_class->get_property = gst_pose_paf_get_property;
   gobject_class->finalize = gst_pose_paf_finalize;
 
-  const auto rw = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS);
-  const auto ready = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_READY);
-  const auto playing = static_cast<GParamFlags>(rw | GST_PARAM_MUTABLE_PLAYING);
-  const auto ro = static_cast<GParamFlags>(G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
-
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL,
-      g_param_spec_enum(
-          "model", "Model",
-          "A model by name, resolved to a file that set-up installs (see model-file); "
-          "custom = model-file as set",
-          gst_pose_paf_model_get_type(), DEFAULT_MODEL, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_INPUT_QUANTIZATION,
-      g_param_spec_enum(
-          "input-quantization", "Input quantization",
-          "TensorFlow Lite models with a uint8/int8 input: apply the file's input quantization, "
-          "or ignore it and feed real pixel values (auto: the model preset's choice, else apply)",
-          gst_pose_paf_input_quantization_get_type(), DEFAULT_INPUT_QUANTIZATION, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_FILE,
-      g_param_spec_string(
-          "model-file", "Model file",
-          "Network file: TensorFlow .pb, Caffe .caffemodel, ONNX .onnx, TensorFlow Lite .tflite or "
-          "OpenVINO IR .xml "
-          "(default: the file of model=default; setting it makes model custom)",
-          nullptr, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_CONFIG,
-      g_param_spec_string(
-          "model-config", "Model config",
-          "Optional network description: Caffe .prototxt (found next to the .caffemodel if unset), "
-          "TensorFlow .pbtxt text graph, or the .bin of an OpenVINO IR (found next to the .xml "
-          "if unset)",
-          DEFAULT_MODEL_CONFIG, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_MODEL_TYPE,
-      g_param_spec_enum("model-type", "Model type",
-                        "Skeleton of the output channels; auto infers it from the channel count",
-                        gst_pose_paf_model_type_get_type(), DEFAULT_MODEL_TYPE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_NET_WIDTH,
-      g_param_spec_int(
-          "net-width", "Network width",
-          "Network input width, a multiple of 16, or -1 to keep the frame's aspect ratio", -1,
-          pose::kMaxNetSide, DEFAULT_NET_WIDTH, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_NET_HEIGHT,
-      g_param_spec_int(
-          "net-height", "Network height",
-          "Network input height, a multiple of 16 (8 for OpenVINO IR); model=accurate runs at "
-          "its own 544 unless this is set",
-          16, pose::kMaxNetSide, DEFAULT_NET_HEIGHT, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_SCALE_NUMBER,
-      g_param_spec_uint(
-          "scale-number", "Scale number",
-          "Number of scales averaged (OpenPose --scale_number); each costs a forward; "
-          "model=accurate runs 2 unless this is set",
-          1, 8, DEFAULT_SCALE_NUMBER, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_SCALE_GAP,
-      g_param_spec_double("scale-gap", "Scale gap",
-                          "Scale i is 1 - i * scale-gap (OpenPose --scale_gap)", 0.01, 0.99,
-                          DEFAULT_SCALE_GAP, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_DEVICE,
-      g_param_spec_enum(
-          "device", "Device",
-          "OpenCV DNN target: cpu, or opencl (OpenCV's OpenCL backend: worth it on a GPU; on a "
-          "CPU OpenCL device such as PoCL it is several times slower than cpu)",
-          gst_pose_paf_device_get_type(), DEFAULT_DEVICE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_THREADS,
-      g_param_spec_int(
-          "threads", "Threads",
-          "Worker threads (0 = the engine's default, one per core). oneDNN: per element. "
-          "OpenCV DNN: process-global, it also affects other OpenCV users in the process",
-          0, 256, DEFAULT_THREADS, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PARALLEL_FRAMES,
-      g_param_spec_uint(
-          "parallel-frames", "Parallel frames",
-          "Frames the network runs on at once, each on its own network instance and thread(s) "
-          "(threads each; with threads=0 the cores are shared out), pushed in order from "
-          "posepaf's own streaming thread. More throughput on a few cores, at one frame "
-          "more of latency. 1: one frame at a time, in the upstream thread. 0 (auto): 2 for "
-          "oneDNN on the CPU with 2 or more cores and threads=0, else 1",
-          0, MAX_PARALLEL_FRAMES, DEFAULT_PARALLEL_FRAMES, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_ENGINE,
-      g_param_spec_enum(
-          "engine", "Engine",
-          "Inference engine: auto picks oneDNN when it can run the model (TensorFlow .pb, TFLite, "
-          "OpenVINO IR), else OpenCV DNN; the choice and the reason are in the debug log "
-          "(GST_DEBUG=posepaf:4)",
-          gst_pose_paf_engine_get_type(), DEFAULT_ENGINE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PRECISION,
-      g_param_spec_enum(
-          "precision", "Precision",
-          "Arithmetic of the oneDNN engine (auto: int8 for the INT8 OpenVINO IR, fp32 otherwise; "
-          "OpenCV DNN runs fp32)",
-          gst_pose_paf_precision_get_type(), DEFAULT_PRECISION, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_INFERENCE_INTERVAL,
-      g_param_spec_uint(
-          "inference-interval", "Inference interval",
-          "Run the network on every N-th frame; frames in between carry the last tensor marked "
-          "stale",
-          1, G_MAXUINT, DEFAULT_INFERENCE_INTERVAL, playing));
-  g_object_class_install_property(
-      gobject_class, PROP_RESIZE_MODE,
-      g_param_spec_enum(
-          "resize-mode", "Resize mode",
-          "How frames are fitted into the network input (auto: stretch for TensorFlow/TFLite, "
-          "top-left letterbox for Caffe/ONNX)",
-          gst_pose_paf_resize_mode_get_type(), DEFAULT_RESIZE_MODE, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_PIXEL_SCALING,
-      g_param_spec_enum(
-          "pixel-scaling", "Pixel scaling",
-          "Input value range (auto: raw 0..255 for TensorFlow/TFLite, x/256-0.5 for Caffe/ONNX)",
-          gst_pose_paf_pixel_scaling_get_type(), DEFAULT_PIXEL_SCALING, ready));
-  g_object_class_install_property(
-      gobject_class, PROP_OUTPUT_CHANNELS,
-      g_param_spec_uint("output-channels", "Output channels",
-                        "Channels of the loaded model's output (0 before it is loaded)", 0,
-                        G_MAXUINT, 0, ro));
-  g_object_class_install_property(
-      gobject_class, PROP_ACTIVE_MODEL_TYPE,
-      g_param_spec_enum("active-model-type", "Active model type",
-                        "The skeleton in use (model-type, or what auto inferred)",
-                        GST_POSE_TYPE_MODEL_TYPE, GST_POSE_MODEL_TYPE_COCO_18, ro));
-  g_object_class_install_property(
-      gobject_class, PROP_INFERENCE_TIME,
-      g_param_spec_double("inference-time", "Inference time",
-                          "Milliseconds of the last preprocess + forward (+ merge)", 0.0,
-                          G_MAXDOUBLE, 0.0, ro));
-
-  g_object_class_install_property(
-      gobject_class, PROP_INSTANCE,
-      g_param_spec_string(
-          "instance", "Instance",
-          "Share one loaded network and one inference pool with every posepaf of the process "
-          "that has the same name (empty: this element's own). The first element's model "
-          "settings define it; an element whose settings differ fails to start, naming both. "
-          "Frames of the elements are taken in turn; a live stream's frame waits at most 1 s "
-          "and only its newest frame waits (older ones are dropped, counted and posted as QoS)",
-          "", ready));
-  g_object_class_install_property(
-      gobject_class, PROP_STATS,
-      g_param_spec_boxed(
-          "stats", "Statistics",
-          "Counters since start: frames-in, frames-processed, frames-inferred, frames-dropped "
-          "(-qos, -deadline), inference-time-last/-p50/-p95 (ms, the forward alone, last 128 "
-          "frames), networks-loaded (1 if this element loaded its network), workers, instance, "
-          "instance-creator, instance-streams, instance-networks-made (docs/ELEMENTS.md)",
-          GST_TYPE_STRUCTURE, ro));
+  install_model_properties(gobject_class);
+  install_network_properties(gobject_class);
+  install_status_properties(gobject_class);
 
   gst_element_class_set_static_metadata(
       element_class, "PAF pose network", "Filter/Analyzer/Video",
@@ -2014,14 +1754,8 @@ static void gst_pose_paf_class_init(GstPosePafClass *klass) {
   trans_class->passthrough_on_same_caps = FALSE;
   trans_class->transform_ip_on_passthrough = FALSE;
 
-  gst_type_mark_as_plugin_api(gst_pose_paf_model_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_input_quantization_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_model_type_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_device_get_type(), static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_resize_mode_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
-  gst_type_mark_as_plugin_api(gst_pose_paf_pixel_scaling_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api(
+      {gst_pose_paf_model_get_type(), gst_pose_paf_input_quantization_get_type(),
+       gst_pose_paf_model_type_get_type(), gst_pose_paf_device_get_type(),
+       gst_pose_paf_resize_mode_get_type(), gst_pose_paf_pixel_scaling_get_type()});
 }

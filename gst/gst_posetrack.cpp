@@ -63,6 +63,8 @@
 #include "gst/pose/pose_meta.h"
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
+#include "pose_enum_types.h"
+#include "pose_property_glue.h"
 #include "pose/track/appearance.h"
 #include "pose/track/optical_flow.h"
 #include "pose/track/tracker.h"
@@ -96,34 +98,6 @@ enum {
 #define DEFAULT_PREDICT TRUE
 #define DEFAULT_PREDICT_WITH GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW
 #define DEFAULT_APPEARANCE TRUE
-
-/**
- * GstPoseTrackPredictWith:
- * @GST_POSE_TRACK_PREDICT_WITH_MOTION: the tracks' constant-velocity motion model
- * @GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW: the last detected keypoints carried to the frame
- *   by Lucas-Kanade optical flow on the pixels (a keypoint the flow loses, and frames whose
- *   format gives no grey image, use the motion model)
- *
- * How posetrack places people on frames the network skipped.
- */
-typedef enum {
-  GST_POSE_TRACK_PREDICT_WITH_MOTION = 0,
-  GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW = 1,
-} GstPoseTrackPredictWith;
-
-static GType gst_pose_track_predict_with_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_TRACK_PREDICT_WITH_MOTION, "Constant-velocity motion model", "motion"},
-      {GST_POSE_TRACK_PREDICT_WITH_OPTICAL_FLOW, "Lucas-Kanade optical flow on the frames",
-       "optical-flow"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseTrackPredictWith", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 
@@ -269,16 +243,21 @@ static bool grey_of_buffer(const GstVideoInfo *info, GstBuffer *buf, cv::Mat *gr
       const int r = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_R);
       const int g = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_G);
       const int b = GST_VIDEO_FRAME_COMP_OFFSET(&frame, GST_VIDEO_COMP_B);
-      grey->create(h, w, CV_8UC1);
-      const auto *data = static_cast<const uint8_t *>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0));
-      const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
-      for (int y = 0; y < h; ++y) {
-        const uint8_t *row = data + static_cast<ptrdiff_t>(y) * stride;
-        uint8_t *out = grey->ptr<uint8_t>(y);
-        // BT.601 luma weights in 1/256.
-        for (int x = 0; x < w; ++x, row += pstride)
-          out[x] = static_cast<uint8_t>((77 * row[r] + 150 * row[g] + 29 * row[b]) >> 8);
-      }
+      const cv::Mat packed(h, w, CV_8UC(pstride), GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+                           static_cast<size_t>(GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0)));
+      // BT.601 luma in 1/256 (77 R + 150 G + 29 B) >> 8, by cv::transform: the
+      // weight of each colour at its byte (0 for padding, so every packed
+      // order converts in one call) and an offset that turns transform's
+      // rounding into that truncation, so the grey image (and the flow on it)
+      // is the same, bit for bit, as this element's own loop gave.
+      // cv::cvtColor rounds (its weights differ in the last bit): on BGRx
+      // video that moved predicted keypoints on about half the skipped frames.
+      cv::Mat weights = cv::Mat::zeros(1, pstride + 1, CV_32F);
+      weights.at<float>(0, r) = 77.f / 256.f;
+      weights.at<float>(0, g) = 150.f / 256.f;
+      weights.at<float>(0, b) = 29.f / 256.f;
+      weights.at<float>(0, pstride) = -0.5f + 1.f / 512.f;
+      cv::transform(packed, *grey, weights);
     }
   }
   gst_video_frame_unmap(&frame);
@@ -679,8 +658,7 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   gobject_class->get_property = gst_pose_track_get_property;
   gobject_class->finalize = gst_pose_track_finalize;
 
-  const auto playing = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags playing = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_MAX_LOST_FRAMES,
       g_param_spec_int("max-lost-frames", "Maximum lost frames",
@@ -762,6 +740,5 @@ static void gst_pose_track_class_init(GstPoseTrackClass *klass) {
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_track_sink_event);
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_track_transform_ip);
 
-  gst_type_mark_as_plugin_api(gst_pose_track_predict_with_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_track_predict_with_get_type()});
 }
