@@ -630,7 +630,6 @@ static void log_network(GstPosePaf *self, const Settings &s, const pose::RunnerC
                   runner.engine_description().c_str(), note.empty() ? "" : "; ", note.c_str());
 }
 
-
 /* --- vfuncs, in pipeline order ------------------------------------------ */
 
 // What start() loads: one runner (one frame at a time), or a pool of them
