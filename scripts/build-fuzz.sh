@@ -47,15 +47,16 @@ declare -A target_srcs=(
   [fuzz_openpose_json]="${json_srcs[*]}"
   [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
   [fuzz_tf_graph_patch]="lib/pose/net/tf_graph_patch.cpp"
-  [fuzz_tflite_import]="lib/pose/net/tflite_import.cpp lib/pose/net/tflite_reader.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
-  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/json_scan.cpp"
+  [fuzz_tflite_import]="lib/pose/net/tflite_import.cpp lib/pose/net/tflite_reader.cpp lib/pose/io/regular_file.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
+  [fuzz_tf_graph]="lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/regular_file.cpp"
+  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
 )
 # MQTT settings against libmosquitto's own checks (needs libmosquitto-dev, libssl-dev).
 if pkg-config --exists libmosquitto openssl; then
   target_srcs[fuzz_mqtt_topic]="lib/pose/io/mqtt_publisher.cpp lib/pose/io/regular_file.cpp"
 fi
 if [[ -f lib/pose/net/openvino_ir.h && -f tests/fuzz/fuzz_openvino_ir.cpp ]]; then
-  target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp"
+  target_srcs[fuzz_openvino_ir]="lib/pose/net/openvino_ir.cpp lib/pose/net/graph.cpp lib/pose/io/regular_file.cpp"
 fi
 
 for target in "${!target_srcs[@]}"; do
