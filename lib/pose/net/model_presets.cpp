@@ -226,30 +226,19 @@ std::string_view catalogued_sha256(std::string_view relative_path) {
 }
 
 std::string file_sha256(const std::string &path, std::string *error) {
-  std::string why;
-  if (!check_regular_file(path, &why)) {
-    *error = why;
-    return {};
-  }
-  FILE *f = std::fopen(path.c_str(), "rb");
-  if (!f) {
-    *error = "cannot open \"" + path + "\": " + std::strerror(errno);
-    return {};
-  }
   EVP_MD_CTX *md = EVP_MD_CTX_new();
   bool ok = md && EVP_DigestInit_ex(md, EVP_sha256(), nullptr) == 1;
-  unsigned char buf[1 << 16];
-  size_t got = 0;
-  while (ok && (got = std::fread(buf, 1, sizeof buf, f)) > 0)
-    ok = EVP_DigestUpdate(md, buf, got) == 1;
-  ok = ok && !std::ferror(f);
+  std::string why;
+  ok =
+      ok && read_regular_file_chunks(
+                path, [&](const char *p, std::size_t n) { return EVP_DigestUpdate(md, p, n) == 1; },
+                &why);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
   ok = ok && EVP_DigestFinal_ex(md, digest, &len) == 1;
   EVP_MD_CTX_free(md);
-  std::fclose(f);
   if (!ok) {
-    *error = "cannot read \"" + path + "\"";
+    *error = why.empty() ? "cannot hash \"" + path + "\"" : why;
     return {};
   }
   std::string hex;

@@ -2,6 +2,8 @@
 // semantics follow OpenVINO's published opset specifications.
 #include "pose/net/openvino_ir.h"
 
+#include "pose/io/regular_file.h"
+
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 
@@ -10,7 +12,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -420,11 +421,6 @@ const Tensor &Reader::const_input(const Layer &l, size_t index, const char *what
 void Reader::set_output(const Layer &l, Value v) {
   if (l.outputs.empty()) fail(l, "the layer declares no output port");
   values_[{l.id, l.outputs[0].id}] = std::move(v);
-}
-
-bool same_range(const QuantRange &a, const QuantRange &b) {
-  return a.valid == b.valid && a.lo == b.lo && a.hi == b.hi && a.levels == b.levels &&
-         a.channel_lo == b.channel_lo && a.channel_hi == b.channel_hi;
 }
 
 int Reader::materialize(const Layer &l, const Value &v) {
@@ -1141,29 +1137,10 @@ void Reader::run(Graph *graph, OpenVinoIrInfo *info) {
 
 bool read_file(const std::string &path, std::uint64_t limit, std::string *out, std::string *error,
                const char *what) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    *error = "cannot open the OpenVINO IR " + std::string(what) + " '" + path + "'";
-    return false;
-  }
-  f.seekg(0, std::ios::end);
-  const std::streamoff len = f.tellg();
-  f.seekg(0, std::ios::beg);
-  if (len < 0) {
-    *error = "cannot read the OpenVINO IR " + std::string(what) + " '" + path + "'";
-    return false;
-  }
-  if (static_cast<std::uint64_t>(len) > limit) {
-    *error = "the OpenVINO IR " + std::string(what) + " '" + path + "' is " + std::to_string(len) +
-             " bytes; at most " + std::to_string(limit) + " are read";
-    return false;
-  }
-  out->resize(static_cast<size_t>(len));
-  if (len > 0 && !f.read(&(*out)[0], len)) {
-    *error = "cannot read the OpenVINO IR " + std::string(what) + " '" + path + "'";
-    return false;
-  }
-  return true;
+  std::string why;
+  if (read_regular_file(path, out, &why, limit)) return true;
+  *error = "cannot open the OpenVINO IR " + std::string(what) + " '" + path + "': " + why;
+  return false;
 }
 
 }  // namespace

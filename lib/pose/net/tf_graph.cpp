@@ -1,13 +1,13 @@
 // TensorFlow GraphDef -> pose::net::Graph (tf_graph.h).
 #include "pose/net/tf_graph.h"
 
+#include "pose/io/regular_file.h"
 #include "pose/net/tf_nodes.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -1441,21 +1441,9 @@ bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std:
 }
 bool read_tf_graph(const std::string &path, Graph *graph, std::string *error,
                    const TfGraphOptions &options) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = "cannot open TensorFlow graph '" + path + "'";
-    return false;
-  }
-  f.seekg(0, std::ios::end);
-  const std::streamoff len = f.tellg();
-  f.seekg(0, std::ios::beg);
-  if (len < 0 || len > (std::streamoff{1} << 31)) {
-    if (error) *error = "TensorFlow graph '" + path + "' cannot be read or is over 2 GiB";
-    return false;
-  }
-  std::string bytes(static_cast<std::size_t>(len), '\0');
-  if (len > 0 && !f.read(bytes.data(), len)) {
-    if (error) *error = "cannot read TensorFlow graph '" + path + "'";
+  std::string bytes, why;
+  if (!read_regular_file(path, &bytes, &why, std::uint64_t{1} << 31)) {
+    if (error) *error = "TensorFlow graph: " + why;
     return false;
   }
   std::string detail;

@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "pose/io/json_scan.h"
+#include "pose/io/regular_file.h"
 #include "pose/net/tf_nodes.h"
 
 namespace pose::net {
@@ -533,33 +533,6 @@ void import(std::string_view json, const TfjsShardReader &read_shard, Graph *gra
   if (!tf::graph_from_nodes(std::move(defs), mapping, graph, &error)) fail(error);
 }
 
-// Reads at most max_bytes of a file; false when it is larger.
-bool read_bounded(const std::string &path, std::size_t max_bytes, std::string *bytes,
-                  std::string *error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    *error = "cannot open '" + path + "'";
-    return false;
-  }
-  f.seekg(0, std::ios::end);
-  const std::streamoff len = f.tellg();
-  f.seekg(0, std::ios::beg);
-  if (len < 0) {
-    *error = "cannot read '" + path + "'";
-    return false;
-  }
-  if (static_cast<std::uint64_t>(len) > max_bytes) {
-    *error = "'" + path + "' is larger than " + std::to_string(max_bytes) + " bytes";
-    return false;
-  }
-  bytes->assign(static_cast<std::size_t>(len), '\0');
-  if (len > 0 && !f.read(bytes->data(), len)) {
-    *error = "cannot read '" + path + "'";
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 bool tfjs_graph_from_buffers(std::string_view json, const TfjsShardReader &read_shard, Graph *graph,
@@ -580,14 +553,14 @@ bool read_tfjs_graph(const std::string &json_path, Graph *graph, std::string *er
   std::string local;
   if (!error) error = &local;
   std::string json;
-  if (!read_bounded(json_path, kMaxJsonBytes, &json, error)) {
+  if (!read_regular_file(json_path, &json, error, kMaxJsonBytes)) {
     *error = "TensorFlow.js model: " + *error;
     return false;
   }
   const std::filesystem::path dir = std::filesystem::path(json_path).parent_path();
   auto shard_reader = [&](const std::string &path, std::size_t max_bytes, std::string *bytes,
                           std::string *err) {
-    return read_bounded((dir / path).string(), max_bytes, bytes, err);
+    return read_regular_file((dir / path).string(), bytes, err, max_bytes);
   };
   std::string detail;
   if (!tfjs_graph_from_buffers(json, shard_reader, graph, &detail)) {

@@ -1,10 +1,11 @@
 // The TensorFlow Lite file reader shared by the two importers (tflite_reader.h).
 #include "pose/net/tflite_reader.h"
 
+#include "pose/io/regular_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 
 namespace pose::tflite_detail {
 namespace {
@@ -95,17 +96,13 @@ const char *const kSupportedOperators =
 void fail(const std::string &msg) { throw TfliteError(msg); }
 
 std::vector<std::uint64_t> read_model_file(const std::string &path, std::size_t *size) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail("cannot open TensorFlow Lite model '" + path + "'");
-  f.seekg(0, std::ios::end);
-  const std::streamoff len = f.tellg();
-  f.seekg(0, std::ios::beg);
-  if (len < 0 || static_cast<std::uint64_t>(len) > (std::uint64_t{1} << 31))
-    fail("TensorFlow Lite model '" + path + "' cannot be read or is over 2 GiB");
-  std::vector<std::uint64_t> storage((static_cast<std::size_t>(len) + 7) / 8);
-  if (len > 0 && !f.read(reinterpret_cast<char *>(storage.data()), len))
-    fail("cannot read TensorFlow Lite model '" + path + "'");
-  *size = static_cast<std::size_t>(len);
+  std::string bytes, why;
+  if (!read_regular_file(path, &bytes, &why, std::uint64_t{1} << 31))
+    fail("TensorFlow Lite model: " + why);
+  // In 8-byte words: the flatbuffer's 64-bit fields stay aligned.
+  std::vector<std::uint64_t> storage((bytes.size() + 7) / 8);
+  if (!bytes.empty()) std::memcpy(storage.data(), bytes.data(), bytes.size());
+  *size = bytes.size();
   return storage;
 }
 
