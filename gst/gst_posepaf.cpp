@@ -469,7 +469,7 @@ struct PendingFrame {
   // The worker is done with the pixels once its job is.
   void unmap() {
     if (!mapped) return;
-    if (job) job->wait();
+    if (job.valid()) job.wait();
     gst_video_frame_unmap(&frame);
     mapped = false;
   }
@@ -483,7 +483,7 @@ struct PendingFrame {
   GstBuffer *buffer = nullptr;  // owned, writable
   GstVideoFrame frame;
   bool mapped = false;
-  std::shared_ptr<pose::InferencePool::Job> job;
+  pose::InferencePool::Job job;
   guint64 index = 0;
   GstPoseModelType type = GST_POSE_MODEL_TYPE_COCO_18;
 };
@@ -1489,8 +1489,8 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
 // its meta, the buffer ready to push; an inference error is an element error.
 static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
   GstPosePafPrivate *priv = self->priv;
-  if (p->job) {
-    const pose::InferencePool::Outcome &o = p->job->wait();
+  if (p->job.valid()) {
+    const pose::InferencePool::Outcome &o = p->job.get();
     if (o.cancelled) return GST_FLOW_FLUSHING;  // a flush or stop took it
     if (o.dropped) {
       GST_DEBUG_OBJECT(self, "frame %" G_GUINT64_FORMAT " %s", p->index, o.error.c_str());
@@ -1512,7 +1512,7 @@ static GstFlowReturn finish_frame(GstPosePaf *self, PendingFrame *p) {
     return GST_FLOW_ERROR;
   }
   p->unmap();
-  return attach_meta(self, p->buffer, p->type, !p->job);
+  return attach_meta(self, p->buffer, p->type, !p->job.valid());
 }
 
 // A frame the shared instance dropped (live: replaced by a newer one, or past

@@ -6,6 +6,8 @@
 // worker as posepaf runs it) on the shared images when they are present.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <future>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -75,12 +77,11 @@ void expect_pool_matches_one_runner(const std::string &model, const pose::Runner
   }
   pose::InferencePool pool(std::move(runners));
   EXPECT_EQ(pool.workers(), workers);
-  std::vector<std::shared_ptr<pose::InferencePool::Job>> jobs;
+  std::vector<pose::InferencePool::Job> jobs;
   for (const cv::Mat &f : frames) jobs.push_back(pool.submit(pose_test_bgr_view(f)));
   for (size_t i = 0; i < frames.size(); ++i) {
-    const pose::InferencePool::Outcome &o = jobs[i]->wait();
+    const pose::InferencePool::Outcome &o = jobs[i].get();
     ASSERT_TRUE(o.ok) << o.error;
-    EXPECT_TRUE(jobs[i]->done());
     EXPECT_GT(o.took.count(), 0);
     EXPECT_LE(max_abs_diff(o.result.tensor, want[i]), tolerance) << "frame " << i;
     // And not the tensor of its neighbour (the frames do differ).
@@ -110,15 +111,16 @@ TEST(InferencePool, JobsLeftWhenThePoolStopsFailWithAReason) {
   runners.push_back(make(dir.file("tiny.caffemodel"), cfg));
   ASSERT_TRUE(runners.back());
   cv::Mat img(736, 864, CV_8UC3, cv::Scalar(90, 120, 200));
-  std::vector<std::shared_ptr<pose::InferencePool::Job>> jobs;
+  std::vector<pose::InferencePool::Job> jobs;
   {
     pose::InferencePool pool(std::move(runners));
     for (int i = 0; i < 50; ++i) jobs.push_back(pool.submit(pose_test_bgr_view(img)));
   }  // stopped with most of the 50 still queued behind the one worker
   int ran = 0, stopped = 0;
   for (auto &j : jobs) {
-    ASSERT_TRUE(j->done());
-    const pose::InferencePool::Outcome &o = j->wait();
+    // Every job is finished by the time the pool is gone.
+    ASSERT_EQ(j.wait_for(std::chrono::seconds(0)), std::future_status::ready);
+    const pose::InferencePool::Outcome &o = j.get();
     if (o.ok) {
       ++ran;
     } else {

@@ -5,17 +5,6 @@
 
 namespace pose {
 
-const InferencePool::Outcome &InferencePool::Job::wait() {
-  std::unique_lock<std::mutex> l(mutex);
-  cond.wait(l, [this] { return finished; });
-  return outcome;
-}
-
-bool InferencePool::Job::done() {
-  std::lock_guard<std::mutex> l(mutex);
-  return finished;
-}
-
 InferencePool::InferencePool(std::vector<std::unique_ptr<NetRunner>> runners)
     : runners_(std::move(runners)) {
   own_stream_ = scheduler_.add_stream();
@@ -23,24 +12,24 @@ InferencePool::InferencePool(std::vector<std::unique_ptr<NetRunner>> runners)
 }
 
 InferencePool::~InferencePool() {
-  std::vector<std::shared_ptr<Job>> left;
+  std::vector<std::shared_ptr<Task>> left;
   {
     std::lock_guard<std::mutex> l(mutex_);
     stopping_ = true;
-    std::vector<std::shared_ptr<Job>> expired;
+    std::vector<std::shared_ptr<Task>> expired;
     while (auto next = scheduler_.pop(Clock::time_point::min(), &expired))
       left.push_back(std::move(next->second));
   }
   cond_.notify_all();
   for (std::thread &t : threads_) t.join();
-  for (auto &job : left) {
+  for (auto &task : left) {
     Outcome o;
     o.error = "the inference pool was stopped before this frame ran";
-    finish(*job, std::move(o));
+    finish(*task, std::move(o));
   }
 }
 
-std::shared_ptr<InferencePool::Job> InferencePool::submit(const FrameView &frame) {
+InferencePool::Job InferencePool::submit(const FrameView &frame) {
   return submit(own_stream_, frame);
 }
 
@@ -50,7 +39,7 @@ InferencePool::StreamId InferencePool::open_stream(StreamOptions options) {
 }
 
 void InferencePool::close_stream(StreamId id) {
-  std::vector<std::shared_ptr<Job>> left;
+  std::vector<std::shared_ptr<Task>> left;
   {
     std::lock_guard<std::mutex> l(mutex_);
     left = scheduler_.remove_stream(id);
@@ -59,7 +48,7 @@ void InferencePool::close_stream(StreamId id) {
 }
 
 void InferencePool::cancel_waiting(StreamId id) {
-  std::vector<std::shared_ptr<Job>> left;
+  std::vector<std::shared_ptr<Task>> left;
   {
     std::lock_guard<std::mutex> l(mutex_);
     left = scheduler_.cancel(id);
@@ -67,15 +56,16 @@ void InferencePool::cancel_waiting(StreamId id) {
   finish_dropped(left, "cancelled: its stream was flushed before it ran", true);
 }
 
-std::shared_ptr<InferencePool::Job> InferencePool::submit(
-    StreamId id, const FrameView &frame, std::optional<Clock::time_point> deadline) {
-  auto job = std::make_shared<Job>();
-  job->frame = frame;
-  job->submitted = Clock::now();
-  std::vector<std::shared_ptr<Job>> dropped;
+InferencePool::Job InferencePool::submit(StreamId id, const FrameView &frame,
+                                         std::optional<Clock::time_point> deadline) {
+  auto task = std::make_shared<Task>();
+  task->frame = frame;
+  task->submitted = Clock::now();
+  Job job = task->promise.get_future().share();
+  std::vector<std::shared_ptr<Task>> dropped;
   {
     std::lock_guard<std::mutex> l(mutex_);
-    dropped = scheduler_.push(id, job, deadline);
+    dropped = scheduler_.push(id, std::move(task), deadline);
   }
   cond_.notify_one();
   finish_dropped(dropped, "dropped: a newer frame of its stream replaced it before it ran");
@@ -92,50 +82,46 @@ size_t InferencePool::streams() {
   return scheduler_.streams() - 1;  // not the pool's own
 }
 
-void InferencePool::finish(Job &job, Outcome outcome) {
-  outcome.took = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - job.submitted);
-  {
-    std::lock_guard<std::mutex> l(job.mutex);
-    job.outcome = std::move(outcome);
-    job.finished = true;
-  }
-  job.cond.notify_all();
+void InferencePool::finish(Task &task, Outcome outcome) {
+  outcome.took =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - task.submitted);
+  task.promise.set_value(std::move(outcome));
 }
 
-void InferencePool::finish_dropped(std::vector<std::shared_ptr<Job>> &jobs, const char *why,
+void InferencePool::finish_dropped(std::vector<std::shared_ptr<Task>> &tasks, const char *why,
                                    bool cancelled) {
-  for (auto &job : jobs) {
+  for (auto &task : tasks) {
     Outcome o;
     o.dropped = !cancelled;
     o.cancelled = cancelled;
     o.error = why;
-    finish(*job, std::move(o));
+    finish(*task, std::move(o));
   }
 }
 
 void InferencePool::work(NetRunner *runner) {
   for (;;) {
-    std::shared_ptr<Job> job;
-    std::vector<std::shared_ptr<Job>> expired;
+    std::shared_ptr<Task> task;
+    std::vector<std::shared_ptr<Task>> expired;
     {
       std::unique_lock<std::mutex> l(mutex_);
       cond_.wait(l, [this] { return stopping_ || !scheduler_.empty(); });
       if (stopping_) return;
       auto next = scheduler_.pop(Clock::now(), &expired);
-      if (next) job = std::move(next->second);
+      if (next) task = std::move(next->second);
     }
     finish_dropped(expired, "dropped: its deadline passed while it waited");
-    if (!job) continue;
+    if (!task) continue;
     Outcome o;
     const auto t0 = Clock::now();
     try {
-      o.ok = runner->run(job->frame, &o.result, &o.error);
+      o.ok = runner->run(task->frame, &o.result, &o.error);
     } catch (const std::exception &e) {
       o.ok = false;
       o.error = e.what();
     }
     o.forward = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0);
-    finish(*job, std::move(o));
+    finish(*task, std::move(o));
   }
 }
 

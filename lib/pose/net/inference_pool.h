@@ -1,7 +1,7 @@
 // Several frames through the network at once: one NetRunner and one thread per
 // worker, frames handed to whichever worker is free, each result waited for
-// through its own Job (the caller keeps the Jobs in frame order and takes the
-// results in that order).
+// through its own Job, a std::shared_future (the caller keeps the Jobs in frame
+// order and takes the results in that order).
 //
 // Why: on a CPU with few cores one forward split over all of them pays for it
 // at every layer (OpenMP barriers, a thread spinning or sleeping while its
@@ -24,6 +24,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -55,25 +56,18 @@ class InferencePool {
     std::chrono::nanoseconds forward{0};
   };
 
-  // One frame's forward. The frame's pixels must stay valid until wait()
-  // returns (or the pool is destroyed).
-  class Job {
-   public:
-    // Blocks until the worker is done with the frame.
-    const Outcome &wait();
-    bool done();
+  // One frame's forward: get() blocks until a worker is done with the frame,
+  // whose pixels must stay valid until then (or until the pool is destroyed).
+  // Every job is finished: run, dropped, cancelled or failed.
+  using Job = std::shared_future<Outcome>;
 
-   private:
-    friend class InferencePool;
+  // A queued frame and the promise of its outcome.
+  struct Task {
     FrameView frame;
     Clock::time_point submitted;
-    std::mutex mutex;
-    std::condition_variable cond;
-    bool finished = false;
-    Outcome outcome;
+    std::promise<Outcome> promise;
   };
-
-  using Scheduler = FairScheduler<std::shared_ptr<Job>>;
+  using Scheduler = FairScheduler<std::shared_ptr<Task>>;
   using StreamId = Scheduler::StreamId;
   using StreamOptions = Scheduler::StreamOptions;
   using StreamCounters = Scheduler::Counters;
@@ -92,7 +86,7 @@ class InferencePool {
 
   // Queues the frame on the pool's own stream (unbounded, FIFO); never
   // blocks (the caller bounds how many frames it has in flight).
-  std::shared_ptr<Job> submit(const FrameView &frame);
+  Job submit(const FrameView &frame);
 
   // A producer's own queue.
   StreamId open_stream(StreamOptions options = {});
@@ -103,15 +97,14 @@ class InferencePool {
   void cancel_waiting(StreamId id);
   // Queues the frame on the stream; never blocks. A frame pushed out of a
   // bounded queue, or still waiting at `deadline`, finishes as dropped.
-  std::shared_ptr<Job> submit(StreamId id, const FrameView &frame,
-                              std::optional<Clock::time_point> deadline = {});
+  Job submit(StreamId id, const FrameView &frame, std::optional<Clock::time_point> deadline = {});
   StreamCounters counters(StreamId id);
   size_t streams();
 
  private:
   void work(NetRunner *runner);
-  static void finish(Job &job, Outcome outcome);
-  static void finish_dropped(std::vector<std::shared_ptr<Job>> &jobs, const char *why,
+  static void finish(Task &task, Outcome outcome);
+  static void finish_dropped(std::vector<std::shared_ptr<Task>> &tasks, const char *why,
                              bool cancelled = false);
 
   std::vector<std::unique_ptr<NetRunner>> runners_;
