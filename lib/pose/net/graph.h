@@ -70,6 +70,13 @@ struct QuantRange {
   std::vector<float> channel_lo, channel_hi;
 };
 
+// Two ranges that quantise alike: both set, the same bounds and levels, per
+// channel too (a FakeQuantize of the same range twice in a row is a no-op).
+inline bool same_range(const QuantRange &a, const QuantRange &b) {
+  return a.valid && b.valid && a.lo == b.lo && a.hi == b.hi && a.levels == b.levels &&
+         a.channel_lo == b.channel_lo && a.channel_hi == b.channel_hi;
+}
+
 // How a convolution or pooling window is padded. kExplicit uses the node's
 // pad_* fields; the others depend on the input size and are resolved by the
 // engine when it knows it (TensorFlow/ONNX/OpenVINO rules):

@@ -522,11 +522,6 @@ struct OneDnnEngine::Impl {
   };
   std::vector<Quantized> quantized_cache;
 
-  static bool same_range(const QuantRange &a, const QuantRange &b) {
-    return a.lo == b.lo && a.hi == b.hi && a.levels == b.levels && a.channel_lo == b.channel_lo &&
-           a.channel_hi == b.channel_hi;
-  }
-
   int quantized(int t, const QuantRange &range, int c, int h, int w, bool to_u8) {
     for (const Quantized &q : quantized_cache)
       if (q.from == t && q.to_u8 == to_u8 && same_range(q.range, range)) return q.to;

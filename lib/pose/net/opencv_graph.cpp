@@ -14,11 +14,6 @@ struct BuildError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-bool same_range(const QuantRange &a, const QuantRange &b) {
-  return a.valid && b.valid && a.lo == b.lo && a.hi == b.hi && a.levels == b.levels &&
-         a.channel_lo == b.channel_lo && a.channel_hi == b.channel_hi;
-}
-
 class Builder {
  public:
   Builder(const Graph &graph, const OpenCvNetOptions &options) : graph_(graph), options_(options) {}
