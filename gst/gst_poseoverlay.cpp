@@ -66,6 +66,8 @@
 #include "gst/pose/pose_tensor_meta.h"
 #include "pose/models.h"
 #include "pose/render/render.h"
+#include "pose_enum_types.h"
+#include "pose_property_glue.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_overlay_debug);
@@ -107,31 +109,6 @@ static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE(
     "sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE(
     "src", GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS(GST_VIDEO_CAPS_MAKE(OVERLAY_FORMATS)));
-
-/**
- * GstPoseOverlayColorBy:
- * @GST_POSE_OVERLAY_COLOR_BY_PART: OpenPose's colour per keypoint and limb
- * @GST_POSE_OVERLAY_COLOR_BY_ID: one colour per person id, the same for the
- *   same id on every frame (put posetrack before; untracked people, id -1,
- *   keep the part colours)
- */
-typedef enum {
-  GST_POSE_OVERLAY_COLOR_BY_PART = 0,
-  GST_POSE_OVERLAY_COLOR_BY_ID = 1,
-} GstPoseOverlayColorBy;
-
-static GType gst_pose_overlay_color_by_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_OVERLAY_COLOR_BY_PART, "Per keypoint and limb (OpenPose)", "part"},
-      {GST_POSE_OVERLAY_COLOR_BY_ID, "Per person id", "id"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseOverlayColorBy", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 
@@ -487,8 +464,7 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   gobject_class->get_property = gst_pose_overlay_get_property;
   gobject_class->finalize = gst_pose_overlay_finalize;
 
-  const auto flags = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                              GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags flags = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_RENDER_THRESHOLD,
       g_param_spec_float("render-threshold", "Render threshold",
@@ -550,8 +526,7 @@ static void gst_pose_overlay_class_init(GstPoseOverlayClass *klass) {
   filter_class->transform_frame_ip = GST_DEBUG_FUNCPTR(gst_pose_overlay_transform_frame_ip);
   GST_BASE_TRANSFORM_CLASS(klass)->stop = GST_DEBUG_FUNCPTR(gst_pose_overlay_stop);
 
-  gst_type_mark_as_plugin_api(gst_pose_overlay_color_by_get_type(),
-                              static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_overlay_color_by_get_type()});
 
   GST_DEBUG_CATEGORY_INIT(gst_pose_overlay_debug, "poseoverlay", 0, "pose skeleton overlay");
 }

@@ -65,7 +65,9 @@
 #include "pose/models.h"
 #include "pose/parse/opencl_postprocess.h"
 #include "pose/parse/parse.h"
+#include "pose_enum_types.h"
 #include "pose_parse_defaults.h"
+#include "pose_property_glue.h"
 #include "pose_tensor_glue.h"
 
 GST_DEBUG_CATEGORY_STATIC(gst_pose_parse_debug);
@@ -99,33 +101,6 @@ enum {
 #define DEFAULT_DISTANCE_PRIOR (pose::ParseParams().distance_prior)
 #define DEFAULT_DROP_TENSOR FALSE
 #define DEFAULT_DEVICE GST_POSE_PARSE_DEVICE_CPU
-
-/**
- * GstPoseParseDevice:
- * @GST_POSE_PARSE_DEVICE_CPU: the CPU path of the core library
- * @GST_POSE_PARSE_DEVICE_OPENCL: the OpenCL kernels (error at start-up without a device)
- * @GST_POSE_PARSE_DEVICE_AUTO: OpenCL on an OpenCL GPU, else the CPU (on CPU devices
- *   such as PoCL the CPU path is measured faster, see docs/OPENCL.md)
- */
-typedef enum {
-  GST_POSE_PARSE_DEVICE_CPU = 0,
-  GST_POSE_PARSE_DEVICE_OPENCL = 1,
-  GST_POSE_PARSE_DEVICE_AUTO = 2,
-} GstPoseParseDevice;
-
-static GType gst_pose_parse_device_get_type(void) {
-  static GType type = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_PARSE_DEVICE_CPU, "CPU", "cpu"},
-      {GST_POSE_PARSE_DEVICE_OPENCL, "OpenCL", "opencl"},
-      {GST_POSE_PARSE_DEVICE_AUTO, "OpenCL on a GPU, else CPU", "auto"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&type)) {
-    GType t = g_enum_register_static("GstPoseParseDevice", values);
-    g_once_init_leave(&type, t);
-  }
-  return type;
-}
 
 namespace {
 
@@ -522,8 +497,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   gobject_class->get_property = gst_pose_parse_get_property;
   gobject_class->finalize = gst_pose_parse_finalize;
 
-  const auto playing = static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                GST_PARAM_MUTABLE_PLAYING);
+  const GParamFlags playing = pose_property_glue::kPlaying;
   g_object_class_install_property(
       gobject_class, PROP_PEAK_THRESHOLD,
       g_param_spec_float("peak-threshold", "Peak threshold",
@@ -606,8 +580,7 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
                         "(OpenCL only on a GPU: on CPU devices the CPU path is faster; "
                         "probing loads the OpenCL drivers)",
                         gst_pose_parse_device_get_type(), DEFAULT_DEVICE,
-                        static_cast<GParamFlags>(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS |
-                                                 GST_PARAM_MUTABLE_READY)));
+                        pose_property_glue::kReady));
 
   gst_element_class_set_static_metadata(
       element_class, "Pose PAF parser", "Filter/Analyzer/Video",
@@ -622,5 +595,5 @@ static void gst_pose_parse_class_init(GstPoseParseClass *klass) {
   trans_class->transform_ip = GST_DEBUG_FUNCPTR(gst_pose_parse_transform_ip);
   trans_class->sink_event = GST_DEBUG_FUNCPTR(gst_pose_parse_sink_event);
 
-  gst_type_mark_as_plugin_api(gst_pose_parse_device_get_type(), static_cast<GstPluginAPIFlags>(0));
+  pose_property_glue::mark_plugin_api({gst_pose_parse_device_get_type()});
 }
