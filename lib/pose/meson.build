@@ -72,7 +72,7 @@ pose_core_sources += custom_target('pose-tf-graph-pb',
   command : [find_program('protoc'), '--proto_path=@CURRENT_SOURCE_DIR@/net', '--cpp_out=@OUTDIR@', '@INPUT@'])
 pose_core_extra_deps += dependency('protobuf-lite')
 
-# oneDNN engine (net/onednn_engine.cpp, the only file that includes dnnl.hpp):
+# oneDNN engine (net/onednn_*.cpp, the only files that include dnnl.hpp):
 # optional; without it the same API is built and reports that it is absent, and
 # posepaf runs every model on OpenCV DNN. Debian's libdnnl-dev ships a CMake
 # package (no pkg-config file) and uses the OpenMP runtime; the engine sets
@@ -83,7 +83,9 @@ dnnl_dep = dependency('dnnl', method : 'cmake', modules : ['DNNL::dnnl'],
 openmp_dep = dependency('openmp', required : get_option('onednn'))
 pose_have_onednn = dnnl_dep.found() and openmp_dep.found() and get_option('onednn').allowed()
 pose_onednn_args = pose_have_onednn ? ['-DPOSE_HAVE_ONEDNN=1'] : []
-pose_onednn_lib = static_library('pose-onednn', 'net/onednn_engine.cpp', 'net/onednn_fusion.cpp', 'net/onednn_int8.cpp', 'net/onednn_kernels.cpp', 'net/onednn_builders.cpp',
+pose_onednn_lib = static_library('pose-onednn',
+  files('net/onednn_engine.cpp', 'net/onednn_fusion.cpp', 'net/onednn_int8.cpp',
+        'net/onednn_kernels.cpp', 'net/onednn_builders.cpp'),
   include_directories : [include_directories('..'), config_inc],
   dependencies : pose_have_onednn ? [dnnl_dep, openmp_dep] : [],
   cpp_args : pose_onednn_args,
