@@ -1229,8 +1229,8 @@ static GstFlowReturn gst_pose_paf_generate_output(GstBaseTransform *trans, GstBu
 // its meta, the buffer ready to push; an inference error is an element error.
 static GstFlowReturn finish_frame(GstPosePaf *self, PosePafPendingFrame *p) {
   GstPosePafPrivate *priv = self->priv;
-  if (p->job) {
-    const pose::InferencePool::Outcome &o = p->job->wait();
+  if (p->job.valid()) {
+    const pose::InferencePool::Outcome &o = p->job.get();
     if (o.cancelled) return GST_FLOW_FLUSHING;  // a flush or stop took it
     if (o.dropped) {
       GST_DEBUG_OBJECT(self, "frame %" G_GUINT64_FORMAT " %s", p->index, o.error.c_str());
@@ -1252,7 +1252,7 @@ static GstFlowReturn finish_frame(GstPosePaf *self, PosePafPendingFrame *p) {
     return GST_FLOW_ERROR;
   }
   p->unmap();
-  return attach_meta(self, p->buffer, p->type, !p->job);
+  return attach_meta(self, p->buffer, p->type, !p->job.valid());
 }
 
 // A frame the shared instance dropped (live: replaced by a newer one, or past

@@ -17,7 +17,7 @@ PosePafPendingFrame::~PosePafPendingFrame() {
 
 void PosePafPendingFrame::unmap() {
   if (!mapped) return;
-  if (job) job->wait();
+  if (job.valid()) job.wait();
   gst_video_frame_unmap(&frame);
   mapped = false;
 }

@@ -43,7 +43,7 @@ struct PosePafPendingFrame {
   GstBuffer *buffer = nullptr;  // owned, writable
   GstVideoFrame frame;
   bool mapped = false;
-  std::shared_ptr<pose::InferencePool::Job> job;
+  pose::InferencePool::Job job;
   guint64 index = 0;
   GstPoseModelType type = GST_POSE_MODEL_TYPE_COCO_18;
 };

@@ -241,7 +241,7 @@ dnnl::memory OneDnnEngine::Impl::const_memory(const memory::desc &md, const void
 
 int OneDnnEngine::Impl::quantized(int t, const QuantRange &range, int c, int h, int w, bool to_u8) {
   for (const Quantized &q : quantized_cache)
-    if (q.from == t && q.to_u8 == to_u8 && onednn::same_range(q.range, range)) return q.to;
+    if (q.from == t && q.to_u8 == to_u8 && same_range(q.range, range)) return q.to;
   const memory::dims dims{1, c, h, w};
   const int src = as(t, memory::desc(dims, dt::f32, tag::nhwc));
   const int dst = add_tensor(memory::desc(dims, to_u8 ? dt::u8 : dt::f32, tag::nhwc));

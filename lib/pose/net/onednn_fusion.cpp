@@ -214,11 +214,6 @@ class Planner {
 
 }  // namespace
 
-bool same_range(const QuantRange &a, const QuantRange &b) {
-  return a.lo == b.lo && a.hi == b.hi && a.levels == b.levels && a.channel_lo == b.channel_lo &&
-         a.channel_hi == b.channel_hi;
-}
-
 FusionPlan plan_fusion(const Graph &graph, const std::vector<int> &heights,
                        const std::vector<int> &widths, bool int8) {
   return Planner(graph, heights, widths, int8).run();

@@ -55,7 +55,4 @@ FusionPlan plan_fusion(const Graph &graph, const std::vector<int> &heights,
 // (Such a value can be written as u8 by its producer.)
 const QuantRange *readers_range(const Graph &graph, const FusionPlan &plan, int op);
 
-// Whether two ranges are the same grid.
-bool same_range(const QuantRange &a, const QuantRange &b);
-
 }  // namespace pose::net::onednn
