@@ -1,5 +1,5 @@
 // Reading a TensorFlow Lite flatbuffer, for tflite_to_graph()
-// (net/tflite_graph.cpp), which read_tflite_net() (tflite_import.cpp) builds on:
+// (net/tflite_graph.cpp):
 // the verification, the tensor and buffer checks, the weight dequantisation,
 // the NHWC -> NCHW weight layouts and the operator options. Internal header
 // (not installed).
