@@ -249,11 +249,12 @@ void apply_preset_size(Settings *s) {
 // The per-frame inference time reported as latency: the median of the last
 // kFrames inferred frames (robust to the odd slow frame), 0 before the first.
 // The first frame after start() or a caps change is left out: it may build a
-// network instance for its size (measured 0.78 s against 50 ms).
-// Not the start-up probe's time: in start() on a machine whose cores are
-// shared it measured 0.25-3.8 s against 48-72 ms per frame on the streaming
-// thread, and an overestimate is costly (a live pipeline with a leaky queue
-// renders about one frame per reported latency).
+// network instance for its size, many times a frame's time. Not the start-up
+// probe's time either: in start() on a machine whose cores are shared it runs
+// far slower than on the streaming thread, and an overestimate is costly (a
+// live pipeline with a leaky queue renders about one frame per reported
+// latency). Both measured in docs/PERFORMANCE.md, "First frames and the
+// start-up probe".
 class LatencyEstimate {
  public:
   static constexpr size_t kFrames = 15;

@@ -3,8 +3,11 @@
 
 The real tree must pass; a tree with an include against a room's `May use:` line,
 a cycle, a GStreamer include or a room without its line must each fail, naming it.
+And docs/ARCHITECTURE.md names every file of lib/, gst/ and tools/ in its tables.
 """
+import fnmatch
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -78,6 +81,39 @@ class Layering(unittest.TestCase):
         r = run(self.make_tree(files))
         self.assertEqual(r.returncode, 1)
         self.assertIn('lib/pose/track/README.md: no "May use:" line', r.stderr)
+
+
+def named_in_architecture_doc():
+    """Every file name docs/ARCHITECTURE.md gives in backquotes, braces expanded."""
+    text = open(os.path.join(REPO, 'docs', 'ARCHITECTURE.md'), encoding='utf-8').read()
+    text = re.sub(r'^```.*?^```', '', text, flags=re.M | re.S)  # diagrams
+    names = set()
+    for token in re.findall(r'`([^`\n]+)`', text):
+        for part in token.split(', '):
+            m = re.match(r'^(.*)\{([^}]*)\}(.*)$', part)
+            expanded = [m.group(1) + alt + m.group(3) for alt in m.group(2).split(',')] if m else [part]
+            names.update(e.strip() for e in expanded if e.strip())
+    return names
+
+
+class ArchitectureDoc(unittest.TestCase):
+    """docs/ARCHITECTURE.md's tables name every file of lib/, gst/ and tools/."""
+
+    KINDS = ('.h', '.cpp', '.c', '.in', '.proto', '.fbs', '.cl', '.py', '.map', '.sh')
+
+    def test_every_file_is_named(self):
+        names = named_in_architecture_doc()
+        files = subprocess.check_output(['git', '-C', REPO, 'ls-files', 'lib', 'gst', 'tools'],
+                                        text=True).split()
+        missing = []
+        for path in files:
+            if not path.endswith(self.KINDS):
+                continue
+            base = os.path.basename(path)
+            if not any(n == base or n.endswith('/' + base) or ('*' in n and fnmatch.fnmatch(path, '*' + n))
+                       for n in names):
+                missing.append(path)
+        self.assertEqual(missing, [], 'not in docs/ARCHITECTURE.md: ' + ', '.join(missing))
 
 
 if __name__ == '__main__':

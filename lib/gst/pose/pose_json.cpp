@@ -672,6 +672,8 @@ gchar *gst_pose_meta_to_openpose_json_full(const GstPoseMeta *meta, GstPoseKeypo
   return w.take();
 }
 
+// About 150 lines: one strict walk over an OpenPose document, member by member
+// in the order they are checked, so the first fault is the error reported.
 GstPoseMeta *gst_buffer_add_pose_meta_from_openpose_json(GstBuffer *buffer, const gchar *json,
                                                          const gchar *layout_name, guint width,
                                                          guint height, GError **error) {

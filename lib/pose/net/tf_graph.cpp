@@ -1076,6 +1076,9 @@ void Importer::import_node(int i) {
   }
 }
 
+// About 150 lines: the import's steps in order (outputs, the nodes they need
+// with cycles refused, the input first, the output value, the flattening
+// check), each a commented block over the one Graph being built.
 void Importer::run(Graph *graph) {
   if (defs_.empty()) fail("the GraphDef has no nodes");
   for (std::size_t i = 0; i < defs_.size(); ++i) {

@@ -76,6 +76,10 @@ std::string zoom_const(const std::string &name, int value) {
 
 }  // namespace
 
+// Longer than 150 lines on purpose: three phases over one node list (split the
+// text into blocks, each node's cumulative stride, the rewrite of the resizes),
+// which share the node index and the block order; apart, they would hand five
+// containers to each other.
 TfGraphPatchResult patch_tf_text_graph(std::string_view graph_text) {
   TfGraphPatchResult result;
   // Split into top-level blocks: "node {" ... "}" at column 0. Anything else
