@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "pose/io/regular_file.h"
 #include "pose/net/model_presets.h"
 #include "pose/net/opencv_graph.h"
 #include "pose/net/tf_graph_patch.h"
@@ -208,14 +209,6 @@ struct TempFile {
   }
 };
 
-std::optional<std::string> read_all(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // OpenCV's TensorFlow importer: the graph written as text, its run-time-sized
 // resizes patched (tf_graph_patch.h), the binary weights read with the
 // patched structure. Kept beside the Graph path because the two differ in the
@@ -231,12 +224,14 @@ cv::dnn::Net read_tensorflow(const std::string &pb, const std::string &config, s
     return {};
   }
   cv::dnn::writeTextGraph(pb, text_file.path);
-  auto text = read_all(text_file.path);
-  if (!text || text->empty()) {
+  // Our own temporary file, written by OpenCV from a file already checked:
+  // the one file reader, with no bound of its own.
+  std::string text, read_error;
+  if (!read_regular_file(text_file.path, &text, &read_error) || text.empty()) {
     *error = "'" + pb + "' is not a TensorFlow GraphDef (empty graph text)";
     return {};
   }
-  TfGraphPatchResult patched = patch_tf_text_graph(*text);
+  TfGraphPatchResult patched = patch_tf_text_graph(text);
   if (!patched.ok) {
     *error = "cannot patch TensorFlow graph '" + pb + "': " + patched.error;
     return {};
