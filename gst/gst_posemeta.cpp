@@ -95,44 +95,13 @@
 GST_DEBUG_CATEGORY(gst_pose_meta_export_debug);
 #define GST_CAT_DEFAULT gst_pose_meta_export_debug
 
-/* --- enums --------------------------------------------------------------- */
-
-/**
- * GstPoseMetaMode:
- * @GST_POSE_META_MODE_EXPORT: write each frame's meta (file, directory, bus)
- * @GST_POSE_META_MODE_IMPORT: read keypoints and attach them to the frames
- *   (deprecated: the poseimport element)
- */
-typedef enum {
-  GST_POSE_META_MODE_EXPORT = 0,
-  GST_POSE_META_MODE_IMPORT = 1,
-} GstPoseMetaMode;
-
-static GType gst_pose_meta_keypoint_scale_get_type(void) {
-  static gsize id = 0;
-  // The values are OpenPose's --keypoint_scale numbers.
-  static const GEnumValue values[] = {
-      {GST_POSE_KEYPOINT_SCALE_PIXELS, "Frame pixels (OpenPose --keypoint_scale 0)", "pixels"},
-      {GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE, "0..1, top-left to bottom-right pixel (OpenPose 3)",
-       "zero-to-one"},
-      {GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE, "-1..1, top-left to bottom-right pixel (OpenPose 4)",
-       "plus-minus-one"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaKeypointScale", values));
-  return static_cast<GType>(id);
-}
-
-static GType gst_pose_meta_mode_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_MODE_EXPORT, "Write each frame's pose metadata", "export"},
-      {GST_POSE_META_MODE_IMPORT, "Attach pose metadata read from location", "import"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaMode", values));
-  return static_cast<GType>(id);
-}
+/* The enums (mode, format, keypoint-scale, the MQTT ones) are in pose_enums.h. */
+static_assert(int(GST_POSE_META_KEYPOINT_SCALE_PIXELS) == int(GST_POSE_KEYPOINT_SCALE_PIXELS) &&
+                  int(GST_POSE_META_KEYPOINT_SCALE_ZERO_TO_ONE) ==
+                      int(GST_POSE_KEYPOINT_SCALE_ZERO_TO_ONE) &&
+                  int(GST_POSE_META_KEYPOINT_SCALE_PLUS_MINUS_ONE) ==
+                      int(GST_POSE_KEYPOINT_SCALE_PLUS_MINUS_ONE),
+              "keypoint-scale's values are the C API's GstPoseKeypointScale");
 
 /* --- instance ------------------------------------------------------------- */
 

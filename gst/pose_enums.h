@@ -224,3 +224,93 @@ typedef enum {
 } GstPoseHandModel;
 #define GST_POSE_HAND_MODEL_FULL_DESC "MediaPipe hand landmark, full"
 #define GST_POSE_HAND_MODEL_LITE_DESC "MediaPipe hand landmark, lite"
+
+/* --- posemeta, poseimport -------------------------------------------------- */
+
+/**
+ * GstPoseMetaFormat:
+ * @GST_POSE_META_FORMAT_JSON: gst-pose JSON lines, one object per frame
+ * @GST_POSE_META_FORMAT_OPENPOSE: OpenPose --write_json, one file per frame
+ *
+ * The file formats posemeta writes and poseimport reads (one type, so a
+ * launch line's `format=` means the same on both).
+ */
+typedef enum {
+  GST_POSE_META_FORMAT_JSON = 0,     /*< nick=json >*/
+  GST_POSE_META_FORMAT_OPENPOSE = 1, /*< nick=openpose >*/
+} GstPoseMetaFormat;
+#define GST_POSE_META_FORMAT_JSON_DESC "gst-pose JSON lines (one object per frame)"
+#define GST_POSE_META_FORMAT_OPENPOSE_DESC "OpenPose --write_json (one file per frame)"
+
+/**
+ * GstPoseMetaMode:
+ * @GST_POSE_META_MODE_EXPORT: write each frame's meta (file, directory, bus)
+ * @GST_POSE_META_MODE_IMPORT: read keypoints and attach them to the frames
+ *   (deprecated: the poseimport element)
+ */
+typedef enum {
+  GST_POSE_META_MODE_EXPORT = 0, /*< nick=export >*/
+  GST_POSE_META_MODE_IMPORT = 1, /*< nick=import >*/
+} GstPoseMetaMode;
+#define GST_POSE_META_MODE_EXPORT_DESC "Write each frame's pose metadata"
+#define GST_POSE_META_MODE_IMPORT_DESC "Attach pose metadata read from location"
+
+/**
+ * GstPoseMetaKeypointScale:
+ * @GST_POSE_META_KEYPOINT_SCALE_PIXELS: frame pixels
+ * @GST_POSE_META_KEYPOINT_SCALE_ZERO_TO_ONE: 0..1
+ * @GST_POSE_META_KEYPOINT_SCALE_PLUS_MINUS_ONE: -1..1
+ *
+ * posemeta's keypoint-scale: the values are the C API's GstPoseKeypointScale
+ * (OpenPose's --keypoint_scale numbers).
+ */
+typedef enum {
+  /* The C API's GstPoseKeypointScale numbers (gst_posemeta.cpp asserts it). */
+  GST_POSE_META_KEYPOINT_SCALE_PIXELS = 0,         /*< nick=pixels >*/
+  GST_POSE_META_KEYPOINT_SCALE_ZERO_TO_ONE = 3,    /*< nick=zero-to-one >*/
+  GST_POSE_META_KEYPOINT_SCALE_PLUS_MINUS_ONE = 4, /*< nick=plus-minus-one >*/
+} GstPoseMetaKeypointScale;
+#define GST_POSE_META_KEYPOINT_SCALE_PIXELS_DESC "Frame pixels (OpenPose --keypoint_scale 0)"
+#define GST_POSE_META_KEYPOINT_SCALE_ZERO_TO_ONE_DESC \
+  "0..1, top-left to bottom-right pixel (OpenPose 3)"
+#define GST_POSE_META_KEYPOINT_SCALE_PLUS_MINUS_ONE_DESC \
+  "-1..1, top-left to bottom-right pixel (OpenPose 4)"
+
+/**
+ * GstPoseMetaQueueFull:
+ * @GST_POSE_META_QUEUE_FULL_DROP_OLDEST: drop the oldest waiting message
+ * @GST_POSE_META_QUEUE_FULL_BLOCK: wait for room (the pipeline waits for the broker)
+ */
+typedef enum {
+  GST_POSE_META_QUEUE_FULL_DROP_OLDEST = 0, /*< nick=drop-oldest >*/
+  GST_POSE_META_QUEUE_FULL_BLOCK = 1,       /*< nick=block >*/
+} GstPoseMetaQueueFull;
+#define GST_POSE_META_QUEUE_FULL_DROP_OLDEST_DESC "Drop the oldest waiting message"
+#define GST_POSE_META_QUEUE_FULL_BLOCK_DESC "Wait for room (stalls the pipeline)"
+
+/**
+ * GstPoseMetaAuthFailure:
+ * @GST_POSE_META_AUTH_FAILURE_ERROR: post an error (the pipeline stops)
+ * @GST_POSE_META_AUTH_FAILURE_WARNING: post a warning and keep retrying
+ */
+typedef enum {
+  GST_POSE_META_AUTH_FAILURE_ERROR = 0,   /*< nick=error >*/
+  GST_POSE_META_AUTH_FAILURE_WARNING = 1, /*< nick=warning >*/
+} GstPoseMetaAuthFailure;
+#define GST_POSE_META_AUTH_FAILURE_ERROR_DESC "Post an error: the pipeline stops"
+#define GST_POSE_META_AUTH_FAILURE_WARNING_DESC "Post a warning and keep retrying"
+
+/**
+ * GstPoseMetaUndelivered:
+ * @GST_POSE_META_UNDELIVERED_ERROR: post an error (the run fails)
+ * @GST_POSE_META_UNDELIVERED_WARNING: post a warning and let EOS go on
+ *
+ * What messages the broker has not acknowledged when flush-timeout ends at
+ * EOS become.
+ */
+typedef enum {
+  GST_POSE_META_UNDELIVERED_ERROR = 0,   /*< nick=error >*/
+  GST_POSE_META_UNDELIVERED_WARNING = 1, /*< nick=warning >*/
+} GstPoseMetaUndelivered;
+#define GST_POSE_META_UNDELIVERED_ERROR_DESC "Post an error: the run fails"
+#define GST_POSE_META_UNDELIVERED_WARNING_DESC "Post a warning and let EOS go on"

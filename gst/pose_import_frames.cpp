@@ -43,17 +43,6 @@ guint line_of_first_nul(const gchar *text, gsize length) {
 
 }  // namespace
 
-GType gst_pose_meta_format_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_FORMAT_JSON, "gst-pose JSON lines (one object per frame)", "json"},
-      {GST_POSE_META_FORMAT_OPENPOSE, "OpenPose --write_json (one file per frame)", "openpose"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaFormat", values));
-  return static_cast<GType>(id);
-}
-
 void PoseImportFrames::clear() {
   for (auto &kv : frames_) gst_buffer_unref(kv.second);
   frames_.clear();

@@ -12,20 +12,7 @@
 #include <map>
 #include <string>
 
-/**
- * GstPoseMetaFormat:
- * @GST_POSE_META_FORMAT_JSON: gst-pose JSON lines, one object per frame
- * @GST_POSE_META_FORMAT_OPENPOSE: OpenPose --write_json, one file per frame
- *
- * The file formats posemeta writes and poseimport reads (one type, so a
- * launch line's `format=` means the same on both).
- */
-typedef enum {
-  GST_POSE_META_FORMAT_JSON = 0,
-  GST_POSE_META_FORMAT_OPENPOSE = 1,
-} GstPoseMetaFormat;
-
-GType gst_pose_meta_format_get_type(void);
+#include "pose_enum_types.h"  // GstPoseMetaFormat (pose_enums.h)
 
 // The frames of one JSON-lines file or one OpenPose folder, by frame index,
 // from load() to clear(). Streaming thread only.

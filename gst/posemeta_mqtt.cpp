@@ -42,39 +42,6 @@ const gchar *or_null(const std::string &s) { return s.empty() ? nullptr : s.c_st
 
 }  // namespace
 
-GType gst_pose_meta_queue_full_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_QUEUE_FULL_DROP_OLDEST, "Drop the oldest waiting message", "drop-oldest"},
-      {GST_POSE_META_QUEUE_FULL_BLOCK, "Wait for room (stalls the pipeline)", "block"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaQueueFull", values));
-  return static_cast<GType>(id);
-}
-
-GType gst_pose_meta_auth_failure_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_AUTH_FAILURE_ERROR, "Post an error: the pipeline stops", "error"},
-      {GST_POSE_META_AUTH_FAILURE_WARNING, "Post a warning and keep retrying", "warning"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaAuthFailure", values));
-  return static_cast<GType>(id);
-}
-
-GType gst_pose_meta_undelivered_get_type(void) {
-  static gsize id = 0;
-  static const GEnumValue values[] = {
-      {GST_POSE_META_UNDELIVERED_ERROR, "Post an error: the run fails", "error"},
-      {GST_POSE_META_UNDELIVERED_WARNING, "Post a warning and let EOS go on", "warning"},
-      {0, nullptr, nullptr}};
-  if (g_once_init_enter(&id))
-    g_once_init_leave(&id, g_enum_register_static("GstPoseMetaUndelivered", values));
-  return static_cast<GType>(id);
-}
-
 PoseMetaMqttSettings::PoseMetaMqttSettings() {
   const pose::mqtt::Config core;
   qos = core.qos;

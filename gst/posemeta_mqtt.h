@@ -11,42 +11,7 @@
 #include <memory>
 #include <string>
 
-/**
- * GstPoseMetaQueueFull:
- * @GST_POSE_META_QUEUE_FULL_DROP_OLDEST: drop the oldest waiting message
- * @GST_POSE_META_QUEUE_FULL_BLOCK: wait for room (the pipeline waits for the broker)
- */
-typedef enum {
-  GST_POSE_META_QUEUE_FULL_DROP_OLDEST = 0,
-  GST_POSE_META_QUEUE_FULL_BLOCK = 1,
-} GstPoseMetaQueueFull;
-
-/**
- * GstPoseMetaAuthFailure:
- * @GST_POSE_META_AUTH_FAILURE_ERROR: post an error (the pipeline stops)
- * @GST_POSE_META_AUTH_FAILURE_WARNING: post a warning and keep retrying
- */
-typedef enum {
-  GST_POSE_META_AUTH_FAILURE_ERROR = 0,
-  GST_POSE_META_AUTH_FAILURE_WARNING = 1,
-} GstPoseMetaAuthFailure;
-
-/**
- * GstPoseMetaUndelivered:
- * @GST_POSE_META_UNDELIVERED_ERROR: post an error (the run fails)
- * @GST_POSE_META_UNDELIVERED_WARNING: post a warning and let EOS go on
- *
- * What messages the broker has not acknowledged when flush-timeout ends at
- * EOS become.
- */
-typedef enum {
-  GST_POSE_META_UNDELIVERED_ERROR = 0,
-  GST_POSE_META_UNDELIVERED_WARNING = 1,
-} GstPoseMetaUndelivered;
-
-GType gst_pose_meta_queue_full_get_type(void);
-GType gst_pose_meta_undelivered_get_type(void);
-GType gst_pose_meta_auth_failure_get_type(void);
+#include "pose_enum_types.h"  // the MQTT enums (pose_enums.h)
 
 // The MQTT properties' values (defaults: pose::mqtt::Config's).
 struct PoseMetaMqttSettings {
