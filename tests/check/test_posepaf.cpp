@@ -886,13 +886,13 @@ GST_START_TEST(test_dnn_target_and_deprecated_device_alias) {
     GEnumValue *e = g_enum_get_value(k, v);
     return std::string(e ? e->value_nick : "?");
   };
-  fail_unless_equals_string(nick_of("dnn-target").c_str(), "cpu");
+  fail_unless(nick_of("dnn-target") == "cpu", "dnn-target is %s", nick_of("dnn-target").c_str());
   gst_util_set_object_arg(G_OBJECT(paf), "dnn-target", "opencl");
-  fail_unless_equals_string(nick_of("device").c_str(), "opencl");
+  fail_unless(nick_of("device") == "opencl", "device is %s", nick_of("device").c_str());
   gst_util_set_object_arg(G_OBJECT(paf), "device", "cpu");
-  fail_unless_equals_string(nick_of("dnn-target").c_str(), "cpu");
+  fail_unless(nick_of("dnn-target") == "cpu", "dnn-target is %s", nick_of("dnn-target").c_str());
   gst_util_set_object_arg(G_OBJECT(paf), "device", "opencl");
-  fail_unless_equals_string(nick_of("dnn-target").c_str(), "opencl");
+  fail_unless(nick_of("dnn-target") == "opencl", "dnn-target is %s", nick_of("dnn-target").c_str());
   gst_object_unref(paf);
 
   // The old name in a launch line: parsed onto dnn-target, and the pipeline
