@@ -18,9 +18,8 @@ CXX=${CXX:-clang++-14}
 command -v "$CXX" >/dev/null || { echo "build-fuzz: $CXX not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 1; }
 
 flatc --cpp -o "$out/gen" lib/pose/net/tflite_schema.fbs
-protoc --proto_path=lib/pose/net --cpp_out="$out/gen" lib/pose/net/tf_graph.proto
 
-pkgs="gstreamer-1.0 gstreamer-video-1.0 json-glib-1.0 opencv4 libxml-2.0 protobuf-lite"
+pkgs="gstreamer-1.0 gstreamer-video-1.0 json-glib-1.0 opencv4 libxml-2.0"
 # shellcheck disable=SC2086
 cflags=$(pkg-config --cflags $pkgs)
 # shellcheck disable=SC2086
@@ -49,8 +48,8 @@ declare -A target_srcs=(
   [fuzz_coco_json]="tools/coco_eval.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
   [fuzz_tf_graph_patch]="lib/pose/net/tf_graph_patch.cpp"
   [fuzz_tflite_import]="lib/pose/net/tflite_reader.cpp lib/pose/io/regular_file.cpp lib/pose/net/graph.cpp lib/pose/net/tflite_graph.cpp lib/pose/net/opencv_graph.cpp"
-  [fuzz_tf_graph]="$out/gen/tf_graph.pb.cc lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/regular_file.cpp"
-  [fuzz_tfjs_import]="$out/gen/tf_graph.pb.cc lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
+  [fuzz_tf_graph]="lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/regular_file.cpp"
+  [fuzz_tfjs_import]="lib/pose/net/tfjs_graph.cpp lib/pose/net/tf_graph.cpp lib/pose/net/graph.cpp lib/pose/io/json_scan.cpp lib/pose/io/regular_file.cpp"
 )
 # MQTT settings against libmosquitto's own checks (needs libmosquitto-dev, libssl-dev).
 if pkg-config --exists libmosquitto openssl; then

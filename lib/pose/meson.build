@@ -64,14 +64,6 @@ pose_tflite_schema_h = custom_target('pose-tflite-schema',
 pose_core_sources += pose_tflite_schema_h
 pose_core_extra_deps += pose_flatbuffers_dep
 
-# TensorFlow GraphDef import (tf_graph.cpp): protoc compiles our subset of
-# TensorFlow's framework protos (net/tf_graph.proto) for the lite runtime.
-pose_core_sources += custom_target('pose-tf-graph-pb',
-  input : 'net/tf_graph.proto',
-  output : ['tf_graph.pb.cc', 'tf_graph.pb.h'],
-  command : [find_program('protoc'), '--proto_path=@CURRENT_SOURCE_DIR@/net', '--cpp_out=@OUTDIR@', '@INPUT@'])
-pose_core_extra_deps += dependency('protobuf-lite')
-
 # oneDNN engine (net/onednn_*.cpp, the only files that include dnnl.hpp):
 # optional; without it the same API is built and reports that it is absent, and
 # posepaf runs every model on OpenCV DNN. Debian's libdnnl-dev ships a CMake

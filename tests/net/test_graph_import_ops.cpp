@@ -24,7 +24,6 @@ using pose::net::ActivationKind;
 using pose::net::Graph;
 using pose::net::OpKind;
 using pose_test::GraphDefBuilder;
-using pose_test::Proto;
 using pose_test::RefTensor;
 using pose_test::TfliteBuilder;
 
@@ -691,28 +690,6 @@ TEST(TfGraph, MalformedWireFormatIsAnErrorAtEveryTruncationAndCorruption) {
             std::string::npos);
   EXPECT_NE(tf_error(std::string("\x0a\x10\x0a", 3)).find("past the end"), std::string::npos);
   EXPECT_NE(tf_error(std::string("\x13", 1)).find("wire type 3"), std::string::npos);
-}
-
-// A fault inside a node is named by the innermost message that holds it,
-// which protobuf itself does not say.
-TEST(TfGraph, AFaultInsideANodeNamesItsMessage) {
-  GraphDefBuilder b;
-  b.placeholder("image", 1);
-  // A constant whose TensorProto's tensor_content claims 5 bytes and holds 2.
-  b.node("c", "Const")
-      .attr("value", Proto().bytes_field(8, std::string("\x22\x05"
-                                                        "ab",
-                                                        4)));
-  const std::string e = tf_error(b.finish());
-  EXPECT_NE(e.find("malformed TensorProto: length runs past the end of the message"),
-            std::string::npos)
-      << e;
-  // A dimension's size cut inside its varint.
-  GraphDefBuilder d;
-  d.node("image", "Placeholder")
-      .attr("shape", Proto().bytes_field(7, std::string("\x12\x02\x08\x80", 4)));
-  const std::string e2 = tf_error(d.finish());
-  EXPECT_NE(e2.find("malformed TensorShapeProto.Dim: truncated varint"), std::string::npos) << e2;
 }
 
 // --- import_graph ----------------------------------------------------------

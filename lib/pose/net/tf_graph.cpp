@@ -3,15 +3,11 @@
 
 #include "pose/io/regular_file.h"
 #include "pose/net/tf_nodes.h"
-#include "tf_graph.pb.h"
-
-#include <google/protobuf/io/coded_stream.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -31,144 +27,305 @@ struct TfError : std::runtime_error {
 [[noreturn]] void fail(const std::string &msg) { throw TfError(msg); }
 
 // ---------------------------------------------------------------------------
-// The messages: protoc's code for tf_graph.proto (the subset the importer
-// reads). Protobuf parses within its own bounds (the 2 GiB input, a nesting
-// limit), then the importer's bounds apply as the messages are copied into
-// tf_nodes.h's structs.
+// Protobuf wire format: varints, fixed 32/64-bit values and length-delimited
+// fields, every length checked against what is left of the enclosing message.
 
-constexpr int kMaxNesting = 16;
+class Wire {
+ public:
+  Wire(std::string_view bytes, const char *message)
+      : p_(bytes.data()), end_(p_ + bytes.size()), message_(message) {}
 
-// Why protobuf refused the bytes, which it does not say: the first fault in
-// the wire format, in the innermost message that holds it ("malformed
-// TensorProto: length runs past the end of the message"). Walks the fields of
-// `message` and of the sub-messages below (a fixed depth: the schema's).
-struct SubMessage {
-  const char *message;
-  std::uint64_t field;
-  const char *child;
-};
-constexpr SubMessage kSubMessages[] = {{"GraphDef", 1, "NodeDef"},
-                                       {"NodeDef", 5, "NodeDef.AttrEntry"},
-                                       {"NodeDef.AttrEntry", 2, "AttrValue"},
-                                       {"AttrValue", 1, "AttrValue.ListValue"},
-                                       {"AttrValue", 7, "TensorShapeProto"},
-                                       {"AttrValue", 8, "TensorProto"},
-                                       {"TensorProto", 2, "TensorShapeProto"},
-                                       {"TensorShapeProto", 2, "TensorShapeProto.Dim"}};
+  bool done() const { return p_ >= end_; }
 
-std::string diagnose(std::string_view bytes, const std::string &message = "GraphDef") {
-  const char *p = bytes.data(), *end = p + bytes.size();
-  std::uint64_t key = 0, len = 0;
-  auto varint = [&](std::uint64_t *v) -> const char * {
-    *v = 0;
+  // Next field; false at the end of the message.
+  bool next(std::uint32_t *field, int *wire_type) {
+    if (done()) return false;
+    const std::uint64_t key = varint();
+    *field = static_cast<std::uint32_t>(key >> 3);
+    *wire_type = static_cast<int>(key & 7);
+    if (*field == 0 || key >> 32) bad("invalid field key");
+    return true;
+  }
+
+  std::uint64_t varint() {
+    std::uint64_t v = 0;
     for (int i = 0; i < 10; ++i) {
-      if (p >= end) return "truncated varint";
-      const auto b = static_cast<std::uint8_t>(*p++);
-      *v |= static_cast<std::uint64_t>(b & 0x7f) << (7 * i);
-      if (!(b & 0x80)) return nullptr;
+      if (p_ >= end_) bad("truncated varint");
+      const auto b = static_cast<std::uint8_t>(*p_++);
+      v |= static_cast<std::uint64_t>(b & 0x7f) << (7 * i);
+      if (!(b & 0x80)) return v;
     }
-    return "varint longer than 10 bytes";
-  };
-  const char *fault = nullptr;
-  while (p < end && !fault) {
-    if ((fault = varint(&key))) break;
-    const int wire_type = static_cast<int>(key & 7);
-    if (key >> 3 == 0 || key >> 32) {
-      fault = "invalid field key";
-    } else if (wire_type == 0) {
-      fault = varint(&len);
-    } else if (wire_type == 1 || wire_type == 5) {
-      const std::ptrdiff_t n = wire_type == 1 ? 8 : 4;
-      if (end - p < n) fault = n == 8 ? "truncated 64-bit value" : "truncated 32-bit value";
-      p += std::min(n, end - p);
-    } else if (wire_type == 2) {
-      if ((fault = varint(&len))) break;
-      if (len > static_cast<std::uint64_t>(end - p)) {
-        fault = "length runs past the end of the message";
-        break;
-      }
-      const std::string_view field(p, static_cast<std::size_t>(len));
-      for (const SubMessage &sub : kSubMessages) {
-        if (message != sub.message || key >> 3 != sub.field) continue;
-        if (std::string inner = diagnose(field, sub.child); !inner.empty()) return inner;
-      }
-      p += len;
-    } else {
-      return "malformed " + message + ": unsupported wire type " + std::to_string(wire_type);
+    bad("varint longer than 10 bytes");
+  }
+
+  std::uint32_t fixed32() {
+    if (end_ - p_ < 4) bad("truncated 32-bit value");
+    std::uint32_t v;
+    std::memcpy(&v, p_, 4);  // little-endian on every target gst-pose builds for
+    p_ += 4;
+    return v;
+  }
+
+  std::string_view bytes() {
+    const std::uint64_t len = varint();
+    if (len > static_cast<std::uint64_t>(end_ - p_)) bad("length runs past the end of the message");
+    std::string_view v(p_, static_cast<std::size_t>(len));
+    p_ += len;
+    return v;
+  }
+
+  void expect(int wire_type, int want, const char *field) {
+    if (wire_type != want) bad(std::string("field '") + field + "' has the wrong wire type");
+  }
+
+  void skip(int wire_type) {
+    switch (wire_type) {
+      case 0:
+        varint();
+        return;
+      case 1:
+        if (end_ - p_ < 8) bad("truncated 64-bit value");
+        p_ += 8;
+        return;
+      case 2:
+        bytes();
+        return;
+      case 5:
+        fixed32();
+        return;
+      default:
+        bad("unsupported wire type " + std::to_string(wire_type));
     }
   }
-  if (fault) return "malformed " + message + ": " + fault;
-  return message == "GraphDef" ? "malformed GraphDef (protobuf cannot parse it)" : "";
+
+  [[noreturn]] void bad(const std::string &what) const {
+    fail(std::string("malformed ") + message_ + ": " + what);
+  }
+
+ private:
+  const char *p_, *end_;
+  const char *message_;
+};
+
+// A repeated scalar, packed (one length-delimited field) or not.
+template <typename Read>
+void repeated(Wire &w, int wire_type, int scalar_wire, std::size_t limit, Read read) {
+  if (wire_type == 2) {
+    Wire packed(w.bytes(), "packed field");
+    std::size_t n = 0;
+    while (!packed.done()) {
+      if (++n > limit) w.bad("too many values");
+      read(packed);
+    }
+    return;
+  }
+  w.expect(wire_type, scalar_wire, "repeated value");
+  read(w);
 }
 
-TensorShape shape_of(const tfpb::TensorShapeProto &p) {
-  if (static_cast<std::size_t>(p.dim_size()) > kMaxRank)
-    fail("malformed TensorShapeProto: more than 8 dimensions");
+// ---------------------------------------------------------------------------
+// The messages, as far as the importer needs them: tf_nodes.h.
+
+TensorShape parse_shape(std::string_view bytes) {
   TensorShape s;
-  for (const auto &d : p.dim()) s.dims.push_back(d.size());
-  s.unknown_rank = p.unknown_rank();
+  Wire w(bytes, "TensorShapeProto");
+  std::uint32_t f;
+  int t;
+  while (w.next(&f, &t)) {
+    if (f == 2) {
+      w.expect(t, 2, "dim");
+      if (s.dims.size() >= kMaxRank) w.bad("more than 8 dimensions");
+      Wire d(w.bytes(), "TensorShapeProto.Dim");
+      std::int64_t size = 0;
+      std::uint32_t df;
+      int dt;
+      while (d.next(&df, &dt)) {
+        if (df == 1) {
+          d.expect(dt, 0, "size");
+          size = static_cast<std::int64_t>(d.varint());
+        } else {
+          d.skip(dt);
+        }
+      }
+      s.dims.push_back(size);
+    } else if (f == 3) {
+      w.expect(t, 0, "unknown_rank");
+      s.unknown_rank = w.varint() != 0;
+    } else {
+      w.skip(t);
+    }
+  }
   return s;
 }
 
-Tensor tensor_of(const tfpb::TensorProto &p) {
-  const auto limit = static_cast<std::size_t>(kMaxElements);
-  if (static_cast<std::size_t>(p.float_val_size()) > limit ||
-      static_cast<std::size_t>(p.int_val_size()) > limit ||
-      static_cast<std::size_t>(p.int64_val_size()) > limit ||
-      static_cast<std::size_t>(p.half_val_size()) > limit)
-    fail("malformed packed field: too many values");
-  Tensor t;
-  t.dtype = p.dtype();
-  t.shape = shape_of(p.tensor_shape());
-  t.content = p.tensor_content();  // a view: the GraphDef outlives the mapping
-  t.float_val.assign(p.float_val().begin(), p.float_val().end());
-  t.int_val.assign(p.int_val().begin(), p.int_val().end());
-  t.int_val.insert(t.int_val.end(), p.int64_val().begin(), p.int64_val().end());
-  t.int_val.insert(t.int_val.end(), p.half_val().begin(), p.half_val().end());
-  return t;
+Tensor parse_tensor(std::string_view bytes) {
+  Tensor tensor;
+  Wire w(bytes, "TensorProto");
+  std::uint32_t f;
+  int t;
+  const std::size_t limit = static_cast<std::size_t>(kMaxElements);
+  while (w.next(&f, &t)) {
+    switch (f) {
+      case 1:
+        w.expect(t, 0, "dtype");
+        tensor.dtype = static_cast<int>(w.varint());
+        break;
+      case 2:
+        w.expect(t, 2, "tensor_shape");
+        tensor.shape = parse_shape(w.bytes());
+        break;
+      case 4:
+        w.expect(t, 2, "tensor_content");
+        tensor.content = w.bytes();
+        break;
+      case 5:
+        repeated(w, t, 5, limit, [&](Wire &r) {
+          const std::uint32_t bits = r.fixed32();
+          float v;
+          std::memcpy(&v, &bits, 4);
+          tensor.float_val.push_back(v);
+        });
+        break;
+      case 7:   // int_val (int32)
+      case 10:  // int64_val
+      case 13:  // half_val (the 16 bits in an int32)
+        repeated(w, t, 0, limit,
+                 [&](Wire &r) { tensor.int_val.push_back(static_cast<std::int64_t>(r.varint())); });
+        break;
+      default:
+        w.skip(t);
+    }
+  }
+  return tensor;
 }
 
-AttrValue attr_of(const tfpb::AttrValue &p) {
+AttrValue parse_attr_value(std::string_view bytes) {
   AttrValue a;
-  a.has_list = p.has_list();
-  if (static_cast<std::size_t>(p.list().i_size()) > kMaxInputs)
-    fail("malformed AttrValue.ListValue: too many values");
-  if (static_cast<std::size_t>(p.list().s_size()) > kMaxInputs)
-    fail("malformed AttrValue.ListValue: too many strings");
-  a.list_i.assign(p.list().i().begin(), p.list().i().end());
-  a.list_s.assign(p.list().s().begin(), p.list().s().end());
-  a.s = p.s();
-  a.i = p.i();
-  a.f = p.f();
-  a.b = p.b();
-  a.type = p.type();
-  a.has_shape = p.has_shape();
-  if (a.has_shape) a.shape = shape_of(p.shape());
-  a.has_tensor = p.has_tensor();
-  if (a.has_tensor) a.tensor = tensor_of(p.tensor());
+  Wire w(bytes, "AttrValue");
+  std::uint32_t f;
+  int t;
+  while (w.next(&f, &t)) {
+    switch (f) {
+      case 1: {  // list: ints (strides, ksize, dilations) and strings (fused_ops)
+        w.expect(t, 2, "list");
+        a.has_list = true;
+        Wire l(w.bytes(), "AttrValue.ListValue");
+        std::uint32_t lf;
+        int lt;
+        while (l.next(&lf, &lt)) {
+          if (lf == 3) {
+            repeated(l, lt, 0, kMaxInputs,
+                     [&](Wire &r) { a.list_i.push_back(static_cast<std::int64_t>(r.varint())); });
+          } else if (lf == 2) {
+            l.expect(lt, 2, "list.s");
+            if (a.list_s.size() >= kMaxInputs) l.bad("too many strings");
+            a.list_s.emplace_back(l.bytes());
+          } else {
+            l.skip(lt);
+          }
+        }
+        break;
+      }
+      case 2:
+        w.expect(t, 2, "s");
+        a.s = std::string(w.bytes());
+        break;
+      case 3:
+        w.expect(t, 0, "i");
+        a.i = static_cast<std::int64_t>(w.varint());
+        break;
+      case 4: {
+        w.expect(t, 5, "f");
+        const std::uint32_t bits = w.fixed32();
+        std::memcpy(&a.f, &bits, 4);
+        break;
+      }
+      case 5:
+        w.expect(t, 0, "b");
+        a.b = w.varint() != 0;
+        break;
+      case 6:
+        w.expect(t, 0, "type");
+        a.type = static_cast<int>(w.varint());
+        break;
+      case 7:
+        w.expect(t, 2, "shape");
+        a.has_shape = true;
+        a.shape = parse_shape(w.bytes());
+        break;
+      case 8:
+        w.expect(t, 2, "tensor");
+        a.has_tensor = true;
+        a.tensor = parse_tensor(w.bytes());
+        break;
+      default:
+        w.skip(t);
+    }
+  }
   return a;
 }
 
-std::vector<NodeDef> parse_graph(std::string_view bytes, tfpb::GraphDef *graph) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-    fail("malformed GraphDef: over 2 GiB");
-  google::protobuf::io::CodedInputStream in(reinterpret_cast<const std::uint8_t *>(bytes.data()),
-                                            static_cast<int>(bytes.size()));
-  in.SetRecursionLimit(kMaxNesting);
-  if (!graph->MergeFromCodedStream(&in) || !in.ConsumedEntireMessage()) fail(diagnose(bytes));
-  if (static_cast<std::size_t>(graph->node_size()) > kMaxNodes)
-    fail("malformed GraphDef: more than 2^20 nodes");
+NodeDef parse_node(std::string_view bytes) {
+  NodeDef n;
+  Wire w(bytes, "NodeDef");
+  std::uint32_t f;
+  int t;
+  while (w.next(&f, &t)) {
+    switch (f) {
+      case 1:
+        w.expect(t, 2, "name");
+        n.name = std::string(w.bytes());
+        break;
+      case 2:
+        w.expect(t, 2, "op");
+        n.op = std::string(w.bytes());
+        break;
+      case 3:
+        w.expect(t, 2, "input");
+        if (n.inputs.size() >= kMaxInputs) w.bad("too many inputs");
+        n.inputs.emplace_back(w.bytes());
+        break;
+      case 5: {  // map<string, AttrValue> entry
+        w.expect(t, 2, "attr");
+        Wire e(w.bytes(), "NodeDef.AttrEntry");
+        std::string key;
+        AttrValue value;
+        std::uint32_t ef;
+        int et;
+        while (e.next(&ef, &et)) {
+          if (ef == 1) {
+            e.expect(et, 2, "key");
+            key = std::string(e.bytes());
+          } else if (ef == 2) {
+            e.expect(et, 2, "value");
+            value = parse_attr_value(e.bytes());
+          } else {
+            e.skip(et);
+          }
+        }
+        n.attrs[key] = std::move(value);
+        break;
+      }
+      default:
+        w.skip(t);
+    }
+  }
+  return n;
+}
+
+std::vector<NodeDef> parse_graph(std::string_view bytes) {
   std::vector<NodeDef> nodes;
-  nodes.reserve(graph->node_size());
-  for (const tfpb::NodeDef &p : graph->node()) {
-    if (static_cast<std::size_t>(p.input_size()) > kMaxInputs)
-      fail("malformed NodeDef: too many inputs");
-    NodeDef n;
-    n.name = p.name();
-    n.op = p.op();
-    n.inputs.assign(p.input().begin(), p.input().end());
-    for (const auto &entry : p.attr()) n.attrs[entry.key()] = attr_of(entry.value());
-    nodes.push_back(std::move(n));
+  Wire w(bytes, "GraphDef");
+  std::uint32_t f;
+  int t;
+  while (w.next(&f, &t)) {
+    if (f == 1) {
+      w.expect(t, 2, "node");
+      if (nodes.size() >= kMaxNodes) w.bad("more than 2^20 nodes");
+      nodes.push_back(parse_node(w.bytes()));
+    } else {
+      w.skip(t);  // versions, library (functions are not supported and not needed)
+    }
   }
   return nodes;
 }
@@ -1266,10 +1423,9 @@ bool graph_from_nodes(std::vector<NodeDef> nodes, const MappingOptions &options,
 bool tf_graph_from_buffer(const void *data, std::size_t size, Graph *graph, std::string *error,
                           const TfGraphOptions &options) {
   std::vector<tf::NodeDef> nodes;
-  tfpb::GraphDef def;  // holds the constants' bytes the nodes view
   try {
     if (!data && size) tf::fail("no data");
-    nodes = tf::parse_graph(std::string_view(static_cast<const char *>(data), size), &def);
+    nodes = tf::parse_graph(std::string_view(static_cast<const char *>(data), size));
   } catch (const tf::TfError &e) {
     if (error) *error = tf::printable(e.what());
     return false;

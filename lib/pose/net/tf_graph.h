@@ -1,16 +1,13 @@
 // TensorFlow frozen GraphDef (.pb) -> pose::net::Graph, for tf-pose-estimation's
 // graphs (the default model, models/tf-pose-mobilenet-v2-small/graph_opt.pb).
 //
-// The binary protobuf is parsed by protoc's code for a vendored subset of
-// TensorFlow's protos (tf_graph.proto: GraphDef, NodeDef, AttrValue,
-// TensorProto, TensorShapeProto, the fields the importer reads), with
-// libprotobuf-lite: going through what OpenCV loaded would give OpenCV's
-// rewritten layers (fused, re-laid-out, the run-time resize already patched in
-// text) instead of the file's. The input is bounded (2 GiB) and nesting
-// limited before protobuf parses it; counts (nodes, inputs, dimensions, values)
-// are bounded as the messages are read; a file protobuf refuses is diagnosed by
-// a walk of its wire format naming the innermost fault; and the node graph is
-// walked with explicit stacks, so a malformed file is an error, never a crash.
+// The binary protobuf is read by a small wire-format reader of our own
+// (GraphDef, NodeDef, AttrValue, TensorProto, TensorShapeProto fields only):
+// the project has no protobuf dependency, and going through what OpenCV loaded
+// would give OpenCV's rewritten layers (fused, re-laid-out, the run-time resize
+// already patched in text) instead of the file's. Lengths are checked against
+// the buffer, messages nest to a fixed depth (no recursion), and the node graph
+// is walked with explicit stacks, so a malformed file is an error, never a crash.
 //
 // Operators: Placeholder (NHWC, the last dimension known), Const, Identity,
 // Conv2D and DepthwiseConv2dNative (NHWC, SAME/VALID, strides, dilations; HWIO

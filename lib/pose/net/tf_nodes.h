@@ -35,7 +35,7 @@ struct TensorShape {
 };
 
 // A constant's value: tensor_content (the binary reader: a view into the
-// parsed GraphDef, which outlives the mapping), or the repeated value fields (the
+// file's bytes, which outlive the mapping), or the repeated value fields (the
 // TensorFlow.js reader puts its dequantised weights in float_val, its integer
 // constants in int_val).
 struct Tensor {
