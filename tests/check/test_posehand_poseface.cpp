@@ -218,46 +218,9 @@ guint array_length(JsonObject *person, const char *member) {
   return json_array_get_length(json_object_get_array_member(person, member));
 }
 
-GST_START_TEST(test_openpose_export_lengths) {
-  PoseTestTempDir dir;
-  const std::string launch = "filesrc location=\"" + pose_test_shared_data_dir() +
-                             "/images/tfpose-handsup1.jpg\" ! jpegdec ! videoconvert ! posepaf ! "
-                             "poseparse ! posehand ! poseface ! posemeta format=openpose "
-                             "location=" +
-                             std::string(dir.path) + " ! fakesink";
-  gchar *debug = nullptr;
-  GError *err = run_to_error(launch, &debug);
-  fail_unless(err == nullptr, "%s: %s", err ? err->message : "", debug ? debug : "");
-  g_free(debug);
-  gchar *text = nullptr;
-  fail_unless(g_file_get_contents(dir.file("tfpose-handsup1_keypoints.json").c_str(), &text,
-                                  nullptr, nullptr));
-  JsonParser *parser = json_parser_new();
-  fail_unless(json_parser_load_from_data(parser, text, -1, nullptr));
-  JsonArray *people =
-      json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
-  fail_unless(json_array_get_length(people) >= 1);
-  int with_hand = 0;
-  for (guint p = 0; p < json_array_get_length(people); ++p) {
-    JsonObject *person = json_array_get_object_element(people, p);
-    fail_unless_equals_int(array_length(person, "pose_keypoints_2d"), 18 * 3);
-    fail_unless_equals_int(array_length(person, "face_keypoints_2d"), 70 * 3);
-    fail_unless_equals_int(array_length(person, "hand_left_keypoints_2d"), 21 * 3);
-    fail_unless_equals_int(array_length(person, "hand_right_keypoints_2d"), 21 * 3);
-    JsonArray *right = json_object_get_array_member(person, "hand_right_keypoints_2d");
-    JsonArray *left = json_object_get_array_member(person, "hand_left_keypoints_2d");
-    with_hand +=
-        json_array_get_double_element(right, 2) > 0 || json_array_get_double_element(left, 2) > 0;
-  }
-  fail_unless(with_hand >= 1, "no hand in the OpenPose export");
-  g_object_unref(parser);
-  g_free(text);
-}
-GST_END_TEST;
-
-// Every hand and face value of the OpenPose export of tfpose-handsup1.jpg with
-// `props` on both posehand and poseface.
-std::vector<double> landmark_values(const std::string &props) {
+// The OpenPose export of tfpose-handsup1.jpg through posehand and poseface,
+// each with `props`, parsed; the caller unrefs it.
+JsonParser *export_handsup1(const std::string &props) {
   PoseTestTempDir dir;
   const std::string launch = "filesrc location=\"" + pose_test_shared_data_dir() +
                              "/images/tfpose-handsup1.jpg\" ! jpegdec ! videoconvert ! posepaf ! "
@@ -274,8 +237,40 @@ std::vector<double> landmark_values(const std::string &props) {
                                   nullptr, nullptr));
   JsonParser *parser = json_parser_new();
   fail_unless(json_parser_load_from_data(parser, text, -1, nullptr));
-  JsonArray *people =
-      json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
+  g_free(text);
+  return parser;
+}
+
+JsonArray *people_of(JsonParser *parser) {
+  return json_object_get_array_member(json_node_get_object(json_parser_get_root(parser)), "people");
+}
+
+GST_START_TEST(test_openpose_export_lengths) {
+  JsonParser *parser = export_handsup1("");
+  JsonArray *people = people_of(parser);
+  fail_unless(json_array_get_length(people) >= 1);
+  int with_hand = 0;
+  for (guint p = 0; p < json_array_get_length(people); ++p) {
+    JsonObject *person = json_array_get_object_element(people, p);
+    fail_unless_equals_int(array_length(person, "pose_keypoints_2d"), 18 * 3);
+    fail_unless_equals_int(array_length(person, "face_keypoints_2d"), 70 * 3);
+    fail_unless_equals_int(array_length(person, "hand_left_keypoints_2d"), 21 * 3);
+    fail_unless_equals_int(array_length(person, "hand_right_keypoints_2d"), 21 * 3);
+    JsonArray *right = json_object_get_array_member(person, "hand_right_keypoints_2d");
+    JsonArray *left = json_object_get_array_member(person, "hand_left_keypoints_2d");
+    with_hand +=
+        json_array_get_double_element(right, 2) > 0 || json_array_get_double_element(left, 2) > 0;
+  }
+  fail_unless(with_hand >= 1, "no hand in the OpenPose export");
+  g_object_unref(parser);
+}
+GST_END_TEST;
+
+// Every hand and face value of the OpenPose export of tfpose-handsup1.jpg with
+// `props` on both posehand and poseface.
+std::vector<double> landmark_values(const std::string &props) {
+  JsonParser *parser = export_handsup1(props);
+  JsonArray *people = people_of(parser);
   std::vector<double> values;
   for (guint p = 0; p < json_array_get_length(people); ++p)
     for (const char *member :
@@ -285,7 +280,6 @@ std::vector<double> landmark_values(const std::string &props) {
         values.push_back(json_array_get_double_element(a, i));
     }
   g_object_unref(parser);
-  g_free(text);
   return values;
 }
 
